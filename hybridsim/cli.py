@@ -1,0 +1,61 @@
+"""The ``hybridsim`` command line.  It holds no logic of its own: each command
+module (``hybridsim.<part>.commands``) adds its sub-parser and does its work
+through the package API.  Every :class:`~hybridsim.errors.HybridsimError` ends
+as one line on stderr and its exit code (2 for bad input), never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .errors import HybridsimError
+
+#: Modules that contribute sub-commands, in the order ``--help`` lists them.
+COMMAND_MODULES = [
+    "hybridsim.digital.commands",   # run
+    "hybridsim.checks.commands",    # check
+    "hybridsim.tape.commands",      # tape build
+    "hybridsim.machine.commands",   # pots, patch
+    "hybridsim.synth.commands",     # synth gains | outfb | phaseplane
+    "hybridsim.bench",              # bench
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="hybridsim",
+        description="A software hybrid computer: analog console, digital console, run tapes, checks.")
+    parser.add_argument("--version", action="version", version="hybridsim " + _version())
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).add_parser(sub)
+    return parser
+
+
+def _version() -> str:
+    from . import __version__
+    return __version__
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        code = args.func(args)
+    except HybridsimError as exc:
+        from rich.console import Console
+        Console(stderr=True, highlight=False).print(f"[bold red]error:[/] {exc}", markup=True,
+                                                    soft_wrap=True)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    return int(code or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Reports: rich tables, plots, and files written whole or not at all."""
