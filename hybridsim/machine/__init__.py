@@ -1,0 +1,11 @@
+"""The analog console: component vocabulary, patchboards, ordering, code generation,
+compiled kernels and the console itself."""
+from .components import COMPONENT_TYPES
+from .console import AnalogConsole, BatchResult, MachineState, Overload, Trace
+from .kernel import Kernel, compile_kernel
+from .layout import Layout
+from .patchboard import Component, Patch, Wire, load_patchboard, patch_from_mapping
+
+__all__ = ["COMPONENT_TYPES", "AnalogConsole", "BatchResult", "MachineState", "Overload", "Trace",
+           "Kernel", "compile_kernel", "Layout", "Component", "Patch", "Wire", "load_patchboard",
+           "patch_from_mapping"]

@@ -1,0 +1,117 @@
+"""Compile, cache and call the analog kernel.
+
+:func:`compile_kernel` turns a patch into a :class:`Kernel`: the generated
+source is written once into the kernel cache directory (``$HYBRIDSIM_CACHE``,
+default ``~/.cache/hybridsim/kernels``) under a name made from the wiring hash,
+and numba caches the compiled machine code beside it, so a second process —
+or the same patch with other pot/DAC values — does not recompile.
+
+Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
+above :data:`CHUNK` components), ``"table"`` (one interpreter for every patch)
+or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components).
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+from .codegen import TABLE_SOURCE, straight_line_source, table_program
+from .layout import Layout
+from .patchboard import Patch
+
+#: Above this many components ``auto`` picks the table-driven kernel.
+TABLE_THRESHOLD = 400
+#: Straight-line code is emitted in functions of this many components.
+CHUNK = 60
+METHODS = {"euler": 0, "heun": 1, "rk4": 2}
+KERNEL_KINDS = ("auto", "straight", "table")
+
+
+def cache_dir() -> Path:
+    d = Path(os.environ.get("HYBRIDSIM_CACHE", Path.home() / ".cache" / "hybridsim")) / "kernels"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _load_module(source: str, stem: str) -> ModuleType:
+    """Write ``source`` to the cache (once, atomically) and import it."""
+    digest = hashlib.sha256(source.encode()).hexdigest()[:16]
+    name = f"hybridsim_kernel_{stem}_{digest}"
+    if name in sys.modules:
+        return sys.modules[name]
+    path = cache_dir() / f"{name}.py"
+    if not path.exists():
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(source, encoding="utf-8")
+        os.replace(tmp, path)
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+@dataclass
+class Kernel:
+    """A compiled patch: its layout, module (start/stage/run loop) and op program."""
+
+    patch: Patch
+    layout: Layout
+    kind: str
+    module: ModuleType
+    prog: tuple
+    source_path: str
+    compile_seconds: dict = field(default_factory=dict)
+
+    def _timed(self, name: str, fn, *args):
+        first = name not in self.compile_seconds
+        t0 = time.perf_counter()
+        out = fn(*args)
+        if first:
+            self.compile_seconds[name] = time.perf_counter() - t0
+        return out
+
+    def run_steps(self, *args):
+        return self._timed("run_steps", self.module.run_steps, *args)
+
+    def run_schedule(self, *args):
+        return self._timed("run_schedule", self.module.run_schedule, *args)
+
+    def run_batch(self, *args):
+        return self._timed("run_batch", self.module.run_batch, *args)
+
+
+def _dummy_prog() -> tuple:
+    z = np.zeros((1, 10), dtype=np.int64)
+    return (z, np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 6), dtype=np.int64))
+
+
+def choose_kind(patch: Patch, kind: str = "auto") -> str:
+    if kind not in KERNEL_KINDS:
+        raise ValueError(f"kernel kind {kind!r}: expected one of {KERNEL_KINDS}")
+    if kind == "auto":
+        return "table" if len(patch.components) > TABLE_THRESHOLD else "straight"
+    return kind
+
+
+def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
+    """The kernel for ``patch`` (generated and imported once per wiring; numba caches on disk)."""
+    layout = Layout(patch)
+    kind = choose_kind(patch, kind)
+    if kind == "table":
+        module = _load_module(TABLE_SOURCE, "table")
+        prog = table_program(patch, layout)
+    else:
+        chunk = CHUNK if len(patch.components) > CHUNK else None
+        module = _load_module(straight_line_source(patch, layout, chunk), patch.wiring_key())
+        prog = _dummy_prog()
+    return Kernel(patch=patch, layout=layout, kind=kind, module=module, prog=prog,
+                  source_path=module.__file__)

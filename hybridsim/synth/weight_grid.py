@@ -1,0 +1,128 @@
+"""The outer loop of seed 001 Section 5: a grid over weights, each controller flight-tested.
+
+For every combination of the chosen weight elements (e.g. ``q77`` and ``r22``)
+the LQ optimal output feedback is computed, the closed loop
+``x' = (A - B K_y C) x`` is simulated from a positioning offset ``x0`` and scored
+by the criterion of Eq. 56,
+
+    J* = integral_0^T  sum_i  w_i |z_i(t)| dt,
+
+the integrated absolute position offsets and load pendulum angles ``z = C_z x``.
+The grid point with the least ``J*`` is the chosen design.  The simulation is
+exact for the linear closed loop: ``x_{k+1} = expm(A_cl dt) x_k``, and the
+integral is the trapezoidal rule on that grid.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import SynthesisError
+from .output_feedback import (ArmijoSettings, OutputFeedbackPlant, OutputFeedbackResult,
+                              optimise_output_feedback)
+
+
+@dataclass(frozen=True)
+class WeightElement:
+    """One grid axis: a diagonal element of ``Q_y`` or ``R``."""
+
+    name: str
+    matrix: str          # "Q_y" or "R"
+    index: int
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class ScoreRun:
+    """The virtual flight test: initial state, horizon, scored outputs (Eq. 56)."""
+
+    x0: np.ndarray
+    C_z: np.ndarray
+    t_end: float
+    dt: float
+    weights: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if not (self.t_end > 0 and self.dt > 0 and self.dt <= self.t_end):
+            raise SynthesisError(f"score run t_end={self.t_end}, dt={self.dt}",
+                                 expected="0 < dt <= t_end")
+
+
+@dataclass
+class GridPoint:
+    """One weight combination with its controller and scores."""
+
+    weights: dict[str, float]
+    result: OutputFeedbackResult
+    score: float
+
+
+@dataclass
+class WeightGridResult:
+    """All grid points in grid order and the index of the best (least ``J*``)."""
+
+    names: list[str]
+    points: list[GridPoint] = field(default_factory=list)
+
+    @property
+    def best_index(self) -> int:
+        scores = np.array([p.score for p in self.points])
+        return int(np.argmin(scores))
+
+    @property
+    def best(self) -> GridPoint:
+        return self.points[self.best_index]
+
+
+def simulate_closed_loop(A_cl: np.ndarray, x0: np.ndarray, t_end: float,
+                         dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact samples of ``x' = A_cl x`` at multiples of ``dt``: ``(t, X)`` with ``X[k] = x(t_k)``."""
+    steps = int(round(t_end / dt))
+    phi = scipy.linalg.expm(A_cl * dt)
+    X = np.empty((steps + 1, A_cl.shape[0]))
+    X[0] = x0
+    for k in range(steps):
+        X[k + 1] = phi @ X[k]
+    return np.arange(steps + 1) * dt, X
+
+
+def absolute_error_criterion(A_cl: np.ndarray, run: ScoreRun) -> float:
+    """Seed 001 Eq. 56: the integral of the weighted sum of ``|C_z x|`` over the run."""
+    t, X = simulate_closed_loop(A_cl, np.asarray(run.x0, float), run.t_end, run.dt)
+    Z = np.abs(X @ np.asarray(run.C_z, float).T)
+    w = np.ones(Z.shape[1]) if run.weights is None else np.asarray(run.weights, float)
+    return float(np.trapezoid(Z @ w, t))
+
+
+def weight_grid(plant: OutputFeedbackPlant, K_y0: np.ndarray, axes: Sequence[WeightElement],
+                run: ScoreRun, settings: ArmijoSettings = ArmijoSettings()) -> WeightGridResult:
+    """Optimise ``K_y`` for every weight combination and score each by Eq. 56.
+
+    Every grid point starts from the same ``K_y0`` so that the points are
+    independent of the order of the search.
+    """
+    if not axes:
+        raise SynthesisError("the weight grid has no axes", expected="at least one weight element")
+    for ax in axes:
+        size = plant.Q_y.shape[0] if ax.matrix == "Q_y" else plant.R.shape[0]
+        if ax.matrix not in ("Q_y", "R") or not 0 <= ax.index < size:
+            raise SynthesisError(f"weight element '{ax.name}' is {ax.matrix}[{ax.index}]",
+                                 expected=f"a diagonal element of Q_y or R (index < {size})")
+        if not ax.values or any(not (np.isfinite(v) and v >= 0) for v in ax.values):
+            raise SynthesisError(f"weight element '{ax.name}' values {list(ax.values)}",
+                                 expected="a non-empty list of numbers >= 0")
+    result = WeightGridResult(names=[ax.name for ax in axes])
+    for combo in itertools.product(*(ax.values for ax in axes)):
+        Q_y, R = plant.Q_y.copy(), plant.R.copy()
+        for ax, value in zip(axes, combo):
+            target = Q_y if ax.matrix == "Q_y" else R
+            target[ax.index, ax.index] = value
+        point_plant = OutputFeedbackPlant(plant.A, plant.B, plant.C, Q_y, R)
+        fb = optimise_output_feedback(point_plant, K_y0, settings)
+        score = absolute_error_criterion(point_plant.closed_loop(fb.K_y), run)
+        result.points.append(GridPoint(dict(zip(result.names, map(float, combo))), fb, score))
+    return result
