@@ -133,16 +133,17 @@ def load_dacs(p, row, dac_slot, dac_scale, dac_q):
 
 
 @njit(**_JIT)
-def run_schedule(x, p, m, v, w, prog, k0, i0, n_int, spi, h, method, dac_slot, dac_scale, dac_q,
-                 dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
+def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale,
+                 dac_q, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
                  stop_on_overload, done):
-    """Intervals i0 … n_int-1 of spi steps each; DAC row i loaded at interrupt i.
+    """Intervals i0 … i1-1 of spi steps each; DAC row i loaded at interrupt i; the sample at
+    the end of interval i_last (the run's last) is recorded.
 
     done[0] is set to the number of intervals completed."""
-    for i in range(i0, n_int):
+    for i in range(i0, i1):
         if dac_slot.shape[0] > 0:
             load_dacs(p, dac_table[i], dac_slot, dac_scale, dac_q)
-        st = run_steps(x, p, m, v, w, prog, k0 + (i - i0) * spi, spi, i == n_int - 1, h, method,
+        st = run_steps(x, p, m, v, w, prog, k0 + (i - i0) * spi, spi, i == i_last, h, method,
                        rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
                        stop_on_overload)
         if st != 0:
@@ -160,7 +161,8 @@ def run_batch(X, P, M, V, W, prog, n_int, spi, h, method, dac_slot, dac_scale, d
     nt = dac_tables.shape[0]
     for r in prange(n):
         done = np.zeros(1, dtype=np.int64)
-        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, 0, 0, n_int, spi, h, method,
+        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, 0, 0, n_int, n_int - 1, spi, h,
+                                 method,
                                  dac_slot, dac_scale, dac_q, dac_tables[r % nt], rec_idx, rec_every,
                                  REC_T[r], REC_V[r], CNT[r], watch, thr, OVL_T[r], OVL_PEAK[r],
                                  stop_on_overload, done)

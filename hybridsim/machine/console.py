@@ -9,6 +9,7 @@ same run split into different intervals gives the same trace.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -242,12 +243,14 @@ class AnalogConsole:
 
     def run_schedule(self, n_intervals: int, steps_per_interval: int, dac_ids: list[str] | None = None,
                      dac_table: np.ndarray | None = None, dac_scale: np.ndarray | None = None,
-                     first_interval: int = 0) -> int:
-        """Run intervals ``first_interval … n_intervals-1`` in one compiled call.
+                     first_interval: int = 0, end_interval: int | None = None) -> int:
+        """Run intervals ``first_interval … end_interval-1`` of an ``n_intervals`` run in one
+        compiled call (the sample at the end of the run's last interval is recorded).
 
         At interrupt ``i`` DAC ``dac_ids[j]`` is loaded with ``dac_table[i, j]·dac_scale[j]``
         (quantised, clipped), exactly at the step boundary, and held for the interval.
         """
+        end = n_intervals if end_interval is None else end_interval
         dac_ids = dac_ids or []
         slots = np.array([self.layout.slot(d, "value") for d in dac_ids], dtype=np.int64)
         q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids])
@@ -255,21 +258,30 @@ class AnalogConsole:
                  else np.ascontiguousarray(dac_table, dtype=float))
         scale = np.ones(len(dac_ids)) if dac_scale is None else np.asarray(dac_scale, dtype=float)
         self.mode = "OP"
-        nint = n_intervals - first_interval
-        self._ensure_capacity(nint * steps_per_interval)
+        self._ensure_capacity((end - first_interval) * steps_per_interval)
         self._cnt[1] = 0
         done = np.zeros(1, dtype=np.int64)
         st = self.kernel.run_schedule(
             self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, first_interval,
-            n_intervals, steps_per_interval, self.step, METHODS[self.method], slots, scale, q, table,
+            end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], slots, scale, q, table,
             self._rec_idx, self.record_every, self._rec_t, self._rec_v, self._cnt, self._watch,
             self.threshold, self.ovl_t, self.ovl_peak, self.policy != "flag", done)
         self.k += int(self._cnt[1])
-        self.intervals_done = int(done[0])
+        self.intervals_done = int(done[0]) if done[0] else first_interval
         if st:
             self.mode = "HOLD"
             self.stop_reason = self._reason(st)
         return int(st)
+
+    def warm_up(self) -> float:
+        """Compile (or load from the cache) the kernel's schedule entry without stepping.
+
+        Returns the seconds it took, so that timed runs do not count compilation."""
+        t0 = time.perf_counter()
+        keep = self.snapshot()
+        self.run_schedule(1, 1, first_interval=0, end_interval=0)
+        self.restore(keep)
+        return time.perf_counter() - t0
 
     def _reason(self, st: int) -> str:
         lamps = self.overloads()

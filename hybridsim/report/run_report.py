@@ -1,0 +1,134 @@
+"""What a run shows: pot listing, overload list, run summary (rich), and the files it
+leaves: trace (.npz and .csv), JSON summary, strip-chart PNG — each written whole."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from rich.console import Console
+from rich.table import Table
+
+from .files import write_csv, write_json, write_npz
+from .plots import strip_chart
+
+if TYPE_CHECKING:
+    from ..digital.console import RunResult
+    from ..machine.console import AnalogConsole
+
+#: Pot settings below this are poorly scaled (seed 5.3: flagged on the listing).
+POOR_SETTING = 0.05
+
+
+def pot_listing(console: "AnalogConsole") -> list[dict]:
+    """Every pot and DAC: what it realises, the setting asked for, the setting reached, a flag."""
+    rows = []
+    patch = console.patch
+    for cid in patch.order:
+        c = patch[cid]
+        if c.kind == "pot":
+            asked = console._overrides.get(cid, {}).get("setting", c.params["setting"])
+            reached = console.pot_setting(cid)
+            flag = ""
+            if asked < POOR_SETTING:
+                flag = f"poorly scaled (< {POOR_SETTING:g})"
+            rows.append({"id": cid, "kind": "pot", "realises": str(c.notes.get("realises", "")),
+                         "asked": asked, "setting": reached, "flag": flag})
+        elif c.kind == "dac":
+            rows.append({"id": cid, "kind": "dac", "realises": str(c.notes.get("realises", "")),
+                         "asked": None, "setting": console.dac_value(cid),
+                         "flag": f"{int(c.params['bits'])} bits"})
+    return rows
+
+
+def pot_table(rows: list[dict], title: str = "Pot listing") -> Table:
+    t = Table(title=title, title_justify="left")
+    for col in ("id", "kind", "realises", "setting", "flag"):
+        t.add_column(col, justify="right" if col == "setting" else "left")
+    for r in rows:
+        t.add_row(r["id"], r["kind"], r["realises"], f"{r['setting']:.4f}",
+                  f"[yellow]{r['flag']}[/]" if r["flag"] and "bits" not in r["flag"] else r["flag"])
+    return t
+
+
+def overload_table(result: "RunResult") -> Table:
+    t = Table(title="Overloads", title_justify="left")
+    t.add_column("amplifier")
+    t.add_column("first at [s]", justify="right")
+    t.add_column("peak [MU]", justify="right")
+    for o in result.overloads:
+        t.add_row(o.id, f"{o.first_time:.6g}", f"{o.peak:.4g}")
+    if not result.overloads:
+        t.add_row("none", "", "")
+    return t
+
+
+def summary(result: "RunResult") -> dict:
+    """The JSON run summary."""
+    tape = result.tape
+    return {
+        "tape": tape.file, "name": tape.name, "patchboard": tape.patch.file,
+        "status": result.status, "reason": result.reason,
+        "steps": result.steps, "problem_time_s": result.problem_time,
+        "wall_time_s": result.wall_seconds, "ns_per_step": result.ns_per_step,
+        "achieved_time_scale": result.achieved_time_scale,
+        "method": tape.run.method, "step_s": tape.run.step, "interrupt_s": tape.run.interrupt,
+        "time_scale": tape.time_scale, "kernel": result.kernel_kind,
+        "compile_or_load_s": result.compile_seconds,
+        "overloads": [{"id": o.id, "first_time_s": o.first_time, "peak_mu": o.peak}
+                      for o in result.overloads],
+        "peaks_mu": result.peaks, "relay_switches": result.relay_switches,
+        "recorded": result.trace.names, "samples": int(result.trace.t.shape[0]),
+        **result.extra,
+    }
+
+
+def summary_table(result: "RunResult") -> Table:
+    t = Table(title="Run summary", title_justify="left", show_header=False)
+    t.add_column("", style="bold")
+    t.add_column("")
+    ts = result.achieved_time_scale
+    rows = [
+        ("status", result.status + (" — " + result.reason if result.reason else "")),
+        ("steps", f"{result.steps} × {result.tape.run.step:g} s ({result.tape.run.method})"),
+        ("problem time", f"{result.problem_time:g} s"),
+        ("wall time", f"{result.wall_seconds * 1e3:.3f} ms"),
+        ("achieved time scale", "∞" if math.isinf(ts) else f"{ts:,.0f}× real time"),
+        ("ns per step", f"{result.ns_per_step:.1f}"),
+        ("kernel", f"{result.kernel_kind} (compile/load {sum(result.compile_seconds.values()):.2f} s)"),
+    ]
+    if result.relay_switches:
+        rows.append(("relay switches", ", ".join(f"{k}: {v}" for k, v in result.relay_switches.items())))
+    for k, v in rows:
+        t.add_row(k, v)
+    return t
+
+
+def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path]:
+    """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths."""
+    outdir = Path(outdir)
+    tr = result.trace
+    stem = Path(result.tape.file).stem
+    files = {
+        "trace_npz": write_npz(outdir / f"{stem}_trace.npz",
+                               {"t": tr.t, **{n: tr.values[:, j] for j, n in enumerate(tr.names)}}),
+        "trace_csv": write_csv(outdir / f"{stem}_trace.csv", ["t"] + tr.names,
+                               [tr.t] + [tr.values[:, j] for j in range(len(tr.names))]),
+    }
+    if tr.t.shape[0] > 1:
+        files["strip_chart"] = strip_chart(
+            outdir / f"{stem}_strip.png", tr.t, tr.as_dict(),
+            title=f"{result.tape.name} — {result.status}",
+            events=[(o.first_time, o.id) for o in result.overloads])
+    data = summary(result)
+    data["files"] = {k: str(v) for k, v in files.items()}
+    files["summary"] = write_json(outdir / f"{stem}_summary.json", data)
+    return files
+
+
+def print_run(result: "RunResult", console: Console | None = None, pots: list[dict] | None = None) -> None:
+    con = console or Console()
+    if pots:
+        con.print(pot_table(pots))
+    con.print(overload_table(result))
+    con.print(summary_table(result))

@@ -1,0 +1,344 @@
+"""The run tape: one file with all a run needs.
+
+A run tape (YAML) names its patchboard and gives pot settings, ICs, other
+parameters, DAC tables, and run settings::
+
+    runtape: 1
+    name: Mathieu equation
+    patchboard: ../patchboards/mathieu.yaml   # relative to the tape
+    time_scale: 1                             # β, problem s per machine s
+    pots: {kx: 0.5}                           # pot settings (0..1)
+    ics: {x: 0.5}                             # integrator ICs, MU
+    params: {lim: {low: -0.5}}                # any other numeric parameter
+    dacs:                                     # DAC tables; row i is loaded at interrupt i
+      c: {time: [0, 1, 2], values: [0.1, 0.2, 0.1], scale: 1.0}
+      d: {csv: tables.csv, column: d_phys, scale: 0.001}
+    run:
+      length: 20.0          # problem seconds
+      step: 0.001           # integration step, problem seconds
+      method: rk4           # euler | heun | rk4
+      interrupt: 0.1        # data update interval, a whole number of steps
+      record: [x, v]        # component ids (default: every integrator)
+      record_every: 10      # steps
+      kernel: auto          # auto | straight | table
+      overload: {threshold: 1.0, policy: flag}   # flag | hold | stop
+    output: ../out/mathieu  # where reports go (relative to the tape)
+
+DAC tables are in the coefficient's own units; ``scale`` (default 1) turns them
+into MU at every interrupt.  They are resampled by straight-line interpolation
+to one value per data update point ``t_i = i·interrupt``; a table that does not
+cover the run is an error.  Other top-level sections (``problem``, ``scaling``,
+``static_check``, ``dynamic_check``, ``digital``, ``pace`` …) are kept in
+:attr:`RunTape.sections` for the parts that read them.
+"""
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError, TableError
+from ..machine.patchboard import Patch, load_patchboard
+from ..yamlio import Node, load_yaml
+
+TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots", "ics", "params",
+             "dacs", "run", "output"}
+#: Sections other parts of hybridsim read; kept as they are.
+EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
+                  "check_case", "pot_listing", "built_from", "optimize", "setup", "faults"}
+RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
+
+
+@dataclass
+class DacTable:
+    """One DAC's coefficient table: values (own units) at update points, and the MU scale."""
+
+    id: str
+    values: np.ndarray      # one value per data update point
+    scale: float = 1.0
+    source: str = ""
+
+
+@dataclass
+class RunSettings:
+    length: float
+    step: float
+    method: str = "rk4"
+    interrupt: float | None = None
+    record: list[str] | None = None
+    record_every: int = 1
+    kernel: str = "auto"
+    overload_threshold: float = 1.0
+    overload_policy: str = "flag"
+
+    @property
+    def steps_per_interval(self) -> int:
+        return int(round((self.interrupt or self.length) / self.step))
+
+    @property
+    def n_intervals(self) -> int:
+        return int(round(self.length / (self.interrupt or self.length)))
+
+    @property
+    def total_steps(self) -> int:
+        return self.n_intervals * self.steps_per_interval
+
+
+@dataclass
+class RunTape:
+    """A loaded, validated run tape."""
+
+    file: str
+    name: str
+    patch: Patch
+    run: RunSettings
+    time_scale: float = 1.0
+    pots: dict[str, float] = field(default_factory=dict)
+    ics: dict[str, float] = field(default_factory=dict)
+    params: dict[str, dict[str, float]] = field(default_factory=dict)
+    dacs: dict[str, DacTable] = field(default_factory=dict)
+    output: Path | None = None
+    sections: dict[str, Any] = field(default_factory=dict)
+    raw: Node | None = None
+
+    @property
+    def directory(self) -> Path:
+        return Path(self.file).resolve().parent
+
+    def update_points(self) -> np.ndarray:
+        return np.arange(self.run.n_intervals) * (self.run.interrupt or self.run.length)
+
+    def dac_arrays(self) -> tuple[list[str], np.ndarray, np.ndarray]:
+        """(ids, table[n_intervals, n_dacs], scale[n_dacs]) for the kernel's schedule."""
+        ids = list(self.dacs)
+        table = np.zeros((self.run.n_intervals, len(ids)))
+        for j, d in enumerate(ids):
+            table[:, j] = self.dacs[d].values
+        scale = np.array([self.dacs[d].scale for d in ids])
+        return ids, table, scale
+
+
+def load_tape(path: str | Path) -> RunTape:
+    """Read and check a run tape and its patchboard."""
+    path = Path(path)
+    data = load_yaml(path, "run tape")
+    return tape_from_mapping(data, str(path))
+
+
+def _num(node: Node, key: str, default: float | None = None, positive: bool = False) -> float:
+    if key not in node:
+        if default is None:
+            raise node.error(None, f"missing key '{key}'", "a number")
+        return default
+    v = node.get_typed(key, float, "a number")
+    if positive and not v > 0:
+        raise node.error(key, f"'{key}' is {v:g}", "a positive number")
+    return v
+
+
+def tape_from_mapping(data: Node, file: str) -> RunTape:
+    file = str(file)
+    base = Path(file).resolve().parent
+    for key in data:
+        if key not in TAPE_KEYS and key not in EXTRA_SECTIONS:
+            raise data.error(key, f"unknown section '{key}' in the run tape",
+                             "one of " + ", ".join(sorted(TAPE_KEYS | EXTRA_SECTIONS)))
+    version = data.get("runtape", 1)
+    if version != 1:
+        raise data.error("runtape", f"run tape format {version!r} is not known", "runtape: 1")
+    pb = data.need("patchboard", str, "the path of a patchboard file")
+    pb_path = (base / pb) if not Path(pb).is_absolute() else Path(pb)
+    if not pb_path.exists():
+        raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
+                         "a path relative to the tape")
+    patch = load_patchboard(pb_path)
+    name = str(data.get("name") or patch.name)
+    time_scale = _num(data, "time_scale", 1.0, positive=True)
+    run_node = data.need("run", dict, "a 'run:' section with length and step")
+    run_node.unknown_keys(RUN_KEYS, "the 'run' section")
+    run = _run_settings(run_node, patch, file)
+    tape = RunTape(file=file, name=name, patch=patch, run=run, time_scale=time_scale, raw=data)
+    tape.pots = _component_values(data, "pots", patch, ("pot",), file)
+    for pid, k in tape.pots.items():
+        if not 0.0 <= k <= 1.0:
+            from ..errors import PotRangeError
+            hint = (f"; above 1 is impossible: use input gain 10 where '{pid}' feeds and set "
+                    f"{k / 10:.4f}") if k > 1 else ""
+            raise PotRangeError(f"pot '{pid}' setting {k:g} is outside 0..1{hint}", file=file,
+                                place=data["pots"].where(pid), expected="0 ≤ setting ≤ 1")
+    tape.ics = _component_values(data, "ics", patch, ("integrator",), file)
+    params = data.get_typed("params", dict, "a mapping of component id to {name: value}", {})
+    for cid, vals in params.items():
+        if cid not in patch.components:
+            raise params.error(cid, f"unknown component '{cid}' in 'params'", "a patched component id")
+        if not isinstance(vals, dict):
+            raise params.error(cid, f"params of '{cid}' is {vals!r}", "a mapping {name: value}")
+        comp = patch.components[cid]
+        out = {}
+        for pname, pv in vals.items():
+            if pname not in comp.params:
+                raise vals.error(pname, f"{comp.kind} '{cid}' has no parameter '{pname}'",
+                                 ", ".join(comp.params) or "no parameters")
+            out[pname] = vals.get_typed(pname, float, "a number")
+        tape.params[cid] = out
+    tape.dacs = _dac_tables(data, tape, base)
+    if "output" in data:
+        tape.output = base / data.need("output", str, "a directory path")
+    tape.sections = {k: data[k] for k in data if k in EXTRA_SECTIONS}
+    return tape
+
+
+def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
+    length = _num(node, "length", positive=True)
+    step = _num(node, "step", positive=True)
+    method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
+    if method not in ("euler", "heun", "rk4"):
+        raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
+    interrupt = _num(node, "interrupt", length, positive=True)
+    for what, value in (("interrupt", interrupt), ("length", length)):
+        ratio = value / step
+        if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
+            raise node.error(what, f"{what} {value:g} s is not a whole number of steps of {step:g} s",
+                             f"a multiple of the step (interrupt points fall on step boundaries)")
+    nint = length / interrupt
+    if abs(nint - round(nint)) > 1e-6 * max(1.0, nint):
+        raise node.error("length", f"length {length:g} s is not a whole number of update intervals "
+                         f"of {interrupt:g} s", "a multiple of 'interrupt'")
+    record = node.get_typed("record", list, "a list of component ids", None)
+    if record is not None:
+        for i, rid in enumerate(record):
+            if rid not in patch.components:
+                raise InputError(f"cannot record unknown component '{rid}'", file=file,
+                                 place=f"line {record.line_of(i)}", expected="a patched component id")
+    every = node.get_typed("record_every", int, "a whole number of steps", 1)
+    if every < 1:
+        raise node.error("record_every", f"record_every {every}", "at least 1")
+    kernel = node.get_typed("kernel", str, "auto, straight or table", "auto")
+    if kernel not in ("auto", "straight", "table"):
+        raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight or table")
+    ovl = node.get_typed("overload", dict, "{threshold: MU, policy: flag|hold|stop}", None)
+    threshold, policy = 1.0, "flag"
+    if ovl is not None:
+        ovl.unknown_keys({"threshold", "policy"}, "'overload'")
+        threshold = _num(ovl, "threshold", 1.0, positive=True)
+        policy = ovl.get_typed("policy", str, "flag, hold or stop", "flag")
+        if policy not in ("flag", "hold", "stop"):
+            raise ovl.error("policy", f"unknown overload policy '{policy}'", "flag, hold or stop")
+    return RunSettings(length=length, step=step, method=method, interrupt=interrupt,
+                       record=list(record) if record else None, record_every=every, kernel=kernel,
+                       overload_threshold=threshold, overload_policy=policy)
+
+
+def _component_values(data: Node, key: str, patch: Patch, kinds: tuple[str, ...],
+                      file: str) -> dict[str, float]:
+    node = data.get_typed(key, dict, "a mapping of component id to a number", {})
+    out = {}
+    for cid in node:
+        c = patch.components.get(cid)
+        if c is None or c.kind not in kinds:
+            have = ", ".join(x.id for x in patch.of_kind(*kinds)) or "none"
+            raise node.error(cid, f"'{cid}' in '{key}' is not a {'/'.join(kinds)} of the patch",
+                             f"one of: {have}")
+        out[cid] = node.get_typed(cid, float, "a number")
+    return out
+
+
+def _dac_tables(data: Node, tape: RunTape, base: Path) -> dict[str, DacTable]:
+    node = data.get_typed("dacs", dict, "a mapping of DAC id to a table", {})
+    points = tape.update_points()
+    out: dict[str, DacTable] = {}
+    csv_cache: dict[Path, tuple[dict[str, np.ndarray], int]] = {}
+    for did, spec in node.items():
+        c = tape.patch.components.get(did)
+        if c is None or c.kind != "dac":
+            have = ", ".join(x.id for x in tape.patch.of_kind("dac")) or "none"
+            raise node.error(did, f"'{did}' in 'dacs' is not a DAC of the patch", f"one of: {have}")
+        if not isinstance(spec, dict):
+            raise node.error(did, f"table of '{did}' is {spec!r}",
+                             "{time: [...], values: [...]} or {csv: FILE, column: NAME}")
+        spec.unknown_keys({"time", "values", "csv", "column", "scale", "time_column"}, f"DAC '{did}'")
+        scale = spec.get_typed("scale", float, "a number", 1.0)
+        if "csv" in spec:
+            fname = spec.need("csv", str, "a CSV file path")
+            col = spec.need("column", str, "a column name")
+            tcol = spec.get_typed("time_column", str, "a column name", "t")
+            fpath = base / fname
+            cols = csv_cache.get(fpath) or _read_csv(fpath, spec, "csv")
+            csv_cache[fpath] = cols
+            table, _ = cols
+            for need in (tcol, col):
+                if need not in table:
+                    raise TableError(f"column '{need}' missing", file=str(fpath), place="line 1 (header)",
+                                     expected="columns " + ", ".join(table))
+            t, y = table[tcol], table[col]
+            source = f"{fname}:{col}"
+            where = (str(fpath), f"column '{col}'")
+        else:
+            t = np.asarray(_float_list(spec, "time"), dtype=float)
+            y = np.asarray(_float_list(spec, "values"), dtype=float)
+            if len(t) != len(y):
+                raise spec.error("values", f"DAC '{did}' has {len(t)} times but {len(y)} values",
+                                 "as many values as times")
+            source = "inline"
+            where = (tape.file, spec.where("time"))
+        out[did] = DacTable(did, resample(t, y, points, did, *where), scale, source)
+    return out
+
+
+def _float_list(spec: Node, key: str) -> list[float]:
+    v = spec.need(key, list, "a list of numbers")
+    for i, e in enumerate(v):
+        if isinstance(e, bool) or not isinstance(e, (int, float)):
+            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
+                             place=f"line {v.line_of(i)}", expected="a number")
+    return [float(e) for e in v]
+
+
+def _read_csv(path: Path, spec: Node, key: str) -> tuple[dict[str, np.ndarray], int]:
+    if not path.exists():
+        raise spec.error(key, f"table file '{path.name}' not found in {path.parent}", "an existing CSV file",
+                         TableError)
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
+    header = [h.strip() for h in rows[0]]
+    cols: dict[str, list[float]] = {h: [] for h in header}
+    for ln, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) != len(header):
+            raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
+                             expected=f"{len(header)} fields as in the header")
+        for h, cell in zip(header, row):
+            try:
+                cols[h].append(float(cell))
+            except ValueError:
+                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
+                                 place=f"line {ln}", expected="a number") from None
+    return {h: np.asarray(v) for h, v in cols.items()}, len(rows)
+
+
+def resample(t: np.ndarray, y: np.ndarray, points: np.ndarray, name: str, file: str,
+             place: str) -> np.ndarray:
+    """Straight-line interpolation of a table to the data update points, with its checks."""
+    if len(t) < 1:
+        raise TableError(f"table of '{name}' is empty", file=file, place=place, expected="at least one row")
+    if np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0))
+        raise TableError(f"table of '{name}' times are not increasing at t = {t[i + 1]:g}", file=file,
+                         place=place, expected="strictly increasing times")
+    if not np.all(np.isfinite(y)):
+        raise TableError(f"table of '{name}' has a gap (non-finite value)", file=file, place=place,
+                         expected="a number at every row")
+    tol = 1e-9 * max(1.0, abs(points[-1]) if len(points) else 1.0)
+    if len(points) and (t[0] > points[0] + tol or t[-1] < points[-1] - tol):
+        raise TableError(f"table of '{name}' covers t = {t[0]:g}…{t[-1]:g} s but the run needs "
+                         f"{points[0]:g}…{points[-1]:g} s", file=file, place=place,
+                         expected="a table that covers every data update point")
+    if len(t) == 1:
+        return np.full(len(points), y[0])
+    return np.interp(points, t, y)
