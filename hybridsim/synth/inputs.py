@@ -1,0 +1,532 @@
+"""Reading the design tools' input files (YAML, with CSV coefficient tables).
+
+Every problem is reported as an :class:`~hybridsim.errors.InputError` (or
+:class:`~hybridsim.errors.TableError`) naming the file, the line and what was
+expected.  The file formats are described in ``runtapes/synth/*.yaml`` and in
+the docstrings of :func:`load_gain_problem`, :func:`load_output_feedback_problem`
+and :func:`load_phase_plane_problem`.
+"""
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import HybridsimError, InputError, TableError
+from ..yamlio import Node, Seq, load_yaml
+from .gain_schedule import (DEFAULT_LATERAL_FIXED, LATERAL_COEFFICIENTS, LATERAL_EFFECTOR,
+                            LATERAL_GAINS, LATERAL_REQUESTED, LONGITUDINAL_COEFFICIENTS,
+                            LONGITUDINAL_EFFECTOR, LONGITUDINAL_REQUESTED, AxisTables)
+from .output_feedback import ArmijoSettings, OutputFeedbackPlant
+from .phase_plane import PhasePlaneDesign
+from .weight_grid import ScoreRun, WeightElement
+from .weights import wang_surgenor_weights
+
+_NUMBER = (int, float)
+
+
+def _resolve(base: Path, value: str) -> Path:
+    p = Path(value)
+    return p if p.is_absolute() else base / p
+
+
+def _kind(doc: Node, expected: str) -> None:
+    kind = doc.get_typed("kind", str, "a string")
+    if kind is not None and kind != expected:
+        raise doc.error("kind", f"kind is '{kind}'", f"kind: {expected}")
+
+
+def _number(node: Node, key: str, default: float | None = None, *, positive: bool = False,
+            nonnegative: bool = False) -> float:
+    if default is None:
+        value = node.need(key, float, "a number")
+    else:
+        value = node.get_typed(key, float, "a number", default)
+    value = float(value)
+    if not np.isfinite(value) or (positive and value <= 0) or (nonnegative and value < 0):
+        raise node.error(key, f"'{key}' is {value}",
+                         "a number > 0" if positive else "a number >= 0" if nonnegative
+                         else "a finite number")
+    return value
+
+
+def _number_list(node: Node, key: str, *, required: bool = True) -> list[float]:
+    value = node.need(key, list, "a list of numbers") if required else \
+        node.get_typed(key, list, "a list of numbers", [])
+    out = []
+    for i, v in enumerate(value):
+        if isinstance(v, bool) or not isinstance(v, _NUMBER) or not np.isfinite(v):
+            line = value.line_of(i) if isinstance(value, Seq) else node.line_of(key)
+            raise InputError(f"item {i + 1} of '{key}' is {v!r}", file=node.file,
+                             place=f"line {line}", expected="a number")
+        out.append(float(v))
+    return out
+
+
+def _matrix(node: Node, key: str, rows: int | None = None, cols: int | None = None,
+            required: bool = True) -> np.ndarray | None:
+    """A matrix written as a list of rows."""
+    if key not in node:
+        if required:
+            raise node.error(None, f"missing key '{key}'", "a matrix: a list of rows")
+        return None
+    value = node[key]
+    if not isinstance(value, list) or not value:
+        raise node.error(key, f"'{key}' is not a list of rows", "a matrix: a list of rows")
+    data = []
+    for i, row in enumerate(value):
+        line = value.line_of(i) if isinstance(value, Seq) else node.line_of(key)
+        if isinstance(row, _NUMBER) and not isinstance(row, bool):
+            row = [row]
+        if not isinstance(row, list) or any(isinstance(v, bool) or not isinstance(v, _NUMBER)
+                                            for v in row):
+            raise InputError(f"row {i + 1} of '{key}' is {row!r}", file=node.file,
+                             place=f"line {line}", expected="a list of numbers")
+        data.append([float(v) for v in row])
+    widths = {len(r) for r in data}
+    if len(widths) != 1:
+        raise node.error(key, f"rows of '{key}' have different lengths {sorted(widths)}",
+                         "rows of equal length")
+    M = np.array(data)
+    if (rows is not None and M.shape[0] != rows) or (cols is not None and M.shape[1] != cols):
+        raise node.error(key, f"'{key}' is {M.shape[0]}x{M.shape[1]}",
+                         f"{rows if rows is not None else M.shape[0]}x"
+                         f"{cols if cols is not None else M.shape[1]}")
+    return M
+
+
+def _names(node: Node, key: str) -> list[str]:
+    value = node.need(key, list, "a list of names")
+    if not value or any(not isinstance(v, str) for v in value) or len(set(value)) != len(value):
+        raise node.error(key, f"'{key}' is {value!r}", "a non-empty list of distinct names")
+    return list(value)
+
+
+def _section(node: Node, key: str, required: bool = False) -> Node | None:
+    if required:
+        return node.need(key, Node, "a mapping")
+    return node.get_typed(key, Node, "a mapping")
+
+
+# ------------------------------------------------------------------ coefficient tables
+
+def read_table_csv(path: Path) -> dict[str, np.ndarray]:
+    """A CSV table with a header row; every cell must be a number."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise TableError("coefficient table not found", file=str(path),
+                         expected="an existing CSV file") from None
+    rows = list(csv.reader(text.splitlines()))
+    rows = [(i + 1, r) for i, r in enumerate(rows) if r and not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise TableError("the table is empty", file=str(path), expected="a header row and data rows")
+    header_line, header = rows[0]
+    header = [h.strip() for h in header]
+    if len(set(header)) != len(header) or any(not h for h in header):
+        raise TableError("duplicate or empty column names", file=str(path),
+                         place=f"line {header_line}", expected="distinct column names")
+    columns: dict[str, list[float]] = {h: [] for h in header}
+    for line, row in rows[1:]:
+        if len(row) != len(header):
+            raise TableError(f"{len(row)} cells for {len(header)} columns", file=str(path),
+                             place=f"line {line}", expected="one value per column (no gaps)")
+        for h, cell in zip(header, row):
+            try:
+                value = float(cell)
+            except ValueError:
+                raise TableError(f"cell '{cell.strip()}' is not a number", file=str(path),
+                                 place=f"line {line}, column '{h}'", expected="a number") from None
+            if not np.isfinite(value):
+                raise TableError(f"cell '{cell.strip()}' is not finite", file=str(path),
+                                 place=f"line {line}, column '{h}'", expected="a finite number")
+            columns[h].append(value)
+    return {h: np.array(v) for h, v in columns.items()}
+
+
+def _table(doc: Node, base: Path) -> tuple[np.ndarray, dict[str, np.ndarray], str]:
+    """The coefficient table: ``table:`` a CSV path or a mapping of column lists."""
+    value = doc.need("table", (str, Node), "a CSV file name or a mapping of columns")
+    if isinstance(value, str):
+        path = _resolve(base, value)
+        columns = read_table_csv(path)
+        source = str(path)
+    else:
+        columns = {}
+        for name in value:
+            columns[str(name)] = np.array(_number_list(value, name))
+        source = doc.file or "table"
+    time_name = "t" if "t" in columns else "time" if "time" in columns else None
+    if time_name is None:
+        raise doc.error("table", "the coefficient table has no time column",
+                        "a column named 't' (or 'time')")
+    time = columns.pop(time_name)
+    lengths = {n: len(c) for n, c in columns.items()}
+    bad = [n for n, length in lengths.items() if length != len(time)]
+    if bad:
+        raise TableError(f"column '{bad[0]}' has {lengths[bad[0]]} values for {len(time)} times",
+                         file=source, place=f"column '{bad[0]}'", expected="no gaps")
+    if len(time) < 1 or np.any(np.diff(time) <= 0):
+        raise TableError("table times are not strictly increasing", file=source,
+                         place=f"column '{time_name}'", expected="increasing times")
+    return time, columns, source
+
+
+def _column(spec: Node, role: str, columns: dict[str, np.ndarray], n: int,
+            default_column: str | None) -> np.ndarray:
+    """A role's values: a column name or a constant number (default: the column named like the role)."""
+    if role in spec:
+        value = spec[role]
+        if isinstance(value, bool):
+            raise spec.error(role, f"'{role}' is {value!r}", "a column name or a number")
+        if isinstance(value, _NUMBER):
+            return np.full(n, float(value))
+        if isinstance(value, str):
+            if value not in columns:
+                raise spec.error(role, f"'{role}' names unknown column '{value}'",
+                                 "one of " + ", ".join(sorted(columns)))
+            return columns[value]
+        raise spec.error(role, f"'{role}' is {value!r}", "a column name or a number")
+    if default_column is not None and default_column in columns:
+        return columns[default_column]
+    raise spec.error(None, f"no value for '{role}'",
+                     f"'{role}: <column or number>' or a table column '{role}'")
+
+
+def _axis(doc: Node, key: str, columns: dict[str, np.ndarray], n: int,
+          coefficient_roles: tuple[str, ...], effector_roles: tuple[str, ...],
+          requested_roles: tuple[str, ...], lateral: bool) -> AxisTables | None:
+    section = _section(doc, key)
+    if section is None:
+        return None
+    allowed = {"requested", "coefficients", "effectors", "side_conditions"} if lateral else \
+        {"requested", "coefficients", "effectors"}
+    section.unknown_keys(allowed, f"the {key} section")
+    coeff_spec = _section(section, "coefficients") or _empty(section)
+    coeff_spec.unknown_keys(set(coefficient_roles), f"{key} coefficients")
+    coefficients = {r: _column(coeff_spec, r, columns, n, r) for r in coefficient_roles}
+    req_spec = _section(section, "requested", required=True)
+    req_spec.unknown_keys(set(requested_roles), f"{key} requested characteristics")
+    requested = {r: _column(req_spec, r, columns, n, None) for r in requested_roles}
+    for r in requested_roles:
+        if r.startswith("omega") and np.any(requested[r] <= 0):
+            raise req_spec.error(r, f"requested {r} must be > 0", "a frequency > 0")
+    eff_section = _section(section, "effectors", required=True)
+    effectors = {}
+    for name in eff_section:
+        spec = eff_section.get_typed(name, Node, "a mapping of effectiveness columns")
+        spec.unknown_keys(set(effector_roles), f"{key} effector set '{name}'")
+        effectors[str(name)] = {r: _column(spec, r, columns, n, None) for r in effector_roles}
+    if not effectors:
+        raise section.error("effectors", "no effector set", "e.g. 'aero:' and 'aps:'")
+    fixed: dict[str, dict[str, float]] = {}
+    if lateral:
+        side = _section(section, "side_conditions") or _empty(section)
+        for name in side:
+            if str(name) not in effectors:
+                raise side.error(name, f"side conditions for unknown effector set '{name}'",
+                                 "one of " + ", ".join(effectors))
+            spec = side.get_typed(name, Node, "a mapping gain: value")
+            spec.unknown_keys(set(LATERAL_GAINS), f"side conditions of '{name}'")
+            fixed[str(name)] = {g: _number(spec, g) for g in spec}
+        for name in effectors:
+            fixed.setdefault(name, dict(DEFAULT_LATERAL_FIXED))
+    return AxisTables(coefficients=coefficients, effectors=effectors, requested=requested,
+                      fixed=fixed)
+
+
+def _empty(parent: Node) -> Node:
+    node = Node()
+    node.file, node.line, node.key_lines = parent.file, parent.line, {}
+    return node
+
+
+@dataclass
+class GainProblem:
+    """A parsed ``kind: gain_synthesis`` file."""
+
+    time: np.ndarray
+    longitudinal: AxisTables | None
+    lateral: AxisTables | None
+    outputs: dict[str, Path]
+    source: str
+
+
+def load_gain_problem(path: str | Path) -> GainProblem:
+    """Read a gain-synthesis file (``kind: gain_synthesis``).
+
+    Keys: ``table`` (CSV path or mapping of columns with ``t``), ``longitudinal``
+    and/or ``lateral`` sections with ``requested`` (numbers or columns),
+    optional ``coefficients`` (role -> column or number; default: the column
+    named like the role), ``effectors`` (set name -> role -> column or number),
+    for ``lateral`` optional ``side_conditions`` (set -> two fixed gains), and
+    ``output`` (``tape``, ``csv``, ``plot`` paths, relative to the file).
+    """
+    path = Path(path)
+    doc = load_yaml(path, "gain-synthesis file")
+    doc.unknown_keys({"kind", "title", "table", "longitudinal", "lateral", "output"},
+                     "a gain-synthesis file")
+    _kind(doc, "gain_synthesis")
+    time, columns, source = _table(doc, path.parent)
+    n = time.size
+    longitudinal = _axis(doc, "longitudinal", columns, n, LONGITUDINAL_COEFFICIENTS,
+                         LONGITUDINAL_EFFECTOR, LONGITUDINAL_REQUESTED, lateral=False)
+    lateral = _axis(doc, "lateral", columns, n, LATERAL_COEFFICIENTS, LATERAL_EFFECTOR,
+                    LATERAL_REQUESTED, lateral=True)
+    if longitudinal is None and lateral is None:
+        raise doc.error(None, "nothing to synthesise", "a 'longitudinal' or 'lateral' section")
+    return GainProblem(time, longitudinal, lateral, _outputs(doc, path.parent,
+                                                             {"tape", "csv", "plot"}), source)
+
+
+def _outputs(doc: Node, base: Path, allowed: set[str]) -> dict[str, Path]:
+    out = _section(doc, "output") or _empty(doc)
+    out.unknown_keys(allowed, "the output section")
+    return {k: _resolve(base, out.get_typed(k, str, "a file name")) for k in out}
+
+
+# ------------------------------------------------------------------ output feedback
+
+@dataclass
+class OutputFeedbackProblem:
+    """A parsed ``kind: output_feedback`` file."""
+
+    plant: OutputFeedbackPlant
+    K_y0: np.ndarray
+    settings: ArmijoSettings
+    states: list[str]
+    inputs: list[str]
+    outputs: list[str]
+    grid_axes: list[WeightElement] = field(default_factory=list)
+    grid_run: ScoreRun | None = None
+    files: dict[str, Path] = field(default_factory=dict)
+    weights_note: str = ""
+
+
+def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
+    """Read an output-feedback file (``kind: output_feedback``).
+
+    Keys: ``states``, ``inputs``, ``outputs`` (names); ``A``, ``B`` and
+    optionally ``C`` (default: the outputs select the states of the same
+    name); ``weights`` with either ``Q_y``/``R`` matrices or Wang & Surgenor
+    ``max_outputs``/``max_inputs`` (and ``reference``); ``K_y0``; ``armijo``
+    (``step``, ``grow``, ``shrink``, ``sigma``, ``eps``, ``max_iter``); optional
+    ``grid`` (``axes``: name, ``output`` or ``input``, ``values``; ``run``:
+    ``x0`` by state, ``score`` by state with weight, ``t_end``, ``dt``);
+    ``output`` (``result``, ``plot``).
+    """
+    path = Path(path)
+    doc = load_yaml(path, "output-feedback file")
+    doc.unknown_keys({"kind", "title", "states", "inputs", "outputs", "A", "B", "C", "weights",
+                      "K_y0", "armijo", "grid", "output"}, "an output-feedback file")
+    _kind(doc, "output_feedback")
+    states, inputs, outputs = _names(doc, "states"), _names(doc, "inputs"), _names(doc, "outputs")
+    n, m, p = len(states), len(inputs), len(outputs)
+    A = _matrix(doc, "A", n, n)
+    B = _matrix(doc, "B", n, m)
+    C = _matrix(doc, "C", p, n, required=False)
+    if C is None:
+        missing = [o for o in outputs if o not in states]
+        if missing:
+            raise doc.error("outputs", f"output '{missing[0]}' is not a state and no C is given",
+                            "outputs named like states, or a matrix C")
+        C = np.zeros((p, n))
+        for i, o in enumerate(outputs):
+            C[i, states.index(o)] = 1.0
+    weights = _section(doc, "weights", required=True)
+    weights.unknown_keys({"Q_y", "R", "max_outputs", "max_inputs", "reference"}, "weights")
+    if "Q_y" in weights or "R" in weights:
+        Q_y, R = _matrix(weights, "Q_y", p, p), _matrix(weights, "R", m, m)
+        note = "Q_y and R as given"
+    else:
+        max_out = weights.need("max_outputs", Node, "a mapping output: maximum deviation")
+        max_in = weights.need("max_inputs", Node, "a mapping input: maximum deflection")
+        for key, names, node in (("max_outputs", outputs, max_out), ("max_inputs", inputs, max_in)):
+            node.unknown_keys(set(names), key)
+        reference = weights.get_typed("reference", str, "an output name")
+        if reference is not None and reference not in max_out:
+            raise weights.error("reference", f"reference '{reference}' has no maximum",
+                                "an output listed in max_outputs")
+        Q_y, R = wang_surgenor_weights(outputs, {k: _number(max_out, k, positive=True)
+                                                 for k in max_out},
+                                       inputs, {k: _number(max_in, k, positive=True)
+                                                for k in max_in}, reference)
+        note = "Wang & Surgenor weights from maximum deviations" + \
+            (f" (reference '{reference}')" if reference else "")
+    try:
+        plant = OutputFeedbackPlant(A, B, C, Q_y, R)
+    except HybridsimError as exc:
+        raise exc.located(str(path), weights.where()) from None
+    K_y0 = _matrix(doc, "K_y0", m, p)
+    arm = _section(doc, "armijo") or _empty(doc)
+    arm.unknown_keys({"step", "grow", "shrink", "sigma", "eps", "max_iter"}, "armijo")
+    try:
+        settings = ArmijoSettings(step=_number(arm, "step", 1.0), grow=_number(arm, "grow", 1.5),
+                                  shrink=_number(arm, "shrink", 0.5),
+                                  sigma=_number(arm, "sigma", 0.5), eps=_number(arm, "eps", 1e-6),
+                                  max_iter=int(arm.get_typed("max_iter", int, "an integer", 20000)))
+    except HybridsimError as exc:
+        raise exc.located(str(path), arm.where()) from None
+    problem = OutputFeedbackProblem(plant, K_y0, settings, states, inputs, outputs,
+                                    files=_outputs(doc, path.parent, {"result", "plot"}),
+                                    weights_note=note)
+    grid = _section(doc, "grid")
+    if grid is not None:
+        problem.grid_axes, problem.grid_run = _grid(grid, states, inputs, outputs)
+    return problem
+
+
+def _grid(grid: Node, states: list[str], inputs: list[str],
+          outputs: list[str]) -> tuple[list[WeightElement], ScoreRun]:
+    grid.unknown_keys({"axes", "run"}, "grid")
+    axes_value = grid.need("axes", list, "a list of weight axes")
+    axes = []
+    for i, item in enumerate(axes_value):
+        if not isinstance(item, Node):
+            raise InputError(f"grid axis {i + 1} is {item!r}", file=grid.file,
+                             place=f"line {axes_value.line_of(i)}",
+                             expected="a mapping {name, output|input, values}")
+        item.unknown_keys({"name", "output", "input", "values"}, "a grid axis")
+        if ("output" in item) == ("input" in item):
+            raise item.error(None, "a grid axis needs exactly one of 'output' and 'input'",
+                             "output: <name> (a Q_y element) or input: <name> (an R element)")
+        if "output" in item:
+            target = item.need("output", str)
+            if target not in outputs:
+                raise item.error("output", f"unknown output '{target}'", "one of " + ", ".join(outputs))
+            matrix, index = "Q_y", outputs.index(target)
+        else:
+            target = item.need("input", str)
+            if target not in inputs:
+                raise item.error("input", f"unknown input '{target}'", "one of " + ", ".join(inputs))
+            matrix, index = "R", inputs.index(target)
+        values = _number_list(item, "values")
+        if not values or any(v < 0 for v in values) or (matrix == "R" and any(v <= 0 for v in values)):
+            raise item.error("values", f"weights {values}",
+                             "a non-empty list of weights >= 0 (> 0 for inputs)")
+        name = item.get_typed("name", str, "a string", f"{'q' if matrix == 'Q_y' else 'r'}[{target}]")
+        axes.append(WeightElement(name, matrix, index, tuple(values)))
+    run = grid.need("run", Node, "a mapping x0, score, t_end, dt")
+    run.unknown_keys({"x0", "score", "t_end", "dt"}, "the grid run")
+    x0_spec = run.need("x0", Node, "a mapping state: initial value")
+    x0_spec.unknown_keys(set(states), "x0")
+    x0 = np.zeros(len(states))
+    for k in x0_spec:
+        x0[states.index(k)] = _number(x0_spec, k)
+    score_spec = run.need("score", Node, "a mapping state: weight of |state| in Eq. 56")
+    score_spec.unknown_keys(set(states), "score")
+    if not score_spec:
+        raise run.error("score", "no scored state", "at least one state")
+    C_z = np.zeros((len(score_spec), len(states)))
+    w = np.empty(len(score_spec))
+    for i, k in enumerate(score_spec):
+        C_z[i, states.index(k)] = 1.0
+        w[i] = _number(score_spec, k, nonnegative=True)
+    t_end = _number(run, "t_end", positive=True)
+    dt = _number(run, "dt", positive=True)
+    if dt > t_end:
+        raise run.error("dt", f"dt {dt} is longer than t_end {t_end}", "dt <= t_end")
+    return axes, ScoreRun(x0=x0, C_z=C_z, t_end=t_end, dt=dt, weights=w)
+
+
+# ------------------------------------------------------------------ phase plane
+
+@dataclass
+class PhasePlaneProblem:
+    """A parsed ``kind: phase_plane`` file."""
+
+    design: PhasePlaneDesign
+    e1_0: float
+    e2_0: float
+    t_end: float
+    dt: float
+    error_max: float
+    rate_max: float
+    dfg_segments: int
+    inertia: float | None
+    files: dict[str, Path]
+    title: str
+
+
+def load_phase_plane_problem(path: str | Path) -> PhasePlaneProblem:
+    """Read a phase-plane file (``kind: phase_plane``).
+
+    Keys: ``accelerations`` [rad/s^2] or ``torques`` with ``inertia``;
+    ``rate_breaks``; ``dead_band``, ``hysteresis``, ``rate_dead_band`` [rad,
+    rad/s]; ``delay`` [s]; ``compensate``; ``switching`` (parabola | line);
+    ``quantum`` [error step, rate step]; ``sample`` [s]; ``initial`` (``error``,
+    ``rate``); ``run`` (``t_end``, ``dt``); ``scaling`` (``error_max``,
+    ``rate_max``, ``dfg_segments``); ``output`` (``settings``, ``plot``).
+    """
+    path = Path(path)
+    doc = load_yaml(path, "phase-plane file")
+    doc.unknown_keys({"kind", "title", "accelerations", "torques", "inertia", "rate_breaks",
+                      "dead_band", "hysteresis", "rate_dead_band", "delay", "compensate",
+                      "switching", "quantum", "sample", "initial", "run", "scaling", "output"},
+                     "a phase-plane file")
+    _kind(doc, "phase_plane")
+    inertia = None
+    if "accelerations" in doc and "torques" in doc:
+        raise doc.error("torques", "both 'accelerations' and 'torques' are given", "one of them")
+    if "torques" in doc:
+        inertia = _number(doc, "inertia", positive=True)
+        levels = [tq / inertia for tq in _number_list(doc, "torques")]
+    elif "accelerations" in doc:
+        levels = _number_list(doc, "accelerations")
+        if "inertia" in doc:
+            inertia = _number(doc, "inertia", positive=True)
+    else:
+        raise doc.error(None, "no jet levels", "'accelerations: [a1, ...]' or 'torques:' with 'inertia:'")
+    initial = _section(doc, "initial", required=True)
+    initial.unknown_keys({"error", "rate"}, "initial")
+    e1_0, e2_0 = _number(initial, "error"), _number(initial, "rate", 0.0)
+    run = _section(doc, "run") or _empty(doc)
+    run.unknown_keys({"t_end", "dt"}, "run")
+    t_end, dt = _number(run, "t_end", 60.0, positive=True), _number(run, "dt", 0.01, positive=True)
+    if dt >= t_end:
+        raise run.error("dt", f"dt {dt} is not shorter than t_end {t_end}", "dt < t_end")
+    quantum = _number_list(doc, "quantum", required=False) or [0.0, 0.0]
+    if len(quantum) != 2:
+        raise doc.error("quantum", f"quantum has {len(quantum)} values", "[error step, rate step]")
+    compensate = doc.get_typed("compensate", bool, "true or false", True)
+    switching = doc.get_typed("switching", str, "parabola or line", "parabola")
+    scaling = _section(doc, "scaling") or _empty(doc)
+    scaling.unknown_keys({"error_max", "rate_max", "dfg_segments"}, "scaling")
+    a_max = max(levels) if levels else 1.0
+    error_max = _number(scaling, "error_max", 1.25 * abs(e1_0) or 1.0, positive=True)
+    rate_max = _number(scaling, "rate_max", float(np.sqrt(2 * a_max * error_max)) if levels else 1.0,
+                       positive=True)
+    segments = scaling.get_typed("dfg_segments", int, "an integer >= 1", 8)
+    if segments < 1:
+        raise scaling.error("dfg_segments", f"dfg_segments is {segments}", "an integer >= 1")
+    try:
+        design = PhasePlaneDesign(levels=tuple(levels),
+                                  rate_breaks=tuple(_number_list(doc, "rate_breaks", required=False)),
+                                  dead_band=_number(doc, "dead_band", 0.0, nonnegative=True),
+                                  hysteresis=_number(doc, "hysteresis", 0.0, nonnegative=True),
+                                  rate_dead_band=_number(doc, "rate_dead_band", 0.0, nonnegative=True),
+                                  delay=_number(doc, "delay", 0.0, nonnegative=True),
+                                  compensate=compensate, switching=switching,
+                                  rate_max=rate_max, quantum=(quantum[0], quantum[1]),
+                                  sample=_number(doc, "sample", 0.0, nonnegative=True))
+    except HybridsimError as exc:
+        raise exc.located(str(path), "line 1") from None
+    return PhasePlaneProblem(design, e1_0, e2_0, t_end, dt, error_max, rate_max, segments,
+                             inertia, _outputs(doc, path.parent, {"settings", "plot"}),
+                             doc.get_typed("title", str, "a string", path.stem))
+
+
+def as_plain(value: Any) -> Any:
+    """numpy containers to plain Python (for YAML/JSON)."""
+    if isinstance(value, dict):
+        return {str(k): as_plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [as_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return as_plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
