@@ -41,11 +41,12 @@ def _kind(doc: Node, expected: str) -> None:
 
 def _number(node: Node, key: str, default: float | None = None, *, positive: bool = False,
             nonnegative: bool = False) -> float:
-    if default is None:
-        value = node.need(key, float, "a number")
-    else:
-        value = node.get_typed(key, float, "a number", default)
-    value = float(value)
+    if default is None and key not in node:
+        node.need(key, float, "a number")
+    raw = node.get(key, default)
+    value = _as_float(raw)
+    if value is None:
+        raise node.error(key, f"'{key}' is {raw!r}", "a number")
     if not np.isfinite(value) or (positive and value <= 0) or (nonnegative and value < 0):
         raise node.error(key, f"'{key}' is {value}",
                          "a number > 0" if positive else "a number >= 0" if nonnegative
@@ -53,16 +54,31 @@ def _number(node: Node, key: str, default: float | None = None, *, positive: boo
     return value
 
 
+def _as_float(value: Any) -> float | None:
+    """A YAML number, or a string YAML 1.1 leaves unparsed such as ``1.41e7``."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, _NUMBER):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return None
+    return None
+
+
 def _number_list(node: Node, key: str, *, required: bool = True) -> list[float]:
     value = node.need(key, list, "a list of numbers") if required else \
         node.get_typed(key, list, "a list of numbers", [])
     out = []
     for i, v in enumerate(value):
-        if isinstance(v, bool) or not isinstance(v, _NUMBER) or not np.isfinite(v):
+        number = _as_float(v)
+        if number is None or not np.isfinite(number):
             line = value.line_of(i) if isinstance(value, Seq) else node.line_of(key)
             raise InputError(f"item {i + 1} of '{key}' is {v!r}", file=node.file,
                              place=f"line {line}", expected="a number")
-        out.append(float(v))
+        out.append(number)
     return out
 
 
@@ -79,13 +95,13 @@ def _matrix(node: Node, key: str, rows: int | None = None, cols: int | None = No
     data = []
     for i, row in enumerate(value):
         line = value.line_of(i) if isinstance(value, Seq) else node.line_of(key)
-        if isinstance(row, _NUMBER) and not isinstance(row, bool):
+        if not isinstance(row, list):
             row = [row]
-        if not isinstance(row, list) or any(isinstance(v, bool) or not isinstance(v, _NUMBER)
-                                            for v in row):
+        numbers = [_as_float(v) for v in row]
+        if any(v is None or not np.isfinite(v) for v in numbers):
             raise InputError(f"row {i + 1} of '{key}' is {row!r}", file=node.file,
                              place=f"line {line}", expected="a list of numbers")
-        data.append([float(v) for v in row])
+        data.append(numbers)
     widths = {len(r) for r in data}
     if len(widths) != 1:
         raise node.error(key, f"rows of '{key}' have different lengths {sorted(widths)}",

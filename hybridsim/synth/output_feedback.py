@@ -220,7 +220,7 @@ def optimise_output_feedback(plant: OutputFeedbackPlant, K_y0: np.ndarray,
             converged, reason = True, "gradient norm below eps"
             break
         if step * np.sqrt(g_norm2) < 1e-15 * max(1.0, float(np.linalg.norm(K))):
-            reason = "step size underflow before the gradient met eps"
+            reason = "J no longer decreases measurably (rounding) before the gradient met eps"
             break
         iteration += 1
         candidate_K = K - step * g                                             # Eq. 42
