@@ -1,0 +1,1 @@
+"""Checks: the digital (scipy) reference simulation, the static check and the dynamic check."""

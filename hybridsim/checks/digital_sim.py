@@ -1,0 +1,173 @@
+"""The digital simulation: the problem's *unscaled* equations in physical units,
+integrated by scipy (seed Section 5.2 and Appendix H).
+
+It estimates the maxima the user did not give and it is the reference of the
+dynamic check.  It shares no code path with the patch, its scaling or its kernel:
+it reads only the problem (:mod:`hybridsim.tape.problem`) and evaluates the
+equations with the expression evaluator (:mod:`hybridsim.tape.expressions`);
+nothing from :mod:`hybridsim.machine` is used.
+
+Discontinuities are handled with **events and mode freezing**: every
+discontinuous function in the equations (``abs sign min max limit deadband
+relay relay2 switch`` and comparisons) is a *site* whose branch is frozen during
+an integration segment, so the right-hand side the integrator sees is smooth.
+For each site, event functions watch the switching functions that would take
+it out of its present mode (with their crossing direction); when one fires, the
+segment ends exactly there (root-found by scipy), the site takes its new mode —
+relays from their hysteresis state — and integration restarts from that point.
+Segments also end at the knots of time tables and, for a stairstep reference,
+at every data update point (where all modes are re-decided).  The integrator is
+``DOP853`` with ``rtol = 1e-10`` by default.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..errors import ScalingError
+from ..tape.expressions import Context, breaks, exits
+from ..tape.problem import Problem, TimeTable
+
+MAX_EVENTS = 20000
+
+
+@dataclass
+class Reference:
+    """The digital solution: dense over [0, length]."""
+
+    problem: Problem
+    length: float
+    segments: list = field(default_factory=list)   # (t0, t1, OdeSolution)
+    events: list = field(default_factory=list)     # (t, site id, kind, new mode)
+    nfev: int = 0
+    method: str = "DOP853"
+    hold: float | None = None
+
+    def states_at(self, t) -> dict[str, np.ndarray]:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.zeros((len(self.problem.states), len(t)))
+        for k, (t0, t1, sol) in enumerate(self.segments):
+            last = k == len(self.segments) - 1
+            mask = (t >= t0) & ((t < t1) | (last & (t <= t1 + 1e-12)))
+            if k == 0:
+                mask |= t < t0
+            if np.any(mask):
+                out[:, mask] = sol(t[mask])
+        return {s: out[i] for i, s in enumerate(self.problem.states)}
+
+    def env_at(self, t) -> dict:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return self.problem.env(t, self.states_at(t), self.hold)
+
+    def grid(self, n: int = 4001) -> np.ndarray:
+        """A fine grid plus every segment end (maxima are taken over it)."""
+        pts = [np.linspace(0.0, self.length, n)]
+        for t0, t1, sol in self.segments:
+            pts.append(np.asarray(sol.ts))
+        return np.unique(np.concatenate(pts))
+
+    def maxima(self, exprs: dict | None = None) -> dict[str, float]:
+        """Largest magnitude of every state (and of ``exprs``) over the run."""
+        t = self.grid()
+        env = self.env_at(t)
+        out = {s: float(np.max(np.abs(env[s]))) for s in self.problem.states}
+        for name, e in (exprs or {}).items():
+            out[name] = float(np.max(np.abs(np.broadcast_to(e(env), t.shape))))
+        return out
+
+
+def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, float] | None = None,
+             hold: float | None = None, rtol: float = 1e-10, atol: float | None = None,
+             method: str = "DOP853", max_events: int = MAX_EVENTS) -> Reference:
+    """Integrate the problem from its ICs (or ``ics``) over ``length`` problem seconds.
+
+    ``hold``: evaluate coefficients and inputs as stairsteps held over intervals of
+    ``hold`` seconds (the way the DACs deliver them) instead of continuously.
+    """
+    length = float(length if length is not None else problem.run["length"])
+    names = problem.state_names
+    y = np.array([float((ics or {}).get(s, problem.states[s].ic)) for s in names])
+    scale = np.array([max(1.0, abs(problem.states[s].ic), problem.states[s].max or 0.0) for s in names])
+    atol_v = scale * (1e-12 if atol is None else atol)
+    ref = Reference(problem, length, method=method, hold=hold)
+    ctx = Context(phase="decide")
+    eqs = [problem.equations[s] for s in names]
+
+    def evaluate(t, yv):
+        env = problem.env(t, dict(zip(names, yv)), hold)
+        return np.array([float(e(env, ctx)) for e in eqs])
+
+    evaluate(0.0, y)            # decide every site's mode at the start
+    ctx.phase = "frozen"
+    stops = _stops(problem, length, hold)
+    cache: dict = {}
+
+    def f(t, yv):
+        ref.nfev += 1
+        return evaluate(t, yv)
+
+    def site_args(t, yv):
+        key = (t, yv.tobytes())
+        if key not in cache:
+            cache.clear()
+            evaluate(t, yv)
+            cache[key] = dict(ctx.args)
+        return cache[key]
+
+    t0 = 0.0
+    n_events = 0
+    for t1 in stops:
+        while t0 < t1 - 1e-12 * max(1.0, t1):
+            evs, meta = [], []
+            for sid, mode in list(ctx.modes.items()):
+                kind = ctx.kinds[sid]
+                for bi, direction, new in exits(kind, mode, ctx.args[sid]):
+                    def ev(t, yv, sid=sid, bi=bi, kind=kind):
+                        return float(breaks(kind, site_args(t, yv)[sid])[bi])
+                    ev.terminal = True
+                    ev.direction = direction
+                    evs.append(ev)
+                    meta.append((sid, kind, new))
+            sol = solve_ivp(f, (t0, t1), y, method=method, rtol=rtol, atol=atol_v, events=evs or None,
+                            dense_output=True)
+            if sol.status < 0:
+                raise ScalingError(f"the digital simulation failed at t = {sol.t[-1]:g} s: {sol.message}",
+                                   file=problem.file, expected="equations that can be integrated")
+            te_all = [(te[0], j) for j, te in enumerate(sol.t_events or []) if len(te)]
+            tend = float(sol.t[-1])
+            ref.segments.append((t0, tend, sol.sol))
+            y = sol.y[:, -1].copy()
+            if sol.status == 1 and te_all:
+                te, j = min(te_all)
+                sid, kind, new = meta[j]
+                y = sol.y_events[j][0].copy()
+                ctx.modes[sid] = new
+                ref.events.append((float(te), sid, kind, new))
+                n_events += 1
+                if n_events > max_events:
+                    raise ScalingError(f"the digital simulation switched {n_events} times by "
+                                       f"t = {te:g} s (a relay or switch chattering without hysteresis)",
+                                       file=problem.file, expected="hysteresis on relays in sliding motion")
+                evaluate(te, y)   # refresh the arguments of every site at the new point
+                t0 = float(te)
+            else:
+                t0 = tend
+        # at a table knot / update point: coefficients may jump, re-decide every mode there
+        if t1 < length:
+            ctx.phase = "decide"
+            evaluate(t1, y)
+            ctx.phase = "frozen"
+    return ref
+
+
+def _stops(problem: Problem, length: float, hold: float | None) -> list[float]:
+    pts = {length}
+    if hold:
+        n = int(round(length / hold))
+        pts.update(i * hold for i in range(1, n))
+    for c in problem.coefficients.values():
+        if isinstance(c, TimeTable) and len(c.t) < 20000:
+            pts.update(float(x) for x in c.t if 0.0 < x < length)
+    return sorted(p for p in pts if p <= length)

@@ -1,0 +1,335 @@
+"""A problem in engineering units: the start of the pipeline (seed Fig. 5.1-1).
+
+A problem file (YAML)::
+
+    problem: 1
+    name: damped oscillator
+    patchboard: ../../patchboards/damped.yaml   # the annotated patch (relative to this file)
+    states:                                     # state variables: unit, IC, expected max (optional)
+      x: {unit: m, ic: 1.0, max: 1.0}
+      v: {unit: m/s, ic: 0.0}                   # no max: estimated by the digital simulation
+    constants: {k: 4.0, c: 0.4, m: 1.0}         # numbers or expressions in earlier constants
+    coefficients:                               # time-varying coefficients over problem time
+      q: {time: [0, 5, 10], values: [1, 2, 1]}  # inline table (straight lines between rows)
+      r: {csv: r.csv, column: r, time_column: t}
+      w: "1 + 0.5*sin(2*t)"                     # or an expression over t and constants
+    inputs: {u: "0.2*sin(3*t)"}                 # forcing functions and disturbances (over t)
+    functions: {f: {x: [-1, 0, 1], y: [1, 0, 1]}}   # lookup tables for table(f, x)
+    equations: {x: "v", v: "-(k/m)*x - (c/m)*v + u"}  # dX/dt for every state
+    time_scale: 100                             # β: problem seconds per machine second
+    run: {length: 10, step: 0.001, interrupt: 0.01, method: rk4, record_every: 10}
+    scaling: {margin: 1.2, pot_tolerance: 0.05}
+    static_check: {ics: test, tolerance: 0.001}
+    dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
+    output: ../../out/damped
+    tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
+
+Every name in every expression must be known (``t``, ``pi``, states, constants,
+coefficients, inputs); each fault is one error naming file, line and expression.
+"""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError, TableError
+from ..yamlio import Node, load_yaml
+from .expressions import Context, Expr, parse
+
+PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
+                "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
+                "dynamic_check", "output", "tape", "digital"}
+BUILTINS = {"pi": math.pi}
+
+
+@dataclass
+class State:
+    name: str
+    unit: str = ""
+    ic: float = 0.0
+    max: float | None = None
+    line: int = 0
+
+
+@dataclass
+class TimeTable:
+    """A coefficient tabulated over problem time (straight lines between rows)."""
+
+    name: str
+    t: np.ndarray
+    y: np.ndarray
+    source: str
+
+    def __call__(self, t):
+        return np.interp(t, self.t, self.y)
+
+
+@dataclass
+class Problem:
+    file: str
+    name: str
+    patchboard: Path
+    states: dict[str, State]
+    constants: dict[str, float]
+    coefficients: dict[str, TimeTable | Expr]
+    inputs: dict[str, Expr]
+    functions: dict[str, tuple[list[float], list[float]]]
+    equations: dict[str, Expr]
+    time_scale: float
+    run: dict[str, Any]
+    scaling: dict[str, Any] = field(default_factory=dict)
+    static_check: dict[str, Any] = field(default_factory=dict)
+    dynamic_check: dict[str, Any] = field(default_factory=dict)
+    output: str | None = None
+    tape: Path | None = None
+    description: str = ""
+    raw: Node | None = None
+
+    @property
+    def directory(self) -> Path:
+        return Path(self.file).resolve().parent
+
+    @property
+    def state_names(self) -> list[str]:
+        return list(self.states)
+
+    def known_names(self) -> set[str]:
+        return ({"t"} | set(BUILTINS) | set(self.states) | set(self.constants) | set(self.coefficients)
+                | set(self.inputs))
+
+    def time_env(self, t, hold: float | None = None) -> dict:
+        """Constants, coefficients and inputs at time ``t`` (``hold``: stairstep interval)."""
+        th = t if hold is None else np.floor(np.asarray(t) / hold + 1e-9) * hold
+        env: dict = {"pi": math.pi, "t": t, **self.constants}
+        for name, c in self.coefficients.items():
+            env[name] = c(th) if isinstance(c, TimeTable) else c({**env, "t": th})
+        tenv = {**env, "t": th}
+        for name, e in self.inputs.items():
+            env[name] = e(tenv)
+            tenv[name] = env[name]
+        return env
+
+    def env(self, t, y: dict, hold: float | None = None) -> dict:
+        env = self.time_env(t, hold)
+        env.update(y)
+        return env
+
+    def rhs(self, env: dict, ctx: Context | None = None) -> dict[str, Any]:
+        return {s: self.equations[s](env, ctx) for s in self.states}
+
+
+def load_problem(path: str | Path) -> Problem:
+    path = Path(path)
+    data = load_yaml(path, "problem file")
+    return problem_from_mapping(data, str(path))
+
+
+def _num(node: Node, key: str, default: float | None = None, positive: bool = False) -> float:
+    if key not in node:
+        if default is None:
+            raise node.error(None, f"missing key '{key}'", "a number")
+        return default
+    v = node.get_typed(key, float, "a number")
+    if positive and not v > 0:
+        raise node.error(key, f"'{key}' is {v:g}", "a positive number")
+    return v
+
+
+def problem_from_mapping(data: Node, file: str) -> Problem:
+    base = Path(file).resolve().parent
+    data.unknown_keys(PROBLEM_KEYS, "a problem file")
+    if data.get("problem", 1) != 1:
+        raise data.error("problem", f"problem format {data.get('problem')!r} is not known", "problem: 1")
+    name = str(data.get("name") or Path(file).stem)
+    pb = data.need("patchboard", str, "the path of the annotated patchboard")
+    pb_path = Path(pb) if Path(pb).is_absolute() else base / pb
+    if not pb_path.exists():
+        raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
+                         "a path relative to the problem file")
+    # states
+    snode = data.need("states", dict, "a mapping of state name to {unit, ic, max}")
+    if not snode:
+        raise data.error("states", "the problem has no states", "at least one state variable")
+    states: dict[str, State] = {}
+    for sname, spec in snode.items():
+        _check_name(sname, snode, "state")
+        if spec is None:
+            spec = Node()
+            spec.file, spec.line, spec.key_lines = file, snode.line_of(sname), {}
+        if not isinstance(spec, dict):
+            raise snode.error(sname, f"state '{sname}' is {spec!r}", "{unit: U, ic: number, max: number}")
+        spec.unknown_keys({"unit", "ic", "max", "label"}, f"state '{sname}'")
+        mx = spec.get_typed("max", float, "a positive number", None)
+        if mx is not None and not mx > 0:
+            raise spec.error("max", f"max of '{sname}' is {mx:g}", "a positive number")
+        states[sname] = State(sname, str(spec.get("unit", "")), spec.get_typed("ic", float, "a number", 0.0),
+                              mx, snode.line_of(sname))
+    taken = set(states) | {"t"} | set(BUILTINS)
+    # constants
+    constants: dict[str, float] = {}
+    cnode = data.get_typed("constants", dict, "a mapping of name to number or expression", Node())
+    for cname, v in cnode.items():
+        _check_name(cname, cnode, "constant", taken)
+        e = parse(v, known=set(constants) | set(BUILTINS), file=file, place=cnode.where(cname),
+                  what=f"constant '{cname}'")
+        constants[cname] = float(e({**BUILTINS, **constants}))
+        taken.add(cname)
+    # function tables
+    functions: dict[str, tuple[list[float], list[float]]] = {}
+    fnode = data.get_typed("functions", dict, "a mapping of name to {x: [...], y: [...]}", Node())
+    for fname, spec in fnode.items():
+        _check_name(fname, fnode, "function table")
+        if not isinstance(spec, dict) or "x" not in spec or "y" not in spec:
+            raise fnode.error(fname, f"function table '{fname}' needs x and y lists", "{x: [...], y: [...]}",
+                              TableError)
+        xs, ys = _float_list(spec, "x"), _float_list(spec, "y")
+        if len(xs) != len(ys) or len(xs) < 2:
+            raise spec.error("y", f"function table '{fname}' has {len(xs)} x and {len(ys)} y values",
+                             "as many y as x values, at least two", TableError)
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            raise spec.error("x", f"function table '{fname}' x values are not increasing",
+                             "strictly increasing x", TableError)
+        functions[fname] = (xs, ys)
+    # run settings (needed to check table coverage)
+    run = data.need("run", dict, "a 'run:' section with length and step")
+    run.unknown_keys({"length", "step", "method", "interrupt", "record", "record_every", "kernel",
+                      "overload"}, "the 'run' section")
+    length = _num(run, "length", positive=True)
+    _num(run, "step", positive=True)
+    time_scale = _num(data, "time_scale", 1.0, positive=True)
+    # coefficients over time
+    coefficients: dict[str, TimeTable | Expr] = {}
+    knode = data.get_typed("coefficients", dict, "a mapping of name to a table or expression", Node())
+    csv_cache: dict[Path, dict[str, np.ndarray]] = {}
+    for kname, spec in knode.items():
+        _check_name(kname, knode, "coefficient", taken)
+        if isinstance(spec, dict):
+            coefficients[kname] = _time_table(kname, spec, base, file, length, csv_cache)
+        else:
+            coefficients[kname] = parse(spec, known=set(constants) | set(coefficients) | {"t"} | set(BUILTINS),
+                                        tables=functions, file=file, place=knode.where(kname),
+                                        what=f"coefficient '{kname}'")
+        taken.add(kname)
+    inputs: dict[str, Expr] = {}
+    inode = data.get_typed("inputs", dict, "a mapping of name to an expression over t", Node())
+    for iname, spec in inode.items():
+        _check_name(iname, inode, "input", taken)
+        inputs[iname] = parse(spec, known=set(constants) | set(coefficients) | set(inputs) | {"t"}
+                              | set(BUILTINS), tables=functions, file=file, place=inode.where(iname),
+                              what=f"input '{iname}'")
+        taken.add(iname)
+    enode = data.need("equations", dict, "a mapping of state name to its derivative")
+    known = taken
+    equations: dict[str, Expr] = {}
+    for sname, text in enode.items():
+        if sname not in states:
+            raise enode.error(sname, f"equation for '{sname}', which is not a state",
+                              "one of " + ", ".join(states))
+        equations[sname] = parse(text, known=known, tables=functions, file=file, place=enode.where(sname),
+                                 what=f"equation d{sname}/dt")
+    missing = [s for s in states if s not in equations]
+    if missing:
+        raise enode.error(None, f"no equation for state '{missing[0]}'", f"{missing[0]}: its derivative")
+    sections = {}
+    for key in ("scaling", "static_check", "dynamic_check"):
+        sections[key] = data.get_typed(key, dict, "a mapping", Node()) or Node()
+    tape = data.get_typed("tape", str, "a path", None)
+    prob = Problem(file=str(file), name=name, patchboard=pb_path, states=states, constants=constants,
+                   coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
+                   time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
+                   tape=(base / tape) if tape else None, description=str(data.get("description", "")),
+                   raw=data, **sections)
+    return prob
+
+
+def _check_name(name: Any, node: Node, what: str, taken: set[str] | None = None) -> None:
+    import re
+    if not isinstance(name, str) or not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
+        raise node.error(name, f"{what} name {name!r} is not a name", "letters, digits and '_'")
+    if name in ("t", "pi") or (taken is not None and name in taken):
+        raise node.error(name, f"{what} name '{name}' is already used", "a new name")
+
+
+def _float_list(spec: Node, key: str) -> list[float]:
+    v = spec.need(key, list, "a list of numbers")
+    for i, e in enumerate(v):
+        if isinstance(e, bool) or not isinstance(e, (int, float)):
+            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
+                             place=f"line {v.line_of(i)}" if hasattr(v, "line_of") else None,
+                             expected="a number")
+    return [float(e) for e in v]
+
+
+def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
+    if not path.exists():
+        raise node.error(key, f"table file '{path.name}' not found in {path.parent}", "an existing CSV file",
+                         TableError)
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
+    header = [h.strip() for h in rows[0]]
+    cols: dict[str, list[float]] = {h: [] for h in header}
+    for ln, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) != len(header):
+            raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
+                             expected=f"{len(header)} fields as in the header")
+        for h, cell in zip(header, row):
+            try:
+                cols[h].append(float(cell))
+            except ValueError:
+                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
+                                 place=f"line {ln}", expected="a number") from None
+    return {h: np.asarray(v) for h, v in cols.items()}
+
+
+def _time_table(name: str, spec: Node, base: Path, file: str, length: float,
+                cache: dict) -> TimeTable:
+    spec.unknown_keys({"time", "values", "csv", "column", "time_column", "unit"}, f"coefficient '{name}'")
+    if "csv" in spec:
+        fname = spec.need("csv", str, "a CSV file path")
+        col = spec.get_typed("column", str, "a column name", name)
+        tcol = spec.get_typed("time_column", str, "a column name", "t")
+        fpath = base / fname
+        if fpath not in cache:
+            cache[fpath] = read_csv_columns(fpath, spec, "csv")
+        cols = cache[fpath]
+        for need in (tcol, col):
+            if need not in cols:
+                import difflib
+                close = difflib.get_close_matches(need, list(cols), n=1)
+                raise TableError(f"column '{need}' (coefficient '{name}') missing"
+                                 + (f" (did you mean '{close[0]}'?)" if close else ""), file=str(fpath),
+                                 place="line 1 (header)", expected="columns " + ", ".join(cols))
+        t, y = cols[tcol], cols[col]
+        where, place, source = str(fpath), f"column '{col}'", f"{fname}:{col}"
+    else:
+        t = np.asarray(_float_list(spec, "time"))
+        y = np.asarray(_float_list(spec, "values"))
+        if len(t) != len(y):
+            raise spec.error("values", f"coefficient '{name}' has {len(t)} times but {len(y)} values",
+                             "as many values as times", TableError)
+        where, place, source = file, spec.where("time"), "inline"
+    if len(t) < 2:
+        raise TableError(f"table of '{name}' has {len(t)} row(s)", file=where, place=place,
+                         expected="at least two rows")
+    if np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0))
+        raise TableError(f"table of '{name}' times are not increasing at t = {t[i + 1]:g}", file=where,
+                         place=place, expected="strictly increasing times")
+    if not np.all(np.isfinite(y)):
+        raise TableError(f"table of '{name}' has a gap (non-finite value)", file=where, place=place,
+                         expected="a number in every row")
+    tol = 1e-9 * max(1.0, length)
+    if t[0] > tol or t[-1] < length - tol:
+        raise TableError(f"table of '{name}' covers t = {t[0]:g}…{t[-1]:g} s but the run needs "
+                         f"0…{length:g} s", file=where, place=place,
+                         expected="a table that covers the whole run")
+    return TimeTable(name, t, y, source)
