@@ -1,0 +1,191 @@
+"""The compiled kernels against an independent Python evaluation, against each other,
+and the machine-state invariants (snapshot/restore, batch, cache, no recompiles)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from hybridsim.digital import DigitalConsole
+from hybridsim.machine import AnalogConsole, load_patchboard
+from hybridsim.machine import kernel as kernel_mod
+from hybridsim.tape import load_tape
+
+from conftest import PATCHBOARDS, RUNTAPES, make_patch
+from reference_eval import ReferenceMachine
+
+EXAMPLES = ["harmonic", "damped", "vanderpol", "lorenz", "bouncing_ball"]
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_compiled_kernel_matches_python_reference(name):
+    patch = load_patchboard(PATCHBOARDS / f"{name}.yaml")
+    rec = [c.id for c in patch.integrators] + [cid for cid in patch.order if patch[cid].kind != "integrator"][:3]
+    h, n = 0.002, 1500
+    c = AnalogConsole(patch, step=h, record=rec)
+    c.operate(n, final=True)
+    ref = ReferenceMachine(patch, h)
+    t, v = ref.run(n, rec)
+    tr = c.trace()
+    np.testing.assert_array_equal(tr.t, t)
+    np.testing.assert_allclose(tr.values, v, rtol=0, atol=1e-12)
+
+
+def test_dac_schedule_matches_reference_stairstep():
+    tape = load_tape(RUNTAPES / "mathieu.yaml")
+    res = DigitalConsole(tape).run()
+    ref = ReferenceMachine(tape.patch, tape.run.step)
+    ids, table, scale = tape.dac_arrays()
+    rows = {d: table[:, j] * scale[j] for j, d in enumerate(ids)}
+    t, v = ref.run(tape.run.total_steps, tape.run.record or [], every=tape.run.record_every,
+                   dac_rows=rows, steps_per_interval=tape.run.steps_per_interval)
+    np.testing.assert_allclose(res.trace.values, v, rtol=0, atol=1e-12)
+    # the DAC output changes only at interrupt points: cx/x is constant within an interval
+    cx = res.trace["cx"] / np.where(res.trace["x"] == 0, 1, res.trace["x"])
+    k = np.round(res.trace.t / tape.run.step).astype(int)
+    interval = np.minimum(k // tape.run.steps_per_interval, tape.run.n_intervals - 1)
+    for i in np.unique(interval)[:50]:
+        vals = cx[interval == i]
+        assert np.ptp(vals) < 1e-9
+
+
+def _patch_for_kinds(noise: bool = True):
+    """A patch using every memoryless and sampled element, to compare kernels on."""
+    comps = [
+        {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
+        {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},
+        {"id": "nv", "type": "inverter", "inputs": ["v"]},
+        {"id": "rl", "type": "relay", "input": "x", "deadband": 0.2, "hysteresis": 0.05, "magnitude": 0.5},
+        {"id": "kr", "type": "pot", "setting": 0.01, "input": "rl"},
+        {"id": "lim", "type": "limiter", "input": "v", "low": -0.3, "high": 0.3},
+        {"id": "db", "type": "deadband", "input": "lim", "width": 0.1},
+        {"id": "cmp", "type": "comparator", "inputs": ["x"], "hysteresis": 0.1},
+        {"id": "sw", "type": "switch", "control": "cmp", "a": "db", "b": "lim"},
+        {"id": "th", "type": "track_hold", "input": "x", "control": "cmp"},
+        {"id": "dl", "type": "delay", "input": "x", "time": 0.05},
+        {"id": "m", "type": "multiplier", "x": "x", "y": "dl"},
+        {"id": "f", "type": "dfg", "input": "x", "x": [-1, 0, 1], "y": [-0.5, 0.1, 0.9]},
+        {"id": "n", "type": "noise", "amplitude": 0.05, "interval": 0.02, "seed": 3},
+        {"id": "s", "type": "summer", "inputs": ["sw", "th", "m", "f", "n"]},
+        {"id": "d", "type": "dac", "input": "s", "value": 0.5, "bits": 12}]
+    if not noise:
+        comps = [c for c in comps if c["id"] != "n"]
+        comps[-2]["inputs"] = ["sw", "th", "m", "f"]
+    return make_patch(*comps)
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "rk4"])
+def test_straight_chunked_and_table_kernels_give_identical_traces(method, monkeypatch):
+    patch = _patch_for_kinds()
+    rec = list(patch.order)
+    traces = {}
+    for kind, chunk in (("straight", None), ("table", None), ("straight", 4)):
+        if chunk:
+            monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
+        c = AnalogConsole(patch, step=0.005, method=method, record=rec, kernel=kind)
+        c.operate(800, final=True)
+        traces[(kind, chunk)] = (c.trace().values, c.relay_switches())
+    base = traces[("straight", None)]
+    for key, (vals, sw) in traces.items():
+        np.testing.assert_array_equal(vals, base[0], err_msg=str(key))
+        assert sw == base[1]
+
+
+@pytest.mark.parametrize("method", ["euler", "rk4"])
+def test_every_element_matches_python_reference(method):
+    patch = _patch_for_kinds(noise=False)
+    rec = list(patch.order)
+    c = AnalogConsole(patch, step=0.005, method=method, record=rec)
+    c.operate(800, final=True)
+    ref = ReferenceMachine(patch, 0.005)
+    ref.dac("d", 0.5)
+    t, v = ref.run(800, rec, method=method)
+    np.testing.assert_allclose(c.trace().values, v, rtol=0, atol=1e-12)
+
+
+def test_snapshot_run_restore_run_is_bit_identical():
+    patch = _patch_for_kinds()
+    c = AnalogConsole(patch, step=0.005, record=list(patch.order))
+    c.operate(200)
+    snap = c.snapshot()
+    c.operate(300, final=True)
+    first = c.trace().values.copy()
+    sw1 = c.relay_switches()
+    c.restore(snap)
+    c.operate(300, final=True)
+    np.testing.assert_array_equal(c.trace().values, first)
+    assert c.relay_switches() == sw1
+
+
+def test_split_run_equals_one_run():
+    tape = load_tape(RUNTAPES / "lorenz.yaml")
+    one = DigitalConsole(tape).run(chunk_intervals=tape.run.n_intervals)
+    many = DigitalConsole(tape).run(chunk_intervals=7)
+    np.testing.assert_array_equal(one.trace.values, many.trace.values)
+    np.testing.assert_array_equal(one.trace.t, many.trace.t)
+
+
+def test_batch_equals_single_runs():
+    patch = load_patchboard(PATCHBOARDS / "damped.yaml")
+    c = AnalogConsole(patch, step=0.01, record=["x", "v"])
+    settings = [0.05, 0.2, 0.5, 0.9]
+    rows = []
+    for k in settings:
+        c.set_pot("kc", k)
+        rows.append(c.p.copy())
+    batch = c.run_batch(np.array(rows), n_intervals=10, steps_per_interval=100)
+    for r, k in enumerate(settings):
+        single = AnalogConsole(patch, step=0.01, record=["x", "v"], kernel=c.kernel)
+        single.set_pot("kc", k)
+        single.reset()
+        single.run_schedule(10, 100)
+        np.testing.assert_array_equal(batch.trace(r).values, single.trace().values)
+    # more damping, smaller late amplitude
+    late = [np.abs(batch.trace(r)["x"][-300:]).max() for r in range(len(settings))]
+    assert late == sorted(late, reverse=True)
+
+
+def test_changing_pots_and_dacs_never_recompiles():
+    tape = load_tape(RUNTAPES / "mathieu.yaml")
+    d = DigitalConsole(tape)
+    d.run()
+    disp = d.analog.kernel.module.run_schedule
+    n_sigs = len(disp.signatures)
+    d.analog.set_dac("cx", 0.2)
+    d.dac_table *= 0.9
+    d.run()
+    patch = load_patchboard(PATCHBOARDS / "damped.yaml")
+    a = AnalogConsole(patch, step=0.01)
+    a.operate(10)
+    a.set_pot("kc", 0.7)
+    a.set_ic("x", 0.3)
+    a.set_param("kx", "resolution", 0.001)
+    a.reset()
+    a.operate(10)
+    assert len(disp.signatures) == n_sigs == 1
+    assert len(a.kernel.module.run_steps.signatures) == 1
+
+
+def test_compiled_kernels_are_cached_across_processes(tmp_path):
+    script = textwrap.dedent(f"""
+        import json, sys
+        from hybridsim.machine import AnalogConsole, load_patchboard
+        p = load_patchboard({str(PATCHBOARDS / 'damped.yaml')!r})
+        c = AnalogConsole(p, step=0.01)
+        c.operate(10)
+        d = c.kernel.module.run_steps
+        print(json.dumps({{"hits": sum(d.stats.cache_hits.values()), "misses": sum(d.stats.cache_misses.values())}}))
+    """)
+    env = dict(os.environ, HYBRIDSIM_CACHE=str(tmp_path))
+    import json
+    first = json.loads(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                                      text=True, check=True).stdout.strip().splitlines()[-1])
+    second = json.loads(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                                       text=True, check=True).stdout.strip().splitlines()[-1])
+    assert first["misses"] >= 1 and first["hits"] == 0
+    assert second["hits"] >= 1 and second["misses"] == 0
+    assert list((tmp_path / "kernels").glob("*.py"))
