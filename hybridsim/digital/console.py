@@ -1,20 +1,61 @@
 """The digital console: sets the analog console up from a run tape and drives it.
 
-At every data update point (interrupt) the digital side loads the next row of
-every DAC table; the analog side integrates the interval between.  Unpaced
-("fast-time") runs go as fast as the machine allows, several intervals per
-compiled call, and report the achieved time scale.
+At every data update point (interrupt ``i``, problem time ``i·interrupt``, an
+exact integration-step boundary) the digital side
+
+1. samples the ADC trunks (the analog outputs evaluated at the interrupt,
+   before any DAC changes; quantised to each ADC's bits),
+2. runs its tasks: the next row of every coefficient table, then the tape's
+   digital program (:mod:`hybridsim.digital.programs` — control laws, blending
+   logic, performance-index bookkeeping, logging) in tape order,
+3. transfers every DAC value to the analog side *at once*: the new values are
+   collected in a buffer and written into the DAC registers together, exactly
+   at the interrupt (double-buffered, so the analog never sees a half-updated
+   set and need not be put in HOLD),
+4. lets the analog console integrate the interval (one compiled, ``nogil``
+   call).
+
+Two ways to run (see :mod:`hybridsim.digital.pacing`):
+
+* **paced** — wall clock kept at the time scale β; every interrupt's cycle
+  time is measured against the wall budget ``interrupt/β``; an overrun puts the
+  analog in HOLD, tells the operator (``notify`` callback and the event log),
+  drops β, and the run goes on.
+* **unpaced** (fast-time) — as fast as the machine allows.  A tape without a
+  digital program runs several intervals per compiled call
+  (:meth:`AnalogConsole.run_schedule`); with a program, interrupt by interrupt.
+
+Determinism: the digital tasks see only problem-time data and the analog steps
+only between transfers, so paced and unpaced runs, with or without overruns
+and time-scale drops, give bit-identical traces.
+
+Concurrency: the order above is sequential (sample → compute → transfer →
+integrate).  With ``pace.overlap: true`` the tasks that write no DAC (logger,
+performance index, slow tasks) run in the main thread while a worker thread
+integrates the interval — same results, but on this machine the thread
+hand-off (~50–100 µs) costs more than a typical interval's integration
+(~10 µs), so sequential is the default; ``benchmarks/paced.py`` measures both.
+
+Ctrl-C during a run ends it at the next interrupt; the trace so far and the
+report are kept, with the reason.
 """
 from __future__ import annotations
 
+import signal
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
+from ..errors import InputError
 from ..machine.console import AnalogConsole, Overload, Trace
 from ..tape.runtape import RunTape
+from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
+                     sleep_until)
+from .programs import DigitalProgram, TaskContext, build_program
 
 
 def analog_from_tape(tape: RunTape, kernel: str | None = None) -> AnalogConsole:
@@ -52,6 +93,9 @@ class RunResult:
     compile_seconds: dict[str, float]
     kernel_kind: str
     extra: dict = field(default_factory=dict)
+    interrupts: InterruptLog | None = None
+    events: list[PaceEvent] = field(default_factory=list)
+    task_arrays: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def achieved_time_scale(self) -> float:
@@ -62,23 +106,101 @@ class RunResult:
     def ns_per_step(self) -> float:
         return 1e9 * self.wall_seconds / self.steps if self.steps else float("nan")
 
+    @property
+    def overruns(self) -> list[PaceEvent]:
+        return [e for e in self.events if e.kind == "overrun"]
+
+    @property
+    def chart_events(self) -> list[tuple[float, str]]:
+        """Overruns and time-scale drops, for the strip chart."""
+        return [(e.t, e.kind) for e in self.events if e.kind in ("overrun", "time_scale_drop")]
+
+
+Notify = Callable[[PaceEvent], None]
+
 
 class DigitalConsole:
-    """Drives one run tape on an analog console."""
+    """Drives one run tape on an analog console.
 
-    def __init__(self, tape: RunTape, kernel: str | None = None) -> None:
+    Parameters
+    ----------
+    tape:
+        The loaded run tape.
+    kernel:
+        Override of the tape's kernel kind.
+    pace:
+        Pacing settings (default: from the tape's ``pace:`` section).
+    mode, time_scale:
+        Overrides of the pace mode (``"paced"``/``"unpaced"``) and of β.
+    inject_slow_ms, slow_every:
+        Add a slow digital task (testing overruns), overriding the tape's
+        ``digital.slow_task_ms``/``slow_every``.
+    """
+
+    def __init__(self, tape: RunTape, kernel: str | None = None, *, pace: PaceSettings | None = None,
+                 mode: str | None = None, time_scale: float | None = None,
+                 inject_slow_ms: float | None = None, slow_every: int | None = None,
+                 overlap: bool | None = None) -> None:
         self.tape = tape
         self.analog = analog_from_tape(tape, kernel)
+        self._p0 = self.analog.p.copy()
         self.dac_ids, self.dac_table, self.dac_scale = tape.dac_arrays()
+        self.pace = pace or pace_settings(tape, mode, time_scale, overlap)
+        patch = tape.patch
+        self.adc_ids = [c.id for c in patch.of_kind("adc")]
+        self.all_dacs = [c.id for c in patch.of_kind("dac")]
+        ctx = TaskContext(adcs=self.adc_ids, dacs=self.all_dacs, tables=list(self.dac_ids),
+                          interrupt=tape.run.interrupt or tape.run.length,
+                          n_intervals=tape.run.n_intervals, file=tape.file)
+        self.program: DigitalProgram = build_program(tape.sections.get("digital"), ctx,
+                                                     inject_slow_ms, slow_every)
+        L = self.analog.layout
+        self._adc_idx = np.array([L.signal[d] for d in self.adc_ids], dtype=np.int64)
+        self._adc_q = np.array([2.0 ** (patch[d].params["bits"] - 1) for d in self.adc_ids])
+        # every DAC the digital side may write: table DACs first (in table order), then the rest
+        written: set[str] = set()
+        for t in self.program.tasks:
+            written.update(o for o in t.outputs() if o in patch.components
+                           and patch[o].kind == "dac")
+        self.xfer_ids = list(self.dac_ids) + [d for d in self.all_dacs if d in written
+                                              and d not in self.dac_ids]
+        self._written = written
+        self._xfer_pos = {d: j for j, d in enumerate(self.xfer_ids)}
+        self._xfer_slot = np.array([L.slot(d, "value") for d in self.xfer_ids], dtype=np.int64)
+        self._xfer_q = np.array([2.0 ** (patch[d].params["bits"] - 1) for d in self.xfer_ids])
+        self._ntab = len(self.dac_ids)
+        # tasks that write no DAC can run alongside the analog interval (pace.overlap)
+        self._after = [t for t in self.program.tasks
+                       if not t.writes_dacs and not any(o in self._xfer_pos for o in t.outputs())]
+        self._before = [t for t in self.program.tasks if t not in self._after]
+        if self.pace.overlap:
+            after_out = {o for t in self._after for o in t.outputs()}
+            for t in self._before:
+                clash = after_out.intersection(t.inputs())
+                if clash:
+                    raise InputError(f"pace overlap: task '{t.label}' reads '{sorted(clash)[0]}' written "
+                                     "by a bookkeeping task", file=tape.file,
+                                     expected="overlap: false, or tasks that write DACs reading only ADCs, "
+                                              "tables and other DAC tasks")
+        self._stop_requested = False
 
+    # ------------------------------------------------------------------ entry
     def run(self, progress: Callable[[int, int], None] | None = None,
-            chunk_intervals: int | None = None) -> RunResult:
-        """An unpaced run of the whole tape from mode IC.
+            chunk_intervals: int | None = None, notify: Notify | None = None) -> RunResult:
+        """A run of the whole tape from mode IC, paced or unpaced as set up.
 
-        ``progress(done, total)`` is called between compiled calls of
-        ``chunk_intervals`` intervals.  Ctrl-C ends the run at the next chunk
-        boundary with its trace so far.
+        ``progress(done, total)`` is called now and then (in a paced run only in the
+        slack before a deadline); ``notify(event)`` at once on every overrun and
+        time-scale drop.  Ctrl-C ends the run with its trace so far.
         """
+        self.analog.p[:] = self._p0
+        self.program.reset()
+        if not self.pace.paced and not self.program:
+            return self._run_schedule(progress, chunk_intervals)
+        return self._run_interrupts(progress, notify)
+
+    # ------------------------------------------------------------------ fast path
+    def _run_schedule(self, progress, chunk_intervals) -> RunResult:
         a = self.analog
         run = self.tape.run
         n_int, spi = run.n_intervals, run.steps_per_interval
@@ -104,7 +226,234 @@ class DigitalConsole:
                     break
         except KeyboardInterrupt:
             status, reason = "interrupted", f"interrupted by the operator (Ctrl-C) at t = {a.time:g} s"
-        return self._result(status, reason, wall)
+        res = self._result(status, reason, wall)
+        res.extra["pace"] = {"mode": "unpaced", "design": "schedule (several intervals per compiled call)",
+                             "interrupts": done, "time_scale_requested": None,
+                             "achieved_time_scale": res.achieved_time_scale}
+        res.extra["quantisation"] = self.quantisation()
+        return res
+
+    # ------------------------------------------------------------------ interrupts
+    def _sample(self, i: int) -> np.ndarray:
+        """The ADC trunks at interrupt ``i`` (quantised); at ``i = 0`` the outputs at IC,
+        evaluated without touching the console's memory."""
+        a = self.analog
+        if not self.adc_ids:
+            return np.zeros(0)
+        if i == 0:
+            v = np.zeros_like(a.v)
+            dx = np.zeros(max(a.layout.n_states, 1))
+            a.kernel.module.start(a.x.copy(), a.p, a.m.copy(), v, dx, a.k, a.step, a._w.copy(),
+                                  a.kernel.prog)
+        else:
+            v = a.v
+        raw = v[self._adc_idx]
+        return np.clip(np.floor(raw * self._adc_q + 0.5) / self._adc_q, -1.0, 1.0)
+
+    def _warm(self) -> None:
+        a = self.analog
+        a.warm_up()
+        keep = a.snapshot()
+        a.operate(0, False)     # compile/load run_steps outside the timed run
+        a.restore(keep)
+        a.reset()
+        if self.adc_ids:
+            self._sample(0)
+
+    def _install_sigint(self):
+        if threading.current_thread() is not threading.main_thread():
+            return None
+        self._stop_requested = False
+
+        def handler(signum, frame):
+            if self._stop_requested:      # a second Ctrl-C: stop now
+                raise KeyboardInterrupt
+            self._stop_requested = True
+        try:
+            return signal.signal(signal.SIGINT, handler)
+        except (ValueError, OSError):
+            return None
+
+    def _run_interrupts(self, progress, notify: Notify | None) -> RunResult:
+        a = self.analog
+        tape = self.tape
+        run = tape.run
+        pace = self.pace
+        n_int, spi = run.n_intervals, run.steps_per_interval
+        interval = run.interrupt or run.length
+        paced = pace.paced
+        spin = pace.spin_us * 1e-6
+        self._warm()
+        log = InterruptLog(n_int)
+        events: list[PaceEvent] = []
+        beta = pace.time_scale
+        budget = interval / beta
+        history = [{"t": 0.0, "interrupt": 0, "time_scale": beta}]
+        ids = self.dac_ids
+        rows = self.dac_table * self.dac_scale[None, :] if self._ntab else None
+        pending = a.p[self._xfer_slot].copy()
+        pos = self._xfer_pos
+        q = self._xfer_q
+        slots = self._xfer_slot
+        before, after = (self._before, self._after) if pace.overlap else (self.program.tasks, [])
+        adc_ids = self.adc_ids
+        pool = ThreadPoolExecutor(1, thread_name_prefix="analog") if pace.overlap else None
+        status, reason = "completed", "ran to the end"
+        hold_total = 0.0
+        last_progress = 0.0
+        old_handler = self._install_sigint()
+        start = time.perf_counter()
+        deadline = start
+        i = 0
+
+        def analog_interval(n_steps: int, final: bool) -> tuple[int, float]:
+            t0 = time.perf_counter()
+            st_ = a.operate(n_steps, final)
+            return st_, time.perf_counter() - t0
+
+        try:
+            while i < n_int:
+                if self._stop_requested:
+                    raise KeyboardInterrupt
+                wake = sleep_until(deadline, spin) if paced else time.perf_counter()
+                t_irq = wake
+                t = a.k * a.step
+                # 1. sample the trunks at the interrupt
+                s = self._sample(i)
+                data = {d: float(s[j]) for j, d in enumerate(adc_ids)}
+                # 2. the next row of every table, then the digital program
+                if rows is not None:
+                    r = rows[i]
+                    pending[:self._ntab] = r
+                    row = dict(zip(ids, r.tolist()))
+                else:
+                    row = {}
+                for task in before:
+                    for name, val in task(t, data, row).items():
+                        data[name] = val
+                        j = pos.get(name)
+                        if j is not None:
+                            pending[j] = val
+                # 3. transfer every DAC at once, exactly at the interrupt
+                if slots.shape[0]:
+                    a.p[slots] = np.clip(np.floor(pending * q + 0.5) / q, -1.0, 1.0)
+                t_dig = time.perf_counter()
+                # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
+                final = i == n_int - 1
+                if pool is not None:
+                    fut = pool.submit(analog_interval, spi, final)
+                    for task in after:
+                        for name, val in task(t, data, row).items():
+                            data[name] = val
+                    st, t_an = fut.result()
+                else:
+                    st, t_an = analog_interval(spi, final)
+                t_done = time.perf_counter()
+                cycle = t_done - t_irq
+                log.t[i] = t
+                log.lateness[i] = wake - deadline if paced else np.nan
+                log.digital[i] = t_dig - t_irq if pool is None else cycle - t_an
+                log.analog[i] = t_an
+                log.cycle[i] = cycle
+                log.budget[i] = budget
+                log.time_scale[i] = beta
+                log.count = i + 1
+                i += 1
+                if st:
+                    status = "overload" if st == 1 else "error"
+                    reason = (f"overload policy '{run.overload_policy}': " if st == 1 else "") + a.stop_reason
+                    break
+                if paced and cycle > budget:
+                    log.overrun[i - 1] = True
+                    missed = deadline + budget
+                    hold = max(0.0, t_done - missed)
+                    new_beta = pace.dropped(beta, interval, cycle)
+                    ev = PaceEvent("overrun", i - 1, t, t_irq - start, budget, cycle, hold,
+                                   beta, new_beta)
+                    ev.text = overrun_text(ev)
+                    events.append(ev)
+                    if notify:
+                        notify(ev)
+                    if new_beta < beta:
+                        dv = PaceEvent("time_scale_drop", i - 1, t, t_irq - start, interval / new_beta,
+                                       cycle, 0.0, beta, new_beta)
+                        dv.text = drop_text(dv)
+                        events.append(dv)
+                        history.append({"t": a.k * a.step, "interrupt": i, "time_scale": new_beta})
+                        if notify:
+                            notify(dv)
+                        beta = new_beta
+                        budget = interval / beta
+                    # the analog leaves HOLD now: interrupt i is due at once
+                    now = time.perf_counter()
+                    hold_total += max(0.0, now - missed)
+                    deadline = now
+                else:
+                    deadline = deadline + budget if paced else t_done
+                if progress and (not paced or deadline - time.perf_counter() > 0.005):
+                    now = time.perf_counter()
+                    if now - last_progress > 0.1 or i == n_int:
+                        progress(i, n_int)
+                        last_progress = now
+        except KeyboardInterrupt:
+            status = "interrupted"
+            reason = f"interrupted by the operator (Ctrl-C) at t = {a.k * a.step:g} s (interrupt {i})"
+            events.append(PaceEvent("interrupted", i, a.k * a.step, time.perf_counter() - start,
+                                    text=reason))
+        finally:
+            wall = time.perf_counter() - start
+            if old_handler is not None:
+                try:
+                    signal.signal(signal.SIGINT, old_handler)
+                except (ValueError, OSError):
+                    pass
+            if pool is not None:
+                pool.shutdown(wait=True)
+        if progress:
+            progress(log.count, n_int)
+        if status in ("overload", "error"):
+            events.append(PaceEvent("stopped", log.count - 1, a.k * a.step, wall, text=reason))
+        res = self._result(status, reason, wall)
+        res.interrupts = log
+        res.events = events
+        stats = log.stats()
+        res.extra["pace"] = {
+            "mode": pace.mode,
+            "design": "overlap (analog in a worker thread)" if pool is not None else
+                      "sequential (sample → tasks → transfer → integrate)",
+            "settings": pace.as_dict(),
+            "time_scale_requested": pace.time_scale,
+            "time_scale_final": beta,
+            "achieved_time_scale": res.achieved_time_scale,
+            "budget_first_us": interval / pace.time_scale * 1e6,
+            "overruns": len([e for e in events if e.kind == "overrun"]),
+            "time_scale_drops": len([e for e in events if e.kind == "time_scale_drop"]),
+            "hold_s": hold_total,
+            "time_scale_history": history,
+            **stats,
+        }
+        res.extra["events"] = [e.as_dict() for e in events]
+        res.extra["digital"] = {t.label: {"program": getattr(t, "program", type(t).__name__), **t.result()}
+                                for t in self.program.tasks}
+        res.extra["quantisation"] = self.quantisation()
+        for t in self.program.tasks:
+            res.task_arrays.update(t.arrays())
+        return res
+
+    def quantisation(self) -> dict:
+        """Bits and LSB of every DAC and ADC (what the run's transfers were rounded to)."""
+        patch = self.tape.patch
+        out = {"dacs": [], "adcs": []}
+        for d in self.all_dacs:
+            bits = patch[d].params["bits"]
+            src = "+".join(w for w, on in (("table", d in self.dac_ids), ("program", d in self._written))
+                           if on)
+            out["dacs"].append({"id": d, "bits": int(bits), "lsb_mu": 2.0 ** (1 - bits),
+                                "driven_by": src or "constant"})
+        for d in self.adc_ids:
+            bits = patch[d].params["bits"]
+            out["adcs"].append({"id": d, "bits": int(bits), "lsb_mu": 2.0 ** (1 - bits)})
+        return out
 
     def _result(self, status: str, reason: str, wall: float) -> RunResult:
         a = self.analog
