@@ -50,6 +50,13 @@ def test_straight_line_slope_is_the_least_squares_fit():
     K_num = np.sum(v ** 3 / (2 * a)) / np.sum(v * v)
     assert K == pytest.approx(K_num, rel=1e-3)
     assert pp.linearisation_noise(0.01) == pytest.approx(0.01 ** 2 / 12)
+    line = pp.PhasePlaneDesign(levels=(a,), switching="line", rate_max=vmax)
+    assert line.line_slope == pytest.approx(K, rel=1e-15)
+    assert float(line.switching_function(0.01, -0.02)) == pytest.approx(0.01 - K * 0.02)
+    run = pp.simulate(pp.PhasePlaneDesign(levels=(a,), switching="line", rate_max=vmax,
+                                          dead_band=0.0087, rate_dead_band=1e-4),
+                      np.radians(10), t_end=60.0, dt=0.01)
+    assert not run.limit_cycle and abs(run.final_error[0]) < 0.0087
 
 
 def _seed_design(**kw):

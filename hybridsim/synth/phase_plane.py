@@ -269,6 +269,9 @@ def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: fl
     notes = []
     if d_steps * dt != design.delay and design.delay > 0:
         notes.append(f"delay rounded to {d_steps * dt:g} s ({d_steps} steps)")
+    if design.quantum[1] > 0 and design.rate_dead_band < design.quantum[1] / 2:
+        notes.append("rate dead band below half a rate step: the digitised controller will "
+                     "chatter at rest")
     a_max = design.levels[-1]
     if arrival_tolerance is None:
         arrival_tolerance = (2 * a_max * dt * dt + 1e-12, 2 * a_max * dt + 1e-12)
