@@ -12,24 +12,29 @@ import sys
 
 from .errors import HybridsimError
 
-#: Modules that contribute sub-commands, in the order ``--help`` lists them.
-COMMAND_MODULES = [
-    "hybridsim.digital.commands",   # run
-    "hybridsim.checks.commands",    # check
-    "hybridsim.tape.commands",      # tape build
-    "hybridsim.machine.commands",   # pots, patch
-    "hybridsim.synth.commands",     # synth gains | outfb | phaseplane
-    "hybridsim.bench",              # bench
-]
+#: Sub-command → the module that adds it (only that module is imported to run it,
+#: so that a run does not pay for the imports of the design tools).
+COMMANDS = {
+    "run": "hybridsim.digital.commands",
+    "check": "hybridsim.checks.commands",
+    "tape": "hybridsim.tape.commands",
+    "patch": "hybridsim.machine.commands",
+    "pots": "hybridsim.machine.commands",
+    "optimize": "hybridsim.optimize.commands",
+    "synth": "hybridsim.synth.commands",
+    "bench": "hybridsim.bench",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with ``only`` just that command's module is imported."""
     parser = argparse.ArgumentParser(
         prog="hybridsim",
         description="A software hybrid computer: analog console, digital console, run tapes, checks.")
     parser.add_argument("--version", action="version", version="hybridsim " + _version())
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    modules = [COMMANDS[only]] if only in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
+    for name in modules:
         if importlib.util.find_spec(name) is None:  # a part not installed in this build
             continue
         importlib.import_module(name).add_parser(sub)
@@ -42,7 +47,8 @@ def _version() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv[0] if argv else None)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
