@@ -57,8 +57,9 @@ def main(argv: list[str] | None = None) -> int:
         code = args.func(args)
     except HybridsimError as exc:
         from rich.console import Console
-        Console(stderr=True, highlight=False).print(f"[bold red]error:[/] {exc}", markup=True,
-                                                    soft_wrap=True)
+        from rich.markup import escape
+        Console(stderr=True, highlight=False).print(f"[bold red]error:[/] {escape(str(exc))}",
+                                                    markup=True, soft_wrap=True)
         return exc.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
