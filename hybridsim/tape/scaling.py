@@ -239,6 +239,13 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
             elif c.kind == "multiplier":
                 X = sc.signals[c.ports["x"].source].scale * sc.signals[c.ports["y"].source].scale
                 how = "product of the inputs' scales"
+            elif c.kind == "reference" and e.is_number:
+                X, how = abs(float(e({})) / c.params["value"]) if c.params["value"] else 1.0, "reference value"
+            elif c.kind == "comparator":
+                X, how = 1.0, "logic level"
+            elif c.kind == "switch" and sc.signals.get(c.ports["a"].source) and \
+                    sc.signals[c.ports["a"].source].expr is not None:
+                X, how = sc.signals[c.ports["a"].source].scale, f"as '{c.ports['a'].source}'"
             elif c.kind == "dac" and "input" not in c.ports:
                 vals = np.abs(np.broadcast_to(e(problem.time_env(tgrid)), tgrid.shape))
                 X, how = nice_ceil(float(vals.max())), "largest magnitude over the run"

@@ -1,0 +1,52 @@
+"""``hybridsim check TAPE``: static and/or dynamic check of a built run tape."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("check", help="static and dynamic check of a run tape",
+                       description="Set the pots from the tape and run the static check (every amplifier "
+                                   "output and integrator derivative, patch vs equations) and the dynamic "
+                                   "check (hybrid run vs digital simulation).  Exit 1 on failure.")
+    p.add_argument("tape", help="run tape written by 'hybridsim tape build'")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--static", action="store_true", help="static check only")
+    which.add_argument("--dynamic", action="store_true", help="dynamic check only")
+    p.add_argument("--fault", action="append", default=[], metavar="SPEC",
+                   help="inject a fault: gain:ID:N=G, sign:ID:N, wire:ID:N=SRC, pot:ID=K (repeatable)")
+    p.add_argument("--out", help="directory for check.json and dynamic_check.png "
+                                 "(default: the tape's output directory)")
+    p.add_argument("--json", action="store_true", help="print the JSON report instead of tables")
+    p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
+    p.set_defaults(func=cmd_check)
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    import json
+    from ..digital.console import analog_from_tape
+    from ..report.files import write_json
+    from ..tape.runtape import load_tape
+    from .setup import setup_machine
+    from .static_check import apply_faults
+    con = Console()
+    tape = load_tape(args.tape)
+    faults = apply_faults(tape, args.fault)
+    for f in faults:
+        con.print(f"[yellow]injected:[/] {f}", highlight=False)
+    console = analog_from_tape(tape, kernel=args.kernel)
+    out = Path(args.out) if args.out else (tape.output or Path("out") / Path(tape.file).stem)
+    rep = setup_machine(tape, console, None if args.json else con, static=not args.dynamic,
+                        dynamic=not args.static, out_dir=out)
+    data = rep.as_dict()
+    data["faults_injected"] = faults
+    write_json(out / "check.json", data)
+    if args.json:
+        print(json.dumps(data, indent=2, default=str))
+    else:
+        con.print(("[bold green]PASS[/]" if rep.passed else "[bold red]FAIL[/]")
+                  + f" — report in {out}/check.json", highlight=False)
+    return 0 if rep.passed else 1

@@ -1,0 +1,116 @@
+"""The dynamic check (seed 5.4/5.5): the check case run on the hybrid program
+(the analog console, DACs as stairsteps at the interrupts) and compared, variable
+by variable, with the digital simulation of the unscaled equations stored with
+the tape.  Error = largest |hybrid − digital| in % of full scale (1 MU)."""
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, TableError
+from ..machine.console import AnalogConsole
+
+
+@dataclass
+class DynamicReport:
+    tolerance: float                       # % of full scale
+    errors: dict[str, float] = field(default_factory=dict)   # % FS per variable
+    at_time: dict[str, float] = field(default_factory=dict)
+    t: np.ndarray | None = None
+    hybrid: dict[str, np.ndarray] = field(default_factory=dict)
+    digital: dict[str, np.ndarray] = field(default_factory=dict)
+    overloads: list[str] = field(default_factory=list)
+    status: str = "completed"
+    plot: Path | None = None
+
+    @property
+    def passed(self) -> bool:
+        return self.status == "completed" and all(e <= self.tolerance for e in self.errors.values())
+
+    @property
+    def failed(self) -> list[str]:
+        return [v for v, e in self.errors.items() if e > self.tolerance]
+
+    def as_dict(self) -> dict:
+        return {"passed": self.passed, "tolerance_percent_fs": self.tolerance, "status": self.status,
+                "max_error_percent_fs": self.errors, "at_time": self.at_time, "failed": self.failed,
+                "overloads": self.overloads, "plot": str(self.plot) if self.plot else None}
+
+
+def read_reference(path: Path) -> dict[str, np.ndarray]:
+    if not path.exists():
+        raise TableError("dynamic-check reference not found", file=str(path),
+                         expected="the CSV written by 'hybridsim tape build' (rebuild the tape)")
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    header = rows[0]
+    data = np.array([[float(c) for c in r] for r in rows[1:] if r], dtype=float)
+    return {h: data[:, j] for j, h in enumerate(header)}
+
+
+def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicReport:
+    sec = tape.sections.get("dynamic_check")
+    if not sec:
+        raise InputError("the tape has no 'dynamic_check' section", file=tape.file,
+                         expected="a tape written by 'hybridsim tape build'")
+    tol = float(sec.get("tolerance", 0.1))
+    variables = list(sec.get("variables", []))
+    ref = read_reference(tape.directory / sec["reference"])
+    for v in variables:
+        if v not in ref:
+            raise TableError(f"column '{v}' missing in the dynamic-check reference",
+                             file=str(tape.directory / sec["reference"]), place="line 1 (header)",
+                             expected="columns " + ", ".join(ref))
+    run = tape.run
+    interrupt = run.interrupt or run.length
+    nint = max(1, int(round(float(sec.get("length", run.length)) / interrupt)))
+    nint = min(nint, run.n_intervals)
+    con = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
+                        record=variables, record_every=run.record_every,
+                        overload_threshold=run.overload_threshold, overload_policy="flag",
+                        kernel=kernel or run.kernel)
+    for cid, prm in tape.params.items():
+        for name, value in prm.items():
+            con.set_param(cid, name, value)
+    for pid, k in tape.pots.items():
+        con.set_pot(pid, k)
+    for iid, ic in tape.ics.items():
+        con.set_ic(iid, ic)
+    con.reset()
+    ids, table, scale = tape.dac_arrays()
+    st = con.run_schedule(nint, run.steps_per_interval, ids, table[:nint], scale)
+    tr = con.trace()
+    rep = DynamicReport(tolerance=tol, t=tr.t)
+    rep.overloads = [o.id for o in con.overloads()]
+    if st:
+        rep.status = con.stop_reason or "stopped"
+    tref = ref["t"]
+    for v in variables:
+        y_ref = np.interp(tr.t, tref, ref[v])
+        y = tr[v]
+        err = np.abs(y - y_ref)
+        j = int(np.argmax(err)) if len(err) else 0
+        rep.errors[v] = float(err[j] * 100.0) if len(err) else 0.0
+        rep.at_time[v] = float(tr.t[j]) if len(err) else 0.0
+        rep.hybrid[v] = y
+        rep.digital[v] = y_ref
+    if plot:
+        from ..report.plots import strip_chart
+        rep.plot = strip_chart(plot, tr.t, rep.hybrid, overlay={v: (tr.t, rep.digital[v]) for v in variables},
+                               title=f"dynamic check: {tape.name} — hybrid (solid) vs digital (dashed)")
+    return rep
+
+
+def dynamic_table(rep: DynamicReport, title: str = "dynamic check"):
+    from rich.table import Table
+    tab = Table(title=title, title_justify="left")
+    for col in ("variable", "max error % FS", "at t [s]", "tolerance", "result"):
+        tab.add_column(col)
+    for v, e in rep.errors.items():
+        ok = e <= rep.tolerance
+        tab.add_row(v, f"{e:.4f}", f"{rep.at_time[v]:.4g}", f"{rep.tolerance:g}",
+                    "pass" if ok else "[bold red]FAIL[/]")
+    return tab

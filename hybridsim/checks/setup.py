@@ -1,0 +1,85 @@
+"""Hybrid computer setup from a run tape (seed Fig. 5.4-1): pots set and listed,
+static check, ICs set, dynamic check.  ``hybridsim run`` calls
+:func:`setup_machine` before the production run."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..report.files import write_json
+from .dynamic_check import DynamicReport, dynamic_check, dynamic_table
+from .static_check import StaticReport, static_check, static_table
+
+
+@dataclass
+class SetupReport:
+    pots: list[dict] = field(default_factory=list)
+    static: StaticReport | None = None
+    dynamic: DynamicReport | None = None
+    files: dict[str, Path] = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        return (self.static is None or self.static.passed) and (self.dynamic is None or self.dynamic.passed)
+
+    def as_dict(self) -> dict:
+        return {"passed": self.passed, "pots": self.pots,
+                "static_check": self.static.as_dict() if self.static else None,
+                "dynamic_check": self.dynamic.as_dict() if self.dynamic else None}
+
+
+def pot_rows(tape, console) -> list[dict]:
+    """Every pot as set on the console (at its resolution), with the tape's listing flags."""
+    listing = {r["id"]: r for r in (tape.sections.get("pot_listing") or [])}
+    rows = []
+    for c in console.patch.of_kind("pot"):
+        want = tape.pots.get(c.id, c.params["setting"])
+        got = console.pot_setting(c.id)
+        info = listing.get(c.id, {})
+        rows.append({"id": c.id, "kind": "pot", "feeds": info.get("feeds", ""),
+                     "expression": info.get("expression", c.notes.get("realises", "")),
+                     "value": info.get("value", float("nan")), "setting": got, "requested": want,
+                     "gain": info.get("gain", 1.0), "flag": info.get("flag", "ok"),
+                     "advice": info.get("advice", "")})
+    for did, info in listing.items():
+        if info.get("kind") == "dac":
+            rows.append(dict(info))
+    return rows
+
+
+def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic: bool = True,
+                  out_dir: str | Path | None = None) -> SetupReport:
+    """Set up and check the machine as in seed Fig. 5.4-1.
+
+    ``report_to``: a rich Console for the printed listing (None: silent).  ``out_dir``:
+    where the JSON report and the dynamic-check strip chart go (None: no files).
+    The console is left in mode IC at the tape's ICs, ready for the run.
+    """
+    from .build_support import listing_table_rows
+    rep = SetupReport(pots=pot_rows(tape, console))
+    if report_to is not None:
+        report_to.print(listing_table_rows(rep.pots, "pots set"))
+    if static and tape.sections.get("static_check"):
+        rep.static = static_check(tape, console)
+        if report_to is not None:
+            report_to.print(static_table(rep.static))
+            report_to.print(("[green]static check passed[/]" if rep.static.passed else
+                             "[bold red]static check FAILED:[/] " + ", ".join(rep.static.failed_ids))
+                            + (f"; overloads: {', '.join(rep.static.overloads)}" if rep.static.overloads
+                               else ""))
+    for iid, ic in tape.ics.items():
+        console.set_ic(iid, ic)
+    console.reset()
+    if dynamic and tape.sections.get("dynamic_check"):
+        plot = Path(out_dir) / "dynamic_check.png" if out_dir else None
+        rep.dynamic = dynamic_check(tape, kernel=console.kernel, plot=plot)
+        if plot:
+            rep.files["dynamic_plot"] = rep.dynamic.plot
+        if report_to is not None:
+            report_to.print(dynamic_table(rep.dynamic))
+            report_to.print("[green]dynamic check passed[/]" if rep.dynamic.passed else
+                            "[bold red]dynamic check FAILED:[/] " + ", ".join(rep.dynamic.failed
+                                                                           or [rep.dynamic.status]))
+    if out_dir:
+        rep.files["setup_json"] = write_json(Path(out_dir) / "setup.json", rep.as_dict())
+    return rep

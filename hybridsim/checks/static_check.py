@@ -1,0 +1,214 @@
+"""The static check (seed 5.3/5.4): at the check ICs, every amplifier output and
+every integrator input (its derivative) measured on the emulated patch — with pot
+resolution and DAC bits — against the values the tape builder computed from the
+equations under the same scaling.  Differences beyond tolerance are flagged; so
+are overloads.
+
+Faults can be injected (``hybridsim check --fault …``) to see them caught:
+
+``gain:ID:N=G``    input N (1-based) of summing element ID gets gain G
+``sign:ID:N``      input N of ID is fed through an extra inverter (a sign error)
+``wire:ID:N=SRC``  input N (or port name) of ID is wired from SRC instead
+``pot:ID=K``       pot ID is set to K instead of its tape setting
+"""
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import InputError
+from ..machine.patchboard import patch_from_mapping
+from ..yamlio import load_yaml
+
+
+@dataclass
+class StaticRow:
+    id: str
+    kind: str
+    quantity: str          # output | derivative
+    expected: float
+    measured: float
+    limit: float
+    flag: str = "ok"       # ok | FAULT | overload
+
+    @property
+    def difference(self) -> float:
+        return self.measured - self.expected
+
+
+@dataclass
+class StaticReport:
+    rows: list[StaticRow] = field(default_factory=list)
+    overloads: list[str] = field(default_factory=list)
+    tolerance: float = 1e-3
+
+    @property
+    def failures(self) -> list[StaticRow]:
+        return [r for r in self.rows if r.flag == "FAULT"]
+
+    @property
+    def failed_ids(self) -> list[str]:
+        out = []
+        for r in self.failures:
+            if r.id not in out:
+                out.append(r.id)
+        return out
+
+    @property
+    def passed(self) -> bool:
+        return not self.failures
+
+    def as_dict(self) -> dict:
+        return {"passed": self.passed, "tolerance": self.tolerance, "failed": self.failed_ids,
+                "overloads": self.overloads,
+                "rows": [{"id": r.id, "kind": r.kind, "quantity": r.quantity, "expected": r.expected,
+                          "measured": r.measured, "difference": r.difference, "limit": r.limit,
+                          "flag": r.flag} for r in self.rows]}
+
+
+def _section(tape, name: str) -> dict:
+    sec = tape.sections.get(name)
+    if not sec:
+        raise InputError(f"the tape has no '{name}' section", file=tape.file,
+                         expected="a tape written by 'hybridsim tape build'")
+    return sec
+
+
+def static_check(tape, console) -> StaticReport:
+    """Run the static check on ``console`` (set up from ``tape``); leaves it reset at the tape ICs."""
+    sec = _section(tape, "static_check")
+    tol = float(sec.get("tolerance", 1e-3))
+    expected = sec.get("expected", {})
+    for iid, v in sec.get("ics", {}).items():
+        console.set_ic(iid, float(v))
+    console.reset()
+    for did, v in sec.get("dacs", {}).items():
+        console.set_dac(did, float(v))
+    out = console.evaluate()
+    der = console.derivatives()
+    rep = StaticReport(tolerance=tol)
+    patch = console.patch
+    for cid, row in expected.items():
+        if cid not in patch.components:
+            continue
+        c = patch[cid]
+        m = out[cid]
+        r = StaticRow(cid, c.kind, "output", float(row["output"]), float(m), tol)
+        if abs(r.difference) > tol:
+            r.flag = "FAULT"
+        rep.rows.append(r)
+        if "derivative" in row and cid in der:
+            d_lim = tol * console.p[console.layout.slot(cid, "rf")] * sum(w.gain for w in c.inputs)
+            d = StaticRow(cid, c.kind, "derivative", float(row["derivative"]), float(der[cid]), d_lim)
+            if abs(d.difference) > d_lim:
+                d.flag = "FAULT"
+            rep.rows.append(d)
+    for cid in patch.order:
+        c = patch[cid]
+        if c.type.watched and abs(out[cid]) > console.threshold:
+            rep.overloads.append(cid)
+            if cid not in expected:
+                rep.rows.append(StaticRow(cid, c.kind, "output", float("nan"), float(out[cid]), tol,
+                                          "overload"))
+    for iid, v in tape.ics.items():
+        console.set_ic(iid, v)
+    console.reset()
+    return rep
+
+
+# ------------------------------------------------------------------------ faults
+def parse_fault(spec: str) -> tuple[str, str, str | None, str | None]:
+    """``kind:ID[:N][=VALUE]`` → (kind, id, n, value)."""
+    kind, _, rest = spec.partition(":")
+    if kind not in ("gain", "sign", "wire", "pot") or not rest:
+        raise InputError(f"fault '{spec}'", place="--fault",
+                         expected="gain:ID:N=G, sign:ID:N, wire:ID:N=SRC or pot:ID=K")
+    rest, _, value = rest.partition("=")
+    cid, _, n = rest.partition(":")
+    return kind, cid, n or None, value or None
+
+
+def apply_faults(tape, specs: list[str]) -> list[str]:
+    """Change the tape's patch or pot settings as the fault specs say; returns descriptions."""
+    if not specs:
+        return []
+    data = load_yaml(tape.patch.file, "patchboard")
+    data = copy.deepcopy(data)
+    comps = {c["id"]: c for c in data["components"]}
+    done = []
+    changed_patch = False
+    for spec in specs:
+        kind, cid, n, value = parse_fault(spec)
+        if cid not in comps:
+            raise InputError(f"fault '{spec}': no component '{cid}'", place="--fault",
+                             expected="an id of the patch")
+        comp = comps[cid]
+        if kind == "pot":
+            if value is None:
+                raise InputError(f"fault '{spec}' needs =K", place="--fault", expected="pot:ID=K")
+            tape.pots[cid] = float(value)
+            done.append(f"pot '{cid}' set to {float(value):g}")
+            continue
+        if n is None:
+            raise InputError(f"fault '{spec}' needs the input number", place="--fault",
+                             expected=f"{kind}:ID:N")
+        changed_patch = True
+        if n.isdigit():
+            inputs = comp.get("inputs")
+            if isinstance(inputs, (str, dict)):
+                inputs = [inputs]
+            inputs = [w if isinstance(w, dict) else {"from": w, "gain": 1} for w in (inputs or [])]
+            i = int(n) - 1
+            if not 0 <= i < len(inputs):
+                raise InputError(f"fault '{spec}': '{cid}' has {len(inputs)} inputs", place="--fault")
+            wire = dict(inputs[i])
+            if kind == "gain":
+                wire["gain"] = float(value or 10)
+            elif kind == "wire":
+                wire["from"] = value
+            else:
+                inv = f"fault_inv_{cid}_{n}"
+                data["components"].append({"id": inv, "type": "inverter", "inputs": [wire["from"]]})
+                wire["from"] = inv
+            inputs[i] = wire
+            comp["inputs"] = inputs
+        else:
+            if n not in comp:
+                raise InputError(f"fault '{spec}': '{cid}' has no port '{n}'", place="--fault")
+            if kind == "wire":
+                comp[n] = value
+            elif kind == "sign":
+                inv = f"fault_inv_{cid}_{n}"
+                data["components"].append({"id": inv, "type": "inverter", "inputs": [comp[n]]})
+                comp[n] = inv
+            else:
+                raise InputError(f"fault '{spec}': a port has no gain", place="--fault")
+        done.append(f"{kind} fault on '{cid}' input {n}" + (f" = {value}" if value else ""))
+    if changed_patch:
+        tape.patch = patch_from_mapping(_plain(data), tape.patch.file)
+    return done
+
+
+def _plain(x):
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_plain(v) for v in x]
+    return x
+
+
+def static_table(rep: StaticReport, title: str = "static check"):
+    from rich.table import Table
+    tab = Table(title=title, title_justify="left")
+    for col in ("id", "kind", "quantity", "expected", "measured", "difference", "limit", "flag"):
+        tab.add_column(col, justify="left" if col in ("id", "kind", "quantity", "flag") else "right")
+    for r in rep.rows:
+        style = "" if r.flag == "ok" else "bold red"
+        tab.add_row(r.id, r.kind, r.quantity, f"{r.expected:+.5f}", f"{r.measured:+.5f}",
+                    f"{r.difference:+.2e}", f"{r.limit:.1e}", f"[{style}]{r.flag}[/]" if style else r.flag)
+    return tab
+
+
+def tape_path_of(tape) -> Path:
+    return Path(tape.file)

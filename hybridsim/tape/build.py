@@ -1,0 +1,232 @@
+"""``tape build``: problem → scaling → pot settings → static-check values → check
+case → run tape (seed Fig. 5.3-1).
+
+The tape written is an ordinary run tape (see :mod:`hybridsim.tape.runtape`)
+with these extra sections, read by :mod:`hybridsim.checks`:
+
+``problem``        the problem file it was built from (relative to the tape)
+``scaling``        maxima (and where they came from), every signal's expression and
+                   scale, integrator rates, the scaled equations
+``pot_listing``    every pot and DAC: expression, value, setting, flag, advice
+``static_check``   check ICs (MU), DAC values, tolerance, and for every amplifier the
+                   expected output and (integrators) derivative from the equations
+``dynamic_check``  length, tolerance (% of full scale), variables, and the digital
+                   reference (a CSV next to the tape, in MU at the record times)
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..errors import InputError, ScalingError
+from ..report.files import write_csv, write_json, write_text
+from .problem import Problem, load_problem
+from .scaling import Scaling, scale_problem, scaled_equations
+
+
+@dataclass
+class BuildResult:
+    problem: Problem
+    scaling: Scaling
+    tape_path: Path
+    files: list[Path]
+    tape: dict
+
+
+def _f(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {str(k): _f(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return [_f(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return float(f"{float(x):.12g}")
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
+
+
+def _rel(path: Path, start: Path) -> str:
+    return os.path.relpath(Path(path).resolve(), start.resolve())
+
+
+def default_tape_path(problem: Problem) -> Path:
+    if problem.tape is not None:
+        return problem.tape
+    stem = Path(problem.file).stem
+    return Path(problem.file).resolve().parent / f"{stem}_tape.yaml"
+
+
+def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
+               time_scale: float | None = None, allow_faults: bool = False) -> BuildResult:
+    """Build the run tape of a problem.  Raises :class:`ScalingError` (listing attached as
+    ``.scaling``) when the wiring cannot realise the equations or a pot is impossible."""
+    problem = load_problem(problem_path)
+    if time_scale is not None:
+        if not time_scale > 0:
+            raise InputError(f"time scale {time_scale!r}", expected="a positive number")
+        problem.time_scale = float(time_scale)
+    sc = scale_problem(problem)
+    if sc.faults and not allow_faults:
+        err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
+                           file=str(problem.patchboard), expected="a patch that realises the equations")
+        err.scaling = sc
+        raise err
+    tape_path = Path(out) if out else default_tape_path(problem)
+    tape_dir = tape_path.resolve().parent
+    run = dict(problem.run)
+    length = float(run["length"])
+    step = float(run["step"])
+    interrupt = float(run.get("interrupt", length))
+    every = int(run.get("record_every", 1))
+    patch = sc.patch
+    ids_record = [c.id for c in patch.integrators]
+    run.setdefault("record", ids_record)
+    run.setdefault("interrupt", interrupt)
+    files: list[Path] = []
+    # DAC tables at every update point
+    dacs = {}
+    dac_settings = [s for s in sc.settings.values() if s.kind == "dac"]
+    pts = sc.update_points
+    if dac_settings:
+        if len(pts) > 400:
+            tfile = tape_path.with_name(tape_path.stem + "_tables.csv")
+            write_csv(tfile, ["t"] + [s.id for s in dac_settings], [pts] + [s.table for s in dac_settings])
+            files.append(tfile)
+            for s in dac_settings:
+                dacs[s.id] = {"csv": tfile.name, "column": s.id, "scale": s.dac_scale}
+        else:
+            for s in dac_settings:
+                dacs[s.id] = {"time": pts, "values": s.table, "scale": s.dac_scale}
+    # static check at the chosen ICs
+    stc = problem.static_check
+    choice = stc.get("ics", "test")
+    if choice == "test":
+        states = sc.test_states()
+    elif choice == "problem":
+        states = {s: st.ic for s, st in problem.states.items()}
+    elif isinstance(choice, dict):
+        states = {s: st.ic for s, st in problem.states.items()}
+        for k, v in choice.items():
+            if k not in problem.states:
+                raise stc["ics"].error(k, f"'{k}' in static_check ics is not a state",
+                                       "one of " + ", ".join(problem.states))
+            states[k] = float(v)
+    else:
+        raise stc.error("ics", f"static_check ics {choice!r}", "test, problem, or {state: value}")
+    env0 = problem.env(0.0, states)
+    check_ics = {c.id: float(sc.signals[c.id].expr(env0)) / sc.signals[c.id].scale
+                 for c in patch.integrators}
+    expected = sc.expected(states)
+    dac0 = {s.id: float(s.table[0] * s.dac_scale) for s in dac_settings}
+    # dynamic check: the digital reference at the record times
+    dyn = problem.dynamic_check
+    dlen = float(dyn.get("length", length))
+    nint = max(1, int(round(dlen / interrupt)))
+    dlen = nint * interrupt
+    variables = list(dyn.get("variables", ids_record))
+    for v in variables:
+        if v not in sc.signals or sc.signals[v].expr is None:
+            raise InputError(f"dynamic check variable '{v}' is not a represented amplifier of the patch",
+                             file=problem.file, expected="an integrator or amplifier id")
+    mode = dyn.get("coefficients", "continuous")
+    if mode not in ("continuous", "stairstep"):
+        raise dyn.error("coefficients", f"coefficients {mode!r}", "continuous or stairstep")
+    from ..checks.digital_sim import simulate
+    if mode == "stairstep" or dlen > sc.reference.length + 1e-12:
+        ref = simulate(problem, dlen, hold=interrupt if mode == "stairstep" else None)
+    else:
+        ref = sc.reference
+    nrec = int(round(dlen / (step * every)))
+    tref = np.arange(nrec + 1) * step * every
+    envr = ref.env_at(tref)
+    ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
+                / sc.signals[v].scale for v in variables]
+    rfile = tape_path.with_name(tape_path.stem + "_check.csv")
+    write_csv(rfile, ["t"] + variables, [tref] + ref_cols)
+    files.append(rfile)
+    listing = [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression,
+                "value": s.value, "setting": s.setting, "gain": s.gain, "flag": s.flag,
+                "advice": s.advice} for s in sc.settings.values()]
+    tape: dict[str, Any] = {
+        "runtape": 1,
+        "name": problem.name,
+        "description": f"built by 'hybridsim tape build' from {Path(problem.file).name}"
+                       + (f": {problem.description.strip()}" if problem.description else ""),
+        "patchboard": _rel(problem.patchboard, tape_dir),
+        "time_scale": problem.time_scale,
+        "pots": {s.id: round(s.setting, 10) for s in sc.settings.values() if s.kind == "pot"},
+        "ics": sc.ics,
+        "params": {cid: {"rate": r} for cid, r in sc.rates.items()},
+        "dacs": dacs,
+        "run": run,
+    }
+    if problem.output:
+        tape["output"] = _rel(Path(problem.file).resolve().parent / problem.output, tape_dir)
+    tape["problem"] = _rel(Path(problem.file), tape_dir)
+    tape["scaling"] = {
+        "margin": float(problem.scaling.get("margin", 1.2)),
+        "maxima": {s: {"max": sc.maxima[s], "from": sc.maxima_from[s],
+                       "unit": problem.states[s].unit} for s in problem.states},
+        "signals": {sid: {"represents": sig.expr.text, "scale": sig.scale, "from": sig.scale_from}
+                    for sid, sig in sc.signals.items() if sig.expr is not None},
+        "rates": sc.rates,
+        "equations": scaled_equations(sc),
+        "warnings": sc.warnings,
+    }
+    tape["pot_listing"] = listing
+    tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
+                            "states": states, "dacs": dac0, "expected": expected}
+    tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
+                             "variables": variables, "reference": rfile.name, "coefficients": mode}
+    text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
+            + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
+    write_text(tape_path, text)
+    files.insert(0, tape_path)
+    return BuildResult(problem, sc, tape_path, files, tape)
+
+
+def listing_table(listing: list[dict], title: str = "pot listing"):
+    from rich.table import Table
+    tab = Table(title=title, title_justify="left")
+    for col in ("id", "kind", "feeds", "gain", "expression", "value", "setting", "flag", "advice"):
+        tab.add_column(col, justify="right" if col in ("value", "setting", "gain") else "left")
+    for row in listing:
+        flag = row["flag"]
+        style = "" if flag == "ok" else ("yellow" if flag == "low" else "bold red")
+        tab.add_row(row["id"], row["kind"], row.get("feeds", ""), f"{row['gain']:g}", row["expression"],
+                    f"{row['value']:.6g}", f"{row['setting']:.4f}", f"[{style}]{flag}[/]" if style else flag,
+                    row.get("advice", ""))
+    return tab
+
+
+def listing_of(sc: Scaling) -> list[dict]:
+    return [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
+             "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
+            for s in sc.settings.values()]
+
+
+def print_build(sc: Scaling, con) -> None:
+    from rich.table import Table
+    tab = Table(title="scaling", title_justify="left")
+    for col in ("signal", "represents", "scale", "from"):
+        tab.add_column(col)
+    for s in sc.problem.states:
+        tab.add_row(f"state {s}", s, f"{sc.maxima[s]:.6g} {sc.problem.states[s].unit}", sc.maxima_from[s])
+    for sid, sig in sc.signals.items():
+        if sig.expr is not None:
+            rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
+            tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
+    con.print(tab)
+    con.print("[bold]scaled equations[/] (problem time, β = %g):" % sc.beta)
+    for line in scaled_equations(sc):
+        con.print("  " + line, highlight=False, markup=False)
+    con.print(listing_table(listing_of(sc)))
+    for f in sc.faults:
+        con.print(f"[bold red]fault:[/] {f}", highlight=False)
+    for w in sc.warnings:
+        con.print(f"[yellow]warning:[/] {w}", highlight=False)

@@ -1,0 +1,45 @@
+"""``hybridsim tape build PROBLEM``: scale a problem and write its run tape."""
+from __future__ import annotations
+
+import argparse
+
+from rich.console import Console
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("tape", help="run tapes: build one from a problem file")
+    tsub = p.add_subparsers(dest="tape_command", metavar="SUBCOMMAND")
+    b = tsub.add_parser("build", help="problem → scaling → pot settings → checks → run tape",
+                        description="Scale the problem onto its annotated patch, compute pot settings, "
+                                    "DAC tables, static-check values and the dynamic-check case, and "
+                                    "write the run tape.")
+    b.add_argument("problem", help="problem file (YAML)")
+    b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
+                                       "PROBLEM_tape.yaml next to it)")
+    b.add_argument("--time-scale", type=float, help="override the problem's time scale β")
+    b.add_argument("--quiet", action="store_true", help="no tables")
+    b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
+    b.set_defaults(func=cmd_build)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def cmd_build(args: argparse.Namespace) -> int:
+    import json
+    from ..errors import ScalingError
+    from .build import build_tape, print_build
+    con = Console()
+    try:
+        res = build_tape(args.problem, args.out, time_scale=args.time_scale)
+    except ScalingError as exc:
+        sc = getattr(exc, "scaling", None)
+        if sc is not None and not args.quiet:
+            print_build(sc, con)
+        raise
+    if args.json:
+        print(json.dumps({k: res.tape[k] for k in ("pot_listing", "scaling", "pots", "ics", "params")},
+                         indent=2, default=str))
+    elif not args.quiet:
+        print_build(res.scaling, con)
+    con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
+              highlight=False)
+    return 0
