@@ -10,6 +10,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from ..report.run_report import pot_listing, print_run, write_run_outputs
 from ..tape.runtape import load_tape
 from .console import DigitalConsole
+from .report import print_pace, write_pace_outputs
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -20,7 +21,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
     p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
-    p.set_defaults(func=cmd_run)
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--paced", dest="pace_mode", action="store_const", const="paced",
+                   help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
+    g.add_argument("--unpaced", dest="pace_mode", action="store_const", const="unpaced",
+                   help="fast-time: as fast as the machine allows")
+    p.add_argument("--time-scale", type=float, metavar="X",
+                   help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
+    p.add_argument("--inject-slow", type=float, metavar="MS",
+                   help="add a slow digital task of MS milliseconds (forces overruns when paced)")
+    p.add_argument("--slow-every", type=int, metavar="N", help="run the injected slow task every N-th interrupt")
+    p.set_defaults(func=cmd_run, pace_mode=None)
 
 
 def output_dir(tape, out: str | None) -> Path:
@@ -34,16 +45,39 @@ def output_dir(tape, out: str | None) -> Path:
 def cmd_run(args: argparse.Namespace) -> int:
     con = Console()
     tape = load_tape(args.tape)
-    digital = DigitalConsole(tape, kernel=args.kernel)
+    digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
+                             time_scale=getattr(args, "time_scale", None),
+                             inject_slow_ms=getattr(args, "inject_slow", None),
+                             slow_every=getattr(args, "slow_every", None))
     pots = pot_listing(digital.analog)
     outdir = output_dir(tape, args.out)
+    paced = digital.pace.paced
+    if not args.quiet:
+        run = tape.run
+        interval = run.interrupt or run.length
+        how = (f"paced at {digital.pace.time_scale:,.6g}× real time, wall budget "
+               f"{interval / digital.pace.time_scale * 1e3:.4g} ms per interrupt" if paced else "unpaced (fast-time)")
+        con.print(f"run {tape.name}: {run.n_intervals} interrupts of {interval:g} s, {how}", highlight=False)
+        con.file.flush()
+
+    def notify(ev) -> None:  # the operator is told at once, on the console
+        con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
+                  highlight=False)
+
+    # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
     with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                  TimeElapsedColumn(), console=con, transient=True, disable=args.quiet) as bar:
+                  TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
+                  auto_refresh=not paced) as bar:
         task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
-        result = digital.run(progress=lambda done, total: bar.update(task, completed=done))
+        result = digital.run(progress=lambda done, total: bar.update(task, completed=done, refresh=paced),
+                             notify=notify)
+    pace_files = write_pace_outputs(result, outdir)
+    result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
     files = write_run_outputs(result, outdir)
+    files.update(pace_files)
     if not args.quiet:
         print_run(result, con, pots)
+        print_pace(result, con)
     con.print(f"{result.status}: {result.reason}; files in {outdir}/ "
               f"({', '.join(Path(f).name for f in files.values())})", highlight=False)
     if result.status == "interrupted":

@@ -186,18 +186,21 @@ class DigitalConsole:
 
     # ------------------------------------------------------------------ entry
     def run(self, progress: Callable[[int, int], None] | None = None,
-            chunk_intervals: int | None = None, notify: Notify | None = None) -> RunResult:
+            chunk_intervals: int | None = None, notify: Notify | None = None, *,
+            interrupts: bool = False, stop_after: int | None = None) -> RunResult:
         """A run of the whole tape from mode IC, paced or unpaced as set up.
 
         ``progress(done, total)`` is called now and then (in a paced run only in the
         slack before a deadline); ``notify(event)`` at once on every overrun and
-        time-scale drop.  Ctrl-C ends the run with its trace so far.
+        time-scale drop.  Ctrl-C ends the run with its trace so far.  ``interrupts``
+        runs an unpaced tape interrupt by interrupt even without a digital program
+        (for measuring); ``stop_after`` ends the run after that many interrupts.
         """
         self.analog.p[:] = self._p0
         self.program.reset()
-        if not self.pace.paced and not self.program:
+        if not self.pace.paced and not self.program and not interrupts and stop_after is None:
             return self._run_schedule(progress, chunk_intervals)
-        return self._run_interrupts(progress, notify)
+        return self._run_interrupts(progress, notify, stop_after)
 
     # ------------------------------------------------------------------ fast path
     def _run_schedule(self, progress, chunk_intervals) -> RunResult:
@@ -274,7 +277,7 @@ class DigitalConsole:
         except (ValueError, OSError):
             return None
 
-    def _run_interrupts(self, progress, notify: Notify | None) -> RunResult:
+    def _run_interrupts(self, progress, notify: Notify | None, stop_after: int | None = None) -> RunResult:
         a = self.analog
         tape = self.tape
         run = tape.run
@@ -315,6 +318,9 @@ class DigitalConsole:
             while i < n_int:
                 if self._stop_requested:
                     raise KeyboardInterrupt
+                if stop_after is not None and i >= stop_after:
+                    status, reason = "stopped", f"stopped after {i} interrupts (as asked)"
+                    break
                 wake = sleep_until(deadline, spin) if paced else time.perf_counter()
                 t_irq = wake
                 t = a.k * a.step
@@ -339,7 +345,7 @@ class DigitalConsole:
                     a.p[slots] = np.clip(np.floor(pending * q + 0.5) / q, -1.0, 1.0)
                 t_dig = time.perf_counter()
                 # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
-                final = i == n_int - 1
+                final = i == n_int - 1 or (stop_after is not None and i == stop_after - 1)
                 if pool is not None:
                     fut = pool.submit(analog_interval, spi, final)
                     for task in after:

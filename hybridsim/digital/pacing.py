@@ -8,7 +8,9 @@ The tape's ``pace:`` section (all keys optional)::
       drop_factor: 2         # on an overrun divide β by this (repeatedly, as far as needed) …
       drop_increment: 100    # … or subtract this instead (give one of the two)
       min_time_scale: 1      # β is never dropped below this
-      spin_us: 200           # hybrid sleep: sleep until this long before a deadline, then spin
+      spin_us: 1000          # hybrid sleep: sleep until this long before a deadline, then spin
+                             # (on this VM a sleep can wake milliseconds late; spinning the
+                             # last millisecond keeps 1 ms budgets)
       overlap: false         # run the analog interval in a worker thread while the
                              # bookkeeping tasks (those writing no DAC) run
 
@@ -49,7 +51,7 @@ class PaceSettings:
     drop_factor: float | None = 2.0
     drop_increment: float | None = None
     min_time_scale: float = 1.0
-    spin_us: float = 200.0
+    spin_us: float = 1000.0
     overlap: bool = False
 
     @property
@@ -123,7 +125,7 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
     return s
 
 
-def sleep_until(deadline: float, spin: float = 200e-6) -> float:
+def sleep_until(deadline: float, spin: float = 1e-3) -> float:
     """Hybrid sleep: ``time.sleep`` until ``spin`` s before ``deadline``, then spin.
 
     Returns the wall time on waking (``perf_counter``)."""

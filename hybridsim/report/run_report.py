@@ -119,7 +119,8 @@ def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path
         files["strip_chart"] = strip_chart(
             outdir / f"{stem}_strip.png", tr.t, tr.as_dict(),
             title=f"{result.tape.name} — {result.status}",
-            events=[(o.first_time, o.id) for o in result.overloads])
+            events=[(o.first_time, o.id) for o in result.overloads]
+            + list(getattr(result, "chart_events", [])))  # overruns, time-scale drops
     data = summary(result)
     data["files"] = {k: str(v) for k, v in files.items()}
     files["summary"] = write_json(outdir / f"{stem}_summary.json", data)
