@@ -41,7 +41,11 @@ C_HEADER = r"""
 #include <math.h>
 #include <stdint.h>
 
+#ifdef NORESTRICT
+typedef double * DP;
+#else
 typedef double * __restrict DP;
+#endif
 
 static inline double py_max(double a, double b) { return (b > a) ? b : a; }
 static inline double py_min(double a, double b) { return (b < a) ? b : a; }

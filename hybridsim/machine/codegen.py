@@ -40,7 +40,7 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 # ---------------------------------------------------------------------------
 # The run loop, shared by both kernels.  Status: 0 done, 1 overload (policy
 # hold/stop), 2 non-finite value.  cnt[0] = records written, cnt[1] = steps done.
-LOOP_SOURCE = '''
+CHECK_SOURCE = '''
 @njit(**_JIT)
 def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     new = 0
@@ -60,6 +60,9 @@ def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     return new
 
 
+'''
+
+RUN_STEPS_SOURCE = '''
 @njit(**_JIT)
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
@@ -118,6 +121,9 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     return 0
 
 
+'''
+
+SCHEDULE_SOURCE = '''
 @njit(**_JIT)
 def load_dacs(p, row, dac_slot, dac_scale, dac_q):
     for j in range(dac_slot.shape[0]):
@@ -168,6 +174,9 @@ def run_batch(X, P, M, V, W, prog, n_int, spi, h, method, dac_slot, dac_scale, d
                                  stop_on_overload, done)
 '''
 
+LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE
+
+
 
 def _fmt(value: float) -> str:
     return repr(float(value))
@@ -181,13 +190,14 @@ class _Emitter:
         self.L = layout
         self.local: set[str] = set()  # ids whose output is a local in the current function
         self.array = "v"
+        self.xfmt = "x[{}]"   # how an integrator state is read (array element or scalar local)
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
             return f"s{self.L.signal[cid]}"
         kind = self.patch.components[cid].kind
         if kind == "integrator":
-            return f"x[{self.L.state[cid]}]"
+            return self.xfmt.format(self.L.state[cid])
         return f"{self.array}[{self.L.signal[cid]}]"
 
     def sum_of(self, c: Component) -> str:
@@ -205,7 +215,7 @@ class _Emitter:
         port = {k: self.ref(w.source) for k, w in c.ports.items()}
         kind = c.kind
         if kind == "integrator":
-            lines = [f"{s} = x[{self.L.state[c.id]}]"]
+            lines = [f"{s} = {self.xfmt.format(self.L.state[c.id])}"]
         elif kind in ("summer", "inverter"):
             lines = [f"{s} = -{self.sum_of(c)}"]
         elif kind == "pot":
@@ -267,14 +277,16 @@ class _Emitter:
         return lines
 
     def derivatives(self, out: str) -> list[str]:
+        """Integrator inputs: ``out`` is an array name, or a format like ``"d{}"`` for locals."""
+        fmt = out if "{}" in out else out + "[{}]"
         lines = []
         for c in self.patch.integrators:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
-            lines.append(f"{out}[{j}] = -p[{rf}] * {self.sum_of(c)}")
+            lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}")
             if "hold" in c.ports:
                 lines.append(f"if {self.ref(c.ports['hold'].source)} > 0.5:")
-                lines.append(f"    {out}[{j}] = 0.0")
+                lines.append(f"    {fmt.format(j)} = 0.0")
         return lines
 
     def delay_writes(self) -> list[str]:
@@ -282,8 +294,99 @@ class _Emitter:
                 for c in self.patch.of_kind("delay")]
 
 
-def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None) -> str:
-    """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop."""
+def _fused_run_steps(patch: Patch, layout: Layout) -> str:
+    """``run_steps`` with ``start`` and every stage written out in the loop body over scalar
+    locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``).
+
+    Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`,
+    so the trace is bit-identical; but no calls (numba passes every array as seven
+    arguments) and no stores of the stage states, so LLVM keeps them in registers.
+    """
+    comps = [patch.components[cid] for cid in patch.order]
+    nx = layout.n_states
+    rng = range(nx)
+
+    def body(start: bool, xfmt: str, out: str, indent: str) -> list[str]:
+        e = _Emitter(patch, layout)
+        e.xfmt = xfmt
+        lines = []
+        for c in comps:
+            lines += e.component(c, start)
+            if start:
+                lines.append(f"v[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
+        lines += e.derivatives(out)
+        if start:
+            lines += e.delay_writes()
+        return [indent + ln for ln in lines]
+
+    def store(indent: str) -> list[str]:
+        return [f"{indent}x[{j}] = x{j}" for j in rng]
+
+    I2, I3, I4 = " " * 8, " " * 12, " " * 16
+    src = ["", "@njit(**_JIT)",
+           "def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,",
+           "              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):"]
+    src += [f"    x{j} = x[{j}]" for j in rng]
+    # Overload fast path: while no watched |v| exceeds its latched peak, _check would change
+    # nothing and return 0, so it is called only when one does (or on a NaN).  Valid when
+    # ``watch`` is the layout's list and every peak is finite at entry (a peak becomes
+    # infinite only in a _check that returns 2, which ends the call).
+    watched = [int(i) for i in layout.watched()]
+    quiet = " & ".join(f"(abs(s{i}) <= pk{i})" for i in watched) or "True"
+    reload = [f"pk{i} = ovl_peak[{i}]" for i in watched]  # latched peaks kept in locals
+    src += ["    fast = (watch.shape[0] == " + str(len(watched))
+            + "".join(f" and watch[{q}] == {i}" for q, i in enumerate(watched)) + ")",
+            "    if fast:",
+            "        for j in range(watch.shape[0]):",
+            "            if not (ovl_peak[watch[j]] <= 1e300):",
+            "                fast = False"]
+    src += ["    " + ln for ln in reload]
+    src += ["    nrec = rec_t.shape[0]",
+            "    for n in range(nsteps + 1):",
+            "        k = k0 + n"]
+    src += body(True, "x{}", "d{}", I2)
+    src += [f"{I2}if fast and ({quiet}):",
+            f"{I3}st = 0",
+            f"{I2}else:",
+            f"{I3}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I3 + ln for ln in reload] + [
+            f"{I2}if n == nsteps and not final:"] + store(I3) + [
+            f"{I3}if st == 2 or (st == 1 and stop_on_overload):",
+            f"{I4}return st",
+            f"{I3}return 0",
+            f"{I2}if k % rec_every == 0 and cnt[0] < nrec:",
+            f"{I3}r = cnt[0]",
+            f"{I3}rec_t[r] = k * h",
+            f"{I3}for j in range(rec_idx.shape[0]):",
+            f"{I4}rec_v[r, j] = v[rec_idx[j]]",
+            f"{I3}cnt[0] = r + 1",
+            f"{I2}if st == 2 or (st == 1 and stop_on_overload):"] + store(I3) + [
+            f"{I3}return st",
+            f"{I2}if n == nsteps:"] + store(I3) + [
+            f"{I3}return 0",
+            f"{I2}if method == 0:"]
+    src += [f"{I3}x{j} = x{j} + h * d{j}" for j in rng]
+    src += [f"{I2}elif method == 1:"]
+    src += [f"{I3}a{j} = x{j} + h * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", I3)
+    src += [f"{I3}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
+    src += [f"{I2}else:"]
+    src += [f"{I3}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", I3)
+    src += [f"{I3}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
+    src += body(False, "a{}", "c{}", I3)
+    src += [f"{I3}a{j} = x{j} + h * c{j}" for j in rng]
+    src += body(False, "a{}", "e{}", I3)
+    src += [f"{I3}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    src += [f"{I2}cnt[1] += 1"] + store("    ") + ["    return 0", ""]
+    return "\n".join(src)
+
+
+def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
+                         fused: bool = True) -> str:
+    """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
+
+    Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
+    loop calling ``start``/``stage``; both give the same trace)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
     if chunk is None or len(comps) <= chunk:
@@ -305,6 +408,9 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None)
                 for line in e.delay_writes():
                     out.append("    " + line)
             out.append("    return 0")
+        if fused and layout.n_states > 0:
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
+                    + SCHEDULE_SOURCE)
         return "\n".join(out) + "\n" + LOOP_SOURCE
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]

@@ -30,7 +30,7 @@ from .patchboard import Patch
 #: Above this many components ``auto`` picks the table-driven kernel.
 TABLE_THRESHOLD = 400
 #: Straight-line code is emitted in functions of this many components.
-CHUNK = 60
+CHUNK = 100
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table")
 
