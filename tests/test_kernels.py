@@ -189,3 +189,27 @@ def test_compiled_kernels_are_cached_across_processes(tmp_path):
     assert first["misses"] >= 1 and first["hits"] == 0
     assert second["hits"] >= 1 and second["misses"] == 0
     assert list((tmp_path / "kernels").glob("*.py"))
+
+
+def test_batch_from_a_snapshot_continues_the_run():
+    """Rows started from a mid-run state at an interrupt continue exactly like the run itself."""
+    tape = load_tape(RUNTAPES / "mathieu.yaml")
+    d = DigitalConsole(tape)
+    a = d.analog
+    ids, table, scale = tape.dac_arrays()
+    a.reset()
+    a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale,
+                   first_interval=0, end_interval=100)
+    snap = a.snapshot()
+    n_rest = tape.run.n_intervals - 100
+    batch = a.run_batch(np.array([snap.p, snap.p]), n_rest, tape.run.steps_per_interval,
+                        x_rows=np.array([snap.x, snap.x]), m_rows=np.array([snap.m, snap.m]),
+                        k0=snap.k, dac_ids=ids, dac_tables=table[100:], dac_scale=scale)
+    n_before = snap.n_records
+    a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale,
+                   first_interval=100, end_interval=tape.run.n_intervals)
+    whole = a.trace()
+    for r in range(2):
+        tr = batch.trace(r)
+        np.testing.assert_array_equal(tr.t, whole.t[n_before:])
+        np.testing.assert_array_equal(tr.values, whole.values[n_before:])

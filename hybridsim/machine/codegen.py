@@ -159,19 +159,19 @@ def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_sl
 
 
 @njit(cache=True, nogil=True, error_model="numpy", parallel=True)
-def run_batch(X, P, M, V, W, prog, n_int, spi, h, method, dac_slot, dac_scale, dac_q, dac_tables,
+def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scale, dac_q, dac_tables,
               rec_idx, rec_every, REC_T, REC_V, CNT, watch, thr, OVL_T, OVL_PEAK, stop_on_overload,
               STATUS):
-    """Run N copies from their own x/p/m (rows); dac_tables has one table per run or one for all."""
+    """Run N copies from their own x/p/m (rows) for n_int intervals from step k0 (an interrupt);
+    dac_tables holds one table per run, or one for all, with row 0 for the first interval."""
     n = X.shape[0]
     nt = dac_tables.shape[0]
     for r in prange(n):
         done = np.zeros(1, dtype=np.int64)
-        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, 0, 0, n_int, n_int - 1, spi, h,
-                                 method,
-                                 dac_slot, dac_scale, dac_q, dac_tables[r % nt], rec_idx, rec_every,
-                                 REC_T[r], REC_V[r], CNT[r], watch, thr, OVL_T[r], OVL_PEAK[r],
-                                 stop_on_overload, done)
+        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, k0, 0, n_int, n_int - 1, spi, h,
+                                 method, dac_slot, dac_scale, dac_q, dac_tables[r % nt], rec_idx,
+                                 rec_every, REC_T[r], REC_V[r], CNT[r], watch, thr, OVL_T[r],
+                                 OVL_PEAK[r], stop_on_overload, done)
 '''
 
 LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE

@@ -349,19 +349,24 @@ class AnalogConsole:
     # ------------------------------------------------------------------ batch
     def run_batch(self, p_rows: np.ndarray, n_intervals: int, steps_per_interval: int, *,
                   from_state: MachineState | None = None, x_rows: np.ndarray | None = None,
+                  m_rows: np.ndarray | None = None, k0: int | None = None,
                   dac_ids: list[str] | None = None, dac_tables: np.ndarray | None = None,
                   dac_scale: np.ndarray | None = None) -> "BatchResult":
         """N fast-time runs in one compiled call, in parallel over the cores.
 
-        Every run starts from ``from_state`` (default: mode IC of this console) with its
-        own parameter row ``p_rows[r]`` (and state row ``x_rows[r]`` if given).  The
-        console itself is not changed.
+        Every run starts from ``from_state`` (default: mode IC of this console) — or
+        from its own state rows ``x_rows``/``m_rows`` at step ``k0`` (an interrupt
+        point) — with its own parameter row ``p_rows[r]``, for ``n_intervals``
+        update intervals.  ``dac_tables`` (runs × intervals × DACs, or one table for
+        all) gives the DAC rows from that interrupt on.  The console itself is not
+        changed.
         """
         base = from_state or self._ic_state()
         p_rows = np.ascontiguousarray(p_rows, dtype=float)
         n = p_rows.shape[0]
         X = np.tile(base.x, (n, 1)) if x_rows is None else np.ascontiguousarray(x_rows, dtype=float)
-        M = np.tile(base.m, (n, 1))
+        M = np.tile(base.m, (n, 1)) if m_rows is None else np.ascontiguousarray(m_rows, dtype=float)
+        k_start = base.k if k0 is None else int(k0)
         V = np.tile(base.v, (n, 1))
         W = np.zeros((n, self._w.shape[0]))
         dac_ids = dac_ids or []
@@ -382,13 +387,13 @@ class AnalogConsole:
         OVL_T = np.tile(base.ovl_t, (n, 1))
         OVL_P = np.tile(base.ovl_peak, (n, 1))
         STATUS = np.zeros(n, dtype=np.int64)
-        if base.k != 0:
-            raise InputError("batch runs start at an interrupt from t = 0 in this version",
-                             expected="a snapshot taken in mode IC")
-        self.kernel.run_batch(X, p_rows, M, V, W, self.kernel.prog, n_intervals, steps_per_interval,
-                              self.step, METHODS[self.method], slots, scale, q, tables, self._rec_idx,
-                              self.record_every, REC_T, REC_V, CNT, self._watch, self.threshold,
-                              OVL_T, OVL_P, self.policy != "flag", STATUS)
+        if steps_per_interval and k_start % steps_per_interval:
+            raise InputError(f"a batch starts at an interrupt point; step {k_start} is not a multiple "
+                             f"of {steps_per_interval} steps", expected="a snapshot taken at an interrupt")
+        self.kernel.run_batch(X, p_rows, M, V, W, self.kernel.prog, k_start, n_intervals,
+                              steps_per_interval, self.step, METHODS[self.method], slots, scale, q,
+                              tables, self._rec_idx, self.record_every, REC_T, REC_V, CNT, self._watch,
+                              self.threshold, OVL_T, OVL_P, self.policy != "flag", STATUS)
         return BatchResult(self, X, M, REC_T, REC_V, CNT, OVL_T, OVL_P, STATUS)
 
     def _ic_state(self) -> MachineState:
