@@ -150,7 +150,27 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                     raise ScalingError(f"the digital simulation switched {n_events} times by "
                                        f"t = {te:g} s (a relay or switch chattering without hysteresis)",
                                        file=problem.file, expected="hysteresis on relays in sliding motion")
-                evaluate(te, y)   # refresh the arguments of every site at the new point
+                # step a hair (δ = 1e-10·max(1, t)) past the root along the flow, so every
+                # switching function is clearly on its new side, then let every site that
+                # crossed at the same instant follow (error O(δ²), far below the tolerance)
+                delta = 1e-10 * max(1.0, abs(te))
+                y = y + delta * evaluate(te, y)
+                te = te + delta
+                evaluate(te, y)
+                for _ in range(4):
+                    changed = False
+                    for other, mode in list(ctx.modes.items()):
+                        kind_o = ctx.kinds[other]
+                        b = breaks(kind_o, ctx.args[other])
+                        for bi, direction, new_o in exits(kind_o, mode, ctx.args[other]):
+                            if direction * b[bi] > 0:
+                                ctx.modes[other] = new_o
+                                ref.events.append((float(te), other, kind_o, new_o))
+                                changed = True
+                                break
+                    if not changed:
+                        break
+                    evaluate(te, y)
                 t0 = float(te)
             else:
                 t0 = tend

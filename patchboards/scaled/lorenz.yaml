@@ -2,7 +2,7 @@ patchboard: Lorenz attractor (annotated for the scaling program)
 description: |
   x' = sigma(y - x), y' = x(rho - z) - y, z' = xy - beta·z.
 components:
-  - {id: x, type: integrator, inputs: [kxy, kxx], represents: "x"}
+  - {id: x, type: integrator, inputs: [{from: kxy, gain: 10}, {from: kxx, gain: 10}], represents: "x"}
   - {id: y, type: integrator, inputs: [{from: kyx, gain: 10}, {from: kyxz, gain: 10}, kyy], represents: "y"}
   - {id: z, type: integrator, inputs: [{from: kzxy, gain: 10}, kzz], represents: "z"}
   - {id: negx, type: inverter, inputs: [x]}

@@ -11,7 +11,7 @@ equations:
   x: "v"
   v: "-c*x"
 time_scale: 100
-run: {length: 10.0, step: 0.001, interrupt: 0.01, method: rk4, record_every: 10}
+run: {length: 10.0, step: 0.001, interrupt: 0.001, method: rk4, record_every: 10}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.1}
 output: ../../out/mathieu_problem
