@@ -52,6 +52,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     pots = pot_listing(digital.analog)
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
+    digital.prepare()   # compile/load the kernel before the clock starts
     if not args.quiet:
         run = tape.run
         interval = run.interrupt or run.length

@@ -253,6 +253,12 @@ class DigitalConsole:
         raw = v[self._adc_idx]
         return np.clip(np.floor(raw * self._adc_q + 0.5) / self._adc_q, -1.0, 1.0)
 
+    def prepare(self) -> None:
+        """Compile (or load from the cache) everything a run calls, so that a run that
+        follows starts at once (nothing compiles inside a paced loop)."""
+        self._warm()
+        self.analog.reset()
+
     def _warm(self) -> None:
         a = self.analog
         a.warm_up()
@@ -286,7 +292,11 @@ class DigitalConsole:
         interval = run.interrupt or run.length
         paced = pace.paced
         spin = pace.spin_us * 1e-6
-        self._warm()
+        old_handler = self._install_sigint()   # Ctrl-C from here on ends the run at an interrupt
+        try:
+            self._warm()
+        except KeyboardInterrupt:
+            self._stop_requested = True
         log = InterruptLog(n_int)
         events: list[PaceEvent] = []
         beta = pace.time_scale
@@ -304,7 +314,6 @@ class DigitalConsole:
         status, reason = "completed", "ran to the end"
         hold_total = 0.0
         last_progress = 0.0
-        old_handler = self._install_sigint()
         start = time.perf_counter()
         deadline = start
         i = 0
