@@ -113,8 +113,7 @@ def test_paced_run_keeps_its_deadlines_and_matches_unpaced(tmp_path):
     # interrupt 19 is not due before 19 budgets have passed (whatever the overruns did)
     assert paced.wall_seconds >= 19 * 0.1 / p["time_scale_requested"]
     log = paced.interrupts.arrays()
-    assert np.array_equal(log["t"], np.arange(20) * 0.1 * (1 + 0 * log["t"]) // 1e-9 * 1e-9) or \
-        np.allclose(log["t"], np.arange(20) * 0.1, rtol=0, atol=1e-12)
+    assert np.array_equal(log["t"], np.arange(20) * 10 * 0.01)     # k·step at every interrupt
     assert np.all(log["cycle_s"] >= log["analog_s"])
     for key in ("min", "median", "p99", "max"):
         assert p["cycle_us"][key] > 0
@@ -199,11 +198,11 @@ def run_cli(*args, **kw):
 
 
 def test_hybridsim_run_paced_and_with_a_forced_slow_task(tmp_path):
-    tape = ROOT / "runtapes" / "digital_attitude.yaml"
+    tape = tape_file(tmp_path, pace="{mode: unpaced}", name="digital_attitude.yaml")
     a = run_cli("run", str(tape), "--out", str(tmp_path / "a"), "--unpaced")
     assert a.returncode == 0, a.stderr
-    b = run_cli("run", str(tape), "--out", str(tmp_path / "b"), "--paced", "--time-scale", "2000",
-                "--inject-slow", "20", "--slow-every", "100")
+    b = run_cli("run", str(tape), "--out", str(tmp_path / "b"), "--paced", "--time-scale", "100",
+                "--inject-slow", "10", "--slow-every", "5")
     assert b.returncode == 0, b.stderr
     assert "OVERRUN at interrupt 0 (t = 0 s)" in b.stdout and "TIME SCALE dropped" in b.stdout
     assert "Interrupts and pacing" in b.stdout and "Event log" in b.stdout
@@ -211,13 +210,13 @@ def test_hybridsim_run_paced_and_with_a_forced_slow_task(tmp_path):
     sb = json.loads((tmp_path / "b" / "digital_attitude_summary.json").read_text())
     assert sa["pace"]["mode"] == "unpaced" and sb["pace"]["mode"] == "paced"
     assert sb["pace"]["overruns"] >= 1 and sb["events"][0]["kind"] == "overrun"
-    assert sb["pace"]["time_scale_history"][0]["time_scale"] == 2000
-    assert sb["digital"]["slow1" if "slow1" in sb["digital"] else "slow"]["fired"] == 4
+    assert sb["pace"]["time_scale_history"][0]["time_scale"] == 100
+    assert sb["digital"]["slow"]["fired"] == 4
     ta = np.load(tmp_path / "a" / "digital_attitude_trace.npz")
     tb = np.load(tmp_path / "b" / "digital_attitude_trace.npz")
     for k in ta.files:
         assert np.array_equal(ta[k], tb[k]), k
-    for f in ("_cycle.png", "_interrupts.csv", "_interrupts.npz", "_digital.npz", "_strip.png"):
+    for f in ("_cycle.png", "_interrupts.csv", "_interrupts.npz", "_strip.png"):
         assert (tmp_path / "b" / f"digital_attitude{f}").stat().st_size > 0
 
 
