@@ -1,0 +1,55 @@
+import pytest
+
+from hybridsim.checks.setup import setup_machine
+from hybridsim.cli import main
+from hybridsim.digital.console import analog_from_tape
+from hybridsim.tape.build import build_tape
+from hybridsim.tape.runtape import load_tape
+
+from conftest_problems import PROBLEMS, write_osc
+
+
+@pytest.mark.parametrize("name", ["harmonic", "damped", "vanderpol", "lorenz", "bouncing_ball", "mathieu"])
+def test_classics_build_and_pass_static_and_dynamic_checks(name, tmp_path):
+    res = build_tape(PROBLEMS / f"{name}.yaml", tmp_path / f"{name}.yaml")
+    tape = load_tape(res.tape_path)
+    rep = setup_machine(tape, analog_from_tape(tape), None, out_dir=tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed, rep.dynamic.errors
+    assert max(rep.dynamic.errors.values()) <= 0.1
+    assert all(p["setting"] <= 1.0 for p in rep.pots if p["kind"] == "pot")
+
+
+def test_cli_build_then_check(tmp_path):
+    out = tmp_path / "h.yaml"
+    assert main(["tape", "build", str(PROBLEMS / "harmonic.yaml"), "-o", str(out), "--quiet"]) == 0
+    assert main(["check", str(out), "--out", str(tmp_path / "o")]) == 0
+
+
+def _bad(tmp_path, old, new, extra_files=None):
+    p = write_osc(tmp_path)
+    text = p.read_text()
+    assert old in text
+    p.write_text(text.replace(old, new))
+    for name, content in (extra_files or {}).items():
+        (tmp_path / name).write_text(content)
+    return p
+
+
+@pytest.mark.parametrize("old, new, files, words", [
+    ('v: "-w2*x - c*v"', 'v: "-w2*x - cc*v"', None, ["line 10", "unknown name 'cc'", "did you mean 'c'"]),
+    ('v: "-w2*x - c*v"', 'v: "-w2*x - c*v +"', None, ["line 10", "does not parse"]),
+    ("constants: {w2: 1.0, c: 0.2}", "constants: {w2: 1.0, c: 0.2}\ncoefficients: {q: {csv: q.csv, column: qq}}",
+     {"q.csv": "t,q\n0,1\n10,1\n"}, ["q.csv", "column 'qq'", "missing"]),
+    ("constants: {w2: 1.0, c: 0.2}", "constants: {w2: 1.0, c: 0.2}\ncoefficients: {q: {time: [0, 2], values: [1, 2]}}",
+     None, ["covers t = 0…2 s", "0…6 s"]),
+    ("states:", "states: [", None, ["not valid YAML"]),
+    ("equations:", "equatons:", None, ["unknown key 'equatons'"]),
+])
+def test_malformed_problems_give_one_clear_error_exit_2(tmp_path, capsys, old, new, files, words):
+    p = _bad(tmp_path, old, new, files)
+    assert main(["tape", "build", str(p), "-o", str(tmp_path / "t.yaml"), "--quiet"]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, err
