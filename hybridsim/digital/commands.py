@@ -52,6 +52,16 @@ def cmd_run(args: argparse.Namespace) -> int:
     pots = pot_listing(digital.analog)
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
+    # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
+    # ICs, dynamic check — only for tapes built by 'hybridsim tape build' (issue 3)
+    if tape.sections.get("static_check") or tape.sections.get("dynamic_check"):
+        from ..checks.setup import setup_machine
+        setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
+        if not setup.passed:
+            con.print("[bold red]setup checks failed: the run is not started[/] "
+                      f"(report in {outdir}/setup.json)", highlight=False)
+            return 1
+    # --- end of setup
     digital.prepare()   # compile/load the kernel before the clock starts
     if not args.quiet:
         run = tape.run
