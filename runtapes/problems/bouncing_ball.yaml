@@ -14,4 +14,4 @@ run: {length: 4.0, step: 0.0002, interrupt: 0.1, method: rk4, record_every: 10}
 static_check: {ics: {y: -0.02, v: -3.0}, tolerance: 0.001}
 dynamic_check: {length: 1.0, tolerance: 0.1}   # the first bounce
 output: ../../out/bouncing_ball_problem
-tape: ../bouncing_ball_built.yaml
+tape: built/bouncing_ball.yaml

@@ -14,4 +14,4 @@ run: {length: 10.0, step: 0.005, interrupt: 0.5, method: rk4, record_every: 4}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.1}
 output: ../../out/harmonic_problem
-tape: ../harmonic_built.yaml
+tape: built/harmonic.yaml

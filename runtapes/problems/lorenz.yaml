@@ -16,4 +16,4 @@ run: {length: 20.0, step: 0.0005, interrupt: 0.1, method: rk4, record_every: 10}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {length: 3.0, tolerance: 0.1}   # chaos: a short check case
 output: ../../out/lorenz_problem
-tape: ../lorenz_built.yaml
+tape: built/lorenz.yaml

@@ -15,4 +15,4 @@ run: {length: 10.0, step: 0.001, interrupt: 0.001, method: rk4, record_every: 10
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.1}
 output: ../../out/mathieu_problem
-tape: ../mathieu_built.yaml
+tape: built/mathieu.yaml

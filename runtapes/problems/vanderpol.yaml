@@ -14,4 +14,4 @@ run: {length: 10.0, step: 0.002, interrupt: 0.1, method: rk4, record_every: 5}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.1}
 output: ../../out/vanderpol_problem
-tape: ../vanderpol_built.yaml
+tape: built/vanderpol.yaml
