@@ -61,13 +61,16 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
 
 def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]], *,
             title: str = "", xlabel: str = "", ylabel: str = "", styles: Mapping[str, str] | None = None,
-            step: bool = False) -> Path:
-    """Several y(x) curves on one axes (cycle time vs budget, phase planes, J histories)."""
+            step: bool = False, stairs: Sequence[str] = ()) -> Path:
+    """Several y(x) curves on one axes (cycle time vs budget, phase planes, J histories).
+
+    ``step`` draws every curve as a stairstep (value held from each x); ``stairs`` names
+    only some (DAC outputs beside the polygon they approximate)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, (x, y) in series.items():
         style = (styles or {}).get(name, "-")
-        if step:
+        if step or name in stairs:
             ax.step(x, y, style, where="post", lw=1.0, label=name)
         else:
             ax.plot(x, y, style, lw=1.0, label=name)
@@ -78,6 +81,38 @@ def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]
         ax.set_title(title, fontsize=10)
     if len(series) > 1:
         ax.legend(fontsize=8)
+    fig.tight_layout()
+
+    def _w(p: Path) -> None:
+        fig.savefig(p, format="png", dpi=100)
+    try:
+        return write_atomic(path, _w)
+    finally:
+        plt.close(fig)
+
+
+def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, *, title: str = "",
+                 xlabel: str = "", ylabel: str = "", marks: Mapping[str, tuple[float, float]] | None = None,
+                 path_xy: np.ndarray | None = None) -> Path:
+    """Lines of constant J over a grid (``Z[i, j]`` at ``x[i]``, ``y[j]``), with marked points
+    (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    Zf = np.where(np.isfinite(Z), Z, np.nan)
+    cs = ax.contour(x, y, Zf.T, levels=14, linewidths=0.8, cmap="viridis")
+    ax.clabel(cs, fontsize=7, fmt="%.3g")
+    gx, gy = np.meshgrid(x, y, indexing="ij")
+    ax.plot(gx.ravel(), gy.ravel(), ".", color="0.6", ms=3, label="grid points")
+    if path_xy is not None and len(path_xy) > 1:
+        ax.plot(path_xy[:, 0], path_xy[:, 1], "-", color="tab:red", lw=1.0, label="gradient search")
+    for name, (mx, my) in (marks or {}).items():
+        ax.plot([mx], [my], "o" if "grid" in name else "*", ms=9, label=name)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(True, lw=0.3)
     fig.tight_layout()
 
     def _w(p: Path) -> None:

@@ -1,0 +1,265 @@
+"""``hybridsim optimize TAPE``: the hybrid optimiser between fast-time runs.
+
+Constant parameters: grid search over the whole box, then conjugate-gradient
+search from the grid minimum; every candidate is scored by whole fast-time runs
+under every adverse condition (minimax).  Gain schedules: the look-ahead
+piecewise-linear optimisation of :mod:`hybridsim.optimize.schedule`.
+
+Writes a JSON report, a contour plot of J over the grid (or J against the
+parameter), the optimised run's strip chart, and an optimised run tape that
+``hybridsim run`` takes as it is.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+from rich.console import Console
+from rich.markup import escape
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("optimize", help="optimise pots, parameters or gain schedules by fast-time runs",
+                       description="Grid search then gradient search over the tape's 'optimize:' "
+                                   "parameters (minimax over its adverse conditions), or look-ahead "
+                                   "optimisation of piecewise-linear gain schedules.")
+    p.add_argument("tape", help="run tape with an 'optimize:' section")
+    p.add_argument("--out", help="output directory (default: the tape's output, else ./out/NAME)")
+    p.add_argument("--no-grid", action="store_true", help="skip the grid search")
+    p.add_argument("--no-gradient", action="store_true", help="skip the gradient search")
+    p.add_argument("--quiet", action="store_true", help="only the one-line result")
+    p.set_defaults(func=cmd_optimize)
+
+
+def _bar(con: Console, quiet: bool) -> Progress:
+    return Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                    TextColumn("{task.completed}/{task.total}"), TextColumn("{task.fields[info]}"),
+                    TimeElapsedColumn(), console=con, transient=True, disable=quiet)
+
+
+def cmd_optimize(args: argparse.Namespace) -> int:
+    from ..digital.commands import output_dir
+    from ..tape.runtape import load_tape
+    from .spec import load_spec
+    con = Console()
+    tape = load_tape(args.tape)
+    spec = load_spec(tape)
+    if args.no_grid:
+        spec.grid = False
+    if args.no_gradient:
+        spec.gradient = None
+    outdir = output_dir(tape, args.out)
+    if spec.schedules:
+        return _schedules(tape, spec, outdir, con, args.quiet)
+    return _constants(tape, spec, outdir, con, args.quiet)
+
+
+# ---------------------------------------------------------------------- constants
+def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+    from ..report.files import write_json
+    from ..report.plots import contour_plot, strip_chart, xy_plot
+    from .evaluate import CandidateEvaluator
+    from .search import grid_search, gradient_search
+    ev = CandidateEvaluator(tape, spec)
+    params = spec.parameters
+    t0 = time.perf_counter()
+    grid = None
+    with _bar(con, quiet) as bar:
+        if spec.grid:
+            n = int(np.prod([p.grid for p in params]))
+            task = bar.add_task("grid search", total=n, info="")
+            grid = grid_search(ev, [p.grid for p in params])
+            bar.update(task, completed=n, info=f"J = {grid.J[grid.best]:.6g}")
+            u, J = grid.points[grid.best], float(grid.J[grid.best])
+        else:
+            u = np.full(len(params), 0.5)
+            J = float(ev(u[None])[0])
+        grid_u, grid_J = u.copy(), J
+        gres = None
+        if spec.gradient is not None and spec.gradient.max_iter > 0:
+            g = spec.gradient
+            task = bar.add_task("gradient search", total=g.max_iter, info="")
+            gres = gradient_search(ev, u, J, max_iter=g.max_iter, tol=g.tol, fd_step=g.step,
+                                   progress=lambda it, j: bar.update(task, completed=it, info=f"J = {j:.6g}"))
+            u, J = gres.u, gres.J
+    wall = time.perf_counter() - t0
+    values = ev.values(params, u[None])[0]
+    final = ev.evaluate(u[None])
+    names = [p.label for p in params]
+    # ---- report
+    t = Table(title=f"Optimum of {tape.name}", title_justify="left")
+    for col in ("parameter", "low", "high", "grid best", "optimum"):
+        t.add_column(col, justify="left" if col == "parameter" else "right")
+    gvals = ev.values(params, grid_u[None])[0]
+    for p, gv, v in zip(params, gvals, values):
+        t.add_row(escape(p.label), f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.5g}")
+    c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
+    c.add_column("condition")
+    c.add_column("J", justify="right")
+    for cond, j in zip(spec.conditions, final.per_condition[0]):
+        c.add_row(escape(cond.name) + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
+                  f"{j:.6g}")
+    report = {
+        "tape": tape.file, "mode": "constants", "parameters": names,
+        "low": [p.low for p in params], "high": [p.high for p in params],
+        "grid": None if grid is None else {
+            "values": [ev.values(params, grid.points)[:, i].tolist() for i in range(len(params))],
+            "J": grid.J.tolist(), "best": ev.values(params, grid.points[grid.best][None])[0].tolist(),
+            "best_J": float(grid.J[grid.best])},
+        "gradient": None if gres is None else {
+            "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
+            "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
+        "optimum": dict(zip(names, values.tolist())), "J": float(final.J[0]),
+        "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
+        "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
+    }
+    files = {}
+    stem = Path(tape.file).stem
+    if grid is not None and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
+        vals = ev.values(params, grid.points)
+        best = grid.points[grid.best]
+        mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
+        xs = ev.values(params, np.array([[a, 0.5] + [0.5] * (len(params) - 2) for a in grid.axes[0]]))[:, 0]
+        ys = ev.values(params, np.array([[0.5, b] + [0.5] * (len(params) - 2) for b in grid.axes[1]]))[:, 1]
+        Z = grid.J[mask].reshape(len(xs), len(ys))
+        path = None if gres is None else ev.values(params, np.array([h[1] for h in gres.history]))[:, :2]
+        files["contour"] = contour_plot(outdir / f"{stem}_contour.png", xs, ys, Z,
+                                        title=f"J over the grid — {tape.name}", xlabel=names[0],
+                                        ylabel=names[1], path_xy=path,
+                                        marks={"grid minimum": tuple(vals[grid.best, :2]),
+                                               "optimum": tuple(values[:2])})
+    elif grid is not None and len(params) == 1:
+        xs = ev.values(params, grid.points)[:, 0]
+        files["index_plot"] = xy_plot(outdir / f"{stem}_index.png", {"J": (xs, grid.J)},
+                                      title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
+                                      ylabel="J", styles={"J": "o-"})
+    trace = ev.run_single(spec.conditions[0], values)
+    if trace.t.shape[0] > 1:
+        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
+                                           title=f"{tape.name} — optimum ({spec.conditions[0].name})")
+    overrides: dict[str, dict[str, float]] = {}
+    for p, v in zip(params, values):
+        overrides.setdefault(p.id, {})[p.name] = float(v)
+    files["tape"] = write_optimised_tape(tape, outdir, overrides, {})
+    report["files"] = {k: str(v) for k, v in files.items()}
+    files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+    if not quiet:
+        con.print(t)
+        con.print(c)
+    con.print(f"optimum J = {final.J[0]:.6g} after {ev.evaluations} fast-time runs in {wall:.2f} s; "
+              f"optimised tape {files['tape']}", highlight=False)
+    return 0
+
+
+# ---------------------------------------------------------------------- schedules
+def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+    from ..report.files import write_csv, write_json
+    from ..report.plots import strip_chart, xy_plot
+    from .schedule import ScheduleOptimizer
+    opt = ScheduleOptimizer(tape, spec)
+    t0 = time.perf_counter()
+    with _bar(con, quiet) as bar:
+        task = bar.add_task("look-ahead optimisation", total=tape.run.n_intervals, info="")
+        res = opt.run(progress=lambda done, total, j: bar.update(task, completed=done, info=f"J(T) = {j:.5g}"))
+    wall = time.perf_counter() - t0
+    stem = Path(tape.file).stem
+    t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
+    t.add_column("t [s]", justify="right")
+    for n in res.names:
+        t.add_column(n, justify="right")
+    t.add_column("slopes", justify="right")
+    t.add_column("J over look-ahead", justify="right")
+    for i, tb in enumerate(res.times):
+        slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
+        jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
+        t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i]], slopes, jv)
+    interrupt = tape.run.interrupt or tape.run.length
+    t_int = np.arange(tape.run.n_intervals + 1) * interrupt
+    files = {}
+    series = {}
+    for j, n in enumerate(res.names):
+        series[f"{n} polygon"] = (res.times, res.values[:, j])
+        series[f"{n} DAC"] = (t_int, np.append(res.dac_values[:, j], res.dac_values[-1, j]))
+    files["schedule_plot"] = xy_plot(outdir / f"{stem}_schedule.png", series,
+                                     title=f"Optimised gain schedules — {tape.name}",
+                                     xlabel="problem time [s]", ylabel="MU",
+                                     styles={k: ("o-" if "polygon" in k else "-") for k in series},
+                                     stairs=[k for k in series if k.endswith(" DAC")])
+    csv_path = outdir / f"{stem}_schedule.csv"
+    files["schedule_csv"] = write_csv(csv_path, ["t"] + res.names,
+                                      [t_int[:-1]] + [res.dac_values[:, j] for j in range(len(res.names))])
+    tr = res.traces[0]
+    if tr.t.shape[0] > 1:
+        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
+                                           title=f"{tape.name} — optimised schedule")
+    dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
+    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs)
+    report = {
+        "tape": tape.file, "mode": "schedules", "gains": res.names,
+        "update_s": spec.update, "lookahead_s": spec.lookahead,
+        "break_points": {"t": res.times.tolist(),
+                         **{n: res.values[:, j].tolist() for j, n in enumerate(res.names)}},
+        "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
+                     "runs": u.evaluations} for u in res.updates],
+        "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
+        "runs": opt.ev.evaluations, "wall_s": wall,
+        "files": {k: str(v) for k, v in files.items()},
+    }
+    files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+    if not quiet:
+        con.print(t)
+    con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
+              f"runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
+    return 0
+
+
+# ---------------------------------------------------------------------- output tape
+def _plain(node):
+    if isinstance(node, dict):
+        return {k: _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, float]],
+                         dacs: dict[str, dict]) -> Path:
+    """The tape with the optimum set: pots/ICs/parameters, constant or scheduled DACs.
+
+    Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
+    (the result is a tape to run and check, not to optimise again)."""
+    from ..report.files import write_text
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    data = _plain(tape.raw)
+    data.pop("optimize", None)
+    data.pop("output", None)
+    rel = lambda p: os.path.relpath(Path(p).resolve(), outdir.resolve())  # noqa: E731
+    data["patchboard"] = rel(tape.patch.file)
+    for did, spec in list((data.get("dacs") or {}).items()):
+        if isinstance(spec, dict) and "csv" in spec:
+            spec["csv"] = rel(tape.directory / spec["csv"])
+    patch = tape.patch
+    for cid, vals in overrides.items():
+        kind = patch[cid].kind
+        for name, v in vals.items():
+            if kind == "pot" and name == "setting":
+                data.setdefault("pots", {})[cid] = round(float(v), 4)
+            elif kind == "integrator" and name == "ic":
+                data.setdefault("ics", {})[cid] = float(v)
+            elif kind == "dac" and name == "value":
+                dacs[cid] = {"time": [0.0, float(tape.run.length)], "values": [float(v), float(v)]}
+            else:
+                data.setdefault("params", {}).setdefault(cid, {})[name] = float(v)
+    if dacs:
+        data.setdefault("dacs", {}).update(dacs)
+    data["name"] = f"{tape.name} (optimised)"
+    text = "# Written by hybridsim optimize from " + str(tape.file) + "\n" + yaml.safe_dump(
+        data, sort_keys=False, allow_unicode=True)
+    return write_text(outdir / f"{Path(tape.file).stem}_optimised.yaml", text)

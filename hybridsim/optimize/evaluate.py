@@ -1,0 +1,123 @@
+"""Fast-time evaluation of candidates: each candidate under each adverse condition
+is one run of a batch (one compiled call, parallel over the cores), and its
+score is the worst over the conditions (minimax, seed 000 §2.5).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..digital.console import analog_from_tape
+from ..machine.console import AnalogConsole, MachineState
+from ..tape.runtape import RunTape
+from .index import PerformanceIndex
+from .spec import Condition, OptimizeSpec, Parameter
+
+
+def condition_overrides(base: dict[str, dict[str, float]], cond: Condition) -> dict[str, dict[str, float]]:
+    """The console's parameter overrides with a condition's pots, ICs and parameters on top."""
+    out = {cid: dict(v) for cid, v in base.items()}
+    for pid, k in cond.pots.items():
+        out.setdefault(pid, {})["setting"] = k
+    for iid, ic in cond.ics.items():
+        out.setdefault(iid, {})["ic"] = ic
+    for cid, vals in cond.params.items():
+        out.setdefault(cid, {}).update(vals)
+    return out
+
+
+@dataclass
+class Evaluation:
+    J: np.ndarray              # (candidates,) worst over conditions
+    per_condition: np.ndarray  # (candidates, conditions)
+    worst: np.ndarray          # (candidates,) index of the worst condition
+
+
+class CandidateEvaluator:
+    """Scores constant-parameter candidates by whole fast-time runs of the tape."""
+
+    def __init__(self, tape: RunTape, spec: OptimizeSpec, index_builder=PerformanceIndex.build) -> None:
+        self.tape = tape
+        self.spec = spec
+        probe = analog_from_tape(tape)
+        known = list(tape.patch.components)
+        self.index = index_builder(spec.index, known, tape.file)
+        record = list(dict.fromkeys((tape.run.record or []) + self.index.names)) or None
+        self.console: AnalogConsole = AnalogConsole(
+            tape.patch, step=tape.run.step, method=tape.run.method, time_scale=tape.time_scale,
+            record=record, record_every=tape.run.record_every,
+            overload_threshold=tape.run.overload_threshold, overload_policy=tape.run.overload_policy,
+            kernel=probe.kernel)
+        self.base_overrides = probe._overrides
+        self.dac_ids, self.dac_table, self.dac_scale = tape.dac_arrays()
+        self.evaluations = 0
+
+    # ------------------------------------------------------------------ mapping
+    def values(self, params: list[Parameter], U: np.ndarray) -> np.ndarray:
+        lo = np.array([p.low for p in params])
+        hi = np.array([p.high for p in params])
+        return lo + np.asarray(U, dtype=float) * (hi - lo)
+
+    def p_row(self, cond: Condition, params: list[Parameter], values: np.ndarray) -> np.ndarray:
+        ov = condition_overrides(self.base_overrides, cond)
+        for prm, v in zip(params, values):
+            ov.setdefault(prm.id, {})[prm.name] = float(v)
+        return self.console.layout.build_p(self.console.step, self.console.time_scale, ov)
+
+    def dac_table_for(self, cond: Condition) -> np.ndarray:
+        table = self.dac_table.copy()
+        for j, d in enumerate(self.dac_ids):
+            table[:, j] *= cond.dac_scale.get(d, 1.0)
+        return table
+
+    # ------------------------------------------------------------------ scoring
+    def __call__(self, U: np.ndarray) -> np.ndarray:
+        return self.evaluate(U).J
+
+    def evaluate(self, U: np.ndarray) -> Evaluation:
+        """Score every row of normalised parameters ``U`` under every condition."""
+        params = self.spec.parameters
+        vals = self.values(params, np.atleast_2d(U))
+        conds = self.spec.conditions
+        L = self.console.layout
+        rows, xs, tables = [], [], []
+        for v in vals:
+            for cond in conds:
+                p = self.p_row(cond, params, v)
+                rows.append(p)
+                xs.append(L.build_x(p))
+                tables.append(self.dac_table_for(cond))
+        run = self.tape.run
+        res = self.console.run_batch(np.array(rows), run.n_intervals, run.steps_per_interval,
+                                     x_rows=np.array(xs), dac_ids=self.dac_ids,
+                                     dac_tables=np.array(tables), dac_scale=self.dac_scale)
+        self.evaluations += len(rows)
+        J = self._score(res, len(rows))
+        per = J.reshape(len(vals), len(conds))
+        return Evaluation(per.max(axis=1), per, per.argmax(axis=1))
+
+    def _score(self, res, n: int, t_from: float | None = None) -> np.ndarray:
+        names = self.console.record_ids
+        J = np.empty(n)
+        for r in range(n):
+            tr = res.trace(r)
+            t = tr.t
+            sel = slice(None) if t_from is None else t >= t_from - 1e-12
+            series = {nm: tr.values[sel, j][None, :] for j, nm in enumerate(names)}
+            J[r] = self.index.evaluate(t[sel], series)[0] if res.status[r] != 2 else np.inf
+        return J
+
+    def run_single(self, cond: Condition, values: np.ndarray):
+        """One full run of the tape with these parameter values (for reports and checks)."""
+        params = self.spec.parameters
+        c = self.console
+        c.p[:] = self.p_row(cond, params, values)
+        c.reset()
+        c.run_schedule(self.tape.run.n_intervals, self.tape.run.steps_per_interval, self.dac_ids,
+                       self.dac_table_for(cond), self.dac_scale)
+        return c.trace()
+
+
+def ic_state(console: AnalogConsole) -> MachineState:
+    return console._ic_state()

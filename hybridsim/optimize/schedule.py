@@ -1,0 +1,162 @@
+"""Piecewise-linear gain schedules with look-ahead (seed 000 §2.2–2.3).
+
+The run is divided into update intervals [t_v, t_v+1] of length Δt.  At each t_v
+the optimiser, starting from the current state of the run, scores candidate
+*slopes* of every scheduled gain by fast-time runs over the look-ahead window
+[t_v, t_v + T] (grid search, then gradient search), keeps the best slopes for
+[t_v, t_v+1], advances the run to t_v+1 with them, and goes on.  The gains are
+therefore polygons through their break points — never steps, whose transients
+the seed found unacceptable.
+
+Each gain is fed through a DAC: during interrupt interval [t_i, t_i+1) it holds
+the polygon's value at the interval's midpoint (a stairstep with no mean lag).
+With several adverse conditions the run is carried on under each of them, and a
+candidate's score is its worst (minimax).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..machine.console import AnalogConsole
+from ..tape.runtape import RunTape
+from .evaluate import CandidateEvaluator, condition_overrides
+from .search import grid_search, gradient_search
+from .spec import OptimizeSpec
+
+
+@dataclass
+class UpdateRecord:
+    t: float
+    slopes: np.ndarray
+    J: float
+    grid_J: float
+    evaluations: int
+
+
+@dataclass
+class ScheduleResult:
+    names: list[str]
+    times: np.ndarray              # break points
+    values: np.ndarray             # (break points, gains)
+    updates: list[UpdateRecord]
+    dac_values: np.ndarray         # (n_intervals, gains): what the DACs hold
+    final_J: list[float]           # whole-run J under each condition (verification)
+    traces: list = field(default_factory=list)
+
+
+class ScheduleOptimizer:
+    """Look-ahead optimisation of the tape's gain schedules."""
+
+    def __init__(self, tape: RunTape, spec: OptimizeSpec) -> None:
+        self.tape = tape
+        self.spec = spec
+        self.ev = CandidateEvaluator(tape, spec)
+        run = tape.run
+        self.interrupt = run.interrupt or run.length
+        self.n_upd = int(round(spec.update / self.interrupt))
+        self.n_look = int(round(spec.lookahead / self.interrupt))
+        self.sched = spec.schedules
+        self.sched_ids = [s.dac for s in self.sched]
+        self.all_ids = list(self.ev.dac_ids) + self.sched_ids
+        self.scale = np.concatenate([self.ev.dac_scale, np.ones(len(self.sched))])
+        base = self.ev.console
+        self.runs: list[AnalogConsole] = []
+        self.tables: list[np.ndarray] = []
+        for cond in spec.conditions:
+            c = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
+                              record=base.record_ids, record_every=run.record_every,
+                              overload_threshold=run.overload_threshold,
+                              overload_policy=run.overload_policy, kernel=base.kernel)
+            c.p[:] = base.layout.build_p(run.step, tape.time_scale,
+                                         condition_overrides(self.ev.base_overrides, cond))
+            c.reset()
+            self.runs.append(c)
+            fixed = self.ev.dac_table_for(cond)
+            self.tables.append(np.concatenate([fixed, np.zeros((run.n_intervals, len(self.sched)))], axis=1))
+        self.lo = np.array([s.slope_low for s in self.sched])
+        self.hi = np.array([s.slope_high for s in self.sched])
+        self.vlo = np.array([s.low for s in self.sched])
+        self.vhi = np.array([s.high for s in self.sched])
+
+    def polygon(self, g0: np.ndarray, slopes: np.ndarray, t0: float, i0: int, n: int) -> np.ndarray:
+        """DAC values (n, gains) for intervals i0 … i0+n-1: the polygon at each midpoint."""
+        mid = (i0 + np.arange(n) + 0.5) * self.interrupt - t0
+        return np.clip(g0[None, :] + mid[:, None] * slopes[None, :], self.vlo, self.vhi)
+
+    def _objective(self, v: int, g: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        run = self.tape.run
+        n_w = min(self.n_look, run.n_intervals - v)
+        t0 = v * self.interrupt
+        states = [c.snapshot() for c in self.runs]
+        ncond = len(self.runs)
+        c0 = self.runs[0]
+
+        def f(U: np.ndarray) -> np.ndarray:
+            U = np.atleast_2d(U)
+            slopes = self.lo + U * (self.hi - self.lo)
+            P, X, M, T = [], [], [], []
+            for s in slopes:
+                poly = self.polygon(g, s, t0, v, n_w)
+                for ci in range(ncond):
+                    st = states[ci]
+                    tab = self.tables[ci][v:v + n_w].copy()
+                    tab[:, len(self.ev.dac_ids):] = poly
+                    P.append(st.p)
+                    X.append(st.x)
+                    M.append(st.m)
+                    T.append(tab)
+            res = c0.run_batch(np.array(P), n_w, run.steps_per_interval, x_rows=np.array(X),
+                               m_rows=np.array(M), k0=states[0].k, dac_ids=self.all_ids,
+                               dac_tables=np.array(T), dac_scale=self.scale)
+            self.ev.evaluations += len(P)
+            J = self.ev._score(res, len(P), t_from=t0)
+            return J.reshape(len(slopes), ncond).max(axis=1)
+        return f
+
+    def run(self, progress: Callable[[int, int, float], None] | None = None) -> ScheduleResult:
+        run = self.tape.run
+        g = np.array([s.initial for s in self.sched], dtype=float)
+        times, values, updates = [0.0], [g.copy()], []
+        dac_values = np.zeros((run.n_intervals, len(self.sched)))
+        grad = self.spec.gradient
+        for v in range(0, run.n_intervals, self.n_upd):
+            t0 = v * self.interrupt
+            f = self._objective(v, g)
+            before = self.ev.evaluations
+            if self.spec.grid:
+                gr = grid_search(f, [s.grid for s in self.sched])
+                u, J = gr.points[gr.best], float(gr.J[gr.best])
+            else:
+                u = (0.0 - self.lo) / np.where(self.hi > self.lo, self.hi - self.lo, 1.0)
+                u = np.clip(u, 0, 1)
+                J = float(f(u[None])[0])
+            grid_J = J
+            if grad is not None and grad.max_iter > 0:
+                gres = gradient_search(f, u, J, max_iter=grad.max_iter, tol=grad.tol, fd_step=grad.step)
+                u, J = gres.u, gres.J
+            slopes = self.lo + u * (self.hi - self.lo)
+            n_adv = min(self.n_upd, run.n_intervals - v)
+            poly = self.polygon(g, slopes, t0, v, n_adv)
+            dac_values[v:v + n_adv] = poly
+            for ci, c in enumerate(self.runs):
+                self.tables[ci][v:v + n_adv, len(self.ev.dac_ids):] = poly
+                c.run_schedule(run.n_intervals, run.steps_per_interval, self.all_ids, self.tables[ci],
+                               self.scale, first_interval=v, end_interval=v + n_adv)
+            g = np.clip(g + slopes * n_adv * self.interrupt, self.vlo, self.vhi)
+            times.append((v + n_adv) * self.interrupt)
+            values.append(g.copy())
+            updates.append(UpdateRecord(t0, slopes, J, grid_J, self.ev.evaluations - before))
+            if progress:
+                progress(v + n_adv, run.n_intervals, J)
+        final = []
+        traces = []
+        for c in self.runs:
+            tr = c.trace()
+            traces.append(tr)
+            series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
+            final.append(float(self.ev.index.evaluate(tr.t, series)[0]))
+        return ScheduleResult(self.sched_ids, np.array(times), np.array(values), updates, dac_values,
+                              final, traces)

@@ -1,0 +1,117 @@
+"""Search over a box, with a *batch* objective ``f(U) -> J`` (one fast-time run per
+row of ``U``; all rows of one call run in one compiled, parallel batch).
+
+Seed 000 §2.4: a systematic grid search over the whole box (largely removing the
+risk of a local minimum), then a gradient search from the grid minimum
+(conjugate gradients, Polak–Ribière, with central-difference gradients and a
+line search whose trial steps are evaluated together in one batch).
+
+Coordinates are normalised: every parameter runs over [0, 1].
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+BatchObjective = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass
+class GridResult:
+    axes: list[np.ndarray]      # normalised grid values per parameter
+    points: np.ndarray          # (n, d)
+    J: np.ndarray               # (n,)
+
+    @property
+    def best(self) -> int:
+        return int(np.nanargmin(np.where(np.isfinite(self.J), self.J, np.inf)))
+
+
+@dataclass
+class GradientResult:
+    u: np.ndarray
+    J: float
+    iterations: int
+    evaluations: int
+    history: list[tuple[float, np.ndarray]] = field(default_factory=list)
+    stop: str = ""
+
+
+def grid_search(f: BatchObjective, points_per_axis: list[int]) -> GridResult:
+    """Every combination of the grid (``n`` evenly spaced values per axis; 1 → the middle)."""
+    axes = [np.linspace(0.0, 1.0, n) if n > 1 else np.array([0.5]) for n in points_per_axis]
+    pts = np.array(list(itertools.product(*axes)), dtype=float)
+    return GridResult(axes, pts, np.asarray(f(pts), dtype=float))
+
+
+def _gradient(f: BatchObjective, u: np.ndarray, h: float) -> tuple[np.ndarray, int]:
+    d = u.shape[0]
+    rows = []
+    spans = []
+    for i in range(d):
+        lo, hi = max(0.0, u[i] - h), min(1.0, u[i] + h)
+        a, b = u.copy(), u.copy()
+        a[i], b[i] = lo, hi
+        rows += [a, b]
+        spans.append(hi - lo)
+    J = np.asarray(f(np.array(rows)), dtype=float)
+    g = np.array([(J[2 * i + 1] - J[2 * i]) / spans[i] if spans[i] > 0 else 0.0 for i in range(d)])
+    return np.where(np.isfinite(g), g, 0.0), len(rows)
+
+
+def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, *, max_iter: int = 30,
+                    tol: float = 1e-6, fd_step: float = 1e-3, line_points: int = 10,
+                    progress: Callable[[int, float], None] | None = None) -> GradientResult:
+    """Projected Polak–Ribière conjugate gradients from ``u0`` inside [0, 1]^d."""
+    u = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+    evals = 0
+    if J0 is None:
+        J0 = float(f(u[None])[0])
+        evals += 1
+    J = J0
+    history = [(J, u.copy())]
+    g_prev = direction = None
+    stop = f"reached {max_iter} iterations"
+    it = 0
+    for it in range(1, max_iter + 1):
+        g, n = _gradient(f, u, fd_step)
+        evals += n
+        # components pushing out of the box at an active bound do not count
+        free = ~(((u <= 0.0) & (g > 0)) | ((u >= 1.0) & (g < 0)))
+        g = np.where(free, g, 0.0)
+        gnorm = float(np.linalg.norm(g))
+        if gnorm <= tol:
+            stop = f"gradient norm {gnorm:.3g} ≤ {tol:g}"
+            break
+        if direction is None or g_prev is None:
+            direction = -g
+        else:
+            beta = max(0.0, float(g @ (g - g_prev)) / max(float(g_prev @ g_prev), 1e-300))
+            direction = -g + beta * direction
+            if float(direction @ g) >= 0:
+                direction = -g
+        scale = float(np.max(np.abs(direction)))
+        dvec = direction / scale
+        alphas = 0.5 * 0.5 ** np.arange(line_points)
+        trials = np.clip(u[None, :] + alphas[:, None] * dvec[None, :], 0.0, 1.0)
+        Jt = np.asarray(f(trials), dtype=float)
+        evals += len(trials)
+        Jt = np.where(np.isfinite(Jt), Jt, np.inf)
+        j = int(np.argmin(Jt))
+        if not Jt[j] < J - tol * (1.0 + abs(J)):
+            if direction is not None and not np.allclose(direction, -g):
+                direction = None   # restart along steepest descent once before giving up
+                g_prev = None
+                continue
+            stop = f"no decrease along the gradient beyond tol {tol:g}"
+            break
+        u = trials[j]
+        J = float(Jt[j])
+        g_prev = g
+        history.append((J, u.copy()))
+        if progress:
+            progress(it, J)
+    return GradientResult(u, J, it, evals, history, stop)

@@ -1,0 +1,260 @@
+"""The ``optimize:`` section of a run tape: what the optimiser adjusts, what it
+minimises, under which conditions, and how it searches (seed 000 Section 2).
+
+::
+
+    optimize:
+      parameters:                       # constants over the run …
+        - {pot: kc, low: 0.05, high: 0.9, grid: 9}
+        - {param: rl.deadband, low: 0.0, high: 0.2, grid: 5}
+        - {dac: kq, low: -0.5, high: 0.5, grid: 5}        # a DAC held constant
+      schedules:                        # … or piecewise-linear gain schedules (DACs)
+        - {dac: kq, initial: 0.2, slope_low: -0.05, slope_high: 0.05, grid: 7,
+           low: -1.0, high: 1.0}        # value limits of the polygon, MU
+      update: 5.0                       # Δt, problem s: slopes fixed for [t_v, t_v+1]
+      lookahead: 15.0                   # T, problem s: each candidate scored on [t_v, t_v+T]
+      index:                            # J = Σ weight · term, over recorded signals and t
+        - {integral: "x**2 + 0.1*v**2"}
+        - {peak: "abs(x)", weight: 10}
+        - {final: "x**2"}
+      conditions:                       # minimax: J is the worst over these
+        - {name: nominal}
+        - {name: stiff, pots: {kx: 0.9}, ics: {x: 0.7}, params: {...}, dac_scale: {c: 1.2}}
+      grid: true                        # systematic grid search first
+      gradient: {max_iter: 30, tol: 1.0e-6, step: 1.0e-3}   # then conjugate gradients
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..errors import InputError
+from ..tape.runtape import RunTape
+from ..yamlio import Node
+
+SECTION_KEYS = {"parameters", "schedules", "update", "lookahead", "index", "conditions", "grid",
+                "gradient", "output"}
+
+
+@dataclass
+class Parameter:
+    """One adjustable constant: a pot setting, a DAC value, or a named component parameter."""
+
+    kind: str          # "pot", "dac" or "param"
+    id: str
+    name: str          # parameter name ("setting" for pots, "value" for DACs)
+    low: float
+    high: float
+    grid: int = 5
+
+    @property
+    def label(self) -> str:
+        return self.id if self.kind in ("pot", "dac") else f"{self.id}.{self.name}"
+
+
+@dataclass
+class Schedule:
+    """A piecewise-linear gain schedule fed through a DAC; the optimiser picks slopes."""
+
+    dac: str
+    initial: float
+    slope_low: float
+    slope_high: float
+    grid: int = 5
+    low: float = -1.0
+    high: float = 1.0
+
+
+@dataclass
+class IndexTerm:
+    kind: str          # integral | peak | final | rms
+    expression: str
+    weight: float = 1.0
+    place: str = ""
+
+
+@dataclass
+class Condition:
+    name: str
+    pots: dict[str, float] = field(default_factory=dict)
+    ics: dict[str, float] = field(default_factory=dict)
+    params: dict[str, dict[str, float]] = field(default_factory=dict)
+    dac_scale: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class GradientSettings:
+    max_iter: int = 30
+    tol: float = 1e-6
+    step: float = 1e-3     # finite-difference step, as a fraction of each parameter's range
+
+
+@dataclass
+class OptimizeSpec:
+    parameters: list[Parameter]
+    schedules: list[Schedule]
+    index: list[IndexTerm]
+    conditions: list[Condition]
+    update: float | None = None
+    lookahead: float | None = None
+    grid: bool = True
+    gradient: GradientSettings | None = field(default_factory=GradientSettings)
+
+
+def _num(node: Node, key: str, default: float | None = None) -> float:
+    if key not in node:
+        if default is None:
+            raise node.error(None, f"missing key '{key}'", "a number")
+        return default
+    return node.get_typed(key, float, "a number")
+
+
+def load_spec(tape: RunTape) -> OptimizeSpec:
+    """Read and check the tape's ``optimize:`` section against its patch."""
+    node = tape.sections.get("optimize")
+    if node is None:
+        raise InputError("the tape has no 'optimize:' section", file=tape.file,
+                         expected="optimize: {parameters or schedules, index, …}")
+    if not isinstance(node, Node):
+        raise InputError("'optimize' is not a mapping", file=tape.file, expected="a mapping")
+    node.unknown_keys(SECTION_KEYS, "'optimize'")
+    patch = tape.patch
+    params: list[Parameter] = []
+    for item in node.get_typed("parameters", list, "a list of parameters", []) or []:
+        params.append(_parameter(item, tape))
+    schedules: list[Schedule] = []
+    for item in node.get_typed("schedules", list, "a list of schedules", []) or []:
+        item.unknown_keys({"dac", "initial", "slope_low", "slope_high", "grid", "low", "high"},
+                          "a schedule")
+        dac = item.need("dac", str, "a DAC id")
+        c = patch.components.get(dac)
+        if c is None or c.kind != "dac":
+            raise item.error("dac", f"'{dac}' is not a DAC of the patch",
+                             "one of " + (", ".join(x.id for x in patch.of_kind("dac")) or "none"))
+        if dac in tape.dacs:
+            raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
+                             "a DAC without a table for the gain schedule")
+        s = Schedule(dac, _num(item, "initial", 0.0), _num(item, "slope_low"), _num(item, "slope_high"),
+                     item.get_typed("grid", int, "a whole number", 5), _num(item, "low", -1.0),
+                     _num(item, "high", 1.0))
+        if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
+            raise item.error(None, f"schedule of '{dac}' has an empty range",
+                             "slope_low ≤ slope_high, low < high, grid ≥ 1")
+        schedules.append(s)
+    if not params and not schedules:
+        raise node.error(None, "nothing to optimise", "'parameters' or 'schedules'")
+    if params and schedules:
+        raise node.error("schedules", "constant parameters and gain schedules in one pass",
+                         "optimise constants and schedules in separate tapes or passes")
+    update = lookahead = None
+    if schedules:
+        update = _num(node, "update")
+        lookahead = _num(node, "lookahead", update)
+        step = tape.run.interrupt or tape.run.length
+        for key, value in (("update", update), ("lookahead", lookahead)):
+            ratio = value / step
+            if value <= 0 or abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
+                raise node.error(key, f"'{key}' {value:g} s is not a whole number of update intervals "
+                                 f"of {step:g} s", "a positive multiple of run.interrupt")
+        if lookahead < update:
+            raise node.error("lookahead", f"look-ahead {lookahead:g} s is shorter than the update "
+                             f"interval {update:g} s", "lookahead ≥ update")
+    index = _index(node)
+    conditions = _conditions(node, tape)
+    grad = node.get("gradient", {})
+    gradient: GradientSettings | None
+    if grad is False:
+        gradient = None
+    elif isinstance(grad, dict):
+        grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
+        gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
+                                    _num(grad, "tol", 1e-6), _num(grad, "step", 1e-3))
+    else:
+        gradient = GradientSettings()
+    grid = node.get_typed("grid", bool, "true or false", True)
+    return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient)
+
+
+def _parameter(item: Node, tape: RunTape) -> Parameter:
+    if not isinstance(item, Node):
+        raise InputError(f"parameter {item!r}", file=tape.file, expected="{pot: ID, low:, high:}")
+    item.unknown_keys({"pot", "dac", "param", "low", "high", "grid"}, "a parameter")
+    patch = tape.patch
+    kinds = [k for k in ("pot", "dac", "param") if k in item]
+    if len(kinds) != 1:
+        raise item.error(None, "a parameter names one of pot, dac or param", "pot: ID, dac: ID or param: ID.NAME")
+    kind = kinds[0]
+    ref = item.need(kind, str, "an id")
+    if kind == "param":
+        cid, _, name = ref.partition(".")
+        c = patch.components.get(cid)
+        if c is None or name not in c.params:
+            raise item.error("param", f"'{ref}' is not a component parameter of the patch",
+                             "ID.NAME, e.g. relay1.deadband")
+    else:
+        cid, name = ref, ("setting" if kind == "pot" else "value")
+        c = patch.components.get(cid)
+        if c is None or c.kind != kind:
+            raise item.error(kind, f"'{ref}' is not a {kind} of the patch",
+                             "one of " + (", ".join(x.id for x in patch.of_kind(kind)) or "none"))
+        if kind == "dac" and cid in tape.dacs:
+            raise item.error(kind, f"DAC '{cid}' carries a coefficient table on this tape",
+                             "a DAC without a table")
+    low, high = _num(item, "low"), _num(item, "high")
+    if not low < high:
+        raise item.error("high", f"range {low:g}…{high:g} is empty", "low < high")
+    if kind == "pot" and not (0.0 <= low and high <= 1.0):
+        raise item.error("high" if high > 1 else "low", f"pot range {low:g}…{high:g} leaves 0…1",
+                         "0 ≤ low < high ≤ 1 (a pot above 1 needs gain 10 on its amplifier input)")
+    return Parameter(kind, cid, name, low, high, item.get_typed("grid", int, "a whole number", 5))
+
+
+def _index(node: Node) -> list[IndexTerm]:
+    items = node.need("index", list, "a list of index terms")
+    terms = []
+    for i, item in enumerate(items):
+        if not isinstance(item, Node):
+            raise node.error("index", f"index term {item!r}", "{integral: EXPR} or peak/final/rms")
+        item.unknown_keys({"integral", "peak", "final", "rms", "weight"}, "an index term")
+        kinds = [k for k in ("integral", "peak", "final", "rms") if k in item]
+        if len(kinds) != 1:
+            raise item.error(None, "an index term has exactly one of integral, peak, final, rms",
+                             "{integral: EXPR, weight: W}")
+        expr = item[kinds[0]]
+        terms.append(IndexTerm(kinds[0], str(expr), _num(item, "weight", 1.0), item.where(kinds[0])))
+    if not terms:
+        raise node.error("index", "the performance index is empty", "at least one term")
+    return terms
+
+
+def _conditions(node: Node, tape: RunTape) -> list[Condition]:
+    items = node.get_typed("conditions", list, "a list of conditions", None)
+    if not items:
+        return [Condition("nominal")]
+    out = []
+    patch = tape.patch
+    for i, item in enumerate(items):
+        if not isinstance(item, Node):
+            raise node.error("conditions", f"condition {item!r}", "{name: NAME, pots: {...}, …}")
+        item.unknown_keys({"name", "pots", "ics", "params", "dac_scale"}, "a condition")
+        cond = Condition(str(item.get("name", f"condition {i + 1}")))
+        for key, kind, target in (("pots", "pot", cond.pots), ("ics", "integrator", cond.ics),
+                                  ("dac_scale", "dac", cond.dac_scale)):
+            sub = item.get_typed(key, dict, "a mapping id: value", {})
+            for cid in sub:
+                c = patch.components.get(cid)
+                if c is None or c.kind != kind:
+                    raise sub.error(cid, f"'{cid}' in condition '{cond.name}' is not a {kind}",
+                                    f"a {kind} of the patch")
+                if key == "dac_scale" and cid not in tape.dacs:
+                    raise sub.error(cid, f"DAC '{cid}' has no coefficient table to scale",
+                                    "a DAC with a table under 'dacs'")
+                target[cid] = sub.get_typed(cid, float, "a number")
+        prm = item.get_typed("params", dict, "a mapping id: {name: value}", {})
+        for cid, vals in prm.items():
+            c = patch.components.get(cid)
+            if c is None or not isinstance(vals, dict) or any(n not in c.params for n in vals):
+                raise prm.error(cid, f"bad parameters for '{cid}' in condition '{cond.name}'",
+                                "ID: {NAME: value} with names of that component's parameters")
+            cond.params[cid] = {n: vals.get_typed(n, float, "a number") for n in vals}
+        out.append(cond)
+    return out

@@ -1,0 +1,117 @@
+"""The optimiser: grid then gradient search, minimax, look-ahead gain schedules —
+checked against closed forms and scipy, and end to end from the CLI."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_lyapunov
+from scipy.optimize import minimize
+
+from hybridsim.cli import main
+from hybridsim.optimize import ScheduleOptimizer, gradient_search, grid_search, load_spec
+from hybridsim.optimize.evaluate import CandidateEvaluator
+from hybridsim.optimize.spec import Parameter
+from hybridsim.tape import load_tape
+
+from conftest import RUNTAPES
+
+
+def test_grid_search_covers_the_box():
+    f = lambda U: ((U - np.array([0.3, 0.7])) ** 2).sum(axis=1)  # noqa: E731
+    g = grid_search(f, [11, 11])
+    assert g.points.shape == (121, 2)
+    np.testing.assert_allclose(g.points[g.best], [0.3, 0.7], atol=1e-12)
+
+
+def test_gradient_search_finds_interior_and_bound_minima():
+    target = np.array([0.37, 1.4])   # second coordinate's minimum lies outside the box
+    A = np.array([[3.0, 1.0], [1.0, 2.0]])
+    calls = []
+
+    def f(U):
+        calls.append(len(U))
+        d = U - target
+        return np.einsum("ij,jk,ik->i", d, A, d)
+    res = gradient_search(f, np.array([0.9, 0.1]), max_iter=60, tol=1e-10, fd_step=1e-5)
+    # constrained minimum: u1 = 1, u0 minimises 3 d0² + 2 d0 d1 with d1 = −0.4 → d0 = 0.4/3
+    np.testing.assert_allclose(res.u, [0.37 + 0.4 / 3, 1.0], atol=1e-4)
+    Js = [h[0] for h in res.history]
+    assert all(b < a for a, b in zip(Js, Js[1:]))   # every accepted step decreases J
+    assert sum(calls) == res.evaluations
+
+
+def test_damping_optimum_matches_closed_form(tmp_path):
+    rc = main(["optimize", str(RUNTAPES / "optimize_damping.yaml"), "--out", str(tmp_path), "--quiet"])
+    assert rc == 0
+    r = json.loads((tmp_path / "optimize_damping_optimize.json").read_text())
+    k, x0 = 0.5, 0.8
+    c = r["optimum"]["kc"]
+    # J(c) = x0²·(1/(2c) + c/(2k)) is least at c = √k
+    assert c == pytest.approx(np.sqrt(k), abs=2e-3)
+    assert r["J"] == pytest.approx(x0 ** 2 * (1 / (2 * c) + c / (2 * k)), rel=2e-5)
+    assert r["J"] <= r["grid"]["best_J"]
+    hist = [h["J"] for h in r["gradient"]["history"]]
+    assert all(b < a for a, b in zip(hist, hist[1:]))
+    for name in ("contour", "index_plot", "strip_chart", "tape"):
+        if name in r["files"]:
+            assert (tmp_path / r["files"][name].split("/")[-1]).exists()
+    # the optimised tape runs as it is and carries the optimum pot
+    out = tmp_path / "run"
+    assert main(["run", str(tmp_path / "optimize_damping_optimised.yaml"), "--out", str(out), "--quiet"]) == 0
+    tr = np.load(out / "optimize_damping_optimised_trace.npz")
+    assert np.trapezoid(tr["x"] ** 2, tr["t"]) == pytest.approx(r["J"], rel=1e-9)
+
+
+def _lyapunov_J(k1, k2, kp, x0=0.8):
+    A = np.array([[0.0, 1.0], [-(kp + k1), -k2]])
+    Q = np.array([[1 + 2 * k1 ** 2, 2 * k1 * k2], [2 * k1 * k2, 0.5 + 2 * k2 ** 2]])
+    P = solve_continuous_lyapunov(A.T, -Q)
+    return float(np.array([x0, 0.0]) @ P @ np.array([x0, 0.0]))
+
+
+def test_minimax_matches_scipy_reference(tmp_path):
+    rc = main(["optimize", str(RUNTAPES / "optimize_minimax.yaml"), "--out", str(tmp_path), "--quiet"])
+    assert rc == 0
+    r = json.loads((tmp_path / "optimize_minimax_optimize.json").read_text())
+    k1, k2 = (round(r["optimum"][n], 4) for n in ("k1", "k2"))   # the pots reach 4 digits
+    # the machine's per-condition scores agree with the closed loop's Lyapunov integral
+    assert r["J_per_condition"]["soft plant"] == pytest.approx(_lyapunov_J(k1, k2, 0.1), rel=2e-4)
+    assert r["J_per_condition"]["stiff plant"] == pytest.approx(_lyapunov_J(k1, k2, 0.6), rel=2e-4)
+    worst = lambda z: max(_lyapunov_J(z[0], z[1], 0.1), _lyapunov_J(z[0], z[1], 0.6))  # noqa: E731
+    best = min((minimize(worst, z0, method="Nelder-Mead", bounds=[(0, 1), (0.05, 1)],
+                         options={"xatol": 1e-7, "fatol": 1e-10}) for z0 in ([0.2, 0.5], [0.8, 0.9])),
+               key=lambda m: m.fun)
+    assert r["J"] == pytest.approx(best.fun, rel=2e-3)
+    assert r["J"] == pytest.approx(max(r["J_per_condition"].values()))
+    # minimax balances the two conditions: the optimum of either alone is worse for the other
+    only_soft = minimize(lambda z: _lyapunov_J(z[0], z[1], 0.1), [0.5, 0.5], method="Nelder-Mead",
+                         bounds=[(0, 1), (0.05, 1)])
+    assert worst(only_soft.x) > r["J"] * 1.001
+
+
+def test_schedule_beats_the_best_constant_gain():
+    tape = load_tape(RUNTAPES / "optimize_schedule.yaml")
+    spec = load_spec(tape)
+    res = ScheduleOptimizer(tape, spec).run()
+    # polygon: continuous through its break points, slopes within their limits
+    s = spec.schedules[0]
+    for u, (t0, t1), (g0, g1) in zip(res.updates, zip(res.times, res.times[1:]),
+                                     zip(res.values[:, 0], res.values[1:, 0])):
+        assert s.slope_low - 1e-12 <= u.slopes[0] <= s.slope_high + 1e-12
+        assert g1 == pytest.approx(np.clip(g0 + u.slopes[0] * (t1 - t0), s.low, s.high), abs=1e-12)
+    # the DAC holds the gain line g_v + s·(t − t_v), kept within its limits, at each interrupt
+    # interval's midpoint
+    mids = (np.arange(len(res.dac_values)) + 0.5) * tape.run.interrupt
+    v = np.minimum(np.searchsorted(res.times, mids, side="right") - 1, len(res.updates) - 1)
+    line = res.values[v, 0] + np.array([u.slopes[0] for u in res.updates])[v] * (mids - res.times[v])
+    np.testing.assert_allclose(res.dac_values[:, 0], np.clip(line, s.low, s.high), atol=1e-12)
+    # versus every constant gain on a fine grid (and the gradient search from its best)
+    const_spec = load_spec(tape)
+    const_spec.schedules = []
+    const_spec.parameters = [Parameter("dac", "ud", "value", 0.0, 1.0, 41)]
+    ev = CandidateEvaluator(tape, const_spec)
+    g = grid_search(ev, [41])
+    best_const = gradient_search(ev, g.points[g.best], float(g.J[g.best]), max_iter=10).J
+    assert res.final_J[0] < 0.97 * best_const
