@@ -20,6 +20,7 @@ it ran on).  Nothing here asserts a time: targets are reported as met or missed.
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -252,6 +253,761 @@ def write_reference_files(root: str | Path) -> list[Path]:
 
 
 # =============================================================================
+# Baselines for the reference workload: what a user would otherwise write.
+# =============================================================================
+def _model_rows():
+    """Per state row: A terms (coefficient index, column) then B terms (index, input)."""
+    rows = [[] for _ in range(10)]
+    for j, (r, c, _, _) in enumerate(A_ENTRIES):
+        rows[r].append((j, c, False))
+    for j, (r, c, _, _) in enumerate(B_ENTRIES):
+        rows[r].append((len(A_ENTRIES) + j, c, True))
+    return rows
+
+
+def _relay_next(e: float, s: float, d: float, hy: float) -> float:
+    if s == 0.0:
+        return 1.0 if e > d else (-1.0 if e < -d else 0.0)
+    if s > 0.0:
+        return -1.0 if e < -d else (0.0 if e < d - hy else 1.0)
+    return 1.0 if e > d else (0.0 if e > -(d - hy) else -1.0)
+
+
+def python_reference_loop(n_intervals: int, spi: int = 1000, h: float = 1e-3):
+    """The reference workload as a plain Python loop (floats and lists, RK4, the spec's order).
+
+    Returns (switch counts, states at the interval ends)."""
+    _, table = coefficient_tables()
+    scale = coefficient_scales()
+    rows = _model_rows()
+    att = [r[1] for r in RELAYS]
+    rate = [r[2] for r in RELAYS]
+    kk = [r[3] * XMAX[r[2]] / XMAX[r[1]] for r in RELAYS]
+    dd = [r[4] * DEG / XMAX[r[1]] for r in RELAYS]
+    hh = [r[5] * DEG / XMAX[r[1]] for r in RELAYS]
+    lim = LIMIT / UMAX[3]
+    ga, gq = LIMITER_GAINS[0] * XMAX[1] / UMAX[3], LIMITER_GAINS[1] * XMAX[2] / UMAX[3]
+    x = [float(v) for v in X0 / XMAX]
+    s = [0.0, 0.0, 0.0]
+    sw = [0, 0, 0]
+    u = [0.0, 0.0, 0.0, 0.0, 1.0]
+    out = [list(x)]
+
+    def deriv(xv, c):
+        y = ga * xv[1] + gq * xv[2]
+        u[3] = lim if y > lim else (-lim if y < -lim else y)
+        res = []
+        for row in rows:
+            acc = 0.0
+            for j, col, is_b in row:
+                acc += c[j] * (u[col] if is_b else xv[col])
+            res.append(acc)
+        return res
+
+    for i in range(n_intervals):
+        c = [float(table[i, j] * scale[j]) for j in range(table.shape[1])]
+        for _ in range(spi):
+            for r in range(3):
+                e = x[att[r]] + kk[r] * x[rate[r]]
+                ns = _relay_next(e, s[r], dd[r], hh[r])
+                if ns != s[r]:
+                    sw[r] += 1
+                    s[r] = ns
+                u[r] = -s[r]
+            k1 = deriv(x, c)
+            k2 = deriv([x[q] + 0.5 * h * k1[q] for q in range(10)], c)
+            k3 = deriv([x[q] + 0.5 * h * k2[q] for q in range(10)], c)
+            k4 = deriv([x[q] + h * k3[q] for q in range(10)], c)
+            x = [x[q] + (h / 6.0) * (((k1[q] + 2.0 * k2[q]) + 2.0 * k3[q]) + k4[q]) for q in range(10)]
+        out.append(list(x))
+    return sw, np.array(out)
+
+
+def scipy_reference(n_intervals: int, rtol: float = 1e-6, atol: float = 1e-9):
+    """The reference workload as a user would write it with scipy: ``solve_ivp`` (RK45) over
+    each update interval with that interval's coefficients, the relays and the limiter inside
+    the right-hand side (the relays' hysteresis memory updated at every call, as is usual).
+
+    Returns (switch counts, states at the interval ends in MU, function evaluations)."""
+    from scipy.integrate import solve_ivp
+    _, table = coefficient_tables()
+    scale = coefficient_scales()
+    A = np.zeros((10, 10))
+    B = np.zeros((10, 5))
+    att = np.array([r[1] for r in RELAYS])
+    rate = np.array([r[2] for r in RELAYS])
+    kk = np.array([r[3] * XMAX[r[2]] / XMAX[r[1]] for r in RELAYS])
+    dd = np.array([r[4] * DEG / XMAX[r[1]] for r in RELAYS])
+    hh = np.array([r[5] * DEG / XMAX[r[1]] for r in RELAYS])
+    lim = LIMIT / UMAX[3]
+    ga, gq = LIMITER_GAINS[0] * XMAX[1] / UMAX[3], LIMITER_GAINS[1] * XMAX[2] / UMAX[3]
+    state = {"s": np.zeros(3), "sw": np.zeros(3, dtype=int)}
+    u = np.zeros(5)
+    u[4] = 1.0
+
+    def rhs(t, x):
+        e = x[att] + kk * x[rate]
+        s = state["s"]
+        for r in range(3):
+            ns = _relay_next(float(e[r]), float(s[r]), float(dd[r]), float(hh[r]))
+            if ns != s[r]:
+                state["sw"][r] += 1
+                s[r] = ns
+        u[:3] = -s
+        u[3] = min(max(ga * x[1] + gq * x[2], -lim), lim)
+        return A @ x + B @ u
+
+    x = X0 / XMAX
+    out = [x.copy()]
+    nfev = 0
+    na = len(A_ENTRIES)
+    for i in range(n_intervals):
+        c = table[i] * scale
+        for j, (r, col, _, _) in enumerate(A_ENTRIES):
+            A[r, col] = c[j]
+        for j, (r, col, _, _) in enumerate(B_ENTRIES):
+            B[r, col] = c[na + j]
+        sol = solve_ivp(rhs, (float(i), float(i + 1)), x, method="RK45", rtol=rtol, atol=atol)
+        x = sol.y[:, -1].copy()
+        nfev += sol.nfev
+        out.append(x.copy())
+    return tuple(int(v) for v in state["sw"]), np.array(out), nfev
+
+
+def interpreted_kernel(patch, layout):
+    """The patch's generated kernel source executed by the Python interpreter (no JIT):
+    the 'plain Python loop' baseline for every tape.  Returns its ``run_steps``."""
+    from .machine import codegen, support
+    src = codegen.straight_line_source(patch, layout, None)
+    body = src.split("_JIT = dict(", 1)[1].split("\n", 1)[1]
+
+    def njit(*a, **k):
+        if a and callable(a[0]):
+            return a[0]
+        return lambda f: f
+
+    ns = {"math": math, "np": np, "njit": njit, "prange": range, "_JIT": {}}
+    for name in ("pwl", "relay_next", "comparator_next", "gauss", "noise_index", "delay_read",
+                 "delay_write"):
+        fn = getattr(support, name)
+        ns[name] = getattr(fn, "py_func", fn)
+    exec(compile(body, f"<interpreted {patch.name}>", "exec"), ns)
+    return ns["run_steps"]
+
+
+# =============================================================================
+# The harness
+# =============================================================================
+#: targets (benchmarks, not tests): key -> (description, comparison, threshold)
+TARGETS = {
+    "c_ratio": ("ns/step within 1.2x of straight-line C (-O3 -march=native), side by side", "<=", 1.2),
+    "ref_time_scale": ("reference workload tape unpaced >= 15 000x real time", ">=", 15000.0),
+    "scipy_speedup": (">= 100x faster than scipy solve_ivp", ">=", 100.0),
+    "paced_1000_overruns": ("paced 1000x: zero overruns", "<=", 0),
+    "paced_highest": ("highest sustained paced time scale >= 10 000x", ">=", 10000.0),
+    "interrupt_overhead_us": ("per-interrupt overhead < 20 us", "<", 20.0),
+    "batch_scaling": ("batch scales >= 1.7x on 2 cores", ">=", 1.7),
+    "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
+    "warm_run_s": ("warm-cache `hybridsim run` of a small tape <= 1.5 s process time", "<=", 1.5),
+}
+REFERENCE_TAPE = "reentry_ref.yaml"
+SMALL_TAPE = "harmonic.yaml"
+
+
+def _median(xs):
+    xs = [x for x in xs if x == x]
+    return float(np.median(xs)) if xs else float("nan")
+
+
+def machine_info() -> dict:
+    import os
+    import platform
+
+    import numba
+    import scipy
+
+    from .machine.c_emitter import compiler_version
+    cpu = platform.processor() or ""
+    try:
+        for line in open("/proc/cpuinfo", encoding="utf-8"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = None
+    try:
+        for line in open("/proc/meminfo", encoding="utf-8"):
+            if line.startswith("MemTotal"):
+                mem = round(int(line.split()[1]) / 1024 / 1024, 1)
+    except OSError:
+        pass
+    import datetime
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory_gb": mem, "platform": platform.platform(),
+            "python": platform.python_version(), "numpy": np.__version__, "numba": numba.__version__,
+            "scipy": scipy.__version__, "c_compiler": compiler_version(),
+            "numba_threads": numba.config.NUMBA_NUM_THREADS,
+            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None}
+
+
+def _peak_rss_mb() -> float:
+    import resource
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+class _Bench:
+    """Holds the settings and the progress display of one harness run."""
+
+    def __init__(self, root: Path, out: Path, quick: bool, console, progress) -> None:
+        self.root = root
+        self.out = out
+        self.quick = quick
+        self.reps = 3 if quick else 7
+        self.con = console
+        self.progress = progress
+        self.notes: list[str] = []
+
+    def log(self, text: str) -> None:
+        self.con.log(text)
+
+    # ---------------------------------------------------------------- one tape
+    def time_tape(self, path: Path, n_intervals: int | None = None) -> dict:
+        """Unpaced numba kernel, straight-line C (two flag sets) and the interpreted kernel."""
+        from .digital.console import analog_from_tape
+        from .machine import c_emitter
+        from .machine.kernel import METHODS
+        from .tape.runtape import load_tape
+        tape = load_tape(path)
+        run = tape.run
+        n_int = min(run.n_intervals, n_intervals) if n_intervals else run.n_intervals
+        spi = run.steps_per_interval
+        steps = n_int * spi
+        a = analog_from_tape(tape)
+        compile_s = a.warm_up()
+        ids, table, scale = tape.dac_arrays()
+        res: dict = {"tape": str(path.relative_to(self.root)) if path.is_relative_to(self.root) else str(path),
+                     "name": tape.name, "kernel": a.kernel.kind, "method": run.method,
+                     "components": len(tape.patch.components), "steps": steps,
+                     "problem_s": steps * run.step, "in_process_first_call_s": compile_s}
+        cc = c_emitter.find_compiler()
+        cks = {}
+        if cc:
+            try:
+                cks = {"c": c_emitter.CKernel(tape.patch, c_emitter.FLAGS_NATIVE),
+                       "c_nofma": c_emitter.CKernel(tape.patch, c_emitter.FLAGS_NO_FMA)}
+            except RuntimeError as exc:
+                self.notes.append(f"{tape.name}: C compile failed: {exc}")
+        times: dict[str, list[float]] = {"numba": [], "c": [], "c_nofma": []}
+        c_runs = {}
+        # warm-up round, then interleaved repetitions (ratios within one run)
+        for rep in range(self.reps + 1):
+            a.reset()
+            t0 = time.perf_counter()
+            a.run_schedule(n_int, spi, ids, table, scale)
+            wall = time.perf_counter() - t0
+            if rep:
+                times["numba"].append(wall)
+            for name, ck in cks.items():
+                r = ck.run_schedule(a, n_int, spi, ids, table, scale)
+                c_runs[name] = r
+                if rep:
+                    times[name].append(r.wall_seconds)
+        ours = _median(times["numba"])
+        res["wall_s"] = ours
+        res["ns_per_step"] = 1e9 * ours / steps
+        res["time_scale"] = steps * run.step / ours
+        res["relay_switches"] = a.relay_switches()
+        if cks:
+            res["c_ns_per_step"] = 1e9 * _median(times["c"]) / steps
+            res["c_nofma_ns_per_step"] = 1e9 * _median(times["c_nofma"]) / steps
+            ratios = [x / y for x, y in zip(times["numba"], times["c"])]
+            res["ratio_to_c"] = _median(ratios)
+            res["ratio_to_c_nofma"] = _median([x / y for x, y in zip(times["numba"], times["c_nofma"])])
+            tr = a.trace()
+            res["bit_identical_to_c_nofma"] = bool(np.array_equal(tr.values, c_runs["c_nofma"].values))
+            res["max_diff_to_c_fma"] = float(np.max(np.abs(tr.values - c_runs["c"].values))) \
+                if tr.values.size else 0.0
+            res["c_compile_s"] = cks["c"].compile_seconds
+        # the same generated code, interpreted
+        res.update(self._interpreted(a, tape, min(steps, 2000 if self.quick else 20000)))
+        if res.get("python_ns_per_step"):
+            res["speedup_vs_python"] = res["python_ns_per_step"] / res["ns_per_step"]
+        _ = METHODS
+        return res
+
+    def _interpreted(self, a, tape, max_steps: int) -> dict:
+        try:
+            run_steps = interpreted_kernel(tape.patch, a.layout)
+        except Exception as exc:  # noqa: BLE001 - a baseline failing is reported, not fatal
+            return {"python_error": str(exc)}
+        from .machine.kernel import METHODS
+        a.reset()
+        ids, table, scale = tape.dac_arrays()
+        if ids:  # the first row of the DACs, as at interrupt 0
+            for j, d in enumerate(ids):
+                a.set_dac(d, float(table[0, j] * scale[j]))
+        rec_t = np.zeros(max_steps + 2)
+        rec_v = np.zeros((max_steps + 2, len(a._rec_idx)))
+        cnt = np.zeros(2, dtype=np.int64)
+        budget = 0.3 if self.quick else 1.5
+        n, wall = 50, 0.0
+        while True:
+            x, m, v = a.x.copy(), a.m.copy(), a.v.copy()
+            cnt[:] = 0
+            t0 = time.perf_counter()
+            run_steps(x, a.p.copy(), m, v, a._w.copy(), a.kernel.prog, 0, n, False, a.step,
+                      METHODS[a.method], a._rec_idx, a.record_every, rec_t, rec_v, cnt, a._watch,
+                      a.threshold, a.ovl_t.copy(), a.ovl_peak.copy(), False)
+            wall = time.perf_counter() - t0
+            if wall > budget / 4 or n >= max_steps:
+                break
+            n = min(max_steps, n * 4)
+        return {"python_ns_per_step": 1e9 * wall / n, "python_steps_timed": n}
+
+    # ---------------------------------------------------------------- reference extras
+    def reference(self, path: Path, n_int: int) -> dict:
+        from .digital.console import analog_from_tape
+        from .tape.runtape import load_tape
+        tape = load_tape(path)
+        out: dict = {"intervals": n_int}
+        # the spec's check figures (full length only)
+        a = analog_from_tape(tape)
+        ids, table, scale = tape.dac_arrays()
+        a.warm_up()
+        a.reset()
+        t0 = time.perf_counter()
+        a.run_schedule(n_int, tape.run.steps_per_interval, ids, table, scale)
+        ours = time.perf_counter() - t0
+        tr = a.trace()
+        states = np.array([tr[n] for n in STATE_NAMES]).T
+        sw = a.relay_switches()
+        out["rk4"] = {"switches": [sw["jet_pitch"], sw["jet_roll"], sw["jet_yaw"]],
+                      "max_abs_state_mu": float(np.abs(states).max()),
+                      "limiter_saturated_samples": int(np.sum(np.abs(tr["flap"]) >= LIMIT / UMAX[3] * (1 - 1e-12)))}
+        if n_int == tape.run.n_intervals:
+            out["rk4"]["spec"] = {"switches": list(SPEC_SWITCHES["rk4"]), "bound": SPEC_BOUND,
+                                  "limiter_saturated_samples": SPEC_LIMITER_SATURATED}
+            out["rk4"]["matches_spec"] = (tuple(out["rk4"]["switches"]) == SPEC_SWITCHES["rk4"]
+                                          and out["rk4"]["max_abs_state_mu"] <= SPEC_BOUND
+                                          and out["rk4"]["limiter_saturated_samples"] == SPEC_LIMITER_SATURATED)
+        # scipy
+        self.log("reference: scipy solve_ivp …")
+        sc_n = n_int if not self.quick else min(n_int, 10)
+        reps = 1 if self.quick else 3
+        walls = []
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            sc_sw, sc_x, nfev = scipy_reference(sc_n)
+            walls.append(time.perf_counter() - t0)
+        sc_wall = _median(walls)
+        ours_same = ours * sc_n / n_int
+        err = float(np.max(np.abs(sc_x - states[:sc_n + 1])))
+        out["scipy"] = {"intervals": sc_n, "wall_s": sc_wall, "nfev": nfev, "switches": list(sc_sw),
+                        "max_abs_error_mu": err, "error_percent_full_scale": 100 * err,
+                        "method": "RK45 rtol 1e-6, relays in the RHS, one solve_ivp per interval",
+                        "our_wall_s_same_span": ours_same, "speedup": sc_wall / ours_same}
+        # plain Python loop, hand-written
+        self.log("reference: plain Python loop …")
+        py_n = 1 if self.quick else 3
+        t0 = time.perf_counter()
+        py_sw, py_x = python_reference_loop(py_n)
+        py_wall = time.perf_counter() - t0
+        ns = 1e9 * py_wall / (py_n * tape.run.steps_per_interval)
+        out["python_loop"] = {"intervals": py_n, "wall_s": py_wall, "ns_per_step": ns,
+                              "speedup": ns / (1e9 * ours / (n_int * tape.run.steps_per_interval)),
+                              "matches_kernel": bool(np.allclose(py_x, states[:py_n + 1], atol=1e-9))}
+        return out
+
+    def euler_reference(self, path: Path) -> dict:
+        from .digital.console import analog_from_tape
+        from .tape.runtape import load_tape
+        tape = load_tape(path)
+        tape.run.method, tape.run.step, tape.run.record_every = "euler", 1e-4, 10000
+        a = analog_from_tape(tape)
+        ids, table, scale = tape.dac_arrays()
+        a.warm_up()
+        a.reset()
+        t0 = time.perf_counter()
+        a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale)
+        wall = time.perf_counter() - t0
+        sw = a.relay_switches()
+        tr = a.trace()
+        states = np.array([tr[n] for n in STATE_NAMES]).T
+        got = [sw["jet_pitch"], sw["jet_roll"], sw["jet_yaw"]]
+        return {"switches": got, "spec": list(SPEC_SWITCHES["euler"]),
+                "matches_spec": tuple(got) == SPEC_SWITCHES["euler"],
+                "max_abs_state_mu": float(np.abs(states).max()),
+                "steps": tape.run.total_steps, "wall_s": wall,
+                "ns_per_step": 1e9 * wall / tape.run.total_steps}
+
+    def batch(self, path: Path, n_int: int) -> dict:
+        import numba
+
+        from .digital.console import analog_from_tape
+        from .tape.runtape import load_tape
+        tape = load_tape(path)
+        a = analog_from_tape(tape)
+        ids, table, scale = tape.dac_arrays()
+        n_runs = 8 if self.quick else 64
+        f = batch_factors(64)[:n_runs]
+        rows = []
+        for r in range(n_runs):
+            for pid, val in reference_pot_settings(f[r]).items():
+                a.set_pot(pid, val)
+            rows.append(a.p.copy())
+        for pid, val in reference_pot_settings().items():
+            a.set_pot(pid, val)
+        P = np.array(rows)
+        spi = tape.run.steps_per_interval
+        t0 = time.perf_counter()
+        a.run_batch(P[:2], 1, 1, dac_ids=ids, dac_tables=table, dac_scale=scale)
+        first = time.perf_counter() - t0
+        out = {"runs": n_runs, "intervals": n_int, "first_call_s": first}
+        nmax = numba.config.NUMBA_NUM_THREADS
+        walls: dict[int, list[float]] = {1: [], nmax: []}
+        reps = 2 if self.quick else 3
+        res = None
+        for _ in range(reps):
+            for nt in walls:
+                numba.set_num_threads(nt)
+                t0 = time.perf_counter()
+                res = a.run_batch(P, n_int, spi, dac_ids=ids, dac_tables=table, dac_scale=scale)
+                walls[nt].append(time.perf_counter() - t0)
+        numba.set_num_threads(nmax)
+        w1, wn = _median(walls[1]), _median(walls[nmax])
+        out.update({"threads": nmax, "wall_1_s": w1, f"wall_{nmax}_s": wn,
+                    "runs_per_s_1": n_runs / w1, "runs_per_s_all": n_runs / wn,
+                    "speedup": w1 / wn, "parallel_efficiency": w1 / wn / nmax})
+        if res is not None:
+            sw0 = res.relay_switches(0)
+            out["run0_switches"] = [sw0["jet_pitch"], sw0["jet_roll"], sw0["jet_yaw"]]
+            out["switch_range"] = {
+                k: [min(res.relay_switches(r)[k] for r in range(n_runs)),
+                    max(res.relay_switches(r)[k] for r in range(n_runs))]
+                for k in ("jet_pitch", "jet_roll", "jet_yaw")}
+        return out
+
+    def paced(self, path: Path, n_int: int | None) -> dict:
+        from .digital.console import DigitalConsole
+        from .tape.runtape import load_tape
+        try:
+            from .digital import pacing  # noqa: F401
+        except ImportError:
+            return {"status": "not yet measured", "reason": "the paced digital console has not landed"}
+        tape = load_tape(path)
+        stop = n_int if n_int and n_int < tape.run.n_intervals else None
+        out: dict = {"tape": tape.name, "interval_s": tape.run.interrupt, "ladder": []}
+        # per-interrupt overhead: interrupt-by-interrupt unpaced vs one compiled call
+        d = DigitalConsole(tape, mode="unpaced")
+        d.run(interrupts=True, stop_after=stop)
+        walls_i, walls_s, digi = [], [], []
+        for _ in range(2 if self.quick else 5):
+            r = DigitalConsole.run(d, interrupts=True, stop_after=stop)
+            walls_i.append(r.wall_seconds)
+            n_done = r.interrupts.count if r.interrupts is not None else (stop or tape.run.n_intervals)
+            if r.interrupts is not None:
+                c = r.interrupts.count
+                digi.append(float(np.median(r.interrupts.cycle[:c] - r.interrupts.analog[:c])))
+            a = d.analog
+            ids, table, scale = tape.dac_arrays()
+            a.reset()
+            t0 = time.perf_counter()
+            a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale,
+                           end_interval=n_done)
+            walls_s.append(time.perf_counter() - t0)
+        n_done = max(1, n_done)
+        out["interrupts"] = n_done
+        out["overhead_us"] = 1e6 * (_median(walls_i) - _median(walls_s)) / n_done
+        out["cycle_minus_analog_us"] = 1e6 * _median(digi) if digi else None
+        ladder = [1000, 5000] if self.quick else [1000, 2000, 5000, 8000, 10000, 12000, 15000, 20000]
+        best = None
+        for beta in ladder:
+            rows = []
+            for _ in range(1 if self.quick else 2):
+                dc = DigitalConsole(tape, mode="paced", time_scale=float(beta))
+                r = dc.run(stop_after=stop)
+                st = r.interrupts.stats() if r.interrupts is not None else {}
+                rows.append({"overruns": len(r.overruns), "cycle_us": st.get("cycle_us"),
+                             "lateness_us": st.get("lateness_us"), "wall_s": r.wall_seconds})
+            clean = sum(1 for x in rows if x["overruns"] == 0)
+            out["ladder"].append({"time_scale": beta, "runs": len(rows), "clean_runs": clean,
+                                  "overruns": [x["overruns"] for x in rows],
+                                  "cycle_median_us": _median([x["cycle_us"]["median"] for x in rows
+                                                              if x["cycle_us"]]),
+                                  "budget_us": 1e6 * (tape.run.interrupt or tape.run.length) / beta})
+            if clean == len(rows):
+                best = beta
+        out["highest_clean_time_scale"] = best
+        out["overruns_at_1000"] = out["ladder"][0]["overruns"]
+        out["status"] = "measured"
+        return out
+
+    # ---------------------------------------------------------------- subprocesses
+    def cold_compile(self, path: Path) -> dict:
+        """Kernel compile in a fresh process with an empty cache, then again with it warm."""
+        import subprocess
+        import sys
+        import tempfile
+        code = ("import time, sys; t0 = time.perf_counter()\n"
+                "from hybridsim.tape.runtape import load_tape\n"
+                "from hybridsim.digital.console import analog_from_tape\n"
+                "t1 = time.perf_counter(); tape = load_tape(sys.argv[1]); a = analog_from_tape(tape)\n"
+                "t2 = time.perf_counter(); a.warm_up(); t3 = time.perf_counter()\n"
+                "print(t1 - t0, t2 - t1, t3 - t2)\n")
+        out = {}
+        with tempfile.TemporaryDirectory(prefix="hybridsim-bench-cache-") as cache:
+            env = dict(__import__("os").environ, HYBRIDSIM_CACHE=cache)
+            for label in ("cold", "cached"):
+                r = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True,
+                                   text=True, env=env, cwd=str(self.root))
+                if r.returncode != 0:
+                    return {"error": r.stderr.strip().splitlines()[-1] if r.stderr else "failed"}
+                imp, setup, comp = (float(v) for v in r.stdout.split())
+                out[label] = {"import_s": imp, "setup_s": setup, "kernel_s": comp, "total_s": imp + setup + comp}
+        return out
+
+    def warm_run(self, path: Path) -> dict:
+        """Process time of a whole ``hybridsim run TAPE`` with the kernel cache warm."""
+        import subprocess
+        import sys
+        import tempfile
+        wrapper = ("import resource, subprocess, sys, time\n"
+                   "t0 = time.perf_counter(); r = subprocess.run(sys.argv[1:], capture_output=True)\n"
+                   "wall = time.perf_counter() - t0\n"
+                   "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
+                   "print(r.returncode, wall, u.ru_utime + u.ru_stime, u.ru_maxrss)\n")
+        with tempfile.TemporaryDirectory(prefix="hybridsim-bench-run-") as outdir:
+            cmd = [sys.executable, "-m", "hybridsim.cli", "run", str(path), "--quiet", "--out", outdir]
+            rows = []
+            for i in range(2 if self.quick else 4):   # the first warms the cache
+                r = subprocess.run([sys.executable, "-c", wrapper] + cmd, capture_output=True, text=True,
+                                   cwd=str(self.root))
+                rc, wall, cpu, rss = r.stdout.split()
+                if int(rc) != 0:
+                    return {"error": f"hybridsim run exited {rc}"}
+                rows.append((float(wall), float(cpu), int(rss) / 1024.0))
+        warm = rows[1:]
+        return {"tape": path.name, "wall_s": _median([w for w, _, _ in warm]),
+                "cpu_s": _median([c for _, c, _ in warm]), "peak_rss_mb": max(m for _, _, m in warm),
+                "first_wall_s": rows[0][0]}
+
+
+def _met(key: str, value) -> bool | None:
+    if value is None or (isinstance(value, float) and value != value):
+        return None
+    _, op, thr = TARGETS[key]
+    return {"<=": value <= thr, ">=": value >= thr, "<": value < thr}[op]
+
+
+def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bool = False,
+                tapes: list[str] | None = None, reference: bool = True, subprocesses: bool = True,
+                console=None) -> dict:
+    """Run every measurement and write ``results.json`` and ``RESULTS.md`` into ``out``."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .report.files import write_json, write_text
+    root = Path(root).resolve()
+    out = Path(out) if out else root / "benchmarks"
+    con = console or Console(stderr=True)
+    if tapes:
+        paths = [Path(t).resolve() for t in tapes]
+    else:
+        paths = sorted((root / "runtapes").glob("*.yaml"))
+    ref_path = root / "runtapes" / REFERENCE_TAPE
+    if reference and ref_path not in paths and ref_path.exists():
+        paths.append(ref_path)
+    results: dict = {"machine": machine_info(), "quick": quick, "tapes": [], "notes": []}
+    t_start = time.perf_counter()
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                  TimeElapsedColumn(), console=con, transient=False) as bar:
+        b = _Bench(root, out, quick, con, bar)
+        task = bar.add_task("tapes (numba / C / Python)", total=len(paths))
+        for p in paths:
+            bar.update(task, description=f"tape {p.name}")
+            try:
+                n_int = 20 if (quick and p.name == REFERENCE_TAPE) else None
+                results["tapes"].append(b.time_tape(p, n_int))
+            except Exception as exc:  # noqa: BLE001 - one broken tape must not end the harness
+                results["tapes"].append({"tape": p.name, "error": f"{type(exc).__name__}: {exc}"})
+            bar.advance(task)
+        if reference and ref_path.exists():
+            steps = ["reference checks + scipy + Python", "Euler check", "batch", "paced"]
+            t2 = bar.add_task("reference workload", total=len(steps))
+            n_ref = 20 if quick else None
+            from .tape.runtape import load_tape
+            full = load_tape(ref_path).run.n_intervals
+            ref = {}
+            for name in steps:
+                bar.update(t2, description=f"reference: {name}")
+                try:
+                    if name.startswith("reference"):
+                        ref.update(b.reference(ref_path, n_ref or full))
+                    elif name == "Euler check" and not quick:
+                        ref["euler"] = b.euler_reference(ref_path)
+                    elif name == "batch":
+                        ref["batch"] = b.batch(ref_path, 5 if quick else full)
+                    elif name == "paced":
+                        ref["paced"] = b.paced(ref_path, 20 if quick else None)
+                except Exception as exc:  # noqa: BLE001
+                    ref[name + "_error"] = f"{type(exc).__name__}: {exc}"
+                bar.advance(t2)
+            results["reference"] = ref
+        if subprocesses:
+            cold_paths = [p for p in paths if not quick or p.name in (SMALL_TAPE, paths[0].name)]
+            t3 = bar.add_task("JIT cold / cached (subprocess)", total=len(cold_paths) + 1)
+            for p in cold_paths:
+                bar.update(t3, description=f"cold compile {p.name}")
+                row = next((r for r in results["tapes"] if r.get("tape", "").endswith(p.name)), None)
+                try:
+                    cc = b.cold_compile(p)
+                except Exception as exc:  # noqa: BLE001
+                    cc = {"error": str(exc)}
+                if row is not None:
+                    row["jit"] = cc
+                bar.advance(t3)
+            small = root / "runtapes" / SMALL_TAPE
+            small = small if small.exists() else paths[0]
+            bar.update(t3, description=f"hybridsim run {small.name} (warm cache)")
+            try:
+                results["warm_run"] = b.warm_run(small)
+            except Exception as exc:  # noqa: BLE001
+                results["warm_run"] = {"error": str(exc)}
+            bar.advance(t3)
+    results["notes"] = b.notes
+    results["harness_peak_rss_mb"] = _peak_rss_mb()
+    results["harness_wall_s"] = time.perf_counter() - t_start
+    results["targets"] = evaluate_targets(results)
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "results.json", results)
+    write_text(out / "RESULTS.md", render_markdown(results))
+    return results
+
+
+def evaluate_targets(results: dict) -> list[dict]:
+    ref_row = next((r for r in results["tapes"] if r.get("tape", "").endswith(REFERENCE_TAPE)
+                    and "error" not in r), None)
+    ref = results.get("reference", {})
+    paced = ref.get("paced", {})
+    measured: dict = {}
+    if ref_row:
+        measured["c_ratio"] = ref_row.get("ratio_to_c")
+        measured["ref_time_scale"] = ref_row.get("time_scale")
+        measured["jit_cold_s"] = (ref_row.get("jit") or {}).get("cold", {}).get("kernel_s")
+    measured["scipy_speedup"] = ref.get("scipy", {}).get("speedup")
+    if paced.get("status") == "measured":
+        o = paced.get("overruns_at_1000") or [None]
+        measured["paced_1000_overruns"] = max(o) if None not in o else None
+        measured["paced_highest"] = paced.get("highest_clean_time_scale")
+        measured["interrupt_overhead_us"] = paced.get("overhead_us")
+    measured["batch_scaling"] = ref.get("batch", {}).get("speedup")
+    measured["warm_run_s"] = results.get("warm_run", {}).get("wall_s")
+    rows = []
+    for key, (desc, op, thr) in TARGETS.items():
+        v = measured.get(key)
+        rows.append({"key": key, "target": desc, "measured": v, "met": _met(key, v)})
+    return rows
+
+
+def _f(v, fmt="{:,.0f}") -> str:
+    if v is None or (isinstance(v, float) and v != v):
+        return "–"
+    return fmt.format(v)
+
+
+def render_markdown(results: dict) -> str:
+    m = results["machine"]
+    L = ["# hybridsim benchmark results", "",
+         f"Generated by `hybridsim bench{' --quick' if results.get('quick') else ''}` on "
+         f"{m['date']}.  Medians of several repetitions after a warm-up, in one process; "
+         "ratios are taken repetition by repetition (the machines are shared and noisy: "
+         "absolute times drift, ratios less so).", "",
+         f"**Machine:** {m['cpu']}, {m['cores']} cores, {m['memory_gb']} GB; {m['platform']}; "
+         f"Python {m['python']}, numpy {m['numpy']}, numba {m['numba']}, scipy {m['scipy']}; "
+         f"C compiler: {m['c_compiler']}; load average at start {m.get('load_average')}.", "",
+         "## Unpaced runs: every example tape", "",
+         "| tape | kernel | steps | ns/step | time scale (problem s / wall s) | C -O3 -march=native ns/step "
+         "| ours ÷ C | C no-FMA ns/step | bit-identical to C no-FMA | Python ns/step | × vs Python "
+         "| JIT cold s | JIT cached s |",
+         "|---|---|--:|--:|--:|--:|--:|--:|:-:|--:|--:|--:|--:|"]
+    for r in results["tapes"]:
+        if "error" in r:
+            L.append(f"| {r['tape']} | error: {r['error']} |" + " |" * 11)
+            continue
+        jit = r.get("jit") or {}
+        L.append("| {} | {} | {:,} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+            Path(r["tape"]).name, r["kernel"], r["steps"], _f(r["ns_per_step"], "{:.1f}"),
+            _f(r["time_scale"]), _f(r.get("c_ns_per_step"), "{:.1f}"), _f(r.get("ratio_to_c"), "{:.2f}"),
+            _f(r.get("c_nofma_ns_per_step"), "{:.1f}"),
+            {True: "yes", False: "no", None: "–"}[r.get("bit_identical_to_c_nofma")],
+            _f(r.get("python_ns_per_step")), _f(r.get("speedup_vs_python")),
+            _f(jit.get("cold", {}).get("kernel_s"), "{:.2f}"), _f(jit.get("cached", {}).get("kernel_s"), "{:.2f}")))
+    ref = results.get("reference")
+    if ref:
+        L += ["", "## Reference workload (`runtapes/reentry_ref.yaml`)", ""]
+        rk = ref.get("rk4", {})
+        spec = rk.get("spec", {})
+        L.append(f"- RK4, h = 1 ms, {ref.get('intervals')} intervals: relay switches (pitch, roll, yaw) = "
+                 f"{tuple(rk.get('switches', []))}" + (f" — spec {tuple(spec['switches'])}" if spec else "")
+                 + f"; max |state| = {_f(rk.get('max_abs_state_mu'), '{:.4f}')} MU"
+                 + (f" (spec ≤ {spec['bound']})" if spec else "")
+                 + f"; limiter saturated in {rk.get('limiter_saturated_samples')} one-second samples"
+                 + (f" (spec {spec['limiter_saturated_samples']})" if spec else "")
+                 + (f" → **{'matches' if rk.get('matches_spec') else 'DIFFERS FROM'} the spec**" if spec else ""))
+        eu = ref.get("euler")
+        if eu:
+            L.append(f"- Euler, h = 0.1 ms ({eu['steps']:,} steps): switches {tuple(eu['switches'])} — spec "
+                     f"{tuple(eu['spec'])} → **{'matches' if eu['matches_spec'] else 'DIFFERS'}**; "
+                     f"{eu['ns_per_step']:.1f} ns/step")
+        sc = ref.get("scipy")
+        if sc:
+            L.append(f"- scipy `solve_ivp` ({sc['method']}), {sc['intervals']} intervals: {sc['wall_s']:.2f} s "
+                     f"wall, {sc['nfev']:,} RHS calls, switches {tuple(sc['switches'])} (chatter), max error "
+                     f"{sc['error_percent_full_scale']:.1f} % of full scale against the kernel → "
+                     f"**{sc['speedup']:,.0f}× faster** here")
+        py = ref.get("python_loop")
+        if py:
+            L.append(f"- plain Python loop (hand-written, same algorithm), {py['intervals']} interval(s): "
+                     f"{py['ns_per_step']:,.0f} ns/step → **{py['speedup']:,.0f}× faster** here "
+                     f"(same states: {'yes' if py['matches_kernel'] else 'no'})")
+        bt = ref.get("batch")
+        if bt:
+            L.append(f"- batch: {bt['runs']} fast-time runs × {bt['intervals']} intervals: "
+                     f"{bt['runs_per_s_1']:.1f} runs/s on 1 thread, {bt['runs_per_s_all']:.1f} runs/s on "
+                     f"{bt['threads']} threads → speed-up {bt['speedup']:.2f}×, parallel efficiency "
+                     f"{100 * bt['parallel_efficiency']:.0f} %; run 0 switches {tuple(bt.get('run0_switches', []))}")
+        pc = ref.get("paced")
+        if pc and pc.get("status") == "measured":
+            L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "
+                     f"one compiled call; digital side of the cycle {_f(pc.get('cycle_minus_analog_us'), '{:.1f}')} µs)"
+                     f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**")
+            L += ["", "| paced time scale | budget µs | cycle median µs | overruns per run |", "|--:|--:|--:|---|"]
+            for row in pc["ladder"]:
+                L.append(f"| {row['time_scale']:,} | {row['budget_us']:.0f} | {_f(row['cycle_median_us'], '{:.0f}')} "
+                         f"| {row['overruns']} |")
+        elif pc:
+            L.append(f"- paced: **not yet measured** ({pc.get('reason', '')})")
+        for k, v in ref.items():
+            if k.endswith("_error"):
+                L.append(f"- {k[:-6]}: error {v}")
+    wr = results.get("warm_run")
+    if wr and "error" not in wr:
+        L += ["", f"Whole `hybridsim run {wr['tape']} --quiet` process with the kernel cache warm: "
+                  f"{wr['wall_s']:.2f} s wall, {wr['cpu_s']:.2f} s CPU, peak RSS {wr['peak_rss_mb']:.0f} MB. "
+                  f"Harness peak RSS {results['harness_peak_rss_mb']:.0f} MB."]
+    L += ["", "## Targets", "", "| target | measured | met |", "|---|--:|:-:|"]
+    for t in results["targets"]:
+        v = t["measured"]
+        fmt = "{:.2f}" if isinstance(v, float) and abs(v) < 100 else "{:,.0f}"
+        L.append(f"| {t['target']} | {_f(v, fmt)} | "
+                 f"{ {True: 'yes', False: '**no**', None: 'not measured'}[t['met']] } |")
+    if results.get("notes"):
+        L += ["", "Notes:"] + [f"- {n}" for n in results["notes"]]
+    return "\n".join(L) + "\n"
+
+
+# =============================================================================
 # CLI
 # =============================================================================
 def add_parser(sub) -> None:
@@ -261,8 +1017,22 @@ def add_parser(sub) -> None:
     p.add_argument("--quick", action="store_true", help="few repetitions, short runs (a smoke test)")
     p.add_argument("--out", default=None, help="output directory (default: ./benchmarks)")
     p.add_argument("--tapes", nargs="*", default=None, help="tapes to time (default: runtapes/*.yaml)")
+    p.add_argument("--root", default=".", help="project root with runtapes/ (default: .)")
+    p.add_argument("--no-reference", action="store_true", help="skip the reference workload extras")
+    p.add_argument("--no-subprocess", action="store_true",
+                   help="skip the cold-compile and whole-process measurements")
     p.set_defaults(func=cmd_bench)
 
 
-def cmd_bench(args) -> int:  # replaced below by the harness
-    raise SystemExit("hybridsim bench: the harness is not written yet")
+def cmd_bench(args) -> int:
+    from rich.console import Console
+    con = Console(stderr=True)
+    res = run_harness(args.root, args.out, quick=args.quick, tapes=args.tapes,
+                      reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
+    out = Path(args.out) if args.out else Path(args.root) / "benchmarks"
+    for t in res["targets"]:
+        mark = {True: "[green]met[/]", False: "[red]missed[/]", None: "[yellow]not measured[/]"}[t["met"]]
+        v = t["measured"]
+        con.print(f"{mark}  {t['target']}: {v if v is None else round(v, 3)}")
+    con.print(f"wrote {out / 'results.json'} and {out / 'RESULTS.md'}")
+    return 0

@@ -23,6 +23,8 @@ derivatives at an intermediate stage, with sampled elements held.
 """
 from __future__ import annotations
 
+import re
+
 from .layout import Layout
 from .patchboard import Component, Patch
 
@@ -378,7 +380,12 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     src += body(False, "a{}", "e{}", I3)
     src += [f"{I3}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
     src += [f"{I2}cnt[1] += 1"] + store("    ") + ["    return 0", ""]
-    return "\n".join(src)
+    # p is read-only within run_steps (DACs and pots change between calls): read each
+    # constant slot once into a local, so that the stores to v and m do not force reloads
+    head, loop = src[:4], "\n".join(src[4:])
+    slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
+    loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
+    return "\n".join(head + [f"    p_{q} = p[{q}]" for q in slots] + [loop])
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
