@@ -10,12 +10,12 @@ components:
   - {id: zm, type: integrator, rate: 10, ic: 0.0167, inputs: [{from: kzxy, gain: 10}, kzz]}
   - {id: negx, type: inverter, inputs: [xm]}
   - {id: negy, type: inverter, inputs: [ym]}
-  - {id: kxy, type: pot, setting: 1.0, input: negy, realises: "sigma*Ymax/Xmax/rate"}
-  - {id: kxx, type: pot, setting: 1.0, input: xm, realises: "sigma/rate"}
-  - {id: kyx, type: pot, setting: 0.28, input: negx, realises: "rho*Xmax/Ymax/(10*rate)"}
+  - {id: kxy, type: pot, setting: 1.0, input: negy, note: "scaled coefficient sigma*Ymax/Xmax/rate"}
+  - {id: kxx, type: pot, setting: 1.0, input: xm, note: "scaled coefficient sigma/rate"}
+  - {id: kyx, type: pot, setting: 0.28, input: negx, note: "scaled coefficient rho*Xmax/Ymax/(10*rate)"}
   - {id: xz, type: multiplier, x: xm, y: zm}
-  - {id: kyxz, type: pot, setting: 0.6, input: xz, realises: "Xmax*Zmax/Ymax/(10*rate)"}
-  - {id: kyy, type: pot, setting: 0.1, input: ym, realises: "1/rate"}
+  - {id: kyxz, type: pot, setting: 0.6, input: xz, note: "scaled coefficient Xmax*Zmax/Ymax/(10*rate)"}
+  - {id: kyy, type: pot, setting: 0.1, input: ym, note: "scaled coefficient 1/rate"}
   - {id: nxy, type: multiplier, x: negx, y: ym}
-  - {id: kzxy, type: pot, setting: 0.15, input: nxy, realises: "Xmax*Ymax/Zmax/(10*rate)"}
-  - {id: kzz, type: pot, setting: 0.2667, input: zm, realises: "beta/rate"}
+  - {id: kzxy, type: pot, setting: 0.15, input: nxy, note: "scaled coefficient Xmax*Ymax/Zmax/(10*rate)"}
+  - {id: kzz, type: pot, setting: 0.2667, input: zm, note: "scaled coefficient beta/rate"}

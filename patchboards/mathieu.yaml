@@ -7,4 +7,4 @@ components:
   - {id: v, type: integrator, ic: 0.0, inputs: [{from: cx, gain: 10}]}
   - {id: x, type: integrator, ic: 0.5, inputs: [negv]}
   - {id: negv, type: inverter, inputs: [v]}
-  - {id: cx, type: dac, input: x, bits: 16, realises: "c(t)/10"}
+  - {id: cx, type: dac, input: x, bits: 16, note: "scaled coefficient c(t)/10"}

@@ -7,7 +7,7 @@ components:
   - {id: v, type: integrator, ic: 0.0, inputs: [kp, k1, k2]}
   - {id: x, type: integrator, ic: 0.8, inputs: [negv]}
   - {id: negv, type: inverter, inputs: [v]}
-  - {id: kp, type: pot, setting: 0.3, input: x, realises: "plant stiffness"}
-  - {id: k1, type: pot, setting: 0.5, input: x, realises: "K1"}
-  - {id: k2, type: pot, setting: 0.5, input: v, realises: "K2"}
-  - {id: u, type: summer, inputs: [k1, k2], represents: "u = -(K1 x + K2 v)"}
+  - {id: kp, type: pot, setting: 0.3, input: x, note: "scaled coefficient plant stiffness"}
+  - {id: k1, type: pot, setting: 0.5, input: x, note: "scaled coefficient K1"}
+  - {id: k2, type: pot, setting: 0.5, input: v, note: "scaled coefficient K2"}
+  - {id: u, type: summer, inputs: [k1, k2], note: "u = -(K1 x + K2 v)"}

@@ -8,6 +8,6 @@ components:
   - {id: v, type: integrator, ic: 0.0, inputs: [kx, ud, w]}
   - {id: x, type: integrator, ic: 0.5, inputs: [negv]}
   - {id: negv, type: inverter, inputs: [v]}
-  - {id: kx, type: dac, input: x, realises: "k(t)"}
-  - {id: ud, type: dac, input: v, realises: "kd(t): the scheduled gain"}
-  - {id: w, type: dac, realises: "gust w(t)"}
+  - {id: kx, type: dac, input: x, note: "scaled coefficient k(t)"}
+  - {id: ud, type: dac, input: v, note: "scaled coefficient kd(t): the scheduled gain"}
+  - {id: w, type: dac, note: "scaled coefficient gust w(t)"}

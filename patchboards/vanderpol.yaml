@@ -7,9 +7,9 @@ components:
   - {id: xm, type: integrator, ic: 0.8, inputs: [{from: kxv, gain: 10}]}
   - {id: vm, type: integrator, ic: 0.0, inputs: [kmu, {from: knl, gain: 10}, kxx]}
   - {id: negv, type: inverter, inputs: [vm]}
-  - {id: kxv, type: pot, setting: 0.12, input: negv, realises: "Vmax/Xmax"}
-  - {id: kmu, type: pot, setting: 1.0, input: negv, realises: "mu"}
+  - {id: kxv, type: pot, setting: 0.12, input: negv, note: "scaled coefficient Vmax/Xmax"}
+  - {id: kmu, type: pot, setting: 1.0, input: negv, note: "scaled coefficient mu"}
   - {id: x2, type: multiplier, x: xm, y: xm}
   - {id: x2v, type: multiplier, x: x2, y: vm}
-  - {id: knl, type: pot, setting: 0.625, input: x2v, realises: "mu*Xmax**2"}
-  - {id: kxx, type: pot, setting: 0.8333, input: xm, realises: "Xmax/Vmax"}
+  - {id: knl, type: pot, setting: 0.625, input: x2v, note: "scaled coefficient mu*Xmax**2"}
+  - {id: kxx, type: pot, setting: 0.8333, input: xm, note: "scaled coefficient Xmax/Vmax"}
