@@ -126,7 +126,7 @@ components:
     ("{time: [0, 0.5], values: [0.1, 0.2]}", "covers t = 0…0.5 s but the run needs 0…0.9 s"),
     ("{time: [0, 0.5, 0.4], values: [0.1, 0.2, 0.3]}", "not increasing"),
     ("{time: [0, 1], values: [0.1]}", "has 2 times but 1 values"),
-    ("{csv: t.csv, column: c}", "column 'c' missing"),
+    ("{csv: t.csv, column: c}", "column 'c' (table of 'd') missing"),
     ("{csv: missing.csv, column: c}", "'missing.csv' not found"),
     ("{csv: gap.csv, column: c}", "'' in column 'c' is not a number"),
 ])

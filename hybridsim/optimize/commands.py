@@ -80,7 +80,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         else:
             u = np.full(len(params), 0.5)
             J = float(ev(u[None])[0])
-        grid_u, grid_J = u.copy(), J
+        grid_u = u.copy()
         gres = None
         if spec.gradient is not None and spec.gradient.max_iter > 0:
             g = spec.gradient

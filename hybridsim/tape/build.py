@@ -24,7 +24,7 @@ import numpy as np
 import yaml
 
 from ..errors import InputError, ScalingError
-from ..report.files import write_csv, write_json, write_text
+from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
 from .scaling import Scaling, scale_problem, scaled_equations
 

@@ -29,7 +29,6 @@ coefficients, inputs); each fault is one error naming file, line and expression.
 """
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,9 +36,10 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError, TableError
+from ..errors import TableError
 from ..yamlio import Node, load_yaml
 from .expressions import Context, Expr, parse
+from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
@@ -187,7 +187,7 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
         if not isinstance(spec, dict) or "x" not in spec or "y" not in spec:
             raise fnode.error(fname, f"function table '{fname}' needs x and y lists", "{x: [...], y: [...]}",
                               TableError)
-        xs, ys = _float_list(spec, "x"), _float_list(spec, "y")
+        xs, ys = float_list(spec, "x"), float_list(spec, "y")
         if len(xs) != len(ys) or len(xs) < 2:
             raise spec.error("y", f"function table '{fname}' has {len(xs)} x and {len(ys)} y values",
                              "as many y as x values, at least two", TableError)
@@ -255,81 +255,9 @@ def _check_name(name: Any, node: Node, what: str, taken: set[str] | None = None)
         raise node.error(name, f"{what} name '{name}' is already used", "a new name")
 
 
-def _float_list(spec: Node, key: str) -> list[float]:
-    v = spec.need(key, list, "a list of numbers")
-    for i, e in enumerate(v):
-        if isinstance(e, bool) or not isinstance(e, (int, float)):
-            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
-                             place=f"line {v.line_of(i)}" if hasattr(v, "line_of") else None,
-                             expected="a number")
-    return [float(e) for e in v]
-
-
-def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
-    if not path.exists():
-        raise node.error(key, f"table file '{path.name}' not found in {path.parent}", "an existing CSV file",
-                         TableError)
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
-    if not rows:
-        raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
-    header = [h.strip() for h in rows[0]]
-    cols: dict[str, list[float]] = {h: [] for h in header}
-    for ln, row in enumerate(rows[1:], start=2):
-        if not row or all(not c.strip() for c in row):
-            continue
-        if len(row) != len(header):
-            raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
-                             expected=f"{len(header)} fields as in the header")
-        for h, cell in zip(header, row):
-            try:
-                cols[h].append(float(cell))
-            except ValueError:
-                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
-                                 place=f"line {ln}", expected="a number") from None
-    return {h: np.asarray(v) for h, v in cols.items()}
-
-
 def _time_table(name: str, spec: Node, base: Path, file: str, length: float,
                 cache: dict) -> TimeTable:
     spec.unknown_keys({"time", "values", "csv", "column", "time_column", "unit"}, f"coefficient '{name}'")
-    if "csv" in spec:
-        fname = spec.need("csv", str, "a CSV file path")
-        col = spec.get_typed("column", str, "a column name", name)
-        tcol = spec.get_typed("time_column", str, "a column name", "t")
-        fpath = base / fname
-        if fpath not in cache:
-            cache[fpath] = read_csv_columns(fpath, spec, "csv")
-        cols = cache[fpath]
-        for need in (tcol, col):
-            if need not in cols:
-                import difflib
-                close = difflib.get_close_matches(need, list(cols), n=1)
-                raise TableError(f"column '{need}' (coefficient '{name}') missing"
-                                 + (f" (did you mean '{close[0]}'?)" if close else ""), file=str(fpath),
-                                 place="line 1 (header)", expected="columns " + ", ".join(cols))
-        t, y = cols[tcol], cols[col]
-        where, place, source = str(fpath), f"column '{col}'", f"{fname}:{col}"
-    else:
-        t = np.asarray(_float_list(spec, "time"))
-        y = np.asarray(_float_list(spec, "values"))
-        if len(t) != len(y):
-            raise spec.error("values", f"coefficient '{name}' has {len(t)} times but {len(y)} values",
-                             "as many values as times", TableError)
-        where, place, source = file, spec.where("time"), "inline"
-    if len(t) < 2:
-        raise TableError(f"table of '{name}' has {len(t)} row(s)", file=where, place=place,
-                         expected="at least two rows")
-    if np.any(np.diff(t) <= 0):
-        i = int(np.argmax(np.diff(t) <= 0))
-        raise TableError(f"table of '{name}' times are not increasing at t = {t[i + 1]:g}", file=where,
-                         place=place, expected="strictly increasing times")
-    if not np.all(np.isfinite(y)):
-        raise TableError(f"table of '{name}' has a gap (non-finite value)", file=where, place=place,
-                         expected="a number in every row")
-    tol = 1e-9 * max(1.0, length)
-    if t[0] > tol or t[-1] < length - tol:
-        raise TableError(f"table of '{name}' covers t = {t[0]:g}…{t[-1]:g} s but the run needs "
-                         f"0…{length:g} s", file=where, place=place,
-                         expected="a table that covers the whole run")
+    t, y, source, where, place = table_from_spec(name, spec, base, file, cache, default_column=name)
+    check_table(name, t, y, 0.0, length, where, place, min_rows=2)
     return TimeTable(name, t, y, source)

@@ -33,16 +33,16 @@ cover the run is an error.  Other top-level sections (``problem``, ``scaling``,
 """
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import InputError, TableError
+from ..errors import InputError
 from ..machine.patchboard import Patch, load_patchboard
 from ..yamlio import Node, load_yaml
+from .tables import table_from_spec, resample
 
 TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots", "ics", "params",
              "dacs", "run", "output"}
@@ -202,7 +202,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
         ratio = value / step
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
             raise node.error(what, f"{what} {value:g} s is not a whole number of steps of {step:g} s",
-                             f"a multiple of the step (interrupt points fall on step boundaries)")
+                             "a multiple of the step (interrupt points fall on step boundaries)")
     nint = length / interrupt
     if abs(nint - round(nint)) > 1e-6 * max(1.0, nint):
         raise node.error("length", f"length {length:g} s is not a whole number of update intervals "
@@ -250,7 +250,7 @@ def _dac_tables(data: Node, tape: RunTape, base: Path) -> dict[str, DacTable]:
     node = data.get_typed("dacs", dict, "a mapping of DAC id to a table", {})
     points = tape.update_points()
     out: dict[str, DacTable] = {}
-    csv_cache: dict[Path, tuple[dict[str, np.ndarray], int]] = {}
+    csv_cache: dict = {}
     for did, spec in node.items():
         c = tape.patch.components.get(did)
         if c is None or c.kind != "dac":
@@ -261,84 +261,6 @@ def _dac_tables(data: Node, tape: RunTape, base: Path) -> dict[str, DacTable]:
                              "{time: [...], values: [...]} or {csv: FILE, column: NAME}")
         spec.unknown_keys({"time", "values", "csv", "column", "scale", "time_column"}, f"DAC '{did}'")
         scale = spec.get_typed("scale", float, "a number", 1.0)
-        if "csv" in spec:
-            fname = spec.need("csv", str, "a CSV file path")
-            col = spec.need("column", str, "a column name")
-            tcol = spec.get_typed("time_column", str, "a column name", "t")
-            fpath = base / fname
-            cols = csv_cache.get(fpath) or _read_csv(fpath, spec, "csv")
-            csv_cache[fpath] = cols
-            table, _ = cols
-            for need in (tcol, col):
-                if need not in table:
-                    raise TableError(f"column '{need}' missing", file=str(fpath), place="line 1 (header)",
-                                     expected="columns " + ", ".join(table))
-            t, y = table[tcol], table[col]
-            source = f"{fname}:{col}"
-            where = (str(fpath), f"column '{col}'")
-        else:
-            t = np.asarray(_float_list(spec, "time"), dtype=float)
-            y = np.asarray(_float_list(spec, "values"), dtype=float)
-            if len(t) != len(y):
-                raise spec.error("values", f"DAC '{did}' has {len(t)} times but {len(y)} values",
-                                 "as many values as times")
-            source = "inline"
-            where = (tape.file, spec.where("time"))
-        out[did] = DacTable(did, resample(t, y, points, did, *where), scale, source)
+        t, y, source, wfile, wplace = table_from_spec(did, spec, base, tape.file, csv_cache)
+        out[did] = DacTable(did, resample(t, y, points, did, wfile, wplace), scale, source)
     return out
-
-
-def _float_list(spec: Node, key: str) -> list[float]:
-    v = spec.need(key, list, "a list of numbers")
-    for i, e in enumerate(v):
-        if isinstance(e, bool) or not isinstance(e, (int, float)):
-            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
-                             place=f"line {v.line_of(i)}", expected="a number")
-    return [float(e) for e in v]
-
-
-def _read_csv(path: Path, spec: Node, key: str) -> tuple[dict[str, np.ndarray], int]:
-    if not path.exists():
-        raise spec.error(key, f"table file '{path.name}' not found in {path.parent}", "an existing CSV file",
-                         TableError)
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
-    if not rows:
-        raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
-    header = [h.strip() for h in rows[0]]
-    cols: dict[str, list[float]] = {h: [] for h in header}
-    for ln, row in enumerate(rows[1:], start=2):
-        if not row or all(not c.strip() for c in row):
-            continue
-        if len(row) != len(header):
-            raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
-                             expected=f"{len(header)} fields as in the header")
-        for h, cell in zip(header, row):
-            try:
-                cols[h].append(float(cell))
-            except ValueError:
-                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
-                                 place=f"line {ln}", expected="a number") from None
-    return {h: np.asarray(v) for h, v in cols.items()}, len(rows)
-
-
-def resample(t: np.ndarray, y: np.ndarray, points: np.ndarray, name: str, file: str,
-             place: str) -> np.ndarray:
-    """Straight-line interpolation of a table to the data update points, with its checks."""
-    if len(t) < 1:
-        raise TableError(f"table of '{name}' is empty", file=file, place=place, expected="at least one row")
-    if np.any(np.diff(t) <= 0):
-        i = int(np.argmax(np.diff(t) <= 0))
-        raise TableError(f"table of '{name}' times are not increasing at t = {t[i + 1]:g}", file=file,
-                         place=place, expected="strictly increasing times")
-    if not np.all(np.isfinite(y)):
-        raise TableError(f"table of '{name}' has a gap (non-finite value)", file=file, place=place,
-                         expected="a number at every row")
-    tol = 1e-9 * max(1.0, abs(points[-1]) if len(points) else 1.0)
-    if len(points) and (t[0] > points[0] + tol or t[-1] < points[-1] - tol):
-        raise TableError(f"table of '{name}' covers t = {t[0]:g}…{t[-1]:g} s but the run needs "
-                         f"{points[0]:g}…{points[-1]:g} s", file=file, place=place,
-                         expected="a table that covers every data update point")
-    if len(t) == 1:
-        return np.full(len(points), y[0])
-    return np.interp(points, t, y)
