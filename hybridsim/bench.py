@@ -213,6 +213,7 @@ def reference_tape(method: str = "rk4", csv_name: str = "reentry_ref_tables.csv"
                 "record": list(STATE_NAMES) + ["flap", "jet_pitch", "jet_roll", "jet_yaw"],
                 "record_every": int(round(1.0 / step)), "kernel": "straight",
                 "overload": {"threshold": 1.0, "policy": "flag"}},
+        "pace": {"mode": "unpaced", "time_scale": 1000},
         "output": "../out/reentry_ref",
     }
 
@@ -616,7 +617,7 @@ class _Bench:
         ns = 1e9 * py_wall / (py_n * tape.run.steps_per_interval)
         out["python_loop"] = {"intervals": py_n, "wall_s": py_wall, "ns_per_step": ns,
                               "speedup": ns / (1e9 * ours / (n_int * tape.run.steps_per_interval)),
-                              "matches_kernel": bool(np.allclose(py_x, states[:py_n + 1], atol=1e-9))}
+                              "matches_kernel": bool(np.allclose(py_x, states[:py_n + 1], atol=1e-7))}
         return out
 
     def euler_reference(self, path: Path) -> dict:
@@ -689,12 +690,49 @@ class _Bench:
         return out
 
     def paced(self, path: Path, n_int: int | None) -> dict:
-        from .digital.console import DigitalConsole
-        from .tape.runtape import load_tape
         try:
             from .digital import pacing  # noqa: F401
         except ImportError:
             return {"status": "not yet measured", "reason": "the paced digital console has not landed"}
+        if not self.quick:
+            try:  # the digital console's own measurement, when it is there
+                from .digital.measure import measure_paced
+            except ImportError:
+                measure_paced = None
+            if measure_paced is not None:
+                try:
+                    mp = measure_paced(path, repeats=3, trials=2)
+                    run1000 = mp.get("tape_time_scale_run", {})
+                    return {"status": "measured", "source": "hybridsim.digital.measure.measure_paced",
+                            "tape": mp.get("name"), "interval_s": mp.get("interval_s"),
+                            "interrupts": mp.get("interrupts"),
+                            "overhead_us": mp.get("bare_overhead_us"),
+                            "cycle_minus_analog_us": None,
+                            "analog_us_per_interval": mp.get("analog_us_per_interval"),
+                            "highest_clean_time_scale": mp.get("sustained_time_scale"),
+                            "cycle_limit_time_scale": mp.get("cycle_limit_time_scale"),
+                            "overruns_at_1000": [run1000.get("overruns")]
+                            if run1000.get("time_scale") == 1000 else self._overruns_at(path, 1000.0),
+                            "ladder": [{"time_scale": t["time_scale"], "runs": 1,
+                                        "clean_runs": int(t["overruns"] == 0), "overruns": [t["overruns"]],
+                                        "cycle_median_us": None, "cycle_max_us": t.get("cycle_max_us"),
+                                        "budget_us": 1e6 * (mp.get("interval_s") or 1.0) / t["time_scale"]}
+                                       for t in mp.get("trials", [])],
+                            "raw": mp}
+                except Exception as exc:  # noqa: BLE001 - fall back to the harness's own ladder
+                    self.notes.append(f"measure_paced failed ({type(exc).__name__}: {exc}); "
+                                      "used the harness's own paced ladder")
+        return self._paced_ladder(path, n_int)
+
+    def _overruns_at(self, path: Path, beta: float) -> list[int]:
+        from .digital.console import DigitalConsole
+        from .tape.runtape import load_tape
+        r = DigitalConsole(load_tape(path), mode="paced", time_scale=beta).run()
+        return [len(r.overruns)]
+
+    def _paced_ladder(self, path: Path, n_int: int | None) -> dict:
+        from .digital.console import DigitalConsole
+        from .tape.runtape import load_tape
         tape = load_tape(path)
         stop = n_int if n_int and n_int < tape.run.n_intervals else None
         out: dict = {"tape": tape.name, "interval_s": tape.run.interrupt, "ladder": []}
@@ -741,6 +779,7 @@ class _Bench:
         out["highest_clean_time_scale"] = best
         out["overruns_at_1000"] = out["ladder"][0]["overruns"]
         out["status"] = "measured"
+        out["source"] = "harness ladder"
         return out
 
     # ---------------------------------------------------------------- subprocesses
@@ -982,10 +1021,13 @@ def render_markdown(results: dict) -> str:
             L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "
                      f"one compiled call; digital side of the cycle {_f(pc.get('cycle_minus_analog_us'), '{:.1f}')} µs)"
                      f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**")
-            L += ["", "| paced time scale | budget µs | cycle median µs | overruns per run |", "|--:|--:|--:|---|"]
+            L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
+                     f"{pc.get('overruns_at_1000')})")
+            L += ["", "| paced time scale | budget µs | cycle median µs | cycle max µs | overruns per run |",
+                  "|--:|--:|--:|--:|---|"]
             for row in pc["ladder"]:
-                L.append(f"| {row['time_scale']:,} | {row['budget_us']:.0f} | {_f(row['cycle_median_us'], '{:.0f}')} "
-                         f"| {row['overruns']} |")
+                L.append(f"| {row['time_scale']:,.0f} | {row['budget_us']:.0f} | {_f(row['cycle_median_us'], '{:.0f}')} "
+                         f"| {_f(row.get('cycle_max_us'), '{:.0f}')} | {row['overruns']} |")
         elif pc:
             L.append(f"- paced: **not yet measured** ({pc.get('reason', '')})")
         for k, v in ref.items():

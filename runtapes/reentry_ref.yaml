@@ -220,4 +220,7 @@ run:
   overload:
     threshold: 1.0
     policy: flag
+pace:
+  mode: unpaced
+  time_scale: 1000
 output: ../out/reentry_ref
