@@ -196,7 +196,8 @@ class DigitalConsole:
         runs an unpaced tape interrupt by interrupt even without a digital program
         (for measuring); ``stop_after`` ends the run after that many interrupts.
         """
-        self.analog.p[:] = self._p0
+        # DAC registers back to their values at setup (pots/ICs set on the console are kept)
+        self.analog.p[self._xfer_slot] = self._p0[self._xfer_slot]
         self.program.reset()
         if not self.pace.paced and not self.program and not interrupts and stop_after is None:
             return self._run_schedule(progress, chunk_intervals)
@@ -410,6 +411,8 @@ class DigitalConsole:
                     if now - last_progress > 0.1 or i == n_int:
                         progress(i, n_int)
                         last_progress = now
+            if paced and status in ("completed", "stopped"):
+                sleep_until(deadline, spin)     # the last interval ends on the wall clock too
         except KeyboardInterrupt:
             status = "interrupted"
             reason = f"interrupted by the operator (Ctrl-C) at t = {a.k * a.step:g} s (interrupt {i})"

@@ -1,0 +1,139 @@
+"""Measuring the digital console: per-interrupt overhead and the highest time scale
+a tape sustains without overruns.  :func:`measure_paced` is what
+``benchmarks/paced.py`` (and the main benchmark harness) call.
+
+Definitions (all wall time, best of ``repeats`` runs):
+
+* ``analog_us_per_interval`` — the tape unpaced through the compiled schedule
+  (many intervals per call, DAC rows loaded inside the kernel), per interval:
+  the integration alone.
+* ``bare_overhead_us`` — the interrupt-by-interrupt loop (sample, table rows,
+  transfer, one compiled call per interval, the log) without the tape's digital
+  program, minus the above: what handling one interrupt costs.
+* ``program_us`` — what the tape's digital program adds per interrupt.
+* ``overlap_overhead_us`` — the same loop with the analog interval in a worker
+  thread (``pace.overlap``), minus the integration alone.
+* ``sustained_time_scale`` — the highest β on a 1-2-5 ladder (from the cycle
+  time's own limit downwards) at which ``trials`` paced runs (each up to about
+  ``trial_wall`` seconds) have no overrun at all; the β floor is set to the
+  candidate so a trial never drops.
+* ``tape_time_scale_run`` — one full paced run at the tape's own β: wall time,
+  overruns, achieved time scale.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+from ..tape.runtape import load_tape
+from .console import DigitalConsole
+from .pacing import pace_settings
+from .programs import DigitalProgram
+
+
+def _ladder_below(x: float) -> float:
+    """The largest 1-2-5 value ≤ x."""
+    e = math.floor(math.log10(x))
+    for m in (5, 2, 1):
+        v = m * 10.0 ** e
+        if v <= x * (1 + 1e-12):
+            return v
+    return 10.0 ** (e - 1) * 5
+
+
+def _next_down(v: float) -> float:
+    e = math.floor(math.log10(v) + 1e-9)
+    m = round(v / 10.0 ** e)
+    return {5: 2, 2: 1}.get(m, 0.5) * 10.0 ** e
+
+
+def _best(fn, repeats: int, min_total: float = 0.2, max_repeats: int = 200) -> tuple[float, object]:
+    """Fastest of at least ``repeats`` runs, repeated until ``min_total`` s were spent."""
+    best, out, spent, n = math.inf, None, 0.0, 0
+    while n < repeats or (spent < min_total and n < max_repeats):
+        res = fn()
+        spent += res.wall_seconds
+        n += 1
+        if res.wall_seconds < best:
+            best, out = res.wall_seconds, res
+    return best, out
+
+
+def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, trial_wall: float = 0.5,
+                  min_time_scale: float = 1.0, max_wall: float = 2.0) -> dict:
+    """Per-interrupt overhead (µs) and the highest time scale sustained without overruns."""
+    tape = load_tape(tape_path)
+    run = tape.run
+    n_int = run.n_intervals
+    interval = run.interrupt or run.length
+    out: dict = {"tape": str(tape_path), "name": tape.name, "interrupts": n_int, "interval_s": interval,
+                 "steps_per_interval": run.steps_per_interval, "tape_time_scale": tape.time_scale}
+
+    bare = DigitalConsole(tape, mode="unpaced")
+    has_program = bool(bare.program)
+    bare.program = DigitalProgram([])
+    bare._before, bare._after = [], []
+    bare.prepare()
+    w_sched, _ = _best(lambda: bare.run(chunk_intervals=n_int), repeats)   # one compiled call
+    w_bare, _ = _best(lambda: bare.run(interrupts=True), repeats)
+    full = DigitalConsole(tape, mode="unpaced")
+    full.prepare()
+    w_full, r_full = _best(lambda: full.run(interrupts=True), repeats)
+    over = DigitalConsole(tape, mode="unpaced", overlap=True)
+    over.prepare()
+    w_over, _ = _best(lambda: over.run(interrupts=True), repeats)
+    per = 1e6 / n_int
+    out["analog_us_per_interval"] = w_sched * per
+    out["bare_overhead_us"] = (w_bare - w_sched) * per
+    out["program_us"] = (w_full - w_bare) * per if has_program else 0.0
+    out["loop_us_per_interrupt"] = w_full * per
+    out["overlap_loop_us_per_interrupt"] = w_over * per
+    out["overlap_overhead_us"] = (w_over - w_sched) * per - out["program_us"]
+    out["unpaced_time_scale"] = run.length / w_full
+    cyc = r_full.interrupts.stats()["cycle_us"]
+    out["unpaced_cycle_us"] = cyc
+
+    # the highest time scale sustained without an overrun
+    limit = interval / (cyc["median"] * 1e-6)
+    beta = _ladder_below(limit)
+    tried = []
+    sustained = None
+    while beta >= min_time_scale:
+        n_trial = int(min(n_int, max(20, trial_wall * beta / interval)))
+        ok = True
+        for _ in range(trials):
+            dc = DigitalConsole(tape, mode="paced", time_scale=beta)
+            dc.pace.min_time_scale = beta          # count overruns, never drop, in a trial
+            dc.prepare()
+            res = dc.run(stop_after=n_trial)
+            n_ov = res.extra["pace"]["overruns"]
+            tried.append({"time_scale": beta, "interrupts": n_trial, "overruns": n_ov,
+                          "cycle_max_us": res.extra["pace"]["cycle_us"]["max"]})
+            if n_ov:
+                ok = False
+                break
+        if ok:
+            sustained = beta
+            break
+        beta = _next_down(beta)
+    out["cycle_limit_time_scale"] = limit
+    out["sustained_time_scale"] = sustained
+    out["budget_us_at_sustained"] = interval / sustained * 1e6 if sustained else None
+    out["trials"] = tried
+
+    # one paced run at the tape's own pace (the first max_wall seconds of it at most)
+    ps = pace_settings(tape)
+    dc = DigitalConsole(tape, mode="paced", time_scale=ps.time_scale)
+    dc.prepare()
+    n_run = int(min(n_int, max(1, max_wall * ps.time_scale / interval)))
+    res = dc.run(stop_after=n_run if n_run < n_int else None)
+    p = res.extra["pace"]
+    out["tape_time_scale_run"] = {"time_scale": ps.time_scale, "wall_s": res.wall_seconds,
+                                  "interrupts": n_run, "whole_run": n_run == n_int,
+                                  "expected_wall_s": n_run * interval / ps.time_scale,
+                                  "overruns": p["overruns"], "time_scale_final": p["time_scale_final"],
+                                  "achieved_time_scale": res.achieved_time_scale,
+                                  "cycle_us": p.get("cycle_us")}
+    out["when"] = time.strftime("%Y-%m-%d %H:%M:%S")
+    return out
