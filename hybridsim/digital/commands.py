@@ -57,6 +57,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if tape.sections.get("static_check") or tape.sections.get("dynamic_check"):
         from ..checks.setup import setup_machine
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
+        pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
             con.print("[bold red]setup checks failed: the run is not started[/] "
                       f"(report in {outdir}/setup.json)", highlight=False)
