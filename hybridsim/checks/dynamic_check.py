@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, TableError
-from ..machine.console import AnalogConsole
+from ..digital.console import analog_from_tape
 
 
 @dataclass
@@ -68,18 +68,7 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
     interrupt = run.interrupt or run.length
     nint = max(1, int(round(float(sec.get("length", run.length)) / interrupt)))
     nint = min(nint, run.n_intervals)
-    con = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
-                        record=variables, record_every=run.record_every,
-                        overload_threshold=run.overload_threshold, overload_policy="flag",
-                        kernel=kernel or run.kernel)
-    for cid, prm in tape.params.items():
-        for name, value in prm.items():
-            con.set_param(cid, name, value)
-    for pid, k in tape.pots.items():
-        con.set_pot(pid, k)
-    for iid, ic in tape.ics.items():
-        con.set_ic(iid, ic)
-    con.reset()
+    con = analog_from_tape(tape, kernel, record=variables, overload_policy="flag")
     ids, table, scale = tape.dac_arrays()
     st = con.run_schedule(nint, run.steps_per_interval, ids, table[:nint], scale)
     tr = con.trace()

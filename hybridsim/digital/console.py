@@ -51,6 +51,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import InputError
+from ..machine.kernel import Kernel
 from ..machine.console import AnalogConsole, Overload, Trace
 from ..tape.runtape import RunTape
 from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
@@ -58,13 +59,20 @@ from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_t
 from .programs import DigitalProgram, TaskContext, build_program
 
 
-def analog_from_tape(tape: RunTape, kernel: str | None = None) -> AnalogConsole:
-    """An analog console with the tape's patch, pots, ICs and parameters set, in mode IC."""
+def analog_from_tape(tape: RunTape, kernel: "str | Kernel | None" = None, *,
+                     record: list[str] | None = None,
+                     overload_policy: str | None = None) -> AnalogConsole:
+    """An analog console with the tape's patch, pots, ICs and parameters set, in mode IC.
+
+    ``record`` and ``overload_policy`` replace the tape's for callers that need other
+    signals (a check, the optimiser's index) or must not stop on an overload; ``kernel``
+    may be an already compiled :class:`~hybridsim.machine.kernel.Kernel` to share."""
     run = tape.run
     console = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
-                            record=run.record, record_every=run.record_every,
+                            record=record or run.record, record_every=run.record_every,
                             overload_threshold=run.overload_threshold,
-                            overload_policy=run.overload_policy, kernel=kernel or run.kernel)
+                            overload_policy=overload_policy or run.overload_policy,
+                            kernel=kernel or run.kernel)
     for cid, prm in tape.params.items():
         for name, value in prm.items():
             console.set_param(cid, name, value)

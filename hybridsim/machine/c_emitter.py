@@ -468,7 +468,7 @@ class CKernel:
         is measured inside C (``clock_gettime``), without the ctypes call overhead.
         """
         L = self.layout
-        s = console._ic_state()
+        s = console.ic_state()
         x, p, m, v = s.x.copy(), console.p.copy(), s.m.copy(), s.v.copy()
         ovl_t, ovl_peak = s.ovl_t.copy(), s.ovl_peak.copy()
         dac_ids = dac_ids or []

@@ -185,6 +185,11 @@ class AnalogConsole:
         self._overrides.setdefault(cid, {})[name] = value
         self.p = self.layout.build_p(self.step, self.time_scale, self._merged_overrides())
 
+    @property
+    def overrides(self) -> dict[str, dict[str, float]]:
+        """The parameter values set on this console (pots, ICs, parameters) by component."""
+        return {cid: dict(d) for cid, d in self._overrides.items()}
+
     def _merged_overrides(self) -> dict[str, dict[str, float]]:
         out: dict[str, dict[str, float]] = {}
         for cid, d in self._overrides.items():
@@ -361,7 +366,7 @@ class AnalogConsole:
         all) gives the DAC rows from that interrupt on.  The console itself is not
         changed.
         """
-        base = from_state or self._ic_state()
+        base = from_state or self.ic_state()
         p_rows = np.ascontiguousarray(p_rows, dtype=float)
         n = p_rows.shape[0]
         X = np.tile(base.x, (n, 1)) if x_rows is None else np.ascontiguousarray(x_rows, dtype=float)
@@ -396,7 +401,8 @@ class AnalogConsole:
                               self.threshold, OVL_T, OVL_P, self.policy != "flag", STATUS)
         return BatchResult(self, X, M, REC_T, REC_V, CNT, OVL_T, OVL_P, STATUS)
 
-    def _ic_state(self) -> MachineState:
+    def ic_state(self) -> MachineState:
+        """The state mode IC would give (the console itself is left as it is)."""
         keep = self.snapshot()
         self.reset()
         s = self.snapshot()

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..digital.console import analog_from_tape
-from ..machine.console import AnalogConsole, MachineState
+from ..machine.console import AnalogConsole
 from ..tape.runtape import RunTape
 from .index import PerformanceIndex
 from .spec import Condition, OptimizeSpec, Parameter
@@ -40,16 +40,10 @@ class CandidateEvaluator:
     def __init__(self, tape: RunTape, spec: OptimizeSpec, index_builder=PerformanceIndex.build) -> None:
         self.tape = tape
         self.spec = spec
-        probe = analog_from_tape(tape)
-        known = list(tape.patch.components)
-        self.index = index_builder(spec.index, known, tape.file)
+        self.index = index_builder(spec.index, list(tape.patch.components), tape.file)
         record = list(dict.fromkeys((tape.run.record or []) + self.index.names)) or None
-        self.console: AnalogConsole = AnalogConsole(
-            tape.patch, step=tape.run.step, method=tape.run.method, time_scale=tape.time_scale,
-            record=record, record_every=tape.run.record_every,
-            overload_threshold=tape.run.overload_threshold, overload_policy=tape.run.overload_policy,
-            kernel=probe.kernel)
-        self.base_overrides = probe._overrides
+        self.console: AnalogConsole = analog_from_tape(tape, record=record)
+        self.base_overrides = self.console.overrides
         self.dac_ids, self.dac_table, self.dac_scale = tape.dac_arrays()
         self.evaluations = 0
 
@@ -117,7 +111,3 @@ class CandidateEvaluator:
         c.run_schedule(self.tape.run.n_intervals, self.tape.run.steps_per_interval, self.dac_ids,
                        self.dac_table_for(cond), self.dac_scale)
         return c.trace()
-
-
-def ic_state(console: AnalogConsole) -> MachineState:
-    return console._ic_state()

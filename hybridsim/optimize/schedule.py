@@ -20,6 +20,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..digital.console import analog_from_tape
 from ..machine.console import AnalogConsole
 from ..tape.runtape import RunTape
 from .evaluate import CandidateEvaluator, condition_overrides
@@ -66,10 +67,7 @@ class ScheduleOptimizer:
         self.runs: list[AnalogConsole] = []
         self.tables: list[np.ndarray] = []
         for cond in spec.conditions:
-            c = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
-                              record=base.record_ids, record_every=run.record_every,
-                              overload_threshold=run.overload_threshold,
-                              overload_policy=run.overload_policy, kernel=base.kernel)
+            c = analog_from_tape(tape, base.kernel, record=base.record_ids)
             c.p[:] = base.layout.build_p(run.step, tape.time_scale,
                                          condition_overrides(self.ev.base_overrides, cond))
             c.reset()

@@ -27,7 +27,7 @@ def pot_listing(console: "AnalogConsole") -> list[dict]:
     for cid in patch.order:
         c = patch[cid]
         if c.kind == "pot":
-            asked = console._overrides.get(cid, {}).get("setting", c.params["setting"])
+            asked = console.overrides.get(cid, {}).get("setting", c.params["setting"])
             reached = console.pot_setting(cid)
             flag = ""
             if asked < POOR_SETTING:
