@@ -667,7 +667,7 @@ class _Bench:
         out = {"runs": n_runs, "intervals": n_int, "first_call_s": first}
         nmax = numba.config.NUMBA_NUM_THREADS
         walls: dict[int, list[float]] = {1: [], nmax: []}
-        reps = 2 if self.quick else 3
+        reps = 2 if self.quick else 5
         res = None
         for _ in range(reps):
             for nt in walls:
@@ -679,7 +679,8 @@ class _Bench:
         w1, wn = _median(walls[1]), _median(walls[nmax])
         out.update({"threads": nmax, "wall_1_s": w1, f"wall_{nmax}_s": wn,
                     "runs_per_s_1": n_runs / w1, "runs_per_s_all": n_runs / wn,
-                    "speedup": w1 / wn, "parallel_efficiency": w1 / wn / nmax})
+                    "speedup": w1 / wn, "parallel_efficiency": w1 / wn / nmax,
+                    "speedup_best_of": min(walls[1]) / min(walls[nmax]), "repetitions": reps})
         if res is not None:
             sw0 = res.relay_switches(0)
             out["run0_switches"] = [sw0["jet_pitch"], sw0["jet_roll"], sw0["jet_yaw"]]
@@ -1015,7 +1016,9 @@ def render_markdown(results: dict) -> str:
             L.append(f"- batch: {bt['runs']} fast-time runs × {bt['intervals']} intervals: "
                      f"{bt['runs_per_s_1']:.1f} runs/s on 1 thread, {bt['runs_per_s_all']:.1f} runs/s on "
                      f"{bt['threads']} threads → speed-up {bt['speedup']:.2f}×, parallel efficiency "
-                     f"{100 * bt['parallel_efficiency']:.0f} %; run 0 switches {tuple(bt.get('run0_switches', []))}")
+                     f"{100 * bt['parallel_efficiency']:.0f} % (best-of-{bt.get('repetitions')} speed-up "
+                     f"{_f(bt.get('speedup_best_of'), '{:.2f}')}×: the other core is shared with other "
+                     f"users' jobs); run 0 switches {tuple(bt.get('run0_switches', []))}")
         pc = ref.get("paced")
         if pc and pc.get("status") == "measured":
             L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "

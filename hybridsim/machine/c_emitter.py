@@ -161,6 +161,7 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
                      long nrec, long *cnt, const long *watch, long nwatch, double thr, double *ovl_t,
                      double *ovl_peak, int stop_on_overload) {
     double dx[NX], k1[NX], k2[NX], k3[NX], xs[NX];
+    long krem = k0 % rec_every;   /* k % rec_every, kept by counting as the numba loop does */
     for (long n = 0; n <= nsteps; n++) {
         long k = k0 + n;
         if (n == nsteps && !final) {
@@ -171,7 +172,7 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
         }
         start(x, p, m, v, dx, k, h);
         int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
-        if (k % rec_every == 0 && cnt[0] < nrec) {
+        if (krem == 0 && cnt[0] < nrec) {
             long r = cnt[0];
             rec_t[r] = k * h;
             for (long j = 0; j < nrec_idx; j++) rec_v[r * nrec_idx + j] = v[rec_idx[j]];
@@ -197,6 +198,7 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
                 x[i] = x[i] + (h / 6.0) * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + dx[i]);
         }
         cnt[1] += 1;
+        if (++krem == rec_every) krem = 0;
     }
     return 0;
 }

@@ -344,6 +344,7 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             "                fast = False"]
     src += ["    " + ln for ln in reload]
     src += ["    nrec = rec_t.shape[0]",
+            "    krem = k0 % rec_every",
             "    for n in range(nsteps + 1):",
             "        k = k0 + n"]
     src += body(True, "x{}", "d{}", I2)
@@ -355,7 +356,7 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             f"{I3}if st == 2 or (st == 1 and stop_on_overload):",
             f"{I4}return st",
             f"{I3}return 0",
-            f"{I2}if k % rec_every == 0 and cnt[0] < nrec:",
+            f"{I2}if krem == 0 and cnt[0] < nrec:",
             f"{I3}r = cnt[0]",
             f"{I3}rec_t[r] = k * h",
             f"{I3}for j in range(rec_idx.shape[0]):",
@@ -379,7 +380,10 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     src += [f"{I3}a{j} = x{j} + h * c{j}" for j in rng]
     src += body(False, "a{}", "e{}", I3)
     src += [f"{I3}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
-    src += [f"{I2}cnt[1] += 1"] + store("    ") + ["    return 0", ""]
+    src += [f"{I2}cnt[1] += 1",
+            f"{I2}krem += 1",   # k % rec_every, kept by counting (no division per step)
+            f"{I2}if krem == rec_every:",
+            f"{I3}krem = 0"] + store("    ") + ["    return 0", ""]
     # p is read-only within run_steps (DACs and pots change between calls): read each
     # constant slot once into a local, so that the stores to v and m do not force reloads
     head, loop = src[:4], "\n".join(src[4:])
