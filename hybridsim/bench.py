@@ -840,6 +840,21 @@ def _met(key: str, value) -> bool | None:
     return {"<=": value <= thr, ">=": value >= thr, "<": value < thr}[op]
 
 
+def example_tapes(root: Path) -> list[Path]:
+    """Every run tape under ``runtapes/`` (files that start a ``runtape:`` document)."""
+    out = []
+    for p in sorted((Path(root) / "runtapes").rglob("*.yaml")):
+        if "out" in p.relative_to(root).parts:
+            continue
+        try:
+            head = p.read_text(encoding="utf-8", errors="replace")[:4000]
+        except OSError:
+            continue
+        if any(line.startswith("runtape:") for line in head.splitlines()):
+            out.append(p)
+    return out
+
+
 def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bool = False,
                 tapes: list[str] | None = None, reference: bool = True, subprocesses: bool = True,
                 console=None) -> dict:
@@ -854,7 +869,7 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
     if tapes:
         paths = [Path(t).resolve() for t in tapes]
     else:
-        paths = sorted((root / "runtapes").glob("*.yaml"))
+        paths = example_tapes(root)
     ref_path = root / "runtapes" / REFERENCE_TAPE
     if reference and ref_path not in paths and ref_path.exists():
         paths.append(ref_path)
@@ -870,7 +885,8 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
                 n_int = 20 if (quick and p.name == REFERENCE_TAPE) else None
                 results["tapes"].append(b.time_tape(p, n_int))
             except Exception as exc:  # noqa: BLE001 - one broken tape must not end the harness
-                results["tapes"].append({"tape": p.name, "error": f"{type(exc).__name__}: {exc}"})
+                results["tapes"].append({"tape": str(p.relative_to(root)) if p.is_relative_to(root) else str(p),
+                                         "error": f"{type(exc).__name__}: {exc}"})
             bar.advance(task)
         if reference and ref_path.exists():
             steps = ["reference checks + scipy + Python", "Euler check", "batch", "paced"]
@@ -899,7 +915,8 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
             t3 = bar.add_task("JIT cold / cached (subprocess)", total=len(cold_paths) + 1)
             for p in cold_paths:
                 bar.update(t3, description=f"cold compile {p.name}")
-                row = next((r for r in results["tapes"] if r.get("tape", "").endswith(p.name)), None)
+                rel = str(p.relative_to(root)) if p.is_relative_to(root) else str(p)
+                row = next((r for r in results["tapes"] if r.get("tape") == rel), None)
                 try:
                     cc = b.cold_compile(p)
                 except Exception as exc:  # noqa: BLE001
@@ -926,7 +943,7 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
 
 
 def evaluate_targets(results: dict) -> list[dict]:
-    ref_row = next((r for r in results["tapes"] if r.get("tape", "").endswith(REFERENCE_TAPE)
+    ref_row = next((r for r in results["tapes"] if r.get("tape") == "runtapes/" + REFERENCE_TAPE
                     and "error" not in r), None)
     ref = results.get("reference", {})
     paced = ref.get("paced", {})
@@ -977,7 +994,7 @@ def render_markdown(results: dict) -> str:
             continue
         jit = r.get("jit") or {}
         L.append("| {} | {} | {:,} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-            Path(r["tape"]).name, r["kernel"], r["steps"], _f(r["ns_per_step"], "{:.1f}"),
+            r["tape"].removeprefix("runtapes/"), r["kernel"], r["steps"], _f(r["ns_per_step"], "{:.1f}"),
             _f(r["time_scale"]), _f(r.get("c_ns_per_step"), "{:.1f}"), _f(r.get("ratio_to_c"), "{:.2f}"),
             _f(r.get("c_nofma_ns_per_step"), "{:.1f}"),
             {True: "yes", False: "no", None: "–"}[r.get("bit_identical_to_c_nofma")],
