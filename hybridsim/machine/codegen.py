@@ -177,6 +177,10 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
 '''
 
 LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE
+_i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
+_j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
+LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs
+BATCH_SOURCE = "\n\n" + SCHEDULE_SOURCE[_j:]  # run_batch (over run_schedule)
 
 
 
@@ -297,12 +301,15 @@ class _Emitter:
 
 
 def _fused_run_steps(patch: Patch, layout: Layout) -> str:
-    """``run_steps`` with ``start`` and every stage written out in the loop body over scalar
-    locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``).
+    """The run loop with ``start`` and every stage written out in the loop body over scalar
+    locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
+    ``_run`` does a whole schedule (the DAC rows loaded at each interrupt inside it);
+    ``run_steps`` and ``run_schedule`` are thin wrappers with the generic signatures.
 
-    Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`,
-    so the trace is bit-identical; but no calls (numba passes every array as seven
-    arguments) and no stores of the stage states, so LLVM keeps them in registers.
+    Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`
+    + :data:`SCHEDULE_SOURCE`, so the trace is bit-identical; but no calls per step or per
+    interval (numba passes every array as seven arguments) and no stores of the stage
+    states, so LLVM keeps them in registers.
     """
     comps = [patch.components[cid] for cid in patch.order]
     nx = layout.n_states
@@ -324,10 +331,10 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     def store(indent: str) -> list[str]:
         return [f"{indent}x[{j}] = x{j}" for j in rng]
 
-    I2, I3, I4 = " " * 8, " " * 12, " " * 16
+    I2, I3, I4, I5 = " " * 8, " " * 12, " " * 16, " " * 20
     src = ["", "@njit(**_JIT)",
-           "def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,",
-           "              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):"]
+           "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_table,",
+           "         rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, done):"]
     src += [f"    x{j} = x[{j}]" for j in rng]
     # Overload fast path: while no watched |v| exceeds its latched peak, _check would change
     # nothing and return 0, so it is called only when one does (or on a NaN).  Valid when
@@ -344,52 +351,87 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             "                fast = False"]
     src += ["    " + ln for ln in reload]
     src += ["    nrec = rec_t.shape[0]",
-            "    krem = k0 % rec_every",
-            "    for n in range(nsteps + 1):",
-            "        k = k0 + n"]
-    src += body(True, "x{}", "d{}", I2)
-    src += [f"{I2}if fast and ({quiet}):",
-            f"{I3}st = 0",
-            f"{I2}else:",
-            f"{I3}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I3 + ln for ln in reload] + [
-            f"{I2}if n == nsteps and not final:"] + store(I3) + [
+            "    krem = k0 % rec_every",   # k % rec_every, kept by counting (no division per step)
+            "    for i in range(i0, i1):",
+            "        if dac_slot.shape[0] > 0:",
+            "            load_dacs(p, dac_table[i], dac_slot, dac_scale, dac_q)",
+            "        #P_RELOAD#",
+            "        final = i == i_last",
+            "        kb = k0 + (i - i0) * spi",
+            "        st = 0",
+            "        for n in range(spi + 1):",
+            "            k = kb + n"]
+    src += body(True, "x{}", "d{}", I3)
+    src += [f"{I3}if fast and ({quiet}):",
+            f"{I4}st = 0",
+            f"{I3}else:",
+            f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
+            f"{I3}if n == spi and not final:",
+            f"{I4}break",
+            f"{I3}if krem == 0 and cnt[0] < nrec:",
+            f"{I4}r = cnt[0]",
+            f"{I4}rec_t[r] = k * h",
+            f"{I4}for j in range(rec_idx.shape[0]):",
+            f"{I5}rec_v[r, j] = v[rec_idx[j]]",
+            f"{I4}cnt[0] = r + 1",
             f"{I3}if st == 2 or (st == 1 and stop_on_overload):",
-            f"{I4}return st",
-            f"{I3}return 0",
-            f"{I2}if krem == 0 and cnt[0] < nrec:",
-            f"{I3}r = cnt[0]",
-            f"{I3}rec_t[r] = k * h",
-            f"{I3}for j in range(rec_idx.shape[0]):",
-            f"{I4}rec_v[r, j] = v[rec_idx[j]]",
-            f"{I3}cnt[0] = r + 1",
+            f"{I4}break",
+            f"{I3}if n == spi:",
+            f"{I4}break",
+            f"{I3}if method == 0:"]
+    src += [f"{I4}x{j} = x{j} + h * d{j}" for j in rng]
+    src += [f"{I3}elif method == 1:"]
+    src += [f"{I4}a{j} = x{j} + h * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", I4)
+    src += [f"{I4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
+    src += [f"{I3}else:"]
+    src += [f"{I4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", I4)
+    src += [f"{I4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
+    src += body(False, "a{}", "c{}", I4)
+    src += [f"{I4}a{j} = x{j} + h * c{j}" for j in rng]
+    src += body(False, "a{}", "e{}", I4)
+    src += [f"{I4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    src += [f"{I3}cnt[1] += 1",
+            f"{I3}krem += 1",
+            f"{I3}if krem == rec_every:",
+            f"{I4}krem = 0",
             f"{I2}if st == 2 or (st == 1 and stop_on_overload):"] + store(I3) + [
             f"{I3}return st",
-            f"{I2}if n == nsteps:"] + store(I3) + [
-            f"{I3}return 0",
-            f"{I2}if method == 0:"]
-    src += [f"{I3}x{j} = x{j} + h * d{j}" for j in rng]
-    src += [f"{I2}elif method == 1:"]
-    src += [f"{I3}a{j} = x{j} + h * d{j}" for j in rng]
-    src += body(False, "a{}", "b{}", I3)
-    src += [f"{I3}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
-    src += [f"{I2}else:"]
-    src += [f"{I3}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
-    src += body(False, "a{}", "b{}", I3)
-    src += [f"{I3}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
-    src += body(False, "a{}", "c{}", I3)
-    src += [f"{I3}a{j} = x{j} + h * c{j}" for j in rng]
-    src += body(False, "a{}", "e{}", I3)
-    src += [f"{I3}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
-    src += [f"{I2}cnt[1] += 1",
-            f"{I2}krem += 1",   # k % rec_every, kept by counting (no division per step)
-            f"{I2}if krem == rec_every:",
-            f"{I3}krem = 0"] + store("    ") + ["    return 0", ""]
-    # p is read-only within run_steps (DACs and pots change between calls): read each
-    # constant slot once into a local, so that the stores to v and m do not force reloads
+            f"{I2}done[0] = i + 1"] + store("    ") + ["    return 0", ""]
+    # p only changes at an interrupt (the DAC rows): read each constant slot into a local
+    # there, so that the stores to v and m in the loop do not force reloads
     head, loop = src[:4], "\n".join(src[4:])
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
-    return "\n".join(head + [f"    p_{q} = p[{q}]" for q in slots] + [loop])
+    loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
+    return "\n".join(head + [loop]) + FUSED_WRAPPERS
+
+
+#: The generic entry points over the fused ``_run`` (same signatures as the generic loop).
+FUSED_WRAPPERS = '''
+@njit(**_JIT)
+def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
+    done = np.zeros(1, dtype=np.int64)
+    return _run(x, p, m, v, k0, 0, 1, 0 if final else -1, nsteps, h, method,
+                np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros((1, 0)),
+                rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
+                stop_on_overload, done)
+
+
+@njit(**_JIT)
+def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale,
+                 dac_q, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
+                 stop_on_overload, done):
+    """Intervals i0 … i1-1 of spi steps each; DAC row i loaded at interrupt i; the sample at
+    the end of interval i_last (the run's last) is recorded.
+
+    done[0] is set to the number of intervals completed."""
+    return _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q,
+                dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
+                stop_on_overload, done)
+'''
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
@@ -421,7 +463,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out.append("    return 0")
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
-                    + SCHEDULE_SOURCE)
+                    + LOAD_DACS_SOURCE + BATCH_SOURCE)
         return "\n".join(out) + "\n" + LOOP_SOURCE
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
