@@ -933,6 +933,8 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
                 results["warm_run"] = {"error": str(exc)}
             bar.advance(t3)
     results["notes"] = b.notes
+    import os
+    results["load_average_at_end"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
     results["harness_peak_rss_mb"] = _peak_rss_mb()
     results["harness_wall_s"] = time.perf_counter() - t_start
     results["targets"] = evaluate_targets(results)
@@ -973,6 +975,10 @@ def _f(v, fmt="{:,.0f}") -> str:
     return fmt.format(v)
 
 
+def _load(la) -> str:
+    return "–" if not la else "/".join(f"{v:.2f}" for v in la)
+
+
 def render_markdown(results: dict) -> str:
     m = results["machine"]
     L = ["# hybridsim benchmark results", "",
@@ -982,7 +988,9 @@ def render_markdown(results: dict) -> str:
          "absolute times drift, ratios less so).", "",
          f"**Machine:** {m['cpu']}, {m['cores']} cores, {m['memory_gb']} GB; {m['platform']}; "
          f"Python {m['python']}, numpy {m['numpy']}, numba {m['numba']}, scipy {m['scipy']}; "
-         f"C compiler: {m['c_compiler']}; load average at start {m.get('load_average')}.", "",
+         f"C compiler: {m['c_compiler']}; load average (1, 5, 15 min) at start "
+         f"{_load(m.get('load_average'))}, at the end {_load(results.get('load_average_at_end'))}; "
+         f"harness wall time {_f(results.get('harness_wall_s'), '{:.0f}')} s.", "",
          "## Unpaced runs: every example tape", "",
          "| tape | kernel | steps | ns/step | time scale (problem s / wall s) | C -O3 -march=native ns/step "
          "| ours ÷ C | C no-FMA ns/step | bit-identical to C no-FMA | Python ns/step | × vs Python "
@@ -1038,8 +1046,12 @@ def render_markdown(results: dict) -> str:
                      f"users' jobs); run 0 switches {tuple(bt.get('run0_switches', []))}")
         pc = ref.get("paced")
         if pc and pc.get("status") == "measured":
+            extra = (f"digital side of the cycle {pc['cycle_minus_analog_us']:.1f} µs"
+                     if pc.get("cycle_minus_analog_us") is not None else
+                     f"the analog interval alone {_f(pc.get('analog_us_per_interval'), '{:.1f}')} µs, so the "
+                     f"cycle limits β to ≈ {_f(pc.get('cycle_limit_time_scale'))}×")
             L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "
-                     f"one compiled call; digital side of the cycle {_f(pc.get('cycle_minus_analog_us'), '{:.1f}')} µs)"
+                     f"one compiled call; {extra})"
                      f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**")
             L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
                      f"{pc.get('overruns_at_1000')})")
