@@ -44,6 +44,15 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 # hold/stop), 2 non-finite value.  cnt[0] = records written, cnt[1] = steps done.
 CHECK_SOURCE = '''
 @njit(**_JIT)
+def _limits(lim, watch, thr, ovl_t):
+    """Per watched amplifier, the |v| up to which _check only raises its peak: the threshold
+    while its lamp is off, 1e300 (finite) once it is lit."""
+    for j in range(watch.shape[0]):
+        i = watch[j]
+        lim[i] = thr if ovl_t[i] != ovl_t[i] else 1e300
+
+
+@njit(**_JIT)
 def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     new = 0
     for j in range(watch.shape[0]):
@@ -314,6 +323,7 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     comps = [patch.components[cid] for cid in patch.order]
     nx = layout.n_states
     rng = range(nx)
+    watched = [int(i) for i in layout.watched()]
 
     def body(start: bool, xfmt: str, out: str, indent: str) -> list[str]:
         e = _Emitter(patch, layout)
@@ -329,26 +339,26 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
         return [indent + ln for ln in lines]
 
     def store(indent: str) -> list[str]:
-        return [f"{indent}x[{j}] = x{j}" for j in rng]
+        return ([f"{indent}x[{j}] = x{j}" for j in rng]
+                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched])
 
     I2, I3, I4, I5 = " " * 8, " " * 12, " " * 16, " " * 20
     src = ["", "@njit(**_JIT)",
            "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_table,",
            "         rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, done):"]
     src += [f"    x{j} = x[{j}]" for j in rng]
-    # Overload fast path: while no watched |v| exceeds its latched peak, _check would change
-    # nothing and return 0, so it is called only when one does (or on a NaN).  Valid when
-    # ``watch`` is the layout's list and every peak is finite at entry (a peak becomes
-    # infinite only in a _check that returns 2, which ends the call).
+    # Overload fast path: valid when ``watch`` is the layout's list and every peak is
+    # finite at entry; otherwise the generic _check is called every step.
     watched = [int(i) for i in layout.watched()]
-    quiet = " & ".join(f"(abs(s{i}) <= pk{i})" for i in watched) or "True"
     reload = [f"pk{i} = ovl_peak[{i}]" for i in watched]  # latched peaks kept in locals
     src += ["    fast = (watch.shape[0] == " + str(len(watched))
             + "".join(f" and watch[{q}] == {i}" for q, i in enumerate(watched)) + ")",
             "    if fast:",
             "        for j in range(watch.shape[0]):",
             "            if not (ovl_peak[watch[j]] <= 1e300):",
-            "                fast = False"]
+            "                fast = False",
+            "    lim = np.empty(v.shape[0])",
+            "    _limits(lim, watch, thr, ovl_t)"]
     src += ["    " + ln for ln in reload]
     src += ["    nrec = rec_t.shape[0]",
             "    krem = k0 % rec_every",   # k % rec_every, kept by counting (no division per step)
@@ -362,10 +372,16 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             "        for n in range(spi + 1):",
             "            k = kb + n"]
     src += body(True, "x{}", "d{}", I3)
-    src += [f"{I3}if fast and ({quiet}):",
+    # The overload lamps on the fast path: while every watched |v| is within its limit
+    # lim[i] (the threshold while its lamp is off, 1e300 once lit), _check would only raise
+    # the latched peaks, kept here in locals (pk).  Otherwise the peaks are stored and
+    # _check runs on exactly the state it would have seen.
+    quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
+    src += [f"{I3}if fast and ({quiet}):"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
             f"{I4}st = 0",
-            f"{I3}else:",
+            f"{I3}else:"] + [f"{I4}ovl_peak[{i}] = pk{i}" for i in watched] + [
             f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
+            f"{I4}_limits(lim, watch, thr, ovl_t)"] + [
             f"{I3}if n == spi and not final:",
             f"{I4}break",
             f"{I3}if krem == 0 and cnt[0] < nrec:",
