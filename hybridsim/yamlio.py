@@ -8,6 +8,7 @@ file, line and what was expected.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -45,12 +46,27 @@ class Node(dict):
         if key not in self:
             return default
         value = self[key]
-        if types is float and isinstance(value, int) and not isinstance(value, bool):
-            return float(value)
+        if types is float:
+            number = as_number(value)
+            if number is not None:
+                return number
         if types is not object and (not isinstance(value, types) or
                                     (isinstance(value, bool) and types in (int, float))):
             raise self.error(key, f"'{key}' is {value!r}", what or _type_name(types))
         return value
+
+    def number(self, key: str, default: float | None = None, *, positive: bool = False,
+               nonnegative: bool = False) -> float:
+        """A finite number at ``key`` (``default`` when absent; required when no default)."""
+        if key not in self:
+            if default is None:
+                raise self.error(None, f"missing key '{key}'", "a number")
+            return float(default)
+        v = self.get_typed(key, float, "a number")
+        if not math.isfinite(v) or (positive and not v > 0) or (nonnegative and v < 0):
+            raise self.error(key, f"'{key}' is {v:g}", "a positive number" if positive else
+                             "a number ≥ 0" if nonnegative else "a finite number")
+        return v
 
     def unknown_keys(self, allowed: set[str] | frozenset[str], context: str) -> None:
         """Error on the first key not in ``allowed`` (catches typos)."""
@@ -69,6 +85,20 @@ class Seq(list):
 
     def line_of(self, i: int) -> int:
         return self.item_lines[i] if i < len(self.item_lines) else self.line
+
+
+def as_number(value: Any) -> float | None:
+    """``value`` as a float: numbers, and strings YAML 1.1 leaves unparsed such as ``1e-4``."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, (int, float)):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value.strip())
+        except ValueError:
+            return None
+    return None
 
 
 def _type_name(types: type | tuple) -> str:

@@ -139,3 +139,11 @@ def test_bad_dac_tables(tmp_path, capsys, table, message):
     err = " ".join(capsys.readouterr().err.split())
     assert rc == 2
     assert message in err, err
+
+
+def test_numbers_yaml_leaves_as_strings_are_numbers(tmp_path):
+    """YAML 1.1 reads '1e-3' (no dot) as a string; a tape may still write it."""
+    from hybridsim.tape import load_tape
+    _write(tmp_path, GOOD)
+    tape = load_tape(_write(tmp_path, TAPE.replace("step: 0.01", "step: 1e-2"), "tape.yaml"))
+    assert tape.run.step == 0.01

@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from rich.table import Table
 
-from ..report.files import write_atomic, write_csv, write_npz
-from ..report.plots import _pyplot
+from ..report.files import write_csv, write_npz
+from ..report.plots import pyplot, save_figure
 
 if TYPE_CHECKING:
     from .console import RunResult
@@ -135,7 +135,7 @@ def cycle_plot(path: str | Path, result: "RunResult") -> Path | None:
     if log is None or log.count == 0:
         return None
     a = log.arrays()
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4.5))
     t = a["t"]
     ax.plot(t, a["cycle_s"] * 1e6, ".", ms=2.5, color="tab:blue", label="cycle time")
@@ -153,13 +153,7 @@ def cycle_plot(path: str | Path, result: "RunResult") -> Path | None:
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-
-    def _w(q: Path) -> None:
-        fig.savefig(q, format="png", dpi=100)
-    try:
-        return write_atomic(path, _w)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path)
 
 
 def write_pace_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path]:

@@ -100,14 +100,6 @@ class OptimizeSpec:
     gradient: GradientSettings | None = field(default_factory=GradientSettings)
 
 
-def _num(node: Node, key: str, default: float | None = None) -> float:
-    if key not in node:
-        if default is None:
-            raise node.error(None, f"missing key '{key}'", "a number")
-        return default
-    return node.get_typed(key, float, "a number")
-
-
 def load_spec(tape: RunTape) -> OptimizeSpec:
     """Read and check the tape's ``optimize:`` section against its patch."""
     node = tape.sections.get("optimize")
@@ -133,9 +125,9 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if dac in tape.dacs:
             raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
                              "a DAC without a table for the gain schedule")
-        s = Schedule(dac, _num(item, "initial", 0.0), _num(item, "slope_low"), _num(item, "slope_high"),
-                     item.get_typed("grid", int, "a whole number", 5), _num(item, "low", -1.0),
-                     _num(item, "high", 1.0))
+        s = Schedule(dac, item.number("initial", 0.0), item.number("slope_low"), item.number("slope_high"),
+                     item.get_typed("grid", int, "a whole number", 5), item.number("low", -1.0),
+                     item.number("high", 1.0))
         if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
             raise item.error(None, f"schedule of '{dac}' has an empty range",
                              "slope_low ≤ slope_high, low < high, grid ≥ 1")
@@ -147,8 +139,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                          "optimise constants and schedules in separate tapes or passes")
     update = lookahead = None
     if schedules:
-        update = _num(node, "update")
-        lookahead = _num(node, "lookahead", update)
+        update = node.number("update")
+        lookahead = node.number("lookahead", update)
         step = tape.run.interrupt or tape.run.length
         for key, value in (("update", update), ("lookahead", lookahead)):
             ratio = value / step
@@ -167,7 +159,7 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     elif isinstance(grad, dict):
         grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
         gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
-                                    _num(grad, "tol", 1e-6), _num(grad, "step", 1e-3))
+                                    grad.number("tol", 1e-6), grad.number("step", 1e-3))
     else:
         gradient = GradientSettings()
     grid = node.get_typed("grid", bool, "true or false", True)
@@ -199,7 +191,7 @@ def _parameter(item: Node, tape: RunTape) -> Parameter:
         if kind == "dac" and cid in tape.dacs:
             raise item.error(kind, f"DAC '{cid}' carries a coefficient table on this tape",
                              "a DAC without a table")
-    low, high = _num(item, "low"), _num(item, "high")
+    low, high = item.number("low"), item.number("high")
     if not low < high:
         raise item.error("high", f"range {low:g}…{high:g} is empty", "low < high")
     if kind == "pot" and not (0.0 <= low and high <= 1.0):
@@ -220,7 +212,7 @@ def _index(node: Node) -> list[IndexTerm]:
             raise item.error(None, "an index term has exactly one of integral, peak, final, rms",
                              "{integral: EXPR, weight: W}")
         expr = item[kinds[0]]
-        terms.append(IndexTerm(kinds[0], str(expr), _num(item, "weight", 1.0), item.where(kinds[0])))
+        terms.append(IndexTerm(kinds[0], str(expr), item.number("weight", 1.0), item.where(kinds[0])))
     if not terms:
         raise node.error("index", "the performance index is empty", "at least one term")
     return terms

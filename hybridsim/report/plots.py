@@ -9,11 +9,24 @@ import numpy as np
 from .files import write_atomic
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (files only, no screen needed)."""
     import matplotlib
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
     return plt
+
+
+def save_figure(fig, path: str | Path) -> Path:
+    """Write ``fig`` as PNG, whole or not at all, and close it."""
+    plt = pyplot()
+
+    def _w(p: Path) -> None:
+        fig.savefig(p, format="png", dpi=100)
+    try:
+        return write_atomic(path, _w)
+    finally:
+        plt.close(fig)
 
 
 def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarray], *,
@@ -27,7 +40,7 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     pen (dynamic check: digital simulation over hybrid run).  ``limits`` draws the
     ±1 MU overload lines; ``events`` marks times (overloads, overruns).
     """
-    plt = _pyplot()
+    plt = pyplot()
     names = list(channels)
     n = max(1, len(names))
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.2, 30)), squeeze=False)
@@ -50,13 +63,7 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-
-    def _w(p: Path) -> None:
-        fig.savefig(p, format="png", dpi=100)
-    try:
-        return write_atomic(path, _w)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path)
 
 
 def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]], *,
@@ -66,7 +73,7 @@ def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]
 
     ``step`` draws every curve as a stairstep (value held from each x); ``stairs`` names
     only some (DAC outputs beside the polygon they approximate)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, (x, y) in series.items():
         style = (styles or {}).get(name, "-")
@@ -82,13 +89,7 @@ def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]
     if len(series) > 1:
         ax.legend(fontsize=8)
     fig.tight_layout()
-
-    def _w(p: Path) -> None:
-        fig.savefig(p, format="png", dpi=100)
-    try:
-        return write_atomic(path, _w)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path)
 
 
 def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, *, title: str = "",
@@ -96,7 +97,7 @@ def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, 
                  path_xy: np.ndarray | None = None) -> Path:
     """Lines of constant J over a grid (``Z[i, j]`` at ``x[i]``, ``y[j]``), with marked points
     (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 5.5))
     Zf = np.where(np.isfinite(Z), Z, np.nan)
     cs = ax.contour(x, y, Zf.T, levels=14, linewidths=0.8, cmap="viridis")
@@ -114,10 +115,4 @@ def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, 
     ax.legend(fontsize=8)
     ax.grid(True, lw=0.3)
     fig.tight_layout()
-
-    def _w(p: Path) -> None:
-        fig.savefig(p, format="png", dpi=100)
-    try:
-        return write_atomic(path, _w)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path)

@@ -6,27 +6,9 @@ from typing import Mapping
 
 import numpy as np
 
-from ..report.files import write_atomic
+from ..report.plots import pyplot, save_figure
 from .gain_schedule import GainSchedule
 from .phase_plane import PhasePlaneDesign, PhasePlaneRun
-
-
-def _pyplot():
-    import matplotlib
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path: str | Path) -> Path:
-    plt = _pyplot()
-
-    def _w(p: Path) -> None:
-        fig.savefig(p, format="png", dpi=100)
-    try:
-        return write_atomic(path, _w)
-    finally:
-        plt.close(fig)
 
 
 def phase_plane_plot(path: str | Path, design: PhasePlaneDesign,
@@ -37,7 +19,7 @@ def phase_plane_plot(path: str | Path, design: PhasePlaneDesign,
     A second panel shows the jet commands over time, where a limit cycle shows
     as firing that never stops.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax, ax_u) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [3, 2]})
     e2 = np.linspace(-rate_max, rate_max, 801)
     curve = design.switching_curve(e2)
@@ -79,12 +61,12 @@ def phase_plane_plot(path: str | Path, design: PhasePlaneDesign,
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def schedule_plot(path: str | Path, schedule: GainSchedule, *, title: str = "") -> Path:
     """One panel per gain column over table time (straight lines between table points)."""
-    plt = _pyplot()
+    plt = pyplot()
     names = [n for n, col in schedule.columns.items() if np.any(col != 0.0)]
     fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(8, 1.3 * len(names) + 1),
                              squeeze=False)
@@ -97,4 +79,4 @@ def schedule_plot(path: str | Path, schedule: GainSchedule, *, title: str = "") 
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)

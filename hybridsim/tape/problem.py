@@ -129,17 +129,6 @@ def load_problem(path: str | Path) -> Problem:
     return problem_from_mapping(data, str(path))
 
 
-def _num(node: Node, key: str, default: float | None = None, positive: bool = False) -> float:
-    if key not in node:
-        if default is None:
-            raise node.error(None, f"missing key '{key}'", "a number")
-        return default
-    v = node.get_typed(key, float, "a number")
-    if positive and not v > 0:
-        raise node.error(key, f"'{key}' is {v:g}", "a positive number")
-    return v
-
-
 def problem_from_mapping(data: Node, file: str) -> Problem:
     base = Path(file).resolve().parent
     data.unknown_keys(PROBLEM_KEYS, "a problem file")
@@ -199,9 +188,9 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     run = data.need("run", dict, "a 'run:' section with length and step")
     run.unknown_keys({"length", "step", "method", "interrupt", "record", "record_every", "kernel",
                       "overload"}, "the 'run' section")
-    length = _num(run, "length", positive=True)
-    _num(run, "step", positive=True)
-    time_scale = _num(data, "time_scale", 1.0, positive=True)
+    length = run.number("length", positive=True)
+    run.number("step", positive=True)
+    time_scale = data.number("time_scale", 1.0, positive=True)
     # coefficients over time
     coefficients: dict[str, TimeTable | Expr] = {}
     knode = data.get_typed("coefficients", dict, "a mapping of name to a table or expression", Node())

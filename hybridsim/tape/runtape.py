@@ -128,17 +128,6 @@ def load_tape(path: str | Path) -> RunTape:
     return tape_from_mapping(data, str(path))
 
 
-def _num(node: Node, key: str, default: float | None = None, positive: bool = False) -> float:
-    if key not in node:
-        if default is None:
-            raise node.error(None, f"missing key '{key}'", "a number")
-        return default
-    v = node.get_typed(key, float, "a number")
-    if positive and not v > 0:
-        raise node.error(key, f"'{key}' is {v:g}", "a positive number")
-    return v
-
-
 def tape_from_mapping(data: Node, file: str) -> RunTape:
     file = str(file)
     base = Path(file).resolve().parent
@@ -156,7 +145,7 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
                          "a path relative to the tape")
     patch = load_patchboard(pb_path)
     name = str(data.get("name") or patch.name)
-    time_scale = _num(data, "time_scale", 1.0, positive=True)
+    time_scale = data.number("time_scale", 1.0, positive=True)
     run_node = data.need("run", dict, "a 'run:' section with length and step")
     run_node.unknown_keys(RUN_KEYS, "the 'run' section")
     run = _run_settings(run_node, patch, file)
@@ -192,12 +181,12 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
 
 
 def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
-    length = _num(node, "length", positive=True)
-    step = _num(node, "step", positive=True)
+    length = node.number("length", positive=True)
+    step = node.number("step", positive=True)
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
     if method not in ("euler", "heun", "rk4"):
         raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
-    interrupt = _num(node, "interrupt", length, positive=True)
+    interrupt = node.number("interrupt", length, positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
@@ -223,7 +212,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     threshold, policy = 1.0, "flag"
     if ovl is not None:
         ovl.unknown_keys({"threshold", "policy"}, "'overload'")
-        threshold = _num(ovl, "threshold", 1.0, positive=True)
+        threshold = ovl.number("threshold", 1.0, positive=True)
         policy = ovl.get_typed("policy", str, "flag, hold or stop", "flag")
         if policy not in ("flag", "hold", "stop"):
             raise ovl.error("policy", f"unknown overload policy '{policy}'", "flag, hold or stop")
