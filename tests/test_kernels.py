@@ -213,3 +213,24 @@ def test_batch_from_a_snapshot_continues_the_run():
         tr = batch.trace(r)
         np.testing.assert_array_equal(tr.t, whole.t[n_before:])
         np.testing.assert_array_equal(tr.values, whole.values[n_before:])
+
+
+def test_large_patch_picks_the_table_kernel():
+    """Above the size threshold 'auto' serves the patch with the one compiled interpreter."""
+    n = kernel_mod.TABLE_THRESHOLD + 20
+    comps = [{"id": "v", "type": "integrator", "inputs": ["x"]},
+             {"id": "x", "type": "integrator", "ic": 0.5, "inputs": ["i0"]},
+             {"id": "i0", "type": "inverter", "inputs": ["v"]}]
+    for i in range(1, n):            # a long chain of unit pots and an even number of inverters
+        src = f"i{i - 1}"             # after i0, so x = −∫(−v) dt as in the harmonic oscillator
+        inv = i % 2 == 1
+        comps.append({"id": f"i{i}", "type": "inverter" if inv else "pot",
+                      **({"inputs": [src]} if inv else {"input": src, "setting": 1.0})})
+    assert sum(c["type"] == "inverter" for c in comps[3:]) % 2 == 0
+    comps[1]["inputs"] = [f"i{n - 1}"]
+    patch = make_patch(*comps)
+    c = AnalogConsole(patch, step=0.01, record=["x"])
+    assert c.kernel.kind == "table"
+    c.operate(300, final=True)
+    tr = c.trace()
+    np.testing.assert_allclose(tr["x"], 0.5 * np.cos(tr.t), atol=1e-8)
