@@ -576,10 +576,14 @@ class _Bench:
         a = analog_from_tape(tape)
         ids, table, scale = tape.dac_arrays()
         a.warm_up()
-        a.reset()
-        t0 = time.perf_counter()
-        a.run_schedule(n_int, tape.run.steps_per_interval, ids, table, scale)
-        ours = time.perf_counter() - t0
+        walls = []
+        for _ in range(self.reps):
+            a.reset()
+            t0 = time.perf_counter()
+            a.run_schedule(n_int, tape.run.steps_per_interval, ids, table, scale)
+            walls.append(time.perf_counter() - t0)
+        ours = _median(walls)
+        out["our_wall_s"] = ours
         tr = a.trace()
         states = np.array([tr[n] for n in STATE_NAMES]).T
         sw = a.relay_switches()
