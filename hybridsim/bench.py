@@ -489,7 +489,7 @@ class _Bench:
         ids, table, scale = tape.dac_arrays()
         res: dict = {"tape": str(path.relative_to(self.root)) if path.is_relative_to(self.root) else str(path),
                      "name": tape.name, "kernel": a.kernel.kind, "method": run.method,
-                     "components": len(tape.patch.components), "steps": steps,
+                     "components": len(tape.patch.components), "steps": steps, "step_s": run.step,
                      "problem_s": steps * run.step, "in_process_first_call_s": compile_s}
         cc = c_emitter.find_compiler()
         cks = {}
@@ -997,7 +997,7 @@ def render_markdown(results: dict) -> str:
          f"{_load(m.get('load_average'))}, at the end {_load(results.get('load_average_at_end'))}; "
          f"harness wall time {_f(results.get('harness_wall_s'), '{:.0f}')} s.", "",
          "## Unpaced runs: every example tape", "",
-         "| tape | kernel | steps | ns/step | time scale (problem s / wall s) | C -O3 -march=native ns/step "
+         "| tape | kernel | steps × h (method) | ns/step | time scale (problem s / wall s) | C -O3 -march=native ns/step "
          "| ours ÷ C | C no-FMA ns/step | bit-identical to C no-FMA | Python ns/step | × vs Python "
          "| JIT cold s | JIT cached s |",
          "|---|---|--:|--:|--:|--:|--:|--:|:-:|--:|--:|--:|--:|"]
@@ -1006,8 +1006,9 @@ def render_markdown(results: dict) -> str:
             L.append(f"| {r['tape']} | error: {r['error']} |" + " |" * 11)
             continue
         jit = r.get("jit") or {}
-        L.append("| {} | {} | {:,} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-            r["tape"].removeprefix("runtapes/"), r["kernel"], r["steps"], _f(r["ns_per_step"], "{:.1f}"),
+        L.append("| {} | {} | {:,} × {:g} s ({}) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+            r["tape"].removeprefix("runtapes/"), r["kernel"], r["steps"], r.get("step_s", float("nan")),
+            r.get("method", ""), _f(r["ns_per_step"], "{:.1f}"),
             _f(r["time_scale"]), _f(r.get("c_ns_per_step"), "{:.1f}"), _f(r.get("ratio_to_c"), "{:.2f}"),
             _f(r.get("c_nofma_ns_per_step"), "{:.1f}"),
             {True: "yes", False: "no", None: "–"}[r.get("bit_identical_to_c_nofma")],
