@@ -122,7 +122,7 @@ class ReferenceMachine:
             elif kind == "reference":
                 y = pr["value"]
             else:
-                raise NotImplementedError(kind)
+                raise ValueError(f"the reference evaluator has no model of '{kind}'")
             out[cid] = y
         deriv = {}
         for c in self.patch.integrators:

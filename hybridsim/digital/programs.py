@@ -55,6 +55,8 @@ Python callers can register their own with :func:`register`.
 """
 from __future__ import annotations
 
+import abc
+
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
@@ -78,8 +80,8 @@ class TaskContext:
     file: str | None = None
 
 
-class DigitalTask:
-    """Base class of the built-in programs."""
+class DigitalTask(abc.ABC):
+    """Base class of the built-in programs: a subclass implements ``__call__``."""
 
     program = "task"
     #: Whether this task writes DACs (it must then run before the transfer).
@@ -100,8 +102,10 @@ class DigitalTask:
     def reset(self) -> None:
         """Back to the state at mode IC (called before every run)."""
 
+    @abc.abstractmethod
     def __call__(self, t: float, data: Mapping[str, float], row: Mapping[str, float]) -> Writes:
-        raise NotImplementedError
+        """The task's work at the interrupt at problem time ``t``: ADC samples and named
+        values in ``data``, this interrupt's table row in ``row``; returns DAC writes."""
 
     def result(self) -> dict:
         """What the report shows of this task (JSON-able)."""
