@@ -147,3 +147,11 @@ def test_numbers_yaml_leaves_as_strings_are_numbers(tmp_path):
     _write(tmp_path, GOOD)
     tape = load_tape(_write(tmp_path, TAPE.replace("step: 0.01", "step: 1e-2"), "tape.yaml"))
     assert tape.run.step == 0.01
+
+
+def test_check_of_a_tape_without_checks_says_so(capsys):
+    from conftest import RUNTAPES
+    rc = main(["check", str(RUNTAPES / "harmonic.yaml")])
+    err = " ".join(capsys.readouterr().err.split())
+    assert rc == 2
+    assert "no static-check values" in err and "hybridsim tape build" in err

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from rich.console import Console
 
@@ -27,18 +26,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_check(args: argparse.Namespace) -> int:
     import json
+    from ..digital.commands import output_dir
     from ..digital.console import analog_from_tape
+    from ..errors import InputError
     from ..report.files import write_json
     from ..tape.runtape import load_tape
     from .setup import setup_machine
     from .static_check import apply_faults
     con = Console()
     tape = load_tape(args.tape)
+    if not (tape.sections.get("static_check") or tape.sections.get("dynamic_check")):
+        raise InputError("the tape carries no static-check values and no dynamic-check case",
+                         file=tape.file, place="top level",
+                         expected="a tape written by 'hybridsim tape build PROBLEM' "
+                                  "(static_check/dynamic_check sections)")
     faults = apply_faults(tape, args.fault)
     for f in faults:
         con.print(f"[yellow]injected:[/] {f}", highlight=False)
     console = analog_from_tape(tape, kernel=args.kernel)
-    out = Path(args.out) if args.out else (tape.output or Path("out") / Path(tape.file).stem)
+    out = output_dir(tape, args.out)
     rep = setup_machine(tape, console, None if args.json else con, static=not args.dynamic,
                         dynamic=not args.static, out_dir=out)
     data = rep.as_dict()
