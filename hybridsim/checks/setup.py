@@ -28,25 +28,6 @@ class SetupReport:
                 "dynamic_check": self.dynamic.as_dict() if self.dynamic else None}
 
 
-def pot_rows(tape, console) -> list[dict]:
-    """Every pot as set on the console (at its resolution), with the tape's listing flags."""
-    listing = {r["id"]: r for r in (tape.sections.get("pot_listing") or [])}
-    rows = []
-    for c in console.patch.of_kind("pot"):
-        want = tape.pots.get(c.id, c.params["setting"])
-        got = console.pot_setting(c.id)
-        info = listing.get(c.id, {})
-        rows.append({"id": c.id, "kind": "pot", "feeds": info.get("feeds", ""),
-                     "expression": info.get("expression", c.notes.get("realises", "")),
-                     "value": info.get("value", float("nan")), "setting": got, "requested": want,
-                     "gain": info.get("gain", 1.0), "flag": info.get("flag", "ok"),
-                     "advice": info.get("advice", "")})
-    for did, info in listing.items():
-        if info.get("kind") == "dac":
-            rows.append(dict(info))
-    return rows
-
-
 def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic: bool = True,
                   out_dir: str | Path | None = None) -> SetupReport:
     """Set up and check the machine as in seed Fig. 5.4-1.
@@ -55,10 +36,10 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
     where the JSON report and the dynamic-check strip chart go (None: no files).
     The console is left in mode IC at the tape's ICs, ready for the run.
     """
-    from .build_support import listing_table_rows
-    rep = SetupReport(pots=pot_rows(tape, console))
+    from ..report.pot_listing import pot_listing, pot_table
+    rep = SetupReport(pots=pot_listing(tape, console))
     if report_to is not None:
-        report_to.print(listing_table_rows(rep.pots, "pots set"))
+        report_to.print(pot_table(rep.pots, "pots set"))
     if static and tape.sections.get("static_check"):
         rep.static = static_check(tape, console)
         if report_to is not None:

@@ -7,7 +7,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from ..report.run_report import pot_listing, print_run, write_run_outputs
+from ..report.pot_listing import pot_listing
+from ..report.run_report import print_run, write_run_outputs
 from ..tape.runtape import load_tape
 from .console import DigitalConsole
 from .report import print_pace, write_pace_outputs
@@ -49,7 +50,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
                              slow_every=getattr(args, "slow_every", None))
-    pots = pot_listing(digital.analog)
+    pots = pot_listing(tape, digital.analog)
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
     # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,

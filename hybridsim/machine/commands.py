@@ -36,8 +36,8 @@ def cmd_patch(args: argparse.Namespace) -> int:
 
 def cmd_pots(args: argparse.Namespace) -> int:
     from ..digital.console import analog_from_tape
-    from ..report.run_report import pot_listing, pot_table
+    from ..report.pot_listing import pot_listing, pot_table
     from ..tape.runtape import load_tape
     tape = load_tape(args.tape)
-    Console().print(pot_table(pot_listing(analog_from_tape(tape))))
+    Console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))
     return 0

@@ -11,44 +11,10 @@ from rich.table import Table
 
 from .files import write_csv, write_json, write_npz
 from .plots import strip_chart
+from .pot_listing import pot_table
 
 if TYPE_CHECKING:
     from ..digital.console import RunResult
-    from ..machine.console import AnalogConsole
-
-#: Pot settings below this are poorly scaled (seed 5.3: flagged on the listing).
-POOR_SETTING = 0.05
-
-
-def pot_listing(console: "AnalogConsole") -> list[dict]:
-    """Every pot and DAC: what it realises, the setting asked for, the setting reached, a flag."""
-    rows = []
-    patch = console.patch
-    for cid in patch.order:
-        c = patch[cid]
-        if c.kind == "pot":
-            asked = console.overrides.get(cid, {}).get("setting", c.params["setting"])
-            reached = console.pot_setting(cid)
-            flag = ""
-            if asked < POOR_SETTING:
-                flag = f"poorly scaled (< {POOR_SETTING:g})"
-            rows.append({"id": cid, "kind": "pot", "realises": str(c.notes.get("realises", "")),
-                         "asked": asked, "setting": reached, "flag": flag})
-        elif c.kind == "dac":
-            rows.append({"id": cid, "kind": "dac", "realises": str(c.notes.get("realises", "")),
-                         "asked": None, "setting": console.dac_value(cid),
-                         "flag": f"{int(c.params['bits'])} bits"})
-    return rows
-
-
-def pot_table(rows: list[dict], title: str = "Pot listing") -> Table:
-    t = Table(title=title, title_justify="left")
-    for col in ("id", "kind", "realises", "setting", "flag"):
-        t.add_column(col, justify="right" if col == "setting" else "left")
-    for r in rows:
-        t.add_row(r["id"], r["kind"], r["realises"], f"{r['setting']:.4f}",
-                  f"[yellow]{r['flag']}[/]" if r["flag"] and "bits" not in r["flag"] else r["flag"])
-    return t
 
 
 def overload_table(result: "RunResult") -> Table:
@@ -130,6 +96,6 @@ def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path
 def print_run(result: "RunResult", console: Console | None = None, pots: list[dict] | None = None) -> None:
     con = console or Console()
     if pots:
-        con.print(pot_table(pots))
+        con.print(pot_table(pots, "Pot listing"))
     con.print(overload_table(result))
     con.print(summary_table(result))

@@ -190,20 +190,6 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     return BuildResult(problem, sc, tape_path, files, tape)
 
 
-def listing_table(listing: list[dict], title: str = "pot listing"):
-    from rich.table import Table
-    tab = Table(title=title, title_justify="left")
-    for col in ("id", "kind", "feeds", "gain", "expression", "value", "setting", "flag", "advice"):
-        tab.add_column(col, justify="right" if col in ("value", "setting", "gain") else "left")
-    for row in listing:
-        flag = row["flag"]
-        style = "" if flag == "ok" else ("yellow" if flag == "low" else "bold red")
-        tab.add_row(row["id"], row["kind"], row.get("feeds", ""), f"{row['gain']:g}", row["expression"],
-                    f"{row['value']:.6g}", f"{row['setting']:.4f}", f"[{style}]{flag}[/]" if style else flag,
-                    row.get("advice", ""))
-    return tab
-
-
 def listing_of(sc: Scaling) -> list[dict]:
     return [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
              "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
@@ -225,7 +211,8 @@ def print_build(sc: Scaling, con) -> None:
     con.print("[bold]scaled equations[/] (problem time, β = %g):" % sc.beta)
     for line in scaled_equations(sc):
         con.print("  " + line, highlight=False, markup=False)
-    con.print(listing_table(listing_of(sc)))
+    from ..report.pot_listing import pot_table
+    con.print(pot_table(listing_of(sc)))
     for f in sc.faults:
         con.print(f"[bold red]fault:[/] {f}", highlight=False)
     for w in sc.warnings:
