@@ -45,6 +45,14 @@ def pot_listing(tape: "RunTape", console: "AnalogConsole") -> list[dict]:
         elif info:
             setting, asked, flag, advice = info.get("setting", float("nan")), None, info.get("flag", "ok"), \
                 info.get("advice", "")
+        elif cid in tape.dacs:
+            d = tape.dacs[cid]
+            mu = d.values * d.scale
+            setting, asked = float(mu[0]), None
+            clips = float(abs(mu).max()) > 1.0
+            flag = "clips" if clips else "ok"
+            advice = (f"table {mu.min():.4g}…{mu.max():.4g} MU" + (" exceeds full scale: use input gain 10"
+                      " and a scale a tenth as large" if clips else "") + f", {int(c.params['bits'])} bits")
         else:
             setting, asked = console.dac_value(cid), None
             flag, advice = "ok", f"{int(c.params['bits'])} bits"
