@@ -155,3 +155,15 @@ def test_check_of_a_tape_without_checks_says_so(capsys):
     err = " ".join(capsys.readouterr().err.split())
     assert rc == 2
     assert "no static-check values" in err and "hybridsim tape build" in err
+
+
+def test_pot_listing_flags_a_dac_table_beyond_full_scale(tmp_path):
+    from hybridsim.digital.console import analog_from_tape
+    from hybridsim.report.pot_listing import pot_listing
+    from hybridsim.tape import load_tape
+    _write(tmp_path, DAC_PATCH)
+    tape = load_tape(_write(tmp_path, TAPE + "dacs:\n  d: {time: [0, 1], values: [0.5, 3.0], scale: 0.5}\n",
+                            "tape.yaml"))
+    row = next(r for r in pot_listing(tape, analog_from_tape(tape)) if r["id"] == "d")
+    assert row["flag"] == "clips" and "use input gain 10" in row["advice"]
+    assert row["feeds"] == "x" and row["gain"] == 1.0
