@@ -71,10 +71,11 @@ def _patch_for_kinds(noise: bool = True):
         {"id": "f", "type": "dfg", "input": "x", "x": [-1, 0, 1], "y": [-0.5, 0.1, 0.9]},
         {"id": "n", "type": "noise", "amplitude": 0.05, "interval": 0.02, "seed": 3},
         {"id": "s", "type": "summer", "inputs": ["sw", "th", "m", "f", "n"]},
-        {"id": "d", "type": "dac", "input": "s", "value": 0.5, "bits": 12}]
+        {"id": "d", "type": "dac", "input": "s", "value": 0.5, "bits": 12},
+        {"id": "hx", "type": "integrator", "inputs": ["th"], "hold": "cmp"}]
     if not noise:
         comps = [c for c in comps if c["id"] != "n"]
-        comps[-2]["inputs"] = ["sw", "th", "m", "f"]
+        next(c for c in comps if c["id"] == "s")["inputs"] = ["sw", "th", "m", "f"]
     return make_patch(*comps)
 
 

@@ -29,8 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .codegen import Dialect, _Emitter
 from .layout import Layout
-from .patchboard import Component, Patch
+from .patchboard import Patch
 
 #: Flag sets compared by the benchmark.
 FLAGS_NATIVE = ("-O3", "-march=native")
@@ -246,105 +247,25 @@ int hs_run_schedule(double *x, double *p, double *m, double *v, long k0, long i0
 """
 
 
-def _fmt(value: float) -> str:
-    return repr(float(value))
+class CDialect(Dialect):
+    """C spellings of the emitter's statement forms (``codegen._Emitter`` writes the expressions)."""
+
+    decl = "double "
+    end = ";"
+    indent = "  "
+    funcs = {"min": "py_min", "max": "py_max", "sqrt": "sqrt"}
+
+    def ternary(self, cond: str, a: str, b: str) -> str:
+        return f"({cond}) ? {a} : {b}"
+
+    def if_block(self, cond: str, body: list[str]) -> list[str]:
+        return [f"if ({cond}) {{"] + [self.indent + ln for ln in body] + ["}"]
+
+    def scoped(self, body: list[str]) -> list[str]:
+        return ["{"] + [self.indent + ln for ln in body] + ["}"]
 
 
-class _CEmitter:
-    """C lines of one component (mirrors ``codegen._Emitter`` expression by expression)."""
-
-    def __init__(self, patch: Patch, layout: Layout) -> None:
-        self.patch = patch
-        self.L = layout
-        self.local: set[str] = set()
-
-    def ref(self, cid: str) -> str:
-        if cid in self.local:
-            return f"s{self.L.signal[cid]}"
-        if self.patch.components[cid].kind == "integrator":
-            return f"x[{self.L.state[cid]}]"
-        raise AssertionError(f"{cid} used before it is computed")  # pragma: no cover
-
-    def sum_of(self, c: Component) -> str:
-        terms = []
-        for w in c.inputs:
-            r = self.ref(w.source)
-            terms.append(r if w.gain == 1.0 else f"{_fmt(w.gain)} * {r}")
-        return "(" + " + ".join(terms) + ")"
-
-    def component(self, c: Component, start: bool) -> list[str]:
-        i = self.L.signal[c.id]
-        o = self.L.poff.get(c.id, 0)
-        mo = self.L.moff.get(c.id, 0)
-        s = f"double s{i}"
-        port = {k: self.ref(w.source) for k, w in c.ports.items()}
-        kind = c.kind
-        if kind == "integrator":
-            lines = [f"{s} = x[{self.L.state[c.id]}];"]
-        elif kind in ("summer", "inverter"):
-            lines = [f"{s} = -{self.sum_of(c)};"]
-        elif kind == "pot":
-            lines = [f"{s} = p[{o}] * {port['input']};"]
-        elif kind == "dac":
-            lines = [f"{s} = p[{o}] * {port['input']};" if "input" in port else f"{s} = p[{o}];"]
-        elif kind == "adc":
-            lines = [f"{s} = {port['input']};"]
-        elif kind == "multiplier":
-            lines = [f"{s} = {port['x']} * {port['y']};"]
-        elif kind == "divider":
-            lines = [f"{s} = {port['x']} / {port['y']};"]
-        elif kind == "sqrt":
-            u = port["input"]
-            lines = [f"{s} = ({u} > 0.0) ? sqrt({u}) : 0.0;"]
-        elif kind == "dfg":
-            lines = [f"{s} = pwl({port['input']}, p, {o});"]
-        elif kind == "limiter":
-            lines = [f"{s} = py_min(py_max({port['input']}, p[{o}]), p[{o + 1}]);"]
-        elif kind == "deadband":
-            u = port["input"]
-            lines = [f"{s} = ({u} > p[{o}]) ? ({u} - p[{o}]) : "
-                     f"(({u} < -p[{o}]) ? ({u} + p[{o}]) : 0.0);"]
-        elif kind == "comparator":
-            lines = [f"m[{mo}] = comparator_next({self.sum_of(c)}, m[{mo}], p[{o}]);"] if start else []
-            lines.append(f"{s} = m[{mo}];")
-        elif kind == "switch":
-            lines = [f"{s} = ({port['control']} > 0.5) ? {port['a']} : {port['b']};"]
-        elif kind == "relay":
-            lines = []
-            if start:
-                lines += [f"{{ double _r = relay_next({port['input']}, m[{mo}], p[{o}], p[{o + 1}], "
-                          f"p[{o + 3}]);",
-                          f"  if (_r != m[{mo}]) {{ m[{mo + 1}] += 1.0; m[{mo}] = _r; }} }}"]
-            lines.append(f"{s} = p[{o + 2}] * m[{mo}];")
-        elif kind == "track_hold":
-            u, ctl = port["input"], port["control"]
-            if start:
-                lines = [f"if ({ctl} > 0.5) m[{mo}] = {u};", f"{s} = m[{mo}];"]
-            else:
-                lines = [f"{s} = ({ctl} > 0.5) ? {u} : m[{mo}];"]
-        elif kind == "delay":
-            lines = [f"m[{mo}] = delay_read(m, p, {o}, k);"] if start else []
-            lines.append(f"{s} = m[{mo}];")
-        elif kind == "reference":
-            lines = [f"{s} = p[{o}];"]
-        elif kind == "noise":
-            lines = ([f"m[{mo}] = p[{o}] * gauss(p[{o + 2}], noise_index(k, h, p[{o + 1}]));"]
-                     if start else [])
-            lines.append(f"{s} = m[{mo}];")
-        else:  # pragma: no cover
-            raise AssertionError(kind)
-        self.local.add(c.id)
-        return lines
-
-    def derivatives(self, out: str) -> list[str]:
-        lines = []
-        for c in self.patch.integrators:
-            j = self.L.state[c.id]
-            rf = self.L.slot(c.id, "rf")
-            lines.append(f"{out}[{j}] = -p[{rf}] * {self.sum_of(c)};")
-            if "hold" in c.ports:
-                lines.append(f"if ({self.ref(c.ports['hold'].source)} > 0.5) {out}[{j}] = 0.0;")
-        return lines
+C = CDialect()
 
 
 def c_source(patch: Patch, layout: Layout | None = None) -> str:
@@ -354,7 +275,7 @@ def c_source(patch: Patch, layout: Layout | None = None) -> str:
     nx = max(layout.n_states, 1)
     out = [C_HEADER, f"#define NX {nx}\n"]
     for is_start in (True, False):
-        e = _CEmitter(patch, layout)
+        e = _Emitter(patch, layout, C)
         if is_start:
             out.append("static inline __attribute__((always_inline)) void start(DP x, DP p, DP m, DP v, "
                        "DP dx, long k, double h) {")
@@ -371,9 +292,8 @@ def c_source(patch: Patch, layout: Layout | None = None) -> str:
         for line in e.derivatives("dx"):
             out.append("    " + line)
         if is_start:
-            for c in patch.of_kind("delay"):
-                out.append(f"    delay_write(m, p, {layout.poff[c.id]}, k, "
-                           f"{e.ref(c.ports['input'].source)});")
+            for line in e.delay_writes():
+                out.append("    " + line)
         out.append("}\n")
     out.append(C_LOOP)
     return "\n".join(out)

@@ -197,12 +197,37 @@ def _fmt(value: float) -> str:
     return repr(float(value))
 
 
+class Dialect:
+    """How one language writes the emitter's few statement forms (Python for numba here;
+    :mod:`hybridsim.machine.c_emitter` gives the C one).  The expressions themselves — and so
+    the floating-point operations and their order — are the same in every language."""
+
+    decl = ""            # prefix of a new local ("double " in C)
+    end = ""             # statement terminator
+    indent = "    "
+    funcs = {"min": "min", "max": "max", "sqrt": "math.sqrt"}
+
+    def ternary(self, cond: str, a: str, b: str) -> str:
+        return f"{a} if {cond} else {b}"
+
+    def if_block(self, cond: str, body: list[str]) -> list[str]:
+        return [f"if {cond}:"] + [self.indent + ln for ln in body]
+
+    def scoped(self, body: list[str]) -> list[str]:
+        """Lines whose temporaries must not clash with another component's."""
+        return body
+
+
+PYTHON = Dialect()
+
+
 class _Emitter:
     """Emits the code lines of one component for ``start`` or ``stage`` mode."""
 
-    def __init__(self, patch: Patch, layout: Layout) -> None:
+    def __init__(self, patch: Patch, layout: Layout, dialect: Dialect = PYTHON) -> None:
         self.patch = patch
         self.L = layout
+        self.d = dialect
         self.local: set[str] = set()  # ids whose output is a local in the current function
         self.array = "v"
         self.xfmt = "x[{}]"   # how an integrator state is read (array element or scalar local)
@@ -223,69 +248,69 @@ class _Emitter:
         return "(" + " + ".join(terms) + ")"
 
     def component(self, c: Component, start: bool) -> list[str]:
+        d = self.d
         i = self.L.signal[c.id]
         o = self.L.poff.get(c.id, 0)
         mo = self.L.moff.get(c.id, 0)
         s = f"s{i}"
         port = {k: self.ref(w.source) for k, w in c.ports.items()}
         kind = c.kind
+        st = lambda text: text + d.end          # noqa: E731  a statement
+        out = lambda expr: f"{d.decl}{s} = {expr}{d.end}"  # noqa: E731  this component's output
         if kind == "integrator":
-            lines = [f"{s} = {self.xfmt.format(self.L.state[c.id])}"]
+            lines = [out(self.xfmt.format(self.L.state[c.id]))]
         elif kind in ("summer", "inverter"):
-            lines = [f"{s} = -{self.sum_of(c)}"]
+            lines = [out(f"-{self.sum_of(c)}")]
         elif kind == "pot":
-            lines = [f"{s} = p[{o}] * {port['input']}"]
+            lines = [out(f"p[{o}] * {port['input']}")]
         elif kind == "dac":
-            lines = [f"{s} = p[{o}] * {port['input']}" if "input" in port else f"{s} = p[{o}]"]
+            lines = [out(f"p[{o}] * {port['input']}" if "input" in port else f"p[{o}]")]
         elif kind == "adc":
-            lines = [f"{s} = {port['input']}"]
+            lines = [out(port["input"])]
         elif kind == "multiplier":
-            lines = [f"{s} = {port['x']} * {port['y']}"]
+            lines = [out(f"{port['x']} * {port['y']}")]
         elif kind == "divider":
-            lines = [f"{s} = {port['x']} / {port['y']}"]
+            lines = [out(f"{port['x']} / {port['y']}")]
         elif kind == "sqrt":
             u = port["input"]
-            lines = [f"{s} = math.sqrt({u}) if {u} > 0.0 else 0.0"]
+            lines = [out(d.ternary(f"{u} > 0.0", f"{d.funcs['sqrt']}({u})", "0.0"))]
         elif kind == "dfg":
-            lines = [f"{s} = pwl({port['input']}, p, {o})"]
+            lines = [out(f"pwl({port['input']}, p, {o})")]
         elif kind == "limiter":
-            lines = [f"{s} = min(max({port['input']}, p[{o}]), p[{o + 1}])"]
+            lines = [out(f"{d.funcs['min']}({d.funcs['max']}({port['input']}, p[{o}]), p[{o + 1}])")]
         elif kind == "deadband":
             u = port["input"]
-            lines = [f"{s} = ({u} - p[{o}]) if {u} > p[{o}] else "
-                     f"(({u} + p[{o}]) if {u} < -p[{o}] else 0.0)"]
+            inner = d.ternary(f"{u} < -p[{o}]", f"({u} + p[{o}])", "0.0")
+            lines = [out(d.ternary(f"{u} > p[{o}]", f"({u} - p[{o}])", f"({inner})"))]
         elif kind == "comparator":
-            if start:
-                lines = [f"m[{mo}] = comparator_next({self.sum_of(c)}, m[{mo}], p[{o}])"]
-            else:
-                lines = []
-            lines.append(f"{s} = m[{mo}]")
+            lines = [st(f"m[{mo}] = comparator_next({self.sum_of(c)}, m[{mo}], p[{o}])")] if start else []
+            lines.append(out(f"m[{mo}]"))
         elif kind == "switch":
-            lines = [f"{s} = {port['a']} if {port['control']} > 0.5 else {port['b']}"]
+            lines = [out(d.ternary(f"{port['control']} > 0.5", port["a"], port["b"]))]
         elif kind == "relay":
             lines = []
             if start:
                 u = port["input"]
-                lines += [f"_r = relay_next({u}, m[{mo}], p[{o}], p[{o + 1}], p[{o + 3}])",
-                          f"if _r != m[{mo}]:",
-                          f"    m[{mo + 1}] += 1.0",
-                          f"    m[{mo}] = _r"]
-            lines.append(f"{s} = p[{o + 2}] * m[{mo}]")
+                lines += d.scoped([f"{d.decl}_r = relay_next({u}, m[{mo}], p[{o}], p[{o + 1}], "
+                                   f"p[{o + 3}]){d.end}"]
+                                  + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
+                                                                  st(f"m[{mo}] = _r")]))
+            lines.append(out(f"p[{o + 2}] * m[{mo}]"))
         elif kind == "track_hold":
             u, ctl = port["input"], port["control"]
             if start:
-                lines = [f"if {ctl} > 0.5:", f"    m[{mo}] = {u}", f"{s} = m[{mo}]"]
+                lines = d.if_block(f"{ctl} > 0.5", [st(f"m[{mo}] = {u}")]) + [out(f"m[{mo}]")]
             else:
-                lines = [f"{s} = {u} if {ctl} > 0.5 else m[{mo}]"]
+                lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
-            lines = [f"m[{mo}] = delay_read(m, p, {o}, k)"] if start else []
-            lines.append(f"{s} = m[{mo}]")
+            lines = [st(f"m[{mo}] = delay_read(m, p, {o}, k)")] if start else []
+            lines.append(out(f"m[{mo}]"))
         elif kind == "reference":
-            lines = [f"{s} = p[{o}]"]
+            lines = [out(f"p[{o}]")]
         elif kind == "noise":
-            lines = ([f"m[{mo}] = p[{o}] * gauss(p[{o + 2}], noise_index(k, h, p[{o + 1}]))"]
+            lines = ([st(f"m[{mo}] = p[{o}] * gauss(p[{o + 2}], noise_index(k, h, p[{o + 1}]))")]
                      if start else [])
-            lines.append(f"{s} = m[{mo}]")
+            lines.append(out(f"m[{mo}]"))
         else:  # pragma: no cover - every type in COMPONENT_TYPES is handled above
             raise AssertionError(kind)
         self.local.add(c.id)
@@ -294,18 +319,19 @@ class _Emitter:
     def derivatives(self, out: str) -> list[str]:
         """Integrator inputs: ``out`` is an array name, or a format like ``"d{}"`` for locals."""
         fmt = out if "{}" in out else out + "[{}]"
+        d = self.d
         lines = []
         for c in self.patch.integrators:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
-            lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}")
+            lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
             if "hold" in c.ports:
-                lines.append(f"if {self.ref(c.ports['hold'].source)} > 0.5:")
-                lines.append(f"    {fmt.format(j)} = 0.0")
+                lines += d.if_block(f"{self.ref(c.ports['hold'].source)} > 0.5",
+                                    [f"{fmt.format(j)} = 0.0{d.end}"])
         return lines
 
     def delay_writes(self) -> list[str]:
-        return [f"delay_write(m, p, {self.L.poff[c.id]}, k, {self.ref(c.ports['input'].source)})"
+        return [f"delay_write(m, p, {self.L.poff[c.id]}, k, {self.ref(c.ports['input'].source)}){self.d.end}"
                 for c in self.patch.of_kind("delay")]
 
 
