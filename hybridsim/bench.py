@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import InputError
+
 # =============================================================================
 # The reference workload (the spec, transcribed).  Used by benchmarks/make_reference.py
 # to write the patchboard, the tape and the coefficient CSV, and by the harness for
@@ -695,39 +697,30 @@ class _Bench:
         return out
 
     def paced(self, path: Path, n_int: int | None) -> dict:
-        try:
-            from .digital import pacing  # noqa: F401
-        except ImportError:
-            return {"status": "not yet measured", "reason": "the paced digital console has not landed"}
-        if not self.quick:
-            try:  # the digital console's own measurement, when it is there
-                from .digital.measure import measure_paced
-            except ImportError:
-                measure_paced = None
-            if measure_paced is not None:
-                try:
-                    mp = measure_paced(path, repeats=3, trials=2)
-                    run1000 = mp.get("tape_time_scale_run", {})
-                    return {"status": "measured", "source": "hybridsim.digital.measure.measure_paced",
-                            "tape": mp.get("name"), "interval_s": mp.get("interval_s"),
-                            "interrupts": mp.get("interrupts"),
-                            "overhead_us": mp.get("bare_overhead_us"),
-                            "cycle_minus_analog_us": None,
-                            "analog_us_per_interval": mp.get("analog_us_per_interval"),
-                            "highest_clean_time_scale": mp.get("sustained_time_scale"),
-                            "cycle_limit_time_scale": mp.get("cycle_limit_time_scale"),
-                            "overruns_at_1000": [run1000.get("overruns")]
-                            if run1000.get("time_scale") == 1000 else self._overruns_at(path, 1000.0),
-                            "ladder": [{"time_scale": t["time_scale"], "runs": 1,
-                                        "clean_runs": int(t["overruns"] == 0), "overruns": [t["overruns"]],
-                                        "cycle_median_us": None, "cycle_max_us": t.get("cycle_max_us"),
-                                        "budget_us": 1e6 * (mp.get("interval_s") or 1.0) / t["time_scale"]}
-                                       for t in mp.get("trials", [])],
-                            "raw": mp}
-                except Exception as exc:  # noqa: BLE001 - fall back to the harness's own ladder
-                    self.notes.append(f"measure_paced failed ({type(exc).__name__}: {exc}); "
-                                      "used the harness's own paced ladder")
-        return self._paced_ladder(path, n_int)
+        """Per-interrupt overhead and the highest time scale sustained without overruns, as
+        the digital console measures them (:func:`hybridsim.digital.measure.measure_paced`)."""
+        from .digital.measure import measure_paced
+        if self.quick:
+            mp = measure_paced(path, repeats=3, trials=1, trial_wall=0.1, max_wall=0.3)
+        else:
+            mp = measure_paced(path, repeats=3, trials=2)
+        run1000 = mp.get("tape_time_scale_run", {})
+        return {"status": "measured", "source": "hybridsim.digital.measure.measure_paced",
+                "tape": mp.get("name"), "interval_s": mp.get("interval_s"),
+                "interrupts": mp.get("interrupts"),
+                "overhead_us": mp.get("bare_overhead_us"),
+                "cycle_minus_analog_us": None,
+                "analog_us_per_interval": mp.get("analog_us_per_interval"),
+                "highest_clean_time_scale": mp.get("sustained_time_scale"),
+                "cycle_limit_time_scale": mp.get("cycle_limit_time_scale"),
+                "overruns_at_1000": [run1000.get("overruns")]
+                if run1000.get("time_scale") == 1000 else self._overruns_at(path, 1000.0),
+                "ladder": [{"time_scale": t["time_scale"], "runs": 1,
+                            "clean_runs": int(t["overruns"] == 0), "overruns": [t["overruns"]],
+                            "cycle_median_us": None, "cycle_max_us": t.get("cycle_max_us"),
+                            "budget_us": 1e6 * (mp.get("interval_s") or 1.0) / t["time_scale"]}
+                           for t in mp.get("trials", [])],
+                "raw": mp}
 
     def _overruns_at(self, path: Path, beta: float) -> list[int]:
         from .digital.console import DigitalConsole
@@ -735,59 +728,6 @@ class _Bench:
         r = DigitalConsole(load_tape(path), mode="paced", time_scale=beta).run()
         return [len(r.overruns)]
 
-    def _paced_ladder(self, path: Path, n_int: int | None) -> dict:
-        from .digital.console import DigitalConsole
-        from .tape.runtape import load_tape
-        tape = load_tape(path)
-        stop = n_int if n_int and n_int < tape.run.n_intervals else None
-        out: dict = {"tape": tape.name, "interval_s": tape.run.interrupt, "ladder": []}
-        # per-interrupt overhead: interrupt-by-interrupt unpaced vs one compiled call
-        d = DigitalConsole(tape, mode="unpaced")
-        d.run(interrupts=True, stop_after=stop)
-        walls_i, walls_s, digi = [], [], []
-        for _ in range(2 if self.quick else 5):
-            r = DigitalConsole.run(d, interrupts=True, stop_after=stop)
-            walls_i.append(r.wall_seconds)
-            n_done = r.interrupts.count if r.interrupts is not None else (stop or tape.run.n_intervals)
-            if r.interrupts is not None:
-                c = r.interrupts.count
-                digi.append(float(np.median(r.interrupts.cycle[:c] - r.interrupts.analog[:c])))
-            a = d.analog
-            ids, table, scale = tape.dac_arrays()
-            a.reset()
-            t0 = time.perf_counter()
-            a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale,
-                           end_interval=n_done)
-            walls_s.append(time.perf_counter() - t0)
-        n_done = max(1, n_done)
-        out["interrupts"] = n_done
-        out["overhead_us"] = 1e6 * (_median(walls_i) - _median(walls_s)) / n_done
-        out["cycle_minus_analog_us"] = 1e6 * _median(digi) if digi else None
-        ladder = [1000, 5000] if self.quick else [1000, 2000, 5000, 8000, 10000, 12000, 15000, 20000]
-        best = None
-        for beta in ladder:
-            rows = []
-            for _ in range(1 if self.quick else 2):
-                dc = DigitalConsole(tape, mode="paced", time_scale=float(beta))
-                r = dc.run(stop_after=stop)
-                st = r.interrupts.stats() if r.interrupts is not None else {}
-                rows.append({"overruns": len(r.overruns), "cycle_us": st.get("cycle_us"),
-                             "lateness_us": st.get("lateness_us"), "wall_s": r.wall_seconds})
-            clean = sum(1 for x in rows if x["overruns"] == 0)
-            out["ladder"].append({"time_scale": beta, "runs": len(rows), "clean_runs": clean,
-                                  "overruns": [x["overruns"] for x in rows],
-                                  "cycle_median_us": _median([x["cycle_us"]["median"] for x in rows
-                                                              if x["cycle_us"]]),
-                                  "budget_us": 1e6 * (tape.run.interrupt or tape.run.length) / beta})
-            if clean == len(rows):
-                best = beta
-        out["highest_clean_time_scale"] = best
-        out["overruns_at_1000"] = out["ladder"][0]["overruns"]
-        out["status"] = "measured"
-        out["source"] = "harness ladder"
-        return out
-
-    # ---------------------------------------------------------------- subprocesses
     def cold_compile(self, path: Path) -> dict:
         """Kernel compile in a fresh process with an empty cache, then again with it warm."""
         import subprocess
@@ -872,8 +812,14 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
     con = console or Console(stderr=True)
     if tapes:
         paths = [Path(t).resolve() for t in tapes]
+        for t in paths:
+            if not t.exists():
+                raise InputError("run tape not found", file=str(t), expected="an existing run tape")
     else:
         paths = example_tapes(root)
+    if not paths:
+        raise InputError("no run tapes to time", file=str(root / "runtapes"),
+                         expected="the project root (with runtapes/*.yaml) as --root, or tapes after --tapes")
     ref_path = root / "runtapes" / REFERENCE_TAPE
     if reference and ref_path not in paths and ref_path.exists():
         paths.append(ref_path)
