@@ -41,8 +41,17 @@ def cache_dir() -> Path:
     return d
 
 
+def _support_digest() -> str:
+    """A hash of the compiled helpers the kernels call.  numba's cache checks only the cached
+    function's own file, so a change in :mod:`hybridsim.machine.support` must give the
+    generated kernels a new name (and so a fresh compile)."""
+    from . import support
+    return hashlib.sha256(Path(support.__file__).read_bytes()).hexdigest()[:12]
+
+
 def _load_module(source: str, stem: str) -> ModuleType:
     """Write ``source`` to the cache (once, atomically) and import it."""
+    source = f"# compiled helpers: hybridsim.machine.support {_support_digest()}\n" + source
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
     name = f"hybridsim_kernel_{stem}_{digest}"
     if name in sys.modules:
