@@ -115,3 +115,26 @@ def test_schedule_beats_the_best_constant_gain():
     g = grid_search(ev, [41])
     best_const = gradient_search(ev, g.points[g.best], float(g.J[g.best]), max_iter=10).J
     assert res.final_J[0] < 0.97 * best_const
+
+
+def test_schedule_starts_from_a_guess_table(tmp_path):
+    """An initial-guess table (e.g. a synthesised gain schedule) is followed exactly when the
+    optimiser may not change it (zero slope range), and is the base of the polygon otherwise."""
+    import shutil
+    src = (RUNTAPES / "optimize_schedule.yaml").read_text()
+    for f in ("optimize_schedule_gust.csv",):
+        shutil.copy(RUNTAPES / f, tmp_path / f)
+    (tmp_path / "guess.csv").write_text("t,kd\n0,0.2\n30,0.6\n60,0.1\n")
+    text = (src.replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
+            .replace("{dac: ud, initial: 0.3, slope_low: -0.08, slope_high: 0.08, grid: 5, low: 0.0, high: 1.0}",
+                     "{dac: ud, initial: {csv: guess.csv, column: kd, scale: 1.0}, slope_low: 0.0, "
+                     "slope_high: 0.0, grid: 1, low: 0.0, high: 1.0}")
+            .replace("gradient: {max_iter: 6, tol: 1.0e-6, step: 1.0e-2}", "gradient: false"))
+    (tmp_path / "t.yaml").write_text(text)
+    tape = load_tape(tmp_path / "t.yaml")
+    res = ScheduleOptimizer(tape, load_spec(tape)).run()
+    mids = (np.arange(tape.run.n_intervals) + 0.5) * tape.run.interrupt
+    np.testing.assert_allclose(res.dac_values[:, 0], np.interp(mids, [0, 30, 60], [0.2, 0.6, 0.1]),
+                               atol=1e-12)
+    np.testing.assert_allclose(res.values[:, 0], np.interp(res.times, [0, 30, 60], [0.2, 0.6, 0.1]),
+                               atol=1e-12)

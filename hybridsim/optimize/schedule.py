@@ -1,5 +1,7 @@
 """Piecewise-linear gain schedules with look-ahead (seed 000 §2.2–2.3).
 
+The schedule of each gain is its initial guess (a constant, or a table such as the
+gains of ``hybridsim synth gains``) plus a polygon the optimiser shapes.
 The run is divided into update intervals [t_v, t_v+1] of length Δt.  At each t_v
 the optimiser, starting from the current state of the run, scores candidate
 *slopes* of every scheduled gain by fast-time runs over the look-ahead window
@@ -80,9 +82,16 @@ class ScheduleOptimizer:
         self.vhi = np.array([s.high for s in self.sched])
 
     def polygon(self, g0: np.ndarray, slopes: np.ndarray, t0: float, i0: int, n: int) -> np.ndarray:
-        """DAC values (n, gains) for intervals i0 … i0+n-1: the polygon at each midpoint."""
-        mid = (i0 + np.arange(n) + 0.5) * self.interrupt - t0
-        return np.clip(g0[None, :] + mid[:, None] * slopes[None, :], self.vlo, self.vhi)
+        """DAC values (n, gains) for intervals i0 … i0+n-1: initial guess + polygon at each
+        interval's midpoint, within the gains' limits."""
+        mid = (i0 + np.arange(n) + 0.5) * self.interrupt
+        guess = np.stack([s.guess_at(mid) for s in self.sched], axis=1)
+        return np.clip(guess + g0[None, :] + (mid - t0)[:, None] * slopes[None, :], self.vlo, self.vhi)
+
+    def gain_at(self, t: float, g: np.ndarray) -> np.ndarray:
+        """Each gain (guess + polygon, within its limits) at a break point."""
+        guess = np.array([float(s.guess_at(np.array([t]))[0]) for s in self.sched])
+        return np.clip(guess + g, self.vlo, self.vhi)
 
     def _objective(self, v: int, g: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
         run = self.tape.run
@@ -116,8 +125,9 @@ class ScheduleOptimizer:
 
     def run(self, progress: Callable[[int, int, float], None] | None = None) -> ScheduleResult:
         run = self.tape.run
-        g = np.array([s.initial for s in self.sched], dtype=float)
-        times, values, updates = [0.0], [g.copy()], []
+        g = np.array([s.initial for s in self.sched], dtype=float)   # the polygon (offset) now
+        guided = np.array([s.guess is not None for s in self.sched])
+        times, values, updates = [0.0], [self.gain_at(0.0, g)], []
         dac_values = np.zeros((run.n_intervals, len(self.sched)))
         grad = self.spec.gradient
         for v in range(0, run.n_intervals, self.n_upd):
@@ -143,9 +153,12 @@ class ScheduleOptimizer:
                 self.tables[ci][v:v + n_adv, len(self.ev.dac_ids):] = poly
                 c.run_schedule(run.n_intervals, run.steps_per_interval, self.all_ids, self.tables[ci],
                                self.scale, first_interval=v, end_interval=v + n_adv)
-            g = np.clip(g + slopes * n_adv * self.interrupt, self.vlo, self.vhi)
+            g = g + slopes * n_adv * self.interrupt
+            # without a guess table the polygon is the gain and stays within its limits; with one
+            # the polygon is an offset and only the sum is limited
+            g = np.where(guided, g, np.clip(g, self.vlo, self.vhi))
             times.append((v + n_adv) * self.interrupt)
-            values.append(g.copy())
+            values.append(self.gain_at(times[-1], g))
             updates.append(UpdateRecord(t0, slopes, J, grid_J, self.ev.evaluations - before))
             if progress:
                 progress(v + n_adv, run.n_intervals, J)

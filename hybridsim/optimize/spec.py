@@ -11,6 +11,9 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
       schedules:                        # … or piecewise-linear gain schedules (DACs)
         - {dac: kq, initial: 0.2, slope_low: -0.05, slope_high: 0.05, grid: 7,
            low: -1.0, high: 1.0}        # value limits of the polygon, MU
+        # the initial guess may be a table (e.g. a 'hybridsim synth gains' schedule, in MU
+        # after 'scale'); the optimiser then shapes a polygon *added* to it:
+        - {dac: ka, initial: {csv: gains.csv, column: K_alpha, scale: 0.1}, slope_low: -0.01, …}
       update: 5.0                       # Δt, problem s: slopes fixed for [t_v, t_v+1]
       lookahead: 15.0                   # T, problem s: each candidate scored on [t_v, t_v+T]
       index:                            # J = Σ weight · term, over recorded signals and t
@@ -28,7 +31,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+import numpy as np
+
 from ..tape.runtape import RunTape
+from ..tape.tables import check_table, table_from_spec
 from ..yamlio import Node
 
 SECTION_KEYS = {"parameters", "schedules", "update", "lookahead", "index", "conditions", "grid",
@@ -56,12 +62,19 @@ class Schedule:
     """A piecewise-linear gain schedule fed through a DAC; the optimiser picks slopes."""
 
     dac: str
-    initial: float
+    initial: float              # start of the polygon (0 when a guess table is given)
     slope_low: float
     slope_high: float
     grid: int = 5
     low: float = -1.0
     high: float = 1.0
+    guess: tuple[np.ndarray, np.ndarray] | None = None   # (t, MU): the initial-guess schedule
+
+    def guess_at(self, t: np.ndarray) -> np.ndarray:
+        """The initial-guess schedule at times ``t`` (zero without a table)."""
+        if self.guess is None:
+            return np.zeros_like(t, dtype=float)
+        return np.interp(t, self.guess[0], self.guess[1])
 
 
 @dataclass
@@ -125,9 +138,20 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if dac in tape.dacs:
             raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
                              "a DAC without a table for the gain schedule")
-        s = Schedule(dac, item.number("initial", 0.0), item.number("slope_low"), item.number("slope_high"),
+        guess = None
+        initial = 0.0
+        if isinstance(item.get("initial"), dict):
+            spec = item["initial"]
+            spec.unknown_keys({"time", "values", "csv", "column", "time_column", "scale"},
+                              f"the initial guess of '{dac}'")
+            t, y, _src, wfile, wplace = table_from_spec(dac, spec, tape.directory, tape.file, {})
+            check_table(dac, t, y, 0.0, tape.run.length, wfile, wplace)
+            guess = (t, y * spec.number("scale", 1.0))
+        else:
+            initial = item.number("initial", 0.0)
+        s = Schedule(dac, initial, item.number("slope_low"), item.number("slope_high"),
                      item.get_typed("grid", int, "a whole number", 5), item.number("low", -1.0),
-                     item.number("high", 1.0))
+                     item.number("high", 1.0), guess)
         if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
             raise item.error(None, f"schedule of '{dac}' has an empty range",
                              "slope_low ≤ slope_high, low < high, grid ≥ 1")
