@@ -138,3 +138,27 @@ def test_schedule_starts_from_a_guess_table(tmp_path):
                                atol=1e-12)
     np.testing.assert_allclose(res.values[:, 0], np.interp(res.times, [0, 30, 60], [0.2, 0.6, 0.1]),
                                atol=1e-12)
+
+
+def test_synthesised_gain_schedule_is_the_optimisers_initial_guess(tmp_path):
+    """`hybridsim synth gains` writes a CSV whose columns a schedule takes as its initial guess."""
+    import shutil
+    assert main(["synth", "gains", str(RUNTAPES / "synth" / "reentry_gains.yaml"), "--out",
+                 str(tmp_path), "--quiet"]) == 0
+    gains = next(tmp_path.glob("*_gains.csv"))
+    cols = np.genfromtxt(gains, delimiter=",", names=True)
+    shutil.copy(RUNTAPES / "optimize_schedule_gust.csv", tmp_path)
+    text = ((RUNTAPES / "optimize_schedule.yaml").read_text()
+            .replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
+            .replace("{dac: ud, initial: 0.3, slope_low: -0.08, slope_high: 0.08, grid: 5, low: 0.0, high: 1.0}",
+                     f"{{dac: ud, initial: {{csv: {gains.name}, column: K_q, scale: -0.1}}, "
+                     "slope_low: -0.01, slope_high: 0.01, grid: 3, low: 0.0, high: 1.0}")
+            .replace("gradient: {max_iter: 6, tol: 1.0e-6, step: 1.0e-2}", "gradient: false"))
+    (tmp_path / "t.yaml").write_text(text)
+    tape = load_tape(tmp_path / "t.yaml")
+    res = ScheduleOptimizer(tape, load_spec(tape)).run()
+    guess = -0.1 * np.interp(res.times, cols["t"], cols["K_q"])
+    offset = res.values[:, 0] - guess
+    # the break points are the guess plus a polygon whose slopes stay within ±0.01 per second
+    assert np.all(np.abs(np.diff(offset)) <= 0.01 * np.diff(res.times) + 1e-12)
+    assert offset[0] == pytest.approx(0.0, abs=1e-12)
