@@ -53,6 +53,7 @@ import numpy as np
 from ..errors import InputError
 from ..machine.kernel import Kernel
 from ..machine.console import AnalogConsole, Overload, Trace
+from ..machine.support import sample_adcs
 from ..tape.runtape import RunTape
 from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
                      sleep_until)
@@ -259,8 +260,7 @@ class DigitalConsole:
                                   a.kernel.prog)
         else:
             v = a.v
-        raw = v[self._adc_idx]
-        return np.clip(np.floor(raw * self._adc_q + 0.5) / self._adc_q, -1.0, 1.0)
+        return sample_adcs(v, self._adc_idx, self._adc_q, np.empty(len(self._adc_idx)))
 
     def prepare(self) -> None:
         """Compile (or load from the cache) everything a run calls, so that a run that
@@ -317,6 +317,8 @@ class DigitalConsole:
         pos = self._xfer_pos
         q = self._xfer_q
         slots = self._xfer_slot
+        unit = np.ones(slots.shape[0])
+        load_dacs = a.kernel.module.load_dacs   # quantise, clip and write every DAC in one call
         before, after = (self._before, self._after) if pace.overlap else (self.program.tasks, [])
         adc_ids = self.adc_ids
         pool = ThreadPoolExecutor(1, thread_name_prefix="analog") if pace.overlap else None
@@ -349,7 +351,7 @@ class DigitalConsole:
                 if rows is not None:
                     r = rows[i]
                     pending[:self._ntab] = r
-                    row = dict(zip(ids, r.tolist()))
+                    row = dict(zip(ids, r.tolist())) if before or after else {}
                 else:
                     row = {}
                 for task in before:
@@ -360,7 +362,7 @@ class DigitalConsole:
                             pending[j] = val
                 # 3. transfer every DAC at once, exactly at the interrupt
                 if slots.shape[0]:
-                    a.p[slots] = np.clip(np.floor(pending * q + 0.5) / q, -1.0, 1.0)
+                    load_dacs(a.p, pending, slots, unit, q)
                 t_dig = time.perf_counter()
                 # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
                 final = i == n_int - 1 or (stop_after is not None and i == stop_after - 1)

@@ -233,13 +233,16 @@ class AnalogConsole:
         policy hold/stop, 2 on a non-finite value); the console goes to HOLD on 1/2.
         """
         self.mode = "OP"
-        self._ensure_capacity(nsteps)
+        if self._cnt[0] + nsteps // self.record_every + 2 > self._rec_t.shape[0]:
+            self._ensure_capacity(nsteps)
         self._cnt[1] = 0
-        st = self.kernel.run_steps(
-            self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, nsteps, final,
-            self.step, METHODS[self.method], self._rec_idx, self.record_every, self._rec_t,
-            self._rec_v, self._cnt, self._watch, self.threshold, self.ovl_t, self.ovl_peak,
-            self.policy != "flag")
+        # once compiled, call numba's dispatcher directly: this runs once per interrupt
+        run = (self.kernel.module.run_steps if "run_steps" in self.kernel.compile_seconds
+               else self.kernel.run_steps)
+        st = run(self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, nsteps, final,
+                 self.step, METHODS[self.method], self._rec_idx, self.record_every, self._rec_t,
+                 self._rec_v, self._cnt, self._watch, self.threshold, self.ovl_t, self.ovl_peak,
+                 self.policy != "flag")
         self.k += int(self._cnt[1])
         if st:
             self.mode = "HOLD"

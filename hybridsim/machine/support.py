@@ -134,3 +134,16 @@ def delay_write(m, p, o, k, u):
     buflen = int(p[o + 2])
     base = int(p[o + 3])
     m[base + k % buflen] = u
+
+
+@njit(**_JIT)
+def sample_adcs(v, idx, q, out):
+    """ADC trunks: ``v[idx]`` rounded to each converter's step ``1/q`` and clipped to ±1 MU."""
+    for j in range(idx.shape[0]):
+        c = math.floor(v[idx[j]] * q[j] + 0.5) / q[j]
+        if c > 1.0:
+            c = 1.0
+        elif c < -1.0:
+            c = -1.0
+        out[j] = c
+    return out
