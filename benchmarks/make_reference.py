@@ -1,6 +1,6 @@
 """Write the reference workload's patchboard, run tape and coefficient CSV from the spec.
 
-    /work/venv/bin/python benchmarks/make_reference.py
+    python benchmarks/make_reference.py
 
 Deterministic (rng 12345 for the tables): running it again gives the same files.
 The definitions live in :mod:`hybridsim.bench` (so the installed package can use them).

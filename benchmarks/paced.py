@@ -1,8 +1,8 @@
 """Paced-run benchmark: the highest time scale each example tape sustains without a
 priority-interrupt overrun, and the digital console's per-interrupt overhead.
 
-    /work/venv/bin/python benchmarks/paced.py                 # every tape in runtapes/
-    /work/venv/bin/python benchmarks/paced.py runtapes/paced_mathieu.yaml --md benchmarks/PACED.md
+    python benchmarks/paced.py                 # every tape in runtapes/
+    python benchmarks/paced.py runtapes/paced_mathieu.yaml --md benchmarks/PACED.md
 
 Writes a Markdown section (default ``benchmarks/PACED.md``) for the README and,
 with ``--json FILE``, every figure as JSON.  Definitions: :mod:`hybridsim.digital.measure`.

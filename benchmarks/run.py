@@ -1,4 +1,4 @@
-"""Run the benchmark harness: ``/work/venv/bin/python benchmarks/run.py [--quick] [--out DIR]``
+"""Run the benchmark harness: ``python benchmarks/run.py [--quick] [--out DIR]``
 (the same as ``hybridsim bench``).  Writes benchmarks/results.json and benchmarks/RESULTS.md."""
 import sys
 
