@@ -703,7 +703,7 @@ class _Bench:
         if self.quick:
             mp = measure_paced(path, repeats=3, trials=1, trial_wall=0.1, max_wall=0.3)
         else:
-            mp = measure_paced(path, repeats=3, trials=2)
+            mp = measure_paced(path, repeats=7, trials=2)
         run1000 = mp.get("tape_time_scale_run", {})
         return {"status": "measured", "source": "hybridsim.digital.measure.measure_paced",
                 "tape": mp.get("name"), "interval_s": mp.get("interval_s"),
