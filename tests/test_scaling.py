@@ -37,7 +37,6 @@ def test_low_setting_is_flagged_poorly_scaled(tmp_path):
 
 
 def test_sign_error_in_wiring_is_reported(tmp_path):
-    patch = (tmp_path / "p").mkdir() or None
     bad = """\
 patchboard: wrong sign
 components:

@@ -284,16 +284,7 @@ def c_source(patch: Patch, layout: Layout | None = None) -> str:
                        "DP dx, double t) {\n    long k = 0; double h = 0.0; (void)k; (void)h; (void)t;")
         if is_start:
             out.append("    (void)k; (void)h;")
-        for c in comps:
-            for line in e.component(c, is_start):
-                out.append("    " + line)
-            if is_start:
-                out.append(f"    v[{layout.signal[c.id]}] = s{layout.signal[c.id]};")
-        for line in e.derivatives("dx"):
-            out.append("    " + line)
-        if is_start:
-            for line in e.delay_writes():
-                out.append("    " + line)
+        out += ["    " + line for line in e.evaluation(comps, is_start)]
         out.append("}\n")
     out.append(C_LOOP)
     return "\n".join(out)

@@ -330,6 +330,21 @@ class _Emitter:
                                     [f"{fmt.format(j)} = 0.0{d.end}"])
         return lines
 
+    def evaluation(self, comps: list[Component], start: bool, out: str = "dx") -> list[str]:
+        """One whole evaluation, unindented: every component in order (at a step start also
+        stored to ``v``), the integrator derivatives into ``out``, and (at a step start) the
+        delay-line writes.  The body of ``start``/``stage`` in every kernel and language."""
+        lines: list[str] = []
+        for c in comps:
+            lines += self.component(c, start)
+            if start:
+                i = self.L.signal[c.id]
+                lines.append(f"v[{i}] = s{i}{self.d.end}")
+        lines += self.derivatives(out)
+        if start:
+            lines += self.delay_writes()
+        return lines
+
     def delay_writes(self) -> list[str]:
         return [f"delay_write(m, p, {self.L.poff[c.id]}, k, {self.ref(c.ports['input'].source)}){self.d.end}"
                 for c in self.patch.of_kind("delay")]
@@ -354,15 +369,7 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     def body(start: bool, xfmt: str, out: str, indent: str) -> list[str]:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
-        lines = []
-        for c in comps:
-            lines += e.component(c, start)
-            if start:
-                lines.append(f"v[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
-        lines += e.derivatives(out)
-        if start:
-            lines += e.delay_writes()
-        return [indent + ln for ln in lines]
+        return [indent + ln for ln in e.evaluation(comps, start, out)]
 
     def store(indent: str) -> list[str]:
         return ([f"{indent}x[{j}] = x{j}" for j in rng]
@@ -492,16 +499,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
                 out.append("\n@njit(**_JIT)\ndef start(x, p, m, v, dx, k, h, w, prog):")
             else:
                 out.append("\n@njit(**_JIT)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
-            for c in comps:
-                for line in e.component(c, is_start):
-                    out.append("    " + line)
-                if is_start:
-                    out.append(f"    v[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
-            for line in e.derivatives("dx"):
-                out.append("    " + line)
-            if is_start:
-                for line in e.delay_writes():
-                    out.append("    " + line)
+            out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
