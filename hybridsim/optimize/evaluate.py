@@ -92,14 +92,19 @@ class CandidateEvaluator:
         return Evaluation(per.max(axis=1), per, per.argmax(axis=1))
 
     def _score(self, res, n: int, t_from: float | None = None) -> np.ndarray:
+        """J of the first ``n`` runs of a batch, all runs of one length scored in one call
+        (a run stopped early by an overload policy has fewer samples; a non-finite one is ∞)."""
         names = self.console.record_ids
-        J = np.empty(n)
-        for r in range(n):
-            tr = res.trace(r)
-            t = tr.t
+        J = np.full(n, np.inf)
+        counts = res.cnt[:n, 0]
+        for c in np.unique(counts):
+            rows = np.flatnonzero((counts == c) & (res.status[:n] != 2))
+            if not len(rows):
+                continue
+            t = res.rec_t[rows[0], :c]
             sel = slice(None) if t_from is None else t >= t_from - 1e-12
-            series = {nm: tr.values[sel, j][None, :] for j, nm in enumerate(names)}
-            J[r] = self.index.evaluate(t[sel], series)[0] if res.status[r] != 2 else np.inf
+            series = {nm: res.rec_v[rows, :c, j][:, sel] for j, nm in enumerate(names)}
+            J[rows] = self.index.evaluate(t[sel], series)
         return J
 
     def run_single(self, cond: Condition, values: np.ndarray):
