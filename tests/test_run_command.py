@@ -72,3 +72,26 @@ def test_run_is_deterministic():
     a = DigitalConsole(tape).run()
     b = DigitalConsole(tape).run()
     np.testing.assert_array_equal(a.trace.values, b.trace.values)
+
+
+def test_quiet_prints_nothing_but_errors(tmp_path, capsys):
+    """--quiet: a lit lamp and paced overruns stay off the terminal; the summary files say it all."""
+    tape = tmp_path / "t.yaml"
+    tape.write_text((RUNTAPES / "harmonic.yaml").read_text()
+                    .replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
+                    .replace("ics: {x: 0.5, v: 0.0}", "ics: {x: 1.2, v: 0.0}"))
+    rc = main(["run", str(tape), "--out", str(tmp_path), "--quiet", "--paced", "--time-scale", "1000",
+               "--inject-slow", "3"])
+    out, err = capsys.readouterr()
+    assert rc == 0
+    assert out == "" and err == ""
+    summary = json.loads((tmp_path / "t_summary.json").read_text())
+    assert summary["overloads"][0]["id"] == "x"            # the lamp is in the summary …
+    assert summary["pace"]["overruns"] >= 1                # … and so are the overruns
+    # an error still reaches the terminal (stderr), once
+    tape.write_text(tape.read_text().replace("record_every: 5",
+                                             "record_every: 5\n  overload: {threshold: 1.0, policy: stop}"))
+    rc = main(["run", str(tape), "--out", str(tmp_path), "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 1 and out == ""
+    assert "overload of 'x'" in err

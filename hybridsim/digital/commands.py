@@ -21,7 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("tape", help="run tape (YAML)")
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
-    p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
+    p.add_argument("--quiet", action="store_true",
+                   help="print nothing but errors (the summary files still say everything)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--paced", dest="pace_mode", action="store_const", const="paced",
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
@@ -45,6 +46,11 @@ def output_dir(tape, out: str | None) -> Path:
 
 def cmd_run(args: argparse.Namespace) -> int:
     con = Console()
+    if args.quiet:
+        # --quiet: nothing but errors on the terminal; overruns, time-scale drops, lit lamps and
+        # warnings are in the summary files (the JSON summary, the interrupt log)
+        import warnings
+        warnings.simplefilter("ignore")
     tape = load_tape(args.tape)
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
@@ -60,7 +66,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
         pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
-            con.print("[bold red]setup checks failed: the run is not started[/] "
+            Console(stderr=True).print("[bold red]setup checks failed: the run is not started[/] "
                       f"(report in {outdir}/setup.json)", highlight=False)
             return 1
     # --- end of setup
@@ -74,6 +80,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
+        if args.quiet:
+            return
         con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
                   highlight=False)
 
@@ -91,8 +99,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)
-    con.print(f"{result.status}: {result.reason}; files in {outdir}/ "
-              f"({', '.join(Path(f).name for f in files.values())})", highlight=False)
+    line = (f"{result.status}: {result.reason}; files in {outdir}/ "
+            f"({', '.join(Path(f).name for f in files.values())})")
+    if not args.quiet:
+        con.print(line, highlight=False)
+    elif result.status != "completed":
+        Console(stderr=True).print(f"[bold red]{result.status}:[/] {result.reason} (files in {outdir}/)",
+                                   highlight=False)
     if result.status == "interrupted":
         return 130
     return 0 if result.status == "completed" else 1
