@@ -17,7 +17,10 @@ segment ends exactly there (root-found by scipy), the site takes its new mode �
 relays from their hysteresis state — and integration restarts from that point.
 Segments also end at the knots of time tables and, for a stairstep reference,
 at every data update point (where all modes are re-decided).  The integrator is
-``DOP853`` with ``rtol = 1e-10`` by default.
+``DOP853`` with ``rtol = 1e-10`` by default; a problem file may choose another
+(``reference: {method, rtol, atol}``).  A switching function exactly on its break
+point where modes are decided (an IC on a dead-band edge) takes the branch the flow
+goes into.
 """
 from __future__ import annotations
 
@@ -48,9 +51,12 @@ class Reference:
     def states_at(self, t) -> dict[str, np.ndarray]:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         out = np.zeros((len(self.problem.states), len(t)))
+        # a segment covers [its start, the next segment's start): the hair δ stepped past an
+        # event (see simulate) belongs to the segment before it, so no sample falls in a gap
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
-            mask = (t >= t0) & ((t < t1) | (last & (t <= t1 + 1e-12)))
+            t_next = t1 if last else self.segments[k + 1][0]
+            mask = (t >= t0) & ((t < t_next) | (last & (t <= t1 + 1e-12)))
             if k == 0:
                 mask |= t < t0
             if np.any(mask):
@@ -79,18 +85,25 @@ class Reference:
 
 
 def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, float] | None = None,
-             hold: float | None = None, rtol: float = 1e-10, atol: float | None = None,
-             method: str = "DOP853", max_events: int = MAX_EVENTS) -> Reference:
+             hold: float | None = None, rtol: float | None = None, atol: float | None = None,
+             method: str | None = None, max_events: int = MAX_EVENTS) -> Reference:
     """Integrate the problem from its ICs (or ``ics``) over ``length`` problem seconds.
 
     ``hold``: evaluate coefficients and inputs as stairsteps held over intervals of
     ``hold`` seconds (the way the DACs deliver them) instead of continuously.
+    ``method``, ``rtol``, ``atol``: default to the problem's ``reference:`` settings
+    (DOP853, 1e-10, 1e-12 unless the problem file says otherwise); ``atol`` is taken
+    relative to each state's scale max(1, |IC|, max).
     """
+    settings = getattr(problem, "reference", None) or {}
+    method = method or settings.get("method", "DOP853")
+    rtol = float(rtol if rtol is not None else settings.get("rtol", 1e-10))
+    atol = atol if atol is not None else settings.get("atol", 1e-12)
     length = float(length if length is not None else problem.run["length"])
     names = problem.state_names
     y = np.array([float((ics or {}).get(s, problem.states[s].ic)) for s in names])
     scale = np.array([max(1.0, abs(problem.states[s].ic), problem.states[s].max or 0.0) for s in names])
-    atol_v = scale * (1e-12 if atol is None else atol)
+    atol_v = scale * float(atol)
     ref = Reference(problem, length, method=method, hold=hold)
     ctx = Context(phase="decide")
     eqs = [problem.equations[s] for s in names]
@@ -99,8 +112,39 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
         env = problem.env(t, dict(zip(names, yv)), hold)
         return np.array([float(e(env, ctx)) for e in eqs])
 
-    evaluate(0.0, y)            # decide every site's mode at the start
-    ctx.phase = "frozen"
+    def follow(t, yv, at=None):
+        """Let every site whose switching function is on its exit side at the probe state
+        ``at`` (default ``yv``) take its new mode; the state itself is not moved."""
+        at = yv if at is None else at
+        for _ in range(4):
+            evaluate(t, at)
+            changed = False
+            for other, mode in list(ctx.modes.items()):
+                kind_o = ctx.kinds[other]
+                b = breaks(kind_o, ctx.args[other])
+                for bi, direction, new_o in exits(kind_o, mode, ctx.args[other]):
+                    if direction * b[bi] > 0:
+                        ctx.modes[other] = new_o
+                        ref.events.append((float(t), other, kind_o, new_o))
+                        changed = True
+                        break
+            if not changed:
+                break
+        evaluate(t, yv)
+
+    def decide(t, yv):
+        """Decide every site's mode at (t, y).  A switching function exactly on its break
+        point (an IC on a dead-band edge) is decided by where the flow takes it: the modes
+        are those of a probe a hair δ along the flow, so the first segment starts in the
+        branch the solution actually follows (and no event fires at its very start)."""
+        ctx.phase = "decide"
+        fv = evaluate(t, yv)
+        ctx.phase = "frozen"
+        if any(np.any(np.asarray(breaks(ctx.kinds[s_], ctx.args[s_])) == 0.0) for s_ in ctx.modes):
+            delta = 1e-10 * max(1.0, abs(t))
+            follow(t, yv, yv + delta * fv)
+
+    decide(0.0, y)              # decide every site's mode at the start
     stops = _stops(problem, length, hold)
     cache: dict = {}
 
@@ -156,29 +200,13 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                 delta = 1e-10 * max(1.0, abs(te))
                 y = y + delta * evaluate(te, y)
                 te = te + delta
-                evaluate(te, y)
-                for _ in range(4):
-                    changed = False
-                    for other, mode in list(ctx.modes.items()):
-                        kind_o = ctx.kinds[other]
-                        b = breaks(kind_o, ctx.args[other])
-                        for bi, direction, new_o in exits(kind_o, mode, ctx.args[other]):
-                            if direction * b[bi] > 0:
-                                ctx.modes[other] = new_o
-                                ref.events.append((float(te), other, kind_o, new_o))
-                                changed = True
-                                break
-                    if not changed:
-                        break
-                    evaluate(te, y)
+                follow(te, y)
                 t0 = float(te)
             else:
                 t0 = tend
         # at a table knot / update point: coefficients may jump, re-decide every mode there
         if t1 < length:
-            ctx.phase = "decide"
-            evaluate(t1, y)
-            ctx.phase = "frozen"
+            decide(t1, y)
     return ref
 
 

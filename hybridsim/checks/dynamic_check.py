@@ -25,6 +25,7 @@ class DynamicReport:
     overloads: list[str] = field(default_factory=list)
     status: str = "completed"
     plot: Path | None = None
+    length: float | None = None            # problem seconds compared (exactly the tape's length)
 
     @property
     def passed(self) -> bool:
@@ -36,6 +37,7 @@ class DynamicReport:
 
     def as_dict(self) -> dict:
         return {"passed": self.passed, "tolerance_percent_fs": self.tolerance, "status": self.status,
+                "length_s": self.length,
                 "max_error_percent_fs": self.errors, "at_time": self.at_time, "failed": self.failed,
                 "overloads": self.overloads, "plot": str(self.plot) if self.plot else None}
 
@@ -66,29 +68,36 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
                              expected="columns " + ", ".join(ref))
     run = tape.run
     interrupt = run.interrupt or run.length
-    nint = max(1, int(round(float(sec.get("length", run.length)) / interrupt)))
-    nint = min(nint, run.n_intervals)
+    dlen = float(sec.get("length", run.length))
+    if not 0.0 < dlen <= run.length * (1 + 1e-12):
+        raise InputError(f"dynamic check length {dlen:g} s is outside the run (0 … {run.length:g} s)",
+                         file=tape.file, place="dynamic_check.length",
+                         expected="a length the DAC tables and the run cover")
+    # the length is honoured exactly: run to the interrupt at or after it, compare up to it
+    nint = min(run.n_intervals, max(1, int(np.ceil(dlen / interrupt - 1e-9))))
     con = analog_from_tape(tape, kernel, record=variables, overload_policy="flag")
     ids, table, scale = tape.dac_arrays()
     st = con.run_schedule(nint, run.steps_per_interval, ids, table[:nint], scale)
     tr = con.trace()
-    rep = DynamicReport(tolerance=tol, t=tr.t)
+    keep = tr.t <= dlen * (1 + 1e-12) + 1e-12
+    rep = DynamicReport(tolerance=tol, t=tr.t[keep], length=dlen)
     rep.overloads = [o.id for o in con.overloads()]
     if st:
         rep.status = con.stop_reason or "stopped"
     tref = ref["t"]
+    t = tr.t[keep]
     for v in variables:
-        y_ref = np.interp(tr.t, tref, ref[v])
-        y = tr[v]
+        y_ref = np.interp(t, tref, ref[v])
+        y = tr[v][keep]
         err = np.abs(y - y_ref)
         j = int(np.argmax(err)) if len(err) else 0
         rep.errors[v] = float(err[j] * 100.0) if len(err) else 0.0
-        rep.at_time[v] = float(tr.t[j]) if len(err) else 0.0
+        rep.at_time[v] = float(t[j]) if len(err) else 0.0
         rep.hybrid[v] = y
         rep.digital[v] = y_ref
     if plot:
         from ..report.plots import strip_chart
-        rep.plot = strip_chart(plot, tr.t, rep.hybrid, overlay={v: (tr.t, rep.digital[v]) for v in variables},
+        rep.plot = strip_chart(plot, t, rep.hybrid, overlay={v: (t, rep.digital[v]) for v in variables},
                                title=f"dynamic check: {tape.name} — hybrid (solid) vs digital (dashed)")
     return rep
 

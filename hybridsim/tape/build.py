@@ -26,6 +26,7 @@ import yaml
 from ..errors import InputError, ScalingError
 from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
+from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
 
 
@@ -81,7 +82,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     run = dict(problem.run)
     length = float(run["length"])
     step = float(run["step"])
-    interrupt = float(run.get("interrupt", length))
+    interrupt = float(run.get("interrupt") or default_interrupt(length, step))
     every = int(run.get("record_every", 1))
     patch = sc.patch
     ids_record = [c.id for c in patch.integrators]
@@ -125,9 +126,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     dac0 = {s.id: float(s.table[0] * s.dac_scale) for s in dac_settings}
     # dynamic check: the digital reference at the record times
     dyn = problem.dynamic_check
-    dlen = float(dyn.get("length", length))
-    nint = max(1, int(round(dlen / interrupt)))
-    dlen = nint * interrupt
+    dlen = check_length(dyn, length, step * every, problem.file)
     variables = list(dyn.get("variables", ids_record))
     for v in variables:
         if v not in sc.signals or sc.signals[v].expr is None:
@@ -182,12 +181,32 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
-                             "variables": variables, "reference": rfile.name, "coefficients": mode}
+                             "variables": variables, "reference": rfile.name, "coefficients": mode,
+                             "digital_simulation": dict(problem.reference)}
     text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
             + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
     write_text(tape_path, text)
     files.insert(0, tape_path)
     return BuildResult(problem, sc, tape_path, files, tape)
+
+
+def check_length(dyn, length: float, sample: float, file: str) -> float:
+    """The dynamic check's ``length``, honoured exactly: the check compares every recorded
+    sample up to it (the hybrid run goes on to the next interrupt, unused).  A length that
+    is not a whole number of record samples, or beyond the run, is refused with the reason."""
+    if "length" not in dyn:
+        return length
+    dlen = dyn.number("length", positive=True)
+    if dlen > length * (1 + 1e-12):
+        raise dyn.error("length", f"dynamic check length {dlen:g} s is longer than the run ({length:g} s): "
+                        f"the DAC tables and the hybrid run cover only the run",
+                        f"at most run.length = {length:g} s")
+    n = dlen / sample
+    if abs(n - round(n)) > 1e-6 * max(1.0, n):
+        raise dyn.error("length", f"dynamic check length {dlen:g} s is not a whole number of record samples "
+                        f"({sample:g} s = step × record_every): the check could not end on a sample",
+                        f"a multiple of {sample:g} s")
+    return float(round(n) * sample)
 
 
 def listing_of(sc: Scaling) -> list[dict]:

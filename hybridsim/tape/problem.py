@@ -21,6 +21,7 @@ A problem file (YAML)::
     scaling: {margin: 1.2, pot_tolerance: 0.05}
     static_check: {ics: test, tolerance: 0.001}
     dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
+    reference: {method: DOP853, rtol: 1.0e-10, atol: 1.0e-12}   # the digital simulation (scipy)
     output: ../../out/damped
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
 
@@ -43,8 +44,12 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital"}
+                "dynamic_check", "output", "tape", "digital", "reference"}
 BUILTINS = {"pi": math.pi}
+#: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
+REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+#: Defaults of ``reference:``; ``atol`` is relative to each state's scale (max(1, |IC|, max)).
+REFERENCE_DEFAULTS = {"method": "DOP853", "rtol": 1e-10, "atol": 1e-12}
 
 
 @dataclass
@@ -89,6 +94,7 @@ class Problem:
     tape: Path | None = None
     description: str = ""
     raw: Node | None = None
+    reference: dict[str, Any] = field(default_factory=lambda: dict(REFERENCE_DEFAULTS))
 
     @property
     def directory(self) -> Path:
@@ -228,12 +234,33 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     for key in ("scaling", "static_check", "dynamic_check"):
         sections[key] = data.get_typed(key, dict, "a mapping", Node()) or Node()
     tape = data.get_typed("tape", str, "a path", None)
+    reference = _reference_settings(data)
     prob = Problem(file=str(file), name=name, patchboard=pb_path, states=states, constants=constants,
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
                    tape=(base / tape) if tape else None, description=str(data.get("description", "")),
-                   raw=data, **sections)
+                   raw=data, reference=reference, **sections)
     return prob
+
+
+def _reference_settings(data: Node) -> dict[str, Any]:
+    """``reference: {method, rtol, atol}``: how scipy integrates the unscaled equations."""
+    out = dict(REFERENCE_DEFAULTS)
+    node = data.get_typed("reference", dict, "{method: DOP853, rtol: 1e-10, atol: 1e-12}", None)
+    if node is None:
+        return out
+    node.unknown_keys({"method", "rtol", "atol"}, "'reference'")
+    method = node.get_typed("method", str, "one of " + ", ".join(REFERENCE_METHODS), out["method"])
+    if method not in REFERENCE_METHODS:
+        raise node.error("method", f"unknown reference method '{method}'", "one of " + ", ".join(REFERENCE_METHODS))
+    out["method"] = method
+    for key, lo, hi in (("rtol", 1e-14, 1e-2), ("atol", 1e-300, 1.0)):
+        v = node.number(key, out[key], positive=True)
+        if not lo <= v <= hi:
+            raise node.error(key, f"reference {key} {v:g} is outside {lo:g} … {hi:g}",
+                             f"a tolerance between {lo:g} and {hi:g}")
+        out[key] = v
+    return out
 
 
 def _check_name(name: Any, node: Node, what: str, taken: set[str] | None = None) -> None:

@@ -17,7 +17,8 @@ parameters, DAC tables, and run settings::
       length: 20.0          # problem seconds
       step: 0.001           # integration step, problem seconds
       method: rk4           # euler | heun | rk4
-      interrupt: 0.1        # data update interval, a whole number of steps
+      interrupt: 0.1        # data update interval, a whole number of steps (default: see
+                            # default_interrupt — about 100 per run, never the whole run)
       record: [x, v]        # component ids (default: every integrator)
       record_every: 10      # steps
       kernel: auto          # auto | straight | table
@@ -50,6 +51,30 @@ TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
                   "check_case", "pot_listing", "built_from", "optimize", "setup", "faults"}
 RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
+
+
+def default_interrupt(length: float, step: float) -> float:
+    """The data update interval when a tape or problem gives none: about a hundredth of the
+    run, a round number (1, 2 or 5 × 10ⁿ s) that is a whole number of steps and divides the
+    run — not the whole run, which would make every DAC constant and every check one interval.
+    Without such a round number, the largest whole number of steps ≤ 1/100 of the run that
+    divides it."""
+    n_steps = max(1, int(round(length / step)))
+    target = length / 100.0
+    best = None
+    for e in range(-9, 10):
+        for m in (1.0, 2.0, 5.0):
+            c = float(f"{m * 10.0 ** e:.12g}")
+            if not step * (1 - 1e-9) <= c <= target * (1 + 1e-9):
+                continue
+            k, n = c / step, length / c
+            if abs(k - round(k)) <= 1e-6 * k and abs(n - round(n)) <= 1e-6 * n:
+                best = c if best is None else max(best, c)
+    if best is not None:
+        return best
+    kmax = max(1, n_steps // 100)
+    k = next(k for k in range(kmax, 0, -1) if n_steps % k == 0)
+    return k * step
 
 
 @dataclass
@@ -186,7 +211,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
     if method not in ("euler", "heun", "rk4"):
         raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
-    interrupt = node.number("interrupt", length, positive=True)
+    interrupt = node.number("interrupt", default_interrupt(length, step), positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:

@@ -42,6 +42,7 @@ from ..machine.components import MACHINE_GAINS, RATE_SETTINGS
 from ..machine.patchboard import Patch, load_patchboard
 from .expressions import Expr, fmt, linear_coefficients, parse
 from .problem import Problem
+from .runtape import default_interrupt
 
 SUMMING = ("integrator", "summer", "inverter")
 
@@ -188,7 +189,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
             maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
     sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference)
     length = float(problem.run["length"])
-    interrupt = float(problem.run.get("interrupt", length))
+    interrupt = float(problem.run.get("interrupt") or default_interrupt(length, float(problem.run["step"])))
     sc.update_points = np.arange(int(round(length / interrupt))) * interrupt
     tgrid = reference.grid()
     # signals: represented expressions and their scales, in evaluation order
