@@ -5,7 +5,7 @@ from hybridsim.checks.digital_sim import simulate
 from hybridsim.errors import ScalingError
 from hybridsim.tape.build import build_tape
 from hybridsim.tape.problem import load_problem
-from hybridsim.tape.scaling import nice_ceil, scale_problem
+from hybridsim.tape.scaling import nice_ceil, round_scale, scale_problem
 
 from conftest_problems import PROBLEMS, write_osc
 
@@ -61,7 +61,10 @@ def test_estimated_maxima_bound_the_digital_simulation():
     for s in ("x", "v"):
         assert prob.states[s].max is None
         assert peaks[s] <= sc.maxima[s]
-        assert sc.maxima[s] <= 1.2 * peaks[s] * 1.1    # margin 1.2 + rounding to 2 digits
+        # margin 1.2, then up to the next 1, 2, 2.5, 5 × 10ⁿ (at most a factor 2 more)
+        assert 1.2 * peaks[s] <= sc.maxima[s] <= 1.2 * peaks[s] * 2.0
+        mantissa = sc.maxima[s] / 10 ** np.floor(np.log10(sc.maxima[s]))
+        assert min(abs(mantissa - m) for m in (1, 2, 2.5, 5)) < 1e-12
     # the Van der Pol limit cycle: amplitude close to 2, peak velocity about 2.7
     assert 1.99 < peaks["x"] < 2.03 and 2.5 < peaks["v"] < 2.8
 
@@ -85,6 +88,11 @@ def test_digital_simulation_handles_switching_with_events():
 
 def test_nice_ceil():
     assert nice_ceil(1.37) == 1.4 and nice_ceil(0.0123) == 0.013 and nice_ceil(96.0) == 96.0
+
+
+def test_round_scale_is_a_programmers_round_number():
+    assert [round_scale(x) for x in (1.37, 0.0123, 96.0, 2.5, 2.51, 1.0, 3.2, 0.0007)] == \
+        [2.0, 0.02, 100.0, 2.5, 5.0, 1.0, 5.0, 0.001]
 
 
 def test_time_scale_100_and_1000_give_the_same_problem_time_trajectory(tmp_path):

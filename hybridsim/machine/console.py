@@ -150,7 +150,8 @@ class AnalogConsole:
             raise PotRangeError(f"pot '{cid}' setting {setting:g} is outside 0..1",
                                 file=self.patch.file, place=self.patch.place(cid),
                                 expected="0 ≤ setting ≤ 1")
-        reached = quantise_pot(setting, c.params["resolution"])
+        # a resolution set on this console (tape params) counts, not only the patch's
+        reached = quantise_pot(setting, self._overrides.get(cid, {}).get("resolution", c.params["resolution"]))
         self.p[self.layout.slot(cid, "k")] = reached
         self._overrides.setdefault(cid, {})["setting"] = setting
         return reached

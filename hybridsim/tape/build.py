@@ -148,9 +148,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
     write_csv(rfile, ["t"] + variables, [tref] + ref_cols)
     files.append(rfile)
-    listing = [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression,
-                "value": s.value, "setting": s.setting, "gain": s.gain, "flag": s.flag,
-                "advice": s.advice} for s in sc.settings.values()]
+    listing = listing_of(sc)
     tape: dict[str, Any] = {
         "runtape": 1,
         "name": problem.name,
@@ -176,7 +174,9 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         "rates": sc.rates,
         "equations": scaled_equations(sc),
         "warnings": sc.warnings,
+        "notes": sc.notes,
     }
+    tape["pot_tolerance"] = sc.pot_tolerance
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
@@ -210,9 +210,20 @@ def check_length(dyn, length: float, sample: float, file: str) -> float:
 
 
 def listing_of(sc: Scaling) -> list[dict]:
-    return [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
-             "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
-            for s in sc.settings.values()]
+    """The scaling program's pot listing: a pot's ``setting`` is the value asked for, and
+    ``dialled``/``error`` what the servo reaches; a DAC's ``setting`` is its peak in MU and
+    ``lsb``/``error`` its least significant bit in MU and against that peak."""
+    rows = []
+    for s in sc.settings.values():
+        row = {"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
+               "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
+        if s.kind == "pot":
+            row.update(requested=s.setting, dialled=s.dialled, error=s.error, resolution=s.resolution)
+        else:
+            row.update(lsb=s.resolution, error=s.error,
+                       lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale else None)
+        rows.append(row)
+    return rows
 
 
 def print_build(sc: Scaling, con) -> None:
@@ -236,3 +247,5 @@ def print_build(sc: Scaling, con) -> None:
         con.print(f"[bold red]fault:[/] {f}", highlight=False)
     for w in sc.warnings:
         con.print(f"[yellow]warning:[/] {w}", highlight=False)
+    for n in sc.notes:
+        con.print(f"note: {n}", highlight=False)

@@ -8,6 +8,7 @@ parameters, DAC tables, and run settings::
     patchboard: ../patchboards/mathieu.yaml   # relative to the tape
     time_scale: 1                             # β, problem s per machine s
     pots: {kx: 0.5}                           # pot settings (0..1)
+    pot_tolerance: 1.0e-3                     # relative rounding error the pot listing flags
     ics: {x: 0.5}                             # integrator ICs, MU
     params: {lim: {low: -0.5}}                # any other numeric parameter
     dacs:                                     # DAC tables; row i is loaded at interrupt i
@@ -46,7 +47,10 @@ from ..yamlio import Node, load_yaml
 from .tables import table_from_spec, resample
 
 TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots", "ics", "params",
-             "dacs", "run", "output"}
+             "dacs", "run", "output", "pot_tolerance"}
+#: Relative rounding error of a dialled pot, or DAC LSB against its signal, that the pot
+#: listing flags when the tape gives no ``pot_tolerance``.
+DEFAULT_POT_TOLERANCE = 1e-3
 #: Sections other parts of hybridsim read; kept as they are.
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
                   "check_case", "pot_listing", "built_from", "optimize", "setup", "faults"}
@@ -126,6 +130,7 @@ class RunTape:
     params: dict[str, dict[str, float]] = field(default_factory=dict)
     dacs: dict[str, DacTable] = field(default_factory=dict)
     output: Path | None = None
+    pot_tolerance: float = DEFAULT_POT_TOLERANCE
     sections: dict[str, Any] = field(default_factory=dict)
     raw: Node | None = None
 
@@ -183,6 +188,10 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
                     f"{k / 10:.4f}") if k > 1 else ""
             raise PotRangeError(f"pot '{pid}' setting {k:g} is outside 0..1{hint}", file=file,
                                 place=data["pots"].where(pid), expected="0 ≤ setting ≤ 1")
+    tape.pot_tolerance = data.number("pot_tolerance", DEFAULT_POT_TOLERANCE, positive=True)
+    if not tape.pot_tolerance < 1.0:
+        raise data.error("pot_tolerance", f"pot_tolerance {tape.pot_tolerance:g}",
+                         "a relative error between 0 and 1 (1e-3: a tenth of a percent)")
     tape.ics = _component_values(data, "ics", patch, ("integrator",), file)
     params = data.get_typed("params", dict, "a mapping of component id to {name: value}", {})
     for cid, vals in params.items():

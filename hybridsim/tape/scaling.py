@@ -39,6 +39,7 @@ import numpy as np
 
 from ..errors import ExpressionError, ScalingError
 from ..machine.components import MACHINE_GAINS, RATE_SETTINGS
+from ..machine.layout import quantise_pot
 from ..machine.patchboard import Patch, load_patchboard
 from .expressions import Expr, fmt, linear_coefficients, parse
 from .problem import Problem
@@ -55,6 +56,46 @@ def nice_ceil(x: float, digits: int = 2) -> float:
     q = 10.0 ** e
     v = math.ceil(x / q - 1e-9) * q
     return float(f"{v:.{digits}g}")
+
+
+#: The mantissas a programmer rounds a scale factor up to (1, 2, 2.5, 5 × 10ⁿ).
+ROUND_MANTISSAS = (1.0, 2.0, 2.5, 5.0, 10.0)
+#: Relative rounding error of a dialled pot (or of a DAC's LSB against its signal) that is
+#: flagged, unless the problem's ``scaling: {pot_tolerance}`` says otherwise.
+POT_TOLERANCE = 1e-3
+#: Pot settings (and DAC peaks) below this are poorly scaled (``scaling: {low_setting}``).
+LOW_SETTING = 0.05
+
+
+def round_scale(x: float) -> float:
+    """Round a scale factor up to 1, 2, 2.5 or 5 × 10ⁿ, as a programmer would (1.37 → 2,
+    0.0123 → 0.02, 96 → 100, 2.6 → 5): with round maxima, a coefficient that is a round
+    number gives a pot that is exactly settable at four digits."""
+    if x <= 0 or not math.isfinite(x):
+        return 1.0
+    e = math.floor(math.log10(x))
+    for m in ROUND_MANTISSAS:
+        v = float(f"{m * 10.0 ** e:.12g}")
+        if v >= x * (1 - 1e-12):
+            return v
+    return float(f"{10.0 ** (e + 1):.12g}")
+
+
+def settable(setting: float, resolution: float) -> tuple[float, float]:
+    """``(dialled, relative error)`` of a pot asked for ``setting`` at ``resolution``
+    (resolution 0: exact)."""
+    dialled = quantise_pot(setting, resolution)
+    if resolution <= 0 or setting == 0:
+        return dialled, 0.0
+    err = abs(dialled - setting) / abs(setting)
+    return dialled, (0.0 if err < 1e-12 else err)     # a multiple of the step, up to rounding
+
+
+def dac_lsb(bits: float, peak_mu: float) -> tuple[float, float]:
+    """``(LSB in MU, LSB relative to the signal's peak)`` of a DAC of ``bits`` carrying a
+    signal of largest magnitude ``peak_mu`` (two's complement over −1…+1: LSB = 2^(1−bits))."""
+    lsb = 2.0 ** (1.0 - bits)
+    return lsb, (lsb / peak_mu if peak_mu > 0 else math.inf)
 
 
 @dataclass
@@ -91,8 +132,11 @@ class Setting:
     value: float              # the coefficient (constant, or its largest magnitude)
     setting: float            # pot setting, or the largest |DAC value| in MU
     gain: float
-    flag: str = "ok"          # ok | >1 | low | sign | clip | mismatch
+    flag: str = "ok"          # ok | >1 | low | sign | clip | mismatch | rounding | coarse
     advice: str = ""
+    dialled: float | None = None      # pot: the setting the servo reaches (its resolution)
+    error: float = 0.0                # pot: |dialled − setting|/setting; DAC: LSB / peak
+    resolution: float = 0.0           # pot: setting step; DAC: LSB in MU
     table: np.ndarray | None = None   # DAC: coefficient values at the update points
     dac_scale: float = 1.0            # DAC: MU per coefficient unit
 
@@ -111,7 +155,9 @@ class Scaling:
     update_points: np.ndarray | None = None
     faults: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     reference: Any = None
+    pot_tolerance: float = POT_TOLERANCE
 
     @property
     def beta(self) -> float:
@@ -153,6 +199,13 @@ def _margin(problem: Problem) -> float:
     return float(m)
 
 
+def _fraction(problem: Problem, key: str, default: float) -> float:
+    v = problem.scaling.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v < 1.0:
+        raise problem.scaling.error(key, f"{key} {v!r}", "a number between 0 and 1 (exclusive)")
+    return float(v)
+
+
 def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) -> Scaling:
     """Compute scales, rates, pot settings, DAC tables and ICs (raises on impossible wiring)."""
     from ..checks.digital_sim import simulate
@@ -161,7 +214,8 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
     known = problem.known_names()
     tables = problem.functions
     margin = _margin(problem)
-    tol = float(problem.scaling.get("pot_tolerance", 0.05))
+    tol = _fraction(problem, "low_setting", LOW_SETTING)
+    pot_tol = _fraction(problem, "pot_tolerance", POT_TOLERANCE)
     rates_mode = problem.scaling.get("rates", "auto")
     if rates_mode not in ("auto", "patch"):
         raise problem.scaling.error("rates", f"rates {rates_mode!r}", "auto or patch")
@@ -185,9 +239,9 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
         if st.max is not None:
             maxima[s], maxima_from[s] = st.max, "given"
         else:
-            maxima[s] = nice_ceil(max(est[s], 1e-12) * margin)
+            maxima[s] = round_scale(max(est[s], 1e-12) * margin)
             maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
-    sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference)
+    sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference, pot_tolerance=pot_tol)
     length = float(problem.run["length"])
     interrupt = float(problem.run.get("interrupt") or default_interrupt(length, float(problem.run["step"])))
     sc.update_points = np.arange(int(round(length / interrupt))) * interrupt
@@ -249,10 +303,10 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                 X, how = sc.signals[c.ports["a"].source].scale, f"as '{c.ports['a'].source}'"
             elif c.kind == "dac" and "input" not in c.ports:
                 vals = np.abs(np.broadcast_to(e(problem.time_env(tgrid)), tgrid.shape))
-                X, how = nice_ceil(float(vals.max())), "largest magnitude over the run"
+                X, how = round_scale(float(vals.max())), "largest magnitude over the run"
             else:
                 peak = reference.maxima({cid: e})[cid]
-                X = nice_ceil(max(peak, 1e-12) * margin)
+                X = round_scale(max(peak, 1e-12) * margin)
                 how = f"estimated: peak {fmt(peak, 4)} × margin {margin:g}"
         sc.signals[cid] = Signal(cid, c.kind, e, X, how)
         if c.kind == "integrator" and _single_state(e, problem) is None:
@@ -341,6 +395,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                 tm.factor = sc.signals[tm.source].scale / (X * tm.gain)
         for tm in terms:
             _setting(sc, tm, tol, tgrid)
+    _settability(sc)
     # ICs in MU
     env0 = problem.env(0.0, {s: st.ic for s, st in problem.states.items()})
     for c in patch.integrators:
@@ -358,6 +413,50 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                                         float(np.max(np.abs(vals))) / sig.scale, 1.0, table=vals,
                                         dac_scale=1.0 / sig.scale)
     return sc
+
+
+def _settability(sc: Scaling) -> None:
+    """Dialled value and rounding error of every pot; flag those beyond the tolerance and say
+    which pots the round scale factors could not make exactly settable (and why)."""
+    inexact = []
+    for st in sc.settings.values():
+        if st.kind != "pot" or st.flag not in ("ok", "low"):
+            continue
+        res = float(sc.patch[st.id].params["resolution"])
+        st.resolution = res
+        st.dialled, st.error = settable(st.setting, res)
+        if st.error > 0.0:
+            inexact.append(st)
+            if st.error > sc.pot_tolerance and st.flag == "ok":
+                st.flag = "rounding"
+                st.advice = (f"dialled {st.dialled:.4f} is {st.error:.2g} off {st.setting:.6g} (relative), "
+                             f"beyond pot_tolerance {sc.pot_tolerance:g}: raise the setting (a lower "
+                             f"input gain or rate, a smaller scale on '{st.target}')")
+                sc.warnings.append(f"pot '{st.id}': {st.advice}")
+    for st in sc.settings.values():
+        if st.kind == "dac" and st.flag in ("ok", "low"):
+            bits = float(sc.patch[st.id].params["bits"])
+            st.resolution, st.error = dac_lsb(bits, st.setting)
+            if st.error > sc.pot_tolerance and st.flag == "ok":
+                st.flag = "coarse"
+                st.advice = (f"LSB {st.resolution:.3g} MU is {st.error:.2g} of the signal's peak "
+                             f"{st.setting:.4g} MU, beyond pot_tolerance {sc.pot_tolerance:g}: a DAC with more "
+                             f"bits, or a larger scale on it")
+                sc.warnings.append(f"DAC '{st.id}': {st.advice}")
+    pots = [st for st in sc.settings.values() if st.kind == "pot"]
+    if not pots:
+        return
+    if not inexact:
+        sc.notes.append(f"every pot is exactly settable at its resolution ({len(pots)} of {len(pots)})")
+        return
+    given = [s for s in sc.problem.states if sc.maxima_from[s] == "given"]
+    why = ("the coefficients themselves are not round numbers" if not given else
+           "the coefficients or the given maxima (" + ", ".join(f"{s} = {sc.maxima[s]:g}" for s in given)
+           + ") are not round numbers")
+    sc.notes.append(f"{len(pots) - len(inexact)} of {len(pots)} pots exactly settable with round scale "
+                    f"factors; cannot for " + ", ".join(f"'{st.id}' ({st.setting:.6g} → {st.dialled:.4f}, "
+                                                       f"{st.error:.2g} relative)" for st in inexact)
+                    + f": {why}")
 
 
 def _single_state(e: Expr, problem: Problem) -> tuple[str, float] | None:

@@ -60,6 +60,9 @@ scaling:
   - d[x]/1/dt = -(100/100)·(1.0000·[-(v)]/1)      x
   - '[-(v)]/1 = -([v]/1)      negv'
   warnings: []
+  notes:
+  - every pot is exactly settable at its resolution (2 of 2)
+pot_tolerance: 0.001
 pot_listing:
 - id: kx
   kind: pot
@@ -70,6 +73,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: kv
   kind: pot
   feeds: x
@@ -79,6 +86,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 static_check:
   tolerance: 0.001
   ics:
@@ -109,3 +120,7 @@ dynamic_check:
   - x
   reference: harmonic_check.csv
   coefficients: continuous
+  digital_simulation:
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
