@@ -98,3 +98,32 @@ def test_bad_input_unknown_column_names_line(tmp_path, capsys):
     assert main(["synth", "gains", str(f), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "line 5" in err and "unknown column 'M_elevon'" in err
+
+
+@pytest.mark.parametrize("armijo, words", [
+    ("{eps: 1.0e-4, polish: yes please}", ["'polish' is 'yes please'", "true or false"]),
+    ("{eps: 1.0e-4, polish_from: .nan}", ["'polish_from' is nan"]),
+    ("{eps: 1.0e-4, polish_from: 1.0e+9}", ["polish_from = 1000000000.0", "0 < polish_from < 1"]),
+    ("{eps: 1.0e-4, max_newton: -1}", ["max_newton = -1"]),
+    ("{eps: 1.0e-4, max_newton: many}", ["'max_newton' is 'many'"]),
+])
+def test_bad_polish_settings_exit_2(tmp_path, capsys, armijo, words):
+    text = (SYNTH / "sling_load_outfb.yaml").read_text()
+    old = "armijo: {step: 1.0, grow: 1.5, shrink: 0.5, eps: 1.0e-4, max_iter: 50000}"
+    assert old in text
+    f = _bad(tmp_path, "o.yaml", text.replace(old, f"armijo: {armijo}"))
+    assert main(["synth", "outfb", str(f), "--out", str(tmp_path)]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "o.yaml" in err and "Traceback" not in err, err
+    for w in words:
+        assert w in err, err
+
+
+def test_outfb_reports_the_newton_polish(tmp_path, capsys):
+    src = yaml.safe_load((SYNTH / "sling_load_outfb.yaml").read_text())
+    src["armijo"]["eps"] = 1e-8
+    f = _bad(tmp_path, "tight.yaml", yaml.safe_dump(src))
+    assert main(["synth", "outfb", str(f), "--out", str(tmp_path), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "tight_outfb.json").read_text())
+    assert doc["converged"] and doc["newton_steps"] >= 1 and doc["gradient_norm"] < 1e-8
+    assert "Newton polish" in doc["reason"]

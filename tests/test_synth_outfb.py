@@ -50,7 +50,7 @@ def test_real_output_feedback_decreases_J_monotonically_and_stops_by_eps():
     assert problem.plant.C.shape == (4, 6)                # theta_H, q_H are not fed back
     res = of.optimise_output_feedback(problem.plant, problem.K_y0, problem.settings)
     J = res.J_history()
-    assert res.converged and res.reason == "gradient norm below eps"
+    assert res.converged and res.reason.startswith("gradient norm below eps")
     assert res.gradient_norm < problem.settings.eps
     assert np.all(np.diff(J) < 0)
     assert J[-1] < 0.5 * J[0]
@@ -141,3 +141,57 @@ def test_weight_grid_scores_and_best():
             absolute_error_criterion(problem.plant.closed_loop(p.result.K_y), run), rel=1e-12)
     # heavier load-angle weight: less sway, so a lower Eq. 56 score in this run
     assert scores[1] < scores[0]
+
+
+def test_newton_polish_reaches_the_riccati_gain_to_1e_9():
+    """C = I: ||dJ/dK|| <= 1e-10·max(1, J) is reached, and K_y equals the scipy Riccati LQR gain
+    to 1e-9 relative — steepest descent alone stalls near 1e-7 (J differences drown in rounding)."""
+    Q = np.diag([2.0, 0.5, 0.1])
+    R = np.diag([0.3, 1.0])
+    plant = of.OutputFeedbackPlant(A3, B3, np.eye(3), Q, R)
+    P = scipy.linalg.solve_continuous_are(A3, B3, Q, R)
+    K_lqr = np.linalg.solve(R, B3.T @ P)
+    J_lqr = np.trace(P) / 3
+    eps = 1e-10 * max(1.0, J_lqr)
+    res = of.optimise_output_feedback(plant, np.zeros((2, 3)), of.ArmijoSettings(eps=eps))
+    assert res.converged and "Newton polish" in res.reason and res.newton_steps
+    assert res.gradient_norm <= eps
+    assert np.linalg.norm(res.K_y - K_lqr) / np.linalg.norm(K_lqr) < 1e-9
+    assert res.J == pytest.approx(J_lqr, rel=1e-13)
+    # without the polish the same bound is out of reach
+    plain = of.optimise_output_feedback(plant, np.zeros((2, 3)), of.ArmijoSettings(eps=eps, polish=False,
+                                                                                   max_iter=4000))
+    assert not plain.converged and plain.gradient_norm > 10 * eps
+    assert np.linalg.norm(plain.K_y - K_lqr) / np.linalg.norm(K_lqr) > 1e-8
+
+
+def test_hessian_is_the_derivative_of_the_gradient():
+    plant = load_output_feedback_problem(EXAMPLE).plant
+    K = np.array([[-0.3, -2.5, -3.0, 2.0]])
+    ev = of.evaluate(plant, K)
+    H = of.hessian(plant, K, ev)
+    h = 1e-6
+    fd = np.zeros_like(H)
+    for j in range(K.size):
+        E = np.zeros_like(K)
+        E.flat[j] = h
+        fd[:, j] = ((of.evaluate(plant, K + E).gradient - of.evaluate(plant, K - E).gradient) / (2 * h)).ravel()
+    np.testing.assert_allclose(H, fd, rtol=1e-6, atol=1e-8 * np.max(np.abs(H)))
+
+
+def test_polish_on_real_output_feedback_meets_a_relative_1e_10_bound():
+    problem = load_output_feedback_problem(EXAMPLE)
+    loose = of.optimise_output_feedback(problem.plant, problem.K_y0,
+                                        of.ArmijoSettings(eps=1e-4, max_iter=50000, polish=False))
+    eps = 1e-10 * max(1.0, loose.J)
+    tight = of.optimise_output_feedback(problem.plant, problem.K_y0,
+                                        of.ArmijoSettings(eps=eps, max_iter=50000))
+    assert tight.converged and tight.gradient_norm <= eps
+    assert tight.J <= loose.J and tight.J == pytest.approx(loose.J, rel=1e-7)
+    # a stationary point: central differences of J agree with the (tiny) analytic gradient
+    h = 1e-5
+    for j in range(tight.K_y.size):
+        E = np.zeros_like(tight.K_y)
+        E.flat[j] = h
+        d = (of.evaluate(problem.plant, tight.K_y + E).J - of.evaluate(problem.plant, tight.K_y - E).J) / (2 * h)
+        assert abs(d) < 1e-6

@@ -143,7 +143,9 @@ def _result_doc(result: OutputFeedbackResult, problem) -> dict:
     return {"K_y": result.K_y, "J": result.J, "gradient_norm": result.gradient_norm,
             "converged": result.converged, "reason": result.reason,
             "iterations": result.iterations,
-            "accepted_steps": int(sum(h.accepted for h in result.history)) - 1,
+            "accepted_steps": int(sum(h.accepted for h in result.history if h.kind == "armijo")) - 1,
+            "newton_steps": len(result.newton_steps),
+            "gradient_norm_history": [h.gradient_norm for h in result.history if h.accepted],
             "closed_loop_eigenvalues": {"real": eig.real, "imag": eig.imag},
             "Q_y": problem.plant.Q_y, "R": problem.plant.R, "weights": problem.weights_note,
             "inputs": problem.inputs, "outputs": problem.outputs,
@@ -165,7 +167,7 @@ def cmd_outfb(args: argparse.Namespace) -> int:
             xlabel="accepted step", ylabel="J")
     con.print(_gain_table("start gain K_y0", problem.K_y0, problem.inputs, problem.outputs))
     con.print(_gain_table("optimal output feedback K_y", result.K_y, problem.inputs, problem.outputs))
-    summary = Table(title="steepest descent with Armijo steps")
+    summary = Table(title="steepest descent with Armijo steps, then a Newton polish on dJ/dK_y = 0")
     summary.add_column("quantity")
     summary.add_column("value", justify="right")
     eig = np.linalg.eigvals(problem.plant.closed_loop(result.K_y))
@@ -173,6 +175,7 @@ def cmd_outfb(args: argparse.Namespace) -> int:
                         ("|dJ/dK_y|", f"{result.gradient_norm:.3e}"),
                         ("eps", f"{problem.settings.eps:.3e}"),
                         ("iterations (accepted)", f"{result.iterations} ({J.size - 1})"),
+                        ("Newton polish steps", str(len(result.newton_steps))),
                         ("stopped because", result.reason),
                         ("slowest closed-loop root", _g(float(np.max(eig.real)))),
                         ("weights", problem.weights_note)):

@@ -329,7 +329,8 @@ def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
     optionally ``C`` (default: the outputs select the states of the same
     name); ``weights`` with either ``Q_y``/``R`` matrices or Wang & Surgenor
     ``max_outputs``/``max_inputs`` (and ``reference``); ``K_y0``; ``armijo``
-    (``step``, ``grow``, ``shrink``, ``sigma``, ``eps``, ``max_iter``); optional
+    (``step``, ``grow``, ``shrink``, ``sigma``, ``eps``, ``max_iter``; ``polish``,
+    ``polish_from``, ``max_newton`` for the Newton polish on dJ/dK_y = 0); optional
     ``grid`` (``axes``: name, ``output`` or ``input``, ``values``; ``run``:
     ``x0`` by state, ``score`` by state with weight, ``t_end``, ``dt``);
     ``output`` (``result``, ``plot``).
@@ -378,12 +379,16 @@ def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
         raise exc.located(str(path), weights.where()) from None
     K_y0 = _matrix(doc, "K_y0", m, p)
     arm = _section(doc, "armijo") or _empty(doc)
-    arm.unknown_keys({"step", "grow", "shrink", "sigma", "eps", "max_iter"}, "armijo")
+    arm.unknown_keys({"step", "grow", "shrink", "sigma", "eps", "max_iter", "polish", "polish_from",
+                      "max_newton"}, "armijo")
     try:
         settings = ArmijoSettings(step=_number(arm, "step", 1.0), grow=_number(arm, "grow", 1.5),
                                   shrink=_number(arm, "shrink", 0.5),
                                   sigma=_number(arm, "sigma", 0.5), eps=_number(arm, "eps", 1e-6),
-                                  max_iter=int(arm.get_typed("max_iter", int, "an integer", 20000)))
+                                  max_iter=int(arm.get_typed("max_iter", int, "an integer", 20000)),
+                                  polish=bool(arm.get_typed("polish", bool, "true or false", True)),
+                                  polish_from=_number(arm, "polish_from", 1e-6, positive=True),
+                                  max_newton=int(arm.get_typed("max_newton", int, "an integer", 50)))
     except HybridsimError as exc:
         raise exc.located(str(path), arm.where()) from None
     problem = OutputFeedbackProblem(plant, K_y0, settings, states, inputs, outputs,

@@ -29,6 +29,17 @@ after which ``a`` grows by ``zeta >= 1``; otherwise ``K`` is kept and ``a``
 shrinks by ``xi < 1``.  It stops when ``||g|| < eps`` (Eq. 40, Frobenius norm).
 A candidate gain that destabilises the loop has ``J = inf`` and is rejected
 like any other failed step.  With ``C = I`` the optimum is the LQR gain.
+
+Steepest descent judges a step by the *difference* of two values of ``J``; near
+the optimum that difference drowns in rounding (``J`` stops decreasing
+measurably at ``||g|| ~ 1e-7``).  The search therefore finishes with a **Newton
+polish on the first-order condition** ``dJ/dK_y = 0``: the Hessian comes from the
+exact directional derivative of Eq. 37 (two more Lyapunov equations per
+direction, for ``dP`` and ``dL``), and a Newton step is accepted when it makes
+``||g||`` smaller with the loop stable — no difference of ``J`` is used — so
+``||g|| <= 1e-10 max(1, J)`` is reachable.  The polish starts when the Armijo
+phase stalls, runs out of iterations, or has brought ``||g||`` below
+``polish_from · max(1, J)``.
 """
 from __future__ import annotations
 
@@ -97,6 +108,13 @@ class ArmijoSettings:
         Stop when the Frobenius norm of the gradient is below ``eps`` (Eq. 40).
     max_iter:
         Iterations (accepted plus rejected steps) before giving up.
+    polish:
+        Finish with Newton steps on ``dJ/dK_y = 0`` (accepted by the gradient norm).
+    polish_from:
+        Start the polish once ``||g|| <= polish_from · max(1, J)`` (or when the
+        Armijo phase stops short of ``eps``).
+    max_newton:
+        Newton steps at most.
     """
 
     step: float = 1.0
@@ -105,6 +123,9 @@ class ArmijoSettings:
     sigma: float = 0.5
     eps: float = 1e-6
     max_iter: int = 20000
+    polish: bool = True
+    polish_from: float = 1e-6
+    max_newton: int = 50
 
     def __post_init__(self) -> None:
         if not self.step > 0:
@@ -119,6 +140,10 @@ class ArmijoSettings:
             raise SynthesisError(f"gradient tolerance eps = {self.eps}", expected="eps > 0")
         if self.max_iter < 1:
             raise SynthesisError(f"max_iter = {self.max_iter}", expected="at least 1")
+        if not 0 < self.polish_from < 1:
+            raise SynthesisError(f"polish_from = {self.polish_from}", expected="0 < polish_from < 1")
+        if self.max_newton < 0:
+            raise SynthesisError(f"max_newton = {self.max_newton}", expected="at least 0")
 
 
 @dataclass(frozen=True)
@@ -140,6 +165,7 @@ class ArmijoStep:
     accepted: bool
     J: float
     gradient_norm: float
+    kind: str = "armijo"          # armijo | newton
 
 
 @dataclass
@@ -161,8 +187,13 @@ class OutputFeedbackResult:
         return float(np.linalg.norm(self.gradient))
 
     def J_history(self) -> np.ndarray:
-        """``J`` after every accepted step, starting with ``J(K_y0)``."""
-        return np.array([h.J for h in self.history if h.accepted])
+        """``J`` after every accepted Armijo step, starting with ``J(K_y0)``."""
+        return np.array([h.J for h in self.history if h.accepted and h.kind == "armijo"])
+
+    @property
+    def newton_steps(self) -> list[ArmijoStep]:
+        """The accepted steps of the Newton polish."""
+        return [h for h in self.history if h.kind == "newton" and h.accepted]
 
 
 def is_stable(A_cl: np.ndarray) -> bool:
@@ -185,6 +216,69 @@ def evaluate(plant: OutputFeedbackPlant, K_y: np.ndarray) -> CostEvaluation | No
     L = (L + L.T) / 2
     gradient = (2.0 / n) * (R @ K_y @ C - B.T @ P) @ L @ C.T               # Eq. 37
     return CostEvaluation(J=float(np.trace(P)) / n, P=P, L=L, gradient=gradient)
+
+
+def gradient_derivative(plant: OutputFeedbackPlant, K_y: np.ndarray, ev: CostEvaluation,
+                        E: np.ndarray) -> np.ndarray:
+    """The exact derivative of ``dJ/dK_y`` (Eq. 37) at ``K_y`` in the direction ``E``.
+
+    With ``A_cl = A - B K C`` and ``dA = -B E C``, differentiating Eqs. 38 and 39 gives
+    ``A_cl' dP + dP A_cl + dA' P + P dA + C'(E' R K + K' R E)C = 0`` and
+    ``A_cl dL + dL A_cl' + dA L + L dA' = 0``; then
+    ``dg = (2/n) [(R E C - B' dP) L C' + (R K C - B' P) dL C']``."""
+    A_cl = plant.closed_loop(K_y)
+    B, C, R = plant.B, plant.C, plant.R
+    dA = -B @ E @ C
+    rhs_P = dA.T @ ev.P + ev.P @ dA + C.T @ (E.T @ R @ K_y + K_y.T @ R @ E) @ C
+    dP = scipy.linalg.solve_continuous_lyapunov(A_cl.T, -rhs_P)
+    dL = scipy.linalg.solve_continuous_lyapunov(A_cl, -(dA @ ev.L + ev.L @ dA.T))
+    return (2.0 / plant.n) * ((R @ E @ C - B.T @ dP) @ ev.L @ C.T + (R @ K_y @ C - B.T @ ev.P) @ dL @ C.T)
+
+
+def hessian(plant: OutputFeedbackPlant, K_y: np.ndarray, ev: CostEvaluation) -> np.ndarray:
+    """``d vec(g) / d vec(K_y)`` (row-major), one exact directional derivative per gain."""
+    m, p = K_y.shape
+    H = np.zeros((m * p, m * p))
+    for j in range(m * p):
+        E = np.zeros((m, p))
+        E.flat[j] = 1.0
+        H[:, j] = gradient_derivative(plant, K_y, ev, E).ravel()
+    return (H + H.T) / 2
+
+
+def _newton_polish(plant: OutputFeedbackPlant, K: np.ndarray, current: CostEvaluation,
+                   settings: ArmijoSettings, history: list[ArmijoStep],
+                   iteration: int) -> tuple[np.ndarray, CostEvaluation, str, bool, int]:
+    """Newton steps on ``g(K) = 0``, each accepted when ``||g||`` falls and the loop is stable."""
+    for _ in range(settings.max_newton):
+        g = current.gradient
+        g_norm = float(np.linalg.norm(g))
+        if g_norm < settings.eps:
+            return K, current, "gradient norm below eps (Newton polish)", True, iteration
+        H = hessian(plant, K, current)
+        if float(np.min(np.linalg.eigvalsh(H))) <= 0.0:
+            return (K, current, f"the Hessian is not positive definite at |dJ/dK_y| = {g_norm:.3g}: not "
+                    f"near a minimum, no Newton polish", False, iteration)
+        delta = np.linalg.solve(H, -g.ravel()).reshape(K.shape)
+        J_cap = current.J + 1e-12 * max(1.0, abs(current.J))   # J may not rise beyond rounding
+        t, accepted = 1.0, False
+        for _ in range(30):
+            iteration += 1
+            cand_K = K + t * delta
+            cand = evaluate(plant, cand_K)
+            if cand is not None and float(np.linalg.norm(cand.gradient)) < g_norm and cand.J <= J_cap:
+                K, current, accepted = cand_K, cand, True
+                history.append(ArmijoStep(iteration, t, True, cand.J, float(np.linalg.norm(cand.gradient)),
+                                          "newton"))
+                break
+            history.append(ArmijoStep(iteration, t, False, current.J, g_norm, "newton"))
+            t *= 0.5
+        if not accepted:
+            return (K, current, f"the Newton polish cannot lower |dJ/dK_y| = {g_norm:.3g} further "
+                    f"(rounding in the Lyapunov solutions) before it met eps", False, iteration)
+    if float(np.linalg.norm(current.gradient)) < settings.eps:
+        return K, current, "gradient norm below eps (Newton polish)", True, iteration
+    return K, current, f"{settings.max_newton} Newton steps did not meet eps", False, iteration
 
 
 def optimise_output_feedback(plant: OutputFeedbackPlant, K_y0: np.ndarray,
@@ -222,6 +316,10 @@ def optimise_output_feedback(plant: OutputFeedbackPlant, K_y0: np.ndarray,
         if step * np.sqrt(g_norm2) < 1e-15 * max(1.0, float(np.linalg.norm(K))):
             reason = "J no longer decreases measurably (rounding) before the gradient met eps"
             break
+        if settings.polish and np.sqrt(g_norm2) <= settings.polish_from * max(1.0, abs(current.J)) \
+                and settings.eps < settings.polish_from * max(1.0, abs(current.J)):
+            reason = "polish"
+            break
         iteration += 1
         candidate_K = K - step * g                                             # Eq. 42
         candidate = evaluate(plant, candidate_K)
@@ -239,6 +337,9 @@ def optimise_output_feedback(plant: OutputFeedbackPlant, K_y0: np.ndarray,
     else:
         if np.linalg.norm(current.gradient) < settings.eps:
             converged, reason = True, "gradient norm below eps"
+    if not converged and settings.polish:
+        K, current, reason, converged, iteration = _newton_polish(plant, K, current, settings, history,
+                                                                  iteration)
     return OutputFeedbackResult(K_y=K, J=current.J, P=current.P, L=current.L,
                                 gradient=current.gradient, converged=converged,
                                 iterations=iteration, reason=reason, history=history)
