@@ -162,3 +162,44 @@ def test_synthesised_gain_schedule_is_the_optimisers_initial_guess(tmp_path):
     # the break points are the guess plus a polygon whose slopes stay within ±0.01 per second
     assert np.all(np.abs(np.diff(offset)) <= 0.01 * np.diff(res.times) + 1e-12)
     assert offset[0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_line_search_refines_below_the_dial_resolution():
+    """A pot-like objective, flat below its 1e-4 dial step: the search ends in the dial cell of
+    the true minimum 0.31834 (dialled 0.3183) — the halving trial steps alone stop ~1e-3 away."""
+    target = 0.31834
+
+    def f(U):
+        return (np.round(U[:, 0] / 1e-4) * 1e-4 - target) ** 2 + 0.0 * U[:, 0]
+    res = gradient_search(f, np.array([0.9]), max_iter=30, tol=1e-14, fd_step=1e-3,
+                          resolution=np.array([1e-4]))
+    assert round(res.u[0], 4) == 0.3183
+    assert res.bracket_dial_steps <= 1.0
+    coarse = gradient_search(f, np.array([0.9]), max_iter=30, tol=1e-14, fd_step=1e-3)
+    assert abs(coarse.u[0] - target) > abs(res.u[0] - target)
+
+
+def test_damping_optimum_is_dialled_to_the_pot_resolution(tmp_path):
+    assert main(["optimize", str(RUNTAPES / "optimize_damping.yaml"), "--out", str(tmp_path), "--quiet"]) == 0
+    r = json.loads((tmp_path / "optimize_damping_optimize.json").read_text())
+    c = r["optimum"]["kc"]
+    assert abs(c - np.sqrt(0.5)) < 6e-5              # within the dial cell of √k = 0.707107
+    assert r["optimum_dialled"]["kc"] == 0.7071       # the nearest 4-digit setting to √k
+    assert r["dial_step"]["kc"] == 1e-4 and r["on_bound"]["kc"] is None
+    assert r["line_search_bracket_dial_steps"] <= 1.0
+    assert r["J_dialled"] == pytest.approx(0.8 ** 2 * (1 / (2 * 0.7071) + 0.7071 / (2 * 0.5)), rel=2e-5)
+    tape = load_tape(tmp_path / "optimize_damping_optimised.yaml")
+    assert tape.pots["kc"] == 0.7071
+
+
+@pytest.mark.parametrize("low, high, side, at", [(0.05, 0.6, "high", 0.6), (0.8, 1.0, "low", 0.8)])
+def test_optimum_on_a_bound_is_reported(tmp_path, capsys, low, high, side, at):
+    text = ((RUNTAPES / "optimize_damping.yaml").read_text()
+            .replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
+            .replace("{pot: kc, low: 0.05, high: 1.0, grid: 9}", f"{{pot: kc, low: {low}, high: {high}, grid: 5}}"))
+    (tmp_path / "t.yaml").write_text(text)
+    assert main(["optimize", str(tmp_path / "t.yaml"), "--out", str(tmp_path)]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    r = json.loads((tmp_path / "t_optimize.json").read_text())
+    assert r["on_bound"]["kc"] == side and r["optimum_dialled"]["kc"] == pytest.approx(at, abs=1e-12)
+    assert f"the optimum of kc lies on its {side} bound {at:g}" in out

@@ -86,19 +86,29 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             g = spec.gradient
             task = bar.add_task("gradient search", total=g.max_iter, info="")
             gres = gradient_search(ev, u, J, max_iter=g.max_iter, tol=g.tol, fd_step=g.step,
+                                   resolution=np.array([p.dial_step for p in params]),
                                    progress=lambda it, j: bar.update(task, completed=it, info=f"J = {j:.6g}"))
             u, J = gres.u, gres.J
     wall = time.perf_counter() - t0
     values = ev.values(params, u[None])[0]
     final = ev.evaluate(u[None])
     names = [p.label for p in params]
+    # the dialled optimum: what the tape sets (pots at their resolution, DACs at their LSB)
+    dialled = np.array([p.dialled(v) for p, v in zip(params, values)])
+    u_dialled = (dialled - np.array([p.low for p in params])) / np.array([p.high - p.low for p in params])
+    final_dialled = ev.evaluate(u_dialled[None])
+    bounds = {p.label: p.on_bound(v) for p, v in zip(params, values)}
     # ---- report
     t = Table(title=f"Optimum of {tape.name}", title_justify="left")
-    for col in ("parameter", "low", "high", "grid best", "optimum"):
-        t.add_column(col, justify="left" if col == "parameter" else "right")
+    for col in ("parameter", "low", "high", "grid best", "optimum", "dialled", "dial step", "on a bound"):
+        t.add_column(col, justify="left" if col in ("parameter", "on a bound") else "right",
+                     no_wrap=col not in ("parameter", "on a bound"))
     gvals = ev.values(params, grid_u[None])[0]
-    for p, gv, v in zip(params, gvals, values):
-        t.add_row(escape(p.label), f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.5g}")
+    for p, gv, v, dv in zip(params, gvals, values, dialled):
+        t.add_row(escape(p.label), f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
+                  f"{p.resolution:.3g}" if p.resolution else "–",
+                  {"low": f"[yellow]low ({p.low:g})[/]", "high": f"[yellow]high ({p.high:g})[/]"}.get(
+                      bounds[p.label], ""))
     c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
     c.add_column("condition")
     c.add_column("J", justify="right")
@@ -116,6 +126,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
             "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
         "optimum": dict(zip(names, values.tolist())), "J": float(final.J[0]),
+        "optimum_dialled": dict(zip(names, dialled.tolist())), "J_dialled": float(final_dialled.J[0]),
+        "dial_step": {p.label: p.resolution for p in params},
+        "on_bound": bounds,
+        "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
         "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
         "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
     }
@@ -144,7 +158,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
                                            title=f"{tape.name} — optimum ({spec.conditions[0].name})")
     overrides: dict[str, dict[str, float]] = {}
-    for p, v in zip(params, values):
+    for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
     files["tape"] = write_optimised_tape(tape, outdir, overrides, {})
     report["files"] = {k: str(v) for k, v in files.items()}
@@ -152,8 +166,14 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     if not quiet:
         con.print(t)
         con.print(c)
-    con.print(f"optimum J = {final.J[0]:.6g} after {ev.evaluations} fast-time runs in {wall:.2f} s; "
-              f"optimised tape {files['tape']}", highlight=False)
+        for p in params:
+            if bounds[p.label]:
+                side = bounds[p.label]
+                con.print(f"[yellow]note:[/] the optimum of {escape(p.label)} lies on its {side} bound "
+                          f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside the "
+                          f"range searched", highlight=False)
+    con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
+              f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
 
 
@@ -250,7 +270,7 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
         kind = patch[cid].kind
         for name, v in vals.items():
             if kind == "pot" and name == "setting":
-                data.setdefault("pots", {})[cid] = round(float(v), 4)
+                data.setdefault("pots", {})[cid] = float(v)     # the dialled value
             elif kind == "integrator" and name == "ic":
                 data.setdefault("ics", {})[cid] = float(v)
             elif kind == "dac" and name == "value":

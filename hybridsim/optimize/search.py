@@ -7,6 +7,13 @@ risk of a local minimum), then a gradient search from the grid minimum
 line search whose trial steps are evaluated together in one batch).
 
 Coordinates are normalised: every parameter runs over [0, 1].
+
+The line search is refined until its step is below the parameters' *dial
+resolution* (``resolution``: a pot's setting step, a DAC's LSB, as a fraction of
+each parameter's range): after the batch of halving trial steps, the bracket
+around the best one is narrowed, a batch of interior points at a time, until it is
+narrower than one dial step in every coordinate — finer than that the machine
+cannot be set, coarser leaves J on the table.
 """
 from __future__ import annotations
 
@@ -38,6 +45,8 @@ class GradientResult:
     evaluations: int
     history: list[tuple[float, np.ndarray]] = field(default_factory=list)
     stop: str = ""
+    last_step: np.ndarray | None = None     # the last accepted step, normalised coordinates
+    bracket_dial_steps: float | None = None  # widest final line-search bracket, in dial steps
 
 
 def grid_search(f: BatchObjective, points_per_axis: list[int]) -> GridResult:
@@ -62,11 +71,45 @@ def _gradient(f: BatchObjective, u: np.ndarray, h: float) -> tuple[np.ndarray, i
     return np.where(np.isfinite(g), g, 0.0), len(rows)
 
 
+def _refine(f: BatchObjective, u: np.ndarray, dvec: np.ndarray, alphas: np.ndarray, Jt: np.ndarray,
+            resolution: np.ndarray, points: int = 4) -> tuple[float, float, int, float]:
+    """Narrow the line-search bracket around the best trial until it is below one dial step
+    in every coordinate.  Returns (best alpha, its J, runs used, final bracket in dial steps)."""
+    order = np.argsort(alphas)
+    a_s, J_s = list(alphas[order]), list(Jt[order])
+    j = int(np.argmin(J_s))
+    best_a, best_J = a_s[j], J_s[j]
+    lo = a_s[j - 1] if j > 0 else 0.0
+    hi = a_s[j + 1] if j + 1 < len(a_s) else a_s[j]
+    per_unit = float(np.max(np.abs(dvec) / resolution))     # dial steps per unit of alpha
+    evals = 0
+    while (hi - lo) * per_unit > 1.0 and evals < 400:
+        inner = np.linspace(lo, hi, points + 2)[1:-1]
+        trials = np.clip(u[None, :] + inner[:, None] * dvec[None, :], 0.0, 1.0)
+        Ji = np.asarray(f(trials), dtype=float)
+        evals += len(trials)
+        Ji = np.where(np.isfinite(Ji), Ji, np.inf)
+        grid_a = np.concatenate([[lo], inner, [hi]])
+        grid_J = np.concatenate([[np.inf], Ji, [np.inf]])
+        k = int(np.argmin(grid_J))
+        if grid_J[k] < best_J:
+            best_a, best_J = float(grid_a[k]), float(grid_J[k])
+        k = int(np.argmin(np.abs(grid_a - best_a)))
+        lo, hi = float(grid_a[max(k - 1, 0)]), float(grid_a[min(k + 1, len(grid_a) - 1)])
+    return best_a, best_J, evals, (hi - lo) * per_unit
+
+
 def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, *, max_iter: int = 30,
                     tol: float = 1e-6, fd_step: float = 1e-3, line_points: int = 10,
+                    resolution: np.ndarray | None = None,
                     progress: Callable[[int, float], None] | None = None) -> GradientResult:
-    """Projected Polak–Ribière conjugate gradients from ``u0`` inside [0, 1]^d."""
+    """Projected Polak–Ribière conjugate gradients from ``u0`` inside [0, 1]^d.
+
+    ``resolution``: each coordinate's dial step (normalised); when given, every line search
+    is refined to below it, and the search stops once an accepted step is below it."""
     u = np.clip(np.asarray(u0, dtype=float), 0.0, 1.0)
+    res = None if resolution is None else np.maximum(np.asarray(resolution, dtype=float), 1e-15)
+    last_step = bracket = None
     evals = 0
     if J0 is None:
         J0 = float(f(u[None])[0])
@@ -101,6 +144,13 @@ def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, 
         evals += len(trials)
         Jt = np.where(np.isfinite(Jt), Jt, np.inf)
         j = int(np.argmin(Jt))
+        if res is not None and np.isfinite(Jt[j]):
+            a_best, J_best, n_ref, width = _refine(f, u, dvec, alphas, Jt, res)
+            evals += n_ref
+            bracket = width if bracket is None else max(bracket, width)
+            trials = np.vstack([trials, np.clip(u + a_best * dvec, 0.0, 1.0)[None]])
+            Jt = np.append(Jt, J_best)
+            j = len(Jt) - 1
         if not Jt[j] < J - tol * (1.0 + abs(J)):
             if direction is not None and not np.allclose(direction, -g):
                 direction = None   # restart along steepest descent once before giving up
@@ -108,10 +158,14 @@ def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, 
                 continue
             stop = f"no decrease along the gradient beyond tol {tol:g}"
             break
+        last_step = trials[j] - u
         u = trials[j]
         J = float(Jt[j])
         g_prev = g
         history.append((J, u.copy()))
         if progress:
             progress(it, J)
-    return GradientResult(u, J, it, evals, history, stop)
+        if res is not None and np.all(np.abs(last_step) < res):
+            stop = "step below the dial resolution"
+            break
+    return GradientResult(u, J, it, evals, history, stop, last_step, bracket)

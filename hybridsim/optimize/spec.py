@@ -51,6 +51,31 @@ class Parameter:
     low: float
     high: float
     grid: int = 5
+    resolution: float = 0.0     # the dial step, in the parameter's units (pot step, DAC LSB)
+
+    @property
+    def dial_step(self) -> float:
+        """The dial step as a fraction of the range (a component parameter, set digitally:
+        1e-6 of its range)."""
+        return (self.resolution / (self.high - self.low)) if self.resolution > 0 else 1e-6
+
+    def dialled(self, value: float) -> float:
+        """The value the machine is set to: a pot at its resolution, a DAC at its LSB."""
+        from ..machine.layout import quantise_dac, quantise_pot
+        if self.kind == "pot":
+            return float(f"{quantise_pot(value, self.resolution):.12g}")
+        if self.kind == "dac":
+            return float(quantise_dac(value, 1.0 - np.log2(self.resolution))) if self.resolution else value
+        return float(value)
+
+    def on_bound(self, value: float) -> str | None:
+        """``"low"`` or ``"high"`` when ``value`` lies within one dial step of that bound."""
+        tol = max(self.resolution, 1e-6 * (self.high - self.low))
+        if value <= self.low + tol:
+            return "low"
+        if value >= self.high - tol:
+            return "high"
+        return None
 
     @property
     def label(self) -> str:
@@ -221,7 +246,10 @@ def _parameter(item: Node, tape: RunTape) -> Parameter:
     if kind == "pot" and not (0.0 <= low and high <= 1.0):
         raise item.error("high" if high > 1 else "low", f"pot range {low:g}…{high:g} leaves 0…1",
                          "0 ≤ low < high ≤ 1 (a pot above 1 needs gain 10 on its amplifier input)")
-    return Parameter(kind, cid, name, low, high, item.get_typed("grid", int, "a whole number", 5))
+    prm = {**c.params, **tape.params.get(cid, {})}
+    resolution = (float(prm["resolution"]) if kind == "pot" else
+                  2.0 ** (1.0 - float(prm["bits"])) if kind == "dac" else 0.0)
+    return Parameter(kind, cid, name, low, high, item.get_typed("grid", int, "a whole number", 5), resolution)
 
 
 def _index(node: Node) -> list[IndexTerm]:
