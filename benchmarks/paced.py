@@ -52,14 +52,16 @@ def markdown(rows: list[dict], skipped: list[tuple[str, str]], command: str) -> 
         "of the interrupt-by-interrupt loop (ADC sampling, next table row, DAC transfer, one compiled call "
         "per interval, the log) beyond the integration itself; *program* = what the tape's digital program "
         "adds; *threaded* = the overhead when the analog interval runs in a worker thread (`pace.overlap`); "
+        "*real-time scheduling* = the same ladder with `pace.realtime` (SCHED_FIFO, mlockall, one CPU, where "
+        "the OS permits); "
         "*at tape β* = one paced run at the tape's own time scale (its first 2 s of wall time at most).  "
         "Figures are from a shared 2-core VM on which other work ran at the same time "
         "(load average given below); stalls of a few ms from that load are what limit the sustained "
         "time scale of the longer tapes.",
         "",
         "| tape | interrupts × interval | integration / interval | overhead | program | threaded overhead "
-        "| limit | sustained (budget) | at tape β: wall, overruns |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| limit | sustained (budget) | sustained, real-time scheduling | at tape β: wall, overruns |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         run = r["tape_time_scale_run"]
@@ -68,6 +70,7 @@ def markdown(rows: list[dict], skipped: list[tuple[str, str]], command: str) -> 
             f"| {r['analog_us_per_interval']:.1f} µs | {r['bare_overhead_us']:.1f} µs | {r['program_us']:.1f} µs "
             f"| {r['overlap_overhead_us']:.1f} µs | {fmt_ts(r['cycle_limit_time_scale'])} "
             f"| {fmt_ts(r['sustained_time_scale'])} ({r['budget_us_at_sustained'] or float('nan'):.0f} µs) "
+            f"| {fmt_ts(r['sustained_time_scale_realtime'])} "
             f"| {run['time_scale']:,.0f}×: {run['wall_s']:.3f} s (length/β = {run['expected_wall_s']:.3f} s"
             f"{'' if run['whole_run'] else ', first ' + str(run['interrupts']) + ' interrupts'}), "
             f"{run['overruns']} |")
@@ -106,13 +109,14 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(r)
     table = Table(title="paced runs")
     for col in ("tape", "interrupts", "integration µs", "overhead µs", "program µs", "threaded µs",
-                "limit", "sustained", "at tape β"):
+                "limit", "sustained", "sustained RT", "at tape β"):
         table.add_column(col, justify="left" if col == "tape" else "right")
     for r in rows:
         run = r["tape_time_scale_run"]
         table.add_row(Path(r["tape"]).name, str(r["interrupts"]), f"{r['analog_us_per_interval']:.1f}",
                       f"{r['bare_overhead_us']:.1f}", f"{r['program_us']:.1f}", f"{r['overlap_overhead_us']:.1f}",
                       fmt_ts(r["cycle_limit_time_scale"]), fmt_ts(r["sustained_time_scale"]),
+                      fmt_ts(r["sustained_time_scale_realtime"]),
                       f"{run['time_scale']:,.0f}×: {run['wall_s']:.3f} s, {run['overruns']} overruns")
     con.print(table)
     cmd = "python benchmarks/paced.py" + ("".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:])))

@@ -408,6 +408,8 @@ TARGETS = {
     "scipy_speedup": (">= 100x faster than scipy solve_ivp", ">=", 100.0),
     "paced_1000_overruns": ("paced 1000x: zero overruns", "<=", 0),
     "paced_highest": ("highest sustained paced time scale >= 10 000x", ">=", 10000.0),
+    "paced_highest_realtime": ("highest sustained paced time scale >= 10 000x, real-time scheduling",
+                               ">=", 10000.0),
     "interrupt_overhead_us": ("per-interrupt overhead < 20 us", "<", 20.0),
     "batch_scaling": ("batch scales >= 1.7x on 2 cores", ">=", 1.7),
     "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
@@ -712,6 +714,8 @@ class _Bench:
                 "cycle_minus_analog_us": None,
                 "analog_us_per_interval": mp.get("analog_us_per_interval"),
                 "highest_clean_time_scale": mp.get("sustained_time_scale"),
+                "highest_clean_time_scale_realtime": mp.get("sustained_time_scale_realtime"),
+                "realtime": mp.get("realtime"),
                 "cycle_limit_time_scale": mp.get("cycle_limit_time_scale"),
                 "overruns_at_1000": [run1000.get("overruns")]
                 if run1000.get("time_scale") == 1000 else self._overruns_at(path, 1000.0),
@@ -910,6 +914,7 @@ def evaluate_targets(results: dict) -> list[dict]:
         o = paced.get("overruns_at_1000") or [None]
         measured["paced_1000_overruns"] = max(o) if None not in o else None
         measured["paced_highest"] = paced.get("highest_clean_time_scale")
+        measured["paced_highest_realtime"] = paced.get("highest_clean_time_scale_realtime")
         measured["interrupt_overhead_us"] = paced.get("overhead_us")
     measured["batch_scaling"] = ref.get("batch", {}).get("speedup")
     measured["warm_run_s"] = results.get("warm_run", {}).get("wall_s")
@@ -1004,7 +1009,9 @@ def render_markdown(results: dict) -> str:
                      f"cycle limits β to ≈ {_f(pc.get('cycle_limit_time_scale'))}×")
             L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "
                      f"one compiled call; {extra})"
-                     f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**")
+                     f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**, "
+                     f"with real-time scheduling **{_f(pc.get('highest_clean_time_scale_realtime'))}×** "
+                     f"(granted: {', '.join((pc.get('realtime') or {}).get('granted', [])) or 'nothing'})")
             L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
                      f"{pc.get('overruns_at_1000')})")
             L += ["", "| paced time scale | budget µs | cycle median µs | cycle max µs | overruns per run |",

@@ -84,12 +84,49 @@ def test_pace_section_and_overrides(tmp_path):
     ("{drop_factor: 2, drop_increment: 10}", "both drop_factor and drop_increment"),
     ("{drop_factor: 0.5}", "drop_factor 0.5"),
     ("{speed: 3}", "unknown key 'speed'"),
+    ("{realtime: yes please}", "pace realtime is"),
+    ("{realtime: true, realtime_priority: 150}", "realtime_priority is 150"),
+    ("{realtime: true, realtime_priority: 2.5}", "realtime_priority is 2.5"),
 ])
 def test_bad_pace_sections_are_one_clear_error(tmp_path, pace, message):
     p = tape_file(tmp_path, pace=pace)
     with pytest.raises(HybridsimError) as err:
         DigitalConsole(load_tape(p))
     assert message in str(err.value) and str(p) in str(err.value)
+
+
+def test_realtime_run_reports_what_was_granted_restores_the_scheduler_same_trace(tmp_path):
+    """Real-time scheduling is asked for, each request is granted or refused with its
+    reason (never an error), everything is undone after the run, and the trace is the
+    unpaced one bit for bit."""
+    tape = load_tape(tape_file(tmp_path, pace="{mode: paced, time_scale: 100, realtime: true}"))
+    before = (os.sched_getscheduler(0), os.sched_getaffinity(0))
+    told = []
+    rt = DigitalConsole(tape).run(notify=told.append)
+    fast = DigitalConsole(tape, mode="unpaced").run()
+    assert (os.sched_getscheduler(0), os.sched_getaffinity(0)) == before
+    assert np.array_equal(rt.trace.values, fast.trace.values)
+    rep = rt.extra["pace"]["realtime"]
+    assert rep["requested"] is True
+    assert len(rep["granted"]) + len(rep["refused"]) == 3      # FIFO, affinity, mlockall: each said
+    lines = [e.text for e in told if e.kind == "realtime"]
+    assert len(lines) == 1 and lines[0].startswith("real-time scheduling:")
+    assert DigitalConsole(tape, realtime=False).pace.realtime is False     # the override wins
+
+
+def test_prepare_resolves_every_compiled_call_of_the_interrupt_loop(tmp_path):
+    """Before the clock starts every compiled helper the loop calls has been called once
+    (numba's dispatcher has its signature): a fresh process's first interrupt pays no
+    type resolution or cache load (it overran a 1 ms budget in 17 of 18 fresh runs)."""
+    tape = load_tape(tape_file(tmp_path))
+    dc = DigitalConsole(tape)
+    mod = dc.analog.kernel.module
+    dc.prepare()
+    dc._warm()
+    for name in ("load_dacs", "run_steps", "start"):
+        assert getattr(mod, name).signatures, name
+    # and the warm-up leaves nothing behind: the same trace as a console that never warmed
+    assert np.array_equal(dc.run().trace.values, DigitalConsole(tape, mode="unpaced").run().trace.values)
 
 
 def test_sleep_until_never_wakes_early():

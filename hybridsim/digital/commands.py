@@ -29,6 +29,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="fast-time: as fast as the machine allows")
     p.add_argument("--time-scale", type=float, metavar="X",
                    help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
+    p.add_argument("--realtime", action="store_true", default=None,
+                   help="paced runs: real-time scheduling of the frame loop where the OS permits "
+                        "(SCHED_FIFO, mlockall, one CPU; pace.realtime)")
     p.add_argument("--inject-slow", type=float, metavar="MS",
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
     p.add_argument("--slow-every", type=int, metavar="N", help="run the injected slow task every N-th interrupt")
@@ -49,7 +52,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
-                             slow_every=getattr(args, "slow_every", None))
+                             slow_every=getattr(args, "slow_every", None),
+                             realtime=getattr(args, "realtime", None))
     pots = pot_listing(tape, digital.analog)
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
@@ -74,6 +78,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
+        if ev.kind == "realtime":
+            if not args.quiet or "not permitted" in ev.text:
+                con.print(ev.text, highlight=False, markup=False)
+            return
         con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
                   highlight=False)
 

@@ -41,6 +41,7 @@ report are kept, with the reason.
 """
 from __future__ import annotations
 
+import gc
 import signal
 import threading
 import time
@@ -58,6 +59,7 @@ from ..tape.runtape import RunTape
 from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
                      sleep_until)
 from .programs import DigitalProgram, TaskContext, build_program
+from .realtime import RealtimeSection
 
 
 def analog_from_tape(tape: RunTape, kernel: "str | Kernel | None" = None, *,
@@ -144,17 +146,20 @@ class DigitalConsole:
     inject_slow_ms, slow_every:
         Add a slow digital task (testing overruns), overriding the tape's
         ``digital.slow_task_ms``/``slow_every``.
+    overlap, realtime:
+        Overrides of ``pace.overlap`` and ``pace.realtime`` (real-time scheduling of
+        a paced run's frame loop: :mod:`hybridsim.digital.realtime`).
     """
 
     def __init__(self, tape: RunTape, kernel: str | None = None, *, pace: PaceSettings | None = None,
                  mode: str | None = None, time_scale: float | None = None,
                  inject_slow_ms: float | None = None, slow_every: int | None = None,
-                 overlap: bool | None = None) -> None:
+                 overlap: bool | None = None, realtime: bool | None = None) -> None:
         self.tape = tape
         self.analog = analog_from_tape(tape, kernel)
         self._p0 = self.analog.p.copy()
         self.dac_ids, self.dac_table, self.dac_scale = tape.dac_arrays()
-        self.pace = pace or pace_settings(tape, mode, time_scale, overlap)
+        self.pace = pace or pace_settings(tape, mode, time_scale, overlap, realtime)
         patch = tape.patch
         self.adc_ids = [c.id for c in patch.of_kind("adc")]
         self.all_dacs = [c.id for c in patch.of_kind("dac")]
@@ -269,14 +274,42 @@ class DigitalConsole:
         self.analog.reset()
 
     def _warm(self) -> None:
+        """Run every path one interrupt touches once, before the clock starts.
+
+        A fresh process pays for its first call of each compiled helper (numba's
+        dispatcher resolves the types and loads the cached machine code: 2–8 ms for
+        the DAC transfer alone), for the first use of each task's code and for the
+        first touch of new buffers.  Paid inside the first paced interrupt, that
+        overran a 1 ms budget in almost every fresh ``hybridsim run``; paid here, the
+        first interrupt costs what the thousandth does.  Nothing here changes the
+        run: the console is reset, the DAC registers restored, and only tasks marked
+        ``rehearsable`` are called (and reset afterwards), so traces and task results
+        are the same with or without it."""
         a = self.analog
         a.warm_up()
         keep = a.snapshot()
         a.operate(0, False)     # compile/load run_steps outside the timed run
+        # one whole interval, thrown away: the stepping code and the recorder are touched
+        a.operate(self.tape.run.steps_per_interval, True)
         a.restore(keep)
         a.reset()
-        if self.adc_ids:
-            self._sample(0)
+        a.reserve(self.tape.run.n_intervals * self.tape.run.steps_per_interval)
+        slots = self._xfer_slot
+        for _ in range(3):
+            s = self._sample(0)
+            data = {d: float(s[j]) for j, d in enumerate(self.adc_ids)}
+            row = dict(zip(self.dac_ids, (self.dac_table[0] * self.dac_scale).tolist())) if self._ntab else {}
+            for task in self.program.tasks:
+                if task.rehearsable:
+                    for name, val in task(0.0, data, row).items():
+                        data[name] = val
+            if slots.shape[0]:
+                p = a.p.copy()
+                a.kernel.module.load_dacs(a.p, a.p[slots].copy(), slots, np.ones(slots.shape[0]),
+                                          self._xfer_q)
+                a.p[:] = p
+            sleep_until(time.perf_counter(), 0.0)
+        self.program.reset()
 
     def _install_sigint(self):
         if threading.current_thread() is not threading.main_thread():
@@ -302,6 +335,19 @@ class DigitalConsole:
         paced = pace.paced
         spin = pace.spin_us * 1e-6
         old_handler = self._install_sigint()   # Ctrl-C from here on ends the run at an interrupt
+        # real-time scheduling first (on its CPU the warm-up below then warms that core's caches)
+        rt = RealtimeSection(priority=pace.realtime_priority) if paced and pace.realtime else None
+        if rt is not None:
+            rt.__enter__()
+            if notify:
+                notify(PaceEvent("realtime", 0, 0.0, 0.0, text=rt.text()))
+        # no garbage-collector pause inside a paced frame (it can take a budget's worth at
+        # 10 000×); the loop allocates little, and the collector is back on when it ends.
+        # Collected before the warm-up, so that the warm-up's caches are what the loop sees.
+        gc_was_on = paced and gc.isenabled()
+        if gc_was_on:
+            gc.collect()
+            gc.disable()
         try:
             self._warm()
         except KeyboardInterrupt:
@@ -430,6 +476,10 @@ class DigitalConsole:
                                     text=reason))
         finally:
             wall = time.perf_counter() - start
+            if rt is not None:
+                rt.__exit__(None, None, None)
+            if gc_was_on:
+                gc.enable()
             if old_handler is not None:
                 try:
                     signal.signal(signal.SIGINT, old_handler)
@@ -458,6 +508,7 @@ class DigitalConsole:
             "time_scale_drops": len([e for e in events if e.kind == "time_scale_drop"]),
             "hold_s": hold_total,
             "time_scale_history": history,
+            "realtime": rt.as_dict() if rt is not None else {"requested": False},
             **stats,
         }
         res.extra["events"] = [e.as_dict() for e in events]

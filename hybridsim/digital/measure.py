@@ -16,7 +16,8 @@ Definitions (all wall time, best of ``repeats`` runs):
 * ``sustained_time_scale`` — the highest β on a 1-2-5 ladder (from the cycle
   time's own limit downwards) at which ``trials`` paced runs (each up to about
   ``trial_wall`` seconds) have no overrun at all; the β floor is set to the
-  candidate so a trial never drops.
+  candidate so a trial never drops.  ``sustained_time_scale_realtime``: the same
+  with real-time scheduling (``pace.realtime``; what was granted in ``realtime``).
 * ``tape_time_scale_run`` — one full paced run at the tape's own β: wall time,
   overruns, achieved time scale.
 """
@@ -60,6 +61,35 @@ def _best(fn, repeats: int, min_total: float = 0.2, max_repeats: int = 200) -> t
     return best, out
 
 
+def _sustained(tape, limit: float, trials: int, trial_wall: float, min_time_scale: float,
+               realtime: bool) -> tuple[float | None, list[dict], dict]:
+    """The highest 1-2-5 β at or below ``limit`` at which ``trials`` paced runs had no overrun."""
+    run = tape.run
+    n_int, interval = run.n_intervals, run.interrupt or run.length
+    beta = _ladder_below(limit)
+    tried: list[dict] = []
+    granted: dict = {}
+    while beta >= min_time_scale:
+        n_trial = int(min(n_int, max(20, trial_wall * beta / interval)))
+        ok = True
+        for _ in range(trials):
+            dc = DigitalConsole(tape, mode="paced", time_scale=beta, realtime=realtime)
+            dc.pace.min_time_scale = beta          # count overruns, never drop, in a trial
+            dc.prepare()
+            res = dc.run(stop_after=n_trial)
+            granted = res.extra["pace"]["realtime"]
+            n_ov = res.extra["pace"]["overruns"]
+            tried.append({"time_scale": beta, "interrupts": n_trial, "overruns": n_ov,
+                          "cycle_max_us": res.extra["pace"]["cycle_us"]["max"]})
+            if n_ov:
+                ok = False
+                break
+        if ok:
+            return beta, tried, granted
+        beta = _next_down(beta)
+    return None, tried, granted
+
+
 def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, trial_wall: float = 0.5,
                   min_time_scale: float = 1.0, max_wall: float = 2.0) -> dict:
     """Per-interrupt overhead (µs) and the highest time scale sustained without overruns."""
@@ -94,33 +124,16 @@ def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, t
     cyc = r_full.interrupts.stats()["cycle_us"]
     out["unpaced_cycle_us"] = cyc
 
-    # the highest time scale sustained without an overrun
+    # the highest time scale sustained without an overrun, without and with real-time scheduling
     limit = interval / (cyc["median"] * 1e-6)
-    beta = _ladder_below(limit)
-    tried = []
-    sustained = None
-    while beta >= min_time_scale:
-        n_trial = int(min(n_int, max(20, trial_wall * beta / interval)))
-        ok = True
-        for _ in range(trials):
-            dc = DigitalConsole(tape, mode="paced", time_scale=beta)
-            dc.pace.min_time_scale = beta          # count overruns, never drop, in a trial
-            dc.prepare()
-            res = dc.run(stop_after=n_trial)
-            n_ov = res.extra["pace"]["overruns"]
-            tried.append({"time_scale": beta, "interrupts": n_trial, "overruns": n_ov,
-                          "cycle_max_us": res.extra["pace"]["cycle_us"]["max"]})
-            if n_ov:
-                ok = False
-                break
-        if ok:
-            sustained = beta
-            break
-        beta = _next_down(beta)
     out["cycle_limit_time_scale"] = limit
-    out["sustained_time_scale"] = sustained
-    out["budget_us_at_sustained"] = interval / sustained * 1e6 if sustained else None
-    out["trials"] = tried
+    for key, realtime in (("", False), ("_realtime", True)):
+        sustained, tried, granted = _sustained(tape, limit, trials, trial_wall, min_time_scale, realtime)
+        out["sustained_time_scale" + key] = sustained
+        out["budget_us_at_sustained" + key] = interval / sustained * 1e6 if sustained else None
+        out["trials" + key] = tried
+        if realtime:
+            out["realtime"] = granted
 
     # one paced run at the tape's own pace (the first max_wall seconds of it at most)
     ps = pace_settings(tape)

@@ -13,6 +13,9 @@ The tape's ``pace:`` section (all keys optional)::
                              # last millisecond keeps 1 ms budgets)
       overlap: false         # run the analog interval in a worker thread while the
                              # bookkeeping tasks (those writing no DAC) run
+      realtime: false        # run the frame loop with real-time scheduling where the OS
+                             # permits: SCHED_FIFO, mlockall, one CPU (hybridsim.digital.realtime)
+      realtime_priority: 50  # its SCHED_FIFO priority (1-99)
 
 Paced mode gives every update interval a wall budget ``interrupt/β``.  Interrupt
 ``i`` is due at wall time ``W_i``; the digital side samples, runs its tasks and
@@ -40,7 +43,7 @@ import numpy as np
 from ..errors import InputError
 
 PACE_KEYS = {"mode", "time_scale", "drop_factor", "drop_increment", "min_time_scale", "spin_us",
-             "overlap"}
+             "overlap", "realtime", "realtime_priority"}
 MODES = ("paced", "unpaced")
 
 
@@ -53,6 +56,8 @@ class PaceSettings:
     min_time_scale: float = 1.0
     spin_us: float = 1000.0
     overlap: bool = False
+    realtime: bool = False
+    realtime_priority: int = 50
 
     @property
     def paced(self) -> bool:
@@ -77,7 +82,7 @@ class PaceSettings:
 
 
 def pace_settings(tape, mode: str | None = None, time_scale: float | None = None,
-                  overlap: bool | None = None) -> PaceSettings:
+                  overlap: bool | None = None, realtime: bool | None = None) -> PaceSettings:
     """Settings from the tape's ``pace:`` section with command-line overrides."""
     node = tape.sections.get("pace")
     s = PaceSettings(time_scale=tape.time_scale)
@@ -112,6 +117,17 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
                 raise InputError(f"pace overlap is {node['overlap']!r}", file=tape.file,
                                  place=where("overlap"), expected="true or false")
             s.overlap = node["overlap"]
+        if "realtime" in node:
+            if not isinstance(node["realtime"], bool):
+                raise InputError(f"pace realtime is {node['realtime']!r}", file=tape.file,
+                                 place=where("realtime"), expected="true or false")
+            s.realtime = node["realtime"]
+        if "realtime_priority" in node:
+            v = node["realtime_priority"]
+            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 99:
+                raise InputError(f"pace realtime_priority is {v!r}", file=tape.file,
+                                 place=where("realtime_priority"), expected="a whole number from 1 to 99")
+            s.realtime_priority = v
     if mode is not None:
         s.mode = mode
     if time_scale is not None:
@@ -120,6 +136,8 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
         s.time_scale = float(time_scale)
     if overlap is not None:
         s.overlap = overlap
+    if realtime is not None:
+        s.realtime = realtime
     if s.min_time_scale > s.time_scale:
         s.min_time_scale = s.time_scale
     return s
@@ -143,7 +161,7 @@ def sleep_until(deadline: float, spin: float = 1e-3) -> float:
 class PaceEvent:
     """One entry of the run's event log."""
 
-    kind: str                  # overrun | time_scale_drop | interrupted | stopped
+    kind: str                  # overrun | time_scale_drop | interrupted | stopped | realtime
     interrupt: int
     t: float                   # problem time of the interrupt, s
     wall: float                # wall seconds since the run started

@@ -86,6 +86,10 @@ class DigitalTask(abc.ABC):
     program = "task"
     #: Whether this task writes DACs (it must then run before the transfer).
     writes_dacs = True
+    #: Whether the console may call the task once before a paced run's clock starts
+    #: (to warm its code) and then ``reset()`` it: true only for tasks whose every
+    #: effect is undone by ``reset()``.  A task with effects elsewhere keeps the default.
+    rehearsable = False
 
     def __init__(self, label: str, params: dict, ctx: TaskContext) -> None:
         self.label = label
@@ -128,6 +132,7 @@ def _value(spec: Any, data: Mapping[str, float], row: Mapping[str, float]) -> fl
 
 class PDControl(DigitalTask):
     program = "pd_control"
+    rehearsable = True
     PARAMS = {"measure", "rate", "reference", "kp", "kd", "ki", "limit", "output", "sign"}
 
     def __init__(self, label, params, ctx):
@@ -181,6 +186,7 @@ class PDControl(DigitalTask):
 
 class Blend(DigitalTask):
     program = "blend"
+    rehearsable = True
     PARAMS = {"input", "schedule", "low", "high", "high_output", "low_output"}
 
     def __init__(self, label, params, ctx):
@@ -229,6 +235,7 @@ class Blend(DigitalTask):
 
 class PerformanceIndex(DigitalTask):
     program = "performance_index"
+    rehearsable = True
     PARAMS = {"terms", "terminal", "output"}
     writes_dacs = False
 
@@ -270,6 +277,7 @@ class PerformanceIndex(DigitalTask):
 
 class Logger(DigitalTask):
     program = "logger"
+    rehearsable = True
     PARAMS = {"signals"}
     writes_dacs = False
 

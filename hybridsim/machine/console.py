@@ -225,6 +225,13 @@ class AnalogConsole:
             rv[:n] = self._rec_v[:n]
             self._rec_t, self._rec_v = rt, rv
 
+    def reserve(self, nsteps: int) -> None:
+        """Make room in the recorder for ``nsteps`` more steps and touch its memory now, so
+        that a paced run never grows (copies) the recorder or page-faults inside a frame."""
+        self._ensure_capacity(nsteps)
+        self._rec_t.fill(0.0)
+        self._rec_v.fill(0.0)
+
     def operate(self, nsteps: int, final: bool = False) -> int:
         """Mode OP for ``nsteps`` steps (from the current state).
 
