@@ -26,13 +26,36 @@ COMMANDS = {
 }
 
 
+#: One line per command for the top-level ``--help``, so that it imports no command
+#: module (they pull in numpy, numba, scipy, matplotlib: seconds, not milliseconds).
+#: A command missing here is listed by importing its module.
+SUMMARIES = {
+    "run": "run a tape: pots, checks, run, reports",
+    "check": "static and dynamic check of a run tape",
+    "tape": "run tapes: build one from a problem file",
+    "patch": "validate a patchboard and list its components in evaluation order",
+    "pots": "set the pots from a run tape and list them",
+    "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
+    "synth": "design tools: gain schedules, LQ output feedback, phase plane",
+    "bench": "benchmark harness: speed-ups against scipy, Python, C and the targets",
+}
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
-    """The argument parser; with ``only`` just that command's module is imported."""
+    """The argument parser; with ``only`` just that command's module is imported, with
+    ``only=""`` none (the top-level help lists the commands from :data:`SUMMARIES`)."""
     parser = argparse.ArgumentParser(
         prog="hybridsim",
         description="A software hybrid computer: analog console, digital console, run tapes, checks.")
     parser.add_argument("--version", action="version", version="hybridsim " + _version())
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    if only == "":
+        for cmd, module in COMMANDS.items():
+            if cmd in SUMMARIES:
+                sub.add_parser(cmd, help=SUMMARIES[cmd], add_help=False)
+            elif importlib.util.find_spec(module) is not None:
+                importlib.import_module(module).add_parser(sub)
+        return parser
     modules = [COMMANDS[only]] if only in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
     for name in modules:
         if importlib.util.find_spec(name) is None:  # a part not installed in this build
@@ -48,7 +71,8 @@ def _version() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(argv[0] if argv else None)
+    light = not argv or argv[0] in ("-h", "--help", "--version")
+    parser = build_parser("" if light else argv[0])
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
