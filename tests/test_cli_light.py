@@ -35,3 +35,20 @@ def test_version_and_help_import_nothing_heavy(argv):
         assert got["code"] == (0 if argv else 2)
         for cmd in ("run", "check", "tape", "optimize", "synth", "bench"):
             assert f"    {cmd} " in got["out"]
+
+
+@pytest.mark.parametrize("path, says", [
+    ("runtapes/problems/damped.yaml", "hybridsim tape build"),
+    ("runtapes/synth/reentry_gains.yaml", "hybridsim synth gains"),
+    ("runtapes/synth/sling_load_outfb.yaml", "hybridsim synth outfb"),
+    ("runtapes/synth/pitch_jets_phaseplane.yaml", "hybridsim synth phaseplane"),
+    ("patchboards/damped.yaml", "hybridsim patch"),
+])
+def test_a_file_of_another_kind_given_to_run_names_the_command_that_reads_it(path, says, capsys):
+    from pathlib import Path
+    from hybridsim.cli import main
+    root = Path(__file__).resolve().parent.parent
+    for cmd in ("run", "pots", "check"):
+        assert main([cmd, str(root / path)]) == 2
+        err = capsys.readouterr().err
+        assert says in err and "not a run tape" in err and len(err.strip().splitlines()) == 1

@@ -128,9 +128,34 @@ def load_tape(path: str | Path) -> RunTape:
     return tape_from_mapping(data, str(path))
 
 
+#: Other files of the project a user may hand to a command that takes a run tape:
+#: (a top-level key that only that kind has, what it is, the command that reads it).
+OTHER_FILE_KINDS = (
+    ("equations", "a problem file", "'hybridsim tape build {file}' builds its run tape"),
+    ("components", "a patchboard", "'hybridsim patch {file}' lists it; a run tape names it as its "
+                                   "'patchboard:'"),
+)
+SYNTH_KINDS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane"}
+
+
+def _not_a_run_tape(data: Node, file: str) -> None:
+    """One clear error when ``data`` is another kind of project file, saying which command
+    reads it (instead of "unknown section 'states'")."""
+    for key, what, fix in OTHER_FILE_KINDS:
+        if key in data and "runtape" not in data:
+            raise data.error(key, f"this is {what}, not a run tape",
+                             "a run tape (" + fix.format(file=file) + ")")
+    kind = data.get("kind")
+    if isinstance(kind, str) and kind in SYNTH_KINDS and "runtape" not in data:
+        tool = SYNTH_KINDS[kind]
+        raise data.error("kind", f"this is an input of the design tools ({kind}), not a run tape",
+                         f"a run tape ('hybridsim synth {tool} {file}' reads this one)")
+
+
 def tape_from_mapping(data: Node, file: str) -> RunTape:
     file = str(file)
     base = Path(file).resolve().parent
+    _not_a_run_tape(data, file)
     for key in data:
         if key not in TAPE_KEYS and key not in EXTRA_SECTIONS:
             raise data.error(key, f"unknown section '{key}' in the run tape",
