@@ -28,6 +28,9 @@ class Node(dict):
         return self.key_lines.get(key, self.line)
 
     def where(self, key: str | None = None) -> str:
+        src = getattr(self, "set_by", {}).get(key) if key is not None else None
+        if src is not None:       # a what-if from the command line (hybridsim.tape.overrides)
+            return f"--set {src}"
         return f"line {self.line_of(key) if key is not None else self.line}"
 
     def error(self, key: str | None, message: str, expected: str | None = None,

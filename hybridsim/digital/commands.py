@@ -22,6 +22,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
     p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="what-if override, repeatable: kx=0.4 (pot), ic.x=0.3, x.rate=10 (parameter), "
+                        "run.step=5e-4, pace.time_scale=500, time_scale=100")
+    p.add_argument("--json", action="store_true",
+                   help="print the run summary as JSON on stdout (everything else goes to stderr)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--paced", dest="pace_mode", action="store_const", const="paced",
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
@@ -47,8 +52,9 @@ def output_dir(tape, out: str | None) -> Path:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    con = Console()
-    tape = load_tape(args.tape)
+    as_json = getattr(args, "json", False)
+    con = Console(stderr=True) if as_json else Console()
+    tape = load_tape(args.tape, getattr(args, "set", None))
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
@@ -101,6 +107,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print_pace(result, con)
     con.print(f"{result.status}: {result.reason}; files in {outdir}/ "
               f"({', '.join(Path(f).name for f in files.values())})", highlight=False)
+    if as_json:   # the summary exactly as written to its file
+        print(Path(files["summary"]).read_text(encoding="utf-8"), end="")
     if result.status == "interrupted":
         return 130
     return 0 if result.status == "completed" else 1

@@ -121,10 +121,14 @@ class RunTape:
         return ids, table, scale
 
 
-def load_tape(path: str | Path) -> RunTape:
-    """Read and check a run tape and its patchboard."""
+def load_tape(path: str | Path, overrides: list[str] | None = None) -> RunTape:
+    """Read and check a run tape and its patchboard; ``overrides`` are ``--set`` what-ifs
+    (:mod:`hybridsim.tape.overrides`) applied before the checks."""
     path = Path(path)
     data = load_yaml(path, "run tape")
+    if overrides:
+        from .overrides import apply_overrides
+        apply_overrides(data, overrides)
     return tape_from_mapping(data, str(path))
 
 

@@ -1,0 +1,85 @@
+"""What-if overrides from the command line: ``hybridsim run TAPE --set kx=0.4``.
+
+Each ``--set`` is applied to the tape's YAML mapping *before* the tape is checked,
+so an override meets exactly the validation the tape itself does (a pot above 1, an
+unknown component, a step that does not divide the interrupt …), and an error names
+the ``--set`` it came from::
+
+    --set kx=0.4             pot kx (a bare id is a pot; also pot.kx=0.4)
+    --set ic.x=0.3           the IC of integrator x
+    --set x.rate=10          a component parameter (the tape's params: section)
+    --set run.step=5e-4      a key of the run: section (length, step, interrupt …)
+    --set pace.time_scale=500, pace.mode=paced
+    --set time_scale=100     a top-level setting of the tape
+
+Values are read as YAML scalars (``0.4``, ``5e-4``, ``true``, ``rk4``).
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+import yaml
+
+from ..errors import InputError
+from ..yamlio import Node, as_number
+
+#: First word of a dotted key → the tape section it addresses.
+SECTIONS = {"ic": "ics", "ics": "ics", "pot": "pots", "pots": "pots", "run": "run", "pace": "pace",
+            "params": "params"}
+TOP_LEVEL = {"time_scale", "name", "output"}
+SYNTAX = ("POT=VALUE, pot.ID=VALUE, ic.ID=VALUE, ID.PARAM=VALUE, run.KEY=VALUE, pace.KEY=VALUE "
+          "or time_scale=VALUE")
+
+
+def parse_set(text: str) -> tuple[list[str], Any]:
+    """``"ic.x=0.3"`` → (``["ics", "x"]``, 0.3): the path in the tape's mapping and the value."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    parts = key.split(".")
+    if not sep or not raw.strip() or not all(p.strip() for p in parts):
+        raise InputError(f"--set {text!r} is not an override", file="the command line",
+                         place=f"--set {text}", expected=SYNTAX)
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError:
+        value = raw.strip()
+    num = as_number(value)
+    if num is not None and not isinstance(value, bool):
+        value = num
+    if len(parts) == 1:
+        return ([parts[0]] if parts[0] in TOP_LEVEL else ["pots", parts[0]]), value
+    head = parts[0]
+    if head in SECTIONS:
+        path = [SECTIONS[head], *parts[1:]]
+    elif len(parts) == 2:
+        path = ["params", parts[0], parts[1]]
+    else:
+        raise InputError(f"--set {text!r}: '{key}' names no setting", file="the command line",
+                         place=f"--set {text}", expected=SYNTAX)
+    if path[0] in ("ics", "pots") and len(path) != 2 or path[0] in ("run", "pace") and len(path) != 2:
+        raise InputError(f"--set {text!r}: '{key}' names no setting", file="the command line",
+                         place=f"--set {text}", expected=SYNTAX)
+    return path, value
+
+
+def apply_overrides(data: Node, sets: Iterable[str]) -> list[str]:
+    """Apply every ``--set`` to ``data`` in order (later ones win); returns them as applied.
+
+    A key added or replaced by an override is marked so that an error about it names
+    the override (``--set kx=4``) instead of a line of the file."""
+    done = []
+    for text in sets:
+        path, value = parse_set(text)
+        node = data
+        for part in path[:-1]:
+            child = node.get(part)
+            if not isinstance(child, dict):
+                child = Node()
+                child.file, child.line, child.key_lines = node.file, node.line_of(part), {}
+                node[part] = child
+                node.set_by = {**getattr(node, "set_by", {}), part: text}
+            node = child
+        node[path[-1]] = value
+        node.set_by = {**getattr(node, "set_by", {}), path[-1]: text}
+        done.append(text)
+    return done
