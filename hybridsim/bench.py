@@ -1048,7 +1048,11 @@ def add_parser(sub) -> None:
                        description="Time every example tape and the reference workload; write "
                                    "results.json and RESULTS.md.")
     p.add_argument("--quick", action="store_true", help="few repetitions, short runs (a smoke test)")
-    p.add_argument("--out", default=None, help="output directory (default: ./benchmarks)")
+    p.add_argument("--out", default=None,
+                   help="output directory (default: benchmarks/out/, which git ignores)")
+    p.add_argument("--publish", action="store_true",
+                   help="write into benchmarks/ itself: the committed results.json, RESULTS.md and "
+                        "README_SECTION.md (a full run only, not --quick)")
     p.add_argument("--tapes", nargs="*", default=None, help="tapes to time (default: runtapes/*.yaml)")
     p.add_argument("--root", default=".", help="project root with runtapes/ (default: .)")
     p.add_argument("--no-reference", action="store_true", help="skip the reference workload extras")
@@ -1059,10 +1063,15 @@ def add_parser(sub) -> None:
 
 def cmd_bench(args) -> int:
     from rich.console import Console
+    from .errors import InputError
     con = Console(stderr=True)
-    res = run_harness(args.root, args.out, quick=args.quick, tapes=args.tapes,
+    if args.publish and (args.quick or args.out):
+        raise InputError("--publish with " + ("--quick" if args.quick else "--out"), file="the command line",
+                         place="hybridsim bench", expected="--publish alone: a full run, written into "
+                                                           "benchmarks/")
+    out = Path(args.out) if args.out else Path(args.root) / "benchmarks" / ("" if args.publish else "out")
+    res = run_harness(args.root, out, quick=args.quick, tapes=args.tapes,
                       reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
-    out = Path(args.out) if args.out else Path(args.root) / "benchmarks"
     for t in res["targets"]:
         mark = {True: "[green]met[/]", False: "[red]missed[/]", None: "[yellow]not measured[/]"}[t["met"]]
         v = t["measured"]
@@ -1112,11 +1121,13 @@ def render_readme_section(results: dict) -> str:
         "## Benchmarks", "",
         "One command times everything, in one process, medians of several repetitions after a warm-up:", "",
         "```",
-        "hybridsim bench                 # or: python benchmarks/run.py",
+        "hybridsim bench                 # or: python benchmarks/run.py; into benchmarks/out/",
         "hybridsim bench --quick         # a smoke run: few repetitions, short runs",
+        "hybridsim bench --publish       # a full run written over the committed benchmarks/ files",
         "```", "",
-        "It writes `benchmarks/results.json` (every figure), `benchmarks/RESULTS.md` (the full tables, with "
-        "the machine it ran on) and this section.  It covers every run tape under `runtapes/` and the fixed "
+        "It writes `results.json` (every figure), `RESULTS.md` (the full tables, with "
+        "the machine it ran on) and this section (`README_SECTION.md`) into `benchmarks/out/` (git ignores "
+        "it), or with `--publish` into `benchmarks/` itself.  It covers every run tape under `runtapes/` and the fixed "
         "reference workload of `../shared/benchmarks/reference-workload.md`, built as "
         "`runtapes/reentry_ref.yaml` (patch `patchboards/reentry_ref.yaml`, tables "
         "`runtapes/reentry_ref_tables.csv`, all three written by `benchmarks/make_reference.py` from the "

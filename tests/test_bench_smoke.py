@@ -71,3 +71,22 @@ def test_c_covers_every_element_kind():
     a.run_schedule(4, 200)
     r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 4, 200)
     np.testing.assert_array_equal(r.values, a.trace().values)
+
+
+def test_bench_writes_beside_not_over_the_committed_results(tmp_path, capsys):
+    """Without --out, results go to benchmarks/out/ under the root; --publish with --quick
+    is refused (a smoke run's figures are never published)."""
+    import shutil
+    root = tmp_path / "proj"
+    (root / "runtapes").mkdir(parents=True)
+    (root / "patchboards").mkdir()
+    shutil.copy(RUNTAPES / "harmonic.yaml", root / "runtapes")
+    shutil.copy(ROOT / "patchboards" / "harmonic.yaml", root / "patchboards")
+    (root / "benchmarks").mkdir()
+    (root / "benchmarks" / "results.json").write_text("committed")
+    code = main(["bench", "--quick", "--root", str(root), "--no-reference", "--no-subprocess"])
+    assert code == 0
+    assert (root / "benchmarks" / "results.json").read_text() == "committed"
+    assert json.loads((root / "benchmarks" / "out" / "results.json").read_text())["quick"] is True
+    assert main(["bench", "--quick", "--publish", "--root", str(root)]) == 2
+    assert "--publish" in capsys.readouterr().err
