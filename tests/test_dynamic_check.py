@@ -56,3 +56,19 @@ def test_dynamic_check_fails_when_the_patch_is_wrong(mathieu):
     apply_faults(tape, ["pot:kv=0.9"])
     rep = dynamic_check(tape)
     assert not rep.passed and rep.failed
+
+
+def test_a_faulted_check_reports_beside_the_good_one(tmp_path):
+    """`check --fault` writes into its own folder; the good run's check.json and plot stay."""
+    import json
+    from pathlib import Path
+    from hybridsim.cli import main
+    built = Path(__file__).resolve().parent.parent / "runtapes" / "problems" / "built" / "damped.yaml"
+    assert main(["check", str(built), "--out", str(tmp_path)]) == 0
+    good = (tmp_path / "check.json").read_bytes()
+    png = (tmp_path / "dynamic_check.png").read_bytes()
+    assert main(["check", str(built), "--out", str(tmp_path), "--fault", "gain:v:1=10"]) == 1
+    assert (tmp_path / "check.json").read_bytes() == good
+    assert (tmp_path / "dynamic_check.png").read_bytes() == png
+    bad = json.loads((tmp_path / "faulted_gain-v-1=10" / "check.json").read_text())
+    assert bad["faults_injected"] and not bad["passed"]

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 
 from rich.console import Console
 
@@ -22,6 +23,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the JSON report instead of tables")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
     p.set_defaults(func=cmd_check)
+
+
+def faulted_dir_name(specs: list[str]) -> str:
+    """The folder (inside the output directory) for a check with injected faults:
+    ``gain:v:1=10`` → ``faulted_gain-v-1=10``."""
+    slug = re.sub(r"[^A-Za-z0-9=.+-]+", "-", "+".join(specs)).strip("-")
+    return "faulted_" + (slug[:80] or "fault")
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -45,6 +53,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         con.print(f"[yellow]injected:[/] {f}", highlight=False)
     console = analog_from_tape(tape, kernel=args.kernel)
     out = output_dir(tape, args.out)
+    if faults:   # a faulted check reports beside the good one, never over it
+        out = out / faulted_dir_name(args.fault)
     rep = setup_machine(tape, console, None if args.json else con, static=not args.dynamic,
                         dynamic=not args.static, out_dir=out)
     data = rep.as_dict()
