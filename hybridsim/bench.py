@@ -408,6 +408,8 @@ TARGETS = {
     "scipy_speedup": (">= 100x faster than scipy solve_ivp", ">=", 100.0),
     "paced_1000_overruns": ("paced 1000x: zero overruns", "<=", 0),
     "paced_highest": ("highest sustained paced time scale >= 10 000x", ">=", 10000.0),
+    "paced_highest_realtime": ("highest sustained paced time scale >= 10 000x, real-time scheduling",
+                               ">=", 10000.0),
     "interrupt_overhead_us": ("per-interrupt overhead < 20 us", "<", 20.0),
     "batch_scaling": ("batch scales >= 1.7x on 2 cores", ">=", 1.7),
     "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
@@ -712,6 +714,8 @@ class _Bench:
                 "cycle_minus_analog_us": None,
                 "analog_us_per_interval": mp.get("analog_us_per_interval"),
                 "highest_clean_time_scale": mp.get("sustained_time_scale"),
+                "highest_clean_time_scale_realtime": mp.get("sustained_time_scale_realtime"),
+                "realtime": mp.get("realtime"),
                 "cycle_limit_time_scale": mp.get("cycle_limit_time_scale"),
                 "overruns_at_1000": [run1000.get("overruns")]
                 if run1000.get("time_scale") == 1000 else self._overruns_at(path, 1000.0),
@@ -910,6 +914,7 @@ def evaluate_targets(results: dict) -> list[dict]:
         o = paced.get("overruns_at_1000") or [None]
         measured["paced_1000_overruns"] = max(o) if None not in o else None
         measured["paced_highest"] = paced.get("highest_clean_time_scale")
+        measured["paced_highest_realtime"] = paced.get("highest_clean_time_scale_realtime")
         measured["interrupt_overhead_us"] = paced.get("overhead_us")
     measured["batch_scaling"] = ref.get("batch", {}).get("speedup")
     measured["warm_run_s"] = results.get("warm_run", {}).get("wall_s")
@@ -1004,7 +1009,9 @@ def render_markdown(results: dict) -> str:
                      f"cycle limits β to ≈ {_f(pc.get('cycle_limit_time_scale'))}×")
             L.append(f"- paced: per-interrupt overhead {pc['overhead_us']:.1f} µs (interrupt by interrupt vs "
                      f"one compiled call; {extra})"
-                     f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**")
+                     f"; highest time scale with zero overruns: **{_f(pc.get('highest_clean_time_scale'))}×**, "
+                     f"with real-time scheduling **{_f(pc.get('highest_clean_time_scale_realtime'))}×** "
+                     f"(granted: {', '.join((pc.get('realtime') or {}).get('granted', [])) or 'nothing'})")
             L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
                      f"{pc.get('overruns_at_1000')})")
             L += ["", "| paced time scale | budget µs | cycle median µs | cycle max µs | overruns per run |",
@@ -1041,7 +1048,11 @@ def add_parser(sub) -> None:
                        description="Time every example tape and the reference workload; write "
                                    "results.json and RESULTS.md.")
     p.add_argument("--quick", action="store_true", help="few repetitions, short runs (a smoke test)")
-    p.add_argument("--out", default=None, help="output directory (default: ./benchmarks)")
+    p.add_argument("--out", default=None,
+                   help="output directory (default: benchmarks/out/, which git ignores)")
+    p.add_argument("--publish", action="store_true",
+                   help="write into benchmarks/ itself: the committed results.json, RESULTS.md and "
+                        "README_SECTION.md (a full run only, not --quick)")
     p.add_argument("--tapes", nargs="*", default=None, help="tapes to time (default: runtapes/*.yaml)")
     p.add_argument("--root", default=".", help="project root with runtapes/ (default: .)")
     p.add_argument("--no-reference", action="store_true", help="skip the reference workload extras")
@@ -1052,10 +1063,15 @@ def add_parser(sub) -> None:
 
 def cmd_bench(args) -> int:
     from rich.console import Console
+    from .errors import InputError
     con = Console(stderr=True)
-    res = run_harness(args.root, args.out, quick=args.quick, tapes=args.tapes,
+    if args.publish and (args.quick or args.out):
+        raise InputError("--publish with " + ("--quick" if args.quick else "--out"), file="the command line",
+                         place="hybridsim bench", expected="--publish alone: a full run, written into "
+                                                           "benchmarks/")
+    out = Path(args.out) if args.out else Path(args.root) / "benchmarks" / ("" if args.publish else "out")
+    res = run_harness(args.root, out, quick=args.quick, tapes=args.tapes,
                       reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
-    out = Path(args.out) if args.out else Path(args.root) / "benchmarks"
     for t in res["targets"]:
         mark = {True: "[green]met[/]", False: "[red]missed[/]", None: "[yellow]not measured[/]"}[t["met"]]
         v = t["measured"]
@@ -1105,11 +1121,13 @@ def render_readme_section(results: dict) -> str:
         "## Benchmarks", "",
         "One command times everything, in one process, medians of several repetitions after a warm-up:", "",
         "```",
-        "hybridsim bench                 # or: python benchmarks/run.py",
+        "hybridsim bench                 # or: python benchmarks/run.py; into benchmarks/out/",
         "hybridsim bench --quick         # a smoke run: few repetitions, short runs",
+        "hybridsim bench --publish       # a full run written over the committed benchmarks/ files",
         "```", "",
-        "It writes `benchmarks/results.json` (every figure), `benchmarks/RESULTS.md` (the full tables, with "
-        "the machine it ran on) and this section.  It covers every run tape under `runtapes/` and the fixed "
+        "It writes `results.json` (every figure), `RESULTS.md` (the full tables, with "
+        "the machine it ran on) and this section (`README_SECTION.md`) into `benchmarks/out/` (git ignores "
+        "it), or with `--publish` into `benchmarks/` itself.  It covers every run tape under `runtapes/` and the fixed "
         "reference workload of `../shared/benchmarks/reference-workload.md`, built as "
         "`runtapes/reentry_ref.yaml` (patch `patchboards/reentry_ref.yaml`, tables "
         "`runtapes/reentry_ref_tables.csv`, all three written by `benchmarks/make_reference.py` from the "

@@ -23,6 +23,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
     p.add_argument("--quiet", action="store_true",
                    help="print nothing but errors (the summary files still say everything)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="what-if override, repeatable: kx=0.4 (pot), ic.x=0.3, x.rate=10 (parameter), "
+                        "run.step=5e-4, pace.time_scale=500, time_scale=100")
+    p.add_argument("--json", action="store_true",
+                   help="print the run summary as JSON on stdout (everything else goes to stderr)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--paced", dest="pace_mode", action="store_const", const="paced",
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
@@ -30,6 +35,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="fast-time: as fast as the machine allows")
     p.add_argument("--time-scale", type=float, metavar="X",
                    help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
+    p.add_argument("--realtime", action="store_true", default=None,
+                   help="paced runs: real-time scheduling of the frame loop where the OS permits "
+                        "(SCHED_FIFO, mlockall, one CPU; pace.realtime)")
     p.add_argument("--inject-slow", type=float, metavar="MS",
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
     p.add_argument("--slow-every", type=int, metavar="N", help="run the injected slow task every N-th interrupt")
@@ -45,17 +53,19 @@ def output_dir(tape, out: str | None) -> Path:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    con = Console()
+    as_json = getattr(args, "json", False)
+    con = Console(stderr=True) if as_json else Console()
     if args.quiet:
         # --quiet: nothing but errors on the terminal; overruns, time-scale drops, lit lamps and
         # warnings are in the summary files (the JSON summary, the interrupt log)
         import warnings
         warnings.simplefilter("ignore")
-    tape = load_tape(args.tape)
+    tape = load_tape(args.tape, getattr(args, "set", None))
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
-                             slow_every=getattr(args, "slow_every", None))
+                             slow_every=getattr(args, "slow_every", None),
+                             realtime=getattr(args, "realtime", None))
     pots = pot_listing(tape, digital.analog)
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
@@ -80,6 +90,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
+        if ev.kind == "realtime":
+            if not args.quiet or "not permitted" in ev.text:
+                con.print(ev.text, highlight=False, markup=False)
+            return
         if args.quiet:
             return
         con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
@@ -106,6 +120,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     elif result.status != "completed":
         Console(stderr=True).print(f"[bold red]{result.status}:[/] {result.reason} (files in {outdir}/)",
                                    highlight=False)
+    if as_json:   # the summary exactly as written to its file
+        print(Path(files["summary"]).read_text(encoding="utf-8"), end="")
     if result.status == "interrupted":
         return 130
     return 0 if result.status == "completed" else 1
