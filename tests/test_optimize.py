@@ -18,6 +18,20 @@ from hybridsim.tape import load_tape
 from conftest import RUNTAPES
 
 
+def _tape_copy(tmp_path, name: str, edit, filename: str = "t.yaml"):
+    """A copy of an example tape in tmp_path (patchboard and problem by absolute path), its
+    ``optimize:`` section changed by ``edit(section)``."""
+    import yaml
+    data = yaml.safe_load((RUNTAPES / name).read_text())
+    data["patchboard"] = str((RUNTAPES / data["patchboard"]).resolve())
+    data["problem"] = str((RUNTAPES / data["problem"]).resolve())
+    data.pop("output", None)
+    data["dynamic_check"]["reference"] = str((RUNTAPES / data["dynamic_check"]["reference"]).resolve())
+    edit(data["optimize"])
+    (tmp_path / filename).write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    return tmp_path / filename
+
+
 def test_grid_search_covers_the_box():
     f = lambda U: ((U - np.array([0.3, 0.7])) ** 2).sum(axis=1)  # noqa: E731
     g = grid_search(f, [11, 11])
@@ -62,6 +76,13 @@ def test_damping_optimum_matches_closed_form(tmp_path):
     assert main(["run", str(tmp_path / "optimize_damping_optimised.yaml"), "--out", str(out), "--quiet"]) == 0
     tr = np.load(out / "optimize_damping_optimised_trace.npz")
     assert np.trapezoid(tr["x"] ** 2, tr["t"]) == pytest.approx(r["J"], rel=1e-9)
+    # optimise, then verify (seed 000 §5.5): rebuilt from the problem with c at the optimum,
+    # the optimised tape passes its own static and dynamic checks
+    assert r["verification"]["rebuilt"] and r["verification"]["constants_at_optimum"] == {"c": 0.7071}
+    assert main(["check", str(tmp_path / "optimize_damping_optimised.yaml"), "--out", str(tmp_path / "chk")]) == 0
+    chk = json.loads((tmp_path / "chk" / "check.json").read_text())
+    assert chk["static_check"]["passed"] and chk["dynamic_check"]["passed"]
+    assert max(chk["dynamic_check"]["max_error_percent_fs"].values()) < 0.01
 
 
 def _lyapunov_J(k1, k2, kp, x0=0.8):
@@ -89,6 +110,42 @@ def test_minimax_matches_scipy_reference(tmp_path):
     only_soft = minimize(lambda z: _lyapunov_J(z[0], z[1], 0.1), [0.5, 0.5], method="Nelder-Mead",
                          bounds=[(0, 1), (0.05, 1)])
     assert worst(only_soft.x) > r["J"] * 1.001
+    # the optimised tape carries checks valid at the optimum: K1, K2 are the dialled pots
+    assert r["verification"]["constants_at_optimum"] == pytest.approx(
+        {"K1": r["optimum_dialled"]["k1"], "K2": r["optimum_dialled"]["k2"]}, rel=1e-12)
+    assert main(["check", str(tmp_path / "optimize_minimax_optimised.yaml"), "--out", str(tmp_path / "c")]) == 0
+
+
+def test_optimised_schedule_tape_passes_its_checks(tmp_path):
+    """The scheduled gain becomes the problem's kd(t) table; the dynamic check against the
+    stairstep digital simulation passes at the optimum."""
+    assert main(["optimize", str(RUNTAPES / "optimize_schedule.yaml"), "--out", str(tmp_path), "--quiet"]) == 0
+    r = json.loads((tmp_path / "optimize_schedule_optimize.json").read_text())
+    assert r["verification"]["rebuilt"] and r["verification"]["scheduled_coefficients"] == ["kd"]
+    opt = load_tape(tmp_path / "optimize_schedule_optimised.yaml")
+    sched = np.loadtxt(tmp_path / "optimize_schedule_schedule.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(opt.dacs["ud"].values * opt.dacs["ud"].scale, sched[:, 1], atol=1e-10)
+    assert opt.sections["dynamic_check"]["coefficients"] == "stairstep"
+    assert main(["check", str(tmp_path / "optimize_schedule_optimised.yaml"), "--out", str(tmp_path / "c")]) == 0
+
+
+def test_hand_written_tape_optimises_and_says_why_it_carries_no_checks(tmp_path):
+    from conftest import PATCHBOARDS
+    (tmp_path / "t.yaml").write_text(f"""\
+runtape: 1
+patchboard: {PATCHBOARDS / 'damped.yaml'}
+pots: {{kx: 0.5, kc: 0.2}}
+ics: {{x: 0.8, v: 0.0}}
+run: {{length: 20.0, step: 0.01, interrupt: 1.0, record: [x, v]}}
+optimize:
+  parameters: [{{pot: kc, low: 0.05, high: 1.0, grid: 5}}]
+  index: [{{integral: "x**2"}}]
+  gradient: false
+""")
+    assert main(["optimize", str(tmp_path / "t.yaml"), "--out", str(tmp_path)]) == 0
+    r = json.loads((tmp_path / "t_optimize.json").read_text())
+    assert not r["verification"]["rebuilt"] and "not built from a problem" in r["verification"]["why_not"]
+    assert load_tape(tmp_path / "t_optimised.yaml").pots["kc"] == r["optimum_dialled"]["kc"]
 
 
 def test_schedule_beats_the_best_constant_gain():
@@ -120,17 +177,13 @@ def test_schedule_beats_the_best_constant_gain():
 def test_schedule_starts_from_a_guess_table(tmp_path):
     """An initial-guess table (e.g. a synthesised gain schedule) is followed exactly when the
     optimiser may not change it (zero slope range), and is the base of the polygon otherwise."""
-    import shutil
-    src = (RUNTAPES / "optimize_schedule.yaml").read_text()
-    for f in ("optimize_schedule_gust.csv",):
-        shutil.copy(RUNTAPES / f, tmp_path / f)
     (tmp_path / "guess.csv").write_text("t,kd\n0,0.2\n30,0.6\n60,0.1\n")
-    text = (src.replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
-            .replace("{dac: ud, initial: 0.3, slope_low: -0.08, slope_high: 0.08, grid: 5, low: 0.0, high: 1.0}",
-                     "{dac: ud, initial: {csv: guess.csv, column: kd, scale: 1.0}, slope_low: 0.0, "
-                     "slope_high: 0.0, grid: 1, low: 0.0, high: 1.0}")
-            .replace("gradient: {max_iter: 6, tol: 1.0e-6, step: 1.0e-2}", "gradient: false"))
-    (tmp_path / "t.yaml").write_text(text)
+
+    def edit(opt):
+        opt["schedules"][0].update(initial={"csv": str(tmp_path / "guess.csv"), "column": "kd", "scale": 1.0},
+                                   slope_low=0.0, slope_high=0.0, grid=1)
+        opt["gradient"] = False
+    _tape_copy(tmp_path, "optimize_schedule.yaml", edit)
     tape = load_tape(tmp_path / "t.yaml")
     res = ScheduleOptimizer(tape, load_spec(tape)).run()
     mids = (np.arange(tape.run.n_intervals) + 0.5) * tape.run.interrupt
@@ -142,19 +195,16 @@ def test_schedule_starts_from_a_guess_table(tmp_path):
 
 def test_synthesised_gain_schedule_is_the_optimisers_initial_guess(tmp_path):
     """`hybridsim synth gains` writes a CSV whose columns a schedule takes as its initial guess."""
-    import shutil
     assert main(["synth", "gains", str(RUNTAPES / "synth" / "reentry_gains.yaml"), "--out",
                  str(tmp_path), "--quiet"]) == 0
     gains = next(tmp_path.glob("*_gains.csv"))
     cols = np.genfromtxt(gains, delimiter=",", names=True)
-    shutil.copy(RUNTAPES / "optimize_schedule_gust.csv", tmp_path)
-    text = ((RUNTAPES / "optimize_schedule.yaml").read_text()
-            .replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
-            .replace("{dac: ud, initial: 0.3, slope_low: -0.08, slope_high: 0.08, grid: 5, low: 0.0, high: 1.0}",
-                     f"{{dac: ud, initial: {{csv: {gains.name}, column: K_q, scale: -0.1}}, "
-                     "slope_low: -0.01, slope_high: 0.01, grid: 3, low: 0.0, high: 1.0}")
-            .replace("gradient: {max_iter: 6, tol: 1.0e-6, step: 1.0e-2}", "gradient: false"))
-    (tmp_path / "t.yaml").write_text(text)
+
+    def edit(opt):
+        opt["schedules"][0].update(initial={"csv": str(gains), "column": "K_q", "scale": -0.1},
+                                   slope_low=-0.01, slope_high=0.01, grid=3)
+        opt["gradient"] = False
+    _tape_copy(tmp_path, "optimize_schedule.yaml", edit)
     tape = load_tape(tmp_path / "t.yaml")
     res = ScheduleOptimizer(tape, load_spec(tape)).run()
     guess = -0.1 * np.interp(res.times, cols["t"], cols["K_q"])
@@ -194,10 +244,8 @@ def test_damping_optimum_is_dialled_to_the_pot_resolution(tmp_path):
 
 @pytest.mark.parametrize("low, high, side, at", [(0.05, 0.6, "high", 0.6), (0.8, 1.0, "low", 0.8)])
 def test_optimum_on_a_bound_is_reported(tmp_path, capsys, low, high, side, at):
-    text = ((RUNTAPES / "optimize_damping.yaml").read_text()
-            .replace("../patchboards/", str(RUNTAPES.parent / "patchboards") + "/")
-            .replace("{pot: kc, low: 0.05, high: 1.0, grid: 9}", f"{{pot: kc, low: {low}, high: {high}, grid: 5}}"))
-    (tmp_path / "t.yaml").write_text(text)
+    _tape_copy(tmp_path, "optimize_damping.yaml",
+               lambda opt: opt["parameters"][0].update(low=low, high=high, grid=5))
     assert main(["optimize", str(tmp_path / "t.yaml"), "--out", str(tmp_path)]) == 0
     out = " ".join(capsys.readouterr().out.split())
     r = json.loads((tmp_path / "t_optimize.json").read_text())

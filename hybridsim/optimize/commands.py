@@ -160,7 +160,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     overrides: dict[str, dict[str, float]] = {}
     for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    files["tape"] = write_optimised_tape(tape, outdir, overrides, {})
+    ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                  [p.label for p in params if p.kind != "pot"])
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+    report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
@@ -172,6 +175,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                 con.print(f"[yellow]note:[/] the optimum of {escape(p.label)} lies on its {side} bound "
                           f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside the "
                           f"range searched", highlight=False)
+    if not quiet:
+        con.print(_verification_line(ver), highlight=False)
     con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
               f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
@@ -219,7 +224,9 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
                                            title=f"{tape.name} — optimised schedule")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs)
+    ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
+                  {sc.dac: sc.table_scale for sc in spec.schedules})
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
     report = {
         "tape": tape.file, "mode": "schedules", "gains": res.names,
         "update_s": spec.update, "lookahead_s": spec.lookahead,
@@ -229,17 +236,38 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                      "runs": u.evaluations} for u in res.updates],
         "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
         "runs": opt.ev.evaluations, "wall_s": wall,
+        "verification": ver.as_dict(),
         "files": {k: str(v) for k, v in files.items()},
     }
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
         con.print(t)
+        con.print(_verification_line(ver), highlight=False)
     con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
               f"runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
 
 
 # ---------------------------------------------------------------------- output tape
+def _verify(tape, outdir: Path, pots: dict[str, float], others: list[str], schedules=None, table_scales=None):
+    """The optimised tape rebuilt from the tape's problem at the optimum (checks valid there),
+    or a :class:`~hybridsim.optimize.verify.Verification` saying why it cannot be."""
+    from .verify import Verification, verified_tape
+    if others:
+        return Verification(why_not=f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} not a pot: "
+                                    f"only pot settings map back to the problem's constants")
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    return verified_tape(tape, Path(outdir) / f"{Path(tape.file).stem}_optimised.yaml", pots, schedules,
+                         table_scales)
+
+
+def _verification_line(ver) -> str:
+    if ver.tape is not None:
+        return (f"optimised tape rebuilt from the problem at the optimum (checks valid there): "
+                f"hybridsim check {ver.tape}")
+    return f"[yellow]note:[/] the optimised tape carries no checks: {escape(ver.why_not)}"
+
+
 def _plain(node):
     if isinstance(node, dict):
         return {k: _plain(v) for k, v in node.items()}

@@ -94,6 +94,7 @@ class Schedule:
     low: float = -1.0
     high: float = 1.0
     guess: tuple[np.ndarray, np.ndarray] | None = None   # (t, MU): the initial-guess schedule
+    table_scale: float = 1.0    # MU per coefficient unit, when the DAC realises a problem coefficient
 
     def guess_at(self, t: np.ndarray) -> np.ndarray:
         """The initial-guess schedule at times ``t`` (zero without a table)."""
@@ -160,9 +161,14 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if c is None or c.kind != "dac":
             raise item.error("dac", f"'{dac}' is not a DAC of the patch",
                              "one of " + (", ".join(x.id for x in patch.of_kind("dac")) or "none"))
+        table_scale = 1.0
         if dac in tape.dacs:
-            raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
-                             "a DAC without a table for the gain schedule")
+            if not tape.sections.get("problem"):
+                raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
+                                 "a DAC without a table for the gain schedule")
+            # a tape built from a problem: the schedule replaces the coefficient's table (its
+            # scale, MU per coefficient unit, maps the optimised schedule back to the problem)
+            table_scale = tape.dacs.pop(dac).scale
         guess = None
         initial = 0.0
         if isinstance(item.get("initial"), dict):
@@ -176,7 +182,7 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
             initial = item.number("initial", 0.0)
         s = Schedule(dac, initial, item.number("slope_low"), item.number("slope_high"),
                      item.get_typed("grid", int, "a whole number", 5), item.number("low", -1.0),
-                     item.number("high", 1.0), guess)
+                     item.number("high", 1.0), guess, table_scale)
         if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
             raise item.error(None, f"schedule of '{dac}' has an empty range",
                              "slope_low ≤ slope_high, low < high, grid ≥ 1")

@@ -71,7 +71,16 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
-    sc = scale_problem(problem)
+    return build_problem_tape(problem, out, allow_faults=allow_faults)
+
+
+def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch=None,
+                       allow_faults: bool = False, edit=None,
+                       header: str = "# Run tape written by 'hybridsim tape build' — rebuild it from the "
+                                     "problem file.\n") -> BuildResult:
+    """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
+    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written)."""
+    sc = scale_problem(problem, patch)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -177,14 +186,17 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         "notes": sc.notes,
     }
     tape["pot_tolerance"] = sc.pot_tolerance
+    if problem.raw is not None and "optimize" in problem.raw:
+        tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
-    text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
-            + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
+    if edit is not None:
+        edit(tape)
+    text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
     write_text(tape_path, text)
     files.insert(0, tape_path)
     return BuildResult(problem, sc, tape_path, files, tape)

@@ -22,6 +22,7 @@ A problem file (YAML)::
     static_check: {ics: test, tolerance: 0.001}
     dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
     reference: {method: DOP853, rtol: 1.0e-10, atol: 1.0e-12}   # the digital simulation (scipy)
+    optimize: {...}                             # copied to the tape as it is (hybridsim.optimize.spec)
     output: ../../out/damped
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
 
@@ -44,7 +45,7 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital", "reference"}
+                "dynamic_check", "output", "tape", "digital", "reference", "optimize"}
 BUILTINS = {"pi": math.pi}
 #: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
