@@ -74,7 +74,7 @@ def test_listing_error_bounds_the_trace_error(tmp_path):
     b = DigitalConsole(dialled).run().trace
     diff = float(np.max(np.abs(a["x"] - b["x"])))
     bound = 0.5 * np.sqrt(7 / 15) * (eps / 2) * 200.0
-    assert 0.8 * bound < diff <= 1.01 * bound        # 1.37e-3 MU over 200 s, 0.14 % FS
+    assert 0.8 * bound < diff <= 1.01 * bound        # 2.44e-3 MU over 200 s (0.24 % FS) for ε = 7.1e-5
 
 
 def test_dac_listing_shows_lsb_against_its_signal(tmp_path):

@@ -18,7 +18,7 @@ A problem file (YAML)::
     equations: {x: "v", v: "-(k/m)*x - (c/m)*v + u"}  # dX/dt for every state
     time_scale: 100                             # β: problem seconds per machine second
     run: {length: 10, step: 0.001, interrupt: 0.01, method: rk4, record_every: 10}
-    scaling: {margin: 1.2, pot_tolerance: 0.05}
+    scaling: {margin: 1.2, low_setting: 0.05, pot_tolerance: 1.0e-3}   # poorly scaled below; rounding flagged above
     static_check: {ics: test, tolerance: 0.001}
     dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
     reference: {method: DOP853, rtol: 1.0e-10, atol: 1.0e-12}   # the digital simulation (scipy)
