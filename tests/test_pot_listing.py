@@ -94,7 +94,7 @@ components:
     assert d["lsb"] == 2.0 ** -7 and e["lsb"] == 2.0 ** -15
     peak = 0.1 * (0.1 + 0.4 * 199 / 200)          # the table at the last update point, t = 199 s, in MU
     assert d["error"] == pytest.approx(2.0 ** -7 / peak) and d["lsb_units"] == pytest.approx(2.0 ** -7 / 0.1)
-    assert d["flag"] == "coarse" and "LSB 0.00781 MU" in d["advice"]
+    assert d["flag"] == "coarse" and "LSB 0.00781 MU is 0.16 of the signal" in d["advice"]
     assert e["flag"] == "ok" and e["error"] == pytest.approx(2.0 ** -15 / peak)
 
 

@@ -115,13 +115,7 @@ def pot_listing(tape: "RunTape", console: "AnalogConsole") -> list[dict]:
                 setting = info["setting"]
                 peak = peak if peak is not None else abs(float(setting)) or None
             row.update(dac_row(bits, peak, scale, tol, info))
-            row.update(requested=None, dialled=None, setting=setting)
-            note = f"{int(bits)} bits, LSB {row['lsb']:.3g} MU"
-            if row["error"] is not None:
-                note += f" = {row['error']:.2g} of peak {peak:.4g} MU"
-            if row["lsb_units"] is not None and scale != 1.0:
-                note += f" = {row['lsb_units']:.3g} in table units"
-            row["advice"] = (row["advice"] + "; " if row["advice"] else "") + note
+            row.update(requested=None, dialled=None, setting=setting, peak=peak)
         feeds, gain = fed.get(cid, ("", float("nan")))
         row.update(feeds=info.get("feeds", feeds), gain=info.get("gain", gain),
                    expression=info.get("expression", str(c.notes.get("realises", c.notes.get("note", "")))),
@@ -138,7 +132,26 @@ def _num(x, fmt: str) -> str:
     return "" if x is None or (isinstance(x, float) and math.isnan(x)) else fmt.format(x)
 
 
+def dac_note(row: dict) -> str:
+    """A DAC's resolution against its signal: bits, LSB in MU, of the peak, in table units."""
+    lsb = row.get("lsb")
+    if lsb is None:
+        return ""
+    bits = row.get("bits") or int(round(1.0 - math.log2(lsb)))
+    peak = row.get("peak", row.get("setting"))
+    note = f"{int(bits)} bits, LSB {lsb:.3g} MU"
+    if row.get("error") is not None and peak:
+        note += f" = {row['error']:.2g} of the signal's peak {abs(peak):.4g} MU"
+    units = row.get("lsb_units")
+    if units is not None and abs(units - lsb) > 1e-12 * lsb:
+        note += f" = {units:.3g} in the coefficient's units"
+    return note
+
+
 def _dialled(row: dict) -> str:
+    if row["kind"] == "dac":
+        peak = row.get("peak", row.get("setting"))
+        return "" if peak is None else f"peak {abs(peak):.4g}"
     if row.get("dialled") is None:
         return _num(row.get("setting"), "{:.4f}")
     res = row.get("resolution") or 0.0
@@ -152,7 +165,7 @@ def _error(row: dict) -> str:
         if (row.get("resolution") or 0.0) <= 0:
             return "exact"
         return "0" if row.get("error", 0.0) == 0 else f"{row['error']:.2g}"
-    return "" if row.get("error") is None else f"{row['error']:.2g} (LSB)"
+    return "" if row.get("error") is None else f"LSB {row['error']:.2g}"
 
 
 def pot_table(rows: list[dict], title: str = "pot listing"):
@@ -178,6 +191,7 @@ def pot_table(rows: list[dict], title: str = "pot listing"):
         tab.add_row(row["id"], row["kind"], feeds, escape(str(row["expression"])), _num(row.get("value"), "{:.6g}"),
                     _num(row.get("requested"), "{:.6g}"), _dialled(row), _error(row),
                     f"[{style}]{flag}[/]" if style else flag)
-        if row.get("advice"):
-            notes.append(Text.assemble((f"  {row['id']}", "bold"), f" ({flag}): {row['advice']}"))
+        advice = "; ".join(x for x in (row.get("advice", ""), dac_note(row) if row["kind"] == "dac" else "") if x)
+        if advice:
+            notes.append(Text.assemble((f"  {row['id']}", "bold"), f" ({flag}): {advice}"))
     return Group(tab, *notes) if notes else tab
