@@ -152,3 +152,28 @@ def test_built_tape_listing_carries_requested_and_dialled(tmp_path):
     pots = {r["id"]: r for r in json.loads((tmp_path / "o" / "check.json").read_text())["pots"]}
     assert pots["kx"]["requested"] != pots["kx"]["dialled"]
     assert pots["kx"]["dialled"] == pytest.approx(round(pots["kx"]["requested"], 4), abs=1e-15)
+
+
+def test_tape_build_raises_an_estimated_maximum_to_make_pots_exact(tmp_path, capsys):
+    """ω² = 3.085, v estimated (peak ≈ 1.4 × 1.2 → 2): kx = 3.085·1/(2·10) = 0.15425 is not
+    settable at four digits; with v's maximum one rung up, 2.5, kx = 0.1234 and every pot is."""
+    p = write_osc(tmp_path, w2=3.085, c=0.2, beta=1)
+    p.write_text(p.read_text().replace("v: {unit: m/s, ic: 0.0, max: 1.0}", "v: {unit: m/s, ic: 0.0}"))
+    res = build_tape(p, tmp_path / "t.yaml")
+    sc = res.scaling
+    assert sc.maxima["v"] == 2.5 and "raised to 2.5" in sc.maxima_from["v"]
+    assert sc.settings["kx"].setting == pytest.approx(0.1234, rel=1e-12)
+    assert all(s.error == 0.0 for s in sc.settings.values() if s.kind == "pot")
+    assert sc.notes[0].startswith("estimated maxima raised for exactly settable pots: v 2 → 2.5 (2 → 3 of 3")
+    # exact_pots: false keeps the first round number, and kx rounds
+    p.write_text(p.read_text().replace("scaling: {rates: auto}", "scaling: {rates: auto, exact_pots: false}"))
+    sc = build_tape(p, tmp_path / "t.yaml").scaling
+    assert sc.maxima["v"] == 2.0 and sc.settings["kx"].setting == pytest.approx(0.15425, rel=1e-12)
+    assert sc.settings["kx"].error == pytest.approx(abs(0.1542 - 0.15425) / 0.15425, rel=1e-6) or \
+        sc.settings["kx"].error == pytest.approx(abs(0.1543 - 0.15425) / 0.15425, rel=1e-6)
+    assert main(["tape", "build", str(p.parent / "problem.yaml"), "-o", str(tmp_path / "u.yaml"), "--quiet"]) == 0
+    p.write_text(p.read_text().replace("exact_pots: false", "exact_pots: maybe"))
+    capsys.readouterr()
+    assert main(["tape", "build", str(p), "-o", str(tmp_path / "u.yaml"), "--quiet"]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "line 13" in err and "exact_pots 'maybe'" in err and "true or false" in err, err

@@ -210,10 +210,70 @@ def _fraction(problem: Problem, key: str, default: float) -> float:
     return float(v)
 
 
+def _exact_count(sc: Scaling) -> int:
+    return sum(1 for st in sc.settings.values() if st.kind == "pot" and st.dialled is not None and st.error == 0.0)
+
+
+def ladder_up(x: float, steps: int) -> float:
+    """``steps`` rungs up the 1, 2, 2.5, 5 × 10ⁿ ladder from the round number ``x``."""
+    for _ in range(steps):
+        x = round_scale(x * (1 + 1e-9))
+    return x
+
+
 def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) -> Scaling:
-    """Compute scales, rates, pot settings, DAC tables and ICs (raises on impossible wiring)."""
-    from ..checks.digital_sim import simulate
+    """Compute scales, rates, pot settings, DAC tables and ICs (raises on impossible wiring).
+
+    Where pots come out not exactly settable and some maxima were estimated (not given), the
+    next one or two round numbers up the ladder are tried for those maxima (at most a factor
+    2.5 more headroom), as a programmer would, and the choice that makes the most pots exact
+    is kept (``scaling: {exact_pots: false}`` keeps the first round numbers)."""
     patch = patch or load_patchboard(problem.patchboard)
+    sc = _scale(problem, patch, reference)
+    prefer = problem.scaling.get("exact_pots", True)
+    if not isinstance(prefer, bool):
+        raise problem.scaling.error("exact_pots", f"exact_pots {prefer!r}", "true or false")
+    pots = [st for st in sc.settings.values() if st.kind == "pot"]
+    free = [s for s in problem.states if sc.maxima_from[s] != "given"][:4]
+    if not prefer or not free or sc.faults or _exact_count(sc) == len(pots):
+        return sc
+    import itertools
+    best, best_key = sc, (_exact_count(sc), 0)
+    saved = {s: problem.states[s].max for s in free}
+    try:
+        for steps in itertools.product(range(3), repeat=len(free)):
+            if not any(steps):
+                continue
+            for s, k in zip(free, steps):
+                problem.states[s].max = ladder_up(sc.maxima[s], k)
+            try:
+                alt = _scale(problem, patch, sc.reference)
+            except ScalingError:
+                continue
+            key = (_exact_count(alt), -sum(steps))
+            if not alt.faults and key > best_key:
+                best, best_key = alt, key
+    finally:
+        for s, v in saved.items():
+            problem.states[s].max = v
+    if best is sc:
+        return sc
+    raised = []
+    for s in free:
+        if best.maxima[s] != sc.maxima[s]:
+            best.maxima_from[s] = f"{sc.maxima_from[s]}, rounded up to {sc.maxima[s]:g} then raised to " \
+                                  f"{best.maxima[s]:g} so that pots come out exact"
+            raised.append(f"{s} {sc.maxima[s]:g} → {best.maxima[s]:g}")
+        else:
+            best.maxima_from[s] = sc.maxima_from[s]
+    best.notes.insert(0, f"estimated maxima raised for exactly settable pots: {', '.join(raised)} "
+                         f"({_exact_count(sc)} → {_exact_count(best)} of {len(pots)} pots exact)")
+    return best
+
+
+def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
+    """One scaling with the maxima as they stand (given, else estimated and rounded up)."""
+    from ..checks.digital_sim import simulate
     pfile = patch.file
     known = problem.known_names()
     tables = problem.functions
