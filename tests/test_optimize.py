@@ -251,3 +251,25 @@ def test_optimum_on_a_bound_is_reported(tmp_path, capsys, low, high, side, at):
     r = json.loads((tmp_path / "t_optimize.json").read_text())
     assert r["on_bound"]["kc"] == side and r["optimum_dialled"]["kc"] == pytest.approx(at, abs=1e-12)
     assert f"the optimum of kc lies on its {side} bound {at:g}" in out
+
+
+def test_pot_realising_an_expression_cannot_be_verified_and_says_so(tmp_path):
+    """The damped classic's kc realises 2*zeta*omega: the optimum is written, without checks,
+    and the report says why."""
+    import yaml
+    built = RUNTAPES / "problems" / "built"
+    data = yaml.safe_load((built / "damped.yaml").read_text())
+    for key in ("patchboard", "problem"):
+        data[key] = str((built / data[key]).resolve())
+    data.pop("output", None)
+    data["optimize"] = {"parameters": [{"pot": "kc", "low": 0.01, "high": 0.2, "grid": 3}],
+                        "index": [{"integral": "x**2"}], "gradient": False}
+    (tmp_path / "t.yaml").write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    assert main(["optimize", str(tmp_path / "t.yaml"), "--out", str(tmp_path), "--quiet"]) == 0
+    r = json.loads((tmp_path / "t_optimize.json").read_text())
+    assert not r["verification"]["rebuilt"]
+    assert "realises '2*zeta*omega', not one constant of the problem" in r["verification"]["why_not"]
+    opt = load_tape(tmp_path / "t_optimised.yaml")
+    assert opt.pots["kc"] == r["optimum_dialled"]["kc"]
+    assert "static_check" not in opt.sections and "dynamic_check" not in opt.sections   # no stale checks
+    assert main(["run", str(tmp_path / "t_optimised.yaml"), "--out", str(tmp_path / "run"), "--quiet"]) == 0

@@ -256,9 +256,13 @@ def _verify(tape, outdir: Path, pots: dict[str, float], others: list[str], sched
     if others:
         return Verification(why_not=f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} not a pot: "
                                     f"only pot settings map back to the problem's constants")
+    from ..errors import HybridsimError
     Path(outdir).mkdir(parents=True, exist_ok=True)
-    return verified_tape(tape, Path(outdir) / f"{Path(tape.file).stem}_optimised.yaml", pots, schedules,
-                         table_scales)
+    try:
+        return verified_tape(tape, Path(outdir) / f"{Path(tape.file).stem}_optimised.yaml", pots, schedules,
+                             table_scales)
+    except HybridsimError as exc:   # the optimum stands; only its checks could not be rebuilt
+        return Verification(why_not=f"rebuilding from the problem failed: {exc}")
 
 
 def _verification_line(ver) -> str:
@@ -288,8 +292,14 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)
+    # check values computed for the old settings would fail (or point at a reference that is not
+    # here): a tape that could not be rebuilt at the optimum carries no checks (see _verify)
+    for key in ("static_check", "dynamic_check", "pot_listing"):
+        data.pop(key, None)
     rel = lambda p: os.path.relpath(Path(p).resolve(), outdir.resolve())  # noqa: E731
     data["patchboard"] = rel(tape.patch.file)
+    if data.get("problem"):
+        data["problem"] = rel(tape.directory / data["problem"])
     for did, spec in list((data.get("dacs") or {}).items()):
         if isinstance(spec, dict) and "csv" in spec:
             spec["csv"] = rel(tape.directory / spec["csv"])
