@@ -390,10 +390,10 @@ def interpreted_kernel(patch, layout):
         return lambda f: f
 
     ns = {"math": math, "np": np, "njit": njit, "prange": range, "_JIT": {}}
-    for name in ("pwl", "relay_next", "comparator_next", "gauss", "noise_index", "delay_read",
-                 "delay_write"):
+    for name in dir(support):      # every compiled helper the kernels may call
         fn = getattr(support, name)
-        ns[name] = getattr(fn, "py_func", fn)
+        if hasattr(fn, "py_func"):
+            ns[name] = fn.py_func
     exec(compile(body, f"<interpreted {patch.name}>", "exec"), ns)
     return ns["run_steps"]
 

@@ -12,13 +12,18 @@ Signal conventions (as on the real machine):
 =============  =====================================================  ==========
 type           output                                                 overload?
 =============  =====================================================  ==========
-integrator     ``IC − (rate/β)·∫ Σ gᵢ·inᵢ dt`` (inverting)             watched
+integrator     ``IC − (rate/β)·∫ Σ gᵢ·inᵢ dt`` (inverting); optional    watched
+               logic control ports ``hold`` (freeze), ``reset`` (to
+               IC while 1), ``load`` + ``load_value`` (on a rising
+               edge of ``load`` the output takes ``load_value``)
 summer         ``−Σ gᵢ·inᵢ`` (inverting)                               watched
 inverter       ``−in`` (a summer with one input of gain 1)             watched
 pot            ``k·in``, 0 ≤ k ≤ 1, quantised to the pot resolution    –
 dac            ``c·in`` (multiplying DAC) or ``c`` with no input;      –
                ``c`` written by the digital side, held between
-               interrupts, quantised to ``bits``
+               interrupts, quantised to ``bits``; ``hold: linear``:
+               ramps from each table row to the next (first-order
+               hold, the ramp meets every row at its update point)
 adc            ``in`` (a trunk the digital side samples)               –
 multiplier     ``x·y``                                                 watched
 divider        ``x/y``                                                 watched
@@ -28,26 +33,42 @@ dfg            piecewise-linear ``f(in)`` through breakpoints,         watched
 limiter        ``min(max(in, lo), hi)``                                watched
 deadband       ``in − d`` above d, ``in + d`` below −d, else 0         watched
 comparator     logic 1 when ``Σ gᵢ·inᵢ > +hysteresis`` … 0 when        –
-               ``< −hysteresis`` (sampled once per step)
+               ``< −hysteresis`` (sampled once per step; with
+               ``locate: true`` the step is split at the crossing)
 switch         ``a`` when ``control`` is logic 1, else ``b``            –
 relay          ``M·s``, s ∈ {−1, 0, +1}: three-level bang-bang with    –
                dead-band d and hysteresis h (reaction jets); or
-               two-level (``levels: 2``) with hysteresis h
+               two-level (``levels: 2``) with hysteresis h;
+               ``locate: true`` as for the comparator
 track_hold     follows ``input`` while ``control`` is 1, holds it       watched
                while 0
 delay          ``in(t − T)``, T in problem seconds (T ≥ one step),     watched
-               linear interpolation between step samples
+               read at every stage time: 4-point Lagrange (cubic)
+               interpolation of the step samples, error O(h⁴)
 reference      ``value`` (default +1 MU)                               –
+function       ``f(t)/scale``: a safe expression of problem time t     watched
+               (sin cos … step ramp pulse pulses, ``table(t)``) or a
+               table (inline or CSV, linear or cubic), at every stage
+abs, sign      ``|in|``, ``sign(in)`` (port ``input``)                   watched/–
+min, max       ``min(a, b)``, ``max(a, b)``                            watched
+and, or, not   logic of logic inputs (> 0.5 is 1)                      –
+flipflop       set/reset memory (reset wins), ``ic`` 0 or 1            –
+monostable     1 for ``width`` problem s after a rising edge           –
+edge           1 for one step at a rising (``rising: 1``) or           –
+               falling (``rising: 0``) edge of ``input``
 noise          ``amplitude·N(0,1)``, a new seeded sample every         –
                ``interval`` problem seconds (counter-based: the same
                seed gives the same sequence whatever the run split)
 =============  =====================================================  ==========
 
-Discontinuous and memory elements (comparator, relay, track_hold, delay,
-noise) are *sampled once per integration step, at the step start*; their
-outputs are held through the Runge–Kutta stages of that step (hysteresis memory
-is updated there).  Memoryless nonlinearities (limiter, deadband, dfg, switch
-given its held control, multiplier, divider, sqrt) are evaluated in every stage.
+Discontinuous and memory elements (comparator, relay, track_hold, noise and
+the logic elements and, or, not, flipflop, monostable, edge) are *sampled once
+per integration step, at the step start* (and at a located switching instant);
+their outputs are held through the Runge–Kutta stages of that step (hysteresis
+and edge memory is updated there).  Memoryless nonlinearities (limiter,
+deadband, dfg, switch given its held control, multiplier, divider, sqrt, abs,
+sign, min, max), ``function`` sources, linear-hold DACs and delays are evaluated
+at every stage, at the stage's own problem time.
 """
 from __future__ import annotations
 
@@ -103,7 +124,8 @@ class ComponentType:
 
 _T = ComponentType
 COMPONENT_TYPES: dict[str, ComponentType] = {t.name: t for t in [
-    _T("integrator", "inverting integrator", summing=True, optional_ports=("hold",),
+    _T("integrator", "inverting integrator", summing=True,
+       optional_ports=("hold", "reset", "load", "load_value"),
        params=(Param("ic", 0.0, -1e3, 1e3, "initial condition, MU"),
                Param("rate", 1.0, doc="time-scale setting ×1/×10/×100/×1000")),
        feedthrough=False, min_inputs=1),
@@ -142,6 +164,22 @@ COMPONENT_TYPES: dict[str, ComponentType] = {t.name: t for t in [
     _T("delay", "transport delay", ports=("input",), feedthrough=False, sampled=True,
        params=(Param("time", None, 0.0, None, "delay T, problem seconds"),
                Param("initial", 0.0, doc="output before T has elapsed, MU"))),
+    _T("function", "function of problem time: expression or table, at every stage", feedthrough=False,
+       params=(Param("scale", 1.0, 0.0, None, "output = f(t)/scale (problem units per MU)"),)),
+    _T("abs", "absolute value", ports=("input",)),
+    _T("sign", "sign (−1, 0, +1)", ports=("input",), watched=False),
+    _T("min", "smaller of two inputs", ports=("a", "b")),
+    _T("max", "larger of two inputs", ports=("a", "b")),
+    _T("and", "logic and", ports=("a", "b"), watched=False, sampled=True, memory=1),
+    _T("or", "logic or", ports=("a", "b"), watched=False, sampled=True, memory=1),
+    _T("not", "logic not", ports=("input",), watched=False, sampled=True, memory=1),
+    _T("flipflop", "set/reset flip-flop (reset wins)", ports=("set", "reset"), watched=False,
+       sampled=True, memory=1, params=(Param("ic", 0.0, 0.0, 1.0, "state at reset, 0 or 1"),)),
+    _T("monostable", "monostable: a pulse of given width on a rising edge", ports=("input",),
+       watched=False, sampled=True, memory=5,
+       params=(Param("width", None, 0.0, None, "pulse width, problem seconds"),)),
+    _T("edge", "edge detector: 1 for one step at an edge", ports=("input",), watched=False,
+       sampled=True, memory=4, params=(Param("rising", 1.0, 0.0, 1.0, "1 rising, 0 falling edge"),)),
     _T("reference", "reference voltage", watched=False, feedthrough=False,
        params=(Param("value", 1.0, -1.0, 1.0, "MU"),)),
     _T("noise", "seeded Gaussian noise generator", watched=False, feedthrough=False,
@@ -152,4 +190,8 @@ COMPONENT_TYPES: dict[str, ComponentType] = {t.name: t for t in [
 ]}
 
 #: Types whose output is a logic level (0/1) rather than an analog voltage.
-LOGIC_TYPES = frozenset({"comparator"})
+LOGIC_TYPES = frozenset({"comparator", "and", "or", "not", "flipflop", "monostable", "edge"})
+#: Types that may carry ``locate: true`` (the step is split at their switching instant).
+LOCATABLE = frozenset({"comparator", "relay"})
+#: Integrator ports that take logic signals.
+CONTROL_PORTS = ("hold", "reset", "load")

@@ -262,6 +262,7 @@ class AnalogConsole:
         dac_ids = dac_ids or []
         slots = np.array([self.layout.slot(d, "value") for d in dac_ids], dtype=np.int64)
         q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids])
+        ramp = self.dac_ramps(dac_ids)
         table = (np.zeros((n_intervals, 0)) if dac_table is None
                  else np.ascontiguousarray(dac_table, dtype=float))
         scale = np.ones(len(dac_ids)) if dac_scale is None else np.asarray(dac_scale, dtype=float)
@@ -271,7 +272,8 @@ class AnalogConsole:
         done = np.zeros(1, dtype=np.int64)
         st = self.kernel.run_schedule(
             self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, first_interval,
-            end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], slots, scale, q, table,
+            end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], slots, scale, q,
+            ramp, table,
             self._rec_idx, self.record_every, self._rec_t, self._rec_v, self._cnt, self._watch,
             self.threshold, self.ovl_t, self.ovl_peak, self.policy != "flag", done)
         self.k += int(self._cnt[1])
@@ -280,6 +282,12 @@ class AnalogConsole:
             self.mode = "HOLD"
             self.stop_reason = self._reason(st)
         return int(st)
+
+    def dac_ramps(self, dac_ids: list[str]) -> np.ndarray:
+        """Per table DAC, 1 for a linear hold (the kernel ramps it to the next row); empty when
+        no DAC of the table ramps, so that stairstep schedules do no work for ramps."""
+        flags = [1 if self.patch[d].linear_hold else 0 for d in dac_ids]
+        return np.array(flags if any(flags) else [], dtype=np.int64)
 
     def warm_up(self) -> float:
         """Compile (or load from the cache) the kernel's schedule entry without stepping.
@@ -380,6 +388,7 @@ class AnalogConsole:
         dac_ids = dac_ids or []
         slots = np.array([self.layout.slot(d, "value") for d in dac_ids], dtype=np.int64)
         q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids])
+        ramp = self.dac_ramps(dac_ids)
         scale = np.ones(len(dac_ids)) if dac_scale is None else np.asarray(dac_scale, dtype=float)
         if dac_tables is None:
             tables = np.zeros((1, n_intervals, 0))
@@ -400,7 +409,7 @@ class AnalogConsole:
                              f"of {steps_per_interval} steps", expected="a snapshot taken at an interrupt")
         self.kernel.run_batch(X, p_rows, M, V, W, self.kernel.prog, k_start, n_intervals,
                               steps_per_interval, self.step, METHODS[self.method], slots, scale, q,
-                              tables, self._rec_idx, self.record_every, REC_T, REC_V, CNT, self._watch,
+                              ramp, tables, self._rec_idx, self.record_every, REC_T, REC_V, CNT, self._watch,
                               self.threshold, OVL_T, OVL_P, self.policy != "flag", STATUS)
         return BatchResult(self, X, M, REC_T, REC_V, CNT, OVL_T, OVL_P, STATUS)
 

@@ -100,7 +100,8 @@ class Kernel:
 
 def _dummy_prog() -> tuple:
     z = np.zeros((1, 10), dtype=np.int64)
-    return (z, np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 6), dtype=np.int64))
+    return (z, np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 10), dtype=np.int64),
+            np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros(1, dtype=np.int64))
 
 
 def choose_kind(patch: Patch, kind: str = "auto") -> str:

@@ -32,8 +32,11 @@ PARAM_SLOTS: dict[str, tuple[str, ...]] = {
     "deadband": ("width",),
     "comparator": ("hysteresis",),
     "relay": ("deadband", "hysteresis", "magnitude", "levels"),
-    "delay": ("steps", "initial", "buflen", "bufbase"),
+    "delay": ("steps", "initial", "buflen", "bufbase", "h"),
     "reference": ("value",),
+    "function": ("scale",),   # then the table block (timefunc.table_block), if any
+    "monostable": ("width",),
+    "edge": ("rising",),
     "noise": ("amplitude", "interval", "seed"),
 }
 #: Memory slots of each sampled kind in ``m``.
@@ -42,8 +45,36 @@ MEM_SLOTS: dict[str, tuple[str, ...]] = {
     "relay": ("state", "switches"),
     "track_hold": ("held",),
     "noise": ("sample",),
-    "delay": ("out",),
+    "and": ("state",),
+    "or": ("state",),
+    "not": ("state",),
+    "flipflop": ("state",),
+    "monostable": ("prev", "cur", "tlast", "tfire", "out"),
+    "edge": ("prev", "cur", "tlast", "out"),
 }
+#: Slots of a linear-hold DAC (a stairstep DAC has ``value`` only).
+DAC_RAMP_SLOTS = ("value", "slope", "t0")
+#: Memory of an integrator with a ``load`` port (edge detection, time of the last load).
+LOAD_SLOTS = ("prev", "cur", "tlast", "tload")
+#: Extra samples a delay line keeps beyond its length (the 4-point stencil and the write).
+DELAY_MARGIN = 5
+
+
+def param_slots(c: Component) -> tuple[str, ...]:
+    """Named slots of ``c``'s block in ``p`` (tables follow them)."""
+    if c.kind == "dac" and c.linear_hold:
+        return DAC_RAMP_SLOTS
+    return PARAM_SLOTS.get(c.kind, ())
+
+
+def mem_slots(c: Component) -> tuple[str, ...]:
+    if c.kind == "integrator":
+        return LOAD_SLOTS if "load" in c.ports else ()
+    return MEM_SLOTS.get(c.kind, ())
+
+
+#: "Long ago": the time of an edge or load that never happened.
+NEVER = -1e300
 
 
 def quantise_pot(setting: float, resolution: float) -> float:
@@ -89,14 +120,17 @@ class Layout:
         for cid in self.patch.order:
             c = comps[cid]
             self.moff[cid] = moff
-            moff += len(MEM_SLOTS.get(c.kind, ()))
+            moff += len(mem_slots(c))
         self.n_fixed_mem = moff
 
     @staticmethod
     def _param_size(c: Component) -> int:
         if c.kind == "dfg":
             return 1 + 2 * len(c.tables["x"])
-        return len(PARAM_SLOTS.get(c.kind, ()))
+        if c.kind == "function":
+            from .timefunc import table_size
+            return 1 + table_size(c)
+        return len(param_slots(c))
 
     @property
     def n_signals(self) -> int:
@@ -108,12 +142,10 @@ class Layout:
 
     def slot(self, cid: str, name: str) -> int:
         """Index in ``p`` of parameter ``name`` of component ``cid``."""
-        kind = self.patch.components[cid].kind
-        return self.poff[cid] + PARAM_SLOTS[kind].index(name)
+        return self.poff[cid] + param_slots(self.patch.components[cid]).index(name)
 
     def mslot(self, cid: str, name: str) -> int:
-        kind = self.patch.components[cid].kind
-        return self.moff[cid] + MEM_SLOTS[kind].index(name)
+        return self.moff[cid] + mem_slots(self.patch.components[cid]).index(name)
 
     # ------------------------------------------------------------------ arrays
     def delay_steps(self, c: Component, step: float) -> float:
@@ -128,7 +160,7 @@ class Layout:
         """Size of ``m``: fixed slots plus every delay's ring buffer."""
         total = self.n_fixed_mem
         for c in self.patch.of_kind("delay"):
-            total += int(math.ceil(self.delay_steps(c, step))) + 2
+            total += int(math.ceil(self.delay_steps(c, step))) + DELAY_MARGIN
         return total
 
     def build_p(self, step: float, time_scale: float = 1.0,
@@ -153,7 +185,13 @@ class Layout:
             elif kind == "pot":
                 p[o] = quantise_pot(prm["setting"], prm["resolution"])
             elif kind == "dac":
-                p[o] = quantise_dac(prm["value"], prm["bits"])
+                p[o] = quantise_dac(prm["value"], prm["bits"])   # a ramp's slope and t0 stay 0
+            elif kind == "function":
+                from .timefunc import table_block
+                p[o] = prm["scale"]
+                if "time" in c.tables:
+                    blk = table_block(c)
+                    p[o + 1:o + 1 + len(blk)] = blk
             elif kind == "dfg":
                 xs, ys = c.tables["x"], c.tables["y"]
                 n = len(xs)
@@ -162,8 +200,8 @@ class Layout:
                 p[o + 1 + n:o + 1 + 2 * n] = ys
             elif kind == "delay":
                 steps = self.delay_steps(c, step)
-                buflen = int(math.ceil(steps)) + 2
-                p[o:o + 4] = (steps, prm["initial"], buflen, bufbase)
+                buflen = int(math.ceil(steps)) + DELAY_MARGIN
+                p[o:o + 5] = (steps, prm["initial"], buflen, bufbase, step)
                 bufbase += buflen
             elif kind in PARAM_SLOTS:
                 for j, name in enumerate(PARAM_SLOTS[kind]):
@@ -171,15 +209,22 @@ class Layout:
         return p
 
     def build_m(self, step: float) -> np.ndarray:
-        """Fresh memory: relays off, comparators undecided (−1), buffers at their initial value."""
+        """Fresh memory: relays off, comparators undecided (−1), flip-flops at their ``ic``,
+        edge detectors low and never sampled, buffers at their initial value."""
         m = np.zeros(max(self.n_mem(step), 1))
         for c in self.patch.of_kind("comparator"):
             m[self.moff[c.id]] = -1.0
-        for c in self.patch.of_kind("delay"):
-            m[self.moff[c.id]] = c.params["initial"]
+        for c in self.patch.of_kind("flipflop"):
+            m[self.moff[c.id]] = c.params["ic"]
+        for c in self.patch.components.values():
+            if "tlast" in mem_slots(c):
+                m[self.mslot(c.id, "tlast")] = NEVER
+            for name in ("tfire", "tload"):
+                if name in mem_slots(c):
+                    m[self.mslot(c.id, name)] = NEVER
         base = self.n_fixed_mem
         for c in self.patch.of_kind("delay"):
-            buflen = int(math.ceil(self.delay_steps(c, step))) + 2
+            buflen = int(math.ceil(self.delay_steps(c, step))) + DELAY_MARGIN
             m[base:base + buflen] = c.params["initial"]
             base += buflen
         return m

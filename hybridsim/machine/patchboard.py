@@ -16,8 +16,10 @@ expected.
 from __future__ import annotations
 
 import copy
+import csv
 import hashlib
 import json
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +27,16 @@ from typing import Any
 
 from ..errors import PatchError, PotRangeError
 from ..yamlio import Node, Seq, load_yaml
-from .components import COMPONENT_TYPES, MACHINE_GAINS, RATE_SETTINGS, ComponentType
+from .components import COMPONENT_TYPES, LOCATABLE, MACHINE_GAINS, RATE_SETTINGS, ComponentType
+
+#: Non-numeric settings some types take (kept in ``Component.spec``).
+SPEC_KEYS: dict[str, frozenset[str]] = {
+    "function": frozenset({"expr", "table", "interpolation"}),
+    "dac": frozenset({"hold"}),
+    **{k: frozenset({"locate"}) for k in LOCATABLE},
+}
+DAC_HOLDS = ("stair", "linear")
+INTERPOLATIONS = ("linear", "cubic")
 
 #: Keys every component may carry besides its ports and parameters.
 ANNOTATION_KEYS = frozenset({"represents", "realises", "scale", "label", "unit", "note"})
@@ -53,6 +64,15 @@ class Component:
     params: dict[str, float] = field(default_factory=dict)
     tables: dict[str, list[float]] = field(default_factory=dict)
     notes: dict[str, Any] = field(default_factory=dict)
+    spec: dict[str, Any] = field(default_factory=dict)  # expr, interpolation, hold, locate
+
+    @property
+    def locate(self) -> bool:
+        return bool(self.spec.get("locate", False))
+
+    @property
+    def linear_hold(self) -> bool:
+        return self.spec.get("hold", "stair") == "linear"
 
     @property
     def kind(self) -> str:
@@ -93,7 +113,8 @@ class Patch:
         Parameters (pots, DACs, ICs, limits, breakpoints) are data, so they are left out.
         """
         desc = [(cid, c.kind, [(w.source, w.gain) for w in c.inputs],
-                 sorted((k, w.source, w.gain) for k, w in c.ports.items()))
+                 sorted((k, w.source, w.gain) for k, w in c.ports.items()),
+                 sorted((k, str(v)) for k, v in c.spec.items() if k != "interpolation"))
                 for cid, c in ((cid, self.components[cid]) for cid in self.order)]
         return hashlib.sha256(json.dumps(desc).encode()).hexdigest()[:20]
 
@@ -184,7 +205,8 @@ def _component(item: Node, file: str | None, line: int) -> Component:
                          expected="one of " + ", ".join(COMPONENT_TYPES))
     comp = Component(id=cid, type=ctype, line=line)
     allowed = ({"id", "type"} | ANNOTATION_KEYS | {p.name for p in ctype.params}
-               | set(ctype.ports) | set(ctype.optional_ports) | set(ctype.table_params))
+               | set(ctype.ports) | set(ctype.optional_ports) | set(ctype.table_params)
+               | SPEC_KEYS.get(ctype.name, frozenset()))
     if ctype.summing:
         allowed.add("inputs")
     for key in item:
@@ -220,9 +242,9 @@ def _component(item: Node, file: str | None, line: int) -> Component:
     for prm in ctype.params:
         if prm.name in item:
             v = item[prm.name]
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise PatchError(f"'{prm.name}' of '{cid}' is {v!r}", file=file,
-                                 place=_line(item, prm.name, line), expected="a number")
+                                 place=_line(item, prm.name, line), expected="a finite number")
             v = float(v)
         elif prm.default is None:
             raise PatchError(f"{tname} '{cid}' needs '{prm.name}'", file=file, place=where,
@@ -248,7 +270,127 @@ def _component(item: Node, file: str | None, line: int) -> Component:
                              expected="strictly increasing x")
     for key in ANNOTATION_KEYS & set(item):
         comp.notes[key] = item[key]
+    _spec(comp, item, file, line)
     return comp
+
+
+def _spec(comp: Component, item: Node, file: str | None, line: int) -> None:
+    """The non-numeric settings: a function's expression/table, a DAC's hold, ``locate``."""
+    cid, kind = comp.id, comp.kind
+    if "locate" in item:
+        v = item["locate"]
+        if not isinstance(v, bool):
+            raise PatchError(f"'locate' of '{cid}' is {v!r}", file=file, place=_line(item, "locate", line),
+                             expected="true or false")
+        comp.spec["locate"] = v
+    if kind == "dac" and "hold" in item:
+        v = item["hold"]
+        if v not in DAC_HOLDS:
+            raise PatchError(f"'hold' of DAC '{cid}' is {v!r}", file=file, place=_line(item, "hold", line),
+                             expected="stair (zero-order hold) or linear (first-order hold)")
+        comp.spec["hold"] = v
+    if kind == "integrator" and ("load" in comp.ports) != ("load_value" in comp.ports):
+        have, need = ("load", "load_value") if "load" in comp.ports else ("load_value", "load")
+        raise PatchError(f"integrator '{cid}' has '{have}' but no '{need}'", file=file,
+                         place=_line(item, have, line),
+                         expected="load: ID of a logic signal and load_value: ID of the value loaded")
+    if kind == "function":
+        _function_spec(comp, item, file, line)
+
+
+def _function_spec(comp: Component, item: Node, file: str | None, line: int) -> None:
+    from .timefunc import compile_function  # the expression compiler (needs the parsed spec)
+    cid = comp.id
+    if comp.params.get("scale", 1.0) <= 0.0:
+        raise PatchError(f"'scale' of function '{cid}' is {comp.params['scale']:g}", file=file,
+                         place=_line(item, "scale", line), expected="scale > 0")
+    if "expr" not in item and "table" not in item:
+        raise PatchError(f"function '{cid}' has neither 'expr' nor 'table'", file=file, place=f"line {line}",
+                         expected="expr: \"<expression of t>\" or table: {time: [...], values: [...]}")
+    interp = item.get("interpolation", "linear")
+    if interp not in INTERPOLATIONS:
+        raise PatchError(f"'interpolation' of function '{cid}' is {interp!r}", file=file,
+                         place=_line(item, "interpolation", line), expected="linear or cubic")
+    if "interpolation" in item and "table" not in item:
+        raise PatchError(f"function '{cid}' has 'interpolation' but no 'table'", file=file,
+                         place=_line(item, "interpolation", line), expected="a table: to interpolate")
+    comp.spec["interpolation"] = interp
+    if "table" in item:
+        comp.tables["time"], comp.tables["values"] = _function_table(comp, item, file, line)
+    expr = item.get("expr", "table(t)")
+    if "expr" in item and (not isinstance(expr, (str, int, float)) or isinstance(expr, bool)):
+        raise PatchError(f"'expr' of function '{cid}' is {expr!r}", file=file, place=_line(item, "expr", line),
+                         expected="an expression of t, e.g. \"0.5*cos(2*t)\"")
+    comp.spec["expr"] = str(expr)
+    compile_function(comp, file, _line(item, "expr", line))  # validates now; the kernel compiles later
+
+
+def _function_table(comp: Component, item: Node, file: str | None, line: int):
+    cid = comp.id
+    tab = item["table"]
+    where = _line(item, "table", line)
+    if not isinstance(tab, dict):
+        raise PatchError(f"'table' of function '{cid}' is {tab!r}", file=file, place=where,
+                         expected="{time: [...], values: [...]} or {csv: PATH, column: NAME, time_column: NAME}")
+    inline, from_csv = {"time", "values"}, {"csv", "column", "time_column"}
+    extra = set(tab) - inline - from_csv
+    if extra or (set(tab) & inline and set(tab) & from_csv):
+        bad = sorted(extra or (set(tab) & from_csv))[0]
+        raise PatchError(f"table of function '{cid}' has key '{bad}'", file=file, place=where,
+                         expected="either time: and values:, or csv:, column: and time_column:")
+    if set(tab) & from_csv:
+        for key in ("csv", "column", "time_column"):
+            if not isinstance(tab.get(key), str) or not tab.get(key):
+                raise PatchError(f"table of function '{cid}' needs '{key}'", file=file, place=where,
+                                 expected=f"{key}: a " + ("file name (relative to the patchboard)"
+                                                          if key == "csv" else "column name"))
+        path = Path(tab["csv"])
+        if not path.is_absolute() and file:
+            path = Path(file).parent / path
+        try:
+            with open(path, newline="", encoding="utf-8") as fh:
+                rows = [r for r in csv.reader(ln for ln in fh if not ln.lstrip().startswith("#")) if r]
+        except OSError:
+            raise PatchError(f"table CSV of function '{cid}' not found: {tab['csv']}", file=file,
+                             place=where, expected="an existing CSV file (relative to the patchboard)") from None
+        if not rows:
+            raise PatchError(f"table CSV {tab['csv']} is empty", file=str(path), place="line 1",
+                             expected="a header row and data rows")
+        head = [h.strip() for h in rows[0]]
+        cols = []
+        for key in ("time_column", "column"):
+            if tab[key] not in head:
+                raise PatchError(f"CSV {tab['csv']} has no column '{tab[key]}'", file=str(path), place="line 1",
+                                 expected="one of " + ", ".join(head))
+            cols.append(head.index(tab[key]))
+        ts, vs = [], []
+        for n, r in enumerate(rows[1:], start=2):
+            try:
+                ts.append(float(r[cols[0]]))
+                vs.append(float(r[cols[1]]))
+            except (ValueError, IndexError):
+                raise PatchError(f"CSV {tab['csv']} row {n} is not numeric in the table's columns",
+                                 file=str(path), place=f"data row {n}", expected="numbers") from None
+        src_file, src_place = str(path), "the table's columns"
+    else:
+        ts, vs = tab.get("time"), tab.get("values")
+        for key, v in (("time", ts), ("values", vs)):
+            if not isinstance(v, list) or not all(isinstance(e, (int, float)) and not isinstance(e, bool)
+                                                  for e in v):
+                raise PatchError(f"table '{key}' of function '{cid}' is {v!r}", file=file, place=where,
+                                 expected=f"{key}: a list of numbers")
+        src_file, src_place = file, where
+    ts, vs = [float(e) for e in ts], [float(e) for e in vs]
+    if len(ts) != len(vs) or len(ts) < 2:
+        raise PatchError(f"table of function '{cid}' has {len(ts)} times and {len(vs)} values",
+                         file=src_file, place=src_place, expected="as many values as times, at least two")
+    if not all(math.isfinite(e) and abs(e) < 1e300 for e in ts + vs):
+        raise PatchError(f"table of function '{cid}' has a non-finite entry", file=src_file,
+                         place=src_place, expected="finite numbers")
+    if any(b <= a for a, b in zip(ts, ts[1:])):
+        raise PatchError(f"table times of function '{cid}' are not increasing", file=src_file,
+                         place=src_place, expected="strictly increasing times")
+    return ts, vs
 
 
 def _check_param(comp: Component, name: str, v: float, file: str | None, where: str) -> None:
@@ -267,6 +409,11 @@ def _check_param(comp: Component, name: str, v: float, file: str | None, where: 
     if comp.kind == "limiter" and name == "high" and v < comp.params.get("low", -1.0):
         raise PatchError(f"limiter '{comp.id}' high {v:g} is below low", file=file, place=where,
                          expected="low ≤ high")
+    if comp.kind in ("flipflop", "edge") and name in ("ic", "rising") and v not in (0.0, 1.0):
+        raise PatchError(f"{comp.kind} '{comp.id}' {name} {v:g}", file=file, place=where, expected="0 or 1")
+    if comp.kind == "monostable" and name == "width" and v <= 0:
+        raise PatchError(f"monostable '{comp.id}' width must be positive", file=file, place=where,
+                         expected="width > 0 (problem seconds)")
     if comp.kind in ("delay", "noise") and name in ("time", "interval") and v <= 0:
         raise PatchError(f"{comp.kind} '{comp.id}' {name} must be positive", file=file, place=where,
                          expected=f"{name} > 0")

@@ -147,3 +147,196 @@ def sample_adcs(v, idx, q, out):
             c = -1.0
         out[j] = c
     return out
+
+
+# --------------------------------------------------------------------------- functions of t
+@njit(**_JIT)
+def fsign(x):
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
+@njit(**_JIT)
+def ipow(x, n):
+    """``x**n`` for a small integer ``n`` as the product ((x·x)·x)…"""
+    if n == 0:
+        return 1.0
+    r = x
+    for _ in range(n - 1):
+        r = r * x
+    return r
+
+
+@njit(**_JIT)
+def fstep(t, t0):
+    return 1.0 if t >= t0 else 0.0
+
+
+@njit(**_JIT)
+def framp(t, t0):
+    return t - t0 if t >= t0 else 0.0
+
+
+@njit(**_JIT)
+def fpulse3(t, start, width):
+    u = t - start
+    return 1.0 if (u >= 0.0 and u < width) else 0.0
+
+
+@njit(**_JIT)
+def fpulse(t, start, width, period):
+    u = t - start
+    n = math.floor(u / period)
+    r = u - n * period
+    return 1.0 if (u >= 0.0 and r < width) else 0.0
+
+
+@njit(**_JIT)
+def fpulses(t, start, width, period):
+    """The alternating pulse train: +1, −1, +1 … for ``width`` every ``period`` from ``start``."""
+    u = t - start
+    n = math.floor(u / period)
+    r = u - n * period
+    if u >= 0.0 and r < width:
+        return 1.0 if n - 2.0 * math.floor(n / 2.0) == 0.0 else -1.0
+    return 0.0
+
+
+@njit(**_JIT)
+def ftable(u, p, o):
+    """A function source's table at ``u``: ``p[o]`` mode (0 linear, 1 cubic Hermite), ``p[o+1]``
+    points, then times, values, slopes; constant beyond the ends."""
+    n = int(p[o + 1])
+    xs = o + 2
+    ys = xs + n
+    ds = ys + n
+    if u <= p[xs]:
+        return p[ys]
+    if u >= p[xs + n - 1]:
+        return p[ys + n - 1]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if p[xs + mid] <= u:
+            lo = mid
+        else:
+            hi = mid
+    x0 = p[xs + lo]
+    hs = p[xs + lo + 1] - x0
+    s = (u - x0) / hs
+    y0 = p[ys + lo]
+    y1 = p[ys + lo + 1]
+    if p[o] < 0.5:
+        return y0 + s * (y1 - y0)
+    q = 1.0 - s
+    return ((((1.0 + 2.0 * s) * (q * q)) * y0 + ((s * (q * q)) * hs) * p[ds + lo])
+            + ((s * s) * (3.0 - 2.0 * s)) * y1) + (((s * s) * (s - 1.0)) * hs) * p[ds + lo + 1]
+
+
+# --------------------------------------------------------------------------- logic
+@njit(**_JIT)
+def logic_and(a, b):
+    return 1.0 if (a > 0.5 and b > 0.5) else 0.0
+
+
+@njit(**_JIT)
+def logic_or(a, b):
+    return 1.0 if (a > 0.5 or b > 0.5) else 0.0
+
+
+@njit(**_JIT)
+def logic_not(u):
+    return 0.0 if u > 0.5 else 1.0
+
+
+@njit(**_JIT)
+def flipflop_next(s, r, st):
+    """Set/reset flip-flop: reset wins when both are 1."""
+    if r > 0.5:
+        return 0.0
+    if s > 0.5:
+        return 1.0
+    return st
+
+
+@njit(**_JIT)
+def edge_sample(m, mo, u, t):
+    """Sample a logic input for edge detection at time ``t``: ``m[mo]`` is the value at the
+    previous sample time, ``m[mo+1]`` the value now, ``m[mo+2]`` the time of the last sample
+    (sampling again at the same time changes nothing: idempotent)."""
+    if t > m[mo + 2]:
+        m[mo] = m[mo + 1]
+        m[mo + 2] = t
+    m[mo + 1] = u
+
+
+@njit(**_JIT)
+def edge_out(m, mo, u, t, rising):
+    edge_sample(m, mo, u, t)
+    if rising > 0.5:
+        out = 1.0 if (u > 0.5 and m[mo] <= 0.5) else 0.0
+    else:
+        out = 1.0 if (u <= 0.5 and m[mo] > 0.5) else 0.0
+    m[mo + 3] = out
+    return out
+
+
+@njit(**_JIT)
+def mono_out(m, mo, u, t, width):
+    """Monostable: 1 for ``width`` from the last rising edge (retriggerable)."""
+    edge_sample(m, mo, u, t)
+    if u > 0.5 and m[mo] <= 0.5:
+        m[mo + 3] = t
+    out = 1.0 if t - m[mo + 3] < width else 0.0
+    m[mo + 4] = out
+    return out
+
+
+@njit(**_JIT)
+def load_fire(m, mo, u, t):
+    """1.0 when an integrator's ``load`` rises at ``t`` and it has not loaded at ``t`` yet."""
+    edge_sample(m, mo, u, t)
+    if u > 0.5 and m[mo] <= 0.5 and m[mo + 3] != t:
+        m[mo + 3] = t
+        return 1.0
+    return 0.0
+
+
+# --------------------------------------------------------------------------- delay
+@njit(**_JIT)
+def delay_at(m, p, o, t):
+    """A delay's output at problem time ``t`` (any stage time): its input ``T`` ago by
+    4-point Lagrange (cubic) interpolation of the samples at the step starts, the stencil
+    kept inside the samples stored so far and after the delay's start (one-sided there).
+    Interpolation error O(h⁴); before ``T`` has elapsed, ``initial``."""
+    steps = p[o]
+    h = p[o + 4]
+    buflen = int(p[o + 2])
+    base = int(p[o + 3])
+    r = t / h
+    pos = r - steps
+    if pos < -1e-9:
+        return p[o + 1]
+    kav = int(math.ceil(r - 1e-6)) - 1
+    i0 = int(math.floor(pos + 1e-9))
+    if i0 < 0:
+        i0 = 0
+    lo = i0 - 1
+    if lo > kav - 3:
+        lo = kav - 3
+    if lo < 0:
+        lo = 0
+    npt = kav - lo + 1
+    if npt > 4:
+        npt = 4
+    if npt <= 1:
+        return m[base + lo % buflen]
+    x = pos - lo
+    y = 0.0
+    for j in range(npt):
+        w = 1.0
+        for q in range(npt):
+            if q != j:
+                w = (w * (x - q)) / (j - q)
+        y = y + w * m[base + (lo + j) % buflen]
+    return y
