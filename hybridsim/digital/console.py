@@ -174,6 +174,13 @@ class DigitalConsole:
         self.xfer_ids = list(self.dac_ids) + [d for d in self.all_dacs if d in written
                                               and d not in self.dac_ids]
         self._written = written
+        for d in sorted(written):
+            if patch[d].linear_hold and d not in self.dac_ids:
+                raise InputError(f"DAC '{d}' has hold: linear but is written by a digital task",
+                                 file=tape.file, place=f"DAC '{d}'",
+                                 expected="hold: linear only on a DAC fed from a table (the ramp "
+                                          "needs the next row); hold: stair for a task's DAC")
+        self._ramp = self.analog.dac_ramps(list(self.dac_ids))
         self._xfer_pos = {d: j for j, d in enumerate(self.xfer_ids)}
         self._xfer_slot = np.array([L.slot(d, "value") for d in self.xfer_ids], dtype=np.int64)
         self._xfer_q = np.array([2.0 ** (patch[d].params["bits"] - 1) for d in self.xfer_ids])
@@ -319,6 +326,12 @@ class DigitalConsole:
         slots = self._xfer_slot
         unit = np.ones(slots.shape[0])
         load_dacs = a.kernel.module.load_dacs   # quantise, clip and write every DAC in one call
+        load_ramps = a.kernel.module.load_ramps  # linear-hold DACs: the slope to the next row
+        ramp = self._ramp
+        ramp_slots = slots[:self._ntab]
+        unit_tab = unit[:self._ntab]
+        q_tab = q[:self._ntab]
+        dt = spi * a.step
         before, after = (self._before, self._after) if pace.overlap else (self.program.tasks, [])
         adc_ids = self.adc_ids
         pool = ThreadPoolExecutor(1, thread_name_prefix="analog") if pace.overlap else None
@@ -363,6 +376,8 @@ class DigitalConsole:
                 # 3. transfer every DAC at once, exactly at the interrupt
                 if slots.shape[0]:
                     load_dacs(a.p, pending, slots, unit, q)
+                    if ramp.shape[0]:
+                        load_ramps(a.p, rows, i, ramp_slots, unit_tab, q_tab, ramp, a.k * a.step, dt)
                 t_dig = time.perf_counter()
                 # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
                 final = i == n_int - 1 or (stop_after is not None and i == stop_after - 1)

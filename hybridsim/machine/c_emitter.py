@@ -118,17 +118,97 @@ static inline long noise_index(long k, double h, double interval) {
 
 static inline long pymod(long a, long b) { long r = a % b; return (r != 0 && ((r < 0) != (b < 0))) ? r + b : r; }
 
-static inline double delay_read(const double *m, const double *p, long o, long k) {
-    double steps = p[o];
+static inline double delay_at(const double *m, const double *p, long o, double t) {
+    double steps = p[o], h = p[o + 4];
     long buflen = (long)p[o + 2], base = (long)p[o + 3];
-    double kd = k - steps;
-    long i0 = (long)floor(kd + 1e-9);
-    if (i0 < 0) return p[o + 1];
-    double f = kd - i0;
-    double y0 = m[base + pymod(i0, buflen)];
-    if (f <= 1e-9) return y0;
-    if (i0 + 1 > k - 1) return y0;
-    return y0 + f * (m[base + pymod(i0 + 1, buflen)] - y0);
+    double r = t / h;
+    double pos = r - steps;
+    if (pos < -1e-9) return p[o + 1];
+    long kav = (long)ceil(r - 1e-6) - 1;
+    long i0 = (long)floor(pos + 1e-9);
+    if (i0 < 0) i0 = 0;
+    long lo = i0 - 1;
+    if (lo > kav - 3) lo = kav - 3;
+    if (lo < 0) lo = 0;
+    long npt = kav - lo + 1;
+    if (npt > 4) npt = 4;
+    if (npt <= 1) return m[base + pymod(lo, buflen)];
+    double x = pos - lo, y = 0.0;
+    for (long j = 0; j < npt; j++) {
+        double w = 1.0;
+        for (long q = 0; q < npt; q++)
+            if (q != j) w = (w * (x - q)) / (double)(j - q);
+        y = y + w * m[base + pymod(lo + j, buflen)];
+    }
+    return y;
+}
+
+static inline double fsign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+static inline double ipow(double x, long n) {
+    if (n == 0) return 1.0;
+    double r = x;
+    for (long i = 0; i < n - 1; i++) r = r * x;
+    return r;
+}
+static inline double fstep(double t, double t0) { return t >= t0 ? 1.0 : 0.0; }
+static inline double framp(double t, double t0) { return t >= t0 ? t - t0 : 0.0; }
+static inline double fpulse3(double t, double s, double w) { double u = t - s; return (u >= 0.0 && u < w) ? 1.0 : 0.0; }
+static inline double fpulse(double t, double s, double w, double per) {
+    double u = t - s, n = floor(u / per), r = u - n * per;
+    return (u >= 0.0 && r < w) ? 1.0 : 0.0;
+}
+static inline double fpulses(double t, double s, double w, double per) {
+    double u = t - s, n = floor(u / per), r = u - n * per;
+    if (u >= 0.0 && r < w) return (n - 2.0 * floor(n / 2.0) == 0.0) ? 1.0 : -1.0;
+    return 0.0;
+}
+static inline double ftable(double u, const double *p, long o) {
+    long n = (long)p[o + 1];
+    long xs = o + 2, ys = xs + n, ds = ys + n;
+    if (u <= p[xs]) return p[ys];
+    if (u >= p[xs + n - 1]) return p[ys + n - 1];
+    long lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        long mid = (lo + hi) >> 1;
+        if (p[xs + mid] <= u) lo = mid; else hi = mid;
+    }
+    double x0 = p[xs + lo], hs = p[xs + lo + 1] - x0, s = (u - x0) / hs;
+    double y0 = p[ys + lo], y1 = p[ys + lo + 1];
+    if (p[o] < 0.5) return y0 + s * (y1 - y0);
+    double q = 1.0 - s;
+    return ((((1.0 + 2.0 * s) * (q * q)) * y0 + ((s * (q * q)) * hs) * p[ds + lo])
+            + ((s * s) * (3.0 - 2.0 * s)) * y1) + (((s * s) * (s - 1.0)) * hs) * p[ds + lo + 1];
+}
+static inline double logic_and(double a, double b) { return (a > 0.5 && b > 0.5) ? 1.0 : 0.0; }
+static inline double logic_or(double a, double b) { return (a > 0.5 || b > 0.5) ? 1.0 : 0.0; }
+static inline double logic_not(double u) { return u > 0.5 ? 0.0 : 1.0; }
+static inline double flipflop_next(double s, double r, double st) {
+    if (r > 0.5) return 0.0;
+    if (s > 0.5) return 1.0;
+    return st;
+}
+static inline void edge_sample(double *m, long mo, double u, double t) {
+    if (t > m[mo + 2]) { m[mo] = m[mo + 1]; m[mo + 2] = t; }
+    m[mo + 1] = u;
+}
+static inline double edge_out(double *m, long mo, double u, double t, double rising) {
+    edge_sample(m, mo, u, t);
+    double out = rising > 0.5 ? ((u > 0.5 && m[mo] <= 0.5) ? 1.0 : 0.0)
+                              : ((u <= 0.5 && m[mo] > 0.5) ? 1.0 : 0.0);
+    m[mo + 3] = out;
+    return out;
+}
+static inline double mono_out(double *m, long mo, double u, double t, double width) {
+    edge_sample(m, mo, u, t);
+    if (u > 0.5 && m[mo] <= 0.5) m[mo + 3] = t;
+    double out = (t - m[mo + 3] < width) ? 1.0 : 0.0;
+    m[mo + 4] = out;
+    return out;
+}
+static inline double load_fire(double *m, long mo, double u, double t) {
+    edge_sample(m, mo, u, t);
+    if (u > 0.5 && m[mo] <= 0.5 && m[mo + 3] != t) { m[mo + 3] = t; return 1.0; }
+    return 0.0;
 }
 
 static inline void delay_write(double *m, const double *p, long o, long k, double u) {
@@ -204,9 +284,15 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
     return 0;
 }
 
+static inline double dac_word(double c, double q) {
+    if (q > 0.0) c = floor(c * q + 0.5) / q;
+    if (c > 1.0) c = 1.0; else if (c < -1.0) c = -1.0;
+    return c;
+}
+
 static int schedule(double *x, double *p, double *m, double *v, long k0, long i0, long i1, long i_last,
                     long spi, double h, int method, const long *dac_slot, const double *dac_scale,
-                    const double *dac_q, long ndac, const double *dac_table, const long *rec_idx,
+                    const double *dac_q, const long *dac_ramp, long ndac, const double *dac_table, const long *rec_idx,
                     long nrec_idx, long rec_every, double *rec_t, double *rec_v, long nrec, long *cnt,
                     const long *watch, long nwatch, double thr, double *ovl_t, double *ovl_peak,
                     int stop_on_overload, long *done) {
@@ -217,6 +303,14 @@ static int schedule(double *x, double *p, double *m, double *v, long k0, long i0
             if (q > 0.0) c = floor(c * q + 0.5) / q;
             if (c > 1.0) c = 1.0; else if (c < -1.0) c = -1.0;
             p[dac_slot[j]] = c;
+        }
+        for (long j = 0; j < ndac; j++) {    /* first-order hold: ramp to the next row */
+            if (!dac_ramp[j]) continue;
+            long sl = dac_slot[j];
+            double c = p[sl];
+            if (i + 1 < i_last + 1) c = dac_word(dac_table[(i + 1) * ndac + j] * dac_scale[j], dac_q[j]);
+            p[sl + 1] = (c - p[sl]) / (spi * h);
+            p[sl + 2] = (k0 + (i - i0) * spi) * h;
         }
         int st = run_steps(x, p, m, v, k0 + (i - i0) * spi, spi, i == i_last, h, method, rec_idx,
                            nrec_idx, rec_every, rec_t, rec_v, nrec, cnt, watch, nwatch, thr, ovl_t,
@@ -231,13 +325,13 @@ static int schedule(double *x, double *p, double *m, double *v, long k0, long i0
    ctypes call overhead is not counted. */
 int hs_run_schedule(double *x, double *p, double *m, double *v, long k0, long i0, long i1, long i_last,
                     long spi, double h, int method, const long *dac_slot, const double *dac_scale,
-                    const double *dac_q, long ndac, const double *dac_table, const long *rec_idx,
+                    const double *dac_q, const long *dac_ramp, long ndac, const double *dac_table, const long *rec_idx,
                     long nrec_idx, long rec_every, double *rec_t, double *rec_v, long nrec, long *cnt,
                     const long *watch, long nwatch, double thr, double *ovl_t, double *ovl_peak,
                     int stop_on_overload, long *done, double *wall) {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    int st = schedule(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, ndac,
+    int st = schedule(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_ramp, ndac,
                       dac_table, rec_idx, nrec_idx, rec_every, rec_t, rec_v, nrec, cnt, watch, nwatch,
                       thr, ovl_t, ovl_peak, stop_on_overload, done);
     clock_gettime(CLOCK_MONOTONIC, &t1);
@@ -253,7 +347,8 @@ class CDialect(Dialect):
     decl = "double "
     end = ";"
     indent = "  "
-    funcs = {"min": "py_min", "max": "py_max", "sqrt": "sqrt"}
+    funcs = {"min": "py_min", "max": "py_max", "sqrt": "sqrt", "abs": "fabs"}
+    c = True
 
     def ternary(self, cond: str, a: str, b: str) -> str:
         return f"({cond}) ? {a} : {b}"
@@ -367,7 +462,7 @@ class CKernel:
         self.lib = ctypes.CDLL(str(self.so_path))
         fn = self.lib.hs_run_schedule
         L, D, I = ctypes.c_long, ctypes.c_double, ctypes.c_int
-        fn.argtypes = [_F64, _F64, _F64, _F64, L, L, L, L, L, D, I, _I64, _F64, _F64, L, _F64, _I64, L, L,
+        fn.argtypes = [_F64, _F64, _F64, _F64, L, L, L, L, L, D, I, _I64, _F64, _F64, _I64, L, _F64, _I64, L, L,
                        _F64, _F64, L, _I64, _I64, L, D, _F64, _F64, I, _I64, _F64]
         fn.restype = ctypes.c_int
         self._fn = fn
@@ -387,6 +482,7 @@ class CKernel:
         dac_ids = dac_ids or []
         slots = np.array([L.slot(d, "value") for d in dac_ids] or [0], dtype=np.int64)
         q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids] or [0.0])
+        ramp = np.array([1 if self.patch[d].linear_hold else 0 for d in dac_ids] or [0], dtype=np.int64)
         nd = len(dac_ids)
         table = (np.zeros((n_intervals, 1)) if dac_table is None or nd == 0
                  else np.ascontiguousarray(dac_table, dtype=float))
@@ -407,7 +503,7 @@ class CKernel:
         inside = np.zeros(1)
         from .kernel import METHODS
         st = self._fn(x, p, m, v, 0, 0, n_intervals, n_intervals - 1, steps_per_interval, console.step,
-                      METHODS[console.method], slots, scale, q, nd, table, rec_idx, len(rec_idx),
+                      METHODS[console.method], slots, scale, q, ramp, nd, table, rec_idx, len(rec_idx),
                       console.record_every, rec_t, rec_v, nrec, cnt, watch, nwatch, console.threshold,
                       ovl_t, ovl_peak, int(console.policy != "flag"), done, inside)
         wall = float(inside[0])

@@ -37,6 +37,11 @@ def needs_time(patch: Patch) -> bool:
                or "load" in c.ports for c in patch.components.values())
 
 
+def located(patch: Patch) -> list[Component]:
+    """The ``locate: true`` elements in evaluation order (their index is their event number)."""
+    return [patch.components[cid] for cid in patch.order if patch.components[cid].locate]
+
+
 def has_modes(patch: Patch) -> bool:
     """Whether any integrator has a ``reset`` or ``load`` port (set at a step start)."""
     return any("reset" in c.ports or "load" in c.ports for c in patch.integrators)
@@ -49,7 +54,9 @@ from numba import njit, prange
 from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, noise_index,
                                        delay_at, delay_write, fsign, ipow, fstep, framp, fpulse3,
                                        fpulse, fpulses, ftable, logic_and, logic_or, logic_not,
-                                       flipflop_next, edge_out, mono_out, load_fire)
+                                       flipflop_next, edge_out, mono_out, load_fire,
+                                       comparator_margin, comparator_event, relay_margin,
+                                       relay_event, hermite_state)
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 '''
@@ -149,6 +156,152 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
 
 '''
 
+#: The run loop of a patch with ``locate: true`` elements (same signature as run_steps):
+#: a step whose end finds a located element past its switching point is split there.
+RUN_STEPS_LOCATE_SOURCE = '''
+MAX_EVENTS = 16   # located switchings per step; more are left to the next step start
+
+
+@njit(**_JIT)
+def _advance(xa, da, hh, ta, method, xb, p, m, w, prog, k2, k3, k4, xs):
+    """One Euler/Heun/RK4 step of size hh from (xa, slopes da) at time ta into xb."""
+    nx = xa.shape[0]
+    if method == 0:
+        for i in range(nx):
+            xb[i] = xa[i] + hh * da[i]
+    elif method == 1:
+        for i in range(nx):
+            xs[i] = xa[i] + hh * da[i]
+        stage(xs, p, m, k2, ta + hh, w, prog)
+        for i in range(nx):
+            xb[i] = xa[i] + (hh * 0.5) * (da[i] + k2[i])
+    else:
+        for i in range(nx):
+            xs[i] = xa[i] + (hh * 0.5) * da[i]
+        stage(xs, p, m, k2, ta + 0.5 * hh, w, prog)
+        for i in range(nx):
+            xs[i] = xa[i] + (hh * 0.5) * k2[i]
+        stage(xs, p, m, k3, ta + 0.5 * hh, w, prog)
+        for i in range(nx):
+            xs[i] = xa[i] + hh * k3[i]
+        stage(xs, p, m, k4, ta + hh, w, prog)
+        for i in range(nx):
+            xb[i] = xa[i] + (hh / 6.0) * (((da[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i])
+
+
+@njit(**_JIT)
+def _locate(j, ga, gb, xa, da, xb, db, hh, ta, p, m, w, prog, xs, ds, g):
+    """Where in (0, hh] located element j crosses its switching point: Illinois (modified
+    regula falsi) on its margin along the step's Hermite dense output."""
+    a = 0.0
+    fa = ga
+    b = hh
+    fb = gb
+    side = 0
+    for it in range(60):
+        if b - a <= 1e-15 * (abs(ta) + hh):
+            break
+        c = b - fb * (b - a) / (fb - fa)
+        if not (c > a and c < b):
+            c = 0.5 * (a + b)
+        hermite_state(xa, da, xb, db, hh, c, xs)
+        probe(xs, p, m, ds, ta + c, g, w, prog)
+        fc = g[j]
+        if fc > 0.0:
+            b = c
+            fb = fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        else:
+            a = c
+            fa = fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
+    return b
+
+
+@njit(**_JIT)
+def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
+    nx = x.shape[0]
+    nl = n_located(prog)
+    dx = np.zeros(nx)
+    k2 = np.zeros(nx)
+    k3 = np.zeros(nx)
+    k4 = np.zeros(nx)
+    xs = np.empty(nx)
+    ds = np.empty(nx)
+    xa = np.empty(nx)
+    da = np.empty(nx)
+    xb = np.empty(nx)
+    db = np.empty(nx)
+    ga = np.zeros(max(nl, 1))
+    gb = np.zeros(max(nl, 1))
+    g = np.zeros(max(nl, 1))
+    nrec = rec_t.shape[0]
+    for n in range(nsteps + 1):
+        k = k0 + n
+        start(x, p, m, v, dx, k, h, w, prog)
+        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
+        if n == nsteps and not final:
+            if st == 2 or (st == 1 and stop_on_overload):
+                return st
+            return 0
+        if k % rec_every == 0 and cnt[0] < nrec:
+            r = cnt[0]
+            rec_t[r] = k * h
+            for j in range(rec_idx.shape[0]):
+                rec_v[r, j] = v[rec_idx[j]]
+            cnt[0] = r + 1
+        if st == 2 or (st == 1 and stop_on_overload):
+            return st
+        if n == nsteps:
+            return 0
+        t = k * h
+        t1 = t + h
+        ta = t
+        for i in range(nx):
+            xa[i] = x[i]
+            da[i] = dx[i]
+        for nev in range(MAX_EVENTS + 1):
+            hh = t1 - ta
+            _advance(xa, da, hh, ta, method, xb, p, m, w, prog, k2, k3, k4, xs)
+            if nev == MAX_EVENTS or nl == 0:
+                break
+            probe(xb, p, m, db, t1, gb, w, prog)
+            hit = False
+            for j in range(nl):
+                if gb[j] > 0.0:
+                    hit = True
+            if not hit:
+                break
+            probe(xa, p, m, ds, ta, ga, w, prog)
+            th = hh
+            jev = -1
+            for j in range(nl):
+                if gb[j] > 0.0:
+                    tj = 0.0 if ga[j] > 0.0 else _locate(j, ga[j], gb[j], xa, da, xb, db, hh, ta, p,
+                                                         m, w, prog, xs, ds, g)
+                    if jev < 0 or tj < th:
+                        th = tj
+                        jev = j
+            if th >= hh:
+                break
+            _advance(xa, da, th, ta, method, xb, p, m, w, prog, k2, k3, k4, xs)
+            ta = ta + th
+            for i in range(nx):
+                xa[i] = xb[i]
+            event(xa, p, m, v, da, k, h, ta, jev, w, prog)
+        for i in range(nx):
+            x[i] = xb[i]
+        cnt[1] += 1
+    return 0
+
+
+'''
+
 SCHEDULE_SOURCE = '''
 @njit(**_JIT)
 def load_ramps(p, table, i, dac_slot, dac_scale, dac_q, dac_ramp, t0, dt):
@@ -225,6 +378,7 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
 '''
 
 LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE
+LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
 _i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
 _j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
 LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs
@@ -272,6 +426,8 @@ class _Emitter:
         self.array = "v"
         self.xfmt = "x[{}]"   # how an integrator state is read (array element or scalar local)
         self.redecl = False   # assign (not declare) the outputs: a second pass in the same scope
+        self.event = False    # a located switching instant: the element ``jev`` switches there
+        self.loc = {c.id: j for j, c in enumerate(located(patch))}
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -349,7 +505,9 @@ class _Emitter:
             inner = d.ternary(f"{u} < -p[{o}]", f"({u} + p[{o}])", "0.0")
             lines = [out(d.ternary(f"{u} > p[{o}]", f"({u} - p[{o}])", f"({inner})"))]
         elif kind == "comparator":
-            lines = [st(f"m[{mo}] = comparator_next({self.sum_of(c)}, m[{mo}], p[{o}])")] if start else []
+            nxt = (f"comparator_event({self.sum_of(c)}, m[{mo}], p[{o}], jev == {self.loc[c.id]})"
+                   if self.event and c.id in self.loc else f"comparator_next({self.sum_of(c)}, m[{mo}], p[{o}])")
+            lines = [st(f"m[{mo}] = {nxt}")] if start else []
             lines.append(out(f"m[{mo}]"))
         elif kind == "switch":
             lines = [out(d.ternary(f"{port['control']} > 0.5", port["a"], port["b"]))]
@@ -357,8 +515,9 @@ class _Emitter:
             lines = []
             if start:
                 u = port["input"]
-                lines += d.scoped([f"{d.decl}_r = relay_next({u}, m[{mo}], p[{o}], p[{o + 1}], "
-                                   f"p[{o + 3}]){d.end}"]
+                ev = f", jev == {self.loc[c.id]}" if self.event and c.id in self.loc else ""
+                lines += d.scoped([f"{d.decl}_r = relay_{'event' if ev else 'next'}({u}, m[{mo}], p[{o}], "
+                                   f"p[{o + 1}], p[{o + 3}]{ev}){d.end}"]
                                   + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
                                                                   st(f"m[{mo}] = _r")]))
             lines.append(out(f"p[{o + 2}] * m[{mo}]"))
@@ -396,6 +555,19 @@ class _Emitter:
                                         [f"{fmt.format(j)} = 0.0{d.end}"])
         return lines
 
+    def margins(self) -> list[str]:
+        """``g[j]``: how far located element j is past its switching point (after a stage-mode
+        evaluation, with the sampled states as they are)."""
+        lines = []
+        for c in located(self.patch):
+            j, o, mo = self.loc[c.id], self.L.poff[c.id], self.L.moff[c.id]
+            if c.kind == "comparator":
+                lines.append(f"g[{j}] = comparator_margin({self.sum_of(c)}, m[{mo}], p[{o}]){self.d.end}")
+            else:
+                u = self.ref(c.ports["input"].source)
+                lines.append(f"g[{j}] = relay_margin({u}, m[{mo}], p[{o}], p[{o + 1}], p[{o + 3}]){self.d.end}")
+        return lines
+
     def evaluation(self, comps: list[Component], start: bool, out: str = "dx",
                    time: bool = True) -> list[str]:
         """One whole evaluation, unindented: every component in order (at a step start also
@@ -415,7 +587,7 @@ class _Emitter:
         lines += self.derivatives(out)
         if start and has_modes(self.patch):
             lines += self.modes(comps, out)
-        if start:
+        if start and not self.event:
             lines += self.delay_writes()
         return lines
 
@@ -600,6 +772,10 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
     loop calling ``start``/``stage``; both give the same trace)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
+    loop = LOOP_SOURCE
+    if located(patch):
+        out.append(locate_functions(patch, layout, comps))
+        loop, fused = LOCATE_LOOP_SOURCE, False
     if chunk is None or len(comps) <= chunk:
         for mode in ("start", "stage"):
             e = _Emitter(patch, layout)
@@ -613,7 +789,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE)
-        return "\n".join(out) + "\n" + LOOP_SOURCE
+        return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
     timed = needs_time(patch)
@@ -651,7 +827,24 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             for line in e.delay_writes():
                 out.append("    " + line)
         out.append("    return 0")
-    return "\n".join(out) + "\n" + LOOP_SOURCE
+    return "\n".join(out) + "\n" + loop
+
+
+def locate_functions(patch: Patch, layout: Layout, comps: list[Component]) -> str:
+    """``probe`` (stage-mode evaluation and the located elements' margins ``g``), ``event``
+    (a step-start evaluation at a located instant ``t``, element ``jev`` switching) and
+    ``n_located``, for :data:`RUN_STEPS_LOCATE_SOURCE`."""
+    e = _Emitter(patch, layout)
+    out = ["\n@njit(**_JIT)\ndef probe(x, p, m, dx, t, g, w, prog):\n    k = 0\n    h = 0.0"]
+    out += ["    " + ln for ln in e.evaluation(comps, False) + e.margins()]
+    out.append("    return 0")
+    e = _Emitter(patch, layout)
+    e.event = True
+    out.append("\n@njit(**_JIT)\ndef event(x, p, m, v, dx, k, h, t, jev, w, prog):")
+    out += ["    " + ln for ln in e.evaluation(comps, True, time=False)]
+    out.append("    return 0")
+    out.append(f"\n@njit(**_JIT)\ndef n_located(prog):\n    return {len(located(patch))}\n")
+    return "\n".join(out)
 
 
 # ---------------------------------------------------------------------------
@@ -781,7 +974,7 @@ def _feval(fcode, fconst, a, n, t, p, o):
 
 
 @njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, fconst):
+def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fcode, fconst):
     for r in range(ops.shape[0]):
         kind = ops[r, 0]
         i = ops[r, 1]
@@ -815,13 +1008,20 @@ def _pass(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, 
             y = (u - p[o]) if u > p[o] else ((u + p[o]) if u < -p[o] else 0.0)
         elif kind == 12:
             if start:
-                m[mo] = comparator_next(_sum(sig, x, in_src, in_gain, a, na), m[mo], p[o])
+                e = _sum(sig, x, in_src, in_gain, a, na)
+                if jev >= 0 and ops[r, 2] == jev:
+                    m[mo] = comparator_event(e, m[mo], p[o], True)
+                else:
+                    m[mo] = comparator_next(e, m[mo], p[o])
             y = m[mo]
         elif kind == 13:
             y = sig[ops[r, 8]] if u > 0.5 else sig[ops[r, 9]]
         elif kind == 14:
             if start:
-                rn = relay_next(u, m[mo], p[o], p[o + 1], p[o + 3])
+                if jev >= 0 and ops[r, 2] == jev:
+                    rn = relay_event(u, m[mo], p[o], p[o + 1], p[o + 3], True)
+                else:
+                    rn = relay_next(u, m[mo], p[o], p[o + 1], p[o + 3])
                 if rn != m[mo]:
                     m[mo + 1] += 1.0
                     m[mo] = rn
@@ -882,8 +1082,9 @@ def _pass(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, 
 
 
 @njit(**_JIT)
-def _eval(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, fconst, flags):
-    _pass(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, fconst)
+def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, integ, fcode, fconst,
+          flags):
+    _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fcode, fconst)
     if start and flags[0] != 0:
         chg = 0.0
         for r in range(integ.shape[0]):
@@ -898,8 +1099,8 @@ def _eval(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, 
                     x[j] = sig[integ[r, 8]]
                     chg = 1.0
         if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, ops, in_src, in_gain, integ, fcode, fconst)
-    if start:
+            _pass(x, p, m, sig, dx, k, h, t, False, -1, ops, in_src, in_gain, integ, fcode, fconst)
+    if start and writes:
         for r in range(ops.shape[0]):
             if ops[r, 0] == 16:
                 delay_write(m, p, ops[r, 3], k, sig[ops[r, 7]])
@@ -908,15 +1109,43 @@ def _eval(x, p, m, sig, dx, k, h, t, start, ops, in_src, in_gain, integ, fcode, 
 
 @njit(**_JIT)
 def start(x, p, m, v, dx, k, h, w, prog):
-    return _eval(x, p, m, v, dx, k, h, k * h, True, prog[0], prog[1], prog[2], prog[3], prog[4],
-                 prog[5], prog[6])
+    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog[0], prog[1], prog[2], prog[3],
+                 prog[4], prog[5], prog[6])
 
 
 @njit(**_JIT)
 def stage(x, p, m, dx, t, w, prog):
-    return _eval(x, p, m, w, dx, 0, 0.0, t, False, prog[0], prog[1], prog[2], prog[3], prog[4],
-                 prog[5], prog[6])
-""" + LOOP_SOURCE
+    return _eval(x, p, m, w, dx, 0, 0.0, t, False, -1, False, prog[0], prog[1], prog[2], prog[3],
+                 prog[4], prog[5], prog[6])
+"""
+TABLE_LOCATE_FUNCTIONS = """
+
+@njit(**_JIT)
+def probe(x, p, m, dx, t, g, w, prog):
+    ops = prog[0]
+    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, ops, prog[1], prog[2], prog[3], prog[4], prog[5])
+    for r in range(ops.shape[0]):
+        j = ops[r, 2]
+        o = ops[r, 3]
+        if j >= 0 and ops[r, 0] == 12:
+            g[j] = comparator_margin(_sum(w, x, prog[1], prog[2], ops[r, 5], ops[r, 6]), m[ops[r, 4]], p[o])
+        elif j >= 0 and ops[r, 0] == 14:
+            g[j] = relay_margin(w[ops[r, 7]], m[ops[r, 4]], p[o], p[o + 1], p[o + 3])
+    return 0
+
+
+@njit(**_JIT)
+def event(x, p, m, v, dx, k, h, t, jev, w, prog):
+    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog[0], prog[1], prog[2], prog[3],
+                 prog[4], prog[5], prog[6])
+
+
+@njit(**_JIT)
+def n_located(prog):
+    return prog[6][1]
+"""
+TABLE_LOCATE_SOURCE = TABLE_SOURCE + TABLE_LOCATE_FUNCTIONS + LOCATE_LOOP_SOURCE
+TABLE_SOURCE = TABLE_SOURCE + LOOP_SOURCE
 
 
 def table_program(patch: Patch, layout: Layout):
@@ -929,6 +1158,7 @@ def table_program(patch: Patch, layout: Layout):
     gain: list[float] = []
     fcode: list[int] = []
     fconst: list[float] = []
+    loc = {c.id: j for j, c in enumerate(located(patch))}
 
     def code(cid: str) -> int:
         if patch.components[cid].kind == "integrator":
@@ -939,7 +1169,7 @@ def table_program(patch: Patch, layout: Layout):
         c = patch.components[cid]
         ops[r, 0] = KIND_CODES[c.kind]
         ops[r, 1] = layout.signal[cid]
-        ops[r, 2] = layout.state.get(cid, 1 if c.linear_hold else -1)
+        ops[r, 2] = layout.state.get(cid, 1 if c.linear_hold else loc.get(cid, -1))
         ops[r, 3] = layout.poff[cid]
         ops[r, 4] = layout.moff[cid]
         ops[r, 5] = len(src)
@@ -966,6 +1196,6 @@ def table_program(patch: Patch, layout: Layout):
         for w in c.inputs:
             src.append(code(w.source))
             gain.append(w.gain)
-    flags = np.array([1 if has_modes(patch) else 0], dtype=np.int64)
+    flags = np.array([1 if has_modes(patch) else 0, len(loc)], dtype=np.int64)
     return (ops, np.array(src or [0], dtype=np.int64), np.array(gain or [0.0]), integ,
             np.array(fcode or [0], dtype=np.int64), np.array(fconst or [0.0]), flags)

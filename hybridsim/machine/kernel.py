@@ -23,7 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
-from .codegen import TABLE_SOURCE, straight_line_source, table_program
+from .codegen import TABLE_LOCATE_SOURCE, TABLE_SOURCE, located, straight_line_source, table_program
 from .layout import Layout
 from .patchboard import Patch
 
@@ -101,7 +101,7 @@ class Kernel:
 def _dummy_prog() -> tuple:
     z = np.zeros((1, 10), dtype=np.int64)
     return (z, np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 10), dtype=np.int64),
-            np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros(1, dtype=np.int64))
+            np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros(2, dtype=np.int64))
 
 
 def choose_kind(patch: Patch, kind: str = "auto") -> str:
@@ -117,7 +117,10 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     layout = Layout(patch)
     kind = choose_kind(patch, kind)
     if kind == "table":
-        module = _load_module(TABLE_SOURCE, "table")
+        if located(patch):
+            module = _load_module(TABLE_LOCATE_SOURCE, "table_locate")
+        else:
+            module = _load_module(TABLE_SOURCE, "table")
         prog = table_program(patch, layout)
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None

@@ -340,3 +340,68 @@ def delay_at(m, p, o, t):
                 w = (w * (x - q)) / (j - q)
         y = y + w * m[base + (lo + j) % buflen]
     return y
+
+
+# --------------------------------------------------------------------------- event location
+@njit(**_JIT)
+def comparator_margin(e, st, hy):
+    """How far a comparator in state ``st`` is past its switching point (> 0: it switches)."""
+    if st < 0.0:
+        return -1.0
+    if st == 0.0:
+        return e - hy
+    return -(e + hy)
+
+
+@njit(**_JIT)
+def comparator_event(e, st, hy, force):
+    """The comparator's state at a located switching instant: it switches there even when
+    rounding leaves its input a hair short of the threshold (``force``)."""
+    r = comparator_next(e, st, hy)
+    if force and r == st and st >= 0.0:
+        r = 1.0 - st
+    return r
+
+
+@njit(**_JIT)
+def relay_margin(e, s, d, hy, levels):
+    """How far a relay in state ``s`` is past its nearest switching point (> 0: it switches)."""
+    if levels < 2.5:
+        if s > 0.0:
+            return -hy - e
+        if s < 0.0:
+            return e - hy
+        return -1.0
+    if s == 0.0:
+        return max(e - d, -d - e)
+    if s > 0.0:
+        return max((d - hy) - e, -d - e)
+    return max(e - d, e + (d - hy))
+
+
+@njit(**_JIT)
+def relay_event(e, s, d, hy, levels, force):
+    r = relay_next(e, s, d, hy, levels)
+    if force and r == s:
+        if levels < 2.5:
+            r = -s if s != 0.0 else r
+        elif s == 0.0:
+            r = 1.0 if e >= 0.0 else -1.0
+        elif s > 0.0:
+            r = 0.0 if d - hy > -d else -1.0
+        else:
+            r = 0.0 if -(d - hy) < d else 1.0
+    return r
+
+
+@njit(**_JIT)
+def hermite_state(xa, da, xb, db, hh, th, out):
+    """The step's dense output: cubic Hermite through (xa, da) at 0 and (xb, db) at ``hh``."""
+    s = th / hh
+    q = 1.0 - s
+    h00 = (1.0 + 2.0 * s) * (q * q)
+    h10 = (s * (q * q)) * hh
+    h01 = (s * s) * (3.0 - 2.0 * s)
+    h11 = ((s * s) * (s - 1.0)) * hh
+    for i in range(xa.shape[0]):
+        out[i] = ((h00 * xa[i] + h10 * da[i]) + h01 * xb[i]) + h11 * db[i]
