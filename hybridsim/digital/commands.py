@@ -21,7 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("tape", help="run tape (YAML)")
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
-    p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
+    p.add_argument("--quiet", action="store_true",
+                   help="print nothing but errors (the summary files still say everything)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="what-if override, repeatable: kx=0.4 (pot), ic.x=0.3, x.rate=10 (parameter), "
                         "run.step=5e-4, pace.time_scale=500, time_scale=100")
@@ -54,6 +55,11 @@ def output_dir(tape, out: str | None) -> Path:
 def cmd_run(args: argparse.Namespace) -> int:
     as_json = getattr(args, "json", False)
     con = Console(stderr=True) if as_json else Console()
+    if args.quiet:
+        # --quiet: nothing but errors on the terminal; overruns, time-scale drops, lit lamps and
+        # warnings are in the summary files (the JSON summary, the interrupt log)
+        import warnings
+        warnings.simplefilter("ignore")
     tape = load_tape(args.tape, getattr(args, "set", None))
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
@@ -70,7 +76,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
         pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
-            con.print("[bold red]setup checks failed: the run is not started[/] "
+            Console(stderr=True).print("[bold red]setup checks failed: the run is not started[/] "
                       f"(report in {outdir}/setup.json)", highlight=False)
             return 1
     # --- end of setup
@@ -84,9 +90,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
+        if args.quiet:
+            return
         if ev.kind == "realtime":
-            if not args.quiet or "not permitted" in ev.text:
-                con.print(ev.text, highlight=False, markup=False)
+            con.print(ev.text, highlight=False, markup=False)
             return
         con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
                   highlight=False)
@@ -105,8 +112,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)
-    con.print(f"{result.status}: {result.reason}; files in {outdir}/ "
-              f"({', '.join(Path(f).name for f in files.values())})", highlight=False)
+    line = (f"{result.status}: {result.reason}; files in {outdir}/ "
+            f"({', '.join(Path(f).name for f in files.values())})")
+    if not args.quiet:
+        con.print(line, highlight=False)
+    elif result.status != "completed":
+        Console(stderr=True).print(f"[bold red]{result.status}:[/] {result.reason} (files in {outdir}/)",
+                                   highlight=False)
     if as_json:   # the summary exactly as written to its file
         print(Path(files["summary"]).read_text(encoding="utf-8"), end="")
     if result.status == "interrupted":
