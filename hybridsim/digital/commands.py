@@ -90,11 +90,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
-        if ev.kind == "realtime":
-            if not args.quiet or "not permitted" in ev.text:
-                con.print(ev.text, highlight=False, markup=False)
-            return
         if args.quiet:
+            return
+        if ev.kind == "realtime":
+            con.print(ev.text, highlight=False, markup=False)
             return
         con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
                   highlight=False)
