@@ -162,3 +162,15 @@ def test_problem_without_interrupt_gets_the_default(tmp_path):
     assert main(["tape", "build", str(p), "-o", str(tape), "--quiet"]) == 0
     from hybridsim.tape import load_tape
     assert load_tape(tape).run.interrupt == pytest.approx(0.05)
+
+
+def test_check_refuses_a_hand_edited_length_beyond_the_run(tmp_path, capsys):
+    tape = tmp_path / "t.yaml"
+    assert main(["tape", "build", str(write_osc(tmp_path)), "-o", str(tape), "--quiet"]) == 0
+    text = tape.read_text()
+    assert "  length: 6.0\n  tolerance: 0.1" in text
+    tape.write_text(text.replace("  length: 6.0\n  tolerance: 0.1", "  length: 60.0\n  tolerance: 0.1"))
+    capsys.readouterr()
+    assert main(["check", str(tape), "--dynamic", "--out", str(tmp_path / "o")]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "dynamic check length 60 s is outside the run (0 … 6 s)" in err and "Traceback" not in err, err
