@@ -98,8 +98,21 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
     if plot:
         from ..report.plots import strip_chart
         rep.plot = strip_chart(plot, t, rep.hybrid, overlay={v: (t, rep.digital[v]) for v in variables},
-                               title=f"dynamic check: {tape.name} — hybrid (solid) vs digital (dashed)")
+                               title=overlay_title(rep, tape.name, tape.sections.get("faults_injected")))
     return rep
+
+
+def overlay_title(rep: DynamicReport, name: str, faults: list[str] | None = None) -> str:
+    """The overlay chart's title: PASS/FAIL, the worst error in % FS, the injected faults."""
+    head = f"dynamic check {'PASS' if rep.passed else 'FAIL'}: {name}"
+    if rep.errors:
+        worst = max(rep.errors, key=rep.errors.get)
+        head += (f" — worst {rep.errors[worst]:.3g} % FS on {worst} at t = {rep.at_time[worst]:.4g} s "
+                 f"(tolerance {rep.tolerance:g} %)")
+    lines = [head, "hybrid (solid) vs digital simulation (dashed)"]
+    if faults:
+        lines.append("injected fault: " + "; ".join(faults))
+    return "\n".join(lines)
 
 
 def dynamic_table(rep: DynamicReport, title: str = "dynamic check"):

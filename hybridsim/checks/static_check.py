@@ -187,6 +187,7 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
         done.append(f"{kind} fault on '{cid}' input {n}" + (f" = {value}" if value else ""))
     if changed_patch:
         tape.patch = patch_from_mapping(_plain(data), tape.patch.file)
+    tape.sections["faults_injected"] = list(tape.sections.get("faults_injected", [])) + done
     return done
 
 

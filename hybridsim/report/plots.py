@@ -29,40 +29,80 @@ def save_figure(fig, path: str | Path) -> Path:
         plt.close(fig)
 
 
+#: How each kind of event is drawn on a strip chart: (colour, line style, legend text).
+EVENT_STYLES = {
+    "overrun": ("tab:orange", "-", "interrupt overrun (analog in HOLD)"),
+    "time_scale_drop": ("tab:purple", "--", "time scale dropped"),
+    "overload": ("tab:red", ":", "overload lamp lit"),
+}
+
+
 def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarray], *,
                 title: str = "", overlay: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None,
                 xlabel: str = "problem time [s]", ylabel: str = "MU",
                 limits: tuple[float, float] | None = (-1.0, 1.0),
-                events: Sequence[tuple[float, str]] = ()) -> Path:
+                events: Sequence[tuple[float, str]] = (),
+                engineering: Mapping[str, tuple[float, str]] | None = None) -> Path:
     """One pen per channel, stacked like a strip-chart recorder.
 
     ``overlay`` maps a channel name to ``(t_ref, y_ref)`` drawn dashed on the same
     pen (dynamic check: digital simulation over hybrid run).  ``limits`` draws the
-    ±1 MU overload lines; ``events`` marks times (overloads, overruns).
+    ±1 MU overload lines, labelled.  ``events`` marks times: ``(t, "overrun")``,
+    ``(t, "time_scale_drop")``, or ``(t, ID)`` for an overload lamp of amplifier ``ID``
+    (a red marker on that pen where it lit, a dotted line on the others); a legend says
+    which is which.  ``engineering`` maps a channel to ``(scale, label)``: a right-hand
+    axis in engineering units (value = MU × scale), for tapes built from a problem.
     """
     plt = pyplot()
     names = list(channels)
     n = max(1, len(names))
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.2, 30)), squeeze=False)
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.4, 30)), squeeze=False,
+                             layout="constrained")
+    used: dict[str, object] = {}
     for ax, name in zip(axes[:, 0], names):
-        ax.plot(t, channels[name], lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
+        y = np.asarray(channels[name])
+        ax.plot(t, y, lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
         if overlay and name in overlay:
             tr, yr = overlay[name]
             ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label="digital")
         if limits is not None:
             for lim in limits:
-                ax.axhline(lim, color="0.7", lw=0.6, ls=":")
-        for te, _label in events:
-            ax.axvline(te, color="tab:orange", lw=0.6)
-        ax.set_ylabel(name, rotation=0, ha="right", va="center", fontsize=8)
+                ax.axhline(lim, color="0.6", lw=0.6, ls=":")
+                ax.annotate(f"{lim:+g} MU (overload)", xy=(0.005, lim), xycoords=("axes fraction", "data"),
+                            fontsize=6, color="0.4", va="top" if lim > 0 else "bottom")
+        for te, label in events:
+            kind = label if label in EVENT_STYLES else "overload"
+            colour, ls, text = EVENT_STYLES[kind]
+            used[kind] = ax.axvline(te, color=colour, lw=0.7, ls=ls)
+            if kind == "overload" and label == name and y.size:
+                k = int(np.clip(np.searchsorted(t, te), 0, y.size - 1))
+                used["overload_mark"] = ax.plot([t[k]], [y[k]], "v", color="tab:red", ms=6)[0]
+        unit = ylabel
+        ax.set_ylabel(f"{name}\n[{unit}]", rotation=0, ha="right", va="center", fontsize=8)
+        if engineering and name in engineering:
+            scale, elabel = engineering[name]
+            if scale and np.isfinite(scale):
+                sec = ax.secondary_yaxis("right", functions=(lambda v, s=scale: v * s,
+                                                             lambda v, s=scale: v / s))
+                sec.set_ylabel(elabel, fontsize=7, rotation=0, ha="left", va="center")
+                sec.tick_params(labelsize=6)
         ax.grid(True, lw=0.3)
         ax.tick_params(labelsize=7)
+    handles, labels = [], []
     if overlay:
         axes[0, 0].legend(loc="upper right", fontsize=7)
+    for kind in ("overrun", "time_scale_drop", "overload"):
+        if kind in used:
+            handles.append(used[kind])
+            labels.append(EVENT_STYLES[kind][2])
+    if "overload_mark" in used:
+        handles.append(used["overload_mark"])
+        labels.append("where the lamp lit")
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncol=len(handles), fontsize=7)
     axes[-1, 0].set_xlabel(xlabel)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
     return save_figure(fig, path)
 
 

@@ -70,6 +70,28 @@ def summary_table(result: "RunResult") -> Table:
     return t
 
 
+def engineering_units(tape) -> dict[str, tuple[float, str]]:
+    """Channel → (scale, label) for the strip chart's engineering axis, from the scaling a
+    built tape records (``scaling.signals``: what each output represents, its full scale;
+    ``scaling.maxima``: the states' units).  Hand-patched tapes have none: MU only."""
+    sc = tape.sections.get("scaling")
+    if not isinstance(sc, dict) or not isinstance(sc.get("signals"), dict):
+        return {}
+    maxima = sc.get("maxima") if isinstance(sc.get("maxima"), dict) else {}
+    out = {}
+    for sid, sig in sc["signals"].items():
+        if not isinstance(sig, dict):
+            continue
+        scale, rep = sig.get("scale"), str(sig.get("represents", sid))
+        if not isinstance(scale, (int, float)) or isinstance(scale, bool) or not math.isfinite(scale):
+            continue
+        bare = rep.strip().lstrip("-").strip().strip("()").strip()
+        info = maxima.get(bare) if isinstance(maxima, dict) else None
+        unit = info.get("unit", "") if isinstance(info, dict) else ""
+        out[str(sid)] = (float(scale), f"{rep} [{unit}]" if unit else rep)
+    return out
+
+
 def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path]:
     """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths."""
     outdir = Path(outdir)
@@ -85,6 +107,7 @@ def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path
         files["strip_chart"] = strip_chart(
             outdir / f"{stem}_strip.png", tr.t, tr.as_dict(),
             title=f"{result.tape.name} — {result.status}",
+            engineering=engineering_units(result.tape),
             events=[(o.first_time, o.id) for o in result.overloads]
             + list(getattr(result, "chart_events", [])))  # overruns, time-scale drops
     data = summary(result)
