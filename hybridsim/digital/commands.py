@@ -52,6 +52,20 @@ def output_dir(tape, out: str | None) -> Path:
     return Path("out") / Path(tape.file).stem
 
 
+def write_run_page(outdir: Path, result, files: dict, pots: list[dict] | None, setup) -> Path:
+    """The one-page HTML report beside the run's other files (hybridsim.report.html_report)."""
+    import json
+    from ..report.html_report import write_html_report
+    summary = json.loads(Path(files["summary"]).read_text(encoding="utf-8"))
+    images = {label: files[key] for key, label in (("strip_chart", "strip chart of the run"),
+                                                   ("cycle_plot", "digital cycle time against its budget"))
+              if files.get(key)}
+    if setup is not None and setup.files.get("dynamic_plot"):
+        images["dynamic check: hybrid against the digital simulation"] = setup.files["dynamic_plot"]
+    return write_html_report(Path(outdir) / f"{Path(result.tape.file).stem}_report.html", summary,
+                             pots=pots, setup=setup.as_dict() if setup is not None else None, images=images)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     as_json = getattr(args, "json", False)
     con = Console(stderr=True) if as_json else Console()
@@ -67,6 +81,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                              slow_every=getattr(args, "slow_every", None),
                              realtime=getattr(args, "realtime", None))
     pots = pot_listing(tape, digital.analog)
+    setup = None
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
     # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
@@ -109,6 +124,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
     files = write_run_outputs(result, outdir)
     files.update(pace_files)
+    files["html_report"] = write_run_page(outdir, result, files, pots, setup)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)

@@ -134,25 +134,46 @@ def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]
 
 def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, *, title: str = "",
                  xlabel: str = "", ylabel: str = "", marks: Mapping[str, tuple[float, float]] | None = None,
-                 path_xy: np.ndarray | None = None) -> Path:
+                 path_xy: np.ndarray | None = None, zlabel: str = "J") -> Path:
     """Lines of constant J over a grid (``Z[i, j]`` at ``x[i]``, ``y[j]``), with marked points
-    (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1."""
+    (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1.
+
+    A coarse grid is drawn through a smooth interpolant (cubic where the grid allows, on
+    200 × 200 points; the grid points themselves are shown), filled, with a colour bar;
+    marks and the path are never clipped, so an optimum on a border stays visible."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 5.5))
+    x, y, Z = np.asarray(x, float), np.asarray(y, float), np.asarray(Z, float)
+    fig, ax = plt.subplots(figsize=(7.5, 5.5), layout="constrained")
     Zf = np.where(np.isfinite(Z), Z, np.nan)
-    cs = ax.contour(x, y, Zf.T, levels=14, linewidths=0.8, cmap="viridis")
-    ax.clabel(cs, fontsize=7, fmt="%.3g")
+    xs, ys, Zs = x, y, Zf
+    if np.all(np.isfinite(Zf)) and len(x) >= 2 and len(y) >= 2:
+        from scipy.interpolate import RectBivariateSpline
+        kx, ky = min(3, len(x) - 1), min(3, len(y) - 1)
+        spline = RectBivariateSpline(x, y, Zf, kx=kx, ky=ky)
+        xs, ys = np.linspace(x[0], x[-1], 200), np.linspace(y[0], y[-1], 200)
+        Zs = spline(xs, ys)
+        lo, hi = np.nanmin(Zf), np.nanmax(Zf)
+        Zs = np.clip(Zs, lo - 0.05 * (hi - lo), hi)     # no spline overshoot below the data
+    # levels at quantiles of J: as many lines near the optimum as on the steep flanks
+    finite = Zs[np.isfinite(Zs)]
+    levels = np.unique(np.quantile(finite, np.linspace(0.0, 1.0, 21))) if finite.size else 20
+    if not np.isscalar(levels) and len(levels) < 3:
+        levels = 20
+    filled = ax.contourf(xs, ys, Zs.T, levels=levels, cmap="viridis", alpha=0.85)
+    cs = ax.contour(xs, ys, Zs.T, levels=filled.levels[::2], colors="k", linewidths=0.5)
+    ax.clabel(cs, fontsize=6, fmt="%.3g")
+    fig.colorbar(filled, ax=ax, label=zlabel)
     gx, gy = np.meshgrid(x, y, indexing="ij")
-    ax.plot(gx.ravel(), gy.ravel(), ".", color="0.6", ms=3, label="grid points")
+    ax.plot(gx.ravel(), gy.ravel(), ".", color="white", mec="0.3", ms=4, label="grid points", clip_on=False)
     if path_xy is not None and len(path_xy) > 1:
-        ax.plot(path_xy[:, 0], path_xy[:, 1], "-", color="tab:red", lw=1.0, label="gradient search")
-    for name, (mx, my) in (marks or {}).items():
-        ax.plot([mx], [my], "o" if "grid" in name else "*", ms=9, label=name)
+        ax.plot(path_xy[:, 0], path_xy[:, 1], "-o", color="tab:red", lw=1.2, ms=3, label="gradient search",
+                clip_on=False)
+    for (name, (mx, my)), style in zip((marks or {}).items(), ("o", "*", "D", "s")):
+        ax.plot([mx], [my], "o" if "grid" in name else style, ms=10, mec="k", label=name, clip_on=False,
+                zorder=5)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if title:
-        ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(True, lw=0.3)
-    fig.tight_layout()
+        ax.set_title(title, fontsize=10, pad=12)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.12), ncol=4, frameon=False)
     return save_figure(fig, path)

@@ -3,6 +3,7 @@ leaves: trace (.npz and .csv), JSON summary, strip-chart PNG — each written wh
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -33,7 +34,7 @@ def summary(result: "RunResult") -> dict:
     """The JSON run summary."""
     tape = result.tape
     return {
-        "tape": tape.file, "name": tape.name, "patchboard": tape.patch.file,
+        "tape": tape.file, "name": tape.name, "patchboard": os.path.normpath(tape.patch.file),
         "status": result.status, "reason": result.reason,
         "steps": result.steps, "problem_time_s": result.problem_time,
         "wall_time_s": result.wall_seconds, "ns_per_step": result.ns_per_step,
