@@ -185,7 +185,7 @@ def overrun_text(ev: PaceEvent) -> str:
 
 def drop_text(ev: PaceEvent) -> str:
     return (f"TIME SCALE dropped at t = {ev.t:g} s: {ev.time_scale_from:,.6g}× → "
-            f"{ev.time_scale_to:,.6g}× real time (budget now {ev.budget * 1e3:.3f} ms)")
+            f"{ev.time_scale_to:,.6g}× real time (budget per interrupt raised to {ev.budget * 1e3:.3f} ms)")
 
 
 @dataclass
