@@ -127,3 +127,19 @@ def test_outfb_reports_the_newton_polish(tmp_path, capsys):
     doc = json.loads((tmp_path / "tight_outfb.json").read_text())
     assert doc["converged"] and doc["newton_steps"] >= 1 and doc["gradient_norm"] < 1e-8
     assert "Newton polish" in doc["reason"]
+
+
+def test_outfb_and_outfb_grid_never_write_the_same_file(tmp_path):
+    """With one 'output: {result: …}' both tools used to write it; the grid now goes beside."""
+    src = yaml.safe_load((SYNTH / "sling_load_outfb.yaml").read_text())
+    src["grid"]["axes"] = [{"name": "q", "output": "theta_P", "values": [8.2, 32.8]}]
+    src["grid"]["run"]["t_end"] = 30.0
+    src["armijo"]["eps"] = 1e-3
+    src["output"] = {"result": "res/design.json"}
+    f = tmp_path / "design.yaml"
+    f.write_text(yaml.safe_dump(src))
+    assert main(["synth", "outfb", str(f), "--quiet"]) == 0
+    first = (tmp_path / "res" / "design.json").read_text()
+    assert main(["synth", "outfb-grid", str(f), "--quiet"]) == 0
+    assert (tmp_path / "res" / "design.json").read_text() == first
+    assert "points" in json.loads((tmp_path / "res" / "design_grid.json").read_text())

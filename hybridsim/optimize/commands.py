@@ -150,9 +150,15 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                                                "optimum": tuple(values[:2])})
     elif grid is not None and len(params) == 1:
         xs = ev.values(params, grid.points)[:, 0]
-        files["index_plot"] = xy_plot(outdir / f"{stem}_index.png", {"J": (xs, grid.J)},
+        side = bounds[params[0].label]
+        files["index_plot"] = xy_plot(outdir / f"{stem}_index.png",
+                                      {"J over the grid": (xs, grid.J),
+                                       f"optimum {names[0]} = {values[0]:.6g}, J = {final.J[0]:.6g}"
+                                       + (f" (on its {side} bound)" if side else ""):
+                                       (np.array([values[0]]), np.array([final.J[0]]))},
                                       title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
-                                      ylabel="J", styles={"J": "o-"})
+                                      ylabel="J", styles={"J over the grid": "o-"},
+                                      marker_series=True)
     trace = ev.run_single(spec.conditions[0], values)
     if trace.t.shape[0] > 1:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),

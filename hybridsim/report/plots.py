@@ -108,15 +108,19 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
 
 def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]], *,
             title: str = "", xlabel: str = "", ylabel: str = "", styles: Mapping[str, str] | None = None,
-            step: bool = False, stairs: Sequence[str] = ()) -> Path:
+            step: bool = False, stairs: Sequence[str] = (), marker_series: bool = False) -> Path:
     """Several y(x) curves on one axes (cycle time vs budget, phase planes, J histories).
 
     ``step`` draws every curve as a stairstep (value held from each x); ``stairs`` names
-    only some (DAC outputs beside the polygon they approximate)."""
+    only some (DAC outputs beside the polygon they approximate); with ``marker_series`` a
+    one-point series without a style is drawn as a large star (an optimum), never clipped."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, (x, y) in series.items():
         style = (styles or {}).get(name, "-")
+        if marker_series and len(x) == 1 and name not in (styles or {}):   # a marked point (an optimum)
+            ax.plot(x, y, "*", ms=14, mec="k", color="tab:orange", label=name, zorder=5, clip_on=False)
+            continue
         if step or name in stairs:
             ax.step(x, y, style, where="post", lw=1.0, label=name)
         else:

@@ -76,6 +76,15 @@ def _target(args: argparse.Namespace, files: dict[str, Path], key: str, name: st
     return Path("out") / Path(args.file).stem / name
 
 
+def _grid_target(args: argparse.Namespace, files: dict[str, Path], stem: str) -> Path:
+    """Where ``outfb-grid`` writes: ``files.grid_result``, else beside ``files.result`` with
+    ``_grid`` added to its name — never over the file ``synth outfb`` writes."""
+    if not args.out and "grid_result" not in files and "result" in files:
+        res = Path(files["result"])
+        return res.with_name(f"{res.stem}_grid{res.suffix}")
+    return _target(args, files, "grid_result", f"{stem}_grid.json")
+
+
 def _console(args: argparse.Namespace) -> Console:
     return Console(quiet=bool(args.quiet), highlight=False)
 
@@ -198,7 +207,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     grid = weight_grid(problem.plant, problem.K_y0, problem.grid_axes, problem.grid_run,
                        problem.settings)
     stem = Path(args.file).stem
-    out_json = _target(args, problem.files, "result", f"{stem}_grid.json")
+    out_json = _grid_target(args, problem.files, stem)
     start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
     best = grid.best
     doc = {"axes": [{"name": a.name, "matrix": a.matrix, "index": a.index, "values": a.values}

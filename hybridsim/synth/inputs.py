@@ -392,7 +392,7 @@ def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
     except HybridsimError as exc:
         raise exc.located(str(path), arm.where()) from None
     problem = OutputFeedbackProblem(plant, K_y0, settings, states, inputs, outputs,
-                                    files=_outputs(doc, path.parent, {"result", "plot"}),
+                                    files=_outputs(doc, path.parent, {"result", "grid_result", "plot"}),
                                     weights_note=note)
     grid = _section(doc, "grid")
     if grid is not None:
