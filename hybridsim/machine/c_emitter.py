@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .codegen import Dialect, _Emitter
+from .codegen import Dialect, _Emitter, located
 from .layout import Layout
 from .patchboard import Patch
 
@@ -211,9 +211,142 @@ static inline double load_fire(double *m, long mo, double u, double t) {
     return 0.0;
 }
 
+static inline double comparator_margin(double e, double st, double hy) {
+    if (st < 0.0) return -1.0;
+    if (st == 0.0) return e - hy;
+    return -(e + hy);
+}
+static inline double comparator_event(double e, double st, double hy, int force) {
+    double r = comparator_next(e, st, hy);
+    if (force && r == st && st >= 0.0) r = 1.0 - st;
+    return r;
+}
+static inline double relay_margin(double e, double s, double d, double hy, double levels) {
+    if (levels < 2.5) {
+        if (s > 0.0) return -hy - e;
+        if (s < 0.0) return e - hy;
+        return -1.0;
+    }
+    if (s == 0.0) return py_max(e - d, -d - e);
+    if (s > 0.0) return py_max((d - hy) - e, -d - e);
+    return py_max(e - d, e + (d - hy));
+}
+static inline double relay_event(double e, double s, double d, double hy, double levels, int force) {
+    double r = relay_next(e, s, d, hy, levels);
+    if (force && r == s) {
+        if (levels < 2.5) r = (s != 0.0) ? -s : r;
+        else if (s == 0.0) r = (e >= 0.0) ? 1.0 : -1.0;
+        else if (s > 0.0) r = (d - hy > -d) ? 0.0 : -1.0;
+        else r = (-(d - hy) < d) ? 0.0 : 1.0;
+    }
+    return r;
+}
+static inline void hermite_state(const double *xa, const double *da, const double *xb, const double *db,
+                                 double hh, double th, double *out) {
+    double s = th / hh, q = 1.0 - s;
+    double h00 = (1.0 + 2.0 * s) * (q * q), h10 = (s * (q * q)) * hh;
+    double h01 = (s * s) * (3.0 - 2.0 * s), h11 = ((s * s) * (s - 1.0)) * hh;
+    for (int i = 0; i < NX; i++) out[i] = ((h00 * xa[i] + h10 * da[i]) + h01 * xb[i]) + h11 * db[i];
+}
+
 static inline void delay_write(double *m, const double *p, long o, long k, double u) {
     long buflen = (long)p[o + 2], base = (long)p[o + 3];
     m[base + pymod(k, buflen)] = u;
+}
+"""
+
+#: The run loop of a patch with located elements: the twin of codegen.RUN_STEPS_LOCATE_SOURCE.
+C_LOCATE_STEPS = r"""
+#define MAX_EVENTS 16
+static void advance(const double *xa, const double *da, double hh, double ta, int method, double *xb,
+                    DP p, DP m, double *k2, double *k3, double *k4, double *xs) {
+    if (method == 0) {
+        for (int i = 0; i < NX; i++) xb[i] = xa[i] + hh * da[i];
+    } else if (method == 1) {
+        for (int i = 0; i < NX; i++) xs[i] = xa[i] + hh * da[i];
+        stage(xs, p, m, k2, ta + hh);
+        for (int i = 0; i < NX; i++) xb[i] = xa[i] + (hh * 0.5) * (da[i] + k2[i]);
+    } else {
+        for (int i = 0; i < NX; i++) xs[i] = xa[i] + (hh * 0.5) * da[i];
+        stage(xs, p, m, k2, ta + 0.5 * hh);
+        for (int i = 0; i < NX; i++) xs[i] = xa[i] + (hh * 0.5) * k2[i];
+        stage(xs, p, m, k3, ta + 0.5 * hh);
+        for (int i = 0; i < NX; i++) xs[i] = xa[i] + hh * k3[i];
+        stage(xs, p, m, k4, ta + hh);
+        for (int i = 0; i < NX; i++)
+            xb[i] = xa[i] + (hh / 6.0) * (((da[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i]);
+    }
+}
+
+static double locate(int j, double ga, double gb, const double *xa, const double *da, const double *xb,
+                     const double *db, double hh, double ta, DP p, DP m, double *xs, double *ds, double *g) {
+    double a = 0.0, fa = ga, b = hh, fb = gb;
+    int side = 0;
+    for (int it = 0; it < 60; it++) {
+        if (b - a <= 1e-15 * (fabs(ta) + hh)) break;
+        double c = b - fb * (b - a) / (fb - fa);
+        if (!(c > a && c < b)) c = 0.5 * (a + b);
+        hermite_state(xa, da, xb, db, hh, c, xs);
+        probe(xs, p, m, ds, ta + c, g);
+        double fc = g[j];
+        if (fc > 0.0) { b = c; fb = fc; if (side == 1) fa *= 0.5; side = 1; }
+        else { a = c; fa = fc; if (side == -1) fb *= 0.5; side = -1; }
+    }
+    return b;
+}
+
+static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, double h, int method,
+                     const long *rec_idx, long nrec_idx, long rec_every, double *rec_t, double *rec_v,
+                     long nrec, long *cnt, const long *watch, long nwatch, double thr, double *ovl_t,
+                     double *ovl_peak, int stop_on_overload) {
+    double dx[NX], k2[NX], k3[NX], k4[NX], xs[NX], ds[NX], xa[NX], da[NX], xb[NX], db[NX];
+    double ga[NLOC], gb[NLOC], g[NLOC];
+    for (long n = 0; n <= nsteps; n++) {
+        long k = k0 + n;
+        start(x, p, m, v, dx, k, h);
+        int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
+        if (n == nsteps && !final) {
+            if (st == 2 || (st == 1 && stop_on_overload)) return st;
+            return 0;
+        }
+        if (k % rec_every == 0 && cnt[0] < nrec) {
+            long r = cnt[0];
+            rec_t[r] = k * h;
+            for (long j = 0; j < nrec_idx; j++) rec_v[r * nrec_idx + j] = v[rec_idx[j]];
+            cnt[0] = r + 1;
+        }
+        if (st == 2 || (st == 1 && stop_on_overload)) return st;
+        if (n == nsteps) return 0;
+        double t = k * h, t1 = t + h, ta = t;
+        for (int i = 0; i < NX; i++) { xa[i] = x[i]; da[i] = dx[i]; }
+        for (int nev = 0; nev <= MAX_EVENTS; nev++) {
+            double hh = t1 - ta;
+            advance(xa, da, hh, ta, method, xb, p, m, k2, k3, k4, xs);
+            if (nev == MAX_EVENTS) break;
+            probe(xb, p, m, db, t1, gb);
+            int hit = 0;
+            for (int j = 0; j < NLOC; j++) if (gb[j] > 0.0) hit = 1;
+            if (!hit) break;
+            probe(xa, p, m, ds, ta, ga);
+            double th = hh;
+            int jev = -1;
+            for (int j = 0; j < NLOC; j++) {
+                if (gb[j] > 0.0) {
+                    double tj = ga[j] > 0.0 ? 0.0 : locate(j, ga[j], gb[j], xa, da, xb, db, hh, ta, p, m,
+                                                            xs, ds, g);
+                    if (jev < 0 || tj < th) { th = tj; jev = j; }
+                }
+            }
+            if (th >= hh) break;
+            advance(xa, da, th, ta, method, xb, p, m, k2, k3, k4, xs);
+            ta = ta + th;
+            for (int i = 0; i < NX; i++) xa[i] = xb[i];
+            event(xa, p, m, v, da, k, h, ta, jev);
+        }
+        for (int i = 0; i < NX; i++) x[i] = xb[i];
+        cnt[1] += 1;
+    }
+    return 0;
 }
 """
 
@@ -237,6 +370,7 @@ static inline int check_ovl(const double *v, long k, double h, const long *watch
     return nw;
 }
 
+/*RUN_STEPS*/
 static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, double h, int method,
                      const long *rec_idx, long nrec_idx, long rec_every, double *rec_t, double *rec_v,
                      long nrec, long *cnt, const long *watch, long nwatch, double thr, double *ovl_t,
@@ -284,6 +418,7 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
     return 0;
 }
 
+/*END_RUN_STEPS*/
 static inline double dac_word(double c, double q) {
     if (q > 0.0) c = floor(c * q + 0.5) / q;
     if (c > 1.0) c = 1.0; else if (c < -1.0) c = -1.0;
@@ -368,7 +503,9 @@ def c_source(patch: Patch, layout: Layout | None = None) -> str:
     layout = layout or Layout(patch)
     comps = [patch.components[cid] for cid in patch.order]
     nx = max(layout.n_states, 1)
-    out = [C_HEADER, f"#define NX {nx}\n"]
+    header = C_HEADER.replace("static inline void hermite_state(", "#define NX " + str(nx)
+                              + "\nstatic inline void hermite_state(")
+    out = [header]
     for is_start in (True, False):
         e = _Emitter(patch, layout, C)
         if is_start:
@@ -381,7 +518,24 @@ def c_source(patch: Patch, layout: Layout | None = None) -> str:
             out.append("    (void)k; (void)h;")
         out += ["    " + line for line in e.evaluation(comps, is_start)]
         out.append("}\n")
-    out.append(C_LOOP)
+    loop = C_LOOP
+    loc = located(patch)
+    if loc:
+        e = _Emitter(patch, layout, C)
+        out.append(f"#define NLOC {len(loc)}")
+        out.append("static void probe(DP x, DP p, DP m, DP dx, double t, double *g) {\n"
+                   "    long k = 0; double h = 0.0; (void)k; (void)h;")
+        out += ["    " + ln for ln in e.evaluation(comps, False) + e.margins()]
+        out.append("}\n")
+        e = _Emitter(patch, layout, C)
+        e.event = True
+        out.append("static void event(DP x, DP p, DP m, DP v, DP dx, long k, double h, double t, int jev) {\n"
+                   "    (void)k; (void)h;")
+        out += ["    " + ln for ln in e.evaluation(comps, True, time=False)]
+        out.append("}\n")
+        a, b = loop.index("/*RUN_STEPS*/"), loop.index("/*END_RUN_STEPS*/")
+        loop = loop[:a] + C_LOCATE_STEPS + loop[b:]
+    out.append(loop)
     return "\n".join(out)
 
 
