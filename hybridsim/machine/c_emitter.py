@@ -143,6 +143,28 @@ static inline double delay_at(const double *m, const double *p, long o, double t
     return y;
 }
 
+static inline void delay_write2(double *m, const double *p, long o, long k, double u, double du) {
+    long buflen = (long)p[o + 2], base = (long)p[o + 3];
+    m[base + pymod(k, buflen)] = u;
+    m[base + buflen + pymod(k, buflen)] = du;
+}
+static inline double delay_hermite(const double *m, const double *p, long o, double t) {
+    double steps = p[o], h = p[o + 4];
+    long buflen = (long)p[o + 2], base = (long)p[o + 3];
+    double r = t / h;
+    double pos = r - steps;
+    if (pos < -1e-9) return p[o + 1];
+    long kav = (long)ceil(r - 1e-6) - 1;
+    long i0 = (long)floor(pos + 1e-9);
+    if (i0 < 0) i0 = 0;
+    if (i0 >= kav) i0 = kav - 1;
+    if (i0 < 0) return m[base];
+    double s = pos - i0, q = 1.0 - s;
+    long a = base + pymod(i0, buflen), b = base + pymod(i0 + 1, buflen);
+    return ((((1.0 + 2.0 * s) * (q * q)) * m[a] + ((s * (q * q)) * h) * m[a + buflen])
+            + ((s * s) * (3.0 - 2.0 * s)) * m[b]) + (((s * s) * (s - 1.0)) * h) * m[b + buflen];
+}
+
 static inline double fsign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 static inline double ipow(double x, long n) {
     if (n == 0) return 1.0;

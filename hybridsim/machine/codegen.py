@@ -52,7 +52,7 @@ import math
 import numpy as np
 from numba import njit, prange
 from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, noise_index,
-                                       delay_at, delay_write, fsign, ipow, fstep, framp, fpulse3,
+                                       delay_at, delay_write, delay_write2, delay_hermite, fsign, ipow, fstep, framp, fpulse3,
                                        fpulse, fpulses, ftable, logic_and, logic_or, logic_not,
                                        flipflop_next, edge_out, mono_out, load_fire,
                                        comparator_margin, comparator_event, relay_margin,
@@ -528,7 +528,7 @@ class _Emitter:
             else:
                 lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
-            lines = [out(f"delay_at(m, p, {o}, t)")]
+            lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}(m, p, {o}, t)")]
         elif kind == "reference":
             lines = [out(f"p[{o}]")]
         elif kind == "noise":
@@ -588,7 +588,7 @@ class _Emitter:
         if start and has_modes(self.patch):
             lines += self.modes(comps, out)
         if start and not self.event:
-            lines += self.delay_writes()
+            lines += self.delay_writes(out)
         return lines
 
     def modes(self, comps: list[Component], out: str) -> list[str]:
@@ -619,9 +619,20 @@ class _Emitter:
         again += self.derivatives(out)
         return lines + d.if_block("_chg > 0.5", again)
 
-    def delay_writes(self) -> list[str]:
-        return [f"delay_write(m, p, {self.L.poff[c.id]}, k, {self.ref(c.ports['input'].source)}){self.d.end}"
-                for c in self.patch.of_kind("delay")]
+    def delay_writes(self, out: str = "dx") -> list[str]:
+        """The delay lines' samples at step k (a Hermite delay also stores its integrator's
+        derivative, from ``out``)."""
+        fmt = out if "{}" in out else out + "[{}]"
+        lines = []
+        for c in self.patch.of_kind("delay"):
+            src = c.ports["input"].source
+            o = self.L.poff[c.id]
+            if self.L.delay_hermite(c):
+                du = fmt.format(self.L.state[src])
+                lines.append(f"delay_write2(m, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
+            else:
+                lines.append(f"delay_write(m, p, {o}, k, {self.ref(src)}){self.d.end}")
+        return lines
 
 
 def _fused_run_steps(patch: Patch, layout: Layout) -> str:
@@ -1034,7 +1045,7 @@ def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fc
             else:
                 y = u if sig[ops[r, 8]] > 0.5 else m[mo]
         elif kind == 16:
-            y = delay_at(m, p, o, t)
+            y = delay_hermite(m, p, o, t) if ops[r, 2] == 1 else delay_at(m, p, o, t)
         elif kind == 17:
             y = p[o]
         elif kind == 18:
@@ -1103,7 +1114,10 @@ def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, i
     if start and writes:
         for r in range(ops.shape[0]):
             if ops[r, 0] == 16:
-                delay_write(m, p, ops[r, 3], k, sig[ops[r, 7]])
+                if ops[r, 2] == 1:
+                    delay_write2(m, p, ops[r, 3], k, sig[ops[r, 7]], dx[ops[r, 8]])
+                else:
+                    delay_write(m, p, ops[r, 3], k, sig[ops[r, 7]])
     return 0
 
 
@@ -1170,6 +1184,8 @@ def table_program(patch: Patch, layout: Layout):
         ops[r, 0] = KIND_CODES[c.kind]
         ops[r, 1] = layout.signal[cid]
         ops[r, 2] = layout.state.get(cid, 1 if c.linear_hold else loc.get(cid, -1))
+        if c.kind == "delay" and layout.delay_hermite(c):
+            ops[r, 2] = 1   # read by Hermite; port1 column: the input integrator's state
         ops[r, 3] = layout.poff[cid]
         ops[r, 4] = layout.moff[cid]
         ops[r, 5] = len(src)
@@ -1187,6 +1203,8 @@ def table_program(patch: Patch, layout: Layout):
         for q, port in enumerate(PORTS.get(c.kind, ())):
             if port in c.ports:
                 ops[r, 7 + q] = layout.signal[c.ports[port].source]
+        if c.kind == "delay" and layout.delay_hermite(c):
+            ops[r, 8] = layout.state[c.ports["input"].source]
     integ = np.zeros((len(patch.integrators), 10), dtype=np.int64)
     for r, c in enumerate(patch.integrators):
         integ[r] = (layout.signal[c.id], layout.state[c.id], layout.poff[c.id], len(src),

@@ -156,12 +156,19 @@ class Layout:
                              expected="a delay of at least one integration step")
         return steps
 
+    def delay_hermite(self, c: Component) -> bool:
+        """A delay fed by an integrator keeps the integrator's derivative with each sample and
+        is read by cubic Hermite interpolation (else by 4-point Lagrange)."""
+        return self.patch.components[c.ports["input"].source].kind == "integrator"
+
+    def delay_buffer(self, c: Component, step: float) -> tuple[int, int]:
+        """(samples kept, slots used): a Hermite delay keeps the derivatives after the values."""
+        n = int(math.ceil(self.delay_steps(c, step))) + DELAY_MARGIN
+        return n, 2 * n if self.delay_hermite(c) else n
+
     def n_mem(self, step: float) -> int:
         """Size of ``m``: fixed slots plus every delay's ring buffer."""
-        total = self.n_fixed_mem
-        for c in self.patch.of_kind("delay"):
-            total += int(math.ceil(self.delay_steps(c, step))) + DELAY_MARGIN
-        return total
+        return self.n_fixed_mem + sum(self.delay_buffer(c, step)[1] for c in self.patch.of_kind("delay"))
 
     def build_p(self, step: float, time_scale: float = 1.0,
                 overrides: dict[str, dict[str, float]] | None = None) -> np.ndarray:
@@ -199,10 +206,9 @@ class Layout:
                 p[o + 1:o + 1 + n] = xs
                 p[o + 1 + n:o + 1 + 2 * n] = ys
             elif kind == "delay":
-                steps = self.delay_steps(c, step)
-                buflen = int(math.ceil(steps)) + DELAY_MARGIN
-                p[o:o + 5] = (steps, prm["initial"], buflen, bufbase, step)
-                bufbase += buflen
+                buflen, used = self.delay_buffer(c, step)
+                p[o:o + 5] = (self.delay_steps(c, step), prm["initial"], buflen, bufbase, step)
+                bufbase += used
             elif kind in PARAM_SLOTS:
                 for j, name in enumerate(PARAM_SLOTS[kind]):
                     p[o + j] = prm[name]
@@ -224,9 +230,9 @@ class Layout:
                     m[self.mslot(c.id, name)] = NEVER
         base = self.n_fixed_mem
         for c in self.patch.of_kind("delay"):
-            buflen = int(math.ceil(self.delay_steps(c, step))) + DELAY_MARGIN
-            m[base:base + buflen] = c.params["initial"]
-            base += buflen
+            buflen, used = self.delay_buffer(c, step)
+            m[base:base + buflen] = c.params["initial"]   # a Hermite delay's derivatives stay 0
+            base += used
         return m
 
     def build_x(self, p: np.ndarray) -> np.ndarray:

@@ -137,6 +137,46 @@ def delay_write(m, p, o, k, u):
 
 
 @njit(**_JIT)
+def delay_write2(m, p, o, k, u, du):
+    """Store a Hermite delay's input and its derivative sampled at step ``k``."""
+    buflen = int(p[o + 2])
+    base = int(p[o + 3])
+    m[base + k % buflen] = u
+    m[base + buflen + k % buflen] = du
+
+
+@njit(**_JIT)
+def delay_hermite(m, p, o, t):
+    """A delay of an integrator's output at problem time ``t``: cubic Hermite interpolation
+    between the two step samples around ``t − T`` with the integrator's derivatives stored
+    beside them.  Interpolation error O(h⁴); a jump in a derivative of the input on a step
+    boundary stays outside the interval (so a delay that is a whole number of steps keeps
+    the fourth order through the discontinuities a delay equation propagates)."""
+    steps = p[o]
+    h = p[o + 4]
+    buflen = int(p[o + 2])
+    base = int(p[o + 3])
+    r = t / h
+    pos = r - steps
+    if pos < -1e-9:
+        return p[o + 1]
+    kav = int(math.ceil(r - 1e-6)) - 1
+    i0 = int(math.floor(pos + 1e-9))
+    if i0 < 0:
+        i0 = 0
+    if i0 >= kav:
+        i0 = kav - 1
+    if i0 < 0:
+        return m[base]
+    s = pos - i0
+    a = base + i0 % buflen
+    b = base + (i0 + 1) % buflen
+    q = 1.0 - s
+    return ((((1.0 + 2.0 * s) * (q * q)) * m[a] + ((s * (q * q)) * h) * m[a + buflen])
+            + ((s * s) * (3.0 - 2.0 * s)) * m[b]) + (((s * s) * (s - 1.0)) * h) * m[b + buflen]
+
+
+@njit(**_JIT)
 def sample_adcs(v, idx, q, out):
     """ADC trunks: ``v[idx]`` rounded to each converter's step ``1/q`` and clipped to ±1 MU."""
     for j in range(idx.shape[0]):
