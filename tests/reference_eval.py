@@ -7,6 +7,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.interpolate import BarycentricInterpolator, CubicHermiteSpline
+
+from hybridsim.expressions import parse
 
 
 def _relay(e, s, d, hy, levels):
@@ -41,6 +44,32 @@ class ReferenceMachine:
         self.state = {c.id: c.params["ic"] for c in patch.integrators}
         self.mem = {}
         self.buffers = {c.id: {} for c in patch.of_kind("delay")}
+        self.slopes = {c.id: {} for c in patch.of_kind("delay")}
+        self.funcs = {c.id: self._function(c) for c in patch.of_kind("function")}
+        self.edges = {}   # id -> [value at the previous sample time, value now, that time]
+        self.loaded = {}  # integrator id -> time of its last load
+
+    @staticmethod
+    def _function(c):
+        """f(t)/scale from the expression text, with the table interpolated by scipy."""
+        own = None
+        if "time" in c.tables:
+            ts, ys = np.array(c.tables["time"]), np.array(c.tables["values"])
+            if c.spec.get("interpolation") == "cubic":
+                spline = CubicHermiteSpline(ts, ys, np.gradient(ys, ts, edge_order=2))
+                own = lambda u: float(spline(min(max(float(u), ts[0]), ts[-1])))  # noqa: E731
+            else:
+                own = lambda u: float(np.interp(u, ts, ys))  # noqa: E731
+        e = parse(c.spec["expr"], known={"t"}, own_table=own)
+        return lambda t: float(e({"t": t})) / c.params["scale"]
+
+    def _rising(self, cid, u, t):
+        """Edge memory sampled at time t: (value at the previous sample time, value now)."""
+        prev, cur, when = self.edges.get(cid, (0.0, 0.0, -math.inf))
+        if t > when:
+            prev, when = cur, t
+        self.edges[cid] = (prev, u, when)
+        return prev
 
     def dac(self, cid, value):
         bits = self.params[cid]["bits"]
@@ -50,7 +79,8 @@ class ReferenceMachine:
     def _sum(self, c, out):
         return sum(w.gain * out[w.source] for w in c.inputs)
 
-    def evaluate(self, state, k, start):
+    def evaluate(self, state, k, start, t=None, again=True):
+        t = k * self.h if t is None else t
         out = {}
         comps = self.patch.components
         for cid in self.patch.order:
@@ -66,6 +96,36 @@ class ReferenceMachine:
                 y = pr["k"] * port["input"]
             elif kind == "dac":
                 y = pr["value"] * port["input"] if "input" in port else pr["value"]
+            elif kind == "function":
+                y = self.funcs[cid](t)
+            elif kind == "abs":
+                y = abs(port["input"])
+            elif kind == "sign":
+                y = float(np.sign(port["input"]))
+            elif kind in ("min", "max"):
+                y = (min if kind == "min" else max)(port["a"], port["b"])
+            elif kind in ("and", "or", "not", "flipflop", "monostable", "edge"):
+                if start:
+                    if kind == "and":
+                        val = float(port["a"] > 0.5 and port["b"] > 0.5)
+                    elif kind == "or":
+                        val = float(port["a"] > 0.5 or port["b"] > 0.5)
+                    elif kind == "not":
+                        val = float(not port["input"] > 0.5)
+                    elif kind == "flipflop":
+                        st = self.mem.get(cid, pr["ic"])
+                        val = 0.0 if port["reset"] > 0.5 else (1.0 if port["set"] > 0.5 else st)
+                    else:
+                        u = port["input"]
+                        prev = self._rising(cid, u, t)
+                        if kind == "edge":
+                            val = float(u > 0.5 and prev <= 0.5) if pr["rising"] else float(u <= 0.5 < prev)
+                        else:
+                            if u > 0.5 and prev <= 0.5:
+                                self.mem[cid + ".fire"] = t
+                            val = float(t - self.mem.get(cid + ".fire", -math.inf) < pr["width"])
+                    self.mem[cid] = val
+                y = self.mem[cid]
             elif kind == "adc":
                 y = port["input"]
             elif kind == "multiplier":
@@ -107,18 +167,7 @@ class ReferenceMachine:
                 held = self.mem.get(cid, 0.0)
                 y = port["input"] if (not start and port["control"] > 0.5) else held
             elif kind == "delay":
-                if start:
-                    steps = pr["time"] / self.h
-                    kd = k - steps
-                    i0 = math.floor(kd + 1e-9)
-                    buf = self.buffers[cid]
-                    if i0 < 0:
-                        val = pr["initial"]
-                    else:
-                        f = kd - i0
-                        val = buf[i0] if f <= 1e-9 else buf[i0] + f * (buf[i0 + 1] - buf[i0])
-                    self.mem[cid] = val
-                y = self.mem.get(cid, pr["initial"])
+                y = self._delay(c, pr, t)
             elif kind == "reference":
                 y = pr["value"]
             else:
@@ -127,13 +176,52 @@ class ReferenceMachine:
         deriv = {}
         for c in self.patch.integrators:
             d = -(self.params[c.id]["rate"] / self.beta) * self._sum(c, out)
-            if "hold" in c.ports and out[c.ports["hold"].source] > 0.5:
-                d = 0.0
+            for ctl in ("hold", "reset"):
+                if ctl in c.ports and out[c.ports[ctl].source] > 0.5:
+                    d = 0.0
             deriv[c.id] = d
-        if start:
+        if start and again:
+            changed = False
+            for c in self.patch.integrators:
+                if "reset" in c.ports and out[c.ports["reset"].source] > 0.5 and state[c.id] != c.params["ic"]:
+                    state[c.id] = self.params[c.id]["ic"]
+                    changed = True
+                if "load" in c.ports:
+                    prev = self._rising(c.id + ".load", out[c.ports["load"].source], t)
+                    if out[c.ports["load"].source] > 0.5 and prev <= 0.5 and self.loaded.get(c.id) != t:
+                        self.loaded[c.id] = t
+                        state[c.id] = out[c.ports["load_value"].source]
+                        changed = True
+            if changed:
+                out, deriv = self.evaluate(state, k, False, t)
             for c in self.patch.of_kind("delay"):
-                self.buffers[c.id][k] = out[c.ports["input"].source]
+                src = c.ports["input"].source
+                self.buffers[c.id][k] = out[src]
+                self.slopes[c.id][k] = deriv.get(src)
         return out, deriv
+
+    def _delay(self, c, pr, t):
+        """The input T ago: Hermite on the stored derivative for an integrator's output, else
+        Lagrange through four samples kept inside [0, latest stored]."""
+        h = self.h
+        pos = t / h - pr["time"] / h
+        if pos < -1e-9:
+            return pr["initial"]
+        buf, der = self.buffers[c.id], self.slopes[c.id]
+        last = max(buf)
+        i0 = max(int(math.floor(pos + 1e-9)), 0)
+        if self.patch[c.ports["input"].source].kind == "integrator":
+            i0 = min(i0, last - 1)
+            if i0 < 0:
+                return buf[0]
+            nodes = [i0, i0 + 1]
+            spline = CubicHermiteSpline(np.array(nodes) * h, [buf[i] for i in nodes], [der[i] for i in nodes])
+            return float(spline(pos * h))
+        lo = max(min(i0 - 1, last - 3), 0)
+        nodes = list(range(lo, min(lo + 4, last + 1)))
+        if len(nodes) == 1:
+            return buf[nodes[0]]
+        return float(BarycentricInterpolator(nodes, [buf[i] for i in nodes])(pos))
 
     def run(self, nsteps, record, every=1, method="rk4", dac_rows=None, steps_per_interval=None):
         h = self.h
@@ -153,14 +241,14 @@ class ReferenceMachine:
                 self.state = {i: x[i] + h * d1[i] for i in x}
             elif method == "heun":
                 xs = {i: x[i] + h * d1[i] for i in x}
-                _, d2 = self.evaluate(xs, k, False)
+                _, d2 = self.evaluate(xs, k, False, k * h + h)
                 self.state = {i: x[i] + 0.5 * h * (d1[i] + d2[i]) for i in x}
             else:
                 xs = {i: x[i] + 0.5 * h * d1[i] for i in x}
-                _, d2 = self.evaluate(xs, k, False)
+                _, d2 = self.evaluate(xs, k, False, k * h + 0.5 * h)
                 xs = {i: x[i] + 0.5 * h * d2[i] for i in x}
-                _, d3 = self.evaluate(xs, k, False)
+                _, d3 = self.evaluate(xs, k, False, k * h + 0.5 * h)
                 xs = {i: x[i] + h * d3[i] for i in x}
-                _, d4 = self.evaluate(xs, k, False)
+                _, d4 = self.evaluate(xs, k, False, k * h + h)
                 self.state = {i: x[i] + (h / 6.0) * (((d1[i] + 2 * d2[i]) + 2 * d3[i]) + d4[i]) for i in x}
         return np.array(t_rec), np.array(v_rec)
