@@ -318,3 +318,39 @@ def test_integrator_load_and_reset_ports():
     # y is loaded with 0.77 once, at the rising edge t = 1, and integrates on from there
     expect_y = np.where(t < 1.0 - 1e-9, -0.1 * t, 0.77 - 0.1 * (t - 1.0))
     np.testing.assert_allclose(tr["y"], expect_y, atol=1e-12)
+
+
+def test_static_check_has_a_rule_for_functions_abs_sign_min_max(tmp_path):
+    """Every new memoryless element's output is computed from the equations (its input's
+    expression) and compared with the patch; a miswired abs or min is flagged."""
+    from hybridsim.checks.static_check import apply_faults, static_check
+    from hybridsim.digital.console import analog_from_tape
+    from hybridsim.tape.build import build_tape
+    pb = (PATCHBOARDS / "scaled" / "harmonic.yaml").read_text(encoding="utf-8")
+    pb += ("  - {id: f, type: function, expr: \"0.5*cos(2*t) + 0.25\", scale: 2}\n"
+           "  - {id: ax, type: abs, input: negv}\n"
+           "  - {id: sx, type: sign, input: negv}\n"
+           "  - {id: mx, type: max, a: x, b: negv}\n"
+           "  - {id: mn, type: min, a: x, b: negv}\n")
+    (tmp_path / "pb.yaml").write_text(pb, encoding="utf-8")
+    prob = (RUNTAPES / "problems" / "harmonic.yaml").read_text(encoding="utf-8")
+    prob = prob.replace("../../patchboards/scaled/harmonic.yaml", "pb.yaml").replace(
+        "tape: built/harmonic.yaml", "tape: t.yaml").replace("output: ../../out/harmonic_problem", "")
+    (tmp_path / "prob.yaml").write_text(prob, encoding="utf-8")
+    path = build_tape(tmp_path / "prob.yaml", tmp_path / "t.yaml").tape_path
+    tape = load_tape(path)
+    rep = static_check(tape, analog_from_tape(tape))
+    rows = {r.id: r for r in rep.rows if r.quantity == "output"}
+    assert rep.passed
+    x, v = tape.sections["static_check"]["states"]["x"], tape.sections["static_check"]["states"]["v"]
+    X = tape.sections["scaling"]["maxima"]["x"]["max"]
+    V = tape.sections["scaling"]["maxima"]["v"]["max"]
+    assert rows["f"].expected == pytest.approx((0.5 + 0.25) / 2, abs=1e-12)     # t = 0
+    assert rows["ax"].expected == pytest.approx(abs(v) / V, abs=1e-12)
+    assert rows["sx"].expected == np.sign(-v)
+    assert rows["mx"].expected == pytest.approx(max(x / X, -v / V), abs=1e-12)
+    for fault, culprit in (("wire:ax:input=x", "ax"), ("wire:mn:b=v", "mn")):
+        tape = load_tape(path)
+        apply_faults(tape, [fault])
+        rep = static_check(tape, analog_from_tape(tape))
+        assert rep.failed_ids == [culprit], fault

@@ -202,6 +202,22 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                 src = sc.signals.get(c.inputs[0].source)
                 if src and src.expr is not None:
                     e = parse(f"-({src.expr.text})", known=known, tables=tables, what=f"'{cid}'")
+            elif c.kind == "function" and "time" not in c.tables:
+                # a function of problem time represents its own expression, at its scale
+                e = parse(c.spec["expr"], known=known, tables=tables, what=f"'expr' of '{cid}'")
+                if scale is None:
+                    scale = c.params["scale"]
+            elif c.kind in ("abs", "sign", "min", "max"):
+                ports = {k: sc.signals.get(w.source) for k, w in c.ports.items()}
+                if all(s is not None and s.expr is not None for s in ports.values()):
+                    if c.kind in ("abs", "sign"):
+                        e = parse(f"{c.kind}({ports['input'].expr.text})", known=known, tables=tables,
+                                  what=f"'{cid}'")
+                        if c.kind == "sign" and scale is None:
+                            scale = 1.0
+                    elif ports["a"].scale == ports["b"].scale:   # min/max of MU = of the quantities
+                        e = parse(f"{c.kind}({ports['a'].expr.text}, {ports['b'].expr.text})",
+                                  known=known, tables=tables, what=f"'{cid}'")
             elif c.kind in ("limiter", "deadband", "adc", "multiplier"):
                 ports = {k: sc.signals.get(w.source) for k, w in c.ports.items()}
                 if all(s is not None and s.expr is not None for s in ports.values()):
@@ -233,7 +249,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
             lin = _single_state(e, problem)
             if lin is not None:
                 X, how = abs(lin[1]) * maxima[lin[0]], f"max of {lin[0]}"
-            elif c.kind in ("inverter", "limiter", "deadband", "adc") and (src or c.ports):
+            elif c.kind in ("inverter", "limiter", "deadband", "adc", "abs", "min", "max") and (src or c.ports):
                 s0 = src or sc.signals[next(iter(c.ports.values())).source]
                 X, how = s0.scale, f"as '{s0.id}'"
             elif c.kind == "multiplier":
