@@ -150,7 +150,8 @@ class AnalogConsole:
             raise PotRangeError(f"pot '{cid}' setting {setting:g} is outside 0..1",
                                 file=self.patch.file, place=self.patch.place(cid),
                                 expected="0 ≤ setting ≤ 1")
-        reached = quantise_pot(setting, c.params["resolution"])
+        # a resolution set on this console (tape params) counts, not only the patch's
+        reached = quantise_pot(setting, self._overrides.get(cid, {}).get("resolution", c.params["resolution"]))
         self.p[self.layout.slot(cid, "k")] = reached
         self._overrides.setdefault(cid, {})["setting"] = setting
         return reached
@@ -224,6 +225,13 @@ class AnalogConsole:
             rt[:n] = self._rec_t[:n]
             rv[:n] = self._rec_v[:n]
             self._rec_t, self._rec_v = rt, rv
+
+    def reserve(self, nsteps: int) -> None:
+        """Make room in the recorder for ``nsteps`` more steps and touch its memory now, so
+        that a paced run never grows (copies) the recorder or page-faults inside a frame."""
+        self._ensure_capacity(nsteps)
+        self._rec_t.fill(0.0)
+        self._rec_v.fill(0.0)
 
     def operate(self, nsteps: int, final: bool = False) -> int:
         """Mode OP for ``nsteps`` steps (from the current state).
