@@ -28,7 +28,9 @@ def cmd_patch(args: argparse.Namespace) -> int:
     for i, cid in enumerate(patch.order):
         c = patch[cid]
         ins = [f"{w.source}×{w.gain:g}" for w in c.inputs] + [f"{k}={w.source}" for k, w in c.ports.items()]
-        prm = ", ".join(f"{k}={v:g}" for k, v in c.params.items())
+        prm = ", ".join([f"{k}={v:g}" for k, v in c.params.items()]
+                        + [f"{k}={v}" for k, v in c.spec.items()]
+                        + ([f"table: {len(c.tables['time'])} points"] if "time" in c.tables else []))
         t.add_row(str(i), cid, c.kind, ", ".join(ins), prm)
     Console().print(t)
     return 0

@@ -314,8 +314,8 @@ def _function_spec(comp: Component, item: Node, file: str | None, line: int) -> 
     if "interpolation" in item and "table" not in item:
         raise PatchError(f"function '{cid}' has 'interpolation' but no 'table'", file=file,
                          place=_line(item, "interpolation", line), expected="a table: to interpolate")
-    comp.spec["interpolation"] = interp
     if "table" in item:
+        comp.spec["interpolation"] = interp
         comp.tables["time"], comp.tables["values"] = _function_table(comp, item, file, line)
     expr = item.get("expr", "table(t)")
     if "expr" in item and (not isinstance(expr, (str, int, float)) or isinstance(expr, bool)):
