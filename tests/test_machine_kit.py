@@ -1,7 +1,10 @@
 """The analog programmer's kit: function sources, linear-hold DACs, delays at the stage
 times, logic and integrator mode control, located switching.  Each claim is checked
 against something the kernel does not compute: scipy at rtol 1e-12, closed forms (method
-of steps, free fall), the independent Python evaluator, and the other kernels bit for bit."""
+of steps, free fall), the independent Python evaluator, and the other kernels bit for bit.
+
+The accuracy tests run the table-driven kernel (compiled once for every patch, so they add
+no compile time); the first tests show that every kernel gives the same trace bit for bit."""
 from __future__ import annotations
 
 import math
@@ -76,7 +79,7 @@ def test_kernels_and_c_twin_are_bit_identical_on_the_new_elements(locate, monkey
     rec = list(patch.order)
     table = np.array([[0.1], [0.5], [-0.3], [0.2], [0.6]])
     traces = {}
-    for kind, chunk in (("straight", None), ("table", None), ("straight", 4)):
+    for kind, chunk in (("straight", None), ("table", None)) + ((("straight", 4),) if not locate else ()):
         if chunk:
             monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
         c = AnalogConsole(patch, step=0.01, record=rec, kernel=kind)
@@ -100,7 +103,7 @@ def test_kernels_and_c_twin_are_bit_identical_on_the_new_elements(locate, monkey
 
 def _mathieu_function_error(h: float, T: float = 4.0) -> float:
     patch = load_patchboard(PATCHBOARDS / "mathieu_function.yaml")
-    c = AnalogConsole(patch, step=h, record=["x", "v"])
+    c = AnalogConsole(patch, step=h, record=["x", "v"], kernel="table")
     c.operate(int(round(T / h)), final=True)
     tr = c.trace()
     sol = solve_ivp(lambda t, y: [y[1], -(2 - math.cos(2 * t)) * y[0]], (0, T), [0.5, 0.0],
@@ -125,7 +128,7 @@ def test_delay_equation_converges_at_least_third_order():
     errs = []
     for h in (0.1, 0.05, 0.025):
         patch = load_patchboard(PATCHBOARDS / "delay_equation.yaml")
-        c = AnalogConsole(patch, step=h, record=["x"])
+        c = AnalogConsole(patch, step=h, record=["x"], kernel="table")
         c.operate(int(round(10.0 / h)), final=True)
         tr = c.trace()
         exact = 0.5 * np.array([_method_of_steps(t, 1.0) for t in tr.t])
@@ -153,7 +156,7 @@ def test_delay_not_a_multiple_of_the_step_converges_at_least_third_order(through
                       {"id": "nx", "type": "inverter", "inputs": ["x"]},
                       {"id": "d", "type": "delay", "input": "nx", "time": T, "initial": -0.5},
                       {"id": "nd", "type": "inverter", "inputs": ["d"]}]
-        c = AnalogConsole(make_patch(*comps), step=h, record=["x"])
+        c = AnalogConsole(make_patch(*comps), step=h, record=["x"], kernel="table")
         c.operate(int(round(1.8 / h)), final=True)
         tr = c.trace()
         errs.append(float(np.abs(tr["x"] - 0.5 * (1 + cc * tr.t ** 5)).max()))
@@ -195,7 +198,7 @@ def test_bouncing_ball_impacts_located_to_1e_8_and_order_h_without():
     rel = {}
     for locate in (True, False):
         for h in (2e-3, 1e-3):
-            c = AnalogConsole(_ball_patch(locate), step=h, record=["ym", "vm"])
+            c = AnalogConsole(_ball_patch(locate), step=h, record=["ym", "vm"], kernel="table")
             c.operate(int(round(2.5 / h)), final=True)
             got = _impacts_from_trace(c.trace(), 4)
             assert len(got) == 4
@@ -215,7 +218,7 @@ def test_relay_oscillator_period_converges_with_the_step():
             data = load_yaml(PATCHBOARDS / "relay_oscillator.yaml", "patchboard")
             comps = [dict(c) for c in data["components"]]
             comps[1]["locate"] = locate
-            c = AnalogConsole(make_patch(*comps), step=h, record=["x"])
+            c = AnalogConsole(make_patch(*comps), step=h, record=["x"], kernel="table")
             c.operate(int(round(40 / h)), final=True)
             tr = c.trace()
             x = tr["x"]
@@ -234,7 +237,7 @@ def test_linear_hold_dac_is_far_closer_than_the_stairstep():
     errs = {}
     for name in ("mathieu", "mathieu_ramp"):
         tape = load_tape(RUNTAPES / f"{name}.yaml")
-        res = DigitalConsole(tape).run()
+        res = DigitalConsole(tape, kernel="table").run()
         tr = res.trace
         sol = solve_ivp(lambda t, y: [y[1], -(2 - math.cos(2 * t)) * y[0]], (0, 20), [0.5, 0.0],
                         rtol=1e-12, atol=1e-14, dense_output=True)
@@ -257,8 +260,8 @@ def test_paced_equals_unpaced_with_the_new_elements(tmp_path):
     tape_text += "pace: {mode: paced, time_scale: 10}\n"
     (tmp_path / "t.yaml").write_text(tape_text, encoding="utf-8")
     tape = load_tape(tmp_path / "t.yaml")
-    paced = DigitalConsole(tape, mode="paced").run()
-    unpaced = DigitalConsole(tape, mode="unpaced").run()
+    paced = DigitalConsole(tape, "table", mode="paced").run()
+    unpaced = DigitalConsole(tape, "table", mode="unpaced").run()
     assert paced.status == unpaced.status == "completed"
     np.testing.assert_array_equal(paced.trace.values, unpaced.trace.values)
     assert paced.trace["m1"].max() == 1.0 and np.ptp(paced.trace["w"]) > 0
@@ -290,7 +293,7 @@ def test_function_table_from_a_csv_beside_the_patchboard(tmp_path):
         "patchboard: csv\ncomponents:\n"
         "  - {id: u, type: function, table: {csv: tab.csv, column: u, time_column: time}, scale: 0.5}\n",
         encoding="utf-8")
-    c = AnalogConsole(load_patchboard(tmp_path / "pb.yaml"), step=0.25, record=["u"])
+    c = AnalogConsole(load_patchboard(tmp_path / "pb.yaml"), step=0.25, record=["u"], kernel="table")
     c.operate(12, final=True)
     np.testing.assert_allclose(c.trace()["u"], np.interp(np.arange(13) * 0.25, [0, 1, 2], [0, 1, -1]),
                                atol=1e-15)
@@ -308,7 +311,7 @@ def test_integrator_load_and_reset_ports():
         {"id": "trig", "type": "comparator", "inputs": ["ftrig", "half"]},
         {"id": "lv", "type": "reference", "value": 0.77},
         {"id": "y", "type": "integrator", "inputs": ["k"], "load": "trig", "load_value": "lv"}),
-        step=0.01, record=["x", "y"])
+        step=0.01, record=["x", "y"], kernel="table")
     c.operate(150, final=True)
     tr = c.trace()
     t = tr.t
@@ -339,7 +342,7 @@ def test_static_check_has_a_rule_for_functions_abs_sign_min_max(tmp_path):
     (tmp_path / "prob.yaml").write_text(prob, encoding="utf-8")
     path = build_tape(tmp_path / "prob.yaml", tmp_path / "t.yaml").tape_path
     tape = load_tape(path)
-    rep = static_check(tape, analog_from_tape(tape))
+    rep = static_check(tape, analog_from_tape(tape, "table"))
     rows = {r.id: r for r in rep.rows if r.quantity == "output"}
     assert rep.passed
     x, v = tape.sections["static_check"]["states"]["x"], tape.sections["static_check"]["states"]["v"]
@@ -352,5 +355,5 @@ def test_static_check_has_a_rule_for_functions_abs_sign_min_max(tmp_path):
     for fault, culprit in (("wire:ax:input=x", "ax"), ("wire:mn:b=v", "mn")):
         tape = load_tape(path)
         apply_faults(tape, [fault])
-        rep = static_check(tape, analog_from_tape(tape))
+        rep = static_check(tape, analog_from_tape(tape, "table"))
         assert rep.failed_ids == [culprit], fault

@@ -1158,8 +1158,22 @@ def event(x, p, m, v, dx, k, h, t, jev, w, prog):
 def n_located(prog):
     return prog[6][1]
 """
-TABLE_LOCATE_SOURCE = TABLE_SOURCE + TABLE_LOCATE_FUNCTIONS + LOCATE_LOOP_SOURCE
-TABLE_SOURCE = TABLE_SOURCE + LOOP_SOURCE
+#: The table kernel has both run loops; run_steps picks one per call (per interval, not per
+#: step) from the patch's number of located elements, so one module serves every patch.
+TABLE_SOURCE = (TABLE_SOURCE + TABLE_LOCATE_FUNCTIONS + CHECK_SOURCE
+                + RUN_STEPS_SOURCE.replace("def run_steps(", "def _run_steps_plain(")
+                + RUN_STEPS_LOCATE_SOURCE.replace("def run_steps(", "def _run_steps_located(") + """
+@njit(**_JIT)
+def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
+    if prog[6][1] > 0:
+        return _run_steps_located(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx,
+                                  rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
+                                  stop_on_overload)
+    return _run_steps_plain(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+                            rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload)
+
+""" + SCHEDULE_SOURCE)
 
 
 def table_program(patch: Patch, layout: Layout):

@@ -23,7 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
-from .codegen import TABLE_LOCATE_SOURCE, TABLE_SOURCE, located, straight_line_source, table_program
+from .codegen import TABLE_SOURCE, straight_line_source, table_program
 from .layout import Layout
 from .patchboard import Patch
 
@@ -117,10 +117,7 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     layout = Layout(patch)
     kind = choose_kind(patch, kind)
     if kind == "table":
-        if located(patch):
-            module = _load_module(TABLE_LOCATE_SOURCE, "table_locate")
-        else:
-            module = _load_module(TABLE_SOURCE, "table")
+        module = _load_module(TABLE_SOURCE, "table")
         prog = table_program(patch, layout)
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
