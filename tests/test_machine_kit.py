@@ -79,7 +79,7 @@ def test_kernels_and_c_twin_are_bit_identical_on_the_new_elements(locate, monkey
     rec = list(patch.order)
     table = np.array([[0.1], [0.5], [-0.3], [0.2], [0.6]])
     traces = {}
-    for kind, chunk in (("straight", None), ("table", None)) + ((("straight", 4),) if not locate else ()):
+    for kind, chunk in (("straight", None), ("table", None)) + ((("straight", 12),) if not locate else ()):
         if chunk:
             monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
         c = AnalogConsole(patch, step=0.01, record=rec, kernel=kind)
@@ -237,8 +237,10 @@ def test_linear_hold_dac_is_far_closer_than_the_stairstep():
     errs = {}
     for name in ("mathieu", "mathieu_ramp"):
         tape = load_tape(RUNTAPES / f"{name}.yaml")
-        res = DigitalConsole(tape, kernel="table").run()
+        dc = DigitalConsole(tape, kernel="table")
+        res = dc.run()
         tr = res.trace
+        np.testing.assert_array_equal(dc.run().trace.values, tr.values)   # no ramp left over
         sol = solve_ivp(lambda t, y: [y[1], -(2 - math.cos(2 * t)) * y[0]], (0, 20), [0.5, 0.0],
                         rtol=1e-12, atol=1e-14, dense_output=True)
         errs[name] = float(np.abs(tr["x"] - sol.sol(tr.t)[0]).max())

@@ -219,6 +219,7 @@ class DigitalConsole:
         """
         # DAC registers back to their values at setup (pots/ICs set on the console are kept)
         self.analog.p[self._xfer_slot] = self._p0[self._xfer_slot]
+        self.analog.clear_ramps()
         self.program.reset()
         if not self.pace.paced and not self.program and not interrupts and stop_after is None:
             return self._run_schedule(progress, chunk_intervals)

@@ -161,7 +161,15 @@ class AnalogConsole:
         c = self._component(cid, "dac")
         q = float(quantise_dac(value, c.params["bits"]))
         self.p[self.layout.slot(cid, "value")] = q
+        if c.linear_hold:      # a register written by hand holds until an interrupt ramps it
+            self.p[self.layout.slot(cid, "slope")] = 0.0
         return q
+
+    def clear_ramps(self) -> None:
+        """Every linear-hold DAC holds its value (no slope) until the next interrupt load."""
+        for c in self.patch.of_kind("dac"):
+            if c.linear_hold:
+                self.p[self.layout.slot(c.id, "slope")] = 0.0
 
     def set_ic(self, cid: str, value: float) -> None:
         """Set an integrator's IC (takes effect at the next reset)."""
