@@ -29,40 +29,80 @@ def save_figure(fig, path: str | Path) -> Path:
         plt.close(fig)
 
 
+#: How each kind of event is drawn on a strip chart: (colour, line style, legend text).
+EVENT_STYLES = {
+    "overrun": ("tab:orange", "-", "interrupt overrun (analog in HOLD)"),
+    "time_scale_drop": ("tab:purple", "--", "time scale dropped"),
+    "overload": ("tab:red", ":", "overload lamp lit"),
+}
+
+
 def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarray], *,
                 title: str = "", overlay: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None,
                 xlabel: str = "problem time [s]", ylabel: str = "MU",
                 limits: tuple[float, float] | None = (-1.0, 1.0),
-                events: Sequence[tuple[float, str]] = ()) -> Path:
+                events: Sequence[tuple[float, str]] = (),
+                engineering: Mapping[str, tuple[float, str]] | None = None) -> Path:
     """One pen per channel, stacked like a strip-chart recorder.
 
     ``overlay`` maps a channel name to ``(t_ref, y_ref)`` drawn dashed on the same
     pen (dynamic check: digital simulation over hybrid run).  ``limits`` draws the
-    ±1 MU overload lines; ``events`` marks times (overloads, overruns).
+    ±1 MU overload lines, labelled.  ``events`` marks times: ``(t, "overrun")``,
+    ``(t, "time_scale_drop")``, or ``(t, ID)`` for an overload lamp of amplifier ``ID``
+    (a red marker on that pen where it lit, a dotted line on the others); a legend says
+    which is which.  ``engineering`` maps a channel to ``(scale, label)``: a right-hand
+    axis in engineering units (value = MU × scale), for tapes built from a problem.
     """
     plt = pyplot()
     names = list(channels)
     n = max(1, len(names))
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.2, 30)), squeeze=False)
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.4, 30)), squeeze=False,
+                             layout="constrained")
+    used: dict[str, object] = {}
     for ax, name in zip(axes[:, 0], names):
-        ax.plot(t, channels[name], lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
+        y = np.asarray(channels[name])
+        ax.plot(t, y, lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
         if overlay and name in overlay:
             tr, yr = overlay[name]
             ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label="digital")
         if limits is not None:
             for lim in limits:
-                ax.axhline(lim, color="0.7", lw=0.6, ls=":")
-        for te, _label in events:
-            ax.axvline(te, color="tab:orange", lw=0.6)
-        ax.set_ylabel(name, rotation=0, ha="right", va="center", fontsize=8)
+                ax.axhline(lim, color="0.6", lw=0.6, ls=":")
+                ax.annotate(f"{lim:+g} MU (overload)", xy=(0.005, lim), xycoords=("axes fraction", "data"),
+                            fontsize=6, color="0.4", va="top" if lim > 0 else "bottom")
+        for te, label in events:
+            kind = label if label in EVENT_STYLES else "overload"
+            colour, ls, text = EVENT_STYLES[kind]
+            used[kind] = ax.axvline(te, color=colour, lw=0.7, ls=ls)
+            if kind == "overload" and label == name and y.size:
+                k = int(np.clip(np.searchsorted(t, te), 0, y.size - 1))
+                used["overload_mark"] = ax.plot([t[k]], [y[k]], "v", color="tab:red", ms=6)[0]
+        unit = ylabel
+        ax.set_ylabel(f"{name}\n[{unit}]", rotation=0, ha="right", va="center", fontsize=8)
+        if engineering and name in engineering:
+            scale, elabel = engineering[name]
+            if scale and np.isfinite(scale):
+                sec = ax.secondary_yaxis("right", functions=(lambda v, s=scale: v * s,
+                                                             lambda v, s=scale: v / s))
+                sec.set_ylabel(elabel, fontsize=7, rotation=0, ha="left", va="center")
+                sec.tick_params(labelsize=6)
         ax.grid(True, lw=0.3)
         ax.tick_params(labelsize=7)
+    handles, labels = [], []
     if overlay:
         axes[0, 0].legend(loc="upper right", fontsize=7)
+    for kind in ("overrun", "time_scale_drop", "overload"):
+        if kind in used:
+            handles.append(used[kind])
+            labels.append(EVENT_STYLES[kind][2])
+    if "overload_mark" in used:
+        handles.append(used["overload_mark"])
+        labels.append("where the lamp lit")
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncol=len(handles), fontsize=7)
     axes[-1, 0].set_xlabel(xlabel)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
     return save_figure(fig, path)
 
 
@@ -94,25 +134,46 @@ def xy_plot(path: str | Path, series: Mapping[str, tuple[np.ndarray, np.ndarray]
 
 def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, *, title: str = "",
                  xlabel: str = "", ylabel: str = "", marks: Mapping[str, tuple[float, float]] | None = None,
-                 path_xy: np.ndarray | None = None) -> Path:
+                 path_xy: np.ndarray | None = None, zlabel: str = "J") -> Path:
     """Lines of constant J over a grid (``Z[i, j]`` at ``x[i]``, ``y[j]``), with marked points
-    (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1."""
+    (grid minimum, gradient minimum) and the search path — seed 000 Fig. 2.4-1.
+
+    A coarse grid is drawn through a smooth interpolant (cubic where the grid allows, on
+    200 × 200 points; the grid points themselves are shown), filled, with a colour bar;
+    marks and the path are never clipped, so an optimum on a border stays visible."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 5.5))
+    x, y, Z = np.asarray(x, float), np.asarray(y, float), np.asarray(Z, float)
+    fig, ax = plt.subplots(figsize=(7.5, 5.5), layout="constrained")
     Zf = np.where(np.isfinite(Z), Z, np.nan)
-    cs = ax.contour(x, y, Zf.T, levels=14, linewidths=0.8, cmap="viridis")
-    ax.clabel(cs, fontsize=7, fmt="%.3g")
+    xs, ys, Zs = x, y, Zf
+    if np.all(np.isfinite(Zf)) and len(x) >= 2 and len(y) >= 2:
+        from scipy.interpolate import RectBivariateSpline
+        kx, ky = min(3, len(x) - 1), min(3, len(y) - 1)
+        spline = RectBivariateSpline(x, y, Zf, kx=kx, ky=ky)
+        xs, ys = np.linspace(x[0], x[-1], 200), np.linspace(y[0], y[-1], 200)
+        Zs = spline(xs, ys)
+        lo, hi = np.nanmin(Zf), np.nanmax(Zf)
+        Zs = np.clip(Zs, lo - 0.05 * (hi - lo), hi)     # no spline overshoot below the data
+    # levels at quantiles of J: as many lines near the optimum as on the steep flanks
+    finite = Zs[np.isfinite(Zs)]
+    levels = np.unique(np.quantile(finite, np.linspace(0.0, 1.0, 21))) if finite.size else 20
+    if not np.isscalar(levels) and len(levels) < 3:
+        levels = 20
+    filled = ax.contourf(xs, ys, Zs.T, levels=levels, cmap="viridis", alpha=0.85)
+    cs = ax.contour(xs, ys, Zs.T, levels=filled.levels[::2], colors="k", linewidths=0.5)
+    ax.clabel(cs, fontsize=6, fmt="%.3g")
+    fig.colorbar(filled, ax=ax, label=zlabel)
     gx, gy = np.meshgrid(x, y, indexing="ij")
-    ax.plot(gx.ravel(), gy.ravel(), ".", color="0.6", ms=3, label="grid points")
+    ax.plot(gx.ravel(), gy.ravel(), ".", color="white", mec="0.3", ms=4, label="grid points", clip_on=False)
     if path_xy is not None and len(path_xy) > 1:
-        ax.plot(path_xy[:, 0], path_xy[:, 1], "-", color="tab:red", lw=1.0, label="gradient search")
-    for name, (mx, my) in (marks or {}).items():
-        ax.plot([mx], [my], "o" if "grid" in name else "*", ms=9, label=name)
+        ax.plot(path_xy[:, 0], path_xy[:, 1], "-o", color="tab:red", lw=1.2, ms=3, label="gradient search",
+                clip_on=False)
+    for (name, (mx, my)), style in zip((marks or {}).items(), ("o", "*", "D", "s")):
+        ax.plot([mx], [my], "o" if "grid" in name else style, ms=10, mec="k", label=name, clip_on=False,
+                zorder=5)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if title:
-        ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(True, lw=0.3)
-    fig.tight_layout()
+        ax.set_title(title, fontsize=10, pad=12)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.12), ncol=4, frameon=False)
     return save_figure(fig, path)
