@@ -359,3 +359,17 @@ def test_static_check_has_a_rule_for_functions_abs_sign_min_max(tmp_path):
         apply_faults(tape, [fault])
         rep = static_check(tape, analog_from_tape(tape, "table"))
         assert rep.failed_ids == [culprit], fault
+
+
+@pytest.mark.parametrize("name", ["bouncing_ball_logic", "delay_equation", "mathieu_function",
+                                  "mathieu_ramp", "relay_oscillator"])
+def test_example_tapes_of_the_kit_run_from_the_cli(name, tmp_path, capsys):
+    import json
+
+    from hybridsim.cli import main
+    rc = main(["run", str(RUNTAPES / f"{name}.yaml"), "--out", str(tmp_path), "--kernel", "table", "--quiet"])
+    assert rc == 0, capsys.readouterr()
+    summary = json.loads((tmp_path / f"{name}_summary.json").read_text())
+    assert summary["status"] == "completed" and summary["overloads"] == []
+    assert max(summary["peaks_mu"].values()) <= 1.0
+    assert (tmp_path / f"{name}_strip.png").read_bytes()[:4] == b"\x89PNG"
