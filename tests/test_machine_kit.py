@@ -207,6 +207,10 @@ def test_bouncing_ball_impacts_located_to_1e_8_and_order_h_without():
     # without location the impact is taken at the next step start: late by up to one step
     assert 1e-3 * 0.02 < rel[(False, 1e-3)] < 1e-3 * 2.0 / exact[0], rel
     assert rel[(False, 1e-3)] > 1e4 * rel[(True, 1e-3)]
+    # Heun integrates free fall exactly too: the located impacts stay at rounding level
+    c = AnalogConsole(_ball_patch(True), step=1e-3, method="heun", record=["ym", "vm"], kernel="table")
+    c.operate(2500, final=True)
+    assert np.max(np.abs(_impacts_from_trace(c.trace(), 4) - exact) / exact) <= 1e-8
 
 
 def test_relay_oscillator_period_converges_with_the_step():
