@@ -96,7 +96,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
     eqs = [problem.equations[s] for s in names]
 
     def evaluate(t, yv):
-        env = problem.env(t, dict(zip(names, yv)), hold)
+        env = problem.env(t, dict(zip(names, yv)), hold, ctx)
         return np.array([float(e(env, ctx)) for e in eqs])
 
     evaluate(0.0, y)            # decide every site's mode at the start

@@ -14,6 +14,7 @@ A problem file (YAML)::
       r: {csv: r.csv, column: r, time_column: t}
       w: "1 + 0.5*sin(2*t)"                     # or an expression over t and constants
     inputs: {u: "0.2*sin(3*t)"}                 # forcing functions and disturbances (over t)
+    define: {f: "k*x + c*v"}                    # intermediate variables, in order (see below)
     functions: {f: {x: [-1, 0, 1], y: [1, 0, 1]}}   # lookup tables for table(f, x)
     equations: {x: "v", v: "-(k/m)*x - (c/m)*v + u"}  # dX/dt for every state
     time_scale: 100                             # β: problem seconds per machine second
@@ -25,7 +26,20 @@ A problem file (YAML)::
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
 
 Every name in every expression must be known (``t``, ``pi``, states, constants,
-coefficients, inputs); each fault is one error naming file, line and expression.
+coefficients, inputs, defines); each fault is one error naming file, line and expression.
+
+``define:`` names intermediate variables, each an expression over ``t``, the states,
+constants, coefficients, inputs and *earlier* defines (a define that names itself or a
+later one is an implicit algebraic equation, an error).  Defines may be used in the
+equations, in a patch's ``represents`` and in one another; the digital simulation
+evaluates them once per right-hand side (their discontinuities are event sites like
+the equations'), and automatic patching makes each one a shared signal.
+
+``patch: auto`` (or ``hybridsim tape build --patch auto``) generates the annotated
+patchboard from the equations (:mod:`hybridsim.tape.autopatch`); ``patchboard:`` is then
+where it is written (default: beside the tape, ``<tape-stem>_patch.yaml``), and the
+sections ``autopatch:`` (generator options) and ``machine:`` (the console's complement)
+apply.
 """
 from __future__ import annotations
 
@@ -43,7 +57,7 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital"}
+                "dynamic_check", "output", "tape", "digital", "patch", "define", "autopatch", "machine"}
 BUILTINS = {"pi": math.pi}
 
 
@@ -89,6 +103,10 @@ class Problem:
     tape: Path | None = None
     description: str = ""
     raw: Node | None = None
+    defines: dict[str, Expr] = field(default_factory=dict)
+    patch_mode: str = "manual"        # manual | auto
+    autopatch: dict[str, Any] = field(default_factory=dict)
+    machine: dict[str, Any] = field(default_factory=dict)
 
     @property
     def directory(self) -> Path:
@@ -100,10 +118,19 @@ class Problem:
 
     def known_names(self) -> set[str]:
         return ({"t"} | set(BUILTINS) | set(self.states) | set(self.constants) | set(self.coefficients)
-                | set(self.inputs))
+                | set(self.inputs) | set(self.defines))
 
-    def time_env(self, t, hold: float | None = None) -> dict:
-        """Constants, coefficients and inputs at time ``t`` (``hold``: stairstep interval)."""
+    def state_free_defines(self) -> list[str]:
+        """Defines that depend on time only (no state, directly or through another define)."""
+        free: list[str] = []
+        for name, e in self.defines.items():
+            if not (e.names & set(self.states)) and all(n in free for n in e.names & set(self.defines)):
+                free.append(name)
+        return free
+
+    def time_env(self, t, hold: float | None = None, ctx: Context | None = None) -> dict:
+        """Constants, coefficients, inputs (and time-only defines) at time ``t``
+        (``hold``: stairstep interval)."""
         th = t if hold is None else np.floor(np.asarray(t) / hold + 1e-9) * hold
         env: dict = {"pi": math.pi, "t": t, **self.constants}
         for name, c in self.coefficients.items():
@@ -112,34 +139,53 @@ class Problem:
         for name, e in self.inputs.items():
             env[name] = e(tenv)
             tenv[name] = env[name]
+        for name in self.state_free_defines():
+            env[name] = self.defines[name](env, ctx)
         return env
 
-    def env(self, t, y: dict, hold: float | None = None) -> dict:
-        env = self.time_env(t, hold)
+    def env(self, t, y: dict, hold: float | None = None, ctx: Context | None = None) -> dict:
+        """Everything an equation may name at ``t`` and states ``y``; defines are evaluated
+        in order (with ``ctx`` for their discontinuities, as the digital simulation needs)."""
+        env = self.time_env(t, hold, ctx)
         env.update(y)
+        for name, e in self.defines.items():
+            if name not in env:
+                env[name] = e(env, ctx)
         return env
 
     def rhs(self, env: dict, ctx: Context | None = None) -> dict[str, Any]:
         return {s: self.equations[s](env, ctx) for s in self.states}
 
 
-def load_problem(path: str | Path) -> Problem:
+def load_problem(path: str | Path, patch: str | None = None) -> Problem:
+    """Read a problem file; ``patch="auto"`` asks for automatic patching whatever the file says."""
     path = Path(path)
     data = load_yaml(path, "problem file")
-    return problem_from_mapping(data, str(path))
+    return problem_from_mapping(data, str(path), patch)
 
 
-def problem_from_mapping(data: Node, file: str) -> Problem:
+def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Problem:
     base = Path(file).resolve().parent
     data.unknown_keys(PROBLEM_KEYS, "a problem file")
     if data.get("problem", 1) != 1:
         raise data.error("problem", f"problem format {data.get('problem')!r} is not known", "problem: 1")
     name = str(data.get("name") or Path(file).stem)
-    pb = data.need("patchboard", str, "the path of the annotated patchboard")
-    pb_path = Path(pb) if Path(pb).is_absolute() else base / pb
-    if not pb_path.exists():
-        raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
-                         "a path relative to the problem file")
+    file_mode = data.get_typed("patch", str, "auto or manual", "manual")
+    if file_mode not in ("auto", "manual"):
+        raise data.error("patch", f"patch {file_mode!r}", "auto (generate the patchboard) or manual")
+    mode = patch or file_mode
+    if mode == "auto":
+        # the generated patch goes where the file says only when the file asks for it, so that
+        # '--patch auto' on a hand-patched problem never overwrites the hand patch
+        pb = data.get_typed("patchboard", str, "the path to write the generated patchboard to", None) \
+            if file_mode == "auto" else None
+        pb_path = None if pb is None else (Path(pb) if Path(pb).is_absolute() else base / pb)
+    else:
+        pb = data.need("patchboard", str, "the path of the annotated patchboard (or patch: auto)")
+        pb_path = Path(pb) if Path(pb).is_absolute() else base / pb
+        if not pb_path.exists():
+            raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
+                             "a path relative to the problem file")
     # states
     snode = data.need("states", dict, "a mapping of state name to {unit, ic, max}")
     if not snode:
@@ -212,6 +258,8 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
                               | set(BUILTINS), tables=functions, file=file, place=inode.where(iname),
                               what=f"input '{iname}'")
         taken.add(iname)
+    defines = _defines(data, file, taken, functions)
+    taken |= set(defines)
     enode = data.need("equations", dict, "a mapping of state name to its derivative")
     known = taken
     equations: dict[str, Expr] = {}
@@ -232,8 +280,37 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
                    tape=(base / tape) if tape else None, description=str(data.get("description", "")),
-                   raw=data, **sections)
+                   raw=data, defines=defines, patch_mode=mode,
+                   autopatch=data.get_typed("autopatch", dict, "a mapping of generator options", Node()) or Node(),
+                   machine=data.get_typed("machine", dict, "a mapping of element type to count", Node()) or Node(),
+                   **sections)
     return prob
+
+
+def _defines(data: Node, file: str, taken: set[str], functions: dict) -> dict[str, Expr]:
+    """The ``define:`` section: named intermediate variables, each over earlier names."""
+    dnode = data.get_typed("define", dict, "a mapping of name to an expression", Node())
+    defines: dict[str, Expr] = {}
+    names = list(dnode)
+    for i, dname in enumerate(names):
+        _check_name(dname, dnode, "define", taken | set(defines))
+        spec = dnode[dname]
+        if isinstance(spec, bool) or not isinstance(spec, (str, int, float)):
+            raise dnode.error(dname, f"define '{dname}' is {spec!r}", "an expression (a string) or a number")
+        if isinstance(spec, float) and not math.isfinite(spec):
+            raise dnode.error(dname, f"define '{dname}' is {spec!r}", "a finite number or an expression")
+        later = set(names[i:])
+        e = parse(spec, known=taken | set(defines) | later, tables=functions, file=file,
+                  place=dnode.where(dname), what=f"define '{dname}'")
+        ahead = sorted(e.names & later)
+        if ahead:
+            what = "itself" if ahead == [dname] else "'" + "', '".join(ahead) + "', defined at or after it"
+            raise dnode.error(dname, f"define '{dname}' = '{e.text}' refers to {what}: an implicit "
+                              "algebraic equation cannot be patched or simulated",
+                              "an expression over t, states, constants, coefficients, inputs and earlier "
+                              "defines (solve the equation for the variable)")
+        defines[dname] = e
+    return defines
 
 
 def _check_name(name: Any, node: Node, what: str, taken: set[str] | None = None) -> None:

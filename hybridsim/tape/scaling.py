@@ -152,6 +152,20 @@ def _margin(problem: Problem) -> float:
     return float(m)
 
 
+def state_maxima(problem: Problem, reference) -> tuple[dict[str, float], dict[str, str]]:
+    """Every state's full scale: given, or the digital simulation's peak × margin (rounded up)."""
+    margin = _margin(problem)
+    est = reference.maxima()
+    maxima, maxima_from = {}, {}
+    for s, st in problem.states.items():
+        if st.max is not None:
+            maxima[s], maxima_from[s] = st.max, "given"
+        else:
+            maxima[s] = nice_ceil(max(est[s], 1e-12) * margin)
+            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+    return maxima, maxima_from
+
+
 def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) -> Scaling:
     """Compute scales, rates, pot settings, DAC tables and ICs (raises on impossible wiring)."""
     from ..checks.digital_sim import simulate
@@ -177,15 +191,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                     raise
     if reference is None:
         reference = simulate(problem)
-    # maxima of the states
-    est = reference.maxima()
-    maxima, maxima_from = {}, {}
-    for s, st in problem.states.items():
-        if st.max is not None:
-            maxima[s], maxima_from[s] = st.max, "given"
-        else:
-            maxima[s] = nice_ceil(max(est[s], 1e-12) * margin)
-            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+    maxima, maxima_from = state_maxima(problem, reference)
     sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference)
     length = float(problem.run["length"])
     interrupt = float(problem.run.get("interrupt", length))
