@@ -79,6 +79,11 @@ class TableError(InputError):
     """A coefficient table with gaps, missing columns or not covering the run."""
 
 
+class AutopatchError(InputError):
+    """Equations automatic patching cannot wire (no element for a term), or a patch that
+    does not fit the machine's complement."""
+
+
 class ScalingError(HybridsimError, ValueError):
     """The problem cannot be scaled as asked."""
 

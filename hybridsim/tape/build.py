@@ -36,6 +36,7 @@ class BuildResult:
     tape_path: Path
     files: list[Path]
     tape: dict
+    autopatch: Any = None          # the generated patch (patch: auto), else None
 
 
 def _f(x: Any) -> Any:
@@ -61,16 +62,40 @@ def default_tape_path(problem: Problem) -> Path:
     return Path(problem.file).resolve().parent / f"{stem}_tape.yaml"
 
 
+def default_patch_path(problem: Problem, tape_path: Path) -> Path:
+    """Where a generated patch goes: the problem's ``patchboard:`` (with ``patch: auto``),
+    else beside the tape as ``<tape-stem>_patch.yaml``."""
+    if problem.patchboard is not None:
+        return problem.patchboard
+    return tape_path.with_name(tape_path.stem + "_patch.yaml")
+
+
 def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
-               time_scale: float | None = None, allow_faults: bool = False) -> BuildResult:
+               time_scale: float | None = None, allow_faults: bool = False,
+               patch: str | None = None) -> BuildResult:
     """Build the run tape of a problem.  Raises :class:`ScalingError` (listing attached as
-    ``.scaling``) when the wiring cannot realise the equations or a pot is impossible."""
-    problem = load_problem(problem_path)
+    ``.scaling``) when the wiring cannot realise the equations or a pot is impossible.
+
+    ``patch="auto"``: generate the annotated patch from the equations first (as the
+    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`)."""
+    if patch not in (None, "auto", "manual"):
+        raise InputError(f"patch mode {patch!r}", expected="auto or manual")
+    problem = load_problem(problem_path, patch)
     if time_scale is not None:
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
-    sc = scale_problem(problem)
+    reference = None
+    auto = None
+    if problem.patch_mode == "auto":
+        from ..checks.digital_sim import simulate
+        from .autopatch import generate_patch, write_patch
+        reference = simulate(problem)
+        auto = generate_patch(problem, reference)
+        pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
+        write_patch(pb_path, auto.text)
+        problem.patchboard = pb_path
+    sc = scale_problem(problem, reference=reference)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -178,6 +203,8 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         "equations": scaled_equations(sc),
         "warnings": sc.warnings,
     }
+    if auto is not None:
+        tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
@@ -187,7 +214,9 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
             + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
     write_text(tape_path, text)
     files.insert(0, tape_path)
-    return BuildResult(problem, sc, tape_path, files, tape)
+    if auto is not None:
+        files.append(Path(problem.patchboard))
+    return BuildResult(problem, sc, tape_path, files, tape, auto)
 
 
 def listing_of(sc: Scaling) -> list[dict]:

@@ -17,6 +17,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
     b.add_argument("--time-scale", type=float, help="override the problem's time scale β")
+    b.add_argument("--patch", choices=("auto", "manual"),
+                   help="auto: generate the annotated patchboard from the equations (written to the "
+                        "problem's 'patchboard' when it says 'patch: auto', else beside the tape as "
+                        "TAPE_patch.yaml); manual: use the problem's patchboard (default: what the "
+                        "problem file says)")
     b.add_argument("--quiet", action="store_true", help="no tables")
     b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
     b.set_defaults(func=cmd_build)
@@ -29,17 +34,23 @@ def cmd_build(args: argparse.Namespace) -> int:
     from .build import build_tape, print_build
     con = Console()
     try:
-        res = build_tape(args.problem, args.out, time_scale=args.time_scale)
+        res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
             print_build(sc, con)
         raise
     if args.json:
-        print(json.dumps({k: res.tape[k] for k in ("pot_listing", "scaling", "pots", "ics", "params")},
-                         indent=2, default=str))
+        keys = ("pot_listing", "scaling", "pots", "ics", "params") + (("autopatch",) if res.autopatch else ())
+        print(json.dumps({k: res.tape[k] for k in keys}, indent=2, default=str))
     elif not args.quiet:
         print_build(res.scaling, con)
+    if res.autopatch is not None and not args.json:
+        from ..report.autopatch_table import autopatch_table
+        if not args.quiet:
+            con.print(autopatch_table(res.autopatch.summary()))
+        con.print(f"patchboard generated: {res.problem.patchboard}  ({res.autopatch.total} components, "
+                  f"{res.autopatch.inverters} inverter(s))", highlight=False)
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)
     return 0

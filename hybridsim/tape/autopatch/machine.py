@@ -1,0 +1,118 @@
+"""The console's complement (how many elements of each type it has) and the options of
+automatic patching; counting a patch against them.
+
+The default complement is that of a large 1970s hybrid installation (chosen, plausible
+for a two-console EAI 8800 / AD-4 class machine, not any one machine's inventory):
+
+=============  =====  ===========================================
+pool           count  element types
+=============  =====  ===========================================
+integrators    100    integrator
+summers        150    summer, inverter
+pots           300    pot
+multipliers     40    multiplier, divider, sqrt (quarter-square units)
+dfgs            24    dfg
+dacs            64    dac (multiplying DACs, written by the digital side)
+limiters        40    limiter, deadband (diode networks)
+comparators     32    comparator
+relays          32    relay, switch (logic-driven switches)
+references       4    reference (±1 MU supplies)
+=============  =====  ===========================================
+
+A problem's ``machine:`` section overrides any of these counts.  Options
+(``autopatch:``): ``dfg_accuracy`` (MU, default 1e-4), ``dac_bits`` (default the
+machine's 16), ``pot_resolution`` (default the servo-set pots' 1e-4; 0 for exact pots),
+``margin`` (headroom on estimated scales, default the scaling's 1.2).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from ...errors import AutopatchError
+from ..problem import Problem
+
+DEFAULT_MACHINE: dict[str, int] = {
+    "integrators": 100, "summers": 150, "pots": 300, "multipliers": 40, "dfgs": 24, "dacs": 64,
+    "limiters": 40, "comparators": 32, "relays": 32, "references": 4,
+}
+POOL_OF: dict[str, str] = {
+    "integrator": "integrators", "summer": "summers", "inverter": "summers", "pot": "pots",
+    "multiplier": "multipliers", "divider": "multipliers", "sqrt": "multipliers", "dfg": "dfgs",
+    "dac": "dacs", "limiter": "limiters", "deadband": "limiters", "comparator": "comparators",
+    "relay": "relays", "switch": "relays", "reference": "references",
+}
+MAX_COUNT = 100000
+
+
+@dataclass
+class Options:
+    dfg_accuracy: float = 1e-4
+    dac_bits: int | None = None
+    pot_resolution: float | None = None
+    margin: float = 1.2
+
+
+def machine_of(problem: Problem) -> dict[str, int]:
+    """The complement: the defaults with the problem's ``machine:`` counts."""
+    node = problem.machine
+    out = dict(DEFAULT_MACHINE)
+    for key, v in node.items():
+        if key not in DEFAULT_MACHINE:
+            raise node.error(key, f"unknown element pool '{key}' in 'machine'",
+                             "one of " + ", ".join(DEFAULT_MACHINE), AutopatchError)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v != int(v) \
+                or not 0 <= v <= MAX_COUNT:
+            raise node.error(key, f"machine count '{key}' is {v!r}",
+                             f"a whole number from 0 to {MAX_COUNT}", AutopatchError)
+        out[key] = int(v)
+    return out
+
+
+def options_of(problem: Problem) -> Options:
+    node = problem.autopatch
+    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin"}
+    node.unknown_keys(allowed, "the 'autopatch' section")
+    opt = Options(margin=_number(problem.scaling, "margin", 1.2, 1.0, 100.0, "a number ≥ 1"))
+    opt.dfg_accuracy = _number(node, "dfg_accuracy", opt.dfg_accuracy, 1e-9, 0.1,
+                               "an accuracy in MU from 1e-9 to 0.1")
+    if "dac_bits" in node:
+        opt.dac_bits = int(_number(node, "dac_bits", 16, 2, 32, "a whole number of bits from 2 to 32",
+                                   whole=True))
+    if "pot_resolution" in node:
+        opt.pot_resolution = _number(node, "pot_resolution", 1e-4, 0.0, 0.1, "a pot step from 0 to 0.1")
+    return opt
+
+
+def _number(node, key: str, default: float, lo: float, hi: float, expected: str, whole: bool = False) -> float:
+    if key not in node:
+        return default
+    v = node[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi \
+            or (whole and v != int(v)):
+        raise node.error(key, f"'{key}' is {v!r}", expected, AutopatchError)
+    return float(v)
+
+
+def count_components(components: list[dict[str, Any]]) -> dict[str, int]:
+    """Elements of each type in a patch (as component mappings)."""
+    out: dict[str, int] = {}
+    for c in components:
+        out[c["type"]] = out.get(c["type"], 0) + 1
+    return out
+
+
+def check_fits(counts: dict[str, int], machine: dict[str, int], problem: Problem) -> None:
+    """Raise naming every pool that ran out, and by how much."""
+    used: dict[str, int] = {}
+    for kind, n in counts.items():
+        pool = POOL_OF[kind]
+        used[pool] = used.get(pool, 0) + n
+    short = [(pool, n, machine[pool]) for pool, n in used.items() if n > machine[pool]]
+    if short:
+        parts = [f"{pool}: needs {n}, the machine has {have} ({n - have} short)" for pool, n, have in short]
+        raise AutopatchError("the patch does not fit the machine: " + "; ".join(parts), file=problem.file,
+                             place=problem.machine.where() if problem.machine and hasattr(problem.machine, "where")
+                             and problem.machine.line else None,
+                             expected="a larger 'machine:' complement or a smaller problem")
