@@ -88,10 +88,9 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     reference = None
     auto = None
     if problem.patch_mode == "auto":
-        from ..checks.digital_sim import simulate
         from .autopatch import generate_patch, write_patch
-        reference = simulate(problem)
-        auto = generate_patch(problem, reference)
+        auto = generate_patch(problem)
+        reference = auto.reference
         pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
         write_patch(pb_path, auto.text)
         problem.patchboard = pb_path

@@ -302,6 +302,8 @@ def _defines(data: Node, file: str, taken: set[str], functions: dict) -> dict[st
         later = set(names[i:])
         e = parse(spec, known=taken | set(defines) | later, tables=functions, file=file,
                   place=dnode.where(dname), what=f"define '{dname}'")
+        if e.is_number and not math.isfinite(float(e({}))):
+            raise dnode.error(dname, f"define '{dname}' is {float(e({}))!r}", "a finite number or an expression")
         ahead = sorted(e.names & later)
         if ahead:
             what = "itself" if ahead == [dname] else "'" + "', '".join(ahead) + "', defined at or after it"

@@ -40,6 +40,7 @@ class AutoPatch:
     inverters: int
     machine: dict[str, int]
     dfgs: list[dict[str, Any]] = field(default_factory=list)
+    reference: Any = None
 
     @property
     def total(self) -> int:
@@ -50,13 +51,17 @@ class AutoPatch:
                 "machine": dict(self.machine), "dfgs": list(self.dfgs)}
 
 
-def generate_patch(problem: Problem, reference) -> AutoPatch:
+def generate_patch(problem: Problem, reference=None) -> AutoPatch:
     """The annotated patch of ``problem`` (``reference``: its digital simulation, for the
-    maxima and the scales it estimates).  Raises :class:`~hybridsim.errors.AutopatchError`
-    for a term with no element or a patch that does not fit the machine."""
+    maxima and the scales it estimates; run here when not given, after the equations are
+    known to be patchable).  Raises :class:`~hybridsim.errors.AutopatchError` for a term
+    with no element or a patch that does not fit the machine."""
     opts = options_of(problem)
     machine = machine_of(problem)
     graph = Graph(problem).build()
+    if reference is None:
+        from ...checks.digital_sim import simulate
+        reference = simulate(problem)
     alloc = Allocator(problem, graph, reference, opts).allocate()
     counts = count_components(alloc.components)
     check_fits(counts, machine, problem)
@@ -66,4 +71,4 @@ def generate_patch(problem: Problem, reference) -> AutoPatch:
               f"{sum(counts.values())} components, {alloc.inverters} inverter(s): "
               + ", ".join(f"{n} {k}" for k, n in counts.items()) + "."]
     text = patch_text(f"{problem.name} (automatic patch)", header, alloc.components)
-    return AutoPatch(alloc.components, text, counts, alloc.inverters, machine, alloc.dfgs)
+    return AutoPatch(alloc.components, text, counts, alloc.inverters, machine, alloc.dfgs, reference)

@@ -1,11 +1,13 @@
 """Breakpoints of a diode function generator placed for a stated accuracy.
 
 A DFG is a piecewise-linear function of its input in machine units, constant beyond
-its end points.  :func:`place_breakpoints` bisects the input range until straight lines
-between breakpoints stay within ``accuracy`` MU of the function everywhere (checked
-on a fine grid of each segment), always keeping the function's known kinks (``abs``,
-the points of a ``table``) as breakpoints so that piecewise-linear functions come out
-exact.
+its end points.  :func:`place_breakpoints` walks the input range from its low end and
+makes every segment as long as it can be while the straight line between its end
+points stays within ``accuracy`` MU of the function (checked on a fine grid of the
+segment; the longest such segment found by bisection on its length), so breakpoints
+crowd where the function bends and thin out where it is straight.  The function's known
+kinks (``abs``, the points of a ``table``) are always breakpoints, so piecewise-linear
+functions come out exact.
 """
 from __future__ import annotations
 
@@ -14,7 +16,9 @@ from typing import Callable
 import numpy as np
 
 #: points checked inside every segment
-_PROBE = np.linspace(0.0, 1.0, 17)[1:-1]
+_PROBE = np.linspace(0.0, 1.0, 33)[1:-1]
+#: segments are made to 95 % of the accuracy, so the error between probes stays within it
+_SAFETY = 0.95
 
 
 def place_breakpoints(f: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, accuracy: float,
@@ -24,20 +28,29 @@ def place_breakpoints(f: Callable[[np.ndarray], np.ndarray], lo: float, hi: floa
     ``f`` maps input MU to output MU (vectorised).  Raises ``ValueError`` when ``f`` is
     not finite somewhere on the range or the accuracy needs more than ``max_points``.
     """
-    xs = sorted({lo, hi, *(float(k) for k in kinks if lo < k < hi)})
-    todo = list(zip(xs, xs[1:]))
-    done: list[tuple[float, float]] = []
-    while todo:
-        a, b = todo.pop()
-        err = _segment_error(f, a, b)
-        if err > accuracy and (b - a) > 1e-9:
-            m = 0.5 * (a + b)
-            todo += [(a, m), (m, b)]
-            if len(done) + len(todo) > max_points:
+    target = accuracy * _SAFETY
+    fixed = sorted({lo, hi, *(float(k) for k in kinks if lo < k < hi)})
+    x = [fixed[0]]
+    for a0, b0 in zip(fixed, fixed[1:]):
+        a = a0
+        while a < b0:
+            if _segment_error(f, a, b0) <= target:
+                b = b0
+            else:
+                good, bad = a, b0
+                for _ in range(40):
+                    mid = 0.5 * (good + bad)
+                    if _segment_error(f, a, mid) <= target:
+                        good = mid
+                    else:
+                        bad = mid
+                    if bad - good < 1e-12:
+                        break
+                b = good if good > a else bad
+            x.append(b)
+            a = b
+            if len(x) > max_points:
                 raise ValueError(f"more than {max_points} breakpoints are needed for accuracy {accuracy:g}")
-        else:
-            done.append((a, b))
-    x = sorted({p for seg in done for p in seg})
     y = f(np.asarray(x))
     if not np.all(np.isfinite(y)):
         raise ValueError("the function is not finite over the input range")

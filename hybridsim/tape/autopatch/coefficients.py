@@ -8,6 +8,7 @@ parentheses only where precedence needs them.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 #: precedence of a coefficient's text: 3 atom (name, number, call), 2 product, 1 sum
@@ -16,7 +17,7 @@ ATOM, PRODUCT, SUM = 3, 2, 1
 
 def number_text(v: float) -> str:
     """The shortest text that reads back as ``v`` (``2.0`` → ``2``)."""
-    if v == int(v) and abs(v) < 1e15:
+    if math.isfinite(v) and v == int(v) and abs(v) < 1e15:
         return str(int(v))
     return repr(float(v))
 

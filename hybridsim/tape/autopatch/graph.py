@@ -334,7 +334,8 @@ class Graph:
         a, b = self.mono_node(split[0]), split[1]
         na, nb = self.nodes[a], self.nodes[b]
         key = f"mul({a},{b})"
-        self.add(SigNode(key, "mul", f"{_wrap(na.text)}*{_wrap(nb.text)}", f"m_{na.name}_{nb.name}", (a, b),
+        label = "_".join(x.name[2:] if x.kind == "mul" else x.name for x in (na, nb))
+        self.add(SigNode(key, "mul", f"{_wrap(na.text)}*{_wrap(nb.text)}", f"m_{label}", (a, b),
                          where=self._where))
         self._mono_cache[mono] = key
         return key
@@ -431,7 +432,7 @@ class Graph:
         if key not in self.nodes:
             xn = self.nodes[x]
             inner = xn.text if sign > 0 else f"-{_wrap(xn.text)}"
-            self.add(SigNode(key, "max0", f"max({inner}, 0)", f"pos_{'' if sign > 0 else 'neg'}{xn.name}",
+            self.add(SigNode(key, "max0", f"max({inner}, 0)", f"max0_{'' if sign > 0 else 'neg'}{xn.name}",
                              (x,), sign=sign, where=self._where))
         return key, factor
 

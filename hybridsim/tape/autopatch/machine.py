@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ...errors import AutopatchError
+from ...yamlio import as_number
 from ..problem import Problem
 
 DEFAULT_MACHINE: dict[str, int] = {
@@ -62,11 +63,11 @@ def machine_of(problem: Problem) -> dict[str, int]:
         if key not in DEFAULT_MACHINE:
             raise node.error(key, f"unknown element pool '{key}' in 'machine'",
                              "one of " + ", ".join(DEFAULT_MACHINE), AutopatchError)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v != int(v) \
-                or not 0 <= v <= MAX_COUNT:
+        x = as_number(v)
+        if x is None or not math.isfinite(x) or x != int(x) or not 0 <= x <= MAX_COUNT:
             raise node.error(key, f"machine count '{key}' is {v!r}",
                              f"a whole number from 0 to {MAX_COUNT}", AutopatchError)
-        out[key] = int(v)
+        out[key] = int(x)
     return out
 
 
@@ -89,10 +90,10 @@ def _number(node, key: str, default: float, lo: float, hi: float, expected: str,
     if key not in node:
         return default
     v = node[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi \
-            or (whole and v != int(v)):
+    x = as_number(v)
+    if x is None or not math.isfinite(x) or not lo <= x <= hi or (whole and x != int(x)):
         raise node.error(key, f"'{key}' is {v!r}", expected, AutopatchError)
-    return float(v)
+    return float(x)
 
 
 def count_components(components: list[dict[str, Any]]) -> dict[str, int]:
