@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from rich.console import Console
 
@@ -49,7 +50,7 @@ def cmd_build(args: argparse.Namespace) -> int:
         from ..report.autopatch_table import autopatch_table
         if not args.quiet:
             con.print(autopatch_table(res.autopatch.summary()))
-        con.print(f"patchboard generated: {res.problem.patchboard}  ({res.autopatch.total} components, "
+        con.print(f"patchboard generated: {Path(res.problem.patchboard).resolve()}  ({res.autopatch.total} components, "
                   f"{res.autopatch.inverters} inverter(s))", highlight=False)
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)

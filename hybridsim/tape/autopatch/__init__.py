@@ -70,5 +70,6 @@ def generate_patch(problem: Problem, reference=None) -> AutoPatch:
               "To edit it by hand, set 'patch: manual' in the problem (its 'patchboard:' names this file).",
               f"{sum(counts.values())} components, {alloc.inverters} inverter(s): "
               + ", ".join(f"{n} {k}" for k, n in counts.items()) + "."]
-    text = patch_text(f"{problem.name} (automatic patch)", header, alloc.components)
+    name = problem.name if "automatic patch" in problem.name else f"{problem.name} (automatic patch)"
+    text = patch_text(name, header, alloc.components)
     return AutoPatch(alloc.components, text, counts, alloc.inverters, machine, alloc.dfgs, reference)

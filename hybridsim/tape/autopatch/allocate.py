@@ -40,6 +40,16 @@ class Allocation:
     scales: dict[str, float] = field(default_factory=dict)
 
 
+#: a summer's scale may grow by up to this factor so that one input needs no pot
+DIRECT_SPAN = 5.0
+#: an input whose setting would be exactly 1 (to this tolerance) is a plain wire
+UNITY = 1e-9
+
+
+def g_value_zero(c: Coef) -> bool:
+    return c.is_number and float(c.text) == 0.0
+
+
 def signed(text: str, p: int) -> str:
     return text if p > 0 else "-" + _wrap(text)
 
@@ -169,6 +179,19 @@ class Allocator:
         need = max((self.coef_peak(c) * self.scale[s] / X for s, c in j.terms), default=0.0)
         if need > 10.0:
             X = nice_ceil(need * X / 10.0)
+        if not n.forced_scale:
+            # a scale at which one input comes in on a plain wire (setting exactly 1) saves its
+            # pot, if it costs at most a factor DIRECT_SPAN of resolution
+            cands = []
+            for s, c in j.terms:
+                if c.varies or g_value_zero(c):
+                    continue
+                Xd = self.coef_peak(c) * self.scale[s]
+                if X <= Xd <= DIRECT_SPAN * X and all(
+                        self.coef_peak(c2) * self.scale[s2] / Xd <= 10.0 for s2, c2 in j.terms):
+                    cands.append(Xd)
+            if cands:
+                X = min(cands)
         return X
 
     def _dfg_input(self, n: SigNode):
@@ -231,12 +254,17 @@ class Allocator:
             need = [self.term_peak[(jk, i)] * self.scale[s] * (beta if integ else 1.0) / X
                     for i, (s, _) in enumerate(j.terms)]
             if integ:
+                # the lowest rate at which gain 10 suffices: the largest pot settings, so the
+                # pots' resolution costs least accuracy
                 top = max(need)
                 rate = next((r for r in RATE_SETTINGS if top / 10.0 <= r * (1 + 1e-12)), RATE_SETTINGS[-1])
             else:
                 rate = 1.0
+            self.rates[jk] = rate
             for i, nd in enumerate(need):
                 self.gains[(jk, i)] = 10 if nd > rate * (1 + 1e-12) else 1
+                if self.term_kind[(jk, i)][0] == "pot" and abs(nd / (rate * self.gains[(jk, i)]) - 1.0) <= UNITY:
+                    self.term_kind[(jk, i)] = ("wire", self.term_kind[(jk, i)][1])
 
     # ------------------------------------------------------------------ emission
     def allocate(self) -> Allocation:
@@ -304,6 +332,9 @@ class Allocator:
             for i, (s, c) in enumerate(g.junctions[jk].terms):
                 sid = src(s, pol.terms[(jk, i)])
                 kind = self.term_kind[(jk, i)][0]
+                if kind == "wire":
+                    out.append(sid)
+                    continue
                 if kind == "pot":
                     vid = uniq(f"k_{jid}_{sid}")
                     pot = {"id": vid, "type": "pot", "setting": 0.5, "input": sid}

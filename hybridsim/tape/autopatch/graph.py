@@ -197,7 +197,7 @@ class Graph:
                 key = self.mono_node(next(iter(lin)))
                 if self.nodes[key].kind not in ("state", "one"):
                     self.nodes[key].text = name
-            elif self._uses.get(name, 0) > 1:
+            elif len(lin) > 1 and self._uses.get(name, 0) > 1:
                 # used more than once: one summer computes it, every use takes its output
                 key = self.sum_node(lin, text=name, name=name)
                 self._shared_defines.add(name)

@@ -45,7 +45,7 @@ class Polarity:
 
 def assign_signs(graph: Graph, term_kinds: dict[tuple[str, int], tuple[str, int]],
                  sweeps: int = 6) -> Polarity:
-    """Choose every sign.  ``term_kinds[(junction, i)] = ("pot", sign of c) | ("dac", 0)``."""
+    """Choose every sign.  ``term_kinds[(junction, i)] = ("pot" | "wire", sign of c) | ("dac", 0)``."""
     junctions = [k for k, n in graph.nodes.items() if n.junction]
     pi = {k: 1 for k in junctions}
     best = _evaluate(graph, pi, term_kinds)
