@@ -43,6 +43,7 @@ apply.
 """
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,7 +80,20 @@ class TimeTable:
     y: np.ndarray
     source: str
 
+    def __post_init__(self) -> None:
+        self._tl = [float(v) for v in self.t]
+        self._yl = [float(v) for v in self.y]
+
     def __call__(self, t):
+        if isinstance(t, float):   # one instant (the digital simulation): no array machinery
+            tl, yl = self._tl, self._yl
+            if t <= tl[0]:
+                return yl[0]
+            if t >= tl[-1]:
+                return yl[-1]
+            i = bisect.bisect_right(tl, t)
+            t0, t1 = tl[i - 1], tl[i]
+            return yl[i - 1] + (yl[i] - yl[i - 1]) * ((t - t0) / (t1 - t0))
         return np.interp(t, self.t, self.y)
 
 

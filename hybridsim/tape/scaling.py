@@ -152,6 +152,23 @@ def _margin(problem: Problem) -> float:
     return float(m)
 
 
+def estimate_length(problem: Problem) -> float:
+    """Problem seconds of the digital simulation that estimates scales (``scaling:
+    estimate_length``, default the whole run): a long problem's scales from its first part."""
+    length = float(problem.run["length"])
+    v = problem.scaling.get("estimate_length", length)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0 < v <= length:
+        raise problem.scaling.error("estimate_length", f"estimate_length {v!r}",
+                                    f"problem seconds, more than 0 and at most the run length {length:g}")
+    return float(v)
+
+
+def coefficient_grid(problem: Problem, reference) -> np.ndarray:
+    """Times at which coefficients are scanned for their largest magnitude: the whole run
+    (and the digital simulation's own points), whatever span the simulation covered."""
+    return np.union1d(reference.grid(), np.linspace(0.0, float(problem.run["length"]), 4001))
+
+
 def state_maxima(problem: Problem, reference) -> tuple[dict[str, float], dict[str, str]]:
     """Every state's full scale: given, or the digital simulation's peak × margin (rounded up)."""
     margin = _margin(problem)
@@ -190,13 +207,13 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                 except ExpressionError:
                     raise
     if reference is None:
-        reference = simulate(problem)
+        reference = simulate(problem, estimate_length(problem))
     maxima, maxima_from = state_maxima(problem, reference)
     sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference)
     length = float(problem.run["length"])
     interrupt = float(problem.run.get("interrupt", length))
     sc.update_points = np.arange(int(round(length / interrupt))) * interrupt
-    tgrid = reference.grid()
+    tgrid = coefficient_grid(problem, reference)
     # signals: represented expressions and their scales, in evaluation order
     for cid in patch.order:
         c = patch[cid]

@@ -83,6 +83,7 @@ equations:
   dh: "a_9_1*alpha + a_9_3*theta"
 time_scale: 1
 run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 1000}
+scaling: {estimate_length: 20}   # the digital simulation of the whole 395 s takes minutes
 autopatch: {dac_bits: 32, pot_resolution: 0}   # the spec computes in exact arithmetic
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {length: 5.0, tolerance: 0.1, coefficients: stairstep}

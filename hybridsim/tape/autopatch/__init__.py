@@ -61,7 +61,8 @@ def generate_patch(problem: Problem, reference=None) -> AutoPatch:
     graph = Graph(problem).build()
     if reference is None:
         from ...checks.digital_sim import simulate
-        reference = simulate(problem)
+        from ..scaling import estimate_length
+        reference = simulate(problem, estimate_length(problem))
     alloc = Allocator(problem, graph, reference, opts).allocate()
     counts = count_components(alloc.components)
     check_fits(counts, machine, problem)

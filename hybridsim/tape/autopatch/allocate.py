@@ -24,7 +24,7 @@ from ...errors import AutopatchError
 from ...machine.components import RATE_SETTINGS
 from ..expressions import parse
 from ..problem import Problem
-from ..scaling import nice_ceil, state_maxima
+from ..scaling import coefficient_grid, nice_ceil, state_maxima
 from .breakpoints import place_breakpoints
 from .coefficients import Coef
 from .graph import Graph, SigNode, _wrap
@@ -63,6 +63,7 @@ class Allocator:
         self.maxima, _ = state_maxima(problem, reference)
         grid = reference.grid()
         self.tgrid = grid
+        self.cgrid = coefficient_grid(problem, reference)
         with np.errstate(all="ignore"):
             self.env = reference.env_at(grid)
         self.values: dict[str, np.ndarray] = {}
@@ -94,7 +95,7 @@ class Allocator:
         if not c.varies:
             return abs(float(e(p.time_env(0.0))))
         with np.errstate(all="ignore"):
-            v = np.broadcast_to(np.asarray(e(p.time_env(self.tgrid)), dtype=float), self.tgrid.shape)
+            v = np.broadcast_to(np.asarray(e(p.time_env(self.cgrid)), dtype=float), self.cgrid.shape)
         return float(np.max(np.abs(v)))
 
     # ------------------------------------------------------------------ scales

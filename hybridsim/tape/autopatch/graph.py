@@ -281,13 +281,14 @@ class Graph:
             lim = {(key,): scale}
             return add(b, lim) if fname == "max" else add(a, neg(lim))
         if fname in ("limit", "deadband", "relay", "relay2", "sign"):
-            consts = []
+            consts, texts = [], []
             for a, raw in zip(args[1:], n.args[1:]):
                 if not is_coef(a) or coef_of(a).varies:
                     raise self.error(f"{fname}() needs constant limits and levels to be patched",
                                      f"constant numbers for the parameters of {fname}()", raw)
                 consts.append(self.value(coef_of(a)))
-            return self.nonlinear(fname, args[0], consts, n)
+                texts.append(coef_of(a).text)
+            return self.nonlinear(fname, args[0], consts, n, texts)
         if fname == "switch":
             ctrl = args[0]
             (mono, c), = ctrl.items() if len(ctrl) == 1 else ((None, None),)
@@ -436,34 +437,40 @@ class Graph:
                              (x,), sign=sign, where=self._where))
         return key, factor
 
-    def nonlinear(self, fname: str, arg: LinComb, consts: list[float], n: ast.AST) -> LinComb:
+    def nonlinear(self, fname: str, arg: LinComb, consts: list[float], n: ast.AST,
+                  texts: list[str]) -> LinComb:
         x, sign = self.signal(arg, n)
         xn = self.nodes[x]
         if fname == "sign":
-            fname, consts = "relay", [0.0, 0.0, 1.0]
+            fname, consts, texts = "relay", [0.0, 0.0, 1.0], ["0", "0", "1"]
+        # parameter texts as the problem wrote them (defaults as numbers)
+        defaults = {"limit": [], "deadband": [], "relay": ["0", "0", "1"], "relay2": ["0", "1"]}[fname]
+        tx = texts + defaults[len(texts):]
         out_sign = 1
         if sign < 0:   # all these are odd functions: f(−x) = −f(x)
             out_sign = -1
         if fname == "limit":
             lo, hi = consts
+            tlo, thi = tx
             if sign < 0:
                 lo, hi = -hi, -lo
+                tlo, thi = (-Coef(thi, prec=1)).text, (-Coef(tlo, prec=1)).text
             params = {"low": lo, "high": hi}
-            text = f"limit({xn.text}, {lo!r}, {hi!r})"
+            text = f"limit({xn.text}, {tlo}, {thi})"
             kind, label = "limit", "lim"
         elif fname == "deadband":
             params = {"width": consts[0]}
-            text = f"deadband({xn.text}, {consts[0]!r})"
+            text = f"deadband({xn.text}, {tx[0]})"
             kind, label = "deadband", "db"
         else:
             if fname == "relay":
                 d, h, m = (consts + [0.0, 0.0, 1.0][len(consts):])[:3]
                 params = {"deadband": d, "hysteresis": h, "magnitude": m, "levels": 3}
-                text = f"relay({xn.text}, {d!r}, {h!r}, {m!r})"
+                text = f"relay({xn.text}, {tx[0]}, {tx[1]}, {tx[2]})"
             else:
                 h, m = (consts + [0.0, 1.0][len(consts):])[:2]
                 params = {"deadband": 0.0, "hysteresis": h, "magnitude": m, "levels": 2}
-                text = f"relay2({xn.text}, {h!r}, {m!r})"
+                text = f"relay2({xn.text}, {tx[0]}, {tx[1]})"
             kind, label = "relay", "relay"
         key = f"{kind}({x},{sorted(params.items())})"
         if key not in self.nodes:
