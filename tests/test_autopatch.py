@@ -217,3 +217,35 @@ def test_unknown_patch_mode(tmp_path, capsys):
     assert main(["tape", "build", str(p), "--quiet"]) == 2
     err = " ".join(capsys.readouterr().err.split())
     assert "patch 'sometimes'" in err and "line 3" in err and "auto" in err
+
+
+def test_reference_workload_auto_patched_from_its_equations_matches_the_spec(tmp_path):
+    """The spec's check figures (reference-workload.md): RK4 h = 1 ms over 395 s, relays
+    sampled at the step start — switches (3840, 2117, 506), states within ±0.52 MU."""
+    from hybridsim.bench import SPEC_BOUND, SPEC_SWITCHES
+    src = PROBLEMS / "reentry_ref.yaml"
+    text = src.read_text().replace("csv: ../reentry_ref_tables.csv",
+                                   f"csv: {ROOT / 'runtapes' / 'reentry_ref_tables.csv'}")
+    text = "\n".join(line for line in text.splitlines() if not line.startswith(("patchboard:", "output:")))
+    p = tmp_path / "reentry_ref.yaml"
+    p.write_text(text + "\n")
+    res = build_tape(p, tmp_path / "ref.yaml")
+    assert res.autopatch.counts["dac"] == 43 and res.autopatch.counts["relay"] == 3
+    assert res.autopatch.total <= 1.1 * 67          # the hand-made patch (benchmarks/make_reference.py)
+    tape = load_tape(res.tape_path)
+    assert tape.run.step == 1e-3 and tape.run.method == "rk4"
+    rep = setup_machine(tape, analog_from_tape(tape), None, out_dir=tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed, rep.dynamic.errors
+    a = analog_from_tape(tape)
+    ids, table, scale = tape.dac_arrays()
+    a.reset()
+    a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale)
+    patch = load_patchboard(res.problem.patchboard)
+    relays = {c.notes["represents"].split("(")[1].split(",")[0]: c.id for c in patch.of_kind("relay")}
+    sw = a.relay_switches()
+    got = (sw[relays["theta + q"]], sw[relays["phi + 0.8*p"]], sw[relays["psi + r"]])
+    assert got == SPEC_SWITCHES["rk4"]
+    tr = a.trace()
+    states = np.array([tr[c.id] for c in patch.integrators])
+    assert np.abs(states).max() <= SPEC_BOUND

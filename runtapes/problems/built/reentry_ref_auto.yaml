@@ -35022,7 +35022,7 @@ static_check:
       output: -0.125
 dynamic_check:
   length: 5.0
-  tolerance: 0.1
+  tolerance: 1.0
   variables:
   - du
   - negalpha
