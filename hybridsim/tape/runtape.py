@@ -8,6 +8,7 @@ parameters, DAC tables, and run settings::
     patchboard: ../patchboards/mathieu.yaml   # relative to the tape
     time_scale: 1                             # β, problem s per machine s
     pots: {kx: 0.5}                           # pot settings (0..1)
+    pot_tolerance: 1.0e-3                     # relative rounding error the pot listing flags
     ics: {x: 0.5}                             # integrator ICs, MU
     params: {lim: {low: -0.5}}                # any other numeric parameter
     dacs:                                     # DAC tables; row i is loaded at interrupt i
@@ -17,7 +18,8 @@ parameters, DAC tables, and run settings::
       length: 20.0          # problem seconds
       step: 0.001           # integration step, problem seconds
       method: rk4           # euler | heun | rk4
-      interrupt: 0.1        # data update interval, a whole number of steps
+      interrupt: 0.1        # data update interval, a whole number of steps (default: see
+                            # default_interrupt — about 100 per run, never the whole run)
       record: [x, v]        # component ids (default: every integrator)
       record_every: 10      # steps
       kernel: auto          # auto | straight | table
@@ -45,12 +47,39 @@ from ..yamlio import Node, load_yaml
 from .tables import table_from_spec, resample
 
 TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots", "ics", "params",
-             "dacs", "run", "output"}
+             "dacs", "run", "output", "pot_tolerance"}
+#: Relative rounding error of a dialled pot, or DAC LSB against its signal, that the pot
+#: listing flags when the tape gives no ``pot_tolerance``.
+DEFAULT_POT_TOLERANCE = 1e-3
 #: Sections other parts of hybridsim read; kept as they are.
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
                   "check_case", "pot_listing", "built_from", "optimize", "setup", "faults",
                   "autopatch"}
 RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
+
+
+def default_interrupt(length: float, step: float) -> float:
+    """The data update interval when a tape or problem gives none: about a hundredth of the
+    run, a round number (1, 2 or 5 × 10ⁿ s) that is a whole number of steps and divides the
+    run — not the whole run, which would make every DAC constant and every check one interval.
+    Without such a round number, the largest whole number of steps ≤ 1/100 of the run that
+    divides it."""
+    n_steps = max(1, int(round(length / step)))
+    target = length / 100.0
+    best = None
+    for e in range(-9, 10):
+        for m in (1.0, 2.0, 5.0):
+            c = float(f"{m * 10.0 ** e:.12g}")
+            if not step * (1 - 1e-9) <= c <= target * (1 + 1e-9):
+                continue
+            k, n = c / step, length / c
+            if abs(k - round(k)) <= 1e-6 * k and abs(n - round(n)) <= 1e-6 * n:
+                best = c if best is None else max(best, c)
+    if best is not None:
+        return best
+    kmax = max(1, n_steps // 100)
+    k = next(k for k in range(kmax, 0, -1) if n_steps % k == 0)
+    return k * step
 
 
 @dataclass
@@ -102,6 +131,7 @@ class RunTape:
     params: dict[str, dict[str, float]] = field(default_factory=dict)
     dacs: dict[str, DacTable] = field(default_factory=dict)
     output: Path | None = None
+    pot_tolerance: float = DEFAULT_POT_TOLERANCE
     sections: dict[str, Any] = field(default_factory=dict)
     raw: Node | None = None
 
@@ -122,16 +152,45 @@ class RunTape:
         return ids, table, scale
 
 
-def load_tape(path: str | Path) -> RunTape:
-    """Read and check a run tape and its patchboard."""
+def load_tape(path: str | Path, overrides: list[str] | None = None) -> RunTape:
+    """Read and check a run tape and its patchboard; ``overrides`` are ``--set`` what-ifs
+    (:mod:`hybridsim.tape.overrides`) applied before the checks."""
     path = Path(path)
     data = load_yaml(path, "run tape")
+    if overrides:
+        from .overrides import apply_overrides
+        apply_overrides(data, overrides)
     return tape_from_mapping(data, str(path))
+
+
+#: Other files of the project a user may hand to a command that takes a run tape:
+#: (a top-level key that only that kind has, what it is, the command that reads it).
+OTHER_FILE_KINDS = (
+    ("equations", "a problem file", "'hybridsim tape build {file}' builds its run tape"),
+    ("components", "a patchboard", "'hybridsim patch {file}' lists it; a run tape names it as its "
+                                   "'patchboard:'"),
+)
+SYNTH_KINDS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane"}
+
+
+def _not_a_run_tape(data: Node, file: str) -> None:
+    """One clear error when ``data`` is another kind of project file, saying which command
+    reads it (instead of "unknown section 'states'")."""
+    for key, what, fix in OTHER_FILE_KINDS:
+        if key in data and "runtape" not in data:
+            raise data.error(key, f"this is {what}, not a run tape",
+                             "a run tape (" + fix.format(file=file) + ")")
+    kind = data.get("kind")
+    if isinstance(kind, str) and kind in SYNTH_KINDS and "runtape" not in data:
+        tool = SYNTH_KINDS[kind]
+        raise data.error("kind", f"this is an input of the design tools ({kind}), not a run tape",
+                         f"a run tape ('hybridsim synth {tool} {file}' reads this one)")
 
 
 def tape_from_mapping(data: Node, file: str) -> RunTape:
     file = str(file)
     base = Path(file).resolve().parent
+    _not_a_run_tape(data, file)
     for key in data:
         if key not in TAPE_KEYS and key not in EXTRA_SECTIONS:
             raise data.error(key, f"unknown section '{key}' in the run tape",
@@ -159,6 +218,10 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
                     f"{k / 10:.4f}") if k > 1 else ""
             raise PotRangeError(f"pot '{pid}' setting {k:g} is outside 0..1{hint}", file=file,
                                 place=data["pots"].where(pid), expected="0 ≤ setting ≤ 1")
+    tape.pot_tolerance = data.number("pot_tolerance", DEFAULT_POT_TOLERANCE, positive=True)
+    if not tape.pot_tolerance < 1.0:
+        raise data.error("pot_tolerance", f"pot_tolerance {tape.pot_tolerance:g}",
+                         "a relative error between 0 and 1 (1e-3: a tenth of a percent)")
     tape.ics = _component_values(data, "ics", patch, ("integrator",), file)
     params = data.get_typed("params", dict, "a mapping of component id to {name: value}", {})
     for cid, vals in params.items():
@@ -187,7 +250,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
     if method not in ("euler", "heun", "rk4"):
         raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
-    interrupt = node.number("interrupt", length, positive=True)
+    interrupt = node.number("interrupt", default_interrupt(length, step), positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:

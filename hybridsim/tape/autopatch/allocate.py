@@ -24,7 +24,7 @@ from ...errors import AutopatchError
 from ...machine.components import RATE_SETTINGS
 from ..expressions import parse
 from ..problem import Problem
-from ..scaling import coefficient_grid, nice_ceil, state_maxima
+from ..scaling import coefficient_grid, round_scale, state_maxima
 from .breakpoints import place_breakpoints
 from .coefficients import Coef
 from .graph import Graph, SigNode, _wrap
@@ -121,7 +121,7 @@ class Allocator:
             pk = self.peak(n.key)
             if pk * margin > X:
                 # the quotient would overload: feed the divider a numerator at a larger scale
-                new = g.sum_node({(a,): Coef.number(1.0)}, forced_scale=nice_ceil(pk * margin * self.scale[b]))
+                new = g.sum_node({(a,): Coef.number(1.0)}, forced_scale=round_scale(pk * margin * self.scale[b]))
                 self._move_before(new, n.key)
                 self.scale[new] = self._scale(g.nodes[new], margin)
                 n.inputs = (new, b)
@@ -176,10 +176,10 @@ class Allocator:
         else:
             pk = self.peak(n.key)
             bound = sum(self.coef_peak(c) * self.scale[s] for s, c in j.terms)
-            X = nice_ceil(pk * margin) if pk > 1e-12 else nice_ceil(bound or 1.0)
+            X = round_scale(pk * margin) if pk > 1e-12 else round_scale(bound or 1.0)
         need = max((self.coef_peak(c) * self.scale[s] / X for s, c in j.terms), default=0.0)
         if need > 10.0:
-            X = nice_ceil(need * X / 10.0)
+            X = round_scale(need * X / 10.0)
         if not n.forced_scale:
             # a scale at which one input comes in on a plain wire (setting exactly 1) saves its
             # pot, if it costs at most a factor DIRECT_SPAN of resolution
@@ -226,7 +226,7 @@ class Allocator:
                                      f"({lo * X:.4g} … {hi * X:.4g})", file=self.problem.file,
                                      expected="a function defined over the whole range of its argument")
         self.domain[n.key] = (lo, hi)
-        return nice_ceil(float(np.max(np.abs(fv))) or 1.0)
+        return round_scale(float(np.max(np.abs(fv))) or 1.0)
 
     # ------------------------------------------------------------------ terms and gains
     def terms(self) -> None:
