@@ -886,6 +886,10 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
             except Exception as exc:  # noqa: BLE001
                 results["warm_run"] = {"error": str(exc)}
             bar.advance(t3)
+        try:
+            results["autopatch_build"] = autopatch_build_time(100, reps=1 if quick else 3)
+        except Exception as exc:  # noqa: BLE001
+            results["autopatch_build"] = {"error": f"{type(exc).__name__}: {exc}"}
     results["notes"] = b.notes
     import os
     results["load_average_at_end"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
@@ -897,6 +901,26 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
     write_text(out / "RESULTS.md", render_markdown(results))
     write_text(out / "README_SECTION.md", render_readme_section(results))
     return results
+
+
+def autopatch_build_time(n_states: int = 100, reps: int = 3) -> dict:
+    """Wall and CPU time of ``tape build --patch auto`` of a synthetic ``n_states`` problem
+    (:mod:`hybridsim.tape.autopatch.synthetic`), best of ``reps``, in a temporary folder."""
+    import tempfile
+
+    from .tape.autopatch.synthetic import chain_problem
+    from .tape.build import build_tape
+    best = None
+    with tempfile.TemporaryDirectory() as d:
+        path = chain_problem(d, n_states)
+        for _ in range(reps):
+            w0, c0 = time.perf_counter(), time.process_time()
+            res = build_tape(path)
+            w, c = time.perf_counter() - w0, time.process_time() - c0
+            if best is None or w < best[0]:
+                best = (w, c)
+    return {"states": n_states, "components": res.autopatch.total, "inverters": res.autopatch.inverters,
+            "wall_s": best[0], "cpu_s": best[1], "reps": reps}
 
 
 def evaluate_targets(results: dict) -> list[dict]:
@@ -1029,6 +1053,11 @@ def render_markdown(results: dict) -> str:
         L += ["", f"Whole `hybridsim run {wr['tape']} --quiet` process with the kernel cache warm: "
                   f"{wr['wall_s']:.2f} s wall, {wr['cpu_s']:.2f} s CPU, peak RSS {wr['peak_rss_mb']:.0f} MB. "
                   f"Harness peak RSS {results['harness_peak_rss_mb']:.0f} MB."]
+    ab = results.get("autopatch_build")
+    if ab and "error" not in ab:
+        L += ["", f"Automatic patching: `tape build --patch auto` of a {ab['states']}-state problem "
+                  f"({ab['components']} components, {ab['inverters']} inverters): {ab['wall_s']:.2f} s wall, "
+                  f"{ab['cpu_s']:.2f} s CPU (best of {ab['reps']}; digital simulation, patch, scaling, checks)."]
     L += ["", "## Targets", "", "| target | measured | met |", "|---|--:|:-:|"]
     for t in results["targets"]:
         v = t["measured"]

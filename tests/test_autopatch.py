@@ -249,3 +249,13 @@ def test_reference_workload_auto_patched_from_its_equations_matches_the_spec(tmp
     tr = a.trace()
     states = np.array([tr[c.id] for c in patch.integrators])
     assert np.abs(states).max() <= SPEC_BOUND
+
+
+def test_build_time_benchmark_patches_a_synthetic_chain():
+    """The harness's build-time figure: the synthetic problem auto-patches and reports
+    the patch it timed (n states: n integrators; one product of three per fifth oscillator
+    is two multipliers)."""
+    from hybridsim.bench import autopatch_build_time
+    r = autopatch_build_time(12, reps=1)
+    assert r["states"] == 12 and r["wall_s"] > 0 and r["cpu_s"] > 0
+    assert r["components"] > 12
