@@ -259,3 +259,20 @@ def test_build_time_benchmark_patches_a_synthetic_chain():
     r = autopatch_build_time(12, reps=1)
     assert r["states"] == 12 and r["wall_s"] > 0 and r["cpu_s"] > 0
     assert r["components"] > 12
+
+
+def test_forcing_expression_becomes_a_function_source_and_abs_sign_elements(tmp_path):
+    # u(t) = 0.5 sin(3t) is an input: a continuous function source (no DAC stairstep, the
+    # dynamic check against the continuous digital simulation); |x| and sign(v) on their elements
+    p = write_problem(tmp_path, vdot="-w2*x - c*v + u*(1 + 0.2*abs(x)) - 0.05*sign(v)",
+                      extra='inputs: {u: "0.5*sin(3*t)"}', vmax=2.5)
+    res = build_tape(p, tmp_path / "t.yaml")
+    counts = res.autopatch.counts
+    assert counts.get("function") == 1 and counts.get("dac", 0) == 0
+    assert counts.get("abs") == 1 and counts.get("sign") == 1
+    patch = load_patchboard(res.problem.patchboard)
+    (fn,) = patch.of_kind("function")
+    assert fn.spec["expr"].replace(" ", "") in ("0.5*sin(3*t)", "-(0.5*sin(3*t))")
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors

@@ -17,19 +17,19 @@ components:
   # summers (sums needed as one signal)
   - {id: s1, type: summer, inputs: [negtheta, negq], represents: "theta + q", scale: 0.2}
   - {id: s2, type: summer, inputs: [{from: k_s2_negalpha, gain: 10}, negq], represents: "2*alpha + 0.5*q", scale: 0.1}
-  - {id: s3, type: summer, inputs: [{from: k_s3_negphi, gain: 10}, negp], represents: "phi + 0.8*p", scale: 0.16000000000000003}
+  - {id: s3, type: summer, inputs: [negphi, k_s3_negp], represents: "phi + 0.8*p", scale: 0.5}
   - {id: s4, type: summer, inputs: [{from: k_s4_negpsi, gain: 10}, negr], represents: "psi + r", scale: 0.2}
   # limiters
   - {id: lim_s2, type: limiter, input: s2, low: -0.5, high: 0.5, represents: u3, scale: 0.1}
   # relays
   - {id: relay_s1, type: relay, input: s1, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "relay(theta + q, 0.5*deg, 0.1*deg, 1)", scale: 1.0}
-  - {id: relay_s3, type: relay, input: s3, deadband: 0.10908307825, hysteresis: 0.0218166156499, magnitude: 1.0, levels: 3, represents: "relay(phi + 0.8*p, deg, 0.2*deg, 1)", scale: 1.0}
+  - {id: relay_s3, type: relay, input: s3, deadband: 0.0349065850399, hysteresis: 0.00698131700798, magnitude: 1.0, levels: 3, represents: "relay(phi + 0.8*p, deg, 0.2*deg, 1)", scale: 1.0}
   - {id: relay_s4, type: relay, input: s4, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "relay(psi + r, 0.5*deg, 0.1*deg, 1)", scale: 1.0}
   # references
   - {id: ref, type: reference, value: 1.0, represents: "1", scale: 1.0}
   # pots (settings come from the run tape)
   - {id: k_s2_negalpha, type: pot, setting: 0.5, input: negalpha, resolution: 0.0, realises: "2"}
-  - {id: k_s3_negphi, type: pot, setting: 0.5, input: negphi, resolution: 0.0}
+  - {id: k_s3_negp, type: pot, setting: 0.5, input: negp, resolution: 0.0, realises: "0.8"}
   - {id: k_s4_negpsi, type: pot, setting: 0.5, input: negpsi, resolution: 0.0}
   # multiplying DACs (tables come from the run tape)
   - {id: c_du_du, type: dac, input: du, bits: 32, realises: a_0_0}

@@ -59,6 +59,7 @@ def generate_patch(problem: Problem, reference=None) -> AutoPatch:
     opts = options_of(problem)
     machine = machine_of(problem)
     graph = Graph(problem).build()
+    graph.time_functions()
     if reference is None:
         from ...checks.digital_sim import simulate
         from ..scaling import estimate_length

@@ -151,6 +151,12 @@ class Allocator:
             return X
         if k == "dfg":
             return self._dfg_scale(n)
+        if k == "abs":
+            return self.scale[n.inputs[0]]
+        if k == "sign":
+            return 1.0
+        if k == "function":
+            return round_scale(self.coef_peak(Coef(n.text, varies=True)))
         if k == "sum":
             return self._sum_scale(n, margin)
         raise AssertionError(k)  # pragma: no cover
@@ -323,7 +329,7 @@ class Allocator:
 
         groups: dict[str, list[dict]] = {k: [] for k in (
             "integrator", "summer", "inverter", "multiplier", "divider", "sqrt", "dfg", "limiter", "deadband",
-            "relay", "comparator", "switch", "reference", "pot", "dac")}
+            "abs", "sign", "relay", "comparator", "switch", "function", "reference", "pot", "dac")}
         dfg_report: list[dict] = []
         res = self.opts.pot_resolution
         bits = self.opts.dac_bits
@@ -407,6 +413,19 @@ class Allocator:
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
                                         "magnitude": float(nat * q * (1 if m > 0 else -1)),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
+            elif k == "abs":
+                groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
+                                      "represents": text, "scale": X})
+            elif k == "sign":
+                groups["sign"].append({"id": cid, "type": "sign", "input": src(n.inputs[0], pol.ports[(key, 0)]),
+                                       "represents": text, "scale": X})
+            elif k == "function":
+                expr = n.params["expr"] if nat > 0 else f"-({n.params['expr']})"
+                fn = {"id": cid, "type": "function", "expr": expr}
+                if n.params["table"] is not None:
+                    fn["table"] = n.params["table"]
+                fn.update({"scale": X, "represents": text})
+                groups["function"].append(fn)
             elif k == "cmp":
                 groups["comparator"].append({"id": cid, "type": "comparator", "inputs": [src(n.inputs[0], 1)],
                                              "represents": n.text, "scale": 1.0})

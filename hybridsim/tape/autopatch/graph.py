@@ -268,8 +268,10 @@ class Graph:
         args = [self.lin(a) for a in n.args]
         if all(is_coef(a) for a in args):
             return {(): call(fname, [coef_of(a) for a in args])}
-        if fname in DFG_FUNCTIONS or fname == "abs":
+        if fname in DFG_FUNCTIONS:
             return self.dfg(fname, args[0], n)
+        if fname == "abs":
+            return self.absval(args[0], n)
         if fname == "sqrt":
             return self.sqrt(args[0], n)
         if fname in ("min", "max"):
@@ -280,7 +282,14 @@ class Graph:
             key, scale = self.max0(add(a, neg(b)), n)
             lim = {(key,): scale}
             return add(b, lim) if fname == "max" else add(a, neg(lim))
-        if fname in ("limit", "deadband", "relay", "relay2", "sign"):
+        if fname == "sign":
+            x, sign = self.signal(args[0], n)
+            key = f"sign({x})"
+            if key not in self.nodes:
+                xn = self.nodes[x]
+                self.add(SigNode(key, "sign", f"sign({xn.text})", f"sgn_{xn.name}", (x,), where=self._where))
+            return {(key,): Coef.number(float(sign))}
+        if fname in ("limit", "deadband", "relay", "relay2"):
             consts, texts = [], []
             for a, raw in zip(args[1:], n.args[1:]):
                 if not is_coef(a) or coef_of(a).varies:
@@ -408,6 +417,86 @@ class Graph:
             self.add(SigNode(key, "dfg", text, f"f{label}_{xn.name}", (x,), template=template,
                              kinks=tuple(kinks), where=self._where))
         return {(key,): Coef.number(1.0)}
+
+    def absval(self, arg: LinComb, n: ast.AST) -> LinComb:
+        """|arg|: the abs element; a constant factor comes out (|c·x| = |c|·|x|)."""
+        factor = Coef.number(1.0)
+        aff = self.affine(arg)
+        if aff is not None and aff[2].is_number and float(aff[2].text) == 0 and self.value(aff[1]) != 0:
+            x, c, _ = aff
+            factor = c if self.value(c) > 0 else -c
+        else:
+            x, _ = self.signal(arg, n)
+        key = f"abs({x})"
+        if key not in self.nodes:
+            xn = self.nodes[x]
+            self.add(SigNode(key, "abs", f"abs({xn.text})", f"abs_{xn.name}", (x,), where=self._where))
+        return {(key,): factor}
+
+    def time_functions(self) -> None:
+        """Time-varying coefficients that are expressions of t become ``function`` sources
+        (a term ``c(t)·x`` a multiplier of the source and x); tables stay on DACs."""
+        import numpy as np
+
+        from ..expressions import parse
+        from .timefunctions import function_source
+        p = self.problem
+        tgrid = np.linspace(0.0, float(p.run["length"]), 2001)
+        made: list[tuple[str, np.ndarray]] = []
+        for jk, j in self.junctions.items():
+            terms = []
+            for src, c in j.terms:
+                fs = function_source(p, c.text) if c.varies else None
+                if fs is None:
+                    terms.append((src, c))
+                    continue
+                e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
+                vals = np.broadcast_to(np.asarray(e(p.time_env(tgrid)), dtype=float), tgrid.shape)
+                # one source per function of time: c(t) = r·f(t) for a source f already made
+                key, ratio = None, 1.0
+                for k2, v2 in made:
+                    den = float(v2 @ v2)
+                    r = float(vals @ v2) / den if den > 0 else 0.0
+                    if r != 0.0 and np.max(np.abs(vals - r * v2)) <= 1e-12 * max(1.0, np.max(np.abs(vals))):
+                        key, ratio = k2, float(f"{r:.12g}")
+                        break
+                if key is None:
+                    key = f"fn({c.text})"
+                    label = f"fn_{c.text}" if c.text.isidentifier() else "fn"
+                    self.add(SigNode(key, "function", c.text, label, params={"expr": fs[0], "table": fs[1]},
+                                     where=self._where))
+                    made.append((key, vals))
+                coef = Coef.number(ratio)
+                if src == "1":
+                    terms.append((key, coef))
+                else:
+                    terms.append((self.mono_node(tuple(sorted((key, src)))), coef))
+            j.terms = terms
+        self.reorder()
+
+    def reorder(self) -> None:
+        """Nodes in evaluation order: every node after what it is made from (states first;
+        a summer after the sources of its terms)."""
+        done: dict[str, SigNode] = {}
+        for k, n in self.nodes.items():
+            if n.kind in ("one", "state"):
+                done[k] = n
+
+        def visit(k: str, stack: tuple = ()) -> None:
+            if k in done:
+                return
+            n = self.nodes[k]
+            deps = list(n.inputs)
+            if n.kind == "sum":
+                deps = [s for s, _ in self.junctions[k].terms]
+            for d in deps:
+                if d not in stack:
+                    visit(d, stack + (k,))
+            done[k] = n
+        for k in list(self.nodes):
+            visit(k)
+        self.nodes.clear()
+        self.nodes.update(done)
 
     def sqrt(self, arg: LinComb, n: ast.AST) -> LinComb:
         x, sign = self.signal(arg, n)

@@ -13,10 +13,11 @@ pots           300    pot
 multipliers     40    multiplier, divider, sqrt (quarter-square units)
 dfgs            24    dfg
 dacs            64    dac (multiplying DACs, written by the digital side)
-limiters        40    limiter, deadband (diode networks)
+limiters        40    limiter, deadband, abs, sign, min, max (diode networks)
 comparators     32    comparator
 relays          32    relay, switch (logic-driven switches)
 references       4    reference (±1 MU supplies)
+functions       24    function (sources of a function of time)
 =============  =====  ===========================================
 
 A problem's ``machine:`` section overrides any of these counts.  Options
@@ -36,13 +37,14 @@ from ..problem import Problem
 
 DEFAULT_MACHINE: dict[str, int] = {
     "integrators": 100, "summers": 150, "pots": 300, "multipliers": 40, "dfgs": 24, "dacs": 64,
-    "limiters": 40, "comparators": 32, "relays": 32, "references": 4,
+    "limiters": 40, "comparators": 32, "relays": 32, "references": 4, "functions": 24,
 }
 POOL_OF: dict[str, str] = {
     "integrator": "integrators", "summer": "summers", "inverter": "summers", "pot": "pots",
     "multiplier": "multipliers", "divider": "multipliers", "sqrt": "multipliers", "dfg": "dfgs",
     "dac": "dacs", "limiter": "limiters", "deadband": "limiters", "comparator": "comparators",
-    "relay": "relays", "switch": "relays", "reference": "references",
+    "relay": "relays", "switch": "relays", "reference": "references", "abs": "limiters", "sign": "limiters",
+    "min": "limiters", "max": "limiters", "function": "functions",
 }
 MAX_COUNT = 100000
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 from .graph import Graph
 
-PASS_THROUGH = ("limit", "deadband", "max0")
+PASS_THROUGH = ("limit", "deadband", "max0", "sign")
 FREE = ("dfg", "relay")
 REFERENCE = ("one", "zero")
 
@@ -97,8 +97,14 @@ def _evaluate(graph: Graph, pi: dict[str, int], term_kinds) -> Polarity:
             nat = pi[k]
         elif kind in REFERENCE:
             nat = 1 if (1 in d or not d) else -1
+        elif kind == "function":
+            nat = cands[0]
         elif kind in FREE:
             nat = cands[0]
+            either.add(n.inputs[0])
+            pol.ports[(k, 0)] = None
+        elif kind == "abs":
+            nat = 1
             either.add(n.inputs[0])
             pol.ports[(k, 0)] = None
         elif kind in PASS_THROUGH:

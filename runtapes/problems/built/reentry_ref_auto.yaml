@@ -7,7 +7,7 @@ patchboard: ../../../patchboards/auto/reentry_ref.yaml
 time_scale: 1.0
 pots:
   k_s2_negalpha: 0.4
-  k_s3_negphi: 0.3125
+  k_s3_negp: 0.32
   k_s4_negpsi: 0.25
 ics:
   du: 0.0
@@ -34309,7 +34309,7 @@ scaling:
       from: given
     s3:
       represents: phi + 0.8*p
-      scale: 0.16
+      scale: 0.5
       from: given
     relay_s3:
       represents: relay(phi + 0.8*p, deg, 0.2*deg, 1)
@@ -34356,7 +34356,7 @@ scaling:
   - d[dh]/2e+04/dt = -(1/1)·(c_dh_negalpha(t)·[-alpha]/0.2 + c_dh_negtheta(t)·[-theta]/0.2)      dh
   - '[theta + q]/0.2 = -([-theta]/0.2 + [-q]/0.2)      s1'
   - '[2*alpha + 0.5*q]/0.1 = -(10·0.4000·[-alpha]/0.2 + [-q]/0.2)      s2'
-  - '[phi + 0.8*p]/0.16 = -(10·0.3125·[-phi]/0.5 + [-p]/0.2)      s3'
+  - '[phi + 0.8*p]/0.5 = -([-phi]/0.5 + 0.3200·[-p]/0.2)      s3'
   - '[psi + r]/0.2 = -(10·0.2500·[-psi]/0.5 + [-r]/0.2)      s4'
   warnings:
   - 'DAC ''c_du_du'': poorly scaled (largest value 0.0185 MU below 0.05)'
@@ -34372,6 +34372,8 @@ scaling:
   - 'DAC ''c_negphi_negq'': poorly scaled (largest value 0.0050 MU below 0.05)'
   - 'DAC ''c_negphi_negr'': poorly scaled (largest value 0.0411 MU below 0.05)'
   - 'DAC ''c_negpsi_negq'': poorly scaled (largest value 0.0041 MU below 0.05)'
+  notes:
+  - every pot is exactly settable at its resolution (3 of 3)
 autopatch:
   patchboard: ../../../patchboards/auto/reentry_ref.yaml
   components: 65
@@ -34395,7 +34397,9 @@ autopatch:
     comparators: 32
     relays: 32
     references: 4
+    functions: 24
   dfgs: []
+pot_tolerance: 0.001
 pot_listing:
 - id: c_du_du
   kind: dac
@@ -34406,6 +34410,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0185 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.51503601597e-08
+  lsb_units: 4.65661287308e-10
 - id: c_du_negalpha
   kind: dac
   feeds: du
@@ -34415,6 +34422,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0019 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.4543955398e-07
+  lsb_units: 4.65661287308e-07
 - id: c_du_negtheta
   kind: dac
   feeds: du
@@ -34424,6 +34434,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0114 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.0922093637e-08
+  lsb_units: 4.65661287308e-07
 - id: c_du_dh
   kind: dac
   feeds: du
@@ -34433,6 +34446,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0103 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.54289045817e-08
+  lsb_units: 4.65661287308e-12
 - id: c_negalpha_du
   kind: dac
   feeds: negalpha
@@ -34442,6 +34458,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.46912676363e-09
+  lsb_units: 4.65661287308e-13
 - id: c_negalpha_negalpha
   kind: dac
   feeds: negalpha
@@ -34451,6 +34470,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.03256941409e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negalpha_negq
   kind: dac
   feeds: negalpha
@@ -34460,6 +34482,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.31253130999e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negalpha_negtheta
   kind: dac
   feeds: negalpha
@@ -34469,6 +34494,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0010 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.59246405136e-07
+  lsb_units: 4.65661287308e-10
 - id: c_negalpha_dh
   kind: dac
   feeds: negalpha
@@ -34478,6 +34506,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.10058607462e-09
+  lsb_units: 4.65661287308e-15
 - id: c_negq_du
   kind: dac
   feeds: negq
@@ -34487,6 +34518,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.33984350655e-09
+  lsb_units: 4.65661287308e-13
 - id: c_negq_negalpha
   kind: dac
   feeds: negq
@@ -34496,6 +34530,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.10207334795e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negq_negq
   kind: dac
   feeds: negq
@@ -34505,6 +34542,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.59352588075e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negq_negp
   kind: dac
   feeds: negq
@@ -34514,6 +34554,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 8.81887738136e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negq_relay_s1
   kind: dac
   feeds: negq
@@ -34523,6 +34566,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.19400330079e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negq_lim_s2
   kind: dac
   feeds: negq
@@ -34532,6 +34578,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.37383914105e-10
+  lsb_units: 9.31322574615e-10
 - id: c_negq_ref
   kind: dac
   feeds: negq
@@ -34541,6 +34590,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.40145194579e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negtheta_negq
   kind: dac
   feeds: negtheta
@@ -34550,6 +34602,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.37566940084e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negtheta_negr
   kind: dac
   feeds: negtheta
@@ -34559,6 +34614,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0201 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.32082431539e-08
+  lsb_units: 4.65661287308e-10
 - id: c_beta_negalpha
   kind: dac
   feeds: beta
@@ -34568,6 +34626,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0412 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13058522415e-08
+  lsb_units: 2.32830643654e-10
 - id: c_beta_beta
   kind: dac
   feeds: beta
@@ -34577,6 +34638,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.5510355601e-09
+  lsb_units: 4.65661287308e-10
 - id: c_beta_negp
   kind: dac
   feeds: beta
@@ -34586,6 +34650,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.77205470401e-10
+  lsb_units: 2.32830643654e-10
 - id: c_beta_negr
   kind: dac
   feeds: beta
@@ -34595,6 +34662,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 2.12666140392e-09
+  lsb_units: 2.32830643654e-09
 - id: c_beta_negphi
   kind: dac
   feeds: beta
@@ -34604,6 +34674,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0070 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 6.66543384442e-08
+  lsb_units: 9.31322574615e-11
 - id: c_negp_negq
   kind: dac
   feeds: negp
@@ -34613,6 +34686,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0214 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.17938140739e-08
+  lsb_units: 4.65661287308e-10
 - id: c_negp_beta
   kind: dac
   feeds: negp
@@ -34622,6 +34698,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 3.21723669786e-09
+  lsb_units: 9.31322574615e-09
 - id: c_negp_negp
   kind: dac
   feeds: negp
@@ -34631,6 +34710,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.19135736891e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negp_negr
   kind: dac
   feeds: negp
@@ -34640,6 +34722,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.98855329513e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negp_relay_s3
   kind: dac
   feeds: negp
@@ -34649,6 +34734,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 8.95502475592e-10
+  lsb_units: 9.31322574615e-11
 - id: c_negp_relay_s4
   kind: dac
   feeds: negp
@@ -34658,6 +34746,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 7.16401980473e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negp_ref
   kind: dac
   feeds: negp
@@ -34667,6 +34758,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.97357246335e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negr_negq
   kind: dac
   feeds: negr
@@ -34676,6 +34770,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0218 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.13853560606e-08
+  lsb_units: 4.65661287308e-10
 - id: c_negr_beta
   kind: dac
   feeds: negr
@@ -34685,6 +34782,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 3.93177135822e-09
+  lsb_units: 9.31322574615e-09
 - id: c_negr_negp
   kind: dac
   feeds: negr
@@ -34694,6 +34794,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 9.01997489774e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negr_negr
   kind: dac
   feeds: negr
@@ -34703,6 +34806,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.59347226918e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negr_relay_s3
   kind: dac
   feeds: negr
@@ -34712,6 +34818,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 7.16401980473e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negr_relay_s4
   kind: dac
   feeds: negr
@@ -34721,6 +34830,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.43280396095e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negphi_negq
   kind: dac
   feeds: negphi
@@ -34730,6 +34842,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0050 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 9.33479002337e-08
+  lsb_units: 1.16415321827e-09
 - id: c_negphi_negp
   kind: dac
   feeds: negphi
@@ -34739,6 +34854,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.08812527739e-09
+  lsb_units: 1.16415321827e-09
 - id: c_negphi_negr
   kind: dac
   feeds: negphi
@@ -34748,6 +34866,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0411 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13383732549e-08
+  lsb_units: 1.16415321827e-09
 - id: c_negpsi_negq
   kind: dac
   feeds: negpsi
@@ -34757,6 +34878,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0041 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13004980165e-07
+  lsb_units: 1.16415321827e-09
 - id: c_negpsi_negr
   kind: dac
   feeds: negpsi
@@ -34766,6 +34890,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.11150049288e-09
+  lsb_units: 1.16415321827e-09
 - id: c_dh_negalpha
   kind: dac
   feeds: dh
@@ -34775,6 +34902,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.50660610075e-09
+  lsb_units: 4.65661287308e-05
 - id: c_dh_negtheta
   kind: dac
   feeds: dh
@@ -34784,6 +34914,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.99292577556e-09
+  lsb_units: 4.65661287308e-05
 - id: k_s2_negalpha
   kind: pot
   feeds: s2
@@ -34793,15 +34926,23 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
-- id: k_s3_negphi
+  requested: 0.4
+  dialled: 0.4
+  error: 0.0
+  resolution: 0.0
+- id: k_s3_negp
   kind: pot
   feeds: s3
-  expression: '1'
-  value: 1.0
-  setting: 0.3125
-  gain: 10.0
+  expression: '0.8'
+  value: 0.8
+  setting: 0.32
+  gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.32
+  dialled: 0.32
+  error: 0.0
+  resolution: 0.0
 - id: k_s4_negpsi
   kind: pot
   feeds: s4
@@ -34811,6 +34952,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0
 static_check:
   tolerance: 0.001
   ics:
@@ -34921,7 +35066,7 @@ static_check:
     lim_s2:
       output: -0.5
     s3:
-      output: -1.13125
+      output: -0.362
     relay_s3:
       output: -1.0
     s4:
@@ -35016,8 +35161,8 @@ static_check:
       output: 0.0398912913207
     k_s2_negalpha:
       output: 0.16
-    k_s3_negphi:
-      output: 0.078125
+    k_s3_negp:
+      output: 0.112
     k_s4_negpsi:
       output: -0.125
 dynamic_check:
@@ -35036,3 +35181,7 @@ dynamic_check:
   - dh
   reference: reentry_ref_auto_check.csv
   coefficients: stairstep
+  digital_simulation:
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
