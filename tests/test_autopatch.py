@@ -276,3 +276,25 @@ def test_forcing_expression_becomes_a_function_source_and_abs_sign_elements(tmp_
     rep = _check(res.tape_path, tmp_path)
     assert rep.static.passed, rep.static.failed_ids
     assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors
+
+
+def test_switch_comparison_sqrt_and_quotient(tmp_path):
+    # a comparator drives a switch, a comparison is a value, a square root of a sum, and a
+    # quotient whose numerator is rescaled so that the divider does not overload
+    p = write_problem(tmp_path, vdot="-w2*x - switch(x, 0.4, -0.4) + 0.5*(x > 0.5) - 0.3*sqrt(1 + x*x)"
+                                     " + 0.1*x/(2 + v)", vmax=2.0, length=3.0)
+    res = build_tape(p, tmp_path / "t.yaml")
+    c = res.autopatch.counts
+    assert (c["switch"], c["comparator"], c["sqrt"], c["divider"]) == (1, 2, 1, 1)
+    patch = load_patchboard(res.problem.patchboard)
+    (d,) = patch.of_kind("divider")
+    num, den = (patch[d.ports[k].source] for k in ("x", "y"))
+    # the divider's scale is the quotient of its inputs' scales, and covers the quotient's range
+    assert float(d.notes["scale"]) == pytest.approx(float(num.notes["scale"]) / float(den.notes["scale"]))
+    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.problem import load_problem
+    st = simulate(load_problem(p)).states_at(np.linspace(0, 3, 3001))
+    assert float(d.notes["scale"]) >= np.max(np.abs(st["x"] / (2 + st["v"])))
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors

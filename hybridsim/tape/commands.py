@@ -50,6 +50,9 @@ def cmd_build(args: argparse.Namespace) -> int:
         from ..report.autopatch_table import autopatch_table
         if not args.quiet:
             con.print(autopatch_table(res.autopatch.summary()))
+            for d in res.autopatch.dfgs:
+                con.print(f"  DFG {d['id']} = {d['represents']}: {d['breakpoints']} breakpoints, worst error "
+                          f"{d['worst_error_mu']:.2g} MU", highlight=False, markup=False)
         con.print(f"patchboard generated: {Path(res.problem.patchboard).resolve()}  ({res.autopatch.total} components, "
                   f"{res.autopatch.inverters} inverter(s))", highlight=False)
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
