@@ -86,16 +86,26 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
+    return build_problem_tape(problem, out, allow_faults=allow_faults)
+
+
+def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch=None,
+                       allow_faults: bool = False, edit=None,
+                       header: str = "# Run tape written by 'hybridsim tape build' — rebuild it from the "
+                                     "problem file.\n") -> BuildResult:
+    """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
+    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written).
+    A problem with ``patch: auto`` (and no ``patch`` given) has its patch generated first."""
     reference = None
     auto = None
-    if problem.patch_mode == "auto":
+    if patch is None and problem.patch_mode == "auto":
         from .autopatch import generate_patch, write_patch
         auto = generate_patch(problem)
         reference = auto.reference
         pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
         write_patch(pb_path, auto.text)
         problem.patchboard = pb_path
-    sc = scale_problem(problem, reference=reference)
+    sc = scale_problem(problem, patch, reference=reference)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -203,14 +213,17 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     if auto is not None:
         tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
     tape["pot_tolerance"] = sc.pot_tolerance
+    if problem.raw is not None and "optimize" in problem.raw:
+        tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
-    text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
-            + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
+    if edit is not None:
+        edit(tape)
+    text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
     write_text(tape_path, text)
     files.insert(0, tape_path)
     if auto is not None:

@@ -19,10 +19,11 @@ A problem file (YAML)::
     equations: {x: "v", v: "-(k/m)*x - (c/m)*v + u"}  # dX/dt for every state
     time_scale: 100                             # β: problem seconds per machine second
     run: {length: 10, step: 0.001, interrupt: 0.01, method: rk4, record_every: 10}
-    scaling: {margin: 1.2, pot_tolerance: 0.05}
+    scaling: {margin: 1.2, low_setting: 0.05, pot_tolerance: 1.0e-3}   # poorly scaled below; rounding flagged above
     static_check: {ics: test, tolerance: 0.001}
     dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
     reference: {method: DOP853, rtol: 1.0e-10, atol: 1.0e-12}   # the digital simulation (scipy)
+    optimize: {...}                             # copied to the tape as it is (hybridsim.optimize.spec)
     output: ../../out/damped
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
 
@@ -59,8 +60,8 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital", "reference", "patch", "define", "autopatch",
-                "machine"}
+                "dynamic_check", "output", "tape", "digital", "reference", "optimize", "patch", "define",
+                "autopatch", "machine"}
 BUILTINS = {"pi": math.pi}
 #: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
