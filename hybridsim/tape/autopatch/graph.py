@@ -16,14 +16,17 @@ expression               element
 ``a/b``                  divider
 ``sqrt(a)``, ``a**0.5``  square root
 ``sin cos tan exp log``  DFG (diode function generator) of the argument; an affine
-``atan abs table a**p``  argument ``c·x + d`` is folded into the breakpoints
+``atan table a**p``      argument ``c·x + d`` is folded into the breakpoints
+``abs(a)``, ``sign(a)``  the abs and sign elements
 ``limit(a, lo, hi)``     limiter
 ``max(a, b)``            ``b + max(a − b, 0)``: a limiter at 0 (``min`` likewise)
 ``deadband(a, d)``       dead-band
-``relay relay2 sign``    relay (three-level, two-level; ``sign`` is a relay at d = 0)
+``relay relay2``         relay (three-level, two-level)
 ``a > b`` …              comparator (logic 0/1)
 ``switch(c, a, b)``      comparator on ``c`` driving an electronic switch
 sum needed as one wire   summer (``sin(x + y)``, ``relay(θ + k·q, …)``)
+function of time         ``function`` source (see :meth:`Graph.time_functions`); a
+                         coefficient table stays on a multiplying DAC
 =======================  ==============================================================
 
 Nothing here knows about polarity, scales or element ids: see :mod:`.signs` and
