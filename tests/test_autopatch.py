@@ -191,6 +191,7 @@ def test_define_with_a_relay_keeps_its_hysteresis_in_the_digital_simulation(tmp_
     ("-x", "autopatch: {dfg_accuracy: 5}", ["'dfg_accuracy' is 5"]),
     ("-x", "autopatch: {dac_bits: 12.5}", ["'dac_bits' is 12.5", "whole number of bits"]),
     ("-x", "autopatch: {dfg_acuracy: 1e-3}", ["unknown key 'dfg_acuracy'"]),
+    ("-x", "autopatch: {locate: 1}", ["'locate' is 1", "true or false"]),
     ("-q", 'define: [1, 2]', ["'define' is [1, 2]", "mapping"]),
     ("-q", 'define: {q: .nan}', ["define 'q' is nan", "finite number"]),
     ("-q", 'define: {q: 1e999}', ["define 'q' is inf", "finite number"]),
@@ -298,3 +299,21 @@ def test_switch_comparison_sqrt_and_quotient(tmp_path):
     rep = _check(res.tape_path, tmp_path)
     assert rep.static.passed, rep.static.failed_ids
     assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors
+
+
+def test_located_relays_beat_step_sampled_ones(tmp_path):
+    """autopatch: {locate: true} puts the relay's switching at its instant inside the step:
+    against the event-exact digital simulation the error falls well below the sampled one."""
+    errs = {}
+    for locate in (False, True):
+        d = tmp_path / str(locate)
+        d.mkdir()
+        p = write_problem(d, vdot="-w2*x - relay(x + 0.5*v, 0.05, 0.02, 1)", length=4.0,
+                          extra=f"autopatch: {{locate: {str(locate).lower()}}}")
+        res = build_tape(p, d / "t.yaml")
+        (relay,) = load_patchboard(res.problem.patchboard).of_kind("relay")
+        assert relay.locate is locate
+        rep = _check(res.tape_path, d)
+        assert rep.static.passed
+        errs[locate] = max(rep.dynamic.errors.values())
+    assert errs[True] < 0.2 * errs[False], errs

@@ -413,6 +413,8 @@ class Allocator:
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
                                         "magnitude": float(nat * q * (1 if m > 0 else -1)),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
+                if self.opts.locate:
+                    groups["relay"][-1]["locate"] = True
             elif k == "abs":
                 groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
                                       "represents": text, "scale": X})
@@ -429,6 +431,8 @@ class Allocator:
             elif k == "cmp":
                 groups["comparator"].append({"id": cid, "type": "comparator", "inputs": [src(n.inputs[0], 1)],
                                              "represents": n.text, "scale": 1.0})
+                if self.opts.locate:
+                    groups["comparator"][-1]["locate"] = True
             elif k == "switch":
                 c, a, b = n.inputs
                 groups["switch"].append({"id": cid, "type": "switch", "control": src(c, 1),

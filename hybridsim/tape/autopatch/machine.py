@@ -23,7 +23,9 @@ functions       24    function (sources of a function of time)
 A problem's ``machine:`` section overrides any of these counts.  Options
 (``autopatch:``): ``dfg_accuracy`` (MU, default 1e-4), ``dac_bits`` (default the
 machine's 16), ``pot_resolution`` (default the servo-set pots' 1e-4; 0 for exact pots),
-``margin`` (headroom on estimated scales, default the scaling's 1.2).
+``margin`` (headroom on estimated scales, default the scaling's 1.2), ``locate`` (true:
+relays and comparators locate their switching instant inside the step instead of
+switching on the step boundary; default false, the machine's sampled logic).
 """
 from __future__ import annotations
 
@@ -52,6 +54,7 @@ MAX_COUNT = 100000
 @dataclass
 class Options:
     dfg_accuracy: float = 1e-4
+    locate: bool = False
     dac_bits: int | None = None
     pot_resolution: float | None = None
     margin: float = 1.2
@@ -75,7 +78,7 @@ def machine_of(problem: Problem) -> dict[str, int]:
 
 def options_of(problem: Problem) -> Options:
     node = problem.autopatch
-    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin"}
+    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin", "locate"}
     node.unknown_keys(allowed, "the 'autopatch' section")
     opt = Options(margin=_number(problem.scaling, "margin", 1.2, 1.0, 100.0, "a number ≥ 1"))
     opt.dfg_accuracy = _number(node, "dfg_accuracy", opt.dfg_accuracy, 1e-9, 0.1,
@@ -83,6 +86,10 @@ def options_of(problem: Problem) -> Options:
     if "dac_bits" in node:
         opt.dac_bits = int(_number(node, "dac_bits", 16, 2, 32, "a whole number of bits from 2 to 32",
                                    whole=True))
+    if "locate" in node:
+        if not isinstance(node["locate"], bool):
+            raise node.error("locate", f"'locate' is {node['locate']!r}", "true or false", AutopatchError)
+        opt.locate = node["locate"]
     if "pot_resolution" in node:
         opt.pot_resolution = _number(node, "pot_resolution", 1e-4, 0.0, 0.1, "a pot step from 0 to 0.1")
     return opt
