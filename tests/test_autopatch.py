@@ -317,3 +317,18 @@ def test_located_relays_beat_step_sampled_ones(tmp_path):
         assert rep.static.passed
         errs[locate] = max(rep.dynamic.errors.values())
     assert errs[True] < 0.2 * errs[False], errs
+
+
+def test_optimiser_verification_rebuilds_an_auto_patched_tape_on_its_generated_patch(tmp_path):
+    from hybridsim.optimize.verify import verified_tape
+    p = write_problem(tmp_path)                     # patch: auto, no patchboard: beside the tape
+    res = build_tape(p, tmp_path / "t.yaml")
+    tape = load_tape(res.tape_path)
+    # the optimiser's parameters: the pots that realise a constant of the problem
+    pots = {pid: k for pid, k in tape.pots.items() if tape.patch[pid].notes.get("realises") in ("w2", "c")}
+    assert len(pots) == 2
+    ver = verified_tape(tape, tmp_path / "verified.yaml", pots)
+    assert ver.tape is not None, ver.why_not
+    rebuilt = load_tape(ver.tape)
+    assert rebuilt.patch.file and os.path.samefile(rebuilt.patch.file, tmp_path / "t_patch.yaml")
+    assert rebuilt.pots == pytest.approx(tape.pots)

@@ -51,6 +51,8 @@ def verified_tape(tape, out: Path, pots: dict[str, float], schedules: dict[str, 
         ver.why_not = "the tape was not built from a problem file: there are no equations to verify against"
         return ver
     problem = load_problem(tape.directory / rel)
+    if problem.patch_mode == "auto":   # the patch the tape was built with, as generated then
+        problem.patchboard = Path(tape.patch.file)
     patch = load_patchboard(problem.patchboard)
     scaling = tape.sections.get("scaling") or {}
     # hold the tape's scaling: maxima, signal scales, integrator rates
