@@ -243,7 +243,8 @@ def test_reference_workload_auto_patched_from_its_equations_matches_the_spec(tmp
     a.reset()
     a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale)
     patch = load_patchboard(res.problem.patchboard)
-    relays = {c.notes["represents"].split("(")[1].split(",")[0]: c.id for c in patch.of_kind("relay")}
+    # each relay by the error signal it is fed (its summer says what it represents)
+    relays = {patch[c.ports["input"].source].notes["represents"]: c.id for c in patch.of_kind("relay")}
     sw = a.relay_switches()
     got = (sw[relays["theta + q"]], sw[relays["phi + 0.8*p"]], sw[relays["psi + r"]])
     assert got == SPEC_SWITCHES["rk4"]

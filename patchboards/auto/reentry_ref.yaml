@@ -6,11 +6,11 @@ components:
   # integrators (one per state)
   - {id: du, type: integrator, inputs: [c_du_du, c_du_negalpha, c_du_negtheta, c_du_dh], represents: du}
   - {id: negalpha, type: integrator, inputs: [c_negalpha_du, c_negalpha_negalpha, {from: c_negalpha_negq, gain: 10}, c_negalpha_negtheta, c_negalpha_dh], represents: "-alpha"}
-  - {id: negq, type: integrator, inputs: [c_negq_du, {from: c_negq_negalpha, gain: 10}, c_negq_negq, c_negq_negp, c_negq_relay_s1, c_negq_lim_s2, c_negq_ref], represents: "-q"}
+  - {id: negq, type: integrator, inputs: [c_negq_du, {from: c_negq_negalpha, gain: 10}, c_negq_negq, c_negq_negp, c_negq_negu0, c_negq_u3, c_negq_ref], represents: "-q"}
   - {id: negtheta, type: integrator, inputs: [{from: c_negtheta_negq, gain: 10}, c_negtheta_negr], represents: "-theta"}
   - {id: beta, type: integrator, inputs: [c_beta_negalpha, c_beta_beta, c_beta_negp, {from: c_beta_negr, gain: 10}, c_beta_negphi], represents: beta}
-  - {id: negp, type: integrator, inputs: [c_negp_negq, {from: c_negp_beta, gain: 10}, c_negp_negp, c_negp_negr, c_negp_relay_s3, c_negp_relay_s4, c_negp_ref], represents: "-p"}
-  - {id: negr, type: integrator, inputs: [c_negr_negq, {from: c_negr_beta, gain: 10}, c_negr_negp, c_negr_negr, c_negr_relay_s3, c_negr_relay_s4], represents: "-r"}
+  - {id: negp, type: integrator, inputs: [c_negp_negq, {from: c_negp_beta, gain: 10}, c_negp_negp, c_negp_negr, c_negp_negu1, c_negp_negu2, c_negp_ref], represents: "-p"}
+  - {id: negr, type: integrator, inputs: [c_negr_negq, {from: c_negr_beta, gain: 10}, c_negr_negp, c_negr_negr, c_negr_negu1, c_negr_negu2], represents: "-r"}
   - {id: negphi, type: integrator, inputs: [c_negphi_negq, c_negphi_negp, c_negphi_negr], represents: "-phi"}
   - {id: negpsi, type: integrator, inputs: [c_negpsi_negq, c_negpsi_negr], represents: "-psi"}
   - {id: dh, type: integrator, inputs: [c_dh_negalpha, c_dh_negtheta], represents: dh}
@@ -20,11 +20,11 @@ components:
   - {id: s3, type: summer, inputs: [negphi, k_s3_negp], represents: "phi + 0.8*p", scale: 0.5}
   - {id: s4, type: summer, inputs: [{from: k_s4_negpsi, gain: 10}, negr], represents: "psi + r", scale: 0.2}
   # limiters
-  - {id: lim_s2, type: limiter, input: s2, low: -0.5, high: 0.5, represents: u3, scale: 0.1}
+  - {id: u3, type: limiter, input: s2, low: -0.5, high: 0.5, represents: u3, scale: 0.1}
   # relays
-  - {id: relay_s1, type: relay, input: s1, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "relay(theta + q, 0.5*deg, 0.1*deg, 1)", scale: 1.0}
-  - {id: relay_s3, type: relay, input: s3, deadband: 0.0349065850399, hysteresis: 0.00698131700798, magnitude: 1.0, levels: 3, represents: "relay(phi + 0.8*p, deg, 0.2*deg, 1)", scale: 1.0}
-  - {id: relay_s4, type: relay, input: s4, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "relay(psi + r, 0.5*deg, 0.1*deg, 1)", scale: 1.0}
+  - {id: negu0, type: relay, input: s1, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "-u0", scale: 1.0}
+  - {id: negu1, type: relay, input: s3, deadband: 0.0349065850399, hysteresis: 0.00698131700798, magnitude: 1.0, levels: 3, represents: "-u1", scale: 1.0}
+  - {id: negu2, type: relay, input: s4, deadband: 0.0436332312999, hysteresis: 0.00872664625997, magnitude: 1.0, levels: 3, represents: "-u2", scale: 1.0}
   # references
   - {id: ref, type: reference, value: 1.0, represents: "1", scale: 1.0}
   # pots (settings come from the run tape)
@@ -45,8 +45,8 @@ components:
   - {id: c_negq_negalpha, type: dac, input: negalpha, bits: 32, realises: a_2_1}
   - {id: c_negq_negq, type: dac, input: negq, bits: 32, realises: a_2_2}
   - {id: c_negq_negp, type: dac, input: negp, bits: 32, realises: a_2_5}
-  - {id: c_negq_relay_s1, type: dac, input: relay_s1, bits: 32, realises: "-b_2_0"}
-  - {id: c_negq_lim_s2, type: dac, input: lim_s2, bits: 32, realises: b_2_3}
+  - {id: c_negq_negu0, type: dac, input: negu0, bits: 32, realises: "-b_2_0"}
+  - {id: c_negq_u3, type: dac, input: u3, bits: 32, realises: b_2_3}
   - {id: c_negq_ref, type: dac, input: ref, bits: 32, realises: b_2_4}
   - {id: c_negtheta_negq, type: dac, input: negq, bits: 32, realises: a_3_2}
   - {id: c_negtheta_negr, type: dac, input: negr, bits: 32, realises: a_3_6}
@@ -59,15 +59,15 @@ components:
   - {id: c_negp_beta, type: dac, input: beta, bits: 32, realises: a_5_4}
   - {id: c_negp_negp, type: dac, input: negp, bits: 32, realises: a_5_5}
   - {id: c_negp_negr, type: dac, input: negr, bits: 32, realises: a_5_6}
-  - {id: c_negp_relay_s3, type: dac, input: relay_s3, bits: 32, realises: "-b_5_1"}
-  - {id: c_negp_relay_s4, type: dac, input: relay_s4, bits: 32, realises: "-b_5_2"}
+  - {id: c_negp_negu1, type: dac, input: negu1, bits: 32, realises: "-b_5_1"}
+  - {id: c_negp_negu2, type: dac, input: negu2, bits: 32, realises: "-b_5_2"}
   - {id: c_negp_ref, type: dac, input: ref, bits: 32, realises: b_5_4}
   - {id: c_negr_negq, type: dac, input: negq, bits: 32, realises: a_6_2}
   - {id: c_negr_beta, type: dac, input: beta, bits: 32, realises: a_6_4}
   - {id: c_negr_negp, type: dac, input: negp, bits: 32, realises: a_6_5}
   - {id: c_negr_negr, type: dac, input: negr, bits: 32, realises: a_6_6}
-  - {id: c_negr_relay_s3, type: dac, input: relay_s3, bits: 32, realises: "-b_6_1"}
-  - {id: c_negr_relay_s4, type: dac, input: relay_s4, bits: 32, realises: "-b_6_2"}
+  - {id: c_negr_negu1, type: dac, input: negu1, bits: 32, realises: "-b_6_1"}
+  - {id: c_negr_negu2, type: dac, input: negu2, bits: 32, realises: "-b_6_2"}
   - {id: c_negphi_negq, type: dac, input: negq, bits: 32, realises: a_7_2}
   - {id: c_negphi_negp, type: dac, input: negp, bits: 32, realises: a_7_5}
   - {id: c_negphi_negr, type: dac, input: negr, bits: 32, realises: a_7_6}

@@ -51,7 +51,16 @@ def g_value_zero(c: Coef) -> bool:
 
 
 def signed(text: str, p: int) -> str:
-    return text if p > 0 else "-" + _wrap(text)
+    if p > 0:
+        return text
+    if text.startswith("-") and text[1:].isidentifier():
+        return text[1:]
+    return "-" + _wrap(text)
+
+
+def flip(base: str) -> str:
+    """The id of the other sign of a signal: ``negx`` ↔ ``x``."""
+    return base[3:] if base.startswith("neg") and len(base) > 3 else "neg" + base
 
 
 class Allocator:
@@ -305,9 +314,9 @@ class Allocator:
                 continue
             nat = pol.nat[key]
             base = n.name
-            primary[key] = uniq(base if nat > 0 else "neg" + base)
+            primary[key] = uniq(base if nat > 0 else flip(base))
             if pol.inverted(key):
-                other[key] = uniq("neg" + base if nat > 0 else base)
+                other[key] = uniq(flip(base) if nat > 0 else base)
         refs: dict[int, str] = {}
         zero_id = None
         for key in order:

@@ -196,10 +196,14 @@ class Graph:
             self._define_lin[name] = lin
             if is_coef(lin):
                 pass
-            elif len(lin) == 1 and next(iter(lin.values())).text == "1":
-                key = self.mono_node(next(iter(lin)))
-                if self.nodes[key].kind not in ("state", "one"):
-                    self.nodes[key].text = name
+            elif len(lin) == 1 and next(iter(lin.values())).text in ("1", "-1") and next(iter(lin)):
+                # the define is ±(one signal): that element carries the define's name
+                (mono, c), = lin.items()
+                key = self.mono_node(mono)
+                node = self.nodes[key]
+                if node.kind not in ("state", "one"):
+                    node.text = name if c.text == "1" else f"-{name}"
+                    node.name = name if c.text == "1" else f"neg{name}"
             elif len(lin) > 1 and self._uses.get(name, 0) > 1:
                 # used more than once: one summer computes it, every use takes its output
                 key = self.sum_node(lin, text=name, name=name)

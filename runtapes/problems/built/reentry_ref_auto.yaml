@@ -10364,7 +10364,7 @@ dacs:
     - 0.0420959689388
     - 0.0422632267168
     scale: -1.0
-  c_negq_relay_s1:
+  c_negq_negu0:
     time:
     - 0.0
     - 1.0
@@ -11158,7 +11158,7 @@ dacs:
     - -0.0779088607595
     - -0.0779544303797
     scale: 5.0
-  c_negq_lim_s2:
+  c_negq_u3:
     time:
     - 0.0
     - 1.0
@@ -21480,7 +21480,7 @@ dacs:
     - 0.0574487874403
     - 0.0573819118806
     scale: -1.0
-  c_negp_relay_s3:
+  c_negp_negu1:
     time:
     - 0.0
     - 1.0
@@ -22274,7 +22274,7 @@ dacs:
     - -0.103878481013
     - -0.103939240506
     scale: 5.0
-  c_negp_relay_s4:
+  c_negp_negu2:
     time:
     - 0.0
     - 1.0
@@ -27038,7 +27038,7 @@ dacs:
     - -0.0667641552684
     - -0.0662996717603
     scale: -1.0
-  c_negr_relay_s3:
+  c_negr_negu1:
     time:
     - 0.0
     - 1.0
@@ -27832,7 +27832,7 @@ dacs:
     - -0.0129848101266
     - -0.0129924050633
     scale: 5.0
-  c_negr_relay_s4:
+  c_negr_negu2:
     time:
     - 0.0
     - 1.0
@@ -34291,8 +34291,8 @@ scaling:
       represents: theta + q
       scale: 0.2
       from: given
-    relay_s1:
-      represents: relay(theta + q, 0.5*deg, 0.1*deg, 1)
+    negu0:
+      represents: -u0
       scale: 1.0
       from: given
     ref:
@@ -34303,7 +34303,7 @@ scaling:
       represents: 2*alpha + 0.5*q
       scale: 0.1
       from: given
-    lim_s2:
+    u3:
       represents: u3
       scale: 0.1
       from: given
@@ -34311,16 +34311,16 @@ scaling:
       represents: phi + 0.8*p
       scale: 0.5
       from: given
-    relay_s3:
-      represents: relay(phi + 0.8*p, deg, 0.2*deg, 1)
+    negu1:
+      represents: -u1
       scale: 1.0
       from: given
     s4:
       represents: psi + r
       scale: 0.2
       from: given
-    relay_s4:
-      represents: relay(psi + r, 0.5*deg, 0.1*deg, 1)
+    negu2:
+      represents: -u2
       scale: 1.0
       from: given
   rates:
@@ -34340,17 +34340,14 @@ scaling:
   - d[-alpha]/0.2/dt = -(1/1)·(c_negalpha_du(t)·[du]/200 + c_negalpha_negalpha(t)·[-alpha]/0.2 + 10·c_negalpha_negq(t)·[-q]/0.2
     + c_negalpha_negtheta(t)·[-theta]/0.2 + c_negalpha_dh(t)·[dh]/2e+04)      negalpha
   - d[-q]/0.2/dt = -(1/1)·(c_negq_du(t)·[du]/200 + 10·c_negq_negalpha(t)·[-alpha]/0.2 + c_negq_negq(t)·[-q]/0.2
-    + c_negq_negp(t)·[-p]/0.2 + c_negq_relay_s1(t)·[relay(theta + q, 0.5*deg, 0.1*deg, 1)]/1 + c_negq_lim_s2(t)·[u3]/0.1
-    + c_negq_ref(t)·[1]/1)      negq
+    + c_negq_negp(t)·[-p]/0.2 + c_negq_negu0(t)·[-u0]/1 + c_negq_u3(t)·[u3]/0.1 + c_negq_ref(t)·[1]/1)      negq
   - d[-theta]/0.2/dt = -(1/1)·(10·c_negtheta_negq(t)·[-q]/0.2 + c_negtheta_negr(t)·[-r]/0.2)      negtheta
   - d[beta]/0.1/dt = -(1/1)·(c_beta_negalpha(t)·[-alpha]/0.2 + c_beta_beta(t)·[beta]/0.1 + c_beta_negp(t)·[-p]/0.2
     + 10·c_beta_negr(t)·[-r]/0.2 + c_beta_negphi(t)·[-phi]/0.5)      beta
   - d[-p]/0.2/dt = -(1/1)·(c_negp_negq(t)·[-q]/0.2 + 10·c_negp_beta(t)·[beta]/0.1 + c_negp_negp(t)·[-p]/0.2
-    + c_negp_negr(t)·[-r]/0.2 + c_negp_relay_s3(t)·[relay(phi + 0.8*p, deg, 0.2*deg, 1)]/1 + c_negp_relay_s4(t)·[relay(psi
-    + r, 0.5*deg, 0.1*deg, 1)]/1 + c_negp_ref(t)·[1]/1)      negp
+    + c_negp_negr(t)·[-r]/0.2 + c_negp_negu1(t)·[-u1]/1 + c_negp_negu2(t)·[-u2]/1 + c_negp_ref(t)·[1]/1)      negp
   - d[-r]/0.2/dt = -(1/1)·(c_negr_negq(t)·[-q]/0.2 + 10·c_negr_beta(t)·[beta]/0.1 + c_negr_negp(t)·[-p]/0.2
-    + c_negr_negr(t)·[-r]/0.2 + c_negr_relay_s3(t)·[relay(phi + 0.8*p, deg, 0.2*deg, 1)]/1 + c_negr_relay_s4(t)·[relay(psi
-    + r, 0.5*deg, 0.1*deg, 1)]/1)      negr
+    + c_negr_negr(t)·[-r]/0.2 + c_negr_negu1(t)·[-u1]/1 + c_negr_negu2(t)·[-u2]/1)      negr
   - d[-phi]/0.5/dt = -(1/1)·(c_negphi_negq(t)·[-q]/0.2 + c_negphi_negp(t)·[-p]/0.2 + c_negphi_negr(t)·[-r]/0.2)      negphi
   - d[-psi]/0.5/dt = -(1/1)·(c_negpsi_negq(t)·[-q]/0.2 + c_negpsi_negr(t)·[-r]/0.2)      negpsi
   - d[dh]/2e+04/dt = -(1/1)·(c_dh_negalpha(t)·[-alpha]/0.2 + c_dh_negtheta(t)·[-theta]/0.2)      dh
@@ -34557,7 +34554,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 8.81887738136e-09
   lsb_units: 4.65661287308e-10
-- id: c_negq_relay_s1
+- id: c_negq_negu0
   kind: dac
   feeds: negq
   expression: -b_2_0
@@ -34569,7 +34566,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 1.19400330079e-09
   lsb_units: 9.31322574615e-11
-- id: c_negq_lim_s2
+- id: c_negq_u3
   kind: dac
   feeds: negq
   expression: b_2_3
@@ -34725,7 +34722,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 1.98855329513e-09
   lsb_units: 4.65661287308e-10
-- id: c_negp_relay_s3
+- id: c_negp_negu1
   kind: dac
   feeds: negp
   expression: -b_5_1
@@ -34737,7 +34734,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 8.95502475592e-10
   lsb_units: 9.31322574615e-11
-- id: c_negp_relay_s4
+- id: c_negp_negu2
   kind: dac
   feeds: negp
   expression: -b_5_2
@@ -34809,7 +34806,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 1.59347226918e-09
   lsb_units: 4.65661287308e-10
-- id: c_negr_relay_s3
+- id: c_negr_negu1
   kind: dac
   feeds: negr
   expression: -b_6_1
@@ -34821,7 +34818,7 @@ pot_listing:
   lsb: 4.65661287308e-10
   error: 7.16401980473e-09
   lsb_units: 9.31322574615e-11
-- id: c_negr_relay_s4
+- id: c_negr_negu2
   kind: dac
   feeds: negr
   expression: -b_6_2
@@ -34994,8 +34991,8 @@ static_check:
     c_negq_negalpha: 0.0882565762556
     c_negq_negq: 0.0706442925535
     c_negq_negp: -0.0513039677069
-    c_negq_relay_s1: -0.3
-    c_negq_lim_s2: -0.172011372226
+    c_negq_negu0: -0.3
+    c_negq_u3: -0.172011372226
     c_negq_ref: -0.179845059486
     c_negtheta_negq: -0.10063995549
     c_negtheta_negr: -0.0200644781348
@@ -35008,15 +35005,15 @@ static_check:
     c_negp_beta: -0.0323620073005
     c_negp_negp: 0.0933247713566
     c_negp_negr: -0.0489472488218
-    c_negp_relay_s3: -0.4
-    c_negp_relay_s4: -0.05
+    c_negp_negu1: -0.4
+    c_negp_negu2: -0.05
     c_negp_ref: -0.00414228142573
     c_negr_negq: 0.0210482742068
     c_negr_beta: 0.0293266211948
     c_negr_negp: 0.0118311237283
     c_negr_negr: 0.0690219844852
-    c_negr_relay_s3: -0.05
-    c_negr_relay_s4: -0.25
+    c_negr_negu1: -0.05
+    c_negr_negu2: -0.25
     c_negphi_negq: -0.0038127969693
     c_negphi_negp: -0.426024095074
     c_negphi_negr: -0.0398457724652
@@ -35057,21 +35054,21 @@ static_check:
       derivative: -0.0112643063705
     s1:
       output: -0.3
-    relay_s1:
+    negu0:
       output: -1.0
     ref:
       output: 1.0
     s2:
       output: -1.3
-    lim_s2:
+    u3:
       output: -0.5
     s3:
       output: -0.362
-    relay_s3:
+    negu1:
       output: -1.0
     s4:
       output: 1.8
-    relay_s4:
+    negu2:
       output: 1.0
     c_du_du:
       output: 0.00222837885009
@@ -35099,9 +35096,9 @@ static_check:
       output: -0.021193287766
     c_negq_negp:
       output: -0.0179563886974
-    c_negq_relay_s1:
+    c_negq_negu0:
       output: 0.3
-    c_negq_lim_s2:
+    c_negq_u3:
       output: 0.086005686113
     c_negq_ref:
       output: -0.179845059486
@@ -35127,9 +35124,9 @@ static_check:
       output: 0.0326636699748
     c_negp_negr:
       output: 0.026920986852
-    c_negp_relay_s3:
+    c_negp_negu1:
       output: 0.4
-    c_negp_relay_s4:
+    c_negp_negu2:
       output: -0.05
     c_negp_ref:
       output: -0.00414228142573
@@ -35141,9 +35138,9 @@ static_check:
       output: 0.0041408933049
     c_negr_negr:
       output: -0.0379620914669
-    c_negr_relay_s3:
+    c_negr_negu1:
       output: 0.05
-    c_negr_relay_s4:
+    c_negr_negu2:
       output: -0.25
     c_negphi_negq:
       output: 0.00114383909079
