@@ -859,12 +859,13 @@ def locate_functions(patch: Patch, layout: Layout, comps: list[Component]) -> st
 
 
 # ---------------------------------------------------------------------------
-# Table-driven kernel.  prog = (ops, in_src, in_gain, integ, fcode, fconst, flags); ops rows
-# are [kind, signal, state, poff, moff, in_start, in_count, port0, port1, port2] (a DAC's
-# "state" column is 1 for a linear hold; a function's in_start/in_count locate its postfix
-# program in fcode/fconst); in_src < 0 encodes an integrator state -(j+1); integ rows:
-# [signal, state, poff, in_start, in_count, hold, reset, load, load_value (signals, -1 none),
-# moff]; flags = [any integrator reset/load].
+# Table-driven kernel.  prog = (ops, in_src, in_gain, integ); ops rows are [kind, signal,
+# state, poff, moff, in_start, in_count, port0, port1, port2] (a DAC's "state" column is 1 for
+# a linear hold, a located element's its event number; a function's in_start/in_count locate
+# its postfix program: op codes in in_src, constants in in_gain); in_src < 0 encodes an
+# integrator state -(j+1); in_src[0] = 1 when an integrator has reset/load, in_src[1] = the
+# number of located elements; integ rows: [signal, state, poff, in_start, in_count, hold,
+# reset, load, load_value (signals, -1 none), moff].
 KIND_CODES = {name: i for i, name in enumerate([
     "integrator", "summer", "inverter", "pot", "dac", "adc", "multiplier", "divider", "sqrt",
     "dfg", "limiter", "deadband", "comparator", "switch", "relay", "track_hold", "delay",
@@ -893,10 +894,10 @@ def _sum(sig, x, in_src, in_gain, a, n):
 
 
 @njit(**_JIT)
-def _feval(fcode, fconst, a, n, t, p, o):
-    # the postfix program of a function source (timefunc.OPS), as timefunc.infix spells it
-    st = np.empty(n)
-    sp = 0
+def _feval(fcode, fconst, a, n, t, p, o, st, base):
+    # the postfix program of a function source (timefunc.OPS), as timefunc.infix spells it;
+    # its stack is the element's scratch memory st[base …] (no allocation in the kernel)
+    sp = base
     for q in range(a, a + n):
         op = fcode[q]
         if op == 0:
@@ -981,11 +982,49 @@ def _feval(fcode, fconst, a, n, t, p, o):
             else:
                 y = framp(u, b)
             st[sp - 1] = y
-    return st[0] / p[o]
+    return st[base] / p[o]
 
 
 @njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fcode, fconst):
+def _pass_new(kind, r, ops, p, m, sig, t, start, in_src, in_gain, u):
+    # the kit's elements (function, abs, sign, min, max, logic), out of the loop of _pass so
+    # that patches without them run the same code as before
+    o = ops[r, 3]
+    mo = ops[r, 4]
+    if kind == 19:
+        y = _feval(in_src, in_gain, ops[r, 5], ops[r, 6], t, p, ops[r, 3], m, ops[r, 4])
+    elif kind == 20:
+        y = abs(u)
+    elif kind == 21:
+        y = fsign(u)
+    elif kind == 22:
+        y = min(u, sig[ops[r, 8]])
+    elif kind == 23:
+        y = max(u, sig[ops[r, 8]])
+    elif kind <= 27:
+        if start:
+            if kind == 24:
+                m[mo] = logic_and(u, sig[ops[r, 8]])
+            elif kind == 25:
+                m[mo] = logic_or(u, sig[ops[r, 8]])
+            elif kind == 26:
+                m[mo] = logic_not(u)
+            else:
+                m[mo] = flipflop_next(u, sig[ops[r, 8]], m[mo])
+        y = m[mo]
+    elif kind == 28:
+        if start:
+            mono_out(m, mo, u, t, p[o])
+        y = m[mo + 4]
+    else:
+        if start:
+            edge_out(m, mo, u, t, p[o])
+        y = m[mo + 3]
+    return y
+
+
+@njit(**_JIT)
+def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ):
     for r in range(ops.shape[0]):
         kind = ops[r, 0]
         i = ops[r, 1]
@@ -1052,35 +1091,8 @@ def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fc
             if start:
                 m[mo] = p[o] * gauss(p[o + 2], noise_index(k, h, p[o + 1]))
             y = m[mo]
-        elif kind == 19:
-            y = _feval(fcode, fconst, a, na, t, p, o)
-        elif kind == 20:
-            y = abs(u)
-        elif kind == 21:
-            y = fsign(u)
-        elif kind == 22:
-            y = min(u, sig[ops[r, 8]])
-        elif kind == 23:
-            y = max(u, sig[ops[r, 8]])
-        elif kind <= 27:
-            if start:
-                if kind == 24:
-                    m[mo] = logic_and(u, sig[ops[r, 8]])
-                elif kind == 25:
-                    m[mo] = logic_or(u, sig[ops[r, 8]])
-                elif kind == 26:
-                    m[mo] = logic_not(u)
-                else:
-                    m[mo] = flipflop_next(u, sig[ops[r, 8]], m[mo])
-            y = m[mo]
-        elif kind == 28:
-            if start:
-                mono_out(m, mo, u, t, p[o])
-            y = m[mo + 4]
         else:
-            if start:
-                edge_out(m, mo, u, t, p[o])
-            y = m[mo + 3]
+            y = _pass_new(kind, r, ops, p, m, sig, t, start, in_src, in_gain, u)
         sig[i] = y
     for r in range(integ.shape[0]):
         j = integ[r, 1]
@@ -1093,10 +1105,9 @@ def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fc
 
 
 @njit(**_JIT)
-def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, integ, fcode, fconst,
-          flags):
-    _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ, fcode, fconst)
-    if start and flags[0] != 0:
+def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, integ):
+    _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ)
+    if start and in_src[0] != 0:
         chg = 0.0
         for r in range(integ.shape[0]):
             j = integ[r, 1]
@@ -1110,7 +1121,7 @@ def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, i
                     x[j] = sig[integ[r, 8]]
                     chg = 1.0
         if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, -1, ops, in_src, in_gain, integ, fcode, fconst)
+            _pass(x, p, m, sig, dx, k, h, t, False, -1, ops, in_src, in_gain, integ)
     if start and writes:
         for r in range(ops.shape[0]):
             if ops[r, 0] == 16:
@@ -1123,21 +1134,19 @@ def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, i
 
 @njit(**_JIT)
 def start(x, p, m, v, dx, k, h, w, prog):
-    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog[0], prog[1], prog[2], prog[3],
-                 prog[4], prog[5], prog[6])
+    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog[0], prog[1], prog[2], prog[3])
 
 
 @njit(**_JIT)
 def stage(x, p, m, dx, t, w, prog):
-    return _eval(x, p, m, w, dx, 0, 0.0, t, False, -1, False, prog[0], prog[1], prog[2], prog[3],
-                 prog[4], prog[5], prog[6])
+    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, prog[0], prog[1], prog[2], prog[3])
 """
 TABLE_LOCATE_FUNCTIONS = """
 
 @njit(**_JIT)
 def probe(x, p, m, dx, t, g, w, prog):
     ops = prog[0]
-    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, ops, prog[1], prog[2], prog[3], prog[4], prog[5])
+    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, ops, prog[1], prog[2], prog[3])
     for r in range(ops.shape[0]):
         j = ops[r, 2]
         o = ops[r, 3]
@@ -1150,13 +1159,12 @@ def probe(x, p, m, dx, t, g, w, prog):
 
 @njit(**_JIT)
 def event(x, p, m, v, dx, k, h, t, jev, w, prog):
-    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog[0], prog[1], prog[2], prog[3],
-                 prog[4], prog[5], prog[6])
+    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog[0], prog[1], prog[2], prog[3])
 
 
 @njit(**_JIT)
 def n_located(prog):
-    return prog[6][1]
+    return prog[1][1]
 """
 #: The table kernel has both run loops; run_steps picks one per call (per interval, not per
 #: step) from the patch's number of located elements, so one module serves every patch.
@@ -1166,7 +1174,7 @@ TABLE_SOURCE = (TABLE_SOURCE + TABLE_LOCATE_FUNCTIONS + CHECK_SOURCE
 @njit(**_JIT)
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
-    if prog[6][1] > 0:
+    if prog[1][1] > 0:
         return _run_steps_located(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx,
                                   rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
                                   stop_on_overload)
@@ -1182,11 +1190,10 @@ def table_program(patch: Patch, layout: Layout):
 
     from .timefunc import encode
     ops = np.full((len(patch.order), 10), -1, dtype=np.int64)
-    src: list[int] = []
-    gain: list[float] = []
-    fcode: list[int] = []
-    fconst: list[float] = []
     loc = {c.id: j for j, c in enumerate(located(patch))}
+    # in_src[0]: any integrator reset/load; in_src[1]: number of located elements
+    src: list[int] = [1 if has_modes(patch) else 0, len(loc)]
+    gain: list[float] = [0.0, 0.0]
 
     def code(cid: str) -> int:
         if patch.components[cid].kind == "integrator":
@@ -1205,10 +1212,10 @@ def table_program(patch: Patch, layout: Layout):
         ops[r, 5] = len(src)
         ops[r, 6] = 0
         if c.kind == "function":
-            codes, consts = encode(compile_function(c))
-            ops[r, 5], ops[r, 6] = len(fcode), len(codes)
-            fcode += codes.tolist()
-            fconst += consts.tolist()
+            codes, consts = encode(compile_function(c))   # op codes and constants side by side
+            ops[r, 5], ops[r, 6] = len(src), len(codes)
+            src += codes.tolist()
+            gain += consts.tolist()
         elif c.kind != "integrator":
             for w in c.inputs:
                 src.append(code(w.source))
@@ -1228,6 +1235,4 @@ def table_program(patch: Patch, layout: Layout):
         for w in c.inputs:
             src.append(code(w.source))
             gain.append(w.gain)
-    flags = np.array([1 if has_modes(patch) else 0, len(loc)], dtype=np.int64)
-    return (ops, np.array(src or [0], dtype=np.int64), np.array(gain or [0.0]), integ,
-            np.array(fcode or [0], dtype=np.int64), np.array(fconst or [0.0]), flags)
+    return (ops, np.array(src, dtype=np.int64), np.array(gain), integ)

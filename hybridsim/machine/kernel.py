@@ -100,8 +100,7 @@ class Kernel:
 
 def _dummy_prog() -> tuple:
     z = np.zeros((1, 10), dtype=np.int64)
-    return (z, np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 10), dtype=np.int64),
-            np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros(2, dtype=np.int64))
+    return (z, np.zeros(2, dtype=np.int64), np.zeros(2), np.zeros((1, 10), dtype=np.int64))
 
 
 def choose_kind(patch: Patch, kind: str = "auto") -> str:

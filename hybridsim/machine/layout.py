@@ -70,6 +70,9 @@ def param_slots(c: Component) -> tuple[str, ...]:
 def mem_slots(c: Component) -> tuple[str, ...]:
     if c.kind == "integrator":
         return LOAD_SLOTS if "load" in c.ports else ()
+    if c.kind == "function":   # the table kernel's evaluation stack for its expression
+        from .timefunc import compile_function
+        return tuple(f"stack{i}" for i in range(len(compile_function(c))))
     return MEM_SLOTS.get(c.kind, ())
 
 
