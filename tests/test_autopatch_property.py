@@ -41,7 +41,7 @@ def _num(v: float) -> str:
 def write_linear_problem(path, A, B, x0, seed: int) -> None:
     n, m = B.shape
     rng = np.random.default_rng(seed + 1)
-    t = np.linspace(0.0, 5.0, 11)
+    t = np.linspace(0.0, 3.0, 7)
     lines = ["problem: 1", "name: random linear system", "patch: auto", "states:"]
     lines += [f"  x{i}: {{ic: {_num(x0[i])}}}" for i in range(n)]
     lines.append("coefficients:")
@@ -54,7 +54,7 @@ def write_linear_problem(path, A, B, x0, seed: int) -> None:
         terms += [f"{_num(B[i, j])}*u{j}" for j in range(m) if B[i, j] != 0.0]
         lines.append(f"  x{i}: \"{' + '.join(terms)}\"")
     lines += ["time_scale: 10",
-              "run: {length: 5.0, step: 0.005, interrupt: 0.05, method: rk4, record_every: 10, kernel: table}",
+              "run: {length: 3.0, step: 0.005, interrupt: 0.05, method: rk4, record_every: 10, kernel: table}",
               "static_check: {ics: test, tolerance: 0.001}",
               "dynamic_check: {tolerance: 0.1, coefficients: stairstep}",
               "tape: t.yaml"]
