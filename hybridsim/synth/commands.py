@@ -60,6 +60,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     _common(pp, "phase-plane file (kind: phase_plane)")
     pp.set_defaults(func=cmd_phaseplane)
 
+    tr = tools.add_parser("trim", help="trim unknowns along a trajectory from the trim equations",
+                          description="Solve the trim equations simultaneously at every point of a "
+                                      "trajectory table (seed 000 Fig. 3.3-3: trim gimbal angle and "
+                                      "angle of attack) and write the trim histories as a CSV.")
+    _common(tr, "trim file (kind: trim)")
+    tr.set_defaults(func=cmd_trim)
+
 
 def _common(p: argparse.ArgumentParser, what: str) -> None:
     p.add_argument("file", help=what)
@@ -291,4 +298,40 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         print("synth phaseplane: " + "; ".join(
             f"{n}: impulse {r.impulse:.4g}, limit cycle {'yes' if r.limit_cycle else 'no'}"
             for n, r in results.items()))
+    return 0
+
+
+# ------------------------------------------------------------------ trim
+
+def cmd_trim(args: argparse.Namespace) -> int:
+    from .trim import load_trim_problem, solve_trim, write_trim
+    con = _console(args)
+    problem = load_trim_problem(args.file)
+    result = solve_trim(problem)
+    stem = Path(args.file).stem
+    if args.out:
+        path = Path(args.out) / f"{stem}.csv"
+    elif problem.output is not None:
+        path = problem.output
+    else:
+        path = Path("out") / stem / f"{stem}.csv"
+    write_trim(result, problem, path)
+    time = result.time
+    table = Table(title=f"trim: {escape(problem.name)} ({time.size} points, {_g(time[0])} to "
+                        f"{_g(time[-1])} s)")
+    for col in ("unknown", "min", "max", f"t = {_g(time[0])}", f"t = {_g(time[time.size // 2])}",
+                f"t = {_g(time[-1])}"):
+        table.add_column(escape(col), justify="left" if col == "unknown" else "right")
+    for name in result.names:
+        v = result.values[name]
+        table.add_row(name, _g(v.min()), _g(v.max()), _g(v[0]), _g(v[time.size // 2]), _g(v[-1]))
+    con.print(table)
+    res = Table(title="trim residuals at the solution")
+    for col in ("equation", "max |residual|", "max relative"):
+        res.add_column(col, justify="left" if col == "equation" else "right")
+    for name, r in result.residuals.items():
+        res.add_row(name, f"{np.max(np.abs(r)):.3e}", f"{np.max(np.abs(r) / result.scales[name]):.3e}")
+    con.print(res)
+    Console(highlight=False).print(f"trim solved at {time.size} points in {result.iterations} Newton steps, "
+                                   f"largest relative residual {result.worst_relative:.2e}; wrote {path}")
     return 0

@@ -30,17 +30,22 @@ def float_list(spec: Node, key: str) -> list[float]:
 
 
 def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
-    """Every column of a CSV file with a header row, as float arrays."""
+    """Every column of a CSV file with a header row, as float arrays (leading ``#`` lines are
+    comments, e.g. where each column came from)."""
     if not path.exists():
         raise node.error(key, f"table file '{path.name}' not found in {path.parent}",
                          "an existing CSV file", TableError)
     with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
+        lines = fh.read().splitlines()
+    # '#' lines at the top are comments: a data file's provenance header
+    skip = next((i for i, ln in enumerate(lines) if not ln.lstrip().startswith("#")), len(lines))
+    rows = list(csv.reader(lines[skip:]))
     if not rows:
-        raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
+        raise TableError("empty table file", file=str(path), place=f"line {skip + 1}",
+                         expected="a header row")
     header = [h.strip() for h in rows[0]]
     cols: dict[str, list[float]] = {h: [] for h in header}
-    for ln, row in enumerate(rows[1:], start=2):
+    for ln, row in enumerate(rows[1:], start=skip + 2):
         if not row or all(not c.strip() for c in row):
             continue
         if len(row) != len(header):
