@@ -15,7 +15,10 @@ A problem file (YAML)::
       w: "1 + 0.5*sin(2*t)"                     # or an expression over t and constants
     inputs: {u: "0.2*sin(3*t)"}                 # forcing functions and disturbances (over t)
     functions: {f: {x: [-1, 0, 1], y: [1, 0, 1]}}   # lookup tables for table(f, x)
-    equations: {x: "v", v: "-(k/m)*x - (c/m)*v + u"}  # dX/dt for every state
+    outputs: {acc: "-(k/m)*x - (c/m)*v + u"}      # named algebraic signals over states (in order;
+                                                # smooth: no abs/limit/relay …), usable below and
+                                                # in the patch's 'represents'
+    equations: {x: "v", v: "acc"}               # dX/dt for every state
     time_scale: 100                             # β: problem seconds per machine second
     run: {length: 10, step: 0.001, interrupt: 0.01, method: rk4, record_every: 10}
     scaling: {margin: 1.2, pot_tolerance: 0.05}
@@ -25,7 +28,7 @@ A problem file (YAML)::
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
 
 Every name in every expression must be known (``t``, ``pi``, states, constants,
-coefficients, inputs); each fault is one error naming file, line and expression.
+coefficients, inputs, outputs); each fault is one error naming file, line and expression.
 """
 from __future__ import annotations
 
@@ -42,7 +45,7 @@ from .expressions import Context, Expr, parse
 from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
-                "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
+                "inputs", "functions", "outputs", "equations", "time_scale", "run", "scaling", "static_check",
                 "dynamic_check", "output", "tape", "digital"}
 BUILTINS = {"pi": math.pi}
 
@@ -89,6 +92,7 @@ class Problem:
     tape: Path | None = None
     description: str = ""
     raw: Node | None = None
+    outputs: dict[str, Expr] = field(default_factory=dict)
 
     @property
     def directory(self) -> Path:
@@ -100,7 +104,7 @@ class Problem:
 
     def known_names(self) -> set[str]:
         return ({"t"} | set(BUILTINS) | set(self.states) | set(self.constants) | set(self.coefficients)
-                | set(self.inputs))
+                | set(self.inputs) | set(self.outputs))
 
     def time_env(self, t, hold: float | None = None) -> dict:
         """Constants, coefficients and inputs at time ``t`` (``hold``: stairstep interval)."""
@@ -114,9 +118,14 @@ class Problem:
             tenv[name] = env[name]
         return env
 
-    def env(self, t, y: dict, hold: float | None = None) -> dict:
+    def env(self, t, y: dict, hold: float | None = None, override: dict | None = None) -> dict:
+        """Everything at time ``t`` and states ``y``: constants, coefficients (``override`` replaces
+        some), inputs, the states and the outputs."""
         env = self.time_env(t, hold)
+        env.update(override or {})
         env.update(y)
+        for name, e in self.outputs.items():
+            env[name] = e(env)
         return env
 
     def rhs(self, env: dict, ctx: Context | None = None) -> dict[str, Any]:
@@ -212,6 +221,16 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
                               | set(BUILTINS), tables=functions, file=file, place=inode.where(iname),
                               what=f"input '{iname}'")
         taken.add(iname)
+    outputs: dict[str, Expr] = {}
+    onode = data.get_typed("outputs", dict, "a mapping of name to an expression over the states", Node())
+    for oname, spec in onode.items():
+        _check_name(oname, onode, "output", taken)
+        outputs[oname] = parse(spec, known=taken | set(outputs), tables=functions, file=file,
+                               place=onode.where(oname), what=f"output '{oname}'")
+        if outputs[oname].sites:
+            raise onode.error(oname, f"output '{oname}' uses a discontinuous function",
+                              "a smooth expression (put abs/limit/relay … in the equations)")
+        taken.add(oname)
     enode = data.need("equations", dict, "a mapping of state name to its derivative")
     known = taken
     equations: dict[str, Expr] = {}
@@ -232,7 +251,7 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
                    tape=(base / tape) if tape else None, description=str(data.get("description", "")),
-                   raw=data, **sections)
+                   raw=data, outputs=outputs, **sections)
     return prob
 
 

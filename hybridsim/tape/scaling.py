@@ -132,7 +132,9 @@ class Scaling:
                 row["derivative"] = sum(c * float(f[s]) for s, c in coeffs.items()) / sig.scale
             out[sid] = row
         for st in self.settings.values():
-            term = next(tm for tm in self.terms if tm.via == st.id)
+            term = next((tm for tm in self.terms if tm.via == st.id), None)
+            if term is None:          # a DAC with no input: a source, listed with the signals
+                continue
             src = self.signals[term.source]
             r = 1.0 if term.realises is None else float(term.realises(env))
             k = -term.a * r * term.factor
@@ -264,7 +266,14 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
     npts = 64
     tpts = rng.uniform(0.0, length, npts)
     spts = {s: rng.uniform(-1.0, 1.0, npts) * maxima[s] for s in problem.states}
-    env = problem.env(tpts, spts)
+    # a coefficient realised by a DAC that is zero at every sample (a schedule's baseline, such as
+    # a blending ratio that starts at 0) carries no information about the wiring: identify the
+    # junctions with it at 1 (its settings still follow from its own table)
+    tenv = problem.time_env(tpts)
+    idle = {n: np.ones(npts) for cid, e in realises.items() if patch[cid].kind == "dac"
+            for n in e.names if n in problem.coefficients
+            and not np.any(np.broadcast_to(np.asarray(tenv[n], dtype=float), tpts.shape))}
+    env = problem.env(tpts, spts, override=idle)
     rhs = problem.rhs(env)
     for cid in patch.order:
         c = patch[cid]
