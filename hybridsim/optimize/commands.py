@@ -169,16 +169,29 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         res = opt.run(progress=lambda done, total, j: bar.update(task, completed=done, info=f"J(T) = {j:.5g}"))
     wall = time.perf_counter() - t0
     stem = Path(tape.file).stem
+    # the design the optimiser started from, run whole under every condition, for comparison
+    base_J, base_traces = opt.whole_runs(opt.baseline())
+    index = opt.ev.index
+    units = np.array([s.unit_scale for s in spec.schedules])
+
+    def terms(tr):
+        series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
+        return index.breakdown(tr.t, series)
+    cmp_rows = []
+    for ci, cond in enumerate(spec.conditions):
+        tb, to = terms(base_traces[ci]), terms(res.traces[ci])
+        cmp_rows.append({"condition": cond.name, "J_baseline": base_J[ci], "J_optimum": res.final_J[ci],
+                         "terms": [{"term": a[0], "baseline": a[1], "optimum": b[1]} for a, b in zip(tb, to)]})
     t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
     t.add_column("t [s]", justify="right")
     for n in res.names:
         t.add_column(n, justify="right")
-    t.add_column("slopes", justify="right")
+    t.add_column("slopes (MU/s)", justify="right")
     t.add_column("J over look-ahead", justify="right")
     for i, tb in enumerate(res.times):
         slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
         jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
-        t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i]], slopes, jv)
+        t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i] / units], slopes, jv)
     interrupt = tape.run.interrupt or tape.run.length
     t_int = np.arange(tape.run.n_intervals + 1) * interrupt
     files = {}
@@ -198,6 +211,13 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     if tr.t.shape[0] > 1:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
                                            title=f"{tape.name} — optimised schedule")
+        for ci, cond in enumerate(spec.conditions):
+            bt, ot = base_traces[ci], res.traces[ci]
+            slug = "".join(ch if ch.isalnum() else "_" for ch in cond.name.lower())
+            files[f"compare_{slug}"] = strip_chart(
+                outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
+                overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
+                labels=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
     files["tape"] = write_optimised_tape(tape, outdir, {}, dacs)
     report = {
@@ -208,12 +228,29 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
                      "runs": u.evaluations} for u in res.updates],
         "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
+        "J_baseline": dict(zip([c.name for c in spec.conditions], base_J)),
+        "comparison": cmp_rows,
+        "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
+        "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
         "runs": opt.ev.evaluations, "wall_s": wall,
         "files": {k: str(v) for k, v in files.items()},
     }
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+    c = Table(title="Whole-run J: the starting design (baseline) and the optimum, per condition and term",
+              title_justify="left")
+    for col in ("condition", "term", "baseline", "optimum", "change"):
+        c.add_column(col, justify="left" if col in ("condition", "term") else "right")
+    for row in cmp_rows:
+        for tm in row["terms"]:
+            c.add_row(escape(row["condition"]), escape(tm["term"]), f"{tm['baseline']:.5g}",
+                      f"{tm['optimum']:.5g}", f"{tm['optimum'] - tm['baseline']:+.4g}")
+        c.add_row(escape(row["condition"]), "[bold]J[/]", f"{row['J_baseline']:.5g}", f"{row['J_optimum']:.5g}",
+                  f"{row['J_optimum'] - row['J_baseline']:+.4g}")
     if not quiet:
         con.print(t)
+        con.print(c)
+    con.print(f"baseline J = {max(base_J):.6g} (worst condition); optimum J = {max(res.final_J):.6g} "
+              f"(worst condition); reduction {max(base_J) - max(res.final_J):.6g}", highlight=False)
     con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
               f"runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0

@@ -44,7 +44,11 @@ class CandidateEvaluator:
         record = list(dict.fromkeys((tape.run.record or []) + self.index.names)) or None
         self.console: AnalogConsole = analog_from_tape(tape, record=record)
         self.base_overrides = self.console.overrides
-        self.dac_ids, self.dac_table, self.dac_scale = tape.dac_arrays()
+        ids, table, scale = tape.dac_arrays()
+        # a scheduled DAC's tape table is its initial guess, not a fixed table
+        keep = [j for j, d in enumerate(ids) if d not in {s.dac for s in spec.schedules}]
+        self.dac_ids = [ids[j] for j in keep]
+        self.dac_table, self.dac_scale = table[:, keep], scale[keep]
         self.evaluations = 0
 
     # ------------------------------------------------------------------ mapping
@@ -62,6 +66,8 @@ class CandidateEvaluator:
     def dac_table_for(self, cond: Condition) -> np.ndarray:
         table = self.dac_table.copy()
         for j, d in enumerate(self.dac_ids):
+            if d in cond.dacs:
+                table[:, j] = cond.dacs[d]
             table[:, j] *= cond.dac_scale.get(d, 1.0)
         return table
 

@@ -81,6 +81,30 @@ class ScheduleOptimizer:
         self.vlo = np.array([s.low for s in self.sched])
         self.vhi = np.array([s.high for s in self.sched])
 
+    def baseline(self) -> np.ndarray:
+        """The DAC values (n_intervals, gains) of the initial schedule: initial guess + initial offset,
+        slopes zero (the design the optimiser starts from)."""
+        g = np.array([s.initial for s in self.sched], dtype=float)
+        return self.polygon(g, np.zeros(len(self.sched)), 0.0, 0, self.tape.run.n_intervals)
+
+    def whole_runs(self, dac_values: np.ndarray) -> tuple[list[float], list]:
+        """Whole-run J and trace under every condition with these scheduled DAC values."""
+        run = self.tape.run
+        base = self.ev.console
+        Js, traces = [], []
+        for cond in self.spec.conditions:
+            c = analog_from_tape(self.tape, base.kernel, record=base.record_ids)
+            c.p[:] = base.layout.build_p(run.step, self.tape.time_scale,
+                                         condition_overrides(self.ev.base_overrides, cond))
+            c.reset()
+            table = np.concatenate([self.ev.dac_table_for(cond), dac_values], axis=1)
+            c.run_schedule(run.n_intervals, run.steps_per_interval, self.all_ids, table, self.scale)
+            tr = c.trace()
+            series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
+            Js.append(float(self.ev.index.evaluate(tr.t, series)[0]))
+            traces.append(tr)
+        return Js, traces
+
     def polygon(self, g0: np.ndarray, slopes: np.ndarray, t0: float, i0: int, n: int) -> np.ndarray:
         """DAC values (n, gains) for intervals i0 … i0+n-1: initial guess + polygon at each
         interval's midpoint, within the gains' limits."""

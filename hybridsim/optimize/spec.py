@@ -14,6 +14,11 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
         # the initial guess may be a table (e.g. a 'hybridsim synth gains' schedule, in MU
         # after 'scale'); the optimiser then shapes a polygon *added* to it:
         - {dac: ka, initial: {csv: gains.csv, column: K_alpha, scale: 0.1}, slope_low: -0.01, …}
+        # a DAC that carries a coefficient table on the tape (a built tape's time-varying
+        # coefficient, e.g. a blending ratio ke(t)) is scheduled in the coefficient's own units:
+        # its table is the initial guess, and initial/slopes/low/high are multiplied by the
+        # table's scale to MU
+        - {dac: ked, slope_low: -0.2, slope_high: 0.2, grid: 5, low: 0.0, high: 4.0}
       update: 5.0                       # Δt, problem s: slopes fixed for [t_v, t_v+1]
       lookahead: 15.0                   # T, problem s: each candidate scored on [t_v, t_v+T]
       index:                            # J = Σ weight · term, over recorded signals and t
@@ -23,6 +28,7 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
       conditions:                       # minimax: J is the worst over these
         - {name: nominal}
         - {name: stiff, pots: {kx: 0.9}, ics: {x: 0.7}, params: {...}, dac_scale: {c: 1.2}}
+        - {name: wind B, dacs: {aw: {csv: winds.csv, column: aw_B}}}   # another table, same scale
       grid: true                        # systematic grid search first
       gradient: {max_iter: 30, tol: 1.0e-6, step: 1.0e-3}   # then conjugate gradients
 """
@@ -34,7 +40,7 @@ from ..errors import InputError
 import numpy as np
 
 from ..tape.runtape import RunTape
-from ..tape.tables import check_table, table_from_spec
+from ..tape.tables import check_table, resample, table_from_spec
 from ..yamlio import Node
 
 SECTION_KEYS = {"parameters", "schedules", "update", "lookahead", "index", "conditions", "grid",
@@ -69,6 +75,7 @@ class Schedule:
     low: float = -1.0
     high: float = 1.0
     guess: tuple[np.ndarray, np.ndarray] | None = None   # (t, MU): the initial-guess schedule
+    unit_scale: float = 1.0     # MU per schedule unit (a DAC with a tape table: that table's scale)
 
     def guess_at(self, t: np.ndarray) -> np.ndarray:
         """The initial-guess schedule at times ``t`` (zero without a table)."""
@@ -92,6 +99,7 @@ class Condition:
     ics: dict[str, float] = field(default_factory=dict)
     params: dict[str, dict[str, float]] = field(default_factory=dict)
     dac_scale: dict[str, float] = field(default_factory=dict)
+    dacs: dict[str, np.ndarray] = field(default_factory=dict)   # replacement tables (table units)
 
 
 @dataclass
@@ -135,12 +143,20 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if c is None or c.kind != "dac":
             raise item.error("dac", f"'{dac}' is not a DAC of the patch",
                              "one of " + (", ".join(x.id for x in patch.of_kind("dac")) or "none"))
-        if dac in tape.dacs:
-            raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
-                             "a DAC without a table for the gain schedule")
         guess = None
         initial = 0.0
-        if isinstance(item.get("initial"), dict):
+        unit = 1.0
+        if dac in tape.dacs:
+            if isinstance(item.get("initial"), dict):
+                raise item.error("initial", f"DAC '{dac}' carries a coefficient table on this tape, which "
+                                 "is its initial guess", "no 'initial' table for it (a number is an offset)")
+            unit = float(tape.dacs[dac].scale)
+            if not np.isfinite(unit) or unit == 0.0:
+                raise item.error("dac", f"DAC '{dac}' has scale {unit:g}", "a finite non-zero scale")
+            pts = tape.update_points()
+            guess = (pts + 0.5 * (tape.run.interrupt or tape.run.length), tape.dacs[dac].values * unit)
+            initial = item.number("initial", 0.0)
+        elif isinstance(item.get("initial"), dict):
             spec = item["initial"]
             spec.unknown_keys({"time", "values", "csv", "column", "time_column", "scale"},
                               f"the initial guess of '{dac}'")
@@ -155,6 +171,17 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
             raise item.error(None, f"schedule of '{dac}' has an empty range",
                              "slope_low ≤ slope_high, low < high, grid ≥ 1")
+        if unit != 1.0:     # coefficient units → MU (a negative scale swaps the limits)
+            lo_hi = sorted((s.slope_low * unit, s.slope_high * unit))
+            v_lo_hi = sorted((s.low * unit, s.high * unit))
+            s.initial *= unit
+            s.slope_low, s.slope_high = lo_hi
+            s.low, s.high = v_lo_hi
+            s.unit_scale = unit
+            if max(abs(s.low), abs(s.high)) > 1.0 + 1e-12:
+                raise item.error("high", f"limits {item.number('low', -1.0):g}…{item.number('high', 1.0):g} of "
+                                 f"'{dac}' are {s.low:.4g}…{s.high:.4g} MU at its scale {unit:.6g}",
+                                 "limits within the DAC's full scale (±1 MU)")
         schedules.append(s)
     if not params and not schedules:
         raise node.error(None, "nothing to optimise", "'parameters' or 'schedules'")
@@ -251,7 +278,7 @@ def _conditions(node: Node, tape: RunTape) -> list[Condition]:
     for i, item in enumerate(items):
         if not isinstance(item, Node):
             raise node.error("conditions", f"condition {item!r}", "{name: NAME, pots: {...}, …}")
-        item.unknown_keys({"name", "pots", "ics", "params", "dac_scale"}, "a condition")
+        item.unknown_keys({"name", "pots", "ics", "params", "dac_scale", "dacs"}, "a condition")
         cond = Condition(str(item.get("name", f"condition {i + 1}")))
         for key, kind, target in (("pots", "pot", cond.pots), ("ics", "integrator", cond.ics),
                                   ("dac_scale", "dac", cond.dac_scale)):
@@ -272,5 +299,17 @@ def _conditions(node: Node, tape: RunTape) -> list[Condition]:
                 raise prm.error(cid, f"bad parameters for '{cid}' in condition '{cond.name}'",
                                 "ID: {NAME: value} with names of that component's parameters")
             cond.params[cid] = {n: vals.get_typed(n, float, "a number") for n in vals}
+        tabs = item.get_typed("dacs", dict, "a mapping DAC id: {csv: FILE, column: NAME} or {time, values}", {})
+        cache: dict = {}
+        for cid, spec in tabs.items():
+            if cid not in tape.dacs:
+                raise tabs.error(cid, f"'{cid}' in condition '{cond.name}' is not a DAC with a table on "
+                                 "this tape", "a DAC listed under 'dacs'")
+            if not isinstance(spec, Node):
+                raise tabs.error(cid, f"table of '{cid}' is {spec!r}", "{csv: FILE, column: NAME} or "
+                                 "{time: [...], values: [...]}")
+            spec.unknown_keys({"time", "values", "csv", "column", "time_column"}, f"the table of '{cid}'")
+            t, y, _src, wfile, wplace = table_from_spec(cid, spec, tape.directory, tape.file, cache)
+            cond.dacs[cid] = resample(t, y, tape.update_points(), cid, wfile, wplace)
         out.append(cond)
     return out

@@ -33,22 +33,24 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
                 title: str = "", overlay: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None,
                 xlabel: str = "problem time [s]", ylabel: str = "MU",
                 limits: tuple[float, float] | None = (-1.0, 1.0),
-                events: Sequence[tuple[float, str]] = ()) -> Path:
+                events: Sequence[tuple[float, str]] = (),
+                labels: tuple[str, str] = ("hybrid", "digital")) -> Path:
     """One pen per channel, stacked like a strip-chart recorder.
 
     ``overlay`` maps a channel name to ``(t_ref, y_ref)`` drawn dashed on the same
     pen (dynamic check: digital simulation over hybrid run).  ``limits`` draws the
-    ±1 MU overload lines; ``events`` marks times (overloads, overruns).
+    ±1 MU overload lines; ``events`` marks times (overloads, overruns); ``labels`` name
+    the pen and the overlay in the legend (optimum over baseline: ``("optimum", "baseline")``).
     """
     plt = pyplot()
     names = list(channels)
     n = max(1, len(names))
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.2, 30)), squeeze=False)
     for ax, name in zip(axes[:, 0], names):
-        ax.plot(t, channels[name], lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
+        ax.plot(t, channels[name], lw=1.0, color="tab:blue", label=labels[0] if overlay else None)
         if overlay and name in overlay:
             tr, yr = overlay[name]
-            ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label="digital")
+            ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label=labels[1])
         if limits is not None:
             for lim in limits:
                 ax.axhline(lim, color="0.7", lw=0.6, ls=":")

@@ -183,11 +183,32 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
                              "variables": variables, "reference": rfile.name, "coefficients": mode}
+    for key in ("pace", "optimize"):     # passed on to the parts that read them
+        if problem.raw is not None and key in problem.raw:
+            tape[key] = _relocated(_plain(problem.raw[key]), Path(problem.file).resolve().parent, tape_dir)
     text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
             + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
     write_text(tape_path, text)
     files.insert(0, tape_path)
     return BuildResult(problem, sc, tape_path, files, tape)
+
+
+def _plain(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+def _relocated(node: Any, src: Path, dst: Path) -> Any:
+    """Every ``csv:`` path in a copied section, made relative to the tape instead of the problem."""
+    if isinstance(node, dict):
+        return {k: (_rel(src / v, dst) if k == "csv" and isinstance(v, str) else _relocated(v, src, dst))
+                for k, v in node.items()}
+    if isinstance(node, list):
+        return [_relocated(v, src, dst) for v in node]
+    return node
 
 
 def listing_of(sc: Scaling) -> list[dict]:

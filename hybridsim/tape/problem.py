@@ -26,6 +26,9 @@ A problem file (YAML)::
     dynamic_check: {length: 10, tolerance: 0.1}  # % of full scale
     output: ../../out/damped
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
+    pace: {mode: paced, time_scale: 1000}       # copied into the tape (hybridsim.digital.pacing)
+    optimize: {...}                             # copied into the tape (hybridsim.optimize.spec);
+                                                # its 'csv:' paths relative to this file
 
 Every name in every expression must be known (``t``, ``pi``, states, constants,
 coefficients, inputs, outputs); each fault is one error naming file, line and expression.
@@ -46,7 +49,7 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "outputs", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital"}
+                "dynamic_check", "output", "tape", "digital", "pace", "optimize"}
 BUILTINS = {"pi": math.pi}
 
 

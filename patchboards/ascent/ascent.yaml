@@ -72,23 +72,23 @@ components:
   - {id: nfx1, type: summer, inputs: [kfx1], represents: "-FX1"}
   # ---- distribution to the attachment points: rows of [A] (seed Fig. 3.3-1)
   - {id: a1zf, type: pot, setting: 0.5, input: fz1}
-  - {id: a1zm, type: pot, setting: 0.5, input: my1}
-  - {id: a1zx, type: pot, setting: 0.5, input: fx1}
-  - {id: r1z, type: summer, inputs: [a1zf, a1zm, a1zx], represents: "R1z"}
+  - {id: a1zm, type: pot, setting: 0.5, input: pmy1}
+  - {id: a1zx, type: pot, setting: 0.5, input: nfx1}
+  - {id: r1z, type: summer, inputs: [{from: a1zf, gain: 10}, a1zm, a1zx], represents: "R1z"}
   - {id: a2zf, type: pot, setting: 0.5, input: fz1}
-  - {id: a2zm, type: pot, setting: 0.5, input: pmy1}
-  - {id: a2zx, type: pot, setting: 0.5, input: nfx1}
+  - {id: a2zm, type: pot, setting: 0.5, input: my1}
+  - {id: a2zx, type: pot, setting: 0.5, input: fx1}
   - {id: r2z, type: summer, inputs: [{from: a2zf, gain: 10}, a2zm, a2zx], represents: "R2z"}
   - {id: a3zf, type: pot, setting: 0.5, input: fz1}
-  - {id: a3zm, type: pot, setting: 0.5, input: pmy1}
-  - {id: a3zx, type: pot, setting: 0.5, input: nfx1}
+  - {id: a3zm, type: pot, setting: 0.5, input: my1}
+  - {id: a3zx, type: pot, setting: 0.5, input: fx1}
   - {id: r3z, type: summer, inputs: [{from: a3zf, gain: 10}, a3zm, a3zx], represents: "R3z"}
   # ---- aft resultant R_r = sqrt(R4y^2 + (R2z + R3z)^2), R4y = 0 in the pitch plane.  R2z + R3z is
   # the sum of rows R2z and R3z of [A] (in the pitch plane M_x1 = 0 and R2z, R3z are the same
   # voltage, so the sum is taken from F_z1, M_y1, F_x1 rather than from the two summers)
   - {id: aafz, type: pot, setting: 0.5, input: fz1}
-  - {id: aamy, type: pot, setting: 0.5, input: pmy1}
-  - {id: aafx, type: pot, setting: 0.5, input: nfx1}
+  - {id: aamy, type: pot, setting: 0.5, input: my1}
+  - {id: aafx, type: pot, setting: 0.5, input: fx1}
   - {id: raft, type: summer, inputs: [aafz, aamy, aafx], represents: "R2z + R3z", scale: 2500000.0}
   - {id: rsq, type: multiplier, x: raft, y: raft}
   - {id: rr, type: sqrt, input: rsq, represents: "Rr", scale: 2500000.0}

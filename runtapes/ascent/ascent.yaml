@@ -73,9 +73,12 @@ outputs:
   qdot: "kma*alpha + kmc*dg + kme*de"
   FZ1: "FZ1n + mo*(wdot - lo*qdot) + Nao*alpha + Ne*de"
   MY1: "MY1n + Io*qdot - Naoxc*alpha - Nexe*de"
-  R1z: "(l4*FZ1 + MY1 - hh*FX1)/(l1 + l4)"
-  R2z: "(l1*FZ1 - MY1 + hh*FX1)/(2*(l1 + l4))"
-  R3z: "(l1*FZ1 - MY1 + hh*FX1)/(2*(l1 + l4))"
+  # rows of [A] (seed Fig. 3.3-1) for the pitch plane, F_y1 = M_x1 = M_z1 = 0 (so R1y = R4y = 0):
+  # points 1 (l1 ahead), 2, 3 (l4 behind, ±half-track), 4 (l4 behind), all hh below the orbiter c.g.
+  R1x: "FX1"
+  R1z: "(l4*FZ1 - MY1 + hh*FX1)/(l1 + l4)"
+  R2z: "(l1*FZ1 + MY1 - hh*FX1)/(2*(l1 + l4))"
+  R3z: "(l1*FZ1 + MY1 - hh*FX1)/(2*(l1 + l4))"
   Rr: "sqrt((R2z + R3z)**2)"
 equations:
   z: "w"
@@ -89,5 +92,30 @@ run: {length: 100.0, step: 0.01, interrupt: 0.5, method: rk4, record_every: 10,
 scaling: {margin: 1.3, pot_tolerance: 0.01}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.2, coefficients: stairstep, variables: [nzi, wi, th, qi, dei, rr]}
+pace: {mode: paced, time_scale: 1000, drop_factor: 2, min_time_scale: 1}
+optimize:
+  # seed §6.1: the elevon blending ratio ke(t) as a polygon, update interval Δt = 5 s, look-ahead
+  # T = 15 s (the seed: 15–20 s), minimax over the two synthetic headwinds, from the constant-gain
+  # baseline a0 = 1.5, a1 = 0.5 s, ke = 0.  ke is in its own units (the DAC's table scale to MU).
+  schedules:
+    - {dac: ked, initial: 0.0, slope_low: -0.4, slope_high: 0.4, grid: 5, low: 0.0, high: 4.0}
+  update: 5.0
+  lookahead: 15.0
+  conditions:
+    - {name: wind A}
+    - {name: wind B, dacs: {awd: {csv: winds.csv, column: aw_B}}}
+  # J = J' + q J'' in kg of payload, over recorded signals in MU (scales fixed in the patch:
+  # rr 2.5e6 N, dgt 0.2 rad, nzi 4000 m, wi 100 m/s, qi 0.05 rad/s)
+  index:
+    # aft interface load: 0.00208 kg/N (seed §3.3.1) beyond the design load 4e5 N (seed §6.1)
+    - {peak: "0.00208*max(rr*2.5e6 - 4.0e5, 0)"}
+    # total gimbal angle beyond 7° (seed §6.1); 100 kg/deg chosen (the seed's value is lost in the OCR)
+    - {peak: "100*max(abs(dgt)*0.2*57.29578 - 7, 0)"}
+    # trajectory deviations at the end of the window (at t = 100 s on the whole run): |∂P/∂x| = 0.061
+    # kg/m, |∂P/∂ẋ| = 6.8 kg/(m/s) (seed §3.3.3), charged by magnitude
+    - {final: "0.061*abs(nzi*4000) + 6.8*abs(wi*100)"}
+    # rate criterion J'' = ∫ (θ̇/θ̇_ME)² dt, θ̇_ME = 1°/s, weight q = 20 kg/s — chosen (seed §3.3, §6.1)
+    - {integral: "(qi*0.05/0.0174533)**2", weight: 20.0}
+  gradient: {max_iter: 3, tol: 1.0e-6, step: 1.0e-2}
 output: ../../out/ascent
 tape: built/ascent.yaml

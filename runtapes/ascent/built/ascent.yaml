@@ -35,18 +35,18 @@ pots:
   kmy1n: 0.0164179104
   kmqd: 0.2686567164
   kfx1: 0.7615384615
-  a1zf: 0.68
-  a1zm: 0.2436363636
-  a1zx: 0.18
-  a2zf: 0.1133333333
-  a2zm: 0.319047619
-  a2zx: 0.3095238095
-  a3zf: 0.1133333333
-  a3zm: 0.319047619
-  a3zx: 0.3095238095
+  a1zf: 0.116875
+  a1zm: 0.41875
+  a1zx: 0.40625
+  a2zf: 0.0806779661
+  a2zm: 0.2271186441
+  a2zx: 0.1677966102
+  a3zf: 0.0806779661
+  a3zm: 0.2271186441
+  a3zx: 0.1677966102
   aafz: 0.3808
   aamy: 0.1072
-  aafx: 0.104
+  aafx: 0.0792
 ics:
   dei: 0.0
   wi: 0.0
@@ -7883,16 +7883,16 @@ scaling:
       from: 'estimated: peak 9.882e+06 × margin 1.3'
     r1z:
       represents: R1z
-      scale: 1100000.0
-      from: 'estimated: peak 7.711e+05 × margin 1.3'
+      scale: 640000.0
+      from: 'estimated: peak 4.85e+05 × margin 1.3'
     r2z:
       represents: R2z
-      scale: 420000.0
-      from: 'estimated: peak 3.168e+05 × margin 1.3'
+      scale: 590000.0
+      from: 'estimated: peak 4.514e+05 × margin 1.3'
     r3z:
       represents: R3z
-      scale: 420000.0
-      from: 'estimated: peak 3.168e+05 × margin 1.3'
+      scale: 590000.0
+      from: 'estimated: peak 4.514e+05 × margin 1.3'
     raft:
       represents: R2z + R3z
       scale: 2500000.0
@@ -7931,10 +7931,10 @@ scaling:
   - '[-MY1]/6.7e+06 = -(0.0164·[MY1n]/1.1e+05 + 10·0.2687·[-(-qdot)]/0.1 + 10·naxd(t)·[-alpha]/0.3 + 10·nexd(t)·[de]/0.3)      my1'
   - '[-(-MY1)]/6.7e+06 = -([-MY1]/6.7e+06)      pmy1'
   - '[-FX1]/1.3e+07 = -(0.7615·[FX1]/9.9e+06)      nfx1'
-  - '[R1z]/1.1e+06 = -(0.6800·[-FZ1]/1.7e+06 + 0.2436·[-MY1]/6.7e+06 + 0.1800·[FX1]/9.9e+06)      r1z'
-  - '[R2z]/4.2e+05 = -(10·0.1133·[-FZ1]/1.7e+06 + 0.3190·[-(-MY1)]/6.7e+06 + 0.3095·[-FX1]/1.3e+07)      r2z'
-  - '[R3z]/4.2e+05 = -(10·0.1133·[-FZ1]/1.7e+06 + 0.3190·[-(-MY1)]/6.7e+06 + 0.3095·[-FX1]/1.3e+07)      r3z'
-  - '[R2z + R3z]/2.5e+06 = -(0.3808·[-FZ1]/1.7e+06 + 0.1072·[-(-MY1)]/6.7e+06 + 0.1040·[-FX1]/1.3e+07)      raft'
+  - '[R1z]/6.4e+05 = -(10·0.1169·[-FZ1]/1.7e+06 + 0.4188·[-(-MY1)]/6.7e+06 + 0.4063·[-FX1]/1.3e+07)      r1z'
+  - '[R2z]/5.9e+05 = -(10·0.0807·[-FZ1]/1.7e+06 + 0.2271·[-MY1]/6.7e+06 + 0.1678·[FX1]/9.9e+06)      r2z'
+  - '[R3z]/5.9e+05 = -(10·0.0807·[-FZ1]/1.7e+06 + 0.2271·[-MY1]/6.7e+06 + 0.1678·[FX1]/9.9e+06)      r3z'
+  - '[R2z + R3z]/2.5e+06 = -(0.3808·[-FZ1]/1.7e+06 + 0.1072·[-MY1]/6.7e+06 + 0.0792·[FX1]/9.9e+06)      raft'
   warnings:
   - 'DAC ''ked'': poorly scaled (largest value 0.0000 MU below 0.01)'
 pot_listing:
@@ -8222,8 +8222,8 @@ pot_listing:
   feeds: r1z
   expression: '0.44'
   value: 0.44
-  setting: 0.68
-  gain: 1.0
+  setting: 0.116875
+  gain: 10.0
   flag: ok
   advice: ''
 - id: a1zm
@@ -8231,7 +8231,7 @@ pot_listing:
   feeds: r1z
   expression: '0.04'
   value: 0.04
-  setting: 0.243636363636
+  setting: 0.41875
   gain: 1.0
   flag: ok
   advice: ''
@@ -8240,7 +8240,7 @@ pot_listing:
   feeds: r1z
   expression: '0.02'
   value: 0.02
-  setting: 0.18
+  setting: 0.40625
   gain: 1.0
   flag: ok
   advice: ''
@@ -8249,7 +8249,7 @@ pot_listing:
   feeds: r2z
   expression: '0.28'
   value: 0.28
-  setting: 0.113333333333
+  setting: 0.0806779661017
   gain: 10.0
   flag: ok
   advice: ''
@@ -8258,7 +8258,7 @@ pot_listing:
   feeds: r2z
   expression: '0.02'
   value: 0.02
-  setting: 0.319047619048
+  setting: 0.227118644068
   gain: 1.0
   flag: ok
   advice: ''
@@ -8267,7 +8267,7 @@ pot_listing:
   feeds: r2z
   expression: '0.01'
   value: 0.01
-  setting: 0.309523809524
+  setting: 0.167796610169
   gain: 1.0
   flag: ok
   advice: ''
@@ -8276,7 +8276,7 @@ pot_listing:
   feeds: r3z
   expression: '0.28'
   value: 0.28
-  setting: 0.113333333333
+  setting: 0.0806779661017
   gain: 10.0
   flag: ok
   advice: ''
@@ -8285,7 +8285,7 @@ pot_listing:
   feeds: r3z
   expression: '0.02'
   value: 0.02
-  setting: 0.319047619048
+  setting: 0.227118644068
   gain: 1.0
   flag: ok
   advice: ''
@@ -8294,7 +8294,7 @@ pot_listing:
   feeds: r3z
   expression: '0.01'
   value: 0.01
-  setting: 0.309523809524
+  setting: 0.167796610169
   gain: 1.0
   flag: ok
   advice: ''
@@ -8321,7 +8321,7 @@ pot_listing:
   feeds: raft
   expression: '0.02'
   value: 0.02
-  setting: 0.104
+  setting: 0.0792
   gain: 1.0
   flag: ok
   advice: ''
@@ -8457,17 +8457,17 @@ static_check:
     nfx1:
       output: -0.35692308563
     r1z:
-      output: -0.220815920585
+      output: 0.00528943452291
     r2z:
-      output: -0.0348518174006
+      output: -0.23352396386
     r3z:
-      output: -0.0348518174006
+      output: -0.23352396386
     raft:
-      output: -0.0117102106466
+      output: -0.110223310942
     rsq:
-      output: 0.000137129033388
+      output: 0.012149178275
     rr:
-      output: 0.0117102106466
+      output: 0.110223310942
     kdec:
       output: 0.0
     kdee:
@@ -8531,29 +8531,29 @@ static_check:
     kfx1:
       output: 0.35692308563
     a1zf:
-      output: 0.108869215704
+      output: 0.0187118964491
     a1zm:
-      output: 0.0275830664592
+      output: -0.0474083954768
     a1zx:
-      output: 0.0843636384216
+      output: -0.145000003537
     a2zf:
-      output: 0.018144869284
+      output: 0.0129166866089
     a2zm:
-      output: -0.036120682268
+      output: 0.0257130280552
     a2zx:
-      output: -0.110476193171
+      output: 0.0786440697151
     a3zf:
-      output: 0.018144869284
+      output: 0.0129166866089
     a3zm:
-      output: -0.036120682268
+      output: 0.0257130280552
     a3zx:
-      output: -0.110476193171
+      output: 0.0786440697151
     aafz:
       output: 0.0609667607942
     aamy:
-      output: -0.0121365492421
+      output: 0.0121365492421
     aafx:
-      output: -0.0371200009055
+      output: 0.0371200009055
 dynamic_check:
   length: 100.0
   tolerance: 0.2
@@ -8566,3 +8566,36 @@ dynamic_check:
   - rr
   reference: ascent_check.csv
   coefficients: stairstep
+pace:
+  mode: paced
+  time_scale: 1000
+  drop_factor: 2
+  min_time_scale: 1
+optimize:
+  schedules:
+  - dac: ked
+    initial: 0.0
+    slope_low: -0.4
+    slope_high: 0.4
+    grid: 5
+    low: 0.0
+    high: 4.0
+  update: 5.0
+  lookahead: 15.0
+  conditions:
+  - name: wind A
+  - name: wind B
+    dacs:
+      awd:
+        csv: ../winds.csv
+        column: aw_B
+  index:
+  - peak: 0.00208*max(rr*2.5e6 - 4.0e5, 0)
+  - peak: 100*max(abs(dgt)*0.2*57.29578 - 7, 0)
+  - final: 0.061*abs(nzi*4000) + 6.8*abs(wi*100)
+  - integral: (qi*0.05/0.0174533)**2
+    weight: 20.0
+  gradient:
+    max_iter: 3
+    tol: 1.0e-06
+    step: 0.01
