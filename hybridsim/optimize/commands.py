@@ -219,7 +219,17 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                 overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
                 labels=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs)
+    check_ref = None
+    if tape.sections.get("problem") and tape.sections.get("dynamic_check") and \
+            all(n in tape.dacs for n in res.names):
+        # verification: the optimised schedule re-run in the digital simulation is the new tape's
+        # dynamic-check reference (the built tape's reference is for the starting design)
+        from ..checks.verify import verification_reference
+        check_ref = verification_reference(
+            tape, {n: res.dac_values[:, j] / units[j] for j, n in enumerate(res.names)},
+            outdir / f"{stem}_optimised_check.csv")
+        files["check_reference"] = check_ref
+    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs, check_reference=check_ref)
     report = {
         "tape": tape.file, "mode": "schedules", "gains": res.names,
         "update_s": spec.update, "lookahead_s": spec.lookahead,
@@ -266,11 +276,12 @@ def _plain(node):
 
 
 def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, float]],
-                         dacs: dict[str, dict]) -> Path:
+                         dacs: dict[str, dict], check_reference: Path | None = None) -> Path:
     """The tape with the optimum set: pots/ICs/parameters, constant or scheduled DACs.
 
     Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
-    (the result is a tape to run and check, not to optimise again)."""
+    (the result is a tape to run and check, not to optimise again).  ``check_reference``:
+    the dynamic-check reference of the optimised design (else the tape's own, relocated)."""
     from ..report.files import write_text
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -282,6 +293,12 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
     for did, spec in list((data.get("dacs") or {}).items()):
         if isinstance(spec, dict) and "csv" in spec:
             spec["csv"] = rel(tape.directory / spec["csv"])
+    dyn = data.get("dynamic_check")
+    if isinstance(dyn, dict) and "reference" in dyn:
+        dyn["reference"] = (Path(check_reference).name if check_reference is not None
+                            else rel(tape.directory / dyn["reference"]))
+    if isinstance(data.get("problem"), str):
+        data["problem"] = rel(tape.directory / data["problem"])
     patch = tape.patch
     for cid, vals in overrides.items():
         kind = patch[cid].kind
