@@ -19,6 +19,16 @@ from ..tape.problem import TimeTable, load_problem
 from .digital_sim import simulate
 
 
+def stairstep_sample_times(tref: np.ndarray, interrupt: float) -> np.ndarray:
+    """The times to evaluate a stairstep reference at: the hybrid records its last sample at the
+    end of the last interval, with that interval's DAC values still held (no transfer follows),
+    so the reference reads its coefficients a hair before the end."""
+    t = np.array(tref, dtype=float)
+    if len(t) and abs(t[-1] / interrupt - round(t[-1] / interrupt)) < 1e-9:
+        t[-1] -= 1e-7 * interrupt
+    return t
+
+
 def scheduled_coefficient(tape, dac: str) -> str:
     """The problem coefficient a scheduled DAC realises (from the tape's pot listing)."""
     for row in tape.sections.get("pot_listing") or []:
@@ -55,7 +65,7 @@ def verification_reference(tape, schedules: dict[str, np.ndarray], path: str | P
     every = tape.run.record_every
     nrec = int(round(length / (tape.run.step * every)))
     tref = np.arange(nrec + 1) * tape.run.step * every
-    env = ref.env_at(tref)
+    env = ref.env_at(stairstep_sample_times(tref, interrupt) if mode == "stairstep" else tref)
     cols = []
     variables = list(dyn.get("variables", []))
     for v in variables:
