@@ -19,12 +19,12 @@ from ..tape.problem import TimeTable, load_problem
 from .digital_sim import simulate
 
 
-def stairstep_sample_times(tref: np.ndarray, interrupt: float) -> np.ndarray:
-    """The times to evaluate a stairstep reference at: the hybrid records its last sample at the
-    end of the last interval, with that interval's DAC values still held (no transfer follows),
-    so the reference reads its coefficients a hair before the end."""
+def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:
+    """The times to evaluate a stairstep reference at: the hybrid records the sample at the end
+    of the run with the last interval's DAC values still held (no transfer follows), so there
+    the reference reads its coefficients a hair before the end."""
     t = np.array(tref, dtype=float)
-    if len(t) and abs(t[-1] / interrupt - round(t[-1] / interrupt)) < 1e-9:
+    if len(t) and abs(t[-1] - run_length) <= 1e-9 * max(1.0, run_length):
         t[-1] -= 1e-7 * interrupt
     return t
 
@@ -65,7 +65,7 @@ def verification_reference(tape, schedules: dict[str, np.ndarray], path: str | P
     every = tape.run.record_every
     nrec = int(round(length / (tape.run.step * every)))
     tref = np.arange(nrec + 1) * tape.run.step * every
-    env = ref.env_at(stairstep_sample_times(tref, interrupt) if mode == "stairstep" else tref)
+    env = ref.env_at(stairstep_sample_times(tref, interrupt, tape.run.length) if mode == "stairstep" else tref)
     cols = []
     variables = list(dyn.get("variables", []))
     for v in variables:

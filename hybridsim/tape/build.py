@@ -143,7 +143,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     nrec = int(round(dlen / (step * every)))
     tref = np.arange(nrec + 1) * step * every
     from ..checks.verify import stairstep_sample_times
-    envr = ref.env_at(stairstep_sample_times(tref, interrupt) if mode == "stairstep" else tref)
+    envr = ref.env_at(stairstep_sample_times(tref, interrupt, length) if mode == "stairstep" else tref)
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")

@@ -92,6 +92,7 @@ run: {length: 100.0, step: 0.01, interrupt: 0.5, method: rk4, record_every: 10,
 scaling: {margin: 1.3, pot_tolerance: 0.01}
 static_check: {ics: test, tolerance: 0.001}
 dynamic_check: {tolerance: 0.2, coefficients: stairstep, variables: [nzi, wi, th, qi, dei, rr]}
+reference: {method: DOP853, rtol: 1.0e-9}     # the digital simulation (scipy): ample for a 0.2 % FS check
 pace: {mode: paced, time_scale: 1000, drop_factor: 2, min_time_scale: 1}
 optimize:
   # seed §6.1: the elevon blending ratio ke(t) as a polygon, update interval Δt = 5 s, look-ahead

@@ -20,33 +20,33 @@ time_scale: 1000.0
 pots:
   kdec: 0.4266666667
   kdee: 0.4
-  kwd: 0.46
+  kwd: 0.5
   kw: 0.25
   kqd: 0.2
   kq: 1.0
   kath: 0.1666666667
   kaw: 0.0833333333
-  ka0: 0.1785714286
-  ka1: 0.5952380952
-  kdg0: 0.21
-  kdgt: 0.21
-  kfz1n: 0.1823529412
-  kfwd: 0.8658823529
-  kmy1n: 0.0164179104
-  kmqd: 0.2686567164
-  kfx1: 0.7615384615
-  a1zf: 0.116875
-  a1zm: 0.41875
-  a1zx: 0.40625
-  a2zf: 0.0806779661
-  a2zm: 0.2271186441
-  a2zx: 0.1677966102
-  a3zf: 0.0806779661
-  a3zm: 0.2271186441
-  a3zx: 0.1677966102
-  aafz: 0.3808
-  aamy: 0.1072
-  aafx: 0.0792
+  ka0: 0.15
+  ka1: 0.5
+  kdg0: 0.25
+  kdgt: 0.25
+  kfz1n: 0.25
+  kfwd: 0.8
+  kmy1n: 0.02
+  kmqd: 0.18
+  kfx1: 0.5
+  a1zf: 0.088
+  a1zm: 0.4
+  a1zx: 0.4
+  a2zf: 0.056
+  a2zm: 0.2
+  a2zx: 0.1
+  a3zf: 0.056
+  a3zm: 0.2
+  a3zx: 0.1
+  aafz: 0.448
+  aamy: 0.16
+  aafx: 0.08
 ics:
   dei: 0.0
   wi: 0.0
@@ -872,7 +872,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: 0.13125
+    scale: 0.15625
   kthd:
     time:
     - 0.0
@@ -1276,7 +1276,7 @@ dacs:
     - 29.0572664925
     - 29.2223677893
     - 29.3882191875
-    scale: -0.0108695652174
+    scale: -0.01
   kad:
     time:
     - 0.0
@@ -1680,7 +1680,7 @@ dacs:
     - 14.8995924933
     - 14.6281713701
     - 14.3600722968
-    scale: 0.00652173913043
+    scale: 0.006
   kxcd:
     time:
     - 0.0
@@ -2084,7 +2084,7 @@ dacs:
     - 30.4824449049
     - 30.6215841812
     - 30.7617913202
-    scale: 0.00913043478261
+    scale: 0.01
   kxed:
     time:
     - 0.0
@@ -2488,7 +2488,7 @@ dacs:
     - 3.88685021564
     - 3.81604470524
     - 3.74610581654
-    scale: -0.0652173913043
+    scale: -0.06
   kmad:
     time:
     - 0.0
@@ -3296,7 +3296,7 @@ dacs:
     - 1.45616360487
     - 1.46471583121
     - 1.47333758637
-    scale: 0.42
+    scale: 0.5
   kmed:
     time:
     - 0.0
@@ -4104,7 +4104,7 @@ dacs:
     - 563636.36368
     - 560000.0
     - 556363.63632
-    scale: 5.88235294118e-08
+    scale: 5.0e-08
   naod:
     time:
     - 0.0
@@ -4508,7 +4508,7 @@ dacs:
     - 11099823.9177
     - 10848983.2966
     - 10602400.3785
-    scale: -1.76470588235e-08
+    scale: -1.5e-08
   ned:
     time:
     - 0.0
@@ -4912,7 +4912,7 @@ dacs:
     - 4136580.342
     - 4043099.3652
     - 3951205.11
-    scale: 1.76470588235e-08
+    scale: 1.5e-08
   naxd:
     time:
     - 0.0
@@ -5316,7 +5316,7 @@ dacs:
     - -22199647.8354
     - -21697966.5932
     - -21204800.757
-    scale: 4.4776119403e-09
+    scale: 3.0e-09
   nexd:
     time:
     - 0.0
@@ -5720,7 +5720,7 @@ dacs:
     - -57912124.788
     - -56603391.1128
     - -55316871.54
-    scale: -4.4776119403e-09
+    scale: -3.0e-09
   awd:
     time:
     - 0.0
@@ -6528,7 +6528,7 @@ dacs:
     - -0.038194714645
     - -0.0381873874982
     - -0.0381799920896
-    scale: 23.8095238095
+    scale: 20.0
   fz1n:
     time:
     - 0.0
@@ -6932,7 +6932,7 @@ dacs:
     - -296853.939337
     - -298811.328258
     - -300769.136292
-    scale: 3.22580645161e-06
+    scale: 2.0e-06
   my1n:
     time:
     - 0.0
@@ -7336,7 +7336,7 @@ dacs:
     - 49638.964104
     - 48517.1923824
     - 47414.46132
-    scale: 9.09090909091e-06
+    scale: 5.0e-06
   fx1:
     time:
     - 0.0
@@ -7740,7 +7740,7 @@ dacs:
     - 9753349.11521
     - 9795898.62275
     - 9838862.7021
-    scale: 1.0101010101e-07
+    scale: 1.0e-07
 run:
   length: 100.0
   step: 0.01
@@ -7795,7 +7795,7 @@ scaling:
       from: given
     dg0d:
       represents: dg0
-      scale: 0.042
+      scale: 0.05
       from: largest magnitude over the run
     dei:
       represents: de
@@ -7827,7 +7827,7 @@ scaling:
       from: given
     dg:
       represents: dg
-      scale: 0.042
+      scale: 0.05
       from: 'estimated: peak 0.0323 × margin 1.3'
     dgt:
       represents: -dgT
@@ -7839,7 +7839,7 @@ scaling:
       from: given
     nwd:
       represents: -wdot
-      scale: 4.6
+      scale: 5.0
       from: 'estimated: peak 3.515 × margin 1.3'
     nqd:
       represents: -qdot
@@ -7847,11 +7847,11 @@ scaling:
       from: given
     fz1n:
       represents: FZ1n
-      scale: 310000.0
+      scale: 500000.0
       from: largest magnitude over the run
     pwd:
       represents: -(-wdot)
-      scale: 4.6
+      scale: 5.0
       from: as 'nwd'
     pqd:
       represents: -(-qdot)
@@ -7859,39 +7859,39 @@ scaling:
       from: as 'nqd'
     fz1:
       represents: -FZ1
-      scale: 1700000.0
+      scale: 2000000.0
       from: 'estimated: peak 1.239e+06 × margin 1.3'
     my1n:
       represents: MY1n
-      scale: 110000.0
+      scale: 200000.0
       from: largest magnitude over the run
     my1:
       represents: -MY1
-      scale: 6700000.0
+      scale: 10000000.0
       from: 'estimated: peak 5.11e+06 × margin 1.3'
     fx1:
       represents: FX1
-      scale: 9900000.0
+      scale: 10000000.0
       from: largest magnitude over the run
     pmy1:
       represents: -(-MY1)
-      scale: 6700000.0
+      scale: 10000000.0
       from: as 'my1'
     nfx1:
       represents: -FX1
-      scale: 13000000.0
+      scale: 20000000.0
       from: 'estimated: peak 9.882e+06 × margin 1.3'
     r1z:
       represents: R1z
-      scale: 640000.0
+      scale: 1000000.0
       from: 'estimated: peak 4.85e+05 × margin 1.3'
     r2z:
       represents: R2z
-      scale: 590000.0
+      scale: 1000000.0
       from: 'estimated: peak 4.514e+05 × margin 1.3'
     r3z:
       represents: R3z
-      scale: 590000.0
+      scale: 1000000.0
       from: 'estimated: peak 4.514e+05 × margin 1.3'
     raft:
       represents: R2z + R3z
@@ -7913,30 +7913,37 @@ scaling:
     th: 1000.0
   equations:
   - d[de]/0.3/dt = -(1000/1000)·(10·0.4267·[-ke*dg]/0.32 + 10·0.4000·[de]/0.3)      dei
-  - d[w]/100/dt = -(100/1000)·(0.4600·[-wdot]/4.6)      wi
+  - d[w]/100/dt = -(100/1000)·(0.5000·[-wdot]/5)      wi
   - d[-z]/4000/dt = -(100/1000)·(0.2500·[w]/100)      nzi
   - d[q]/0.05/dt = -(1000/1000)·(10·0.2000·[-qdot]/0.1)      qi
   - '[-(q)]/0.05 = -([q]/0.05)      nq'
   - d[theta]/0.05/dt = -(1000/1000)·(1.0000·[-(q)]/0.05)      th
   - '[-alpha]/0.3 = -(0.1667·[theta]/0.05 + 10·invv(t)·[w]/100 + 10·0.0833·[aw]/0.25)      nal'
-  - '[dg]/0.042 = -(10·0.1786·[theta]/0.05 + 0.5952·[q]/0.05)      dg'
-  - '[-dgT]/0.2 = -(0.2100·[dg0]/0.042 + 0.2100·[dg]/0.042)      dgt'
-  - '[-ke*dg]/0.32 = -(ked(t)·[dg]/0.042)      dec'
-  - '[-wdot]/4.6 = -(kthd(t)·[theta]/0.05 + 10·kad(t)·[-alpha]/0.3 + kxcd(t)·[dg]/0.042 + kxed(t)·[de]/0.3)      nwd'
-  - '[-qdot]/0.1 = -(10·kmad(t)·[-alpha]/0.3 + kmcd(t)·[dg]/0.042 + kmed(t)·[de]/0.3)      nqd'
-  - '[-(-wdot)]/4.6 = -([-wdot]/4.6)      pwd'
+  - '[dg]/0.05 = -(10·0.1500·[theta]/0.05 + 0.5000·[q]/0.05)      dg'
+  - '[-dgT]/0.2 = -(0.2500·[dg0]/0.05 + 0.2500·[dg]/0.05)      dgt'
+  - '[-ke*dg]/0.32 = -(ked(t)·[dg]/0.05)      dec'
+  - '[-wdot]/5 = -(kthd(t)·[theta]/0.05 + 10·kad(t)·[-alpha]/0.3 + kxcd(t)·[dg]/0.05 + kxed(t)·[de]/0.3)      nwd'
+  - '[-qdot]/0.1 = -(10·kmad(t)·[-alpha]/0.3 + kmcd(t)·[dg]/0.05 + kmed(t)·[de]/0.3)      nqd'
+  - '[-(-wdot)]/5 = -([-wdot]/5)      pwd'
   - '[-(-qdot)]/0.1 = -([-qdot]/0.1)      pqd'
-  - '[-FZ1]/1.7e+06 = -(0.1824·[FZ1n]/3.1e+05 + 0.8659·[-(-wdot)]/4.6 + lood(t)·[-qdot]/0.1 + 10·naod(t)·[-alpha]/0.3
+  - '[-FZ1]/2e+06 = -(0.2500·[FZ1n]/5e+05 + 0.8000·[-(-wdot)]/5 + lood(t)·[-qdot]/0.1 + 10·naod(t)·[-alpha]/0.3
     + 10·ned(t)·[de]/0.3)      fz1'
-  - '[-MY1]/6.7e+06 = -(0.0164·[MY1n]/1.1e+05 + 10·0.2687·[-(-qdot)]/0.1 + 10·naxd(t)·[-alpha]/0.3 + 10·nexd(t)·[de]/0.3)      my1'
-  - '[-(-MY1)]/6.7e+06 = -([-MY1]/6.7e+06)      pmy1'
-  - '[-FX1]/1.3e+07 = -(0.7615·[FX1]/9.9e+06)      nfx1'
-  - '[R1z]/6.4e+05 = -(10·0.1169·[-FZ1]/1.7e+06 + 0.4188·[-(-MY1)]/6.7e+06 + 0.4063·[-FX1]/1.3e+07)      r1z'
-  - '[R2z]/5.9e+05 = -(10·0.0807·[-FZ1]/1.7e+06 + 0.2271·[-MY1]/6.7e+06 + 0.1678·[FX1]/9.9e+06)      r2z'
-  - '[R3z]/5.9e+05 = -(10·0.0807·[-FZ1]/1.7e+06 + 0.2271·[-MY1]/6.7e+06 + 0.1678·[FX1]/9.9e+06)      r3z'
-  - '[R2z + R3z]/2.5e+06 = -(0.3808·[-FZ1]/1.7e+06 + 0.1072·[-MY1]/6.7e+06 + 0.0792·[FX1]/9.9e+06)      raft'
+  - '[-MY1]/1e+07 = -(0.0200·[MY1n]/2e+05 + 10·0.1800·[-(-qdot)]/0.1 + 10·naxd(t)·[-alpha]/0.3 + 10·nexd(t)·[de]/0.3)      my1'
+  - '[-(-MY1)]/1e+07 = -([-MY1]/1e+07)      pmy1'
+  - '[-FX1]/2e+07 = -(0.5000·[FX1]/1e+07)      nfx1'
+  - '[R1z]/1e+06 = -(10·0.0880·[-FZ1]/2e+06 + 0.4000·[-(-MY1)]/1e+07 + 0.4000·[-FX1]/2e+07)      r1z'
+  - '[R2z]/1e+06 = -(10·0.0560·[-FZ1]/2e+06 + 0.2000·[-MY1]/1e+07 + 0.1000·[FX1]/1e+07)      r2z'
+  - '[R3z]/1e+06 = -(10·0.0560·[-FZ1]/2e+06 + 0.2000·[-MY1]/1e+07 + 0.1000·[FX1]/1e+07)      r3z'
+  - '[R2z + R3z]/2.5e+06 = -(0.4480·[-FZ1]/2e+06 + 0.1600·[-MY1]/1e+07 + 0.0800·[FX1]/1e+07)      raft'
   warnings:
-  - 'DAC ''ked'': poorly scaled (largest value 0.0000 MU below 0.01)'
+  - 'DAC ''ked'': poorly scaled (largest value 0.0000 MU below 0.05)'
+  - 'pot ''kmy1n'': poorly scaled (setting below 0.05)'
+  notes:
+  - '26 of 29 pots exactly settable with round scale factors; cannot for ''kdec'' (0.426667 → 0.4267,
+    7.8e-05 relative), ''kath'' (0.166667 → 0.1667, 0.0002 relative), ''kaw'' (0.0833333 → 0.0833, 0.0004
+    relative): the coefficients or the given maxima (z = 4000, w = 100, theta = 0.05, q = 0.05, de = 0.3)
+    are not round numbers'
+pot_tolerance: 0.01
 pot_listing:
 - id: kdec
   kind: pot
@@ -7947,6 +7954,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.426666666667
+  dialled: 0.4267
+  error: 7.81249999993e-05
+  resolution: 0.0001
 - id: kdee
   kind: pot
   feeds: dei
@@ -7956,15 +7967,23 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.4
+  dialled: 0.4
+  error: 0.0
+  resolution: 0.0001
 - id: kwd
   kind: pot
   feeds: wi
   expression: '1'
   value: 1.0
-  setting: 0.46
+  setting: 0.5
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: kw
   kind: pot
   feeds: nzi
@@ -7974,6 +7993,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0001
 - id: kqd
   kind: pot
   feeds: qi
@@ -7983,6 +8006,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.2
+  dialled: 0.2
+  error: 0.0
+  resolution: 0.0001
 - id: kq
   kind: pot
   feeds: th
@@ -7992,6 +8019,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: kath
   kind: pot
   feeds: nal
@@ -8001,6 +8032,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.166666666667
+  dialled: 0.1667
+  error: 0.0002
+  resolution: 0.0001
 - id: invv
   kind: dac
   feeds: nal
@@ -8010,6 +8045,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 9.1552734375e-05
+  lsb_units: 9.1552734375e-07
 - id: kaw
   kind: pot
   feeds: nal
@@ -8019,42 +8057,62 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.0833333333333
+  dialled: 0.0833
+  error: 0.000400000000001
+  resolution: 0.0001
 - id: ka0
   kind: pot
   feeds: dg
   expression: a0
   value: 1.5
-  setting: 0.178571428571
+  setting: 0.15
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.15
+  dialled: 0.15
+  error: 0.0
+  resolution: 0.0001
 - id: ka1
   kind: pot
   feeds: dg
   expression: a1
   value: 0.5
-  setting: 0.595238095238
+  setting: 0.5
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: kdg0
   kind: pot
   feeds: dgt
   expression: '1'
   value: 1.0
-  setting: 0.21
+  setting: 0.25
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0001
 - id: kdgt
   kind: pot
   feeds: dgt
   expression: '1'
   value: 1.0
-  setting: 0.21
+  setting: 0.25
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0001
 - id: ked
   kind: dac
   feeds: dec
@@ -8063,43 +8121,58 @@ pot_listing:
   setting: 0.0
   gain: 1.0
   flag: low
-  advice: poorly scaled (largest value 0.0000 MU below 0.01)
+  advice: poorly scaled (largest value 0.0000 MU below 0.05)
+  lsb: 3.0517578125e-05
+  error: .inf
+  lsb_units: 0.0001953125
 - id: kthd
   kind: dac
   feeds: nwd
   expression: kth
   value: 29.5555711459
-  setting: 0.321256208108
+  setting: 0.295555711459
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000103254909114
+  lsb_units: 0.0030517578125
 - id: kad
   kind: dac
   feeds: nwd
   expression: ka
   value: 34.9201520547
-  setting: 0.227740122096
+  setting: 0.209520912328
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.00014565409145
+  lsb_units: 0.00508626302083
 - id: kxcd
   kind: dac
   feeds: nwd
   expression: kxc
   value: 30.903267
-  setting: 0.282160263913
+  setting: 0.30903267
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 9.87519478928e-05
+  lsb_units: 0.0030517578125
 - id: kxed
   kind: dac
   feeds: nwd
   expression: kxe
   value: 6.62749955076
-  setting: 0.432228231571
+  setting: 0.397649973046
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 7.67448263387e-05
+  lsb_units: 0.000508626302083
 - id: kmad
   kind: dac
   feeds: nqd
@@ -8109,15 +8182,21 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000248682170723
+  lsb_units: 0.000101725260417
 - id: kmcd
   kind: dac
   feeds: nqd
   expression: kmc
   value: 1.48205312344
-  setting: 0.622462311844
+  setting: 0.741026561719
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 4.11828397273e-05
+  lsb_units: 6.103515625e-05
 - id: kmed
   kind: dac
   feeds: nqd
@@ -8127,204 +8206,290 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 9.75095454097e-05
+  lsb_units: 1.01725260417e-05
 - id: kfz1n
   kind: pot
   feeds: fz1
   expression: '1'
   value: 1.0
-  setting: 0.182352941176
+  setting: 0.25
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0001
 - id: kfwd
   kind: pot
   feeds: fz1
   expression: mo
   value: 320000.0
-  setting: 0.865882352941
+  setting: 0.8
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.8
+  dialled: 0.8
+  error: 0.0
+  resolution: 0.0001
 - id: lood
   kind: dac
   feeds: fz1
   expression: molo
   value: 1280000.0
-  setting: 0.0752941176471
+  setting: 0.064
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000476837158203
+  lsb_units: 610.3515625
 - id: naod
   kind: dac
   feeds: fz1
   expression: Nao
   value: 36048969.7315
-  setting: 0.63615828938
+  setting: 0.540734545973
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 5.64372636301e-05
+  lsb_units: 2034.50520833
 - id: ned
   kind: dac
   feeds: fz1
   expression: Ne
   value: 9066664.7604
-  setting: 0.15999996636
+  setting: 0.135999971406
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.00022439400398
+  lsb_units: 2034.50520833
 - id: kmy1n
   kind: pot
   feeds: my1
   expression: '1'
   value: 1.0
-  setting: 0.0164179104478
+  setting: 0.02
   gain: 1.0
-  flag: ok
-  advice: ''
+  flag: low
+  advice: poorly scaled (setting below 0.05)
+  requested: 0.02
+  dialled: 0.02
+  error: 0.0
+  resolution: 0.0001
 - id: kmqd
   kind: pot
   feeds: my1
   expression: Io
   value: 180000000.0
-  setting: 0.268656716418
+  setting: 0.18
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.18
+  dialled: 0.18
+  error: 0.0
+  resolution: 0.0001
 - id: naxd
   kind: dac
   feeds: my1
   expression: Naoxc
   value: 72097939.4631
-  setting: 0.322826594611
+  setting: 0.216293818389
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000141093159075
+  lsb_units: 10172.5260417
 - id: nexd
   kind: dac
   feeds: my1
   expression: Nexe
   value: 126933306.646
-  setting: 0.568358089458
+  setting: 0.380799919937
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 8.01407157073e-05
+  lsb_units: 10172.5260417
 - id: kfx1
   kind: pot
   feeds: nfx1
   expression: '1'
   value: 1.0
-  setting: 0.761538461538
+  setting: 0.5
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: a1zf
   kind: pot
   feeds: r1z
   expression: '0.44'
   value: 0.44
-  setting: 0.116875
+  setting: 0.088
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.088
+  dialled: 0.088
+  error: 0.0
+  resolution: 0.0001
 - id: a1zm
   kind: pot
   feeds: r1z
   expression: '0.04'
   value: 0.04
-  setting: 0.41875
+  setting: 0.4
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.4
+  dialled: 0.4
+  error: 0.0
+  resolution: 0.0001
 - id: a1zx
   kind: pot
   feeds: r1z
   expression: '0.02'
   value: 0.02
-  setting: 0.40625
+  setting: 0.4
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.4
+  dialled: 0.4
+  error: 0.0
+  resolution: 0.0001
 - id: a2zf
   kind: pot
   feeds: r2z
   expression: '0.28'
   value: 0.28
-  setting: 0.0806779661017
+  setting: 0.056
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.056
+  dialled: 0.056
+  error: 0.0
+  resolution: 0.0001
 - id: a2zm
   kind: pot
   feeds: r2z
   expression: '0.02'
   value: 0.02
-  setting: 0.227118644068
+  setting: 0.2
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.2
+  dialled: 0.2
+  error: 0.0
+  resolution: 0.0001
 - id: a2zx
   kind: pot
   feeds: r2z
   expression: '0.01'
   value: 0.01
-  setting: 0.167796610169
+  setting: 0.1
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.1
+  dialled: 0.1
+  error: 0.0
+  resolution: 0.0001
 - id: a3zf
   kind: pot
   feeds: r3z
   expression: '0.28'
   value: 0.28
-  setting: 0.0806779661017
+  setting: 0.056
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.056
+  dialled: 0.056
+  error: 0.0
+  resolution: 0.0001
 - id: a3zm
   kind: pot
   feeds: r3z
   expression: '0.02'
   value: 0.02
-  setting: 0.227118644068
+  setting: 0.2
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.2
+  dialled: 0.2
+  error: 0.0
+  resolution: 0.0001
 - id: a3zx
   kind: pot
   feeds: r3z
   expression: '0.01'
   value: 0.01
-  setting: 0.167796610169
+  setting: 0.1
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.1
+  dialled: 0.1
+  error: 0.0
+  resolution: 0.0001
 - id: aafz
   kind: pot
   feeds: raft
   expression: '0.56'
   value: 0.56
-  setting: 0.3808
+  setting: 0.448
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.448
+  dialled: 0.448
+  error: 0.0
+  resolution: 0.0001
 - id: aamy
   kind: pot
   feeds: raft
   expression: '0.04'
   value: 0.04
-  setting: 0.1072
+  setting: 0.16
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.16
+  dialled: 0.16
+  error: 0.0
+  resolution: 0.0001
 - id: aafx
   kind: pot
   feeds: raft
   expression: '0.02'
   value: 0.02
-  setting: 0.0792
+  setting: 0.08
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.08
+  dialled: 0.08
+  error: 0.0
+  resolution: 0.0001
 - id: awd
   kind: dac
   feeds: ''
@@ -8334,42 +8499,57 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 - id: dg0d
   kind: dac
   feeds: ''
   expression: dg0
   value: 0.0419354837237
-  setting: 0.998463898183
+  setting: 0.838709674474
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 - id: fz1n
   kind: dac
   feeds: ''
   expression: FZ1n
   value: 300769.136292
-  setting: 0.970223020298
+  setting: 0.601538272585
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 - id: my1n
   kind: dac
   feeds: ''
   expression: MY1n
   value: 108799.977125
-  setting: 0.989090701134
+  setting: 0.543999885624
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 - id: fx1
   kind: dac
   feeds: ''
   expression: FX1
   value: 9838862.7021
-  setting: 0.993824515363
+  setting: 0.98388627021
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 static_check:
   tolerance: 0.001
   ics:
@@ -8387,28 +8567,28 @@ static_check:
   dacs:
     invv: 0.333333333333
     ked: 0.0
-    kthd: -0.157608691258
-    kad: 3.11578308374e-08
-    kxcd: 0.132391304348
-    kxed: -7.1902173913e-08
+    kthd: -0.144999995957
+    kad: 2.86652043704e-08
+    kxcd: 0.145
+    kxed: -6.615e-08
     kmad: -8.96161486738e-09
-    kmcd: 0.2359875
+    kmcd: 0.2809375
     kmed: -4.134375e-08
-    lood: 0.0752941176471
-    naod: -1.18033194466e-07
-    ned: 3.89117647059e-08
-    naxd: -5.98974419681e-08
-    nexd: 1.38223880597e-07
+    lood: 0.064
+    naod: -1.00328215296e-07
+    ned: 3.3075e-08
+    naxd: -4.01312861186e-08
+    nexd: 9.261e-08
     awd: 0.06050112312
-    dg0d: -0.998463898183
-    fz1n: -0.558598062306
-    my1n: 2.40545454546e-07
-    fx1: 0.46868688012
+    dg0d: -0.838709674474
+    fz1n: -0.34633079863
+    my1n: 1.323e-07
+    fx1: 0.464000011319
   expected:
     awd:
       output: 0.06050112312
     dg0d:
-      output: -0.998463898183
+      output: -0.838709674474
     dei:
       output: 0.45
       derivative: -1.8
@@ -8429,39 +8609,39 @@ static_check:
     nal:
       output: 1.23291573073
     dg:
-      output: -0.178571428571
+      output: -0.15
     dgt:
       output: 0.247177418618
     dec:
       output: 0.0
     nwd:
-      output: 0.0709235599315
+      output: 0.0652496751369
     nqd:
       output: 0.0421407540938
     fz1n:
-      output: -0.558598062306
+      output: -0.34633079863
     pwd:
-      output: -0.0709235599315
+      output: -0.0652496751369
     pqd:
       output: -0.0421407540938
     fz1:
-      output: 0.1601017878
+      output: 0.13608651963
     my1n:
-      output: 2.40545454546e-07
+      output: 1.323e-07
     my1:
-      output: 0.113214078751
+      output: 0.0758534327629
     fx1:
-      output: 0.46868688012
+      output: 0.464000011319
     pmy1:
-      output: -0.113214078751
+      output: -0.0758534327629
     nfx1:
-      output: -0.35692308563
+      output: -0.23200000566
     r1z:
-      output: 0.00528943452291
+      output: 0.00338523809466
     r2z:
-      output: -0.23352396386
+      output: -0.137779138677
     r3z:
-      output: -0.23352396386
+      output: -0.137779138677
     raft:
       output: -0.110223310942
     rsq:
@@ -8487,9 +8667,9 @@ static_check:
     kaw:
       output: 0.00504176026
     ka0:
-      output: 0.0535714285714
+      output: 0.045
     ka1:
-      output: -0.357142857143
+      output: -0.3
     kdg0:
       output: -0.209677418618
     kdgt:
@@ -8497,13 +8677,13 @@ static_check:
     ked:
       output: -0.0
     kthd:
-      output: -0.0472826073774
+      output: -0.0434999987872
     kad:
-      output: 3.8414979775e-08
+      output: 3.5341781393e-08
     kxcd:
-      output: -0.0236413043478
+      output: -0.02175
     kxed:
-      output: -3.23559782609e-08
+      output: -2.97675e-08
     kmad:
       output: -1.10489159428e-08
     kmcd:
@@ -8511,43 +8691,43 @@ static_check:
     kmed:
       output: -1.86046875e-08
     kfz1n:
-      output: -0.101861999597
+      output: -0.0865826996575
     kfwd:
-      output: -0.0614114589524
+      output: -0.0521997401095
     lood:
-      output: 0.00317295089648
+      output: 0.00269700826201
     naod:
-      output: -1.45524982206e-07
+      output: -1.23696234875e-07
     ned:
-      output: 1.75102941176e-08
+      output: 1.488375e-08
     kmy1n:
-      output: 3.94925373135e-09
+      output: 2.646e-09
     kmqd:
-      output: -0.0113213966222
+      output: -0.00758533573689
     naxd:
-      output: -7.38484984331e-08
+      output: -4.94784939502e-08
     nexd:
-      output: 6.22007462687e-08
+      output: 4.16745e-08
     kfx1:
-      output: 0.35692308563
+      output: 0.23200000566
     a1zf:
-      output: 0.0187118964491
+      output: 0.0119756137274
     a1zm:
-      output: -0.0474083954768
+      output: -0.0303413731051
     a1zx:
-      output: -0.145000003537
+      output: -0.0928000022638
     a2zf:
-      output: 0.0129166866089
+      output: 0.00762084509927
     a2zm:
-      output: 0.0257130280552
+      output: 0.0151706865526
     a2zx:
-      output: 0.0786440697151
+      output: 0.0464000011319
     a3zf:
-      output: 0.0129166866089
+      output: 0.00762084509927
     a3zm:
-      output: 0.0257130280552
+      output: 0.0151706865526
     a3zx:
-      output: 0.0786440697151
+      output: 0.0464000011319
     aafz:
       output: 0.0609667607942
     aamy:
@@ -8566,6 +8746,10 @@ dynamic_check:
   - rr
   reference: ascent_check.csv
   coefficients: stairstep
+  digital_simulation:
+    method: DOP853
+    rtol: 1.0e-09
+    atol: 1.0e-12
 pace:
   mode: paced
   time_scale: 1000
