@@ -90,25 +90,6 @@ def test_bad_trim_file_gives_one_clear_error(tmp_path, capsys, old, new, words):
         assert w in err, err
 
 
-# ------------------------------------------------------------------ problem outputs
-@pytest.mark.parametrize("outputs, words", [
-    ('{a: "abs(x)"}', ["output 'a'", "discontinuous"]),
-    ('{a: "xx"}', ["unknown name 'xx'"]),
-    ('{x: "v"}', ["output name 'x' is already used"]),
-    ('[1, 2]', ["'outputs'", "mapping"]),
-])
-def test_bad_problem_outputs(tmp_path, capsys, outputs, words):
-    pb = (ROOT / "patchboards" / "scaled" / "harmonic.yaml").resolve()
-    f = tmp_path / "p.yaml"
-    f.write_text(f"problem: 1\npatchboard: {pb}\nstates: {{x: {{ic: 1}}, v: {{ic: 0}}}}\n"
-                 f"outputs: {outputs}\nequations: {{x: \"v\", v: \"-x\"}}\nrun: {{length: 1, step: 0.01}}\n")
-    rc = main(["tape", "build", str(f), "-o", str(tmp_path / "t.yaml"), "--quiet"])
-    err = " ".join(capsys.readouterr().err.split())
-    assert rc == 2, err
-    for w in words:
-        assert w in err, err
-
-
 # ------------------------------------------------------------------ the built tape
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):

@@ -65,7 +65,7 @@ coefficients:
   FX1: "mo*(T - qbar*S*CA)/m + fA*qbar*S*CA"
   FZ1n: "mo*(Tc*dg0 - T*alpha0)/m + qbar*S*CN0o + fN*qbar*S*CNa*alpha0"
   MY1n: "-xcpo*(qbar*S*CN0o + fN*qbar*S*CNa*alpha0)"
-outputs:
+define:
   alpha: "theta + w*invV + aw"
   dg: "-(a0*theta + a1*q)"
   dgT: "dg0 + dg"
