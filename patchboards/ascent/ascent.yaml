@@ -1,7 +1,8 @@
 patchboard: mated ascent, pitch plane, TVC + elevon blending, interface loads (annotated for the scaling program)
 description: |
   Seed 000 §3 (Eq. 3-1, Fig. 3.2-1, §3.3, Fig. 3.3-1) on the stand-in vehicle of runtapes/ascent/.
-  Written by hand (automatic patching was not available to this study).  Every time-varying
+  Written by hand: automatic patching patches what the equations use, and the interface loads
+  (F_z1, M_y1, R_1z … R_r) are read-outs that no equation uses.  Every time-varying
   coefficient is a multiplying DAC written at every interrupt; every function of time (wind,
   trim gimbal angle, nominal interface loads) a DAC with no input, through a pot.
   Loop: alpha = theta + w/V + aw; TVC dg = -(a0 theta + a1 q); elevon command ke·dg through the
