@@ -181,7 +181,7 @@ def test_optimised_blending_lowers_J_under_both_winds(built, tmp_path):
     # the load penalty term is what falls: peak R_r beyond 4e5 N at 0.00208 kg/N
     rr_b = max(np.max(t.as_dict()["rr"]) for t in base_tr) * 2.5e6
     assert rr_b > 4e5
-    ke = res.dac_values[:, 0] / spec.schedules[0].unit_scale
+    ke = res.dac_values[:, 0] / spec.schedules[0].table_scale
     assert ke.min() >= -1e-9 and ke.max() <= 4.0 + 1e-9 and ke.max() > 0.5
 
 

@@ -160,7 +160,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     overrides: dict[str, dict[str, float]] = {}
     for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    files["tape"] = write_optimised_tape(tape, outdir, overrides, {})
+    ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                  [p.label for p in params if p.kind != "pot"])
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+    report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
@@ -172,6 +175,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                 con.print(f"[yellow]note:[/] the optimum of {escape(p.label)} lies on its {side} bound "
                           f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside the "
                           f"range searched", highlight=False)
+    if not quiet:
+        con.print(_verification_line(ver), highlight=False)
     con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
               f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
@@ -192,7 +197,7 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     # the design the optimiser started from, run whole under every condition, for comparison
     base_J, base_traces = opt.whole_runs(opt.baseline())
     index = opt.ev.index
-    units = np.array([s.unit_scale for s in spec.schedules])
+    units = np.array([s.table_scale if s.units == "coefficient" else 1.0 for s in spec.schedules])
 
     def terms(tr):
         series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
@@ -237,19 +242,11 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             files[f"compare_{slug}"] = strip_chart(
                 outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
                 overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
-                labels=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
+                pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    check_ref = None
-    if tape.sections.get("problem") and tape.sections.get("dynamic_check") and \
-            all(n in tape.dacs for n in res.names):
-        # verification: the optimised schedule re-run in the digital simulation is the new tape's
-        # dynamic-check reference (the built tape's reference is for the starting design)
-        from ..checks.verify import verification_reference
-        check_ref = verification_reference(
-            tape, {n: res.dac_values[:, j] / units[j] for j, n in enumerate(res.names)},
-            outdir / f"{stem}_optimised_check.csv")
-        files["check_reference"] = check_ref
-    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs, check_reference=check_ref)
+    ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
+                  {sc.dac: sc.table_scale for sc in spec.schedules})
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
     report = {
         "tape": tape.file, "mode": "schedules", "gains": res.names,
         "update_s": spec.update, "lookahead_s": spec.lookahead,
@@ -263,6 +260,7 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
         "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
         "runs": opt.ev.evaluations, "wall_s": wall,
+        "verification": ver.as_dict(),
         "files": {k: str(v) for k, v in files.items()},
     }
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
@@ -279,6 +277,7 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     if not quiet:
         con.print(t)
         con.print(c)
+        con.print(_verification_line(ver), highlight=False)
     con.print(f"baseline J = {max(base_J):.6g} (worst condition); optimum J = {max(res.final_J):.6g} "
               f"(worst condition); reduction {max(base_J) - max(res.final_J):.6g}", highlight=False)
     con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
@@ -287,6 +286,29 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
 
 
 # ---------------------------------------------------------------------- output tape
+def _verify(tape, outdir: Path, pots: dict[str, float], others: list[str], schedules=None, table_scales=None):
+    """The optimised tape rebuilt from the tape's problem at the optimum (checks valid there),
+    or a :class:`~hybridsim.optimize.verify.Verification` saying why it cannot be."""
+    from .verify import Verification, verified_tape
+    if others:
+        return Verification(why_not=f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} not a pot: "
+                                    f"only pot settings map back to the problem's constants")
+    from ..errors import HybridsimError
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    try:
+        return verified_tape(tape, Path(outdir) / f"{Path(tape.file).stem}_optimised.yaml", pots, schedules,
+                             table_scales)
+    except HybridsimError as exc:   # the optimum stands; only its checks could not be rebuilt
+        return Verification(why_not=f"rebuilding from the problem failed: {exc}")
+
+
+def _verification_line(ver) -> str:
+    if ver.tape is not None:
+        return (f"optimised tape rebuilt from the problem at the optimum (checks valid there): "
+                f"hybridsim check {ver.tape}")
+    return f"[yellow]note:[/] the optimised tape carries no checks: {escape(ver.why_not)}"
+
+
 def _plain(node):
     if isinstance(node, dict):
         return {k: _plain(v) for k, v in node.items()}
@@ -296,29 +318,28 @@ def _plain(node):
 
 
 def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, float]],
-                         dacs: dict[str, dict], check_reference: Path | None = None) -> Path:
+                         dacs: dict[str, dict]) -> Path:
     """The tape with the optimum set: pots/ICs/parameters, constant or scheduled DACs.
 
     Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
-    (the result is a tape to run and check, not to optimise again).  ``check_reference``:
-    the dynamic-check reference of the optimised design (else the tape's own, relocated)."""
+    (the result is a tape to run and check, not to optimise again)."""
     from ..report.files import write_text
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)
+    # check values computed for the old settings would fail (or point at a reference that is not
+    # here): a tape that could not be rebuilt at the optimum carries no checks (see _verify)
+    for key in ("static_check", "dynamic_check", "pot_listing"):
+        data.pop(key, None)
     rel = lambda p: os.path.relpath(Path(p).resolve(), outdir.resolve())  # noqa: E731
     data["patchboard"] = rel(tape.patch.file)
+    if data.get("problem"):
+        data["problem"] = rel(tape.directory / data["problem"])
     for did, spec in list((data.get("dacs") or {}).items()):
         if isinstance(spec, dict) and "csv" in spec:
             spec["csv"] = rel(tape.directory / spec["csv"])
-    dyn = data.get("dynamic_check")
-    if isinstance(dyn, dict) and "reference" in dyn:
-        dyn["reference"] = (Path(check_reference).name if check_reference is not None
-                            else rel(tape.directory / dyn["reference"]))
-    if isinstance(data.get("problem"), str):
-        data["problem"] = rel(tape.directory / data["problem"])
     patch = tape.patch
     for cid, vals in overrides.items():
         kind = patch[cid].kind

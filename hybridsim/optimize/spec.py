@@ -14,11 +14,10 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
         # the initial guess may be a table (e.g. a 'hybridsim synth gains' schedule, in MU
         # after 'scale'); the optimiser then shapes a polygon *added* to it:
         - {dac: ka, initial: {csv: gains.csv, column: K_alpha, scale: 0.1}, slope_low: -0.01, …}
-        # a DAC that carries a coefficient table on the tape (a built tape's time-varying
-        # coefficient, e.g. a blending ratio ke(t)) is scheduled in the coefficient's own units:
-        # its table is the initial guess, and initial/slopes/low/high are multiplied by the
-        # table's scale to MU
-        - {dac: ked, slope_low: -0.2, slope_high: 0.2, grid: 5, low: 0.0, high: 4.0}
+        # on a tape built from a problem, a DAC that realises a time-varying coefficient may be
+        # scheduled (its table is replaced); with units: coefficient, initial/slopes/low/high are
+        # in the coefficient's own units (e.g. a blending ratio ke), times the table's scale to MU
+        - {dac: ked, units: coefficient, slope_low: -0.4, slope_high: 0.4, low: 0.0, high: 4.0}
       update: 5.0                       # Δt, problem s: slopes fixed for [t_v, t_v+1]
       lookahead: 15.0                   # T, problem s: each candidate scored on [t_v, t_v+T]
       index:                            # J = Σ weight · term, over recorded signals and t
@@ -100,7 +99,8 @@ class Schedule:
     low: float = -1.0
     high: float = 1.0
     guess: tuple[np.ndarray, np.ndarray] | None = None   # (t, MU): the initial-guess schedule
-    unit_scale: float = 1.0     # MU per schedule unit (a DAC with a tape table: that table's scale)
+    table_scale: float = 1.0    # MU per coefficient unit, when the DAC realises a problem coefficient
+    units: str = "mu"           # "coefficient": initial/slopes/limits were given in the coefficient's units
 
     def guess_at(self, t: np.ndarray) -> np.ndarray:
         """The initial-guess schedule at times ``t`` (zero without a table)."""
@@ -161,27 +161,31 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         params.append(_parameter(item, tape))
     schedules: list[Schedule] = []
     for item in node.get_typed("schedules", list, "a list of schedules", []) or []:
-        item.unknown_keys({"dac", "initial", "slope_low", "slope_high", "grid", "low", "high"},
+        item.unknown_keys({"dac", "initial", "slope_low", "slope_high", "grid", "low", "high", "units"},
                           "a schedule")
         dac = item.need("dac", str, "a DAC id")
         c = patch.components.get(dac)
         if c is None or c.kind != "dac":
             raise item.error("dac", f"'{dac}' is not a DAC of the patch",
                              "one of " + (", ".join(x.id for x in patch.of_kind("dac")) or "none"))
+        table_scale = 1.0
+        had_table = dac in tape.dacs
+        if had_table:
+            if not tape.sections.get("problem"):
+                raise item.error("dac", f"DAC '{dac}' already carries a coefficient table on this tape",
+                                 "a DAC without a table for the gain schedule")
+            # a tape built from a problem: the schedule replaces the coefficient's table (its
+            # scale, MU per coefficient unit, maps the optimised schedule back to the problem)
+            table_scale = tape.dacs.pop(dac).scale
+        units = item.get_typed("units", str, "mu or coefficient", "mu")
+        if units not in ("mu", "coefficient"):
+            raise item.error("units", f"units '{units}'", "mu or coefficient")
+        if units == "coefficient" and not had_table:
+            raise item.error("units", f"DAC '{dac}' carries no coefficient table on this tape",
+                             "units: coefficient only for a DAC that realises a problem coefficient")
         guess = None
         initial = 0.0
-        unit = 1.0
-        if dac in tape.dacs:
-            if isinstance(item.get("initial"), dict):
-                raise item.error("initial", f"DAC '{dac}' carries a coefficient table on this tape, which "
-                                 "is its initial guess", "no 'initial' table for it (a number is an offset)")
-            unit = float(tape.dacs[dac].scale)
-            if not np.isfinite(unit) or unit == 0.0:
-                raise item.error("dac", f"DAC '{dac}' has scale {unit:g}", "a finite non-zero scale")
-            pts = tape.update_points()
-            guess = (pts + 0.5 * (tape.run.interrupt or tape.run.length), tape.dacs[dac].values * unit)
-            initial = item.number("initial", 0.0)
-        elif isinstance(item.get("initial"), dict):
+        if isinstance(item.get("initial"), dict):
             spec = item["initial"]
             spec.unknown_keys({"time", "values", "csv", "column", "time_column", "scale"},
                               f"the initial guess of '{dac}'")
@@ -192,17 +196,20 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
             initial = item.number("initial", 0.0)
         s = Schedule(dac, initial, item.number("slope_low"), item.number("slope_high"),
                      item.get_typed("grid", int, "a whole number", 5), item.number("low", -1.0),
-                     item.number("high", 1.0), guess)
+                     item.number("high", 1.0), guess, table_scale)
         if not s.slope_low <= s.slope_high or not s.low < s.high or s.grid < 1:
             raise item.error(None, f"schedule of '{dac}' has an empty range",
                              "slope_low ≤ slope_high, low < high, grid ≥ 1")
-        if unit != 1.0:     # coefficient units → MU (a negative scale swaps the limits)
+        if units == "coefficient":     # coefficient units → MU (a negative scale swaps the limits)
+            unit = table_scale
+            if not np.isfinite(unit) or unit == 0.0:
+                raise item.error("dac", f"DAC '{dac}' has scale {unit:g}", "a finite non-zero scale")
             lo_hi = sorted((s.slope_low * unit, s.slope_high * unit))
             v_lo_hi = sorted((s.low * unit, s.high * unit))
             s.initial *= unit
             s.slope_low, s.slope_high = lo_hi
             s.low, s.high = v_lo_hi
-            s.unit_scale = unit
+            s.units = "coefficient"
             if max(abs(s.low), abs(s.high)) > 1.0 + 1e-12:
                 raise item.error("high", f"limits {item.number('low', -1.0):g}…{item.number('high', 1.0):g} of "
                                  f"'{dac}' are {s.low:.4g}…{s.high:.4g} MU at its scale {unit:.6g}",

@@ -86,16 +86,26 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
+    return build_problem_tape(problem, out, allow_faults=allow_faults)
+
+
+def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch=None,
+                       allow_faults: bool = False, edit=None,
+                       header: str = "# Run tape written by 'hybridsim tape build' — rebuild it from the "
+                                     "problem file.\n") -> BuildResult:
+    """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
+    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written).
+    With ``patch: auto`` (and no ``patch`` given) the patch is generated first and written."""
     reference = None
     auto = None
-    if problem.patch_mode == "auto":
+    if patch is None and problem.patch_mode == "auto":
         from .autopatch import generate_patch, write_patch
         auto = generate_patch(problem)
         reference = auto.reference
         pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
         write_patch(pb_path, auto.text)
         problem.patchboard = pb_path
-    sc = scale_problem(problem, reference=reference)
+    sc = scale_problem(problem, patch, reference=reference)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -166,7 +176,6 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         ref = sc.reference
     nrec = int(round(dlen / (step * every)))
     tref = np.arange(nrec + 1) * step * every
-    from ..checks.verify import stairstep_sample_times
     envr = ref.env_at(stairstep_sample_times(tref, interrupt, length) if mode == "stairstep" else tref)
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
@@ -213,13 +222,24 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     for key in ("pace", "optimize"):     # passed on to the parts that read them
         if problem.raw is not None and key in problem.raw:
             tape[key] = _relocated(_plain(problem.raw[key]), Path(problem.file).resolve().parent, tape_dir)
-    text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
-            + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
+    if edit is not None:
+        edit(tape)
+    text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
     write_text(tape_path, text)
     files.insert(0, tape_path)
     if auto is not None:
         files.append(Path(problem.patchboard))
     return BuildResult(problem, sc, tape_path, files, tape, auto)
+
+
+def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:
+    """The times to evaluate a stairstep reference at: the hybrid records the sample at the end
+    of the run with the last interval's DAC values still held (no transfer follows), so there
+    the reference reads its coefficients a hair before the end."""
+    t = np.array(tref, dtype=float)
+    if len(t) and abs(t[-1] - run_length) <= 1e-9 * max(1.0, run_length):
+        t[-1] -= 1e-7 * interrupt
+    return t
 
 
 def _plain(node: Any) -> Any:

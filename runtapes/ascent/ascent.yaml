@@ -97,9 +97,9 @@ pace: {mode: paced, time_scale: 1000, drop_factor: 2, min_time_scale: 1}
 optimize:
   # seed §6.1: the elevon blending ratio ke(t) as a polygon, update interval Δt = 5 s, look-ahead
   # T = 15 s (the seed: 15–20 s), minimax over the two synthetic headwinds, from the constant-gain
-  # baseline a0 = 1.5, a1 = 0.5 s, ke = 0.  ke is in its own units (the DAC's table scale to MU).
+  # baseline a0 = 1.5, a1 = 0.5 s, ke = 0.  ke in its own units (units: coefficient; the DAC's scale to MU).
   schedules:
-    - {dac: ked, initial: 0.0, slope_low: -0.4, slope_high: 0.4, grid: 5, low: 0.0, high: 4.0}
+    - {dac: ked, units: coefficient, initial: 0.0, slope_low: -0.4, slope_high: 0.4, grid: 5, low: 0.0, high: 4.0}
   update: 5.0
   lookahead: 15.0
   conditions:

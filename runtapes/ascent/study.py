@@ -65,7 +65,7 @@ def run(tape_path: Path, lookaheads: list[float], figures: Path | None, out: Pat
                 baseline = summarise(opt, opt.ev.index, btr, scales)
                 base_traces = btr
             res = opt.run()
-            unit = spec.schedules[0].unit_scale
+            unit = spec.schedules[0].table_scale
             results.append({"lookahead_s": float(T), "update_s": spec.update,
                             "conditions": summarise(opt, opt.ev.index, res.traces, scales),
                             "ke_break_points": {"t": res.times.tolist(),
