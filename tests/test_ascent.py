@@ -210,8 +210,8 @@ def test_optimised_tape_passes_check(built, tmp_path):
      ["gap"]),
     (lambda o: o["conditions"][1].update({"dacs": {"awd": 3}}), ["table of 'awd'"]),
     (lambda o: o["schedules"][0].update({"high": 40.0}), ["full scale"]),
-    (lambda o: o["schedules"][0].update({"initial": {"time": [0, 100], "values": [0, 0]}}),
-     ["initial guess"]),
+    (lambda o: o["schedules"][0].update({"units": "kg"}), ["units 'kg'", "mu or coefficient"]),
+    (lambda o: o["schedules"][0].update({"units": 3}), ["'units'", "mu or coefficient"]),
 ])
 def test_bad_optimize_conditions_and_scheduled_tables(built, tmp_path, capsys, edit, words):
     data = yaml.safe_load(built.tape_path.read_text())

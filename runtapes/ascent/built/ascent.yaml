@@ -8758,6 +8758,7 @@ pace:
 optimize:
   schedules:
   - dac: ked
+    units: coefficient
     initial: 0.0
     slope_low: -0.4
     slope_high: 0.4
