@@ -191,6 +191,7 @@ def test_define_with_a_relay_keeps_its_hysteresis_in_the_digital_simulation(tmp_
     ("-x", "autopatch: {dfg_accuracy: 5}", ["'dfg_accuracy' is 5"]),
     ("-x", "autopatch: {dac_bits: 12.5}", ["'dac_bits' is 12.5", "whole number of bits"]),
     ("-x", "autopatch: {dfg_acuracy: 1e-3}", ["unknown key 'dfg_acuracy'"]),
+    ("-x", "autopatch: {locate: 1}", ["'locate' is 1", "true or false"]),
     ("-q", 'define: [1, 2]', ["'define' is [1, 2]", "mapping"]),
     ("-q", 'define: {q: .nan}', ["define 'q' is nan", "finite number"]),
     ("-q", 'define: {q: 1e999}', ["define 'q' is inf", "finite number"]),
@@ -242,10 +243,93 @@ def test_reference_workload_auto_patched_from_its_equations_matches_the_spec(tmp
     a.reset()
     a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale)
     patch = load_patchboard(res.problem.patchboard)
-    relays = {c.notes["represents"].split("(")[1].split(",")[0]: c.id for c in patch.of_kind("relay")}
+    # each relay by the error signal it is fed (its summer says what it represents)
+    relays = {patch[c.ports["input"].source].notes["represents"]: c.id for c in patch.of_kind("relay")}
     sw = a.relay_switches()
     got = (sw[relays["theta + q"]], sw[relays["phi + 0.8*p"]], sw[relays["psi + r"]])
     assert got == SPEC_SWITCHES["rk4"]
     tr = a.trace()
     states = np.array([tr[c.id] for c in patch.integrators])
     assert np.abs(states).max() <= SPEC_BOUND
+
+
+def test_build_time_benchmark_patches_a_synthetic_chain():
+    """The harness's build-time figure: the synthetic problem auto-patches and reports
+    the patch it timed (n states: n integrators; one product of three per fifth oscillator
+    is two multipliers)."""
+    from hybridsim.bench import autopatch_build_time
+    r = autopatch_build_time(12, reps=1)
+    assert r["states"] == 12 and r["wall_s"] > 0 and r["cpu_s"] > 0
+    assert r["components"] > 12
+
+
+def test_forcing_expression_becomes_a_function_source_and_abs_sign_elements(tmp_path):
+    # u(t) = 0.5 sin(3t) is an input: a continuous function source (no DAC stairstep, the
+    # dynamic check against the continuous digital simulation); |x| and sign(v) on their elements
+    p = write_problem(tmp_path, vdot="-w2*x - c*v + u*(1 + 0.2*abs(x)) - 0.05*sign(v)",
+                      extra='inputs: {u: "0.5*sin(3*t)"}', vmax=2.5)
+    res = build_tape(p, tmp_path / "t.yaml")
+    counts = res.autopatch.counts
+    assert counts.get("function") == 1 and counts.get("dac", 0) == 0
+    assert counts.get("abs") == 1 and counts.get("sign") == 1
+    patch = load_patchboard(res.problem.patchboard)
+    (fn,) = patch.of_kind("function")
+    assert fn.spec["expr"].replace(" ", "") in ("0.5*sin(3*t)", "-(0.5*sin(3*t))")
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors
+
+
+def test_switch_comparison_sqrt_and_quotient(tmp_path):
+    # a comparator drives a switch, a comparison is a value, a square root of a sum, and a
+    # quotient whose numerator is rescaled so that the divider does not overload
+    p = write_problem(tmp_path, vdot="-w2*x - switch(x, 0.4, -0.4) + 0.5*(x > 0.5) - 0.3*sqrt(1 + x*x)"
+                                     " + 0.1*x/(2 + v)", vmax=2.0, length=3.0)
+    res = build_tape(p, tmp_path / "t.yaml")
+    c = res.autopatch.counts
+    assert (c["switch"], c["comparator"], c["sqrt"], c["divider"]) == (1, 2, 1, 1)
+    patch = load_patchboard(res.problem.patchboard)
+    (d,) = patch.of_kind("divider")
+    num, den = (patch[d.ports[k].source] for k in ("x", "y"))
+    # the divider's scale is the quotient of its inputs' scales, and covers the quotient's range
+    assert float(d.notes["scale"]) == pytest.approx(float(num.notes["scale"]) / float(den.notes["scale"]))
+    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.problem import load_problem
+    st = simulate(load_problem(p)).states_at(np.linspace(0, 3, 3001))
+    assert float(d.notes["scale"]) >= np.max(np.abs(st["x"] / (2 + st["v"])))
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors
+
+
+def test_located_relays_beat_step_sampled_ones(tmp_path):
+    """autopatch: {locate: true} puts the relay's switching at its instant inside the step:
+    against the event-exact digital simulation the error falls well below the sampled one."""
+    errs = {}
+    for locate in (False, True):
+        d = tmp_path / str(locate)
+        d.mkdir()
+        p = write_problem(d, vdot="-w2*x - relay(x + 0.5*v, 0.05, 0.02, 1)", length=4.0,
+                          extra=f"autopatch: {{locate: {str(locate).lower()}}}")
+        res = build_tape(p, d / "t.yaml")
+        (relay,) = load_patchboard(res.problem.patchboard).of_kind("relay")
+        assert relay.locate is locate
+        rep = _check(res.tape_path, d)
+        assert rep.static.passed
+        errs[locate] = max(rep.dynamic.errors.values())
+    assert errs[True] < 0.2 * errs[False], errs
+
+
+def test_optimiser_verification_rebuilds_an_auto_patched_tape_on_its_generated_patch(tmp_path):
+    from hybridsim.optimize.verify import verified_tape
+    p = write_problem(tmp_path)                     # patch: auto, no patchboard: beside the tape
+    res = build_tape(p, tmp_path / "t.yaml")
+    tape = load_tape(res.tape_path)
+    # the optimiser's parameters: the pots that realise a constant of the problem
+    pots = {pid: k for pid, k in tape.pots.items() if tape.patch[pid].notes.get("realises") in ("w2", "c")}
+    assert len(pots) == 2
+    ver = verified_tape(tape, tmp_path / "verified.yaml", pots)
+    assert ver.tape is not None, ver.why_not
+    rebuilt = load_tape(ver.tape)
+    assert rebuilt.patch.file and os.path.samefile(rebuilt.patch.file, tmp_path / "t_patch.yaml")
+    assert rebuilt.pots == pytest.approx(tape.pots)

@@ -95,7 +95,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
                                      "problem file.\n") -> BuildResult:
     """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
     loading the problem's; ``edit(tape_dict)``: last changes before the tape is written).
-    With ``patch: auto`` (and no ``patch`` given) the patch is generated first and written."""
+    A problem with ``patch: auto`` (and no ``patch`` given) has its patch generated first."""
     reference = None
     auto = None
     if patch is None and problem.patch_mode == "auto":

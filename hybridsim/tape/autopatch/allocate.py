@@ -51,7 +51,16 @@ def g_value_zero(c: Coef) -> bool:
 
 
 def signed(text: str, p: int) -> str:
-    return text if p > 0 else "-" + _wrap(text)
+    if p > 0:
+        return text
+    if text.startswith("-") and text[1:].isidentifier():
+        return text[1:]
+    return "-" + _wrap(text)
+
+
+def flip(base: str) -> str:
+    """The id of the other sign of a signal: ``negx`` ↔ ``x``."""
+    return base[3:] if base.startswith("neg") and len(base) > 3 else "neg" + base
 
 
 class Allocator:
@@ -151,6 +160,12 @@ class Allocator:
             return X
         if k == "dfg":
             return self._dfg_scale(n)
+        if k == "abs":
+            return self.scale[n.inputs[0]]
+        if k == "sign":
+            return 1.0
+        if k == "function":
+            return round_scale(self.coef_peak(Coef(n.text, varies=True)))
         if k == "sum":
             return self._sum_scale(n, margin)
         raise AssertionError(k)  # pragma: no cover
@@ -299,9 +314,9 @@ class Allocator:
                 continue
             nat = pol.nat[key]
             base = n.name
-            primary[key] = uniq(base if nat > 0 else "neg" + base)
+            primary[key] = uniq(base if nat > 0 else flip(base))
             if pol.inverted(key):
-                other[key] = uniq("neg" + base if nat > 0 else base)
+                other[key] = uniq(flip(base) if nat > 0 else base)
         refs: dict[int, str] = {}
         zero_id = None
         for key in order:
@@ -323,7 +338,7 @@ class Allocator:
 
         groups: dict[str, list[dict]] = {k: [] for k in (
             "integrator", "summer", "inverter", "multiplier", "divider", "sqrt", "dfg", "limiter", "deadband",
-            "relay", "comparator", "switch", "reference", "pot", "dac")}
+            "abs", "sign", "relay", "comparator", "switch", "function", "reference", "pot", "dac")}
         dfg_report: list[dict] = []
         res = self.opts.pot_resolution
         bits = self.opts.dac_bits
@@ -407,9 +422,26 @@ class Allocator:
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
                                         "magnitude": float(nat * q * (1 if m > 0 else -1)),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
+                if self.opts.locate:
+                    groups["relay"][-1]["locate"] = True
+            elif k == "abs":
+                groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
+                                      "represents": text, "scale": X})
+            elif k == "sign":
+                groups["sign"].append({"id": cid, "type": "sign", "input": src(n.inputs[0], pol.ports[(key, 0)]),
+                                       "represents": text, "scale": X})
+            elif k == "function":
+                expr = n.params["expr"] if nat > 0 else f"-({n.params['expr']})"
+                fn = {"id": cid, "type": "function", "expr": expr}
+                if n.params["table"] is not None:
+                    fn["table"] = n.params["table"]
+                fn.update({"scale": X, "represents": text})
+                groups["function"].append(fn)
             elif k == "cmp":
                 groups["comparator"].append({"id": cid, "type": "comparator", "inputs": [src(n.inputs[0], 1)],
                                              "represents": n.text, "scale": 1.0})
+                if self.opts.locate:
+                    groups["comparator"][-1]["locate"] = True
             elif k == "switch":
                 c, a, b = n.inputs
                 groups["switch"].append({"id": cid, "type": "switch", "control": src(c, 1),

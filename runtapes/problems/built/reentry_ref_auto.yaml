@@ -7,7 +7,7 @@ patchboard: ../../../patchboards/auto/reentry_ref.yaml
 time_scale: 1.0
 pots:
   k_s2_negalpha: 0.4
-  k_s3_negphi: 0.3125
+  k_s3_negp: 0.32
   k_s4_negpsi: 0.25
 ics:
   du: 0.0
@@ -10364,7 +10364,7 @@ dacs:
     - 0.0420959689388
     - 0.0422632267168
     scale: -1.0
-  c_negq_relay_s1:
+  c_negq_negu0:
     time:
     - 0.0
     - 1.0
@@ -11158,7 +11158,7 @@ dacs:
     - -0.0779088607595
     - -0.0779544303797
     scale: 5.0
-  c_negq_lim_s2:
+  c_negq_u3:
     time:
     - 0.0
     - 1.0
@@ -21480,7 +21480,7 @@ dacs:
     - 0.0574487874403
     - 0.0573819118806
     scale: -1.0
-  c_negp_relay_s3:
+  c_negp_negu1:
     time:
     - 0.0
     - 1.0
@@ -22274,7 +22274,7 @@ dacs:
     - -0.103878481013
     - -0.103939240506
     scale: 5.0
-  c_negp_relay_s4:
+  c_negp_negu2:
     time:
     - 0.0
     - 1.0
@@ -27038,7 +27038,7 @@ dacs:
     - -0.0667641552684
     - -0.0662996717603
     scale: -1.0
-  c_negr_relay_s3:
+  c_negr_negu1:
     time:
     - 0.0
     - 1.0
@@ -27832,7 +27832,7 @@ dacs:
     - -0.0129848101266
     - -0.0129924050633
     scale: 5.0
-  c_negr_relay_s4:
+  c_negr_negu2:
     time:
     - 0.0
     - 1.0
@@ -34291,8 +34291,8 @@ scaling:
       represents: theta + q
       scale: 0.2
       from: given
-    relay_s1:
-      represents: relay(theta + q, 0.5*deg, 0.1*deg, 1)
+    negu0:
+      represents: -u0
       scale: 1.0
       from: given
     ref:
@@ -34303,24 +34303,24 @@ scaling:
       represents: 2*alpha + 0.5*q
       scale: 0.1
       from: given
-    lim_s2:
+    u3:
       represents: u3
       scale: 0.1
       from: given
     s3:
       represents: phi + 0.8*p
-      scale: 0.16
+      scale: 0.5
       from: given
-    relay_s3:
-      represents: relay(phi + 0.8*p, deg, 0.2*deg, 1)
+    negu1:
+      represents: -u1
       scale: 1.0
       from: given
     s4:
       represents: psi + r
       scale: 0.2
       from: given
-    relay_s4:
-      represents: relay(psi + r, 0.5*deg, 0.1*deg, 1)
+    negu2:
+      represents: -u2
       scale: 1.0
       from: given
   rates:
@@ -34340,23 +34340,20 @@ scaling:
   - d[-alpha]/0.2/dt = -(1/1)·(c_negalpha_du(t)·[du]/200 + c_negalpha_negalpha(t)·[-alpha]/0.2 + 10·c_negalpha_negq(t)·[-q]/0.2
     + c_negalpha_negtheta(t)·[-theta]/0.2 + c_negalpha_dh(t)·[dh]/2e+04)      negalpha
   - d[-q]/0.2/dt = -(1/1)·(c_negq_du(t)·[du]/200 + 10·c_negq_negalpha(t)·[-alpha]/0.2 + c_negq_negq(t)·[-q]/0.2
-    + c_negq_negp(t)·[-p]/0.2 + c_negq_relay_s1(t)·[relay(theta + q, 0.5*deg, 0.1*deg, 1)]/1 + c_negq_lim_s2(t)·[u3]/0.1
-    + c_negq_ref(t)·[1]/1)      negq
+    + c_negq_negp(t)·[-p]/0.2 + c_negq_negu0(t)·[-u0]/1 + c_negq_u3(t)·[u3]/0.1 + c_negq_ref(t)·[1]/1)      negq
   - d[-theta]/0.2/dt = -(1/1)·(10·c_negtheta_negq(t)·[-q]/0.2 + c_negtheta_negr(t)·[-r]/0.2)      negtheta
   - d[beta]/0.1/dt = -(1/1)·(c_beta_negalpha(t)·[-alpha]/0.2 + c_beta_beta(t)·[beta]/0.1 + c_beta_negp(t)·[-p]/0.2
     + 10·c_beta_negr(t)·[-r]/0.2 + c_beta_negphi(t)·[-phi]/0.5)      beta
   - d[-p]/0.2/dt = -(1/1)·(c_negp_negq(t)·[-q]/0.2 + 10·c_negp_beta(t)·[beta]/0.1 + c_negp_negp(t)·[-p]/0.2
-    + c_negp_negr(t)·[-r]/0.2 + c_negp_relay_s3(t)·[relay(phi + 0.8*p, deg, 0.2*deg, 1)]/1 + c_negp_relay_s4(t)·[relay(psi
-    + r, 0.5*deg, 0.1*deg, 1)]/1 + c_negp_ref(t)·[1]/1)      negp
+    + c_negp_negr(t)·[-r]/0.2 + c_negp_negu1(t)·[-u1]/1 + c_negp_negu2(t)·[-u2]/1 + c_negp_ref(t)·[1]/1)      negp
   - d[-r]/0.2/dt = -(1/1)·(c_negr_negq(t)·[-q]/0.2 + 10·c_negr_beta(t)·[beta]/0.1 + c_negr_negp(t)·[-p]/0.2
-    + c_negr_negr(t)·[-r]/0.2 + c_negr_relay_s3(t)·[relay(phi + 0.8*p, deg, 0.2*deg, 1)]/1 + c_negr_relay_s4(t)·[relay(psi
-    + r, 0.5*deg, 0.1*deg, 1)]/1)      negr
+    + c_negr_negr(t)·[-r]/0.2 + c_negr_negu1(t)·[-u1]/1 + c_negr_negu2(t)·[-u2]/1)      negr
   - d[-phi]/0.5/dt = -(1/1)·(c_negphi_negq(t)·[-q]/0.2 + c_negphi_negp(t)·[-p]/0.2 + c_negphi_negr(t)·[-r]/0.2)      negphi
   - d[-psi]/0.5/dt = -(1/1)·(c_negpsi_negq(t)·[-q]/0.2 + c_negpsi_negr(t)·[-r]/0.2)      negpsi
   - d[dh]/2e+04/dt = -(1/1)·(c_dh_negalpha(t)·[-alpha]/0.2 + c_dh_negtheta(t)·[-theta]/0.2)      dh
   - '[theta + q]/0.2 = -([-theta]/0.2 + [-q]/0.2)      s1'
   - '[2*alpha + 0.5*q]/0.1 = -(10·0.4000·[-alpha]/0.2 + [-q]/0.2)      s2'
-  - '[phi + 0.8*p]/0.16 = -(10·0.3125·[-phi]/0.5 + [-p]/0.2)      s3'
+  - '[phi + 0.8*p]/0.5 = -([-phi]/0.5 + 0.3200·[-p]/0.2)      s3'
   - '[psi + r]/0.2 = -(10·0.2500·[-psi]/0.5 + [-r]/0.2)      s4'
   warnings:
   - 'DAC ''c_du_du'': poorly scaled (largest value 0.0185 MU below 0.05)'
@@ -34372,6 +34369,8 @@ scaling:
   - 'DAC ''c_negphi_negq'': poorly scaled (largest value 0.0050 MU below 0.05)'
   - 'DAC ''c_negphi_negr'': poorly scaled (largest value 0.0411 MU below 0.05)'
   - 'DAC ''c_negpsi_negq'': poorly scaled (largest value 0.0041 MU below 0.05)'
+  notes:
+  - every pot is exactly settable at its resolution (3 of 3)
 autopatch:
   patchboard: ../../../patchboards/auto/reentry_ref.yaml
   components: 65
@@ -34395,7 +34394,9 @@ autopatch:
     comparators: 32
     relays: 32
     references: 4
+    functions: 24
   dfgs: []
+pot_tolerance: 0.001
 pot_listing:
 - id: c_du_du
   kind: dac
@@ -34406,6 +34407,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0185 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.51503601597e-08
+  lsb_units: 4.65661287308e-10
 - id: c_du_negalpha
   kind: dac
   feeds: du
@@ -34415,6 +34419,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0019 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.4543955398e-07
+  lsb_units: 4.65661287308e-07
 - id: c_du_negtheta
   kind: dac
   feeds: du
@@ -34424,6 +34431,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0114 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.0922093637e-08
+  lsb_units: 4.65661287308e-07
 - id: c_du_dh
   kind: dac
   feeds: du
@@ -34433,6 +34443,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0103 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.54289045817e-08
+  lsb_units: 4.65661287308e-12
 - id: c_negalpha_du
   kind: dac
   feeds: negalpha
@@ -34442,6 +34455,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.46912676363e-09
+  lsb_units: 4.65661287308e-13
 - id: c_negalpha_negalpha
   kind: dac
   feeds: negalpha
@@ -34451,6 +34467,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.03256941409e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negalpha_negq
   kind: dac
   feeds: negalpha
@@ -34460,6 +34479,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.31253130999e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negalpha_negtheta
   kind: dac
   feeds: negalpha
@@ -34469,6 +34491,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0010 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 4.59246405136e-07
+  lsb_units: 4.65661287308e-10
 - id: c_negalpha_dh
   kind: dac
   feeds: negalpha
@@ -34478,6 +34503,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.10058607462e-09
+  lsb_units: 4.65661287308e-15
 - id: c_negq_du
   kind: dac
   feeds: negq
@@ -34487,6 +34515,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.33984350655e-09
+  lsb_units: 4.65661287308e-13
 - id: c_negq_negalpha
   kind: dac
   feeds: negq
@@ -34496,6 +34527,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.10207334795e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negq_negq
   kind: dac
   feeds: negq
@@ -34505,6 +34539,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.59352588075e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negq_negp
   kind: dac
   feeds: negq
@@ -34514,7 +34551,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negq_relay_s1
+  lsb: 4.65661287308e-10
+  error: 8.81887738136e-09
+  lsb_units: 4.65661287308e-10
+- id: c_negq_negu0
   kind: dac
   feeds: negq
   expression: -b_2_0
@@ -34523,7 +34563,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negq_lim_s2
+  lsb: 4.65661287308e-10
+  error: 1.19400330079e-09
+  lsb_units: 9.31322574615e-11
+- id: c_negq_u3
   kind: dac
   feeds: negq
   expression: b_2_3
@@ -34532,6 +34575,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.37383914105e-10
+  lsb_units: 9.31322574615e-10
 - id: c_negq_ref
   kind: dac
   feeds: negq
@@ -34541,6 +34587,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.40145194579e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negtheta_negq
   kind: dac
   feeds: negtheta
@@ -34550,6 +34599,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 4.37566940084e-09
+  lsb_units: 4.65661287308e-09
 - id: c_negtheta_negr
   kind: dac
   feeds: negtheta
@@ -34559,6 +34611,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0201 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.32082431539e-08
+  lsb_units: 4.65661287308e-10
 - id: c_beta_negalpha
   kind: dac
   feeds: beta
@@ -34568,6 +34623,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0412 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13058522415e-08
+  lsb_units: 2.32830643654e-10
 - id: c_beta_beta
   kind: dac
   feeds: beta
@@ -34577,6 +34635,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.5510355601e-09
+  lsb_units: 4.65661287308e-10
 - id: c_beta_negp
   kind: dac
   feeds: beta
@@ -34586,6 +34647,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.77205470401e-10
+  lsb_units: 2.32830643654e-10
 - id: c_beta_negr
   kind: dac
   feeds: beta
@@ -34595,6 +34659,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 2.12666140392e-09
+  lsb_units: 2.32830643654e-09
 - id: c_beta_negphi
   kind: dac
   feeds: beta
@@ -34604,6 +34671,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0070 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 6.66543384442e-08
+  lsb_units: 9.31322574615e-11
 - id: c_negp_negq
   kind: dac
   feeds: negp
@@ -34613,6 +34683,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0214 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.17938140739e-08
+  lsb_units: 4.65661287308e-10
 - id: c_negp_beta
   kind: dac
   feeds: negp
@@ -34622,6 +34695,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 3.21723669786e-09
+  lsb_units: 9.31322574615e-09
 - id: c_negp_negp
   kind: dac
   feeds: negp
@@ -34631,6 +34707,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.19135736891e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negp_negr
   kind: dac
   feeds: negp
@@ -34640,7 +34719,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negp_relay_s3
+  lsb: 4.65661287308e-10
+  error: 1.98855329513e-09
+  lsb_units: 4.65661287308e-10
+- id: c_negp_negu1
   kind: dac
   feeds: negp
   expression: -b_5_1
@@ -34649,7 +34731,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negp_relay_s4
+  lsb: 4.65661287308e-10
+  error: 8.95502475592e-10
+  lsb_units: 9.31322574615e-11
+- id: c_negp_negu2
   kind: dac
   feeds: negp
   expression: -b_5_2
@@ -34658,6 +34743,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 7.16401980473e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negp_ref
   kind: dac
   feeds: negp
@@ -34667,6 +34755,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.97357246335e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negr_negq
   kind: dac
   feeds: negr
@@ -34676,6 +34767,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0218 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 2.13853560606e-08
+  lsb_units: 4.65661287308e-10
 - id: c_negr_beta
   kind: dac
   feeds: negr
@@ -34685,6 +34779,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 3.93177135822e-09
+  lsb_units: 9.31322574615e-09
 - id: c_negr_negp
   kind: dac
   feeds: negr
@@ -34694,6 +34791,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 9.01997489774e-09
+  lsb_units: 4.65661287308e-10
 - id: c_negr_negr
   kind: dac
   feeds: negr
@@ -34703,7 +34803,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negr_relay_s3
+  lsb: 4.65661287308e-10
+  error: 1.59347226918e-09
+  lsb_units: 4.65661287308e-10
+- id: c_negr_negu1
   kind: dac
   feeds: negr
   expression: -b_6_1
@@ -34712,7 +34815,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-- id: c_negr_relay_s4
+  lsb: 4.65661287308e-10
+  error: 7.16401980473e-09
+  lsb_units: 9.31322574615e-11
+- id: c_negr_negu2
   kind: dac
   feeds: negr
   expression: -b_6_2
@@ -34721,6 +34827,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.43280396095e-09
+  lsb_units: 9.31322574615e-11
 - id: c_negphi_negq
   kind: dac
   feeds: negphi
@@ -34730,6 +34839,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0050 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 9.33479002337e-08
+  lsb_units: 1.16415321827e-09
 - id: c_negphi_negp
   kind: dac
   feeds: negphi
@@ -34739,6 +34851,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.08812527739e-09
+  lsb_units: 1.16415321827e-09
 - id: c_negphi_negr
   kind: dac
   feeds: negphi
@@ -34748,6 +34863,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0411 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13383732549e-08
+  lsb_units: 1.16415321827e-09
 - id: c_negpsi_negq
   kind: dac
   feeds: negpsi
@@ -34757,6 +34875,9 @@ pot_listing:
   gain: 1.0
   flag: low
   advice: poorly scaled (largest value 0.0041 MU below 0.05)
+  lsb: 4.65661287308e-10
+  error: 1.13004980165e-07
+  lsb_units: 1.16415321827e-09
 - id: c_negpsi_negr
   kind: dac
   feeds: negpsi
@@ -34766,6 +34887,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 1.11150049288e-09
+  lsb_units: 1.16415321827e-09
 - id: c_dh_negalpha
   kind: dac
   feeds: dh
@@ -34775,6 +34899,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.50660610075e-09
+  lsb_units: 4.65661287308e-05
 - id: c_dh_negtheta
   kind: dac
   feeds: dh
@@ -34784,6 +34911,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 4.65661287308e-10
+  error: 6.99292577556e-09
+  lsb_units: 4.65661287308e-05
 - id: k_s2_negalpha
   kind: pot
   feeds: s2
@@ -34793,15 +34923,23 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
-- id: k_s3_negphi
+  requested: 0.4
+  dialled: 0.4
+  error: 0.0
+  resolution: 0.0
+- id: k_s3_negp
   kind: pot
   feeds: s3
-  expression: '1'
-  value: 1.0
-  setting: 0.3125
-  gain: 10.0
+  expression: '0.8'
+  value: 0.8
+  setting: 0.32
+  gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.32
+  dialled: 0.32
+  error: 0.0
+  resolution: 0.0
 - id: k_s4_negpsi
   kind: pot
   feeds: s4
@@ -34811,6 +34949,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.25
+  dialled: 0.25
+  error: 0.0
+  resolution: 0.0
 static_check:
   tolerance: 0.001
   ics:
@@ -34849,8 +34991,8 @@ static_check:
     c_negq_negalpha: 0.0882565762556
     c_negq_negq: 0.0706442925535
     c_negq_negp: -0.0513039677069
-    c_negq_relay_s1: -0.3
-    c_negq_lim_s2: -0.172011372226
+    c_negq_negu0: -0.3
+    c_negq_u3: -0.172011372226
     c_negq_ref: -0.179845059486
     c_negtheta_negq: -0.10063995549
     c_negtheta_negr: -0.0200644781348
@@ -34863,15 +35005,15 @@ static_check:
     c_negp_beta: -0.0323620073005
     c_negp_negp: 0.0933247713566
     c_negp_negr: -0.0489472488218
-    c_negp_relay_s3: -0.4
-    c_negp_relay_s4: -0.05
+    c_negp_negu1: -0.4
+    c_negp_negu2: -0.05
     c_negp_ref: -0.00414228142573
     c_negr_negq: 0.0210482742068
     c_negr_beta: 0.0293266211948
     c_negr_negp: 0.0118311237283
     c_negr_negr: 0.0690219844852
-    c_negr_relay_s3: -0.05
-    c_negr_relay_s4: -0.25
+    c_negr_negu1: -0.05
+    c_negr_negu2: -0.25
     c_negphi_negq: -0.0038127969693
     c_negphi_negp: -0.426024095074
     c_negphi_negr: -0.0398457724652
@@ -34912,21 +35054,21 @@ static_check:
       derivative: -0.0112643063705
     s1:
       output: -0.3
-    relay_s1:
+    negu0:
       output: -1.0
     ref:
       output: 1.0
     s2:
       output: -1.3
-    lim_s2:
+    u3:
       output: -0.5
     s3:
-      output: -1.13125
-    relay_s3:
+      output: -0.362
+    negu1:
       output: -1.0
     s4:
       output: 1.8
-    relay_s4:
+    negu2:
       output: 1.0
     c_du_du:
       output: 0.00222837885009
@@ -34954,9 +35096,9 @@ static_check:
       output: -0.021193287766
     c_negq_negp:
       output: -0.0179563886974
-    c_negq_relay_s1:
+    c_negq_negu0:
       output: 0.3
-    c_negq_lim_s2:
+    c_negq_u3:
       output: 0.086005686113
     c_negq_ref:
       output: -0.179845059486
@@ -34982,9 +35124,9 @@ static_check:
       output: 0.0326636699748
     c_negp_negr:
       output: 0.026920986852
-    c_negp_relay_s3:
+    c_negp_negu1:
       output: 0.4
-    c_negp_relay_s4:
+    c_negp_negu2:
       output: -0.05
     c_negp_ref:
       output: -0.00414228142573
@@ -34996,9 +35138,9 @@ static_check:
       output: 0.0041408933049
     c_negr_negr:
       output: -0.0379620914669
-    c_negr_relay_s3:
+    c_negr_negu1:
       output: 0.05
-    c_negr_relay_s4:
+    c_negr_negu2:
       output: -0.25
     c_negphi_negq:
       output: 0.00114383909079
@@ -35016,8 +35158,8 @@ static_check:
       output: 0.0398912913207
     k_s2_negalpha:
       output: 0.16
-    k_s3_negphi:
-      output: 0.078125
+    k_s3_negp:
+      output: 0.112
     k_s4_negpsi:
       output: -0.125
 dynamic_check:
@@ -35036,3 +35178,7 @@ dynamic_check:
   - dh
   reference: reentry_ref_auto_check.csv
   coefficients: stairstep
+  digital_simulation:
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
