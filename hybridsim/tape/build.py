@@ -176,7 +176,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
         ref = sc.reference
     nrec = int(round(dlen / (step * every)))
     tref = np.arange(nrec + 1) * step * every
-    envr = ref.env_at(tref)
+    envr = ref.env_at(stairstep_sample_times(tref, interrupt, length) if mode == "stairstep" else tref)
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
@@ -213,14 +213,15 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     if auto is not None:
         tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
     tape["pot_tolerance"] = sc.pot_tolerance
-    if problem.raw is not None and "optimize" in problem.raw:
-        tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
+    for key in ("pace", "optimize"):     # passed on to the parts that read them
+        if problem.raw is not None and key in problem.raw:
+            tape[key] = _relocated(_plain(problem.raw[key]), Path(problem.file).resolve().parent, tape_dir)
     if edit is not None:
         edit(tape)
     text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
@@ -229,6 +230,34 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     if auto is not None:
         files.append(Path(problem.patchboard))
     return BuildResult(problem, sc, tape_path, files, tape, auto)
+
+
+def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:
+    """The times to evaluate a stairstep reference at: the hybrid records the sample at the end
+    of the run with the last interval's DAC values still held (no transfer follows), so there
+    the reference reads its coefficients a hair before the end."""
+    t = np.array(tref, dtype=float)
+    if len(t) and abs(t[-1] - run_length) <= 1e-9 * max(1.0, run_length):
+        t[-1] -= 1e-7 * interrupt
+    return t
+
+
+def _plain(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+def _relocated(node: Any, src: Path, dst: Path) -> Any:
+    """Every ``csv:`` path in a copied section, made relative to the tape instead of the problem."""
+    if isinstance(node, dict):
+        return {k: (_rel(src / v, dst) if k == "csv" and isinstance(v, str) else _relocated(v, src, dst))
+                for k, v in node.items()}
+    if isinstance(node, list):
+        return [_relocated(v, src, dst) for v in node]
+    return node
 
 
 def check_length(dyn, length: float, sample: float, file: str) -> float:

@@ -26,6 +26,9 @@ A problem file (YAML)::
     optimize: {...}                             # copied to the tape as it is (hybridsim.optimize.spec)
     output: ../../out/damped
     tape: ../damped_tape.yaml                   # where 'tape build' writes the run tape
+    pace: {mode: paced, time_scale: 1000}       # copied into the tape (hybridsim.digital.pacing)
+    optimize: {...}                             # copied into the tape (hybridsim.optimize.spec);
+                                                # its 'csv:' paths relative to this file
 
 Every name in every expression must be known (``t``, ``pi``, states, constants,
 coefficients, inputs, defines); each fault is one error naming file, line and expression.
@@ -60,8 +63,8 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital", "reference", "optimize", "patch", "define",
-                "autopatch", "machine"}
+                "dynamic_check", "output", "tape", "digital", "reference", "patch", "define", "autopatch",
+                "machine", "pace", "optimize"}
 BUILTINS = {"pi": math.pi}
 #: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
@@ -165,10 +168,13 @@ class Problem:
             env[name] = self.defines[name](env, ctx)
         return env
 
-    def env(self, t, y: dict, hold: float | None = None, ctx: Context | None = None) -> dict:
+    def env(self, t, y: dict, hold: float | None = None, ctx: Context | None = None,
+            override: dict | None = None) -> dict:
         """Everything an equation may name at ``t`` and states ``y``; defines are evaluated
-        in order (with ``ctx`` for their discontinuities, as the digital simulation needs)."""
+        in order (with ``ctx`` for their discontinuities, as the digital simulation needs).
+        ``override`` replaces some coefficients (before the defines over the states)."""
         env = self.time_env(t, hold, ctx)
+        env.update(override or {})
         env.update(y)
         for name, e in self.defines.items():
             if name not in env:

@@ -422,7 +422,14 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
     npts = 64
     tpts = rng.uniform(0.0, length, npts)
     spts = {s: rng.uniform(-1.0, 1.0, npts) * maxima[s] for s in problem.states}
-    env = problem.env(tpts, spts)
+    # a coefficient realised by a DAC that is zero at every sample (a schedule's baseline, such as
+    # a blending ratio that starts at 0) carries no information about the wiring: identify the
+    # junctions with it at 1 (its settings still follow from its own table)
+    tenv = problem.time_env(tpts)
+    idle = {n: np.ones(npts) for cid, e in realises.items() if patch[cid].kind == "dac"
+            for n in e.names if n in problem.coefficients
+            and not np.any(np.broadcast_to(np.asarray(tenv[n], dtype=float), tpts.shape))}
+    env = problem.env(tpts, spts, override=idle)
     rhs = problem.rhs(env)
     for cid in patch.order:
         c = patch[cid]
