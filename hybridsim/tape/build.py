@@ -70,6 +70,9 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
+    if problem.patchboard is None:
+        raise InputError("the problem has no patchboard to build a tape from", file=problem.file,
+                         place="patchboard", expected="patchboard: <the annotated patch of the equations>")
     sc = scale_problem(problem)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),

@@ -73,7 +73,7 @@ class TimeTable:
 class Problem:
     file: str
     name: str
-    patchboard: Path
+    patchboard: Path | None
     states: dict[str, State]
     constants: dict[str, float]
     coefficients: dict[str, TimeTable | Expr]
@@ -135,9 +135,10 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     if data.get("problem", 1) != 1:
         raise data.error("problem", f"problem format {data.get('problem')!r} is not known", "problem: 1")
     name = str(data.get("name") or Path(file).stem)
-    pb = data.need("patchboard", str, "the path of the annotated patchboard")
-    pb_path = Path(pb) if Path(pb).is_absolute() else base / pb
-    if not pb_path.exists():
+    # a problem without a patchboard can be simulated, trimmed and linearised, not built
+    pb = data.get_typed("patchboard", str, "the path of the annotated patchboard")
+    pb_path = None if pb is None else Path(pb) if Path(pb).is_absolute() else base / pb
+    if pb_path is not None and not pb_path.exists():
         raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
                          "a path relative to the problem file")
     # states

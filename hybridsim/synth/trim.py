@@ -1,0 +1,112 @@
+"""Trim: the state and controls at which the chosen derivatives vanish (Newton).
+
+The unknowns are states or constants of the problem (controls, attitude
+references); the residuals are the derivatives of the chosen states.  Newton's
+method with a numerical Jacobian (central differences) and a backtracking line
+search on the largest residual; it stops when ``max |residual| <= tolerance``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import HybridsimError
+from .operating_point import OperatingPoint
+
+
+class TrimError(HybridsimError, ArithmeticError):
+    """The trim did not converge (or its Jacobian is singular)."""
+
+
+@dataclass
+class TrimResult:
+    """The trimmed point: states, overridden constants, residuals, the iteration record."""
+
+    x: np.ndarray
+    values: dict[str, float]
+    free: dict[str, float]
+    residuals: dict[str, float]
+    max_residual: float
+    iterations: int
+    history: list[float] = field(default_factory=list)
+    tolerance: float = 1e-8
+
+
+def _assign(point: OperatingPoint, z: np.ndarray) -> tuple[np.ndarray, dict[str, float]]:
+    x = point.x.copy()
+    values = dict(point.values)
+    for name, v in zip(point.trim.free, z):
+        if name in point.model.names:
+            x[point.model.index(name)] = v
+        else:
+            values[name] = float(v)
+    return x, values
+
+
+def trim(point: OperatingPoint) -> TrimResult:
+    """Solve the point's trim section by Newton's method.
+
+    Raises
+    ------
+    TrimError
+        The Jacobian is singular or the residual is above the tolerance after ``max_iter``.
+    """
+    spec = point.trim
+    if spec is None:
+        return TrimResult(point.x.copy(), dict(point.values), {}, {}, 0.0, 0, [0.0])
+    model = point.model
+    idx = [model.index(s) for s in spec.residuals]
+    names = list(spec.free)
+    z = np.array([spec.free[n] for n in names], float)
+    typical = np.array([(model.problem.states[n].max or 1.0) if n in model.names else
+                        max(1.0, abs(spec.free[n])) for n in names])
+
+    def residual(zv: np.ndarray) -> np.ndarray:
+        x, values = _assign(point, zv)
+        return model.rhs(x, values)[idx]
+
+    r = residual(z)
+    history = [float(np.max(np.abs(r)))]
+    it = 0
+    while history[-1] > spec.tolerance and it < spec.max_iter:
+        it += 1
+        J = np.empty((len(idx), len(z)))
+        for j in range(len(z)):
+            h = 1e-6 * max(abs(z[j]), typical[j])
+            zp, zm = z.copy(), z.copy()
+            zp[j] += h
+            zm[j] -= h
+            J[:, j] = (residual(zp) - residual(zm)) / (2 * h)
+        try:
+            step = np.linalg.solve(J, r)
+        except np.linalg.LinAlgError:
+            step = None
+        if step is None or not np.all(np.isfinite(step)) or np.linalg.cond(J) > 1e14:
+            bad = [names[j] for j in range(len(z)) if np.allclose(J[:, j], 0.0)]
+            raise TrimError("the trim Jacobian is singular" +
+                            (f" (no residual depends on {', '.join(bad)})" if bad else ""),
+                            file=point.file, place="trim",
+                            expected="free unknowns that the residual derivatives depend on")
+        lam = 1.0
+        for _ in range(30):
+            z_new = z - lam * step
+            r_new = residual(z_new)
+            if np.all(np.isfinite(r_new)) and np.max(np.abs(r_new)) < history[-1]:
+                break
+            lam *= 0.5
+        else:
+            break
+        z, r = z_new, r_new
+        history.append(float(np.max(np.abs(r))))
+    x, values = _assign(point, z)
+    res = TrimResult(x, values, dict(zip(names, map(float, z))),
+                     dict(zip(spec.residuals, map(float, r))), history[-1], it, history,
+                     spec.tolerance)
+    if history[-1] > spec.tolerance:
+        worst = spec.residuals[int(np.argmax(np.abs(r)))]
+        raise TrimError(f"the trim did not converge: max |residual| {history[-1]:.3e} "
+                        f"(d{worst}/dt) after {it} Newton steps", file=point.file, place="trim",
+                        expected=f"max |residual| <= {spec.tolerance:g} (better first guesses, or "
+                                 "unknowns that can cancel the residuals)")
+    return res
