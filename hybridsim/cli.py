@@ -22,6 +22,9 @@ COMMANDS = {
     "pots": "hybridsim.machine.commands",
     "optimize": "hybridsim.optimize.commands",
     "synth": "hybridsim.synth.commands",
+    "trim": "hybridsim.synth.model_commands",
+    "linearize": "hybridsim.synth.model_commands",
+    "modes": "hybridsim.synth.model_commands",
     "bench": "hybridsim.bench",
 }
 

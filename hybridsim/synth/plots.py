@@ -80,3 +80,55 @@ def schedule_plot(path: str | Path, schedule: GainSchedule, *, title: str = "") 
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def pole_map(path: str | Path, poles: Mapping[str, np.ndarray], *, title: str = "") -> Path:
+    """Open-loop poles per case in the s-plane: a close-up (|s| < 5) and the far field
+    (seed 001 Figs. 4-5), with lines of constant damping."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    cmap = plt.get_cmap("viridis")
+    for ax, lim in zip(axes, (5.0, None)):
+        for i, (name, p) in enumerate(poles.items()):
+            p = np.asarray(p)
+            sel = p if lim is None else p[np.abs(p) <= lim]
+            ax.plot(sel.real, sel.imag, "x", color=cmap(i / max(1, len(poles) - 1)), ms=6, label=name)
+        ymax = lim if lim is not None else max(1.0, max(float(np.max(np.abs(np.asarray(p).imag)))
+                                                        for p in poles.values()) * 1.1)
+        for zeta in (0.05, 0.2, 0.5, 0.7, 0.9):
+            r = np.linspace(0, ymax / np.sqrt(1 - zeta ** 2), 50)
+            ax.plot(-zeta * r, r * np.sqrt(1 - zeta ** 2), ":", color="0.7", lw=0.6)
+        ax.axvline(0, color="0.5", lw=0.5)
+        ax.set_ylim(-0.05 * ymax, ymax)
+        if lim is not None:
+            ax.set_xlim(-lim, 0.5)
+        ax.set_xlabel("Re s [1/s]")
+        ax.set_ylabel("Im s [rad/s]")
+        ax.grid(True, lw=0.3)
+        ax.set_title("close-up range" if lim is not None else "far-field range", fontsize=9)
+    axes[0].legend(fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def bode_plot(path: str | Path, omega: np.ndarray, curves: Mapping[str, np.ndarray], *,
+              title: str = "") -> Path:
+    """Amplitude [dB] and phase [deg] over frequency for each curve (seed 001 Fig. 6)."""
+    plt = pyplot()
+    fig, (ax_a, ax_p) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for name, G in curves.items():
+        G = np.asarray(G)
+        ax_a.semilogx(omega, 20 * np.log10(np.abs(G)), lw=1.0, label=name)
+        ax_p.semilogx(omega, np.degrees(np.unwrap(np.angle(G))), lw=1.0, label=name)
+    ax_a.set_ylabel("amplitude [dB]")
+    ax_p.set_ylabel("phase [deg]")
+    ax_p.set_xlabel("ω [rad/s]")
+    for ax in (ax_a, ax_p):
+        ax.grid(True, which="both", lw=0.3)
+    ax_a.legend(fontsize=8)
+    if title:
+        ax_a.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
