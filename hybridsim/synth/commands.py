@@ -51,6 +51,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                       "score the closed loop by the integrated absolute errors of a "
                                       "positioning run (DLR Section 5, Eq. 56).")
     _common(og, "output-feedback file with a 'grid' section")
+    og.add_argument("--without", metavar="OUT1,OUT2",
+                    help="with a flight test: fly the best controller also with the gains of these "
+                         "outputs zeroed (e.g. the pendulum angles: damping off) and compare")
     og.set_defaults(func=cmd_outfb_grid)
 
     pp = tools.add_parser("phaseplane", help="reaction-jet switching curves, delay compensation",
@@ -186,41 +189,150 @@ def cmd_outfb(args: argparse.Namespace) -> int:
 
 
 def cmd_outfb_grid(args: argparse.Namespace) -> int:
+    from rich.progress import Progress
+
     from ..errors import InputError
     con = _console(args)
     problem = load_output_feedback_problem(args.file)
-    if problem.grid_run is None:
+    if problem.grid_run is None and problem.flight_test is None:
         raise InputError("no 'grid' section", file=args.file,
-                         expected="grid: {axes: [...], run: {x0, score, t_end, dt}}")
-    grid = weight_grid(problem.plant, problem.K_y0, problem.grid_axes, problem.grid_run,
-                       problem.settings)
+                         expected="grid: {axes: [...], run: {x0, score, t_end, dt}} or "
+                                  "grid: {axes: [...], flight_test: {...}}")
+    ft = problem.flight_test
+    total = int(np.prod([len(a.values) for a in problem.grid_axes]))
+    with Progress(transient=True, disable=bool(args.quiet)) as bar:
+        task = bar.add_task("weight grid" + (" (nonlinear flight tests)" if ft else ""), total=total)
+        grid = weight_grid(problem.plant, problem.K_y0, problem.grid_axes, problem.grid_run,
+                           problem.settings, flight_test=ft, progress=lambda: bar.advance(task))
     stem = Path(args.file).stem
     out_json = _target(args, problem.files, "result", f"{stem}_grid.json")
-    start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
-    best = grid.best
+    if ft is not None:
+        start = ft.fly(problem.K_y0)
+        start_score = start.raw_score
+    else:
+        start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
+    feasible = [p for p in grid.points if p.feasible and np.isfinite(p.score)]
+    best = grid.best if feasible else None
+    peak_name = (lambda k: k if isinstance(k, str) else problem.inputs[k])
     doc = {"axes": [{"name": a.name, "matrix": a.matrix, "index": a.index, "values": a.values}
                     for a in problem.grid_axes],
+           "scored_by": "nonlinear flight test (digital simulation)" if ft else "linear closed loop",
            "points": [{"weights": p.weights, "J": p.result.J, "score_eq56": p.score,
+                       "raw_score_eq56": p.flight.raw_score if p.flight is not None else p.score,
+                       "feasible": p.feasible, "violations": p.violations,
+                       "peaks": {peak_name(k): v for k, v in p.peaks.items()},
                        "converged": p.result.converged, "K_y": p.result.K_y} for p in grid.points],
-           "best": {"weights": best.weights, "score_eq56": best.score, "K_y": best.result.K_y},
+           "best": None if best is None else {"weights": best.weights, "score_eq56": best.score,
+                                              "K_y": best.result.K_y,
+                                              "interior": _interior(grid, best)},
            "start_gain_score_eq56": start_score}
-    write_json(out_json, as_plain(doc))
-    table = Table(title="weight grid: each controller scored by Eq. 56 (∫ Σ|Δ| dt)")
+    table = Table(title="weight grid: each controller scored by Eq. 56 (∫ Σ|Δ| dt)" +
+                  (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
         table.add_column(escape(name), justify="right")
-    for col in ("J = tr(P)/n", "J* (Eq. 56)", "converged"):
+    for col in ("J = tr(P)/n", "J* (Eq. 56)", "peak asked", "authority"):
         table.add_column(col, justify="right")
     for i, p in enumerate(grid.points):
-        style = "bold green" if i == grid.best_index else None
-        table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J), _g(p.score),
-                      "yes" if p.result.converged else "no", style=style)
+        style = "bold green" if best is not None and p is best else None
+        raw = p.flight.raw_score if p.flight is not None else p.score
+        table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J),
+                      _g(raw) if p.feasible else f"({_g(raw)})" if np.isfinite(raw) else "-",
+                      ", ".join(f"{peak_name(k)} {v:.3g}" for k, v in p.peaks.items()),
+                      "ok" if p.feasible else "[red]rejected[/]", style=style)
     con.print(table)
+    rejected = [p for p in grid.points if not p.feasible]
+    con.print(escape(f"{len(rejected)} of {len(grid.points)} controllers rejected: they reach an "
+                     "actuator's authority or rate limit (score in parentheses, not used)"))
+    if best is None:
+        write_json(out_json, as_plain(doc))
+        con.print("[red]no controller of the grid stays within the actuator limits[/]")
+        if args.quiet:
+            print(f"synth outfb-grid: {len(grid.points)} points, none within the actuator limits")
+        return 1
     con.print(_gain_table(f"best controller (J* = {best.score:.6g}; start gain J* = "
                           f"{start_score:.6g})", best.result.K_y, problem.inputs, problem.outputs))
+    con.print(escape(f"best at {best.weights}: " +
+                     ("interior to the grid" if doc["best"]["interior"] else "ON THE GRID'S EDGE")))
+    if len(problem.grid_axes) == 2:
+        from ..report.plots import contour_plot
+        a0, a1 = problem.grid_axes
+        Z = np.array([p.score for p in grid.points], float).reshape(len(a0.values), len(a1.values))
+        png = out_json.with_name(f"{stem}_grid_J.png")
+        contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
+                     title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
+                     xlabel=a0.name, ylabel=a1.name,
+                     marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
+        con.print(escape(f"wrote {png}"))
+        doc["plot"] = str(png)
+    if ft is not None and args.without:
+        doc["comparison"] = _fly_comparison(con, ft, best.result.K_y, problem, args.without,
+                                            out_json.with_name(f"{stem}_best_flight.png"))
+    write_json(out_json, as_plain(doc))
     con.print(escape(f"wrote {out_json}"))
     if args.quiet:
-        print(f"synth outfb-grid: {len(grid.points)} points, best {best.weights} J* {best.score:.6g}")
+        print(f"synth outfb-grid: {len(grid.points)} points, {len(rejected)} rejected, best "
+              f"{best.weights} J* {best.score:.6g}")
     return 0
+
+
+def _interior(grid, best) -> bool:
+    """True when the best point is not on the edge of any grid axis with more than two values."""
+    for ax_name in grid.names:
+        values = sorted({p.weights[ax_name] for p in grid.points})
+        if len(values) > 2 and best.weights[ax_name] in (values[0], values[-1]):
+            return False
+    return True
+
+
+def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) -> dict:
+    """Fly the best controller as it is and with the gains of the outputs ``without`` set to
+    zero (seed Fig. 12: integrated pendulum damping on and off); plot both."""
+    from ..errors import InputError
+    names = [n.strip() for n in without.split(",") if n.strip()]
+    bad = [n for n in names if n not in problem.outputs]
+    if bad:
+        raise InputError(f"--without names '{bad[0]}'", place="--without",
+                         expected="outputs of the file: " + ", ".join(problem.outputs))
+    K_off = K_y.copy()
+    for n in names:
+        K_off[:, problem.outputs.index(n)] = 0.0
+    runs = {"as designed": ft.fly(K_y), f"without {', '.join(names)}": ft.fly(K_off)}
+    t = next(iter(runs.values())).t
+    channels = {}
+    for label, r in runs.items():
+        for name, trace in r.traces.items():
+            if name in r.scores or name in [lim.state for lim in ft.limits]:
+                channels.setdefault(name, {})[label] = trace
+    _overlay_chart(png, t, channels)
+    table = Table(title="best controller flown nonlinearly (seed Fig. 12)")
+    table.add_column("score expression")
+    for label in runs:
+        table.add_column(escape(f"∫|·|dt {label}"), justify="right")
+    for name in next(iter(runs.values())).scores:
+        table.add_row(escape(name), *(_g(r.scores[name]) for r in runs.values()))
+    for lim in ft.limits:
+        table.add_row(escape(f"max |{lim.state}| (authority {lim.authority:g})"),
+                      *(_g(r.peaks[lim.state]) for r in runs.values()))
+    con.print(table)
+    con.print(escape(f"wrote {png}"))
+    return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
+                    "violations": r.violations} for label, r in runs.items()}
+
+
+def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:
+    from ..report.plots import pyplot, save_figure
+    plt = pyplot()
+    fig, axes = plt.subplots(len(channels), 1, figsize=(9, 1.8 * len(channels)), sharex=True,
+                             squeeze=False)
+    for ax, (name, curves) in zip(axes[:, 0], channels.items()):
+        for label, y in curves.items():
+            ax.plot(t, y, lw=1.0, label=label)
+        ax.set_ylabel(name, fontsize=7)
+        ax.grid(True, lw=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    return save_figure(fig, png)
 
 
 # ------------------------------------------------------------------ phase plane

@@ -320,6 +320,8 @@ class OutputFeedbackProblem:
     grid_run: ScoreRun | None = None
     files: dict[str, Path] = field(default_factory=dict)
     weights_note: str = ""
+    linear: Any = None            # the LinearModel when the plant came from an operating point
+    flight_test: Any = None       # a FlightTest when grid points are flown nonlinearly
 
 
 def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
@@ -337,13 +339,20 @@ def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
     path = Path(path)
     doc = load_yaml(path, "output-feedback file")
     doc.unknown_keys({"kind", "title", "states", "inputs", "outputs", "A", "B", "C", "weights",
-                      "K_y0", "armijo", "grid", "output"}, "an output-feedback file")
+                      "K_y0", "armijo", "grid", "output", "plant"}, "an output-feedback file")
     _kind(doc, "output_feedback")
-    states, inputs, outputs = _names(doc, "states"), _names(doc, "inputs"), _names(doc, "outputs")
-    n, m, p = len(states), len(inputs), len(outputs)
-    A = _matrix(doc, "A", n, n)
-    B = _matrix(doc, "B", n, m)
-    C = _matrix(doc, "C", p, n, required=False)
+    linear = None
+    if "plant" in doc:
+        linear = _linearised_plant(doc, path)
+        states, inputs, outputs = linear.states, linear.inputs, linear.outputs
+        A, B, C = linear.A, linear.B, linear.C
+        n, m, p = len(states), len(inputs), len(outputs)
+    else:
+        states, inputs, outputs = _names(doc, "states"), _names(doc, "inputs"), _names(doc, "outputs")
+        n, m, p = len(states), len(inputs), len(outputs)
+        A = _matrix(doc, "A", n, n)
+        B = _matrix(doc, "B", n, m)
+        C = _matrix(doc, "C", p, n, required=False)
     if C is None:
         missing = [o for o in outputs if o not in states]
         if missing:
@@ -389,15 +398,48 @@ def load_output_feedback_problem(path: str | Path) -> OutputFeedbackProblem:
     problem = OutputFeedbackProblem(plant, K_y0, settings, states, inputs, outputs,
                                     files=_outputs(doc, path.parent, {"result", "plot"}),
                                     weights_note=note)
+    problem.linear = linear
     grid = _section(doc, "grid")
     if grid is not None:
-        problem.grid_axes, problem.grid_run = _grid(grid, states, inputs, outputs)
+        problem.grid_axes, problem.grid_run, problem.flight_test = _grid(grid, states, inputs, outputs,
+                                                                         linear)
     return problem
 
 
+def _linearised_plant(doc: Node, path: Path):
+    """``plant: {operating_point: FILE, states: [...], inputs: [...]}``: trim and linearise
+    FILE (:mod:`hybridsim.synth.operating_point`) and keep the named states and inputs."""
+    from .linearize import linearize
+    from .operating_point import load_operating_point
+    from .trim import trim
+    node = doc.need("plant", Node, "a mapping operating_point, states, inputs")
+    node.unknown_keys({"operating_point", "states", "inputs", "set"}, "the plant section")
+    op = _resolve(path.parent, node.need("operating_point", str, "an operating-point file"))
+    if not op.exists():
+        raise node.error("operating_point", f"operating-point file '{op.name}' not found",
+                         "a path relative to this file")
+    sets = node.get_typed("set", Node, "a mapping constant: number", Node())
+    point = load_operating_point(op, {k: _number(sets, k) for k in sets})
+    trimmed = trim(point)
+    lin = linearize(point, trimmed)
+    keep_states = _names(node, "states") if "states" in node else lin.states
+    keep_inputs = _names(node, "inputs") if "inputs" in node else lin.inputs
+    for key, names, pool in (("states", keep_states, lin.states), ("inputs", keep_inputs, lin.inputs)):
+        bad = [x for x in names if x not in pool]
+        if bad:
+            raise node.error(key, f"'{bad[0]}' is not in the linear model's {key}", "one of " + ", ".join(pool))
+    si = [lin.states.index(s) for s in keep_states]
+    ii = [lin.inputs.index(u) for u in keep_inputs]
+    lin.A, lin.B, lin.C = lin.A[np.ix_(si, si)], lin.B[np.ix_(si, ii)], lin.C[:, si]
+    lin.D = lin.D[:, ii]
+    lin.states, lin.inputs = keep_states, keep_inputs
+    lin.point_spec, lin.trimmed = point, trimmed
+    return lin
+
+
 def _grid(grid: Node, states: list[str], inputs: list[str],
-          outputs: list[str]) -> tuple[list[WeightElement], ScoreRun]:
-    grid.unknown_keys({"axes", "run"}, "grid")
+          outputs: list[str], linear=None) -> tuple[list[WeightElement], ScoreRun | None, Any]:
+    grid.unknown_keys({"axes", "run", "flight_test"}, "grid")
     axes_value = grid.need("axes", list, "a list of weight axes")
     axes = []
     for i, item in enumerate(axes_value):
@@ -425,8 +467,13 @@ def _grid(grid: Node, states: list[str], inputs: list[str],
                              "a non-empty list of weights >= 0 (> 0 for inputs)")
         name = item.get_typed("name", str, "a string", f"{'q' if matrix == 'Q_y' else 'r'}[{target}]")
         axes.append(WeightElement(name, matrix, index, tuple(values)))
+    if "flight_test" in grid:
+        if "run" in grid:
+            raise grid.error("run", "a grid has either 'run' (linear) or 'flight_test' (nonlinear)",
+                             "one of the two")
+        return axes, None, _flight_test(grid.need("flight_test", Node, "a mapping"), inputs, outputs, linear)
     run = grid.need("run", Node, "a mapping x0, score, t_end, dt")
-    run.unknown_keys({"x0", "score", "t_end", "dt"}, "the grid run")
+    run.unknown_keys({"x0", "score", "t_end", "dt", "authority"}, "the grid run")
     x0_spec = run.need("x0", Node, "a mapping state: initial value")
     x0_spec.unknown_keys(set(states), "x0")
     x0 = np.zeros(len(states))
@@ -445,7 +492,60 @@ def _grid(grid: Node, states: list[str], inputs: list[str],
     dt = _number(run, "dt", positive=True)
     if dt > t_end:
         raise run.error("dt", f"dt {dt} is longer than t_end {t_end}", "dt <= t_end")
-    return axes, ScoreRun(x0=x0, C_z=C_z, t_end=t_end, dt=dt, weights=w)
+    anode = run.get_typed("authority", Node, "a mapping input: maximum |deflection|", Node())
+    anode.unknown_keys(set(inputs), "authority")
+    authority = {k: _number(anode, k, positive=True) for k in anode}
+    return axes, ScoreRun(x0=x0, C_z=C_z, t_end=t_end, dt=dt, weights=w,
+                          authority={inputs.index(k): v for k, v in authority.items()}), None
+
+
+def _flight_test(node: Node, inputs: list[str], outputs: list[str], linear):
+    """``flight_test: {gains, set, t_end, score, limits}``: fly each K_y in the nonlinear problem."""
+    from ..tape.expressions import parse
+    from .flight_test import FlightTest, Limit
+    if linear is None:
+        raise node.error(None, "a flight test needs the plant from an operating point",
+                         "plant: {operating_point: FILE}")
+    node.unknown_keys({"gains", "set", "t_end", "score", "limits", "samples", "rtol"}, "the flight test")
+    point, trimmed = linear.point_spec, linear.trimmed
+    prob = point.model.problem
+    gnode = node.need("gains", Node, "a mapping controller input: [gain constant per output]")
+    gains = {}
+    for inp in inputs:
+        names = gnode.get(inp)
+        if not isinstance(names, list) or len(names) != len(outputs) or \
+                any(n not in prob.constants for n in names):
+            raise gnode.error(inp if inp in gnode else None, f"gain constants of input '{inp}': {names!r}",
+                              f"a list of {len(outputs)} constants of the problem (one per output)")
+        gains[inp] = [str(n) for n in names]
+    snode = node.get_typed("set", Node, "a mapping constant: number", Node())
+    consts = {k: v for k, v in trimmed.values.items() if k in prob.constants}
+    for k in snode:
+        if k not in prob.constants:
+            raise snode.error(k, f"'{k}' is not a constant of the problem", "a constant")
+        consts[k] = _number(snode, k)
+    known = prob.known_names()
+    sc = node.need("score", Node, "a mapping expression: weight (seed Eq. 56)")
+    if not sc:
+        raise node.error("score", "no score expression", "at least one expression: weight")
+    score = {str(k): (parse(k, known=known, tables=prob.functions, file=node.file, place=sc.where(k),
+                            what="score expression"), _number(sc, k, nonnegative=True)) for k in sc}
+    limits = []
+    lnode = node.get_typed("limits", Node, "a mapping state: {authority, rate}", Node())
+    for k, spec in lnode.items():
+        if k not in prob.states or not isinstance(spec, Node):
+            raise lnode.error(k, f"limit on {k!r}: {spec!r}", "a state: {authority: number, rate: number}")
+        spec.unknown_keys({"authority", "rate"}, f"the limits of '{k}'")
+        limits.append(Limit(k, _number(spec, "authority", positive=True),
+                            _number(spec, "rate", positive=True) if "rate" in spec else None))
+    ics = {s: float(trimmed.x[point.model.index(s)]) for s in point.model.names}
+    samples = node.get_typed("samples", int, "an integer", 1201)
+    if not 11 <= samples <= 200001:
+        raise node.error("samples", f"samples is {samples}", "11 to 200001")
+    return FlightTest(prob, ics, consts, gains, list(inputs), score, limits,
+                      _number(node, "t_end", positive=True), samples=samples,
+                      rtol=_number(node, "rtol", 1e-6, positive=True),
+                      traces=tuple(prob.states))
 
 
 # ------------------------------------------------------------------ phase plane

@@ -45,6 +45,7 @@ class ScoreRun:
     t_end: float
     dt: float
     weights: np.ndarray | None = None
+    authority: dict | None = None     # input index -> max |u| the actuator allows
 
     def __post_init__(self) -> None:
         if not (self.t_end > 0 and self.dt > 0 and self.dt <= self.t_end):
@@ -59,6 +60,13 @@ class GridPoint:
     weights: dict[str, float]
     result: OutputFeedbackResult
     score: float
+    flight: object | None = None      # a FlightResult when the point was flown nonlinearly
+    peaks: dict = field(default_factory=dict)        # largest |input| (or actuator state) asked
+    violations: list = field(default_factory=list)   # authority / rate limits reached
+
+    @property
+    def feasible(self) -> bool:
+        return not self.violations
 
 
 @dataclass
@@ -99,12 +107,19 @@ def absolute_error_criterion(A_cl: np.ndarray, run: ScoreRun) -> float:
 
 
 def weight_grid(plant: OutputFeedbackPlant, K_y0: np.ndarray, axes: Sequence[WeightElement],
-                run: ScoreRun, settings: ArmijoSettings = ArmijoSettings()) -> WeightGridResult:
+                run: ScoreRun | None, settings: ArmijoSettings = ArmijoSettings(), *,
+                flight_test=None, progress=None) -> WeightGridResult:
     """Optimise ``K_y`` for every weight combination and score each by Eq. 56.
 
     Every grid point starts from the same ``K_y0`` so that the points are
-    independent of the order of the search.
+    independent of the order of the search.  With ``flight_test`` (a
+    :class:`~hybridsim.synth.flight_test.FlightTest`) each controller is flown in
+    the nonlinear problem instead of the linear closed loop; a controller that
+    reaches an actuator's authority or rate limit scores ``inf`` (rejected).
+    ``progress`` is called after every point.
     """
+    if run is None and flight_test is None:
+        raise SynthesisError("the weight grid has no score run", expected="a linear run or a flight test")
     if not axes:
         raise SynthesisError("the weight grid has no axes", expected="at least one weight element")
     for ax in axes:
@@ -123,6 +138,26 @@ def weight_grid(plant: OutputFeedbackPlant, K_y0: np.ndarray, axes: Sequence[Wei
             target[ax.index, ax.index] = value
         point_plant = OutputFeedbackPlant(plant.A, plant.B, plant.C, Q_y, R)
         fb = optimise_output_feedback(point_plant, K_y0, settings)
-        score = absolute_error_criterion(point_plant.closed_loop(fb.K_y), run)
-        result.points.append(GridPoint(dict(zip(result.names, map(float, combo))), fb, score))
+        flight = None
+        if flight_test is not None:
+            flight = flight_test.fly(fb.K_y)
+            score = flight.score
+            peaks, violations = flight.peaks, flight.violations
+        else:
+            score = absolute_error_criterion(point_plant.closed_loop(fb.K_y), run)
+            peaks, violations = {}, []
+            if run.authority:
+                t, X = simulate_closed_loop(point_plant.closed_loop(fb.K_y), np.asarray(run.x0, float),
+                                            run.t_end, run.dt)
+                U = X @ (fb.K_y @ plant.C).T
+                for i, limit in run.authority.items():
+                    peaks[i] = float(np.max(np.abs(U[:, i])))
+                    if peaks[i] > limit:
+                        violations.append(f"input {i} asks {peaks[i]:.3g} > authority {limit:g}")
+                if violations:
+                    score = float("inf")
+        result.points.append(GridPoint(dict(zip(result.names, map(float, combo))), fb, score, flight,
+                                       peaks, violations))
+        if progress is not None:
+            progress()
     return result

@@ -1,0 +1,118 @@
+"""The virtual flight test of seed 001 Sec. 5: a controller flown in the NONLINEAR problem.
+
+The gain matrix ``K_y`` is written into the problem's gain constants, the
+problem starts at its trim and flies (the digital simulation,
+:mod:`hybridsim.checks.digital_sim`) with the ``set`` constants (e.g. a 20 m
+target offset).  The run is scored by seed Eq. 56,
+
+    J* = ∫ Σ_i w_i |z_i(t)| dt,
+
+over score expressions ``z_i`` (position offsets, pendulum angles), and every
+limited state (the AFCS series actuators) is checked against its authority and
+rate limit: a controller that drives an actuator into its authority or rate
+limit is *rejected* (``J* = inf``) and reported with the largest value it asked.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Mapping
+
+import numpy as np
+
+from ..checks.digital_sim import simulate
+from ..errors import SynthesisError
+from ..tape.expressions import Expr
+from ..tape.problem import Problem
+
+#: a state counts as "at its limit" above this fraction of the limit
+AT_LIMIT = 0.995
+
+
+@dataclass(frozen=True)
+class Limit:
+    """Authority (max |state|) and rate limit (max |d state/dt|) of an actuator state."""
+
+    state: str
+    authority: float
+    rate: float | None = None
+
+
+@dataclass
+class FlightResult:
+    score: float
+    raw_score: float
+    feasible: bool
+    peaks: dict[str, float]
+    peak_rates: dict[str, float]
+    violations: list[str]
+    t: np.ndarray
+    traces: dict[str, np.ndarray] = field(default_factory=dict)
+    scores: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class FlightTest:
+    """A positioning run of the nonlinear problem with the controller's gains set."""
+
+    problem: Problem
+    ics: Mapping[str, float]
+    constants: Mapping[str, float]
+    gains: Mapping[str, list[str]]          # controller input -> gain constant per output
+    inputs: list[str]                       # rows of K_y (controller inputs)
+    score: Mapping[str, tuple[Expr, float]]
+    limits: list[Limit]
+    t_end: float
+    samples: int = 1201
+    rtol: float = 1e-6
+    traces: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.t_end > 0:
+            raise SynthesisError(f"flight test length {self.t_end}", expected="a length > 0")
+        for inp in self.inputs:
+            if inp not in self.gains:
+                raise SynthesisError(f"no gain constants for controller input '{inp}'",
+                                     expected="flight_test.gains: {input: [constant per output]}")
+
+    def problem_with(self, K_y: np.ndarray) -> Problem:
+        consts = dict(self.problem.constants)
+        consts.update(self.constants)
+        for i, inp in enumerate(self.inputs):
+            names = self.gains[inp]
+            if len(names) != K_y.shape[1]:
+                raise SynthesisError(f"{len(names)} gain constants for input '{inp}' and "
+                                     f"{K_y.shape[1]} outputs", expected="one constant per output")
+            for name, k in zip(names, K_y[i]):
+                consts[name] = float(k)
+        states = {s: replace(st, ic=float(self.ics.get(s, st.ic))) for s, st in self.problem.states.items()}
+        return replace(self.problem, constants=consts, states=states)
+
+    def fly(self, K_y: np.ndarray) -> FlightResult:
+        """Fly ``K_y``; score by Eq. 56; check authority and rate of every limited state."""
+        prob = self.problem_with(np.atleast_2d(K_y))
+        ref = simulate(prob, self.t_end, rtol=self.rtol, atol=1e-9)
+        t = np.linspace(0.0, self.t_end, self.samples)
+        env = ref.env_at(t)
+        scores = {}
+        total = 0.0
+        for name, (expr, w) in self.score.items():
+            z = np.broadcast_to(np.asarray(expr(env), float), t.shape)
+            scores[name] = float(np.trapezoid(np.abs(z), t))
+            total += w * scores[name]
+        peaks, rates, violations = {}, {}, []
+        for lim in self.limits:
+            x = env[lim.state]
+            peaks[lim.state] = float(np.max(np.abs(x)))
+            if peaks[lim.state] >= AT_LIMIT * lim.authority:
+                violations.append(f"{lim.state} at its authority {lim.authority:g}")
+            if lim.rate is not None:
+                rate = np.asarray(prob.equations[lim.state](env), float)
+                rates[lim.state] = float(np.max(np.abs(rate)))
+                if rates[lim.state] >= AT_LIMIT * lim.rate:
+                    violations.append(f"{lim.state} at its rate limit {lim.rate:g}/s")
+        feasible = not violations
+        traces = {s: np.asarray(env[s], float) for s in self.traces}
+        for name, (expr, _) in self.score.items():
+            traces[name] = np.broadcast_to(np.asarray(expr(env), float), t.shape).copy()
+        return FlightResult(total if feasible else float("inf"), total, feasible, peaks, rates,
+                            violations, t, traces, scores)

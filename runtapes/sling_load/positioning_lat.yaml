@@ -1,0 +1,48 @@
+# LQ optimal output feedback for the sling-load positioning (seed 001 Secs. 4-5),
+# LATERAL weight grid: q55 (load angle phi_P) x r33 (lateral cyclic).
+#   hybridsim synth outfb      runtapes/sling_load/positioning_lat.yaml
+#   hybridsim synth outfb-grid runtapes/sling_load/positioning_lat.yaml --without theta_P,thetadot_P,phi_P,phidot_P
+# The plant is the stand-in model (sling_load.yaml, STAND-IN data) trimmed and linearised in
+# hover with the 4 t container on the 7 m sling (hover.yaml); the load yaw about the swivel
+# is left out of the design model (neutral at hover, not controllable: seed Sec. 3).
+# Every grid controller is flown in the NONLINEAR problem (digital simulation): a 20 m east
+# positioning (seed Sec. 5), scored by Eq. 56; a controller that drives the AFCS
+# series actuator into its authority (+-3 cm / +-2 cm, seed Eq. 52) or rate limit is rejected.
+kind: output_feedback
+title: sling load positioning, lateral grid (hover, 4 t, 7 m)
+plant:
+  operating_point: hover.yaml
+  states: [x_H, y_H, u_H, v_H, w_H, th_H, q_H, ph_H, p_H, ps_H, r_H, dx, dy, dz, du, dv, dw, db_s, da_s]
+  inputs: [db, da]                  # the position controller acts on the cyclic (seed Eq. 55)
+weights:
+  # seed Eqs. 47-48: q11 = q33 = 1 (position); units m, m/s, deg, deg/s and cm of cyclic
+  Q_y: [[1, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 1, 0], [0, 0, 0, 0, 0, 0, 0, 0]]
+  R: [[1, 0], [0, 1]]               # r22 (db), r33 (da): longitudinal set to one (seed Sec. 5)
+K_y0:                               # stabilises A - B K_y0 C (checked): position and speed only
+  - [-0.1, -0.5, 0, 0, 0, 0, 0, 0]
+  - [0, 0, 0.1, 0.5, 0, 0, 0, 0]
+armijo: {step: 1.0e-3, grow: 1.5, shrink: 0.5, eps: 1.0e-3, max_iter: 3000}
+grid:
+  axes:
+    # q55 in [0.06, 16] (seed Eq. 51); r33: the seed's Eq. 54 range [4.9, 8.0] and around it
+    - {name: q55, output: phi_P, values: [0.06, 0.35, 2.0, 16.0]}
+    - {name: r33, input: da, values: [1.0, 4.9, 8.0, 30.0]}
+  flight_test:
+    gains:
+      db: [K_b1, K_b2, K_b3, K_b4, K_b5, K_b6, K_b7, K_b8]
+      da: [K_a1, K_a2, K_a3, K_a4, K_a5, K_a6, K_a7, K_a8]
+    set: {X_trgt: 0.0, Y_trgt: 20.0}
+    t_end: 60.0
+    score:                          # seed Eq. 56: |dx| + |dy| [m] + |phi_P| + |theta_P| [deg]
+      "x_H - X_trgt": 1.0
+      "y_H - Y_trgt": 1.0
+      "57.29578*atan2(-dy, dz)": 1.0
+      "57.29578*atan2(dx, dz)": 1.0
+    limits:
+      db_s: {authority: 3.0, rate: 5.0}
+      da_s: {authority: 2.0, rate: 5.0}
+output:
+  result: ../../out/sling_load/positioning_lat.json
+  plot: ../../out/sling_load/positioning_lat_J.png
