@@ -35,6 +35,7 @@ def test_outfb_grid_command(tmp_path):
     src = yaml.safe_load((SYNTH / "sling_load_outfb.yaml").read_text())
     src["grid"]["axes"] = [{"name": "q", "output": "theta_P", "values": [8.2, 32.8]}]
     src["grid"]["run"]["t_end"] = 30.0
+    src["grid"]["run"].pop("authority")
     src["armijo"]["eps"] = 1e-3
     src.pop("output")
     f = tmp_path / "grid.yaml"
@@ -43,6 +44,23 @@ def test_outfb_grid_command(tmp_path):
     doc = json.loads((tmp_path / "grid_grid.json").read_text())
     scores = [p["score_eq56"] for p in doc["points"]]
     assert len(scores) == 2 and doc["best"]["score_eq56"] == min(scores)
+
+
+def test_outfb_grid_rejects_controllers_beyond_the_authority(tmp_path):
+    """The example's authority (3 cm): a controller asking more is rejected, the best stays within."""
+    src = yaml.safe_load((SYNTH / "sling_load_outfb.yaml").read_text())
+    src["grid"]["axes"] = [{"name": "r", "input": "delta_b", "values": [0.25, 100.0]}]
+    src["grid"]["run"]["t_end"] = 30.0
+    src["armijo"]["eps"] = 1e-3
+    src.pop("output")
+    f = tmp_path / "grid.yaml"
+    f.write_text(yaml.safe_dump(src))
+    assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "grid_grid.json").read_text())
+    low, high = doc["points"]
+    assert not low["feasible"] and low["peaks"]["delta_b"] > 3.0
+    assert high["feasible"] and high["peaks"]["delta_b"] < 3.0
+    assert doc["best"]["weights"]["r"] == 100.0
 
 
 def test_phaseplane_command(tmp_path):

@@ -253,7 +253,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                           f"{start_score:.6g})", best.result.K_y, problem.inputs, problem.outputs))
     con.print(escape(f"best at {best.weights}: " +
                      ("interior to the grid" if doc["best"]["interior"] else "ON THE GRID'S EDGE")))
-    if len(problem.grid_axes) == 2:
+    if len(problem.grid_axes) == 2 and min(len(a.values) for a in problem.grid_axes) >= 2:
         from ..report.plots import contour_plot
         a0, a1 = problem.grid_axes
         Z = np.array([p.score for p in grid.points], float).reshape(len(a0.values), len(a1.values))

@@ -26,6 +26,9 @@ from ..tape.problem import Problem
 
 #: a state counts as "at its limit" above this fraction of the limit
 AT_LIMIT = 0.995
+#: a rate limit touched for at most this long in all [s] (the first instants of a step
+#: command) is reported, not rejected (chosen)
+RATE_TIME = 2.0
 
 
 @dataclass(frozen=True)
@@ -108,8 +111,10 @@ class FlightTest:
             if lim.rate is not None:
                 rate = np.asarray(prob.equations[lim.state](env), float)
                 rates[lim.state] = float(np.max(np.abs(rate)))
-                if rates[lim.state] >= AT_LIMIT * lim.rate:
-                    violations.append(f"{lim.state} at its rate limit {lim.rate:g}/s")
+                at = float(np.mean(np.abs(rate) >= AT_LIMIT * lim.rate)) * self.t_end
+                if at > RATE_TIME:
+                    violations.append(f"{lim.state} at its rate limit {lim.rate:g}/s for "
+                                      f"{at:.1f} s")
         feasible = not violations
         traces = {s: np.asarray(env[s], float) for s in self.traces}
         for name, (expr, _) in self.score.items():

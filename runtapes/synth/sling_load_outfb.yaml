@@ -42,10 +42,12 @@ grid:                                              # seed 001 Section 5: grid ov
   axes:
     # theta_P max in [5, 20] deg  ->  q in [8.2, 131] (Eq. 50-51)
     - {name: q_theta_P, output: theta_P, values: [8.2, 16.4, 32.8, 65.7, 131.3]}
-    # delta_b max in [2, 6] cm   ->  r in [0.028, 0.25] (Eqs. 52-54)
-    - {name: r_delta_b, input: delta_b, values: [0.028, 0.0625, 0.111, 0.25]}
+    # delta_b max in [2, 6] cm gives r in [0.028, 0.25] (Eqs. 52-54) for a 1 m reference; a
+    # 20 m move asks far more than the 3 cm authority there, so the grid goes on to large r
+    - {name: r_delta_b, input: delta_b, values: [0.25, 10.0, 100.0, 1000.0, 10000.0]}
   run:                                             # virtual flight test: move 20 m
     x0: {x_H: -20.0}
+    authority: {delta_b: 3.0}                       # cm: AFCS authority (seed Eq. 52); more is rejected
     score: {x_H: 1.0, theta_P: 57.2958}            # Eq. 56: |dx| [m] + |theta_P| [deg]
     t_end: 80.0
     dt: 0.05
