@@ -40,6 +40,9 @@ SUMMARIES = {
     "pots": "set the pots from a run tape and list them",
     "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
     "synth": "design tools: gain schedules, LQ output feedback, phase plane",
+    "trim": "trim a problem at an operating point (Newton)",
+    "linearize": "A, B, C, D about the trim (numerical Jacobians)",
+    "modes": "open-loop eigenvalues, damping, frequency, dominant states",
     "bench": "benchmark harness: speed-ups against scipy, Python, C and the targets",
 }
 
