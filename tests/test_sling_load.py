@@ -80,7 +80,7 @@ def test_linearisation_matches_the_nonlinear_run_to_one_percent():
 def test_jacobian_of_a_linear_problem_is_its_matrix(tmp_path):
     """A problem with linear equations: A is its coefficient matrix; modes give ω and ζ."""
     (tmp_path / "lin.yaml").write_text(
-        "problem: 1\nstates: {x: {ic: 0.3}, v: {ic: -1.0}}\nconstants: {w: 2.0, z: 0.1}\n"
+        "problem: 1\npatch: auto\nstates: {x: {ic: 0.3}, v: {ic: -1.0}}\nconstants: {w: 2.0, z: 0.1}\n"
         "equations: {x: v, v: '-w**2*x - 2*z*w*v'}\nrun: {length: 1, step: 0.01}\n")
     assert main(["modes", str(tmp_path / "lin.yaml"), "--out", str(tmp_path), "--quiet"]) == 0
     doc = json.loads((tmp_path / "lin_modes.json").read_text())

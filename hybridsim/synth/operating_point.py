@@ -68,6 +68,9 @@ class Model:
         for name, e in prob.inputs.items():
             env[name] = values[name] if name in values else e(env)
         env.update(zip(self.names, (float(v) for v in x)))
+        for name, e in prob.defines.items():          # intermediate variables, in order
+            if name not in env:
+                env[name] = e(env)
         return env
 
     def rhs(self, x: np.ndarray, values: Mapping[str, float] | None = None) -> np.ndarray:

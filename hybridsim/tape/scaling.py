@@ -152,6 +152,37 @@ def _margin(problem: Problem) -> float:
     return float(m)
 
 
+def estimate_length(problem: Problem) -> float:
+    """Problem seconds of the digital simulation that estimates scales (``scaling:
+    estimate_length``, default the whole run): a long problem's scales from its first part."""
+    length = float(problem.run["length"])
+    v = problem.scaling.get("estimate_length", length)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0 < v <= length:
+        raise problem.scaling.error("estimate_length", f"estimate_length {v!r}",
+                                    f"problem seconds, more than 0 and at most the run length {length:g}")
+    return float(v)
+
+
+def coefficient_grid(problem: Problem, reference) -> np.ndarray:
+    """Times at which coefficients are scanned for their largest magnitude: the whole run
+    (and the digital simulation's own points), whatever span the simulation covered."""
+    return np.union1d(reference.grid(), np.linspace(0.0, float(problem.run["length"]), 4001))
+
+
+def state_maxima(problem: Problem, reference) -> tuple[dict[str, float], dict[str, str]]:
+    """Every state's full scale: given, or the digital simulation's peak × margin (rounded up)."""
+    margin = _margin(problem)
+    est = reference.maxima()
+    maxima, maxima_from = {}, {}
+    for s, st in problem.states.items():
+        if st.max is not None:
+            maxima[s], maxima_from[s] = st.max, "given"
+        else:
+            maxima[s] = nice_ceil(max(est[s], 1e-12) * margin)
+            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+    return maxima, maxima_from
+
+
 def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) -> Scaling:
     """Compute scales, rates, pot settings, DAC tables and ICs (raises on impossible wiring)."""
     from ..checks.digital_sim import simulate
@@ -176,21 +207,13 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
                 except ExpressionError:
                     raise
     if reference is None:
-        reference = simulate(problem)
-    # maxima of the states
-    est = reference.maxima()
-    maxima, maxima_from = {}, {}
-    for s, st in problem.states.items():
-        if st.max is not None:
-            maxima[s], maxima_from[s] = st.max, "given"
-        else:
-            maxima[s] = nice_ceil(max(est[s], 1e-12) * margin)
-            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+        reference = simulate(problem, estimate_length(problem))
+    maxima, maxima_from = state_maxima(problem, reference)
     sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference)
     length = float(problem.run["length"])
     interrupt = float(problem.run.get("interrupt", length))
     sc.update_points = np.arange(int(round(length / interrupt))) * interrupt
-    tgrid = reference.grid()
+    tgrid = coefficient_grid(problem, reference)
     # signals: represented expressions and their scales, in evaluation order
     for cid in patch.order:
         c = patch[cid]
@@ -361,7 +384,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
 
 def _single_state(e: Expr, problem: Problem) -> tuple[str, float] | None:
     """``(state, c)`` when ``e`` is exactly c·state."""
-    if e.names & (set(problem.coefficients) | set(problem.inputs) | {"t"}) or e.sites:
+    if e.names & (set(problem.coefficients) | set(problem.inputs) | set(problem.defines) | {"t"}) or e.sites:
         return None
     states = [s for s in e.names if s in problem.states]
     if len(states) != 1:
