@@ -207,3 +207,52 @@ def test_trim_that_cannot_converge_is_reported(tmp_path, capsys):
     (tmp_path / "op.yaml").write_text(yaml.safe_dump(doc))
     assert main(["trim", str(tmp_path / "op.yaml"), "--out", str(tmp_path)]) == 2
     assert "did not converge" in capsys.readouterr().err
+
+
+def _one_point_design(tmp_path: Path, **flight) -> Path:
+    for name in ("sling_load.yaml", "hover.yaml"):
+        shutil.copy(STUDY / name, tmp_path / name)
+    doc = yaml.safe_load((STUDY / "positioning_long.yaml").read_text())
+    doc["grid"]["axes"] = [{"name": "q77", "output": "theta_P", "values": [0.35]},
+                           {"name": "r22", "input": "db", "values": [6.5]}]
+    doc["grid"]["flight_test"]["t_end"] = 10.0
+    doc["grid"]["flight_test"]["samples"] = 101
+    doc["grid"]["flight_test"]["turbulence"].update(flight)
+    doc.pop("output")
+    f = tmp_path / "pos.yaml"
+    f.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return f
+
+
+def test_position_hold_in_turbulence_grows_with_the_gust_level(tmp_path):
+    f = _one_point_design(tmp_path, levels={"weak": 0.5, "strong": 3.0}, t_end=20.0)
+    assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path), "--quiet", "--turbulence"]) == 0
+    tb = json.loads((tmp_path / "pos_grid.json").read_text())["turbulence"]
+    key = "x_H + dx - X_trgt"
+    assert 0 < tb["weak"][key]["rms"] < tb["strong"][key]["rms"]
+    assert tb["weak"][key]["peak"] >= tb["weak"][key]["rms"]
+    assert (tmp_path / "pos_turbulence.png").stat().st_size > 1000
+
+
+def test_gusts_are_seeded_and_have_their_standard_deviation():
+    from hybridsim.synth.flight_test import gauss_markov
+    t, a = gauss_markov(4000.0, 0.25, 2.0, 2.0, 7)
+    _, b = gauss_markov(4000.0, 0.25, 2.0, 2.0, 7)
+    assert np.array_equal(a, b)
+    assert np.std(a) == pytest.approx(2.0, rel=0.1)
+    # lag-one correlation of a Gauss-Markov process: exp(-dt/tau)
+    assert np.corrcoef(a[:-1], a[1:])[0, 1] == pytest.approx(math.exp(-0.125), abs=0.02)
+
+
+@pytest.mark.parametrize("edit,message", [
+    ({"levels": {}}, "at least one level"),
+    ({"inputs": ["no_gust"]}, "not an input of the problem"),
+    ({"levels": {"weak": -1.0}}, "a number > 0"),
+    ({"levels": {"weak": 1e9}}, "below 1000"),
+    ({"position": ["x_H"]}, "two (north, east)"),
+])
+def test_bad_turbulence_section_gives_one_clear_error(tmp_path, capsys, edit, message):
+    f = _one_point_design(tmp_path, **edit)
+    assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path), "--turbulence"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err

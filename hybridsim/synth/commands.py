@@ -54,6 +54,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     og.add_argument("--without", metavar="OUT1,OUT2",
                     help="with a flight test: fly the best controller also with the gains of these "
                          "outputs zeroed (e.g. the pendulum angles: damping off) and compare")
+    og.add_argument("--turbulence", action="store_true",
+                    help="with a flight test that has a turbulence section: the best controller's "
+                         "position hold in each turbulence level (RMS, peak)")
     og.set_defaults(func=cmd_outfb_grid)
 
     pp = tools.add_parser("phaseplane", help="reaction-jet switching curves, delay compensation",
@@ -264,6 +267,9 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                      marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
         con.print(escape(f"wrote {png}"))
         doc["plot"] = str(png)
+    if ft is not None and ft.turbulence is not None and args.turbulence:
+        doc["turbulence"] = _turbulence_hold(con, ft, best.result.K_y,
+                                             out_json.with_name(f"{stem}_turbulence.png"))
     if ft is not None and args.without:
         doc["comparison"] = _fly_comparison(con, ft, best.result.K_y, problem, args.without,
                                             out_json.with_name(f"{stem}_best_flight.png"))
@@ -317,6 +323,37 @@ def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) 
     con.print(escape(f"wrote {png}"))
     return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
                     "violations": r.violations} for label, r in runs.items()}
+
+
+def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
+    """Seed Fig. 13: position hold of the best controller in each turbulence level."""
+    from ..report.plots import pyplot, save_figure
+    res = ft.hold(K_y)
+    (nx, _), (ny, _) = ft.turbulence.position
+    table = Table(title="position hold in turbulence (seed Fig. 13): load position error")
+    for c in ("level", "σ gust [m/s]", "RMS north", "peak north", "RMS east", "peak east", "max |actuators|"):
+        table.add_column(escape(c), justify="left" if c == "level" else "right")
+    for level, r in res.items():
+        table.add_row(level, _g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
+                      f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
+                      ", ".join(f"{k} {v:.3g}" for k, v in r["peaks"].items()))
+    con.print(table)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for level, r in res.items():
+        ax.plot(r[ny]["trace"], r[nx]["trace"], lw=0.7, label=f"{level} (σ {r['sigma']:g} m/s)")
+    ax.set_xlabel(f"east: {ny}")
+    ax.set_ylabel(f"north: {nx}")
+    ax.set_aspect("equal", "datalim")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("load position in position hold, turbulence levels", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, png)
+    con.print(escape(f"wrote {png}"))
+    return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
+                    ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
+            for level, r in res.items()}
 
 
 def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:

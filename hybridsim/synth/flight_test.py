@@ -22,7 +22,7 @@ import numpy as np
 from ..checks.digital_sim import simulate
 from ..errors import SynthesisError
 from ..tape.expressions import Expr
-from ..tape.problem import Problem
+from ..tape.problem import Problem, TimeTable
 
 #: a state counts as "at its limit" above this fraction of the limit
 AT_LIMIT = 0.995
@@ -53,6 +53,34 @@ class FlightResult:
     scores: dict[str, float] = field(default_factory=dict)
 
 
+def gauss_markov(length: float, dt: float, sigma: float, tau: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """A seeded first-order Gauss-Markov gust ``u' = -u/tau + w`` sampled every ``dt``: standard
+    deviation ``sigma``, correlation time ``tau`` (exact discretisation), starting from 0."""
+    rng = np.random.default_rng(seed)
+    n = int(round(length / dt)) + 1
+    a = np.exp(-dt / tau)
+    b = sigma * np.sqrt(1.0 - a * a)
+    x = np.zeros(n)
+    e = rng.standard_normal(n)
+    for k in range(1, n):
+        x[k] = a * x[k - 1] + b * e[k]
+    return np.arange(n) * dt, x
+
+
+@dataclass(frozen=True)
+class Turbulence:
+    """Position hold in turbulence (seed Fig. 13): gust inputs, levels, what is measured."""
+
+    inputs: tuple[str, ...]
+    levels: dict
+    tau: float
+    seed: int
+    constants: dict
+    position: tuple                       # two (name, Expr): the load position errors
+    t_end: float
+    dt: float = 0.25
+
+
 @dataclass
 class FlightTest:
     """A positioning run of the nonlinear problem with the controller's gains set."""
@@ -68,6 +96,7 @@ class FlightTest:
     samples: int = 1201
     rtol: float = 1e-6
     traces: tuple[str, ...] = ()
+    turbulence: Turbulence | None = None
 
     def __post_init__(self) -> None:
         if not self.t_end > 0:
@@ -89,6 +118,35 @@ class FlightTest:
                 consts[name] = float(k)
         states = {s: replace(st, ic=float(self.ics.get(s, st.ic))) for s, st in self.problem.states.items()}
         return replace(self.problem, constants=consts, states=states)
+
+    def hold(self, K_y: np.ndarray) -> dict[str, dict]:
+        """Position hold with ``K_y`` in every turbulence level: RMS and peak of the load
+        position errors, and their traces (seed Fig. 13)."""
+        tb = self.turbulence
+        if tb is None:
+            raise SynthesisError("the flight test has no turbulence section",
+                                 expected="flight_test.turbulence: {inputs, levels, ...}")
+        base = self.problem_with(np.atleast_2d(K_y))
+        out = {}
+        for level, sigma in tb.levels.items():
+            coeffs = dict(base.coefficients)
+            inputs = {k: v for k, v in base.inputs.items() if k not in tb.inputs}
+            for i, name in enumerate(tb.inputs):
+                t, u = gauss_markov(tb.t_end, tb.dt, sigma, tb.tau, tb.seed + 97 * i)
+                coeffs[name] = TimeTable(name, t, u, f"Gauss-Markov sigma {sigma:g}, seed {tb.seed + 97 * i}")
+            prob = replace(base, coefficients=coeffs, inputs=inputs,
+                           constants={**base.constants, **tb.constants})
+            ref = simulate(prob, tb.t_end, rtol=self.rtol, atol=1e-9)
+            t = np.linspace(0.0, tb.t_end, self.samples)
+            env = ref.env_at(t)
+            res = {"sigma": sigma, "t": t}
+            for name, expr in tb.position:
+                z = np.broadcast_to(np.asarray(expr(env), float), t.shape)
+                res[name] = {"rms": float(np.sqrt(np.mean(z ** 2))), "peak": float(np.max(np.abs(z))),
+                             "trace": z.copy()}
+            res["peaks"] = {lim.state: float(np.max(np.abs(env[lim.state]))) for lim in self.limits}
+            out[level] = res
+        return out
 
     def fly(self, K_y: np.ndarray) -> FlightResult:
         """Fly ``K_y``; score by Eq. 56; check authority and rate of every limited state."""

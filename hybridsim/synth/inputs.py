@@ -506,7 +506,8 @@ def _flight_test(node: Node, inputs: list[str], outputs: list[str], linear):
     if linear is None:
         raise node.error(None, "a flight test needs the plant from an operating point",
                          "plant: {operating_point: FILE}")
-    node.unknown_keys({"gains", "set", "t_end", "score", "limits", "samples", "rtol"}, "the flight test")
+    node.unknown_keys({"gains", "set", "t_end", "score", "limits", "samples", "rtol", "turbulence"},
+                      "the flight test")
     point, trimmed = linear.point_spec, linear.trimmed
     prob = point.model.problem
     gnode = node.need("gains", Node, "a mapping controller input: [gain constant per output]")
@@ -542,10 +543,46 @@ def _flight_test(node: Node, inputs: list[str], outputs: list[str], linear):
     samples = node.get_typed("samples", int, "an integer", 1201)
     if not 11 <= samples <= 200001:
         raise node.error("samples", f"samples is {samples}", "11 to 200001")
+    turb = None
+    tnode = node.get_typed("turbulence", Node, "a mapping inputs, levels, tau, seed, set, position, t_end")
+    if tnode is not None:
+        turb = _turbulence(tnode, prob, known)
     return FlightTest(prob, ics, consts, gains, list(inputs), score, limits,
                       _number(node, "t_end", positive=True), samples=samples,
                       rtol=_number(node, "rtol", 1e-6, positive=True),
-                      traces=tuple(prob.states))
+                      traces=tuple(prob.states), turbulence=turb)
+
+
+def _turbulence(node: Node, prob, known: set[str]):
+    """``turbulence:`` of a flight test: position hold in seeded gusts (seed Fig. 13)."""
+    from ..tape.expressions import parse
+    from .flight_test import Turbulence
+    node.unknown_keys({"inputs", "levels", "tau", "seed", "set", "position", "t_end"}, "the turbulence section")
+    names = _names(node, "inputs")
+    bad = [n for n in names if n not in prob.inputs]
+    if bad:
+        raise node.error("inputs", f"'{bad[0]}' is not an input of the problem", "inputs of the problem (gusts)")
+    lnode = node.need("levels", Node, "a mapping level: gust standard deviation")
+    if not lnode:
+        raise node.error("levels", "no turbulence level", "at least one level: sigma")
+    levels = {str(k): _number(lnode, k, positive=True) for k in lnode}
+    if any(v > 1e3 for v in levels.values()):
+        raise node.error("levels", f"gust levels {levels}", "standard deviations below 1000")
+    snode = node.get_typed("set", Node, "a mapping constant: number", Node())
+    consts = {}
+    for k in snode:
+        if k not in prob.constants:
+            raise snode.error(k, f"'{k}' is not a constant of the problem", "a constant")
+        consts[k] = _number(snode, k)
+    pnode = node.need("position", list, "a list of two expressions (load position errors)")
+    if len(pnode) != 2:
+        raise node.error("position", f"{len(pnode)} position expressions", "two (north, east)")
+    position = tuple((str(v), parse(v, known=known, tables=prob.functions, file=node.file,
+                                    place=node.where("position"), what="position expression"))
+                     for v in pnode)
+    seed = node.get_typed("seed", int, "an integer", 1)
+    return Turbulence(tuple(names), levels, _number(node, "tau", 2.0, positive=True), seed, consts,
+                      position, _number(node, "t_end", 60.0, positive=True))
 
 
 # ------------------------------------------------------------------ phase plane

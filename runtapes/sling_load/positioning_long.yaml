@@ -1,7 +1,7 @@
 # LQ optimal output feedback for the sling-load positioning (seed 001 Secs. 4-5),
 # LONGITUDINAL weight grid: q77 (load angle theta_P) x r22 (longitudinal cyclic).
 #   hybridsim synth outfb      runtapes/sling_load/positioning_long.yaml
-#   hybridsim synth outfb-grid runtapes/sling_load/positioning_long.yaml --without theta_P,thetadot_P,phi_P,phidot_P
+#   hybridsim synth outfb-grid runtapes/sling_load/positioning_long.yaml --without theta_P,thetadot_P,phi_P,phidot_P --turbulence
 # The plant is the stand-in model (sling_load.yaml, STAND-IN data) trimmed and linearised in
 # hover with the 4 t container on the 7 m sling (hover.yaml); the load yaw about the swivel
 # is left out of the design model (neutral at hover, not controllable: seed Sec. 3).
@@ -44,6 +44,14 @@ grid:
     limits:
       db_s: {authority: 3.0, rate: 5.0}
       da_s: {authority: 2.0, rate: 5.0}
+    turbulence:                     # seed Fig. 13: position hold with the best controller (--turbulence)
+      inputs: [u_g, v_g, w_g]       # gusts on the helicopter and the load (seed Eq. 14)
+      levels: {weak: 0.5, normal: 1.0, medium: 2.0, strong: 3.0}   # sigma m/s, chosen
+      tau: 2.0                      # s, chosen gust correlation time (Gauss-Markov; hover)
+      seed: 14
+      set: {X_trgt: 0.0, Y_trgt: 0.0}
+      position: ["x_H + dx - X_trgt", "y_H + dy - Y_trgt"]         # load position error [m]
+      t_end: 60.0
 output:
   result: ../../out/sling_load/positioning_long.json
   plot: ../../out/sling_load/positioning_long_J.png
