@@ -158,7 +158,7 @@ def test_flight_test_authority_and_pendulum_damping(tmp_path):
     assert res["best"]["weights"]["r22"] == 6.5
     cmp = res["comparison"]
     on, off = cmp["as designed"], cmp["without theta_P, thetadot_P, phi_P, phidot_P"]
-    key = "57.29578*atan2(dx, dz)"
+    key = "th_P"
     assert on["scores"][key] < 0.7 * off["scores"][key]
     assert on["peaks"]["db_s"] < 3.0 and not on["violations"]
 
@@ -256,3 +256,39 @@ def test_bad_turbulence_section_gives_one_clear_error(tmp_path, capsys, edit, me
     assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path), "--turbulence"]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_energy_criterion_is_the_integral_of_the_squares(tmp_path):
+    """criterion: energy (Eq. 25) scores ∫ z² dt: checked against the traces of the same run."""
+    from hybridsim.synth.inputs import load_output_feedback_problem
+    f = _one_point_design(tmp_path)
+    doc = yaml.safe_load(f.read_text())
+    doc["grid"]["flight_test"]["criterion"] = "energy"
+    f.write_text(yaml.safe_dump(doc, sort_keys=False))
+    ofp = load_output_feedback_problem(f)
+    ft = ofp.flight_test
+    K = np.array(doc["K_y0"], float)
+    r = ft.fly(K)
+    key = "th_P"
+    z = r.traces[key]
+    assert r.scores[key] == pytest.approx(np.trapezoid(z * z, r.t), rel=1e-12)
+    doc["grid"]["flight_test"]["criterion"] = "quadratic"
+    f.write_text(yaml.safe_dump(doc, sort_keys=False))
+    with pytest.raises(Exception, match="absolute"):
+        load_output_feedback_problem(f)
+
+
+def test_reference_states_between_an_event_and_its_restart(tmp_path):
+    """A time that falls in the hair between a switching event and the restart after it gets
+    the state there, not zeros (the digital simulation's dense output covers it)."""
+    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.problem import load_problem
+    (tmp_path / "p.yaml").write_text(
+        "problem: 1\npatch: auto\nstates: {x: {ic: 1.0}}\n"
+        "equations: {x: '-limit(x, 0.5, 2.0)'}\nrun: {length: 2, step: 0.01}\n")
+    ref = simulate(load_problem(tmp_path / "p.yaml"), 2.0)
+    (te,) = [e[0] for e in ref.events]
+    assert te == pytest.approx(math.log(2.0), abs=1e-8)       # x = exp(-t) reaches 0.5
+    t = np.array([te, te + 5e-11, te + 1e-3])
+    x = ref.states_at(t)["x"]
+    assert np.all(x > 0.49)

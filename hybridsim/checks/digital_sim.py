@@ -48,6 +48,7 @@ class Reference:
     def states_at(self, t) -> dict[str, np.ndarray]:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         out = np.zeros((len(self.problem.states), len(t)))
+        covered = np.zeros(len(t), bool)
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
             mask = (t >= t0) & ((t < t1) | (last & (t <= t1 + 1e-12)))
@@ -55,6 +56,13 @@ class Reference:
                 mask |= t < t0
             if np.any(mask):
                 out[:, mask] = sol(t[mask])
+                covered |= mask
+        if not np.all(covered):
+            # a time in the hair (1e-10 s) between an event and the restart after it: the
+            # segment that ended at the event, carried on over that hair
+            for i in np.flatnonzero(~covered):
+                k = max(j for j, (t0, _, _) in enumerate(self.segments) if t0 <= t[i] or j == 0)
+                out[:, i] = self.segments[k][2](t[i])
         return {s: out[i] for i, s in enumerate(self.problem.states)}
 
     def env_at(self, t) -> dict:

@@ -229,7 +229,9 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                                               "K_y": best.result.K_y,
                                               "interior": _interior(grid, best)},
            "start_gain_score_eq56": start_score}
-    table = Table(title="weight grid: each controller scored by Eq. 56 (∫ Σ|Δ| dt)" +
+    crit = "Eq. 25 (∫ Σ Δ² dt)" if ft is not None and ft.criterion == "energy" else "Eq. 56 (∫ Σ|Δ| dt)"
+    doc["criterion"] = crit
+    table = Table(title=f"weight grid: each controller scored by {crit}" +
                   (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
         table.add_column(escape(name), justify="right")

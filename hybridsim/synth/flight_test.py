@@ -7,7 +7,10 @@ target offset).  The run is scored by seed Eq. 56,
 
     J* = ∫ Σ_i w_i |z_i(t)| dt,
 
-over score expressions ``z_i`` (position offsets, pendulum angles), and every
+over score expressions ``z_i`` (position offsets, pendulum angles) — or, with
+``criterion = "energy"``, by the quadratic "system energy" alternative the seed
+names as Eq. 25 (its formula is not in the OCR; taken here as ``∫ Σ w_i z_i² dt``,
+the quadratic form of the LQ index over the same outputs) — and every
 limited state (the AFCS series actuators) is checked against its authority and
 rate limit: a controller that drives an actuator into its authority or rate
 limit is *rejected* (``J* = inf``) and reported with the largest value it asked.
@@ -97,10 +100,14 @@ class FlightTest:
     rtol: float = 1e-6
     traces: tuple[str, ...] = ()
     turbulence: Turbulence | None = None
+    criterion: str = "absolute"
 
     def __post_init__(self) -> None:
         if not self.t_end > 0:
             raise SynthesisError(f"flight test length {self.t_end}", expected="a length > 0")
+        if self.criterion not in ("absolute", "energy"):
+            raise SynthesisError(f"criterion {self.criterion!r}",
+                                 expected="absolute (seed Eq. 56) or energy (Eq. 25)")
         for inp in self.inputs:
             if inp not in self.gains:
                 raise SynthesisError(f"no gain constants for controller input '{inp}'",
@@ -158,7 +165,8 @@ class FlightTest:
         total = 0.0
         for name, (expr, w) in self.score.items():
             z = np.broadcast_to(np.asarray(expr(env), float), t.shape)
-            scores[name] = float(np.trapezoid(np.abs(z), t))
+            integrand = z * z if self.criterion == "energy" else np.abs(z)
+            scores[name] = float(np.trapezoid(integrand, t))
             total += w * scores[name]
         peaks, rates, violations = {}, {}, []
         for lim in self.limits:

@@ -506,7 +506,8 @@ def _flight_test(node: Node, inputs: list[str], outputs: list[str], linear):
     if linear is None:
         raise node.error(None, "a flight test needs the plant from an operating point",
                          "plant: {operating_point: FILE}")
-    node.unknown_keys({"gains", "set", "t_end", "score", "limits", "samples", "rtol", "turbulence"},
+    node.unknown_keys({"gains", "set", "t_end", "score", "limits", "samples", "rtol", "turbulence",
+                       "criterion"},
                       "the flight test")
     point, trimmed = linear.point_spec, linear.trimmed
     prob = point.model.problem
@@ -550,7 +551,15 @@ def _flight_test(node: Node, inputs: list[str], outputs: list[str], linear):
     return FlightTest(prob, ics, consts, gains, list(inputs), score, limits,
                       _number(node, "t_end", positive=True), samples=samples,
                       rtol=_number(node, "rtol", 1e-6, positive=True),
-                      traces=tuple(prob.states), turbulence=turb)
+                      traces=tuple(prob.states), turbulence=turb, criterion=_criterion(node))
+
+
+def _criterion(node: Node) -> str:
+    value = node.get_typed("criterion", str, "absolute or energy", "absolute")
+    if value not in ("absolute", "energy"):
+        raise node.error("criterion", f"criterion {value!r}",
+                         "absolute (seed Eq. 56: integrated |errors|) or energy (Eq. 25: integrated squares)")
+    return value
 
 
 def _turbulence(node: Node, prob, known: set[str]):

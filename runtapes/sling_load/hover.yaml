@@ -25,10 +25,10 @@ linearize:
     dxdot_H: "u_H"
     dy_H: "y_H - Y_trgt"
     dydot_H: "v_H"
-    phi_P: "57.29578*atan2(-dy, dz)"
-    phidot_P: "57.29578*(dy*dw - dv*dz)/(dy**2 + dz**2)"
-    theta_P: "57.29578*atan2(dx, dz)"
-    thetadot_P: "57.29578*(du*dz - dx*dw)/(dx**2 + dz**2)"
+    phi_P: ph_P                   # the problem's defines: pendulum angles [deg] and rates
+    phidot_P: ph_Pd
+    theta_P: th_P
+    thetadot_P: th_Pd
   partition:                                            # seed Eq. 8: helicopter, rod, load
     helicopter: [x_H, y_H, u_H, v_H, w_H, th_H, q_H, ph_H, p_H, ps_H, r_H, db_s, da_s]
     rod: [ps_L, r_L]

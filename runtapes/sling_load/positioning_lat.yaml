@@ -38,8 +38,8 @@ grid:
     score:                          # seed Eq. 56: |dx| + |dy| [m] + |phi_P| + |theta_P| [deg]
       "x_H - X_trgt": 1.0
       "y_H - Y_trgt": 1.0
-      "57.29578*atan2(-dy, dz)": 1.0
-      "57.29578*atan2(dx, dz)": 1.0
+      ph_P: 1.0                     # lateral pendulum angle [deg] (a define of the problem)
+      th_P: 1.0                     # longitudinal pendulum angle [deg]
     limits:
       db_s: {authority: 3.0, rate: 5.0}
       da_s: {authority: 2.0, rate: 5.0}
