@@ -217,3 +217,84 @@ def test_unknown_patch_mode(tmp_path, capsys):
     assert main(["tape", "build", str(p), "--quiet"]) == 2
     err = " ".join(capsys.readouterr().err.split())
     assert "patch 'sometimes'" in err and "line 3" in err and "auto" in err
+
+
+def test_reference_workload_auto_patched_from_its_equations_matches_the_spec(tmp_path):
+    """The spec's check figures (reference-workload.md): RK4 h = 1 ms over 395 s, relays
+    sampled at the step start — switches (3840, 2117, 506), states within ±0.52 MU."""
+    from hybridsim.bench import SPEC_BOUND, SPEC_SWITCHES
+    src = PROBLEMS / "reentry_ref.yaml"
+    text = src.read_text().replace("csv: ../reentry_ref_tables.csv",
+                                   f"csv: {ROOT / 'runtapes' / 'reentry_ref_tables.csv'}")
+    text = "\n".join(line for line in text.splitlines() if not line.startswith(("patchboard:", "output:")))
+    p = tmp_path / "reentry_ref.yaml"
+    p.write_text(text + "\n")
+    res = build_tape(p, tmp_path / "ref.yaml")
+    assert res.autopatch.counts["dac"] == 43 and res.autopatch.counts["relay"] == 3
+    assert res.autopatch.total <= 1.1 * 67          # the hand-made patch (benchmarks/make_reference.py)
+    tape = load_tape(res.tape_path)
+    assert tape.run.step == 1e-3 and tape.run.method == "rk4"
+    rep = setup_machine(tape, analog_from_tape(tape), None, out_dir=tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed, rep.dynamic.errors
+    a = analog_from_tape(tape)
+    ids, table, scale = tape.dac_arrays()
+    a.reset()
+    a.run_schedule(tape.run.n_intervals, tape.run.steps_per_interval, ids, table, scale)
+    patch = load_patchboard(res.problem.patchboard)
+    relays = {c.notes["represents"].split("(")[1].split(",")[0]: c.id for c in patch.of_kind("relay")}
+    sw = a.relay_switches()
+    got = (sw[relays["theta + q"]], sw[relays["phi + 0.8*p"]], sw[relays["psi + r"]])
+    assert got == SPEC_SWITCHES["rk4"]
+    tr = a.trace()
+    states = np.array([tr[c.id] for c in patch.integrators])
+    assert np.abs(states).max() <= SPEC_BOUND
+
+
+def test_build_time_benchmark_patches_a_synthetic_chain():
+    """The harness's build-time figure: the synthetic problem auto-patches and reports
+    the patch it timed (n states: n integrators; one product of three per fifth oscillator
+    is two multipliers)."""
+    from hybridsim.bench import autopatch_build_time
+    r = autopatch_build_time(12, reps=1)
+    assert r["states"] == 12 and r["wall_s"] > 0 and r["cpu_s"] > 0
+    assert r["components"] > 12
+
+
+def test_forcing_expression_becomes_a_function_source_and_abs_sign_elements(tmp_path):
+    # u(t) = 0.5 sin(3t) is an input: a continuous function source (no DAC stairstep, the
+    # dynamic check against the continuous digital simulation); |x| and sign(v) on their elements
+    p = write_problem(tmp_path, vdot="-w2*x - c*v + u*(1 + 0.2*abs(x)) - 0.05*sign(v)",
+                      extra='inputs: {u: "0.5*sin(3*t)"}', vmax=2.5)
+    res = build_tape(p, tmp_path / "t.yaml")
+    counts = res.autopatch.counts
+    assert counts.get("function") == 1 and counts.get("dac", 0) == 0
+    assert counts.get("abs") == 1 and counts.get("sign") == 1
+    patch = load_patchboard(res.problem.patchboard)
+    (fn,) = patch.of_kind("function")
+    assert fn.spec["expr"].replace(" ", "") in ("0.5*sin(3*t)", "-(0.5*sin(3*t))")
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors
+
+
+def test_switch_comparison_sqrt_and_quotient(tmp_path):
+    # a comparator drives a switch, a comparison is a value, a square root of a sum, and a
+    # quotient whose numerator is rescaled so that the divider does not overload
+    p = write_problem(tmp_path, vdot="-w2*x - switch(x, 0.4, -0.4) + 0.5*(x > 0.5) - 0.3*sqrt(1 + x*x)"
+                                     " + 0.1*x/(2 + v)", vmax=2.0, length=3.0)
+    res = build_tape(p, tmp_path / "t.yaml")
+    c = res.autopatch.counts
+    assert (c["switch"], c["comparator"], c["sqrt"], c["divider"]) == (1, 2, 1, 1)
+    patch = load_patchboard(res.problem.patchboard)
+    (d,) = patch.of_kind("divider")
+    num, den = (patch[d.ports[k].source] for k in ("x", "y"))
+    # the divider's scale is the quotient of its inputs' scales, and covers the quotient's range
+    assert float(d.notes["scale"]) == pytest.approx(float(num.notes["scale"]) / float(den.notes["scale"]))
+    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.problem import load_problem
+    st = simulate(load_problem(p)).states_at(np.linspace(0, 3, 3001))
+    assert float(d.notes["scale"]) >= np.max(np.abs(st["x"] / (2 + st["v"])))
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) <= 0.1, rep.dynamic.errors

@@ -26,6 +26,7 @@ import yaml
 from ..errors import InputError, ScalingError
 from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
+from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
 
 
@@ -85,16 +86,26 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
         problem.time_scale = float(time_scale)
+    return build_problem_tape(problem, out, allow_faults=allow_faults)
+
+
+def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch=None,
+                       allow_faults: bool = False, edit=None,
+                       header: str = "# Run tape written by 'hybridsim tape build' — rebuild it from the "
+                                     "problem file.\n") -> BuildResult:
+    """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
+    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written).
+    A problem with ``patch: auto`` (and no ``patch`` given) has its patch generated first."""
     reference = None
     auto = None
-    if problem.patch_mode == "auto":
+    if patch is None and problem.patch_mode == "auto":
         from .autopatch import generate_patch, write_patch
         auto = generate_patch(problem)
         reference = auto.reference
         pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
         write_patch(pb_path, auto.text)
         problem.patchboard = pb_path
-    sc = scale_problem(problem, reference=reference)
+    sc = scale_problem(problem, patch, reference=reference)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -105,7 +116,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     run = dict(problem.run)
     length = float(run["length"])
     step = float(run["step"])
-    interrupt = float(run.get("interrupt", length))
+    interrupt = float(run.get("interrupt") or default_interrupt(length, step))
     every = int(run.get("record_every", 1))
     patch = sc.patch
     ids_record = [c.id for c in patch.integrators]
@@ -149,9 +160,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     dac0 = {s.id: float(s.table[0] * s.dac_scale) for s in dac_settings}
     # dynamic check: the digital reference at the record times
     dyn = problem.dynamic_check
-    dlen = float(dyn.get("length", length))
-    nint = max(1, int(round(dlen / interrupt)))
-    dlen = nint * interrupt
+    dlen = check_length(dyn, length, step * every, problem.file)
     variables = list(dyn.get("variables", ids_record))
     for v in variables:
         if v not in sc.signals or sc.signals[v].expr is None:
@@ -173,9 +182,7 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
     write_csv(rfile, ["t"] + variables, [tref] + ref_cols)
     files.append(rfile)
-    listing = [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression,
-                "value": s.value, "setting": s.setting, "gain": s.gain, "flag": s.flag,
-                "advice": s.advice} for s in sc.settings.values()]
+    listing = listing_of(sc)
     tape: dict[str, Any] = {
         "runtape": 1,
         "name": problem.name,
@@ -201,16 +208,22 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         "rates": sc.rates,
         "equations": scaled_equations(sc),
         "warnings": sc.warnings,
+        "notes": sc.notes,
     }
     if auto is not None:
         tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
+    tape["pot_tolerance"] = sc.pot_tolerance
+    if problem.raw is not None and "optimize" in problem.raw:
+        tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
-                             "variables": variables, "reference": rfile.name, "coefficients": mode}
-    text = ("# Run tape written by 'hybridsim tape build' — rebuild it from the problem file.\n"
-            + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100))
+                             "variables": variables, "reference": rfile.name, "coefficients": mode,
+                             "digital_simulation": dict(problem.reference)}
+    if edit is not None:
+        edit(tape)
+    text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
     write_text(tape_path, text)
     files.insert(0, tape_path)
     if auto is not None:
@@ -218,10 +231,40 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     return BuildResult(problem, sc, tape_path, files, tape, auto)
 
 
+def check_length(dyn, length: float, sample: float, file: str) -> float:
+    """The dynamic check's ``length``, honoured exactly: the check compares every recorded
+    sample up to it (the hybrid run goes on to the next interrupt, unused).  A length that
+    is not a whole number of record samples, or beyond the run, is refused with the reason."""
+    if "length" not in dyn:
+        return length
+    dlen = dyn.number("length", positive=True)
+    if dlen > length * (1 + 1e-12):
+        raise dyn.error("length", f"dynamic check length {dlen:g} s is longer than the run ({length:g} s): "
+                        f"the DAC tables and the hybrid run cover only the run",
+                        f"at most run.length = {length:g} s")
+    n = dlen / sample
+    if abs(n - round(n)) > 1e-6 * max(1.0, n):
+        raise dyn.error("length", f"dynamic check length {dlen:g} s is not a whole number of record samples "
+                        f"({sample:g} s = step × record_every): the check could not end on a sample",
+                        f"a multiple of {sample:g} s")
+    return float(round(n) * sample)
+
+
 def listing_of(sc: Scaling) -> list[dict]:
-    return [{"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
-             "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
-            for s in sc.settings.values()]
+    """The scaling program's pot listing: a pot's ``setting`` is the value asked for, and
+    ``dialled``/``error`` what the servo reaches; a DAC's ``setting`` is its peak in MU and
+    ``lsb``/``error`` its least significant bit in MU and against that peak."""
+    rows = []
+    for s in sc.settings.values():
+        row = {"id": s.id, "kind": s.kind, "feeds": s.target, "expression": s.expression, "value": s.value,
+               "setting": s.setting, "gain": s.gain, "flag": s.flag, "advice": s.advice}
+        if s.kind == "pot":
+            row.update(requested=s.setting, dialled=s.dialled, error=s.error, resolution=s.resolution)
+        else:
+            row.update(lsb=s.resolution, error=s.error,
+                       lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale else None)
+        rows.append(row)
+    return rows
 
 
 def print_build(sc: Scaling, con) -> None:
@@ -245,3 +288,5 @@ def print_build(sc: Scaling, con) -> None:
         con.print(f"[bold red]fault:[/] {f}", highlight=False)
     for w in sc.warnings:
         con.print(f"[yellow]warning:[/] {w}", highlight=False)
+    for n in sc.notes:
+        con.print(f"note: {n}", highlight=False)

@@ -24,7 +24,7 @@ from ...errors import AutopatchError
 from ...machine.components import RATE_SETTINGS
 from ..expressions import parse
 from ..problem import Problem
-from ..scaling import coefficient_grid, nice_ceil, state_maxima
+from ..scaling import coefficient_grid, round_scale, state_maxima
 from .breakpoints import place_breakpoints
 from .coefficients import Coef
 from .graph import Graph, SigNode, _wrap
@@ -121,7 +121,7 @@ class Allocator:
             pk = self.peak(n.key)
             if pk * margin > X:
                 # the quotient would overload: feed the divider a numerator at a larger scale
-                new = g.sum_node({(a,): Coef.number(1.0)}, forced_scale=nice_ceil(pk * margin * self.scale[b]))
+                new = g.sum_node({(a,): Coef.number(1.0)}, forced_scale=round_scale(pk * margin * self.scale[b]))
                 self._move_before(new, n.key)
                 self.scale[new] = self._scale(g.nodes[new], margin)
                 n.inputs = (new, b)
@@ -151,6 +151,12 @@ class Allocator:
             return X
         if k == "dfg":
             return self._dfg_scale(n)
+        if k == "abs":
+            return self.scale[n.inputs[0]]
+        if k == "sign":
+            return 1.0
+        if k == "function":
+            return round_scale(self.coef_peak(Coef(n.text, varies=True)))
         if k == "sum":
             return self._sum_scale(n, margin)
         raise AssertionError(k)  # pragma: no cover
@@ -176,10 +182,10 @@ class Allocator:
         else:
             pk = self.peak(n.key)
             bound = sum(self.coef_peak(c) * self.scale[s] for s, c in j.terms)
-            X = nice_ceil(pk * margin) if pk > 1e-12 else nice_ceil(bound or 1.0)
+            X = round_scale(pk * margin) if pk > 1e-12 else round_scale(bound or 1.0)
         need = max((self.coef_peak(c) * self.scale[s] / X for s, c in j.terms), default=0.0)
         if need > 10.0:
-            X = nice_ceil(need * X / 10.0)
+            X = round_scale(need * X / 10.0)
         if not n.forced_scale:
             # a scale at which one input comes in on a plain wire (setting exactly 1) saves its
             # pot, if it costs at most a factor DIRECT_SPAN of resolution
@@ -226,7 +232,7 @@ class Allocator:
                                      f"({lo * X:.4g} … {hi * X:.4g})", file=self.problem.file,
                                      expected="a function defined over the whole range of its argument")
         self.domain[n.key] = (lo, hi)
-        return nice_ceil(float(np.max(np.abs(fv))) or 1.0)
+        return round_scale(float(np.max(np.abs(fv))) or 1.0)
 
     # ------------------------------------------------------------------ terms and gains
     def terms(self) -> None:
@@ -323,7 +329,7 @@ class Allocator:
 
         groups: dict[str, list[dict]] = {k: [] for k in (
             "integrator", "summer", "inverter", "multiplier", "divider", "sqrt", "dfg", "limiter", "deadband",
-            "relay", "comparator", "switch", "reference", "pot", "dac")}
+            "abs", "sign", "relay", "comparator", "switch", "function", "reference", "pot", "dac")}
         dfg_report: list[dict] = []
         res = self.opts.pot_resolution
         bits = self.opts.dac_bits
@@ -407,6 +413,19 @@ class Allocator:
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
                                         "magnitude": float(nat * q * (1 if m > 0 else -1)),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
+            elif k == "abs":
+                groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
+                                      "represents": text, "scale": X})
+            elif k == "sign":
+                groups["sign"].append({"id": cid, "type": "sign", "input": src(n.inputs[0], pol.ports[(key, 0)]),
+                                       "represents": text, "scale": X})
+            elif k == "function":
+                expr = n.params["expr"] if nat > 0 else f"-({n.params['expr']})"
+                fn = {"id": cid, "type": "function", "expr": expr}
+                if n.params["table"] is not None:
+                    fn["table"] = n.params["table"]
+                fn.update({"scale": X, "represents": text})
+                groups["function"].append(fn)
             elif k == "cmp":
                 groups["comparator"].append({"id": cid, "type": "comparator", "inputs": [src(n.inputs[0], 1)],
                                              "represents": n.text, "scale": 1.0})
