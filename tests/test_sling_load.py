@@ -292,3 +292,17 @@ def test_reference_states_between_an_event_and_its_restart(tmp_path):
     t = np.array([te, te + 5e-11, te + 1e-3])
     x = ref.states_at(t)["x"]
     assert np.all(x > 0.49)
+
+
+def test_a_term_that_is_identically_zero_does_not_stop_the_build(tmp_path):
+    """An input that is 0 (a gust switched off) feeds a summer through a pot: the scaling cannot
+    identify its coefficient from the check points, so it is accepted, not a rank fault."""
+    from hybridsim.tape.build import build_tape
+    (tmp_path / "p.yaml").write_text(
+        "problem: 1\npatch: auto\npatchboard: patch.yaml\n"
+        "states: {x: {ic: 1.0, max: 1.0}}\ninputs: {g: '0'}\nconstants: {a: 0.5}\n"
+        "define: {e: 'x - a*g'}\n"
+        "equations: {x: '-e'}\nrun: {length: 2, step: 0.01}\ntime_scale: 1\n")
+    res = build_tape(tmp_path / "p.yaml", tmp_path / "tape.yaml")
+    assert (tmp_path / "tape.yaml").exists() and (tmp_path / "patch.yaml").exists()
+    assert res is not None

@@ -441,11 +441,19 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
             cols.append(np.broadcast_to(np.asarray(r * sc.signals[tm.source].expr(env), dtype=float),
                                         tpts.shape))
         A = np.column_stack(cols)
-        a, *_ = np.linalg.lstsq(A, target, rcond=None)
+        # a term whose signal is identically zero over the check points (an input that is 0,
+        # a gust switched off) cannot be told from the others: it is not counted for the rank
+        live = np.any(A != 0.0, axis=0)
+        # a dead term keeps the coefficient its wiring gives: unit size, the sign an inverting
+        # amplifier needs for a positive setting (it cannot be checked, only accepted)
+        a = np.array([-1.0 if tm.realises is None else
+                      -float(np.sign(np.atleast_1d(tm.realises(env))[0]) or 1.0) for tm in terms])
+        if np.any(live):
+            a[live] = np.linalg.lstsq(A[:, live], target, rcond=None)[0]
         resid = float(np.linalg.norm(A @ a - target))
         norm = float(np.linalg.norm(target)) + 1e-300
         what = f"d({sig.expr.text})/dt" if c.kind == "integrator" else sig.expr.text
-        if np.linalg.matrix_rank(A) < len(terms):
+        if np.linalg.matrix_rank(A[:, live]) < int(live.sum()):
             raise ScalingError(f"the inputs of '{cid}' are not independent (two inputs carry the same "
                                f"signal)", file=pfile, place=patch.place(cid),
                                expected="one input per term of the equation")
