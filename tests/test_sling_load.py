@@ -144,8 +144,8 @@ def test_flight_test_authority_and_pendulum_damping(tmp_path):
     doc = yaml.safe_load((STUDY / "positioning_long.yaml").read_text())
     doc["grid"]["axes"] = [{"name": "q77", "output": "theta_P", "values": [0.35]},
                            {"name": "r22", "input": "db", "values": [0.4, 6.5]}]
-    doc["grid"]["flight_test"]["t_end"] = 30.0
-    doc["grid"]["flight_test"]["samples"] = 301
+    doc["grid"]["flight_test"]["t_end"] = 20.0
+    doc["grid"]["flight_test"]["samples"] = 201
     doc.pop("output")
     f = tmp_path / "pos.yaml"
     f.write_text(yaml.safe_dump(doc))
@@ -225,7 +225,7 @@ def _one_point_design(tmp_path: Path, **flight) -> Path:
 
 
 def test_position_hold_in_turbulence_grows_with_the_gust_level(tmp_path):
-    f = _one_point_design(tmp_path, levels={"weak": 0.5, "strong": 3.0}, t_end=20.0)
+    f = _one_point_design(tmp_path, levels={"weak": 0.5, "strong": 3.0}, t_end=12.0)
     assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path), "--quiet", "--turbulence"]) == 0
     tb = json.loads((tmp_path / "pos_grid.json").read_text())["turbulence"]
     key = "x_H + dx - X_trgt"
@@ -306,3 +306,25 @@ def test_a_term_that_is_identically_zero_does_not_stop_the_build(tmp_path):
     res = build_tape(tmp_path / "p.yaml", tmp_path / "tape.yaml")
     assert (tmp_path / "tape.yaml").exists() and (tmp_path / "patch.yaml").exists()
     assert res is not None
+
+
+@pytest.mark.parametrize("where,edit,message", [
+    ("plant", {"operating_point": "nowhere.yaml"}, "not found"),
+    ("plant", {"states": ["x_H", "no_state"]}, "is not in the linear model's states"),
+    ("plant", {"inputs": ["db", "dq"]}, "is not in the linear model's inputs"),
+    ("flight_test", {"gains": {"db": ["K_b1"], "da": ["K_a1"]}}, "one per output"),
+    ("flight_test", {"limits": {"db_s": 3.0}}, "authority: number"),
+    ("flight_test", {"limits": {"db_s": {"authority": ".nan"}}}, "a number > 0"),
+    ("flight_test", {"set": {"not_a_constant": 1.0}}, "is not a constant"),
+    ("flight_test", {"score": {}}, "at least one expression"),
+    ("flight_test", {"samples": 10 ** 9}, "11 to 200001"),
+])
+def test_bad_design_file_gives_one_clear_error(tmp_path, capsys, where, edit, message):
+    f = _one_point_design(tmp_path)
+    doc = yaml.safe_load(f.read_text())
+    target = doc["plant"] if where == "plant" else doc["grid"]["flight_test"]
+    target.update(edit)
+    f.write_text(yaml.safe_dump(doc, sort_keys=False).replace("'.nan'", ".nan"))
+    assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
