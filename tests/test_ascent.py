@@ -15,7 +15,7 @@ import yaml
 
 from hybridsim.cli import main
 from hybridsim.errors import SynthesisError
-from hybridsim.synth.trim import load_trim_problem, solve_trim
+from hybridsim.synth.trim_history import load_trim_problem, solve_trim
 from hybridsim.tape.build import build_tape
 from hybridsim.tape.problem import load_problem
 from hybridsim.tape.runtape import load_tape
@@ -56,7 +56,7 @@ def test_trim_newton_on_nonlinear_equations(tmp_path):
     (tmp_path / "trim.yaml").write_text(
         "kind: trim\ntables: {csv: tab.csv}\nunknowns: {x: 1.0, y: 1.0}\n"
         "equations: {e1: \"x**2 - c\", e2: \"x*y - 1\"}\noutput: {csv: out.csv, source: test}\n")
-    assert main(["synth", "trim", str(tmp_path / "trim.yaml"), "--quiet"]) == 0
+    assert main(["synth", "trim-history", str(tmp_path / "trim.yaml"), "--quiet"]) == 0
     out = _columns(tmp_path / "out.csv")
     assert np.allclose(out["x"], [1.0, 2.0, 3.0], rtol=1e-12)
     assert np.allclose(out["y"], [1.0, 0.5, 1 / 3], rtol=1e-12)
@@ -82,7 +82,7 @@ def test_bad_trim_file_gives_one_clear_error(tmp_path, capsys, old, new, words):
     f = tmp_path / "trim.yaml"
     assert old in TRIM_GOOD
     f.write_text(TRIM_GOOD.replace(old, new))
-    rc = main(["synth", "trim", str(f), "--out", str(tmp_path / "o")])
+    rc = main(["synth", "trim-history", str(f), "--out", str(tmp_path / "o")])
     err = " ".join(capsys.readouterr().err.split())
     assert rc == 2, err
     assert "Traceback" not in err

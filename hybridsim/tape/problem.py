@@ -111,7 +111,7 @@ class TimeTable:
 class Problem:
     file: str
     name: str
-    patchboard: Path
+    patchboard: Path | None
     states: dict[str, State]
     constants: dict[str, float]
     coefficients: dict[str, TimeTable | Expr]

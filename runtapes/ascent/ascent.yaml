@@ -4,7 +4,7 @@ description: |
   Pitch-plane perturbation equations of a mated booster/orbiter about its zero-lift ascent
   trajectory (seed Eq. 3-1), TVC position + rate control a0 = 1.5, a1 = 0.5 s in parallel with
   the elevons through the blending ratio ke(t) (Fig. 3.2-1), trim dg0(t), alpha0(t) from
-  'hybridsim synth trim' (Fig. 3.3-3), a synthetic headwind aw(t), and the booster/orbiter
+  'hybridsim synth trim-history' (Fig. 3.3-3), a synthetic headwind aw(t), and the booster/orbiter
   interface loads computed during the run and distributed by the [A] matrix (§3.3, Fig. 3.3-1).
   STAND-IN DATA: trajectory.csv, winds.csv, trim.csv and the constants below are not the
   seed's MDAC-20 / MSFC data (not in the OCR); each file and constant says where it came from.

@@ -17,7 +17,7 @@ Writes (each with its provenance as '#' comment lines at the top):
   near maximum dynamic pressure.
 
 Run: ``python runtapes/ascent/make_data.py`` (deterministic; no random numbers).
-The trim histories (``trim.csv``) are then solved by ``hybridsim synth trim
+The trim histories (``trim.csv``) are then solved by ``hybridsim synth trim-history
 runtapes/ascent/trim.yaml``.
 """
 from __future__ import annotations

@@ -8,7 +8,7 @@ description: 'built by ''hybridsim tape build'' from ascent.yaml: Pitch-plane pe
 
   the elevons through the blending ratio ke(t) (Fig. 3.2-1), trim dg0(t), alpha0(t) from
 
-  ''hybridsim synth trim'' (Fig. 3.3-3), a synthetic headwind aw(t), and the booster/orbiter
+  ''hybridsim synth trim-history'' (Fig. 3.3-3), a synthetic headwind aw(t), and the booster/orbiter
 
   interface loads computed during the run and distributed by the [A] matrix (§3.3, Fig. 3.3-1).
 
