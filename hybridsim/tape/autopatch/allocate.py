@@ -348,8 +348,9 @@ class Allocator:
             for i, (s, c) in enumerate(g.junctions[jk].terms):
                 sid = src(s, pol.terms[(jk, i)])
                 kind = self.term_kind[(jk, i)][0]
-                if kind == "wire":
-                    out.append(sid)
+                if kind == "wire":      # coefficient exactly the input's gain: no pot
+                    gain = self.gains[(jk, i)]
+                    out.append(sid if gain == 1 else {"from": sid, "gain": gain})
                     continue
                 if kind == "pot":
                     vid = uniq(f"k_{jid}_{sid}")

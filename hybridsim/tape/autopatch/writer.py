@@ -28,7 +28,10 @@ def scalar(v: Any) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        return repr(v)
+        r = repr(v)
+        mant, e, exp = r.partition("e")
+        # YAML 1.1 (PyYAML) reads '1e-06' as a string: the mantissa needs a point
+        return f"{mant}.0e{exp}" if e and "." not in mant else r
     if isinstance(v, str):
         return v if _PLAIN.match(v) and v.lower() not in _RESERVED else json.dumps(v, ensure_ascii=False)
     if isinstance(v, list):
