@@ -333,3 +333,13 @@ def test_optimiser_verification_rebuilds_an_auto_patched_tape_on_its_generated_p
     rebuilt = load_tape(ver.tape)
     assert rebuilt.patch.file and os.path.samefile(rebuilt.patch.file, tmp_path / "t_patch.yaml")
     assert rebuilt.pots == pytest.approx(tape.pots)
+
+
+@pytest.mark.parametrize("v", [1e-06, 1e-05, -3e-05, 1e20, 2.5e-07, 0.001])
+def test_written_floats_read_back_as_the_same_numbers(v):
+    """YAML 1.1 reads '1e-06' (no point in the mantissa) as a string: the patch writer must
+    not write a pot resolution or a scale that way."""
+    import yaml
+    from hybridsim.tape.autopatch.writer import scalar
+    back = yaml.safe_load(scalar(v))
+    assert isinstance(back, float) and back == v

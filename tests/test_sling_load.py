@@ -328,3 +328,55 @@ def test_bad_design_file_gives_one_clear_error(tmp_path, capsys, where, edit, me
     assert main(["synth", "outfb-grid", str(f), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def _analog_case(tmp_path: Path, pot_resolution: str | None = "1.0e-5") -> Path:
+    """sling_load_analog.yaml with its outputs in tmp_path and a 1 s dynamic check."""
+    text = (STUDY / "sling_load_analog.yaml").read_text()
+    text = text.replace("patchboard: ../../patchboards/auto/sling_load_analog.yaml",
+                        f"patchboard: {tmp_path / 'patch.yaml'}")
+    text = text.replace("tape: built/sling_load_analog.yaml", f"tape: {tmp_path / 'tape.yaml'}")
+    text = text.replace("output: ../../out/sling_load_analog", f"output: {tmp_path / 'out'}")
+    text = text.replace("dynamic_check: {length: 5,", "dynamic_check: {length: 1,")
+    if pot_resolution is None:
+        text = text.replace("autopatch: {pot_resolution: 1.0e-5}", "")
+    p = tmp_path / "sling_load_analog.yaml"
+    p.write_text(text)
+    return p
+
+
+def _analog_checks(tmp_path: Path, problem: Path):
+    from hybridsim.checks.setup import setup_machine
+    from hybridsim.digital.console import analog_from_tape
+    from hybridsim.tape.build import build_tape
+    from hybridsim.tape.runtape import load_tape
+    res = build_tape(problem, tmp_path / "tape.yaml")
+    tape = load_tape(res.tape_path)
+    return res, setup_machine(tape, analog_from_tape(tape), None, out_dir=tmp_path / "chk")
+
+
+def test_analog_check_case_passes_static_and_dynamic_checks(tmp_path):
+    res, rep = _analog_checks(tmp_path, _analog_case(tmp_path))
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed, rep.dynamic.errors
+    assert max(rep.dynamic.errors.values()) <= 0.5
+    # the sling tension the static check expects, from the stand-in's numbers by hand:
+    # c_S = EA/l_S, l_0 = l_S - m_L g / c_S, d_S = 2 zeta sqrt(c_S m_red) at the check ICs
+    c_s = 5.0e6 / 7.0
+    l_0 = 7.0 - 4000.0 * 9.81 / c_s
+    d_s = 2 * 0.05 * math.sqrt(c_s * 4000.0 * 16000.0 / 20000.0)
+    dx, dy, dz, du, dv, dw = 0.8, -0.6, 7.0, 0.3, 0.25, 0.05
+    ls = math.sqrt(dx * dx + dy * dy + dz * dz)
+    f_s = c_s * (ls - l_0) + d_s * (dx * du + dy * dv + dz * dw) / ls
+    built = yaml.safe_load(res.tape_path.read_text())
+    scale = built["scaling"]["signals"]["F_S"]["scale"]
+    assert built["static_check"]["expected"]["F_S"]["output"] * scale == pytest.approx(f_s, rel=1e-9)
+    assert main(["run", str(res.tape_path), "--out", str(tmp_path / "run"), "--quiet"]) == 0
+
+
+def test_analog_check_case_with_four_digit_pots_fails_on_the_sling_tension(tmp_path):
+    """The reason for 5-digit settings: F_S = c_S*Ls - c_S*l_0 cancels ~30:1, so 1e-4 pot
+    rounding exceeds the static check's 1e-3 MU in the sling tension."""
+    _, rep = _analog_checks(tmp_path, _analog_case(tmp_path, pot_resolution=None))
+    assert not rep.static.passed
+    assert "F_S" in rep.static.failed_ids
