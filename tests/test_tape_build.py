@@ -53,3 +53,30 @@ def test_malformed_problems_give_one_clear_error_exit_2(tmp_path, capsys, old, n
     assert "Traceback" not in err
     for w in words:
         assert w in err, err
+
+
+def test_every_digital_simulation_reports_its_progress_to_the_end():
+    """What the progress bar of `tape build` shows: t rises after every segment and ends at
+    the simulated length; outside the block nobody is told."""
+    from hybridsim.checks.digital_sim import reporting_progress, simulate
+    from hybridsim.tape.problem import load_problem
+    root = __import__("pathlib").Path(__file__).resolve().parent.parent
+    problem = load_problem(root / "runtapes" / "problems" / "bouncing_ball.yaml")
+    seen = []
+    with reporting_progress(lambda name, t, length: seen.append((name, t, length))):
+        simulate(problem, 3.0)
+    assert len(seen) > 3 and all(n == problem.name and L == 3.0 for n, _, L in seen)
+    ts = [t for _, t, _ in seen]
+    assert ts == sorted(ts) and abs(ts[-1] - 3.0) < 1e-9
+    n = len(seen)
+    simulate(problem, 1.0)
+    assert len(seen) == n
+
+
+def test_tape_build_json_prints_the_json_alone(tmp_path, capsys):
+    import json
+    from hybridsim.cli import main
+    root = __import__("pathlib").Path(__file__).resolve().parent.parent
+    assert main(["tape", "build", str(root / "runtapes" / "problems" / "damped.yaml"),
+                 "-o", str(tmp_path / "d.yaml"), "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)) >= {"pot_listing", "scaling", "pots"}

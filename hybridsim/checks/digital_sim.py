@@ -24,7 +24,10 @@ goes into.
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
+from typing import Callable, Iterator
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -82,6 +85,23 @@ class Reference:
         for name, e in (exprs or {}).items():
             out[name] = float(np.max(np.abs(np.broadcast_to(e(env), t.shape))))
         return out
+
+
+#: Who is told how far a digital simulation has got: ``callback(problem_name, t, length)``
+#: after every integration segment.  Set for a block of work with :func:`reporting_progress`
+#: (the command line shows a progress bar with it); nobody by default.
+_progress: ContextVar[Callable[[str, float, float], None] | None] = ContextVar("simulation_progress",
+                                                                             default=None)
+
+
+@contextmanager
+def reporting_progress(callback: Callable[[str, float, float], None]) -> Iterator[None]:
+    """Within the block, every :func:`simulate` reports ``callback(name, t, length)``."""
+    token = _progress.set(callback)
+    try:
+        yield
+    finally:
+        _progress.reset(token)
 
 
 def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, float] | None = None,
@@ -162,6 +182,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
 
     t0 = 0.0
     n_events = 0
+    report = _progress.get()
     for t1 in stops:
         while t0 < t1 - 1e-12 * max(1.0, t1):
             evs, meta = [], []
@@ -182,6 +203,8 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
             te_all = [(te[0], j) for j, te in enumerate(sol.t_events or []) if len(te)]
             tend = float(sol.t[-1])
             ref.segments.append((t0, tend, sol.sol))
+            if report is not None:
+                report(problem.name, tend, length)
             y = sol.y[:, -1].copy()
             if sol.status == 1 and te_all:
                 te, j = min(te_all)

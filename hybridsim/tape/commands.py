@@ -32,10 +32,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from ..checks.digital_sim import reporting_progress
     from .build import build_tape, print_build
-    con = Console()
+    con = Console(stderr=True) if args.json else Console()   # --json: stdout holds the JSON alone
+    bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
+                   TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=Console(stderr=True),
+                   transient=True, disable=args.quiet)
+    tasks: dict[str, object] = {}
+
+    def simulated(name: str, t: float, length: float) -> None:   # every digital simulation reports here
+        key = f"digital simulation of {name}: {length:g} s"
+        if key not in tasks:
+            tasks[key] = bar.add_task(key, total=length)
+        bar.update(tasks[key], completed=t)
+
     try:
-        res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
+        with bar, reporting_progress(simulated):
+            res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
