@@ -97,3 +97,7 @@ class RunStopped(HybridsimError, RuntimeError):
 
 class SynthesisError(HybridsimError, ValueError):
     """A design tool cannot do what was asked (e.g. an unstabilising start gain)."""
+
+
+class MissingDependency(HybridsimError, ImportError):
+    """An optional package a feature needs is not installed (the message says which extra)."""

@@ -8,10 +8,11 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..report.pot_listing import pot_listing
-from ..report.run_report import print_run, write_run_outputs
+from ..api import write_run_files
+from ..report.run_report import print_run
 from ..tape.runtape import load_tape
 from .console import DigitalConsole
-from .report import print_pace, write_pace_outputs
+from .report import print_pace
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -50,20 +51,6 @@ def output_dir(tape, out: str | None) -> Path:
     if tape.output is not None:
         return tape.output
     return Path("out") / Path(tape.file).stem
-
-
-def write_run_page(outdir: Path, result, files: dict, pots: list[dict] | None, setup) -> Path:
-    """The one-page HTML report beside the run's other files (hybridsim.report.html_report)."""
-    import json
-    from ..report.html_report import write_html_report
-    summary = json.loads(Path(files["summary"]).read_text(encoding="utf-8"))
-    images = {label: files[key] for key, label in (("strip_chart", "strip chart of the run"),
-                                                   ("cycle_plot", "digital cycle time against its budget"))
-              if files.get(key)}
-    if setup is not None and setup.files.get("dynamic_plot"):
-        images["dynamic check: hybrid against the digital simulation"] = setup.files["dynamic_plot"]
-    return write_html_report(Path(outdir) / f"{Path(result.tape.file).stem}_report.html", summary,
-                             pots=pots, setup=setup.as_dict() if setup is not None else None, images=images)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -120,11 +107,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
         result = digital.run(progress=lambda done, total: bar.update(task, completed=done, refresh=paced),
                              notify=notify)
-    pace_files = write_pace_outputs(result, outdir)
-    result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
-    files = write_run_outputs(result, outdir)
-    files.update(pace_files)
-    files["html_report"] = write_run_page(outdir, result, files, pots, setup)
+    files = write_run_files(result, outdir, pots=pots, setup=setup)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)

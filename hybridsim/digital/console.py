@@ -126,6 +126,46 @@ class RunResult:
         """Overruns and time-scale drops, for the strip chart."""
         return [(e.t, e.kind) for e in self.events if e.kind in ("overrun", "time_scale_drop")]
 
+    @property
+    def t(self) -> np.ndarray:
+        """Problem times of the recorded samples (s)."""
+        return self.trace.t
+
+    @property
+    def summary(self) -> dict:
+        """The run summary: what ``hybridsim run`` writes as ``NAME_summary.json`` (less the
+        list of files written)."""
+        import os
+        tape = self.tape
+        return {
+            "tape": tape.file, "name": tape.name, "patchboard": os.path.normpath(tape.patch.file),
+            "status": self.status, "reason": self.reason,
+            "steps": self.steps, "problem_time_s": self.problem_time,
+            "wall_time_s": self.wall_seconds, "ns_per_step": self.ns_per_step,
+            "achieved_time_scale": self.achieved_time_scale,
+            "method": tape.run.method, "step_s": tape.run.step, "interrupt_s": tape.run.interrupt,
+            "time_scale": tape.time_scale, "kernel": self.kernel_kind,
+            "compile_or_load_s": self.compile_seconds,
+            "overloads": [{"id": o.id, "first_time_s": o.first_time, "peak_mu": o.peak}
+                          for o in self.overloads],
+            "peaks_mu": self.peaks, "relay_switches": self.relay_switches,
+            "recorded": self.trace.names, "samples": int(self.trace.t.shape[0]),
+            **self.extra,
+        }
+
+    def to_pandas(self):
+        """The recorded trace as a :class:`pandas.DataFrame` indexed by problem time ``t``
+        (one column per recorded signal, MU).  Needs pandas (``pip install pandas``)."""
+        from ..errors import MissingDependency
+        try:
+            import pandas as pd
+        except ImportError:
+            raise MissingDependency("RunResult.to_pandas() needs pandas, which is not installed",
+                                    expected="pip install pandas") from None
+        df = pd.DataFrame(self.trace.values, columns=list(self.trace.names),
+                          index=pd.Index(self.trace.t, name="t"))
+        return df
+
 
 Notify = Callable[[PaceEvent], None]
 

@@ -3,7 +3,6 @@ leaves: trace (.npz and .csv), JSON summary, strip-chart PNG — each written wh
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -31,23 +30,8 @@ def overload_table(result: "RunResult") -> Table:
 
 
 def summary(result: "RunResult") -> dict:
-    """The JSON run summary."""
-    tape = result.tape
-    return {
-        "tape": tape.file, "name": tape.name, "patchboard": os.path.normpath(tape.patch.file),
-        "status": result.status, "reason": result.reason,
-        "steps": result.steps, "problem_time_s": result.problem_time,
-        "wall_time_s": result.wall_seconds, "ns_per_step": result.ns_per_step,
-        "achieved_time_scale": result.achieved_time_scale,
-        "method": tape.run.method, "step_s": tape.run.step, "interrupt_s": tape.run.interrupt,
-        "time_scale": tape.time_scale, "kernel": result.kernel_kind,
-        "compile_or_load_s": result.compile_seconds,
-        "overloads": [{"id": o.id, "first_time_s": o.first_time, "peak_mu": o.peak}
-                      for o in result.overloads],
-        "peaks_mu": result.peaks, "relay_switches": result.relay_switches,
-        "recorded": result.trace.names, "samples": int(result.trace.t.shape[0]),
-        **result.extra,
-    }
+    """The JSON run summary (:attr:`RunResult.summary <hybridsim.digital.console.RunResult.summary>`)."""
+    return result.summary
 
 
 def summary_table(result: "RunResult") -> Table:
