@@ -352,14 +352,42 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
 
 
 # ---------------------------------------------------------------------- sweep
-def sweep(tape: "RunTape | str | Path", spec: Mapping[str, Any] | None = None, **kw: Any):
+def sweep(tape: "RunTape | str | Path", spec: "Mapping[str, Any] | None" = None, *,
+          engine: str = "local", workers: int | None = None, scheduler: str | None = None,
+          chunk: int | None = None, out: "str | Path | None" = None,
+          progress: Callable[[int, int], None] | None = None, set=None):
     """A grid or Monte Carlo sweep over pots, ICs, parameters and DAC scale factors
-    (``hybridsim sweep``); see :func:`hybridsim.sweep.run_sweep` for the arguments.
+    (``hybridsim sweep``).
 
-    ``spec`` is a ``sweep:`` section as a mapping (default: the tape's own).
-    Returns a :class:`~hybridsim.sweep.SweepResult`."""
-    from .sweep import run_sweep
-    return run_sweep(_tape(tape), spec, **kw)
+    Parameters
+    ----------
+    tape : RunTape or path
+    spec : mapping, optional
+        A ``sweep:`` section (:mod:`hybridsim.sweep.spec`); default: the tape's own.
+    engine : {"local", "dask"}
+        This process (all cores in each batch), or Dask distributed: ``scheduler`` (an
+        address, ``tcp://HOST:8786``) or a LocalCluster of ``workers`` processes.
+    chunk : int, optional
+        Runs per task (one compiled batch each).
+    out : path, optional
+        Write the CSV, JSON, NPZ and plot there (``None``: no files).
+
+    Returns
+    -------
+    SweepResult
+        ``values`` (runs × quantities), ``columns`` (per-run results: ``final.x``,
+        ``peak.x``, ``switches.RELAY``, ``J`` …), ``traces``, ``done``, ``status``,
+        ``table()``, ``to_pandas()``.
+    """
+    from .sweep.engine import run_sweep
+    from .sweep.spec import load_sweep_spec
+    tape = _tape(tape, set)
+    res = run_sweep(tape, load_sweep_spec(tape, spec), engine=engine, workers=workers,
+                    scheduler=scheduler, chunk=chunk, progress=progress)
+    if out is not None:
+        from .report.sweep_report import write_sweep_outputs
+        res.files = write_sweep_outputs(res, out)
+    return res
 
 
 # ---------------------------------------------------------------------- console

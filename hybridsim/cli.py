@@ -22,6 +22,7 @@ COMMANDS = {
     "pots": "hybridsim.machine.commands",
     "optimize": "hybridsim.optimize.commands",
     "synth": "hybridsim.synth.commands",
+    "sweep": "hybridsim.sweep.commands",
     "bench": "hybridsim.bench",
 }
 
@@ -37,6 +38,7 @@ SUMMARIES = {
     "pots": "set the pots from a run tape and list them",
     "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
     "synth": "design tools: gain schedules, LQ output feedback, phase plane",
+    "sweep": "grid or Monte Carlo sweep over pots, ICs, parameters, DAC scales (Dask distributed)",
     "bench": "benchmark harness: speed-ups against scipy, Python, C and the targets",
 }
 

@@ -53,7 +53,7 @@ TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots
 DEFAULT_POT_TOLERANCE = 1e-3
 #: Sections other parts of hybridsim read; kept as they are.
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
-                  "check_case", "pot_listing", "built_from", "optimize", "setup", "faults"}
+                  "check_case", "pot_listing", "built_from", "optimize", "setup", "faults", "sweep"}
 RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
 
 
