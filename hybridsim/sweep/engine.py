@@ -207,8 +207,10 @@ def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress) 
     if scheduler:
         client = Client(scheduler, timeout=30)
     else:
+        import logging
+        # worker logs off (a task's error still reaches here, raised by f.result())
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None)
+                               processes=True, dashboard_address=None, silence_logs=logging.CRITICAL)
         client = Client(cluster)
     try:
         tape_f = client.scatter(tape, broadcast=True)

@@ -44,7 +44,7 @@ def parse_set(text: str) -> tuple[list[str], Any]:
     except yaml.YAMLError:
         value = raw.strip()
     num = as_number(value)
-    if num is not None and not isinstance(value, bool):
+    if num is not None and not isinstance(value, (bool, int)):   # 1 stays a whole number
         value = num
     if len(parts) == 1:
         return ([parts[0]] if parts[0] in TOP_LEVEL else ["pots", parts[0]]), value
