@@ -3,7 +3,7 @@
 Analog console (``hybridsim.machine``), digital console (``hybridsim.digital``),
 run tapes (``hybridsim.tape``), checks (``hybridsim.checks``), optimiser
 (``hybridsim.optimize``), design tools (``hybridsim.synth``), sweeps
-(``hybridsim.sweep``), reports (``hybridsim.report``) and the CLI (``hybridsim.cli``).
+(``hybridsim.sweeps``), reports (``hybridsim.report``) and the CLI (``hybridsim.cli``).
 
 The Python API (:mod:`hybridsim.api`) is here, loaded on first use so that
 ``import hybridsim`` (and ``hybridsim --version``) stays light::

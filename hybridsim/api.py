@@ -363,7 +363,7 @@ def sweep(tape: "RunTape | str | Path", spec: "Mapping[str, Any] | None" = None,
     ----------
     tape : RunTape or path
     spec : mapping, optional
-        A ``sweep:`` section (:mod:`hybridsim.sweep.spec`); default: the tape's own.
+        A ``sweep:`` section (:mod:`hybridsim.sweeps.spec`); default: the tape's own.
     engine : {"local", "dask"}
         This process (all cores in each batch), or Dask distributed: ``scheduler`` (an
         address, ``tcp://HOST:8786``) or a LocalCluster of ``workers`` processes.
@@ -379,8 +379,8 @@ def sweep(tape: "RunTape | str | Path", spec: "Mapping[str, Any] | None" = None,
         ``peak.x``, ``switches.RELAY``, ``J`` …), ``traces``, ``done``, ``status``,
         ``table()``, ``to_pandas()``.
     """
-    from .sweep.engine import run_sweep
-    from .sweep.spec import load_sweep_spec
+    from .sweeps.engine import run_sweep
+    from .sweeps.spec import load_sweep_spec
     tape = _tape(tape, set)
     res = run_sweep(tape, load_sweep_spec(tape, spec), engine=engine, workers=workers,
                     scheduler=scheduler, chunk=chunk, progress=progress)

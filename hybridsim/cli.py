@@ -22,7 +22,7 @@ COMMANDS = {
     "pots": "hybridsim.machine.commands",
     "optimize": "hybridsim.optimize.commands",
     "synth": "hybridsim.synth.commands",
-    "sweep": "hybridsim.sweep.commands",
+    "sweep": "hybridsim.sweeps.commands",
     "bench": "hybridsim.bench",
 }
 

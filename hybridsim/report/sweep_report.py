@@ -12,7 +12,7 @@ from .files import write_csv, write_json, write_npz
 from .plots import pyplot, save_figure
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..sweep.engine import SweepResult
+    from ..sweeps.engine import SweepResult
 
 
 def sweep_summary(res: "SweepResult") -> dict:
