@@ -27,7 +27,7 @@ def sweep_summary(res: "SweepResult") -> dict:
         "tape": res.tape.file, "name": res.tape.name, "status": res.status, "engine": res.engine,
         "mode": res.spec.mode, "seed": res.spec.seed if res.spec.mode == "monte_carlo" else None,
         "runs": int(res.values.shape[0]), "runs_done": int(res.done.sum()), "chunks": res.chunks,
-        "wall_s": res.wall_s, "runs_per_s": res.runs_per_s,
+        "wall_s": res.wall_s, "cluster_start_s": res.startup_s, "runs_per_s": res.runs_per_s,
         "varied": [{"label": a.label, "kind": a.kind, "id": a.id, "name": a.name} for a in res.spec.axes],
         "statistics": stats,
         "table": {k: v.tolist() for k, v in table.items()},

@@ -126,6 +126,7 @@ class SweepResult:
     engine: str = "local"
     wall_s: float = 0.0
     chunks: int = 0
+    startup_s: float = 0.0                # starting/connecting the cluster (in wall_s)
     files: dict = field(default_factory=dict)
 
     @property
@@ -134,7 +135,9 @@ class SweepResult:
 
     @property
     def runs_per_s(self) -> float:
-        return float(self.done.sum()) / self.wall_s if self.wall_s > 0 else float("nan")
+        """Finished runs per second of wall time, the cluster's start not counted."""
+        busy = self.wall_s - self.startup_s
+        return float(self.done.sum()) / busy if busy > 0 else float("nan")
 
     def table(self) -> dict[str, np.ndarray]:
         """Run index, swept values and scalar results of the finished runs, as columns."""
@@ -176,6 +179,7 @@ def run_sweep(tape: RunTape, spec: SweepSpec, *, engine: str = "local", workers:
     parts = _chunks(n, size)
     results: dict[int, dict] = {}
     status = "completed"
+    startup = [0.0]
     t0 = time.perf_counter()
     done_runs = 0
     if engine == "local":
@@ -188,14 +192,16 @@ def run_sweep(tape: RunTape, spec: SweepSpec, *, engine: str = "local", workers:
         except KeyboardInterrupt:
             status = "interrupted"
     elif engine == "dask":
-        status = _run_dask(tape, spec, values, parts, results, workers, scheduler, progress)
+        status = _run_dask(tape, spec, values, parts, results, workers, scheduler, progress, startup)
     else:
         raise InputError(f"sweep engine {engine!r}", expected="local or dask")
     wall = time.perf_counter() - t0
-    return _assemble(tape, spec, values, parts, results, status, engine, wall)
+    res = _assemble(tape, spec, values, parts, results, status, engine, wall)
+    res.startup_s = startup[0]
+    return res
 
 
-def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress) -> str:
+def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress, startup) -> str:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
@@ -204,6 +210,7 @@ def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress) 
     cluster = None
     status = "completed"
     n = values.shape[0]
+    t0 = time.perf_counter()
     if scheduler:
         client = Client(scheduler, timeout=30)
     else:
@@ -215,6 +222,7 @@ def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress) 
     try:
         tape_f = client.scatter(tape, broadcast=True)
         spec_f = client.scatter(spec, broadcast=True)
+        startup[0] = time.perf_counter() - t0
         futs = {}
         for i, (a, b) in enumerate(parts):
             f = client.submit(run_chunk, tape_f, spec_f, values[a:b], 1, key=f"hybridsim-sweep-{id(values)}-{i}",
