@@ -138,3 +138,22 @@ def test_example_finds_the_exact_damping(tmp_path):
     zeta = -np.log(0.2) / np.sqrt(np.pi ** 2 + np.log(0.2) ** 2)
     assert kc == pytest.approx(2 * zeta, abs=5e-4)
     assert list(tmp_path.iterdir()) == []      # it writes nothing
+
+
+def test_optimize_returns_the_closed_form_damping_optimum(tmp_path):
+    res = hs.optimize(ROOT / "runtapes" / "optimize_damping.yaml", out=tmp_path)
+    k, x0 = 0.5, 0.8                 # J = x0²(1/(2c) + c/(2k)), least at c = √k
+    c = res.optimum["kc"]
+    assert c == pytest.approx(np.sqrt(k), abs=2e-3) and res.mode == "constants"
+    assert res.J == pytest.approx(x0 ** 2 * (1 / (2 * c) + c / (2 * k)), rel=2e-5)
+    assert res.tape_path.exists() and res.files["report"].exists() and "optimum J" in res.text
+    run = hs.run(res.load_tape(), unpaced=True, checks=False)
+    assert run.status == "completed"
+
+
+def test_build_and_check_through_the_api(tmp_path):
+    built = hs.build(ROOT / "runtapes" / "problems" / "damped.yaml", out=tmp_path / "d.yaml")
+    rep = hs.check(built.tape_path, out=tmp_path / "chk")
+    assert rep.passed and (tmp_path / "chk" / "check.json").exists()
+    bad = hs.check(built.tape_path, dynamic=False, faults=["sign:v:1"])
+    assert not bad.passed and bad.faults
