@@ -134,3 +134,9 @@ def test_bad_command_lines(capsys):
     assert main(["sweep", str(DAMPED), "--vary", "kc=lots", "--local"]) == 2
     assert "--vary" in capsys.readouterr().err
     assert main(["sweep", str(ROOT / "runtapes" / "digital_attitude.yaml"), "--vary", "ic.x=0:1", "--local"]) == 2
+
+
+def test_bad_counts_on_the_command_line(capsys):
+    for flag in ("--workers", "--chunk", "--runs"):
+        assert main(["sweep", str(DAMPED), "--vary", "kc=0.1:0.2", flag, "0"]) == 2
+        assert flag in capsys.readouterr().err

@@ -44,6 +44,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from ..api import default_output_dir, load_tape, sweep
     from ..errors import InputError
     con = Console()
+    for flag, v in (("--workers", args.workers), ("--chunk", args.chunk), ("--runs", args.runs)):
+        if v is not None and not 1 <= v <= 10_000_000:
+            raise InputError(f"{flag} {v}", file="the command line", place=flag,
+                             expected="a whole number from 1 to 10000000")
     tape = load_tape(args.tape, args.set)
     section = None
     if args.vary or any(v is not None for v in (args.mode, args.runs, args.seed, args.chunk)) or args.trace:

@@ -190,9 +190,9 @@ def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
     spec = SweepSpec(axes=[], mode=mode)
     for key, low, default in (("runs", 1, 100), ("seed", 0, 0), ("chunk", 1, None)):
         v = node.get(key, default)
-        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or not low <= v <= MAX_RUNS
-                              and key != "seed" or key == "seed" and not 0 <= v < 2 ** 63):
-            raise node.error(key, f"sweep {key} = {v!r}", f"a whole number ≥ {low}")
+        high = 2 ** 63 - 1 if key == "seed" else MAX_RUNS
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or not low <= v <= high):
+            raise node.error(key, f"sweep {key} = {v!r}", f"a whole number from {low} to {high}")
         setattr(spec, key, v)
     vary = node.need("vary", list, "a list of axes")
     if not vary:
@@ -213,10 +213,9 @@ def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
     if not isinstance(results, list) or any(r not in RESULTS for r in results):
         raise node.error("results", f"results {results!r}", "a list of: " + ", ".join(RESULTS))
     spec.results = list(results)
-    recorded = tape.run.record or [c.id for c in tape.patch.integrators]
     traces = node.get("traces", [])
     if not isinstance(traces, list) or any(not isinstance(t, str) for t in traces):
-        raise node.error("traces", f"traces {traces!r}", "a list of recorded signal ids")
+        raise node.error("traces", f"traces {traces!r}", "a list of component ids (recorded for every run)")
     for t in traces:
         if t not in tape.patch.components:
             raise node.error("traces", f"trace '{t}' is not a component of the patch", "recorded signal ids")
@@ -224,7 +223,6 @@ def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
     if "index" in node:
         from ..optimize.spec import _index
         spec.index = _index(node)
-    _ = recorded
     return spec
 
 
