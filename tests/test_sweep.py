@@ -140,3 +140,14 @@ def test_bad_counts_on_the_command_line(capsys):
     for flag in ("--workers", "--chunk", "--runs"):
         assert main(["sweep", str(DAMPED), "--vary", "kc=0.1:0.2", flag, "0"]) == 2
         assert flag in capsys.readouterr().err
+
+
+def test_a_tapes_sweep_section_from_the_command_line(tmp_path):
+    tape = ROOT / "examples" / "sweep_damped.yaml"
+    assert main(["sweep", str(tape), "--runs", "30", "--local", "--quiet", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "sweep_damped_sweep.json").read_text())
+    t = data["table"]
+    assert data["runs_done"] == 30 and set(t["v.rate"]) <= {0.9, 1.0, 1.1}
+    # min.x is the first overshoot's trough: for every run, between -x0 and 0
+    assert all(-x0 <= m < 0 for m, x0 in zip(t["min.x"], t["ic.x"]))
+    assert all(j > 0 for j in t["J"])
