@@ -44,7 +44,7 @@ def write_sweep_outputs(res: "SweepResult", outdir: str | Path) -> dict[str, Pat
         files["traces_npz"] = write_npz(outdir / f"{stem}_sweep_traces.npz",
                                         {"t": res.t, "run": keep, **{
                                             name: res.traces[keep, :, j] for j, name in enumerate(res.spec.traces)}})
-    scalars = [k for k in res.columns if k not in ("status", "overloads")]
+    scalars = sorted((k for k in res.columns if k not in ("status", "overloads")), key=lambda k: k != "J")
     if scalars and res.done.any():
         plt = pyplot()
         k = min(len(scalars), 6)
