@@ -157,3 +157,10 @@ def test_build_and_check_through_the_api(tmp_path):
     assert rep.passed and (tmp_path / "chk" / "check.json").exists()
     bad = hs.check(built.tape_path, dynamic=False, faults=["sign:v:1"])
     assert not bad.passed and bad.faults
+
+
+def test_hs_optimize_is_callable_whatever_was_imported_first():
+    code = ("import hybridsim.optimize.spec, hybridsim as hs; from hybridsim.optimize import spec; "
+            "print(callable(hs.optimize), hs.optimize.spec is spec, hs.optimize.__call__.__module__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60).stdout.split()
+    assert out == ["True", "True", "hybridsim"]
