@@ -23,6 +23,9 @@ COMMANDS = {
     "optimize": "hybridsim.optimize.commands",
     "synth": "hybridsim.synth.commands",
     "sweep": "hybridsim.sweeps.commands",
+    "trim": "hybridsim.synth.model_commands",
+    "linearize": "hybridsim.synth.model_commands",
+    "modes": "hybridsim.synth.model_commands",
     "bench": "hybridsim.bench",
 }
 
@@ -39,6 +42,9 @@ SUMMARIES = {
     "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
     "synth": "design tools: gain schedules, LQ output feedback, phase plane",
     "sweep": "grid or Monte Carlo sweep over pots, ICs, parameters, DAC scales (Dask distributed)",
+    "trim": "trim a problem at an operating point (Newton)",
+    "linearize": "A, B, C, D about the trim (numerical Jacobians)",
+    "modes": "open-loop eigenvalues, damping, frequency, dominant states",
     "bench": "benchmark harness: speed-ups against scipy, Python, C and the targets",
 }
 

@@ -62,6 +62,8 @@ class CandidateEvaluator:
     def dac_table_for(self, cond: Condition) -> np.ndarray:
         table = self.dac_table.copy()
         for j, d in enumerate(self.dac_ids):
+            if d in cond.dacs:
+                table[:, j] = cond.dacs[d]
             table[:, j] *= cond.dac_scale.get(d, 1.0)
         return table
 

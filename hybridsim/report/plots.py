@@ -42,7 +42,8 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
                 xlabel: str = "problem time [s]", ylabel: str = "MU",
                 limits: tuple[float, float] | None = (-1.0, 1.0),
                 events: Sequence[tuple[float, str]] = (),
-                engineering: Mapping[str, tuple[float, str]] | None = None) -> Path:
+                engineering: Mapping[str, tuple[float, str]] | None = None,
+                pens: tuple[str, str] = ("hybrid", "digital")) -> Path:
     """One pen per channel, stacked like a strip-chart recorder.
 
     ``overlay`` maps a channel name to ``(t_ref, y_ref)`` drawn dashed on the same
@@ -52,6 +53,8 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     (a red marker on that pen where it lit, a dotted line on the others); a legend says
     which is which.  ``engineering`` maps a channel to ``(scale, label)``: a right-hand
     axis in engineering units (value = MU × scale), for tapes built from a problem.
+    ``pens`` name the pen and the overlay in the legend (optimum over baseline:
+    ``("optimum", "baseline")``).
     """
     plt = pyplot()
     names = list(channels)
@@ -61,10 +64,10 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     used: dict[str, object] = {}
     for ax, name in zip(axes[:, 0], names):
         y = np.asarray(channels[name])
-        ax.plot(t, y, lw=1.0, color="tab:blue", label="hybrid" if overlay else None)
+        ax.plot(t, y, lw=1.0, color="tab:blue", label=pens[0] if overlay else None)
         if overlay and name in overlay:
             tr, yr = overlay[name]
-            ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label="digital")
+            ax.plot(tr, yr, lw=1.0, ls="--", color="tab:red", label=pens[1])
         if limits is not None:
             for lim in limits:
                 ax.axhline(lim, color="0.6", lw=0.6, ls=":")
