@@ -562,17 +562,29 @@ def _matrices(sys: Any) -> tuple["np.ndarray", "np.ndarray", "np.ndarray", "np.n
     return A, B, C, D
 
 
-def to_statespace(tape: "RunTape | str | Path", inputs: Sequence[str] = (), outputs: Sequence[str] | None = None,
+def to_statespace(model: Any, inputs: Sequence[str] = (), outputs: Sequence[str] | None = None,
                   *, set=None, eps: float = 1e-6):
-    """The linear model of a tape's patch at its IC state, as a ``control.StateSpace``.
+    """A linear model as a ``control.StateSpace``.
 
-    States are the integrator outputs (MU, in patch order), inputs DAC registers (MU) and
-    outputs the components named (default: the integrators); time is problem time.  For a
-    linear patch (summers, integrators, pots, DACs) the model is exact; for a nonlinear one
-    it is the linearisation at the IC state by central differences of step ``eps``.
+    ``model`` is one of
+
+    * a linear model of ``hybridsim linearize`` (a :class:`~hybridsim.synth.linearize.LinearModel`,
+      or the ``*_linear.json``/``.npz`` it writes): its A, B, C, D and names as they are;
+    * a run tape (or its path): the patch at its IC state, states the integrator outputs
+      (MU, in patch order), inputs the DAC registers named in ``inputs`` (MU), outputs the
+      components named (default: the integrators), time problem time.  For a linear patch
+      (summers, integrators, pots, DACs) the model is exact; for a nonlinear one it is the
+      linearisation at the IC state by central differences of step ``eps``.
     """
     import numpy as np
     control = _control()
+    from .synth.linearize import LinearModel, load_linear_model
+    if isinstance(model, (str, Path)) and Path(model).suffix in (".json", ".npz"):
+        model = load_linear_model(model)
+    if isinstance(model, LinearModel):
+        return control.ss(model.A, model.B, model.C, model.D, states=model.states,
+                          inputs=model.inputs, outputs=model.outputs)
+    tape = model
     con = Console(tape, set=set)
     a = con.analog
     L = a.layout

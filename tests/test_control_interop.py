@@ -44,3 +44,14 @@ def test_gains_on_statespace_models_place_the_requested_roots():
     from hybridsim.errors import InputError
     with pytest.raises(InputError, match="requested roots"):
         hs.synth_gains(models[0], [-1.0])
+
+
+def test_a_model_written_by_linearize_comes_back_as_a_statespace(tmp_path):
+    from hybridsim.synth.linearize import LinearModel
+    A = np.array([[-0.5, 1.0], [-2.0, -0.1]])
+    lin = LinearModel(A, np.array([[0.0], [1.0]]), np.eye(2), np.zeros((2, 1)), ["a", "b"], ["u"], ["a", "b"])
+    lin.write(tmp_path / "m_linear")
+    for src in (lin, tmp_path / "m_linear.json", tmp_path / "m_linear.npz"):
+        ss = hs.to_statespace(src)
+        np.testing.assert_array_equal(ss.A, A)
+        assert list(ss.input_labels) == ["u"] and list(ss.state_labels) == ["a", "b"]
