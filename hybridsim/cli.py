@@ -18,6 +18,7 @@ COMMANDS = {
     "run": "hybridsim.digital.commands",
     "check": "hybridsim.checks.commands",
     "tape": "hybridsim.tape.commands",
+    "preprocess": "hybridsim.tape.preprocess_commands",
     "patch": "hybridsim.machine.commands",
     "pots": "hybridsim.machine.commands",
     "optimize": "hybridsim.optimize.commands",

@@ -30,17 +30,18 @@ def float_list(spec: Node, key: str) -> list[float]:
 
 
 def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
-    """Every column of a CSV file with a header row, as float arrays."""
+    """Every column of a CSV file with a header row, as float arrays (``#`` lines are comments)."""
     if not path.exists():
         raise node.error(key, f"table file '{path.name}' not found in {path.parent}",
                          "an existing CSV file", TableError)
     with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
-    if not rows:
+        numbered = [(ln, r) for ln, r in enumerate(csv.reader(fh), start=1)
+                    if not (r and r[0].lstrip().startswith("#"))]
+    if not numbered:
         raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
-    header = [h.strip() for h in rows[0]]
+    header = [h.strip() for h in numbered[0][1]]
     cols: dict[str, list[float]] = {h: [] for h in header}
-    for ln, row in enumerate(rows[1:], start=2):
+    for ln, row in numbered[1:]:
         if not row or all(not c.strip() for c in row):
             continue
         if len(row) != len(header):
