@@ -16,7 +16,10 @@ it out of its present mode (with their crossing direction); when one fires, the
 segment ends exactly there (root-found by scipy), the site takes its new mode —
 relays from their hysteresis state — and integration restarts from that point.
 Segments also end at the knots of time tables and, for a stairstep reference,
-at every data update point (where all modes are re-decided).  The integrator is
+at every data update point (where all modes are re-decided).  A ``delay(x, T)``
+samples ``x`` at the start of every segment and the segment ends where a sampled
+change comes out of the delay (exact for the piecewise-constant jet commands a
+valve delay carries).  The integrator is
 ``DOP853`` with ``rtol = 1e-10`` by default.
 """
 from __future__ import annotations
@@ -120,6 +123,10 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
     n_events = 0
     for t1 in stops:
         while t0 < t1 - 1e-12 * max(1.0, t1):
+            ctx.record_time = t0            # delay() inputs are sampled at segment starts
+            evaluate(t0, y)
+            ctx.record_time = None
+            t_seg = min(t1, ctx.next_delay_change(t0))
             evs, meta = [], []
             for sid, mode in list(ctx.modes.items()):
                 kind = ctx.kinds[sid]
@@ -130,7 +137,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                     ev.direction = direction
                     evs.append(ev)
                     meta.append((sid, kind, new))
-            sol = solve_ivp(f, (t0, t1), y, method=method, rtol=rtol, atol=atol_v, events=evs or None,
+            sol = solve_ivp(f, (t0, t_seg), y, method=method, rtol=rtol, atol=atol_v, events=evs or None,
                             dense_output=True)
             if sol.status < 0:
                 raise ScalingError(f"the digital simulation failed at t = {sol.t[-1]:g} s: {sol.message}",
@@ -174,6 +181,10 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                 t0 = float(te)
             else:
                 t0 = tend
+                if t0 < t1 - 1e-12 * max(1.0, t1):     # a delayed change arrives: re-decide there
+                    ctx.phase = "decide"
+                    evaluate(t0, y)
+                    ctx.phase = "frozen"
         # at a table knot / update point: coefficients may jump, re-decide every mode there
         if t1 < length:
             ctx.phase = "decide"

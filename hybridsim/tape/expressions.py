@@ -12,6 +12,14 @@ Grammar: numbers, names, ``+ - * / **``, unary minus, comparisons
     relay2(x, h, M)           two-level (bang-bang) relay with hysteresis h
     switch(c, a, b)           a when c > 0, else b
     table(NAME, x)            straight-line lookup in the problem's function table NAME
+    delay(x, T)               x(t - T), T a constant >= 0 (0 before T has elapsed, as the
+                              machine's delay at reset); for piecewise-constant x (jet commands)
+
+``delay`` without a context (scaling, static check) is ``x`` itself (a history at rest);
+the digital simulation keeps its history (:class:`Context`): it samples ``x`` at the start
+of every integration segment, where a relay or table may have changed it, and ends a
+segment where a sampled change comes out of the delay - exact for the piecewise-constant
+signals a patch's transport delay carries (valve delays of reaction jets).
 
 Discontinuous functions (``abs sign min max limit deadband relay relay2 switch``
 and comparisons) are *sites*: each call has a mode (which branch is active) that an
@@ -47,7 +55,7 @@ SITES: dict[str, tuple[int, int]] = {
     "deadband": (2, 2), "relay": (1, 4), "relay2": (1, 3), "switch": (3, 3),
     "gt": (2, 2), "ge": (2, 2), "lt": (2, 2), "le": (2, 2),
 }
-FUNCTIONS = sorted(set(SMOOTH) | set(SITES) - {"gt", "ge", "lt", "le"} | {"table"})
+FUNCTIONS = sorted(set(SMOOTH) | set(SITES) - {"gt", "ge", "lt", "le"} | {"table", "delay"})
 _CMP = {ast.Gt: "gt", ast.GtE: "ge", ast.Lt: "lt", ast.LtE: "le"}
 _BIN = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 
@@ -244,6 +252,33 @@ class Context:
     modes: dict[int, float] = field(default_factory=dict)
     args: dict[int, tuple] = field(default_factory=dict)
     kinds: dict[int, str] = field(default_factory=dict)
+    #: delay() histories: id -> [(time, value), ...] (a change per entry), delay times, and the
+    #: delayed value held over the present segment; ``record_time`` set: sample the inputs now.
+    delay_history: dict[int, list] = field(default_factory=dict)
+    delay_time: dict[int, float] = field(default_factory=dict)
+    delay_held: dict[int, float] = field(default_factory=dict)
+    record_time: float | None = None
+
+    def delayed(self, did: int, t: float) -> float:
+        """The delayed input's value at ``t`` from its history (0 before the first sample)."""
+        value = 0.0
+        for tk, v in self.delay_history.get(did, ()):
+            if tk <= t + 1e-9 * max(1.0, abs(t)):
+                value = v
+            else:
+                break
+        return value
+
+    def next_delay_change(self, t0: float) -> float:
+        """The first time after ``t0`` at which a sampled change comes out of a delay."""
+        out = math.inf
+        for did, hist in self.delay_history.items():
+            T = self.delay_time[did]
+            for tk, _ in hist:
+                if tk + T > t0 + 1e-9 * max(1.0, abs(t0)):
+                    out = min(out, tk + T)
+                    break
+        return out
 
 
 # ---------------------------------------------------------------------------- tree
@@ -359,6 +394,15 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
                 arg = build(n.args[1])
                 return lambda env, ctx: np.interp(arg(env, ctx), xs, ys)
             nargs = len(n.args)
+            if fname == "delay":
+                if nargs != 2:
+                    raise fail(f"delay() takes 2 arguments, not {nargs}", "delay(x, T)")
+                if not isinstance(n.args[1], ast.Constant):
+                    raise fail("the delay time must be a number", "delay(x, T) with T a number")
+                T_value = float(build(n.args[1])({}, None))
+                if not (math.isfinite(T_value) and T_value >= 0):
+                    raise fail(f"delay time {T_value:g}", "a delay time >= 0")
+                return delay_node(build(n.args[0]), T_value)
             if fname in SMOOTH:
                 (lo, hi), f = SMOOTH[fname]
                 if not lo <= nargs <= hi:
@@ -379,6 +423,26 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
                        "one of " + ", ".join(FUNCTIONS))
         raise fail(f"'{ast.unparse(n)}' is not allowed", "numbers, names, + - * / **, comparisons, "
                    "calls of " + ", ".join(FUNCTIONS))
+
+    def delay_node(x: Callable, T: float) -> Callable:
+        did = _SITE_COUNTER.n
+        _SITE_COUNTER.n += 1
+
+        def fn(env, ctx):
+            xv = x(env, ctx)
+            if ctx is None or ctx.phase == "fresh":
+                return xv
+            ctx.delay_time[did] = T
+            if ctx.record_time is not None:
+                hist = ctx.delay_history.setdefault(did, [])
+                v = float(xv)
+                if (hist and hist[-1][1] != v) or (not hist and v != 0.0):
+                    hist.append((ctx.record_time, v))
+                ctx.delay_held[did] = ctx.delayed(did, ctx.record_time - T)
+            elif did not in ctx.delay_held:
+                ctx.delay_held[did] = ctx.delayed(did, float(env["t"]) - T)
+            return ctx.delay_held[did]
+        return fn
 
     def site(kind: str, args: list[Callable]) -> Callable:
         sid = _SITE_COUNTER.n

@@ -132,7 +132,9 @@ class Scaling:
                 row["derivative"] = sum(c * float(f[s]) for s, c in coeffs.items()) / sig.scale
             out[sid] = row
         for st in self.settings.values():
-            term = next(tm for tm in self.terms if tm.via == st.id)
+            term = next((tm for tm in self.terms if tm.via == st.id), None)
+            if term is None:          # a forcing DAC: its output is a signal of its own (above)
+                continue
             src = self.signals[term.source]
             r = 1.0 if term.realises is None else float(term.realises(env))
             k = -term.a * r * term.factor

@@ -1,0 +1,115 @@
+# The reentry study of seed 000 (§4, §6.2) as a problem: three-axis small-perturbation
+# equations of a delta-wing reusable booster from separation to 395 s, with the
+# preprocessor's coefficient tables K1..K25 (hybridsim preprocess vehicle.yaml), the
+# synthesised aero gain schedules (hybridsim synth gains gains.yaml), first-order surface
+# actuators with rate and position limits, APS reaction jets as relays with dead band and
+# hysteresis on straight attitude-error-and-rate switching lines (Fig. 4.2-2b), the 0.14 s
+# valve delay, and the seed's run schedule (commands.csv: elevons throughout, rudder and
+# aileron on at 220 s, APS off at 240 s, alternating 1 deg pitch and bank pulses).
+# STAND-IN vehicle data (vehicle.yaml), not the seed's GDC/B-9U booster.
+# Angles in degrees, rates in deg/s (the seed's engineering units, §6.2).
+#   hybridsim tape build runtapes/reentry/reentry.yaml     # -> runtapes/reentry/built/reentry.yaml
+problem: 1
+name: booster reentry, three axes, APS + aero (seed 000 §6.2)
+description: >-
+  Alternating 1 deg pitch and bank command pulses, 10 s wide, every 20 s; elevons on
+  throughout, rudder and aileron on at 220 s, APS off at 240 s; jets through a 0.14 s
+  valve delay.  Stand-in data (vehicle.yaml).
+patchboard: ../../patchboards/reentry/reentry.yaml
+states:
+  a:   {unit: deg,   ic: 0.0, max: 3.0, label: "angle of attack perturbation"}
+  q:   {unit: deg/s, ic: 0.0, max: 3.0, label: "pitch rate"}
+  b:   {unit: deg,   ic: 0.0, max: 3.0, label: "sideslip"}
+  p:   {unit: deg/s, ic: 0.0, max: 5.0, label: "roll rate"}
+  r:   {unit: deg/s, ic: 0.0, max: 3.0, label: "yaw rate"}
+  phi: {unit: deg,   ic: 0.0, max: 5.0, label: "bank angle perturbation"}
+  psi: {unit: deg,   ic: 0.0, max: 5.0, label: "heading perturbation"}
+  de:  {unit: deg,   ic: 0.0, max: 25.0, label: "elevon"}
+  da:  {unit: deg,   ic: 0.0, max: 20.0, label: "aileron"}
+  dr:  {unit: deg,   ic: 0.0, max: 20.0, label: "rudder"}
+constants:
+  # surfaces (vehicle.yaml 'surfaces': chosen)
+  tau_e: 0.1
+  rate_e: 20.0
+  dmax_e: 20.0
+  tau_a: 0.1
+  rate_a: 20.0
+  dmax_a: 15.0
+  tau_r: 0.1
+  rate_r: 20.0
+  dmax_r: 15.0
+  # jet accelerations per firing axis [deg/s^2] = K6, K22..K25 of coefficients.csv (constant:
+  # mass and inertias do not vary, seed §4.1 assumption 1)
+  K6: 0.30478
+  K22: 0.34305
+  K23: 0.0051585
+  K24: 0.032245
+  K25: 0.32358
+  # APS switching lines E = kp*(attitude error) + kr*rate (Eqs. 4.2-1 to 4.2-3), relays with
+  # dead band dbj and hysteresis hj on E [deg] (Fig. 4.2-1).  Starting (non-optimised) gains:
+  # kp = 1 and kr = the straight-line slope 3*rate_max/(8a) of Fig. 4.2-2b with
+  # rate_max = 2 deg/s (synth phaseplane, switching: line) - chosen.
+  kpy: 1.0
+  kry: 2.46
+  kpx: 1.0
+  krx: 2.19
+  kpz: 1.0
+  krz: 2.32
+  dbj: 0.3
+  hj: 0.06
+  # delay compensation: the switching line is evaluated at the attitude predicted tc ahead
+  # (tc = 0: uncompensated; tc = 0.14: the valve delay, seed §6.2 / App. E)
+  tc: 0.0
+coefficients:
+  K1: {csv: coefficients.csv, column: K1, time_column: t}
+  K2: {csv: coefficients.csv, column: K2, time_column: t}
+  K3: {csv: coefficients.csv, column: K3, time_column: t}
+  K4: {csv: coefficients.csv, column: K4, time_column: t}
+  K5: {csv: coefficients.csv, column: K5, time_column: t}
+  K7: {csv: coefficients.csv, column: K7, time_column: t}
+  K8: {csv: coefficients.csv, column: K8, time_column: t}
+  K9: {csv: coefficients.csv, column: K9, time_column: t}
+  K10: {csv: coefficients.csv, column: K10, time_column: t}
+  K11: {csv: coefficients.csv, column: K11, time_column: t}
+  K12: {csv: coefficients.csv, column: K12, time_column: t}
+  K13: {csv: coefficients.csv, column: K13, time_column: t}
+  K14: {csv: coefficients.csv, column: K14, time_column: t}
+  K15: {csv: coefficients.csv, column: K15, time_column: t}
+  K16: {csv: coefficients.csv, column: K16, time_column: t}
+  K17: {csv: coefficients.csv, column: K17, time_column: t}
+  K18: {csv: coefficients.csv, column: K18, time_column: t}
+  K19: {csv: coefficients.csv, column: K19, time_column: t}
+  K20: {csv: coefficients.csv, column: K20, time_column: t}
+  K21: {csv: coefficients.csv, column: K21, time_column: t}
+  K_alpha: {csv: aero_gains.csv, column: K_alpha, time_column: t}
+  K_q: {csv: aero_gains.csv, column: K_q, time_column: t}
+  K_beta_a: {csv: aero_gains.csv, column: K_beta_a, time_column: t}
+  K_p_a: {csv: aero_gains.csv, column: K_p_a, time_column: t}
+  K_phi_a: {csv: aero_gains.csv, column: K_phi_a, time_column: t}
+  K_r_r: {csv: aero_gains.csv, column: K_r_r, time_column: t}
+  alpha_c: {csv: commands.csv, column: alpha_c, time_column: t}
+  phi_c: {csv: commands.csv, column: phi_c, time_column: t}
+  lat_on: {csv: commands.csv, column: lat_on, time_column: t}
+  aps_on: {csv: commands.csv, column: aps_on, time_column: t}
+  KBA: "K_beta_a*lat_on"
+  KPA: "K_p_a*lat_on"
+  KPHA: "K_phi_a*lat_on"
+  KRR: "K_r_r*lat_on"
+equations:
+  a:   "K1*a + q + K2*de"
+  q:   "K3*a + K4*q + K5*de + K6*delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14)"
+  b:   "K7*b + K8*p + K9*r + K10*phi + K11*dr"
+  p:   "K12*b + K13*p + K14*r + K15*da + K16*dr + K22*delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14) + K24*delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)"
+  r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14) + K25*delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)"
+  phi: "p"
+  psi: "r"
+  de:  "limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -rate_e, rate_e)"
+  da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
+  dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
+time_scale: 1000
+run: {length: 395.0, step: 0.01, interrupt: 1.0, method: rk4, record_every: 10}
+scaling: {margin: 1.2, pot_tolerance: 0.02}
+static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -0.1, de: 2.0, da: -1.5, dr: 1.0}, tolerance: 0.001}
+dynamic_check: {length: 60.0, tolerance: 0.5}
+output: ../../out/reentry
+tape: built/reentry.yaml
