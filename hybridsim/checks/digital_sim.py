@@ -53,7 +53,10 @@ class Reference:
         out = np.zeros((len(self.problem.states), len(t)))
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
-            mask = (t >= t0) & ((t < t1) | (last & (t <= t1 + 1e-12)))
+            # a segment serves up to the next one's start (an event just before a stop can
+            # leave a gap of ~1e-9 s, stepped over along the flow)
+            t_next = t1 if last else self.segments[k + 1][0]
+            mask = (t >= t0) & ((t < t_next) | (last & (t <= t1 + 1e-12)))
             if k == 0:
                 mask |= t < t0
             if np.any(mask):

@@ -110,6 +110,6 @@ time_scale: 1000
 run: {length: 395.0, step: 0.01, interrupt: 1.0, method: rk4, record_every: 10}
 scaling: {margin: 1.2, pot_tolerance: 0.02}
 static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -0.1, de: 2.0, da: -1.5, dr: 1.0}, tolerance: 0.001}
-dynamic_check: {length: 60.0, tolerance: 0.5}
+dynamic_check: {length: 60.0, tolerance: 0.5, coefficients: stairstep}   # the DACs deliver stairsteps
 output: ../../out/reentry
 tape: built/reentry.yaml

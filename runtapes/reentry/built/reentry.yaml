@@ -25770,4 +25770,4 @@ dynamic_check:
   - da
   - dr
   reference: reentry_check.csv
-  coefficients: continuous
+  coefficients: stairstep
