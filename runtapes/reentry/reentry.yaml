@@ -40,11 +40,11 @@ constants:
   dmax_r: 15.0
   # jet accelerations per firing axis [deg/s^2] = K6, K22..K25 of coefficients.csv (constant:
   # mass and inertias do not vary, seed §4.1 assumption 1)
-  K6: 0.30478
-  K22: 0.34305
-  K23: 0.0051585
-  K24: 0.032245
-  K25: 0.32358
+  K6: 0.304765
+  K22: 0.34309
+  K23: 0.00515924
+  K24: 0.0322453
+  K25: 0.323581
   # APS switching lines E = kp*(attitude error) + kr*rate (Eqs. 4.2-1 to 4.2-3), relays with
   # dead band dbj and hysteresis hj on E [deg] (Fig. 4.2-1).  Starting (non-optimised) gains:
   # kp = 1 and kr = the straight-line slope 3*rate_max/(8a) of Fig. 4.2-2b with
@@ -107,7 +107,7 @@ equations:
   da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
   dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
 time_scale: 1000
-run: {length: 395.0, step: 0.01, interrupt: 1.0, method: rk4, record_every: 10}
+run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 100}
 scaling: {margin: 1.2, pot_tolerance: 0.02}
 static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -0.1, de: 2.0, da: -1.5, dr: 1.0}, tolerance: 0.001}
 dynamic_check: {length: 60.0, tolerance: 0.5, coefficients: stairstep}   # the DACs deliver stairsteps

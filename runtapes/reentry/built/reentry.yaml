@@ -8,16 +8,16 @@ patchboard: ../../../patchboards/reentry/reentry.yaml
 time_scale: 1000.0
 pots:
   kq_a: 1.0
-  kjy: 0.1015933333
+  kjy: 0.1015883333
   kde: 0.8
   kde1: 0.5
   kde2: 0.125
   kpy: 0.3
   kry: 0.738
-  kjxp: 0.06861
-  kjzp: 0.006449
-  kjxr: 0.0017195
-  kjzr: 0.10786
+  kjxp: 0.068618
+  kjzp: 0.00644906
+  kjxr: 0.0017197467
+  kjzr: 0.1078603333
   kphi: 1.0
   kpsi: 0.6
   kda: 1.0
@@ -24679,10 +24679,10 @@ dacs:
     scale: 0.2
 run:
   length: 395.0
-  step: 0.01
+  step: 0.001
   interrupt: 1.0
   method: rk4
-  record_every: 10
+  record_every: 100
   record:
   - a
   - q
@@ -25060,8 +25060,8 @@ pot_listing:
   kind: pot
   feeds: q
   expression: K6
-  value: 0.30478
-  setting: 0.101593333333
+  value: 0.304765
+  setting: 0.101588333333
   gain: 1.0
   flag: ok
   advice: ''
@@ -25231,8 +25231,8 @@ pot_listing:
   kind: pot
   feeds: p
   expression: K22
-  value: 0.34305
-  setting: 0.06861
+  value: 0.34309
+  setting: 0.068618
   gain: 1.0
   flag: ok
   advice: ''
@@ -25240,8 +25240,8 @@ pot_listing:
   kind: pot
   feeds: p
   expression: K24
-  value: 0.032245
-  setting: 0.006449
+  value: 0.0322453
+  setting: 0.00644906
   gain: 1.0
   flag: low
   advice: poorly scaled (setting below 0.02)
@@ -25294,8 +25294,8 @@ pot_listing:
   kind: pot
   feeds: r
   expression: K23
-  value: 0.0051585
-  setting: 0.0017195
+  value: 0.00515924
+  setting: 0.00171974666667
   gain: 1.0
   flag: low
   advice: poorly scaled (setting below 0.02)
@@ -25303,8 +25303,8 @@ pot_listing:
   kind: pot
   feeds: r
   expression: K25
-  value: 0.32358
-  setting: 0.10786
+  value: 0.323581
+  setting: 0.107860333333
   gain: 1.0
   flag: ok
   advice: ''

@@ -1,0 +1,196 @@
+"""The reentry study (seed 000 §4-§6.2): data preprocessor, synthesised aero gains, delay()."""
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hybridsim.checks.digital_sim import simulate
+from hybridsim.cli import main
+from hybridsim.errors import ExpressionError, InputError, TableError
+from hybridsim.synth.inputs import read_table_csv
+from hybridsim.tape.expressions import parse
+from hybridsim.tape.preprocess import coefficient_tables, load_vehicle, preprocess
+from hybridsim.tape.problem import problem_from_mapping
+from hybridsim.yamlio import parse_yaml
+
+STUDY = Path(__file__).resolve().parents[1] / "runtapes" / "reentry"
+
+
+@pytest.fixture()
+def study(tmp_path: Path) -> Path:
+    for name in ("vehicle.yaml", "trajectory.csv", "gains.yaml"):
+        shutil.copy(STUDY / name, tmp_path / name)
+    return tmp_path
+
+
+# ---------------------------------------------------------------- preprocessor
+
+def test_coefficients_against_their_formulas(study: Path) -> None:
+    vd, K, path = preprocess(study / "vehicle.yaml")
+    assert path.exists() and len(K["t"]) == 396 and K["t"][1] - K["t"][0] == 1.0
+    m, S, b, c = 45000.0, 400.0, 30.0, 25.0
+    Ix, Iy, Iz, Ixz = 2.007e6, 1.41e7, 1.33e7, 2.0e5
+    traj = read_table_csv(study / "trajectory.csv")
+    mach_tab = [1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0]
+    # t = 100 s is a trajectory knot (every 5 s): the values are the CSV's own
+    row = {k: v[traj["t"] == 100.0][0] for k, v in traj.items()}
+    i = 100
+    qS, V = row["qbar"] * S, row["V"]
+    cma = np.interp(row["mach"], mach_tab, [-0.10, -0.085, -0.065, -0.055, -0.045, -0.040, -0.040])
+    assert K["K3"][i] == pytest.approx(qS * c * cma / Iy, rel=1e-9)
+    cla = np.interp(row["mach"], mach_tab, [1.60, 1.50, 1.25, 1.05, 0.92, 0.86, 0.84])
+    assert K["K1"][i] == pytest.approx(-qS * cla / (m * V), rel=1e-9)
+    assert K["K8"][i] == pytest.approx(math.sin(math.radians(row["alpha0"])), rel=1e-12)
+    assert K["K10"][i] == pytest.approx(9.80665 * math.cos(math.radians(row["gamma0"])) / V, rel=1e-9)
+    # the primed roll damping folds in N_p through I_xz (Eqs. 4.1-13 to 4.1-15)
+    clp = np.interp(row["mach"], mach_tab, [-0.70, -0.65, -0.60, -0.55, -0.50, -0.45, -0.45])
+    cnp = np.interp(row["mach"], mach_tab, [-0.50, -0.45, -0.40, -0.35, -0.30, -0.25, -0.25])
+    Lp = qS * b * b / (2 * V) * clp / Ix
+    Np = qS * b * b / (2 * V) * cnp / Iz
+    D = 1 - Ixz ** 2 / (Ix * Iz)
+    assert K["K13"][i] == pytest.approx((Lp + Ixz / Ix * Np) / D, rel=1e-9)
+    assert K["K18"][i] == pytest.approx((Np + Ixz / Iz * Lp) / D, rel=1e-9)
+    # pitch jets: 3000 N at 25 m on I_y = 1.41e7 -> 0.3048 deg/s^2 (the seed's ~0.005 rad/s^2)
+    assert K["K6"][0] == pytest.approx(math.degrees(3000 * 25 / Iy), rel=1e-12)
+    assert K["K6"][0] == pytest.approx(0.304765, abs=1e-6)
+    # straight lines between trajectory knots: t = 102 s is 2/5 of the way from 100 to 105
+    nxt = {k: v[traj["t"] == 105.0][0] for k, v in traj.items()}
+    assert K["qbar"][102] == pytest.approx(0.6 * row["qbar"] + 0.4 * nxt["qbar"], rel=1e-12)
+    # the CSV the tape builder and synth read carries the same numbers
+    cols = read_table_csv(path)
+    assert np.allclose(cols["K3"], K["K3"], rtol=1e-15, atol=0)
+
+
+def test_problem_file_jet_constants_match_the_preprocessor() -> None:
+    """The study's problem file carries the constant jet coefficients the preprocessor gives."""
+    from hybridsim.tape.problem import load_problem
+    K = coefficient_tables(load_vehicle(STUDY / "vehicle.yaml"))
+    prob = load_problem(STUDY / "reentry.yaml")
+    for k in ("K6", "K22", "K23", "K24", "K25"):
+        assert prob.constants[k] == pytest.approx(float(K[k][0]), rel=2e-6), k
+
+
+@pytest.mark.parametrize("edit, cls, words", [
+    (("I_xz: {value: 2.0e5", "I_xz: {value: 9.0e6"), InputError, "I_xz^2"),
+    ((', source: "seed §6.2 hypothetical vehicle (I_y = 1.41e7)"', ""), InputError, "source"),
+    (("C_m_q:     [-2.4,", "C_m_q:     [nan,"), TableError, "C_m_q"),
+    (("C_m_q:     [-2.4,", "C_m_q:     [1e30,"), TableError, "C_m_q"),
+    (("update_interval: 1.0", "update_interval: 0.7"), InputError, "does not divide"),
+    (("length: 395.0", "length: 500.0"), TableError, "covers"),
+    (("thrust_N: 3000.0, arm_m: 25.0, source: \"chosen (nose", "thrust_N: nan, arm_m: 25.0, source: \"chosen (nose"),
+     InputError, "thrust_N"),
+])
+def test_bad_vehicle_file(study: Path, edit, cls, words) -> None:
+    f = study / "vehicle.yaml"
+    text = f.read_text()
+    assert edit[0] in text
+    f.write_text(text.replace(edit[0], edit[1], 1))
+    with pytest.raises(cls) as exc:
+        load_vehicle(f)
+    assert words in str(exc.value) and ("vehicle.yaml" in str(exc.value) or "trajectory.csv" in str(exc.value))
+
+
+def test_preprocess_command(study: Path, capsys) -> None:
+    out = study / "k.csv"
+    assert main(["preprocess", str(study / "vehicle.yaml"), "-o", str(out), "--quiet"]) == 0
+    assert read_table_csv(out)["K5"].size == 396
+    assert main(["preprocess", str(study / "missing.yaml")]) == 2
+
+
+# ---------------------------------------------------------------- synthesised aero gains
+
+def _closed_loop(K: dict, G: dict, i: int, tau: float) -> tuple[np.ndarray, np.ndarray]:
+    """Longitudinal and lateral closed loops at point i, with first-order actuators (tau)."""
+    long = np.array([[K["K1"][i], 1.0, K["K2"][i]],
+                     [K["K3"][i], K["K4"][i], K["K5"][i]],
+                     [G["K_alpha"][i] / tau, G["K_q"][i] / tau, -1.0 / tau]])
+    # states beta, p, r, phi, da, dr; da = -(Kba b + Kpa p + Kpha phi), dr = -(Kbr b + Krr r + Kphr phi)
+    A = np.zeros((6, 6))
+    A[0, :4] = [K["K7"][i], K["K8"][i], K["K9"][i], K["K10"][i]]
+    A[0, 5] = K["K11"][i]
+    A[1, :3] = [K["K12"][i], K["K13"][i], K["K14"][i]]
+    A[1, 4:] = [K["K15"][i], K["K16"][i]]
+    A[2, :3] = [K["K17"][i], K["K18"][i], K["K19"][i]]
+    A[2, 4:] = [K["K20"][i], K["K21"][i]]
+    A[3, 1] = 1.0
+    A[4, :4] = [-G["K_beta_a"][i] / tau, -G["K_p_a"][i] / tau, 0.0, -G["K_phi_a"][i] / tau]
+    A[4, 4] = -1.0 / tau
+    A[5, :4] = [-G["K_beta_r"][i] / tau, 0.0, -G["K_r_r"][i] / tau, -G["K_phi_r"][i] / tau]
+    A[5, 5] = -1.0 / tau
+    return np.linalg.eigvals(long), np.linalg.eigvals(A)
+
+
+def test_synthesised_aero_gains_stable_at_every_table_point(study: Path) -> None:
+    """synth gains on the preprocessor's table.  With ideal actuators every point's closed
+    loop has the requested short period and a stable lateral loop; with the 0.1 s actuators
+    the tape adds (which the synthesis ignores) both loops are stable from 220 s on (early,
+    the large rate gains that weak surfaces need are destabilised by the lag; the jets
+    carry the vehicle there)."""
+    _, K, _ = preprocess(study / "vehicle.yaml")
+    assert main(["synth", "gains", str(study / "gains.yaml"), "--out", str(study / "g")]) == 0
+    G = read_table_csv(next((study / "g").glob("*.csv")))
+    assert G["t"].size == K["t"].size
+    worst_long, worst_lat, worst_ideal = -np.inf, -np.inf, -np.inf
+    for i in range(K["t"].size):
+        lam_long, lam_lat = _closed_loop(K, G, i, tau=0.1)
+        if K["t"][i] >= 220.0:
+            worst_long = max(worst_long, lam_long.real.max())
+            worst_lat = max(worst_lat, lam_lat.real.max())
+        _, lam_ideal = _closed_loop(K, G, i, tau=1e-6)
+        worst_ideal = max(worst_ideal, np.sort(lam_ideal.real)[-1])
+        # ideal actuators: the requested short period (zeta 0.7, omega_sp column)
+        Ac = np.array([[K["K1"][i] - K["K2"][i] * G["K_alpha"][i], 1.0 - K["K2"][i] * G["K_q"][i]],
+                       [K["K3"][i] - K["K5"][i] * G["K_alpha"][i], K["K4"][i] - K["K5"][i] * G["K_q"][i]]])
+        lam = np.linalg.eigvals(Ac)
+        w = K["omega_sp"][i]
+        assert np.allclose(sorted(lam.imag), [-w * math.sqrt(1 - 0.49), w * math.sqrt(1 - 0.49)], atol=1e-9)
+        assert np.allclose(lam.real, -0.7 * w, atol=1e-9)
+    assert (worst_long, worst_lat, worst_ideal) < (0, 0, 0) and max(worst_long, worst_lat, worst_ideal) < 0, (worst_long, worst_lat, worst_ideal)
+
+
+# ---------------------------------------------------------------- delay() in the digital simulation
+
+def _problem(tmp_path: Path, equations: dict, length: float = 3.0):
+    pb = tmp_path / "pb.yaml"
+    pb.write_text("patchboard: x\ncomponents:\n  - {id: x, type: integrator, inputs: [x]}\n")
+    text = ("problem: 1\npatchboard: pb.yaml\nstates: {x: {ic: 0.0}, v: {ic: 0.0}}\n"
+            f"equations: {{x: \"{equations['x']}\", v: \"{equations['v']}\"}}\n"
+            f"run: {{length: {length}, step: 0.01}}\n")
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    return problem_from_mapping(parse_yaml(text, str(f)), str(f))
+
+
+def test_delayed_step_in_the_digital_simulation(tmp_path: Path) -> None:
+    # v' = u(t - 0.5) with u a unit step at t = 1: v = t - 1.5 after 1.5 s, x = (t - 1.5)^2/2
+    prob = _problem(tmp_path, {"x": "v", "v": "delay(switch(t - 1, 1, 0), 0.5)"})
+    s = simulate(prob).states_at([1.4, 2.0, 3.0])
+    assert np.allclose(s["v"], [0.0, 0.5, 1.5], atol=1e-9)
+    assert np.allclose(s["x"], [0.0, 0.125, 1.125], atol=1e-9)
+
+
+def test_delayed_relay_limit_cycle_in_the_digital_simulation(tmp_path: Path) -> None:
+    # a bang-bang loop x'' = -sign(x) through a delay T keeps a limit cycle; without the
+    # delay and with the rate in the switching line it settles (relay with dead band)
+    delayed = _problem(tmp_path, {"x": "v", "v": "delay(relay(-(x + 2*v), 0.05, 0.01, 1), 0.3)"}, 30.0)
+    prompt = _problem(tmp_path, {"x": "v", "v": "relay(-(x + 2*v), 0.05, 0.01, 1)"}, 30.0)
+    for prob, ic in ((delayed, 1.0), (prompt, 1.0)):
+        prob.states["x"].ic = ic
+    ref_d, ref_p = simulate(delayed), simulate(prompt)
+    late_d = [e for e in ref_d.events if e[0] > 20.0]
+    late_p = [e for e in ref_p.events if e[0] > 20.0]
+    assert len(late_d) > len(late_p)
+    env = ref_p.states_at([30.0])
+    assert abs(env["x"][0]) < 0.1
+
+
+def test_delay_time_must_be_a_number() -> None:
+    with pytest.raises(ExpressionError, match="delay time"):
+        parse("delay(x, T)", known={"x", "T"})
+    with pytest.raises(ExpressionError, match="2 arguments"):
+        parse("delay(x)", known={"x"})
+    assert parse("delay(x, 0.2)", known={"x"})({"x": 3.0}) == 3.0   # no history: at rest
