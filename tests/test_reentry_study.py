@@ -107,7 +107,7 @@ def _closed_loop(K: dict, G: dict, i: int, tau: float) -> tuple[np.ndarray, np.n
     """Longitudinal and lateral closed loops at point i, with first-order actuators (tau)."""
     long = np.array([[K["K1"][i], 1.0, K["K2"][i]],
                      [K["K3"][i], K["K4"][i], K["K5"][i]],
-                     [G["K_alpha"][i] / tau, G["K_q"][i] / tau, -1.0 / tau]])
+                     [-G["K_alpha"][i] / tau, -G["K_q"][i] / tau, -1.0 / tau]])
     # states beta, p, r, phi, da, dr; da = -(Kba b + Kpa p + Kpha phi), dr = -(Kbr b + Krr r + Kphr phi)
     A = np.zeros((6, 6))
     A[0, :4] = [K["K7"][i], K["K8"][i], K["K9"][i], K["K10"][i]]
