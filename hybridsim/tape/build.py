@@ -176,6 +176,8 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
         "warnings": sc.warnings,
         "notes": sc.notes,
     }
+    if problem.pace:
+        tape["pace"] = {k: problem.pace[k] for k in problem.pace}
     tape["pot_tolerance"] = sc.pot_tolerance
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,

@@ -28,6 +28,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     from ..errors import ScalingError
     from .build import build_tape, print_build
     con = Console()
+    _check_pace(args.problem)
     try:
         res = build_tape(args.problem, args.out, time_scale=args.time_scale)
     except ScalingError as exc:
@@ -43,3 +44,15 @@ def cmd_build(args: argparse.Namespace) -> int:
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)
     return 0
+
+
+def _check_pace(problem_file: str) -> None:
+    """A problem's ``pace:`` section is refused here, naming the problem file's line, rather
+    than when the built tape is first run."""
+    from types import SimpleNamespace
+    from ..digital.pacing import pace_settings
+    from .problem import load_problem
+    prob = load_problem(problem_file)
+    if prob.pace:
+        pace_settings(SimpleNamespace(sections={"pace": prob.pace}, file=prob.file,
+                                      time_scale=prob.time_scale))

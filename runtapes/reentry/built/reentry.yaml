@@ -24683,6 +24683,7 @@ run:
   interrupt: 1.0
   method: rk4
   record_every: 100
+  kernel: straight
   record:
   - a
   - q
@@ -24999,8 +25000,22 @@ scaling:
   - '[-(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))]/1 = -([delay(relay(-aps_on*(kpz*psi
     + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)]/1)      njzd'
   warnings:
-  - 'pot ''kjzp'': poorly scaled (setting below 0.02)'
-  - 'pot ''kjxr'': poorly scaled (setting below 0.02)'
+  - 'DAC ''dKa'': poorly scaled (largest value 0.0431 MU below 0.05)'
+  - 'DAC ''dK10'': poorly scaled (largest value 0.0274 MU below 0.05)'
+  - 'pot ''kjzp'': poorly scaled (setting below 0.05)'
+  - 'pot ''kjxr'': poorly scaled (setting below 0.05)'
+  - 'DAC ''dKpha'': poorly scaled (largest value 0.0450 MU below 0.05)'
+  notes:
+  - '18 of 23 pots exactly settable with round scale factors; cannot for ''kjy'' (0.101588 → 0.1016, 0.00011
+    relative), ''kjxp'' (0.068618 → 0.0686, 0.00026 relative), ''kjzp'' (0.00644906 → 0.0064, 0.0076 relative),
+    ''kjxr'' (0.00171975 → 0.0017, 0.011 relative), ''kjzr'' (0.10786 → 0.1079, 0.00037 relative): the
+    coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r = 3, phi = 5, psi = 5, de = 25, da
+    = 20, dr = 20) are not round numbers'
+pace:
+  mode: paced
+  time_scale: 1000
+  realtime: true
+pot_tolerance: 0.02
 pot_listing:
 - id: dK1
   kind: dac
@@ -25011,6 +25026,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000157477147567
+  lsb_units: 3.0517578125e-05
 - id: kq_a
   kind: pot
   feeds: a
@@ -25020,6 +25038,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: dK2
   kind: dac
   feeds: a
@@ -25029,6 +25051,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 8.3156015107e-05
+  lsb_units: 3.662109375e-06
 - id: dK3
   kind: dac
   feeds: q
@@ -25038,6 +25063,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 5.88648428106e-05
+  lsb_units: 3.0517578125e-05
 - id: dK4
   kind: dac
   feeds: q
@@ -25047,6 +25075,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.00010759590334
+  lsb_units: 3.0517578125e-05
 - id: dK5
   kind: dac
   feeds: q
@@ -25056,6 +25087,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 6.00090952044e-05
+  lsb_units: 3.662109375e-05
 - id: kjy
   kind: pot
   feeds: q
@@ -25065,6 +25099,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.101588333333
+  dialled: 0.1016
+  error: 0.000114842583629
+  resolution: 0.0001
 - id: dKa
   kind: dac
   feeds: decn
@@ -25072,8 +25110,11 @@ pot_listing:
   value: 1.43663852806
   setting: 0.0430991558419
   gain: 1.0
-  flag: ok
-  advice: ''
+  flag: low
+  advice: poorly scaled (largest value 0.0431 MU below 0.05)
+  lsb: 3.0517578125e-05
+  error: 0.000708078326103
+  lsb_units: 0.00101725260417
 - id: dKq
   kind: dac
   feeds: decn
@@ -25083,6 +25124,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000300920440529
+  lsb_units: 0.0101725260417
 - id: kde
   kind: pot
   feeds: de
@@ -25092,6 +25136,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.8
+  dialled: 0.8
+  error: 0.0
+  resolution: 0.0001
 - id: kde1
   kind: pot
   feeds: sde
@@ -25101,6 +25149,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: kde2
   kind: pot
   feeds: sde
@@ -25110,6 +25162,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.125
+  dialled: 0.125
+  error: 0.0
+  resolution: 0.0001
 - id: kpy
   kind: pot
   feeds: ey
@@ -25119,6 +25175,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.3
+  dialled: 0.3
+  error: 0.0
+  resolution: 0.0001
 - id: kry
   kind: pot
   feeds: ey
@@ -25128,6 +25188,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.738
+  dialled: 0.738
+  error: 0.0
+  resolution: 0.0001
 - id: daps_y
   kind: dac
   feeds: eyg
@@ -25137,6 +25201,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.0517578125e-05
+  lsb_units: 3.0517578125e-05
 - id: dK7
   kind: dac
   feeds: b
@@ -25146,6 +25213,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000225067940778
+  lsb_units: 3.0517578125e-05
 - id: dK8
   kind: dac
   feeds: b
@@ -25155,6 +25225,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000284861540563
+  lsb_units: 0.00018310546875
 - id: dK9
   kind: dac
   feeds: b
@@ -25164,6 +25237,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.11993589742e-05
+  lsb_units: 3.0517578125e-05
 - id: dK10
   kind: dac
   feeds: b
@@ -25171,8 +25247,11 @@ pot_listing:
   value: 0.0164497230294
   setting: 0.027416205049
   gain: 1.0
-  flag: ok
-  advice: ''
+  flag: low
+  advice: poorly scaled (largest value 0.0274 MU below 0.05)
+  lsb: 3.0517578125e-05
+  error: 0.00111312189526
+  lsb_units: 1.8310546875e-05
 - id: dK11
   kind: dac
   feeds: b
@@ -25182,6 +25261,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000220503721245
+  lsb_units: 4.57763671875e-06
 - id: dK12
   kind: dac
   feeds: p
@@ -25191,6 +25273,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000154908087406
+  lsb_units: 0.000508626302083
 - id: dK13
   kind: dac
   feeds: p
@@ -25200,6 +25285,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.55844700388e-05
+  lsb_units: 3.0517578125e-05
 - id: dK14
   kind: dac
   feeds: p
@@ -25209,6 +25297,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 8.17369696248e-05
+  lsb_units: 5.08626302083e-05
 - id: dK15
   kind: dac
   feeds: p
@@ -25218,6 +25309,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 4.35164803767e-05
+  lsb_units: 7.62939453125e-05
 - id: dK16
   kind: dac
   feeds: p
@@ -25227,6 +25321,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000222487670766
+  lsb_units: 7.62939453125e-05
 - id: kjxp
   kind: pot
   feeds: p
@@ -25236,6 +25333,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.068618
+  dialled: 0.0686
+  error: 0.00026232183975
+  resolution: 0.0001
 - id: kjzp
   kind: pot
   feeds: p
@@ -25244,7 +25345,11 @@ pot_listing:
   setting: 0.00644906
   gain: 1.0
   flag: low
-  advice: poorly scaled (setting below 0.02)
+  advice: poorly scaled (setting below 0.05)
+  requested: 0.00644906
+  dialled: 0.0064
+  error: 0.00760731021265
+  resolution: 0.0001
 - id: dK17
   kind: dac
   feeds: r
@@ -25254,6 +25359,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.99730114437e-05
+  lsb_units: 3.0517578125e-05
 - id: dK18
   kind: dac
   feeds: r
@@ -25263,6 +25371,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000180389191218
+  lsb_units: 1.8310546875e-05
 - id: dK19
   kind: dac
   feeds: r
@@ -25272,6 +25383,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000106817044218
+  lsb_units: 3.0517578125e-05
 - id: dK20
   kind: dac
   feeds: r
@@ -25281,6 +25395,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 9.20541907653e-05
+  lsb_units: 4.57763671875e-06
 - id: dK21
   kind: dac
   feeds: r
@@ -25290,6 +25407,9 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 6.59668113343e-05
+  lsb_units: 4.57763671875e-05
 - id: kjxr
   kind: pot
   feeds: r
@@ -25298,7 +25418,11 @@ pot_listing:
   setting: 0.00171974666667
   gain: 1.0
   flag: low
-  advice: poorly scaled (setting below 0.02)
+  advice: poorly scaled (setting below 0.05)
+  requested: 0.00171974666667
+  dialled: 0.0017
+  error: 0.0114823113482
+  resolution: 0.0001
 - id: kjzr
   kind: pot
   feeds: r
@@ -25308,6 +25432,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.107860333333
+  dialled: 0.1079
+  error: 0.000367759540888
+  resolution: 0.0001
 - id: kphi
   kind: pot
   feeds: phi
@@ -25317,6 +25445,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: kpsi
   kind: pot
   feeds: psi
@@ -25326,6 +25458,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.6
+  dialled: 0.6
+  error: 0.0
+  resolution: 0.0001
 - id: dKba
   kind: dac
   feeds: dan
@@ -25335,6 +25471,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000567211089988
+  lsb_units: 0.00101725260417
 - id: dKpa
   kind: dac
   feeds: dan
@@ -25344,6 +25483,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 0.000171903122434
+  lsb_units: 0.0006103515625
 - id: dKpha
   kind: dac
   feeds: dan
@@ -25351,8 +25493,11 @@ pot_listing:
   value: 0.899503302056
   setting: 0.0449751651028
   gain: 1.0
-  flag: ok
-  advice: ''
+  flag: low
+  advice: poorly scaled (largest value 0.0450 MU below 0.05)
+  lsb: 3.0517578125e-05
+  error: 0.000678542881505
+  lsb_units: 0.0006103515625
 - id: kda
   kind: pot
   feeds: da
@@ -25362,6 +25507,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: kda1
   kind: pot
   feeds: sda
@@ -25371,6 +25520,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: kda2
   kind: pot
   feeds: sda
@@ -25380,6 +25533,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.1
+  dialled: 0.1
+  error: 0.0
+  resolution: 0.0001
 - id: dKrr
   kind: dac
   feeds: drn
@@ -25389,6 +25546,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 8.23404789499e-05
+  lsb_units: 0.00101725260417
 - id: kdr
   kind: pot
   feeds: dr
@@ -25398,6 +25558,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 1.0
+  dialled: 1.0
+  error: 0.0
+  resolution: 0.0001
 - id: kdr1
   kind: pot
   feeds: sdr
@@ -25407,6 +25571,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: kdr2
   kind: pot
   feeds: sdr
@@ -25416,6 +25584,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.1
+  dialled: 0.1
+  error: 0.0
+  resolution: 0.0001
 - id: kpx
   kind: pot
   feeds: ex
@@ -25425,6 +25597,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: krx
   kind: pot
   feeds: ex
@@ -25434,6 +25610,10 @@ pot_listing:
   gain: 10.0
   flag: ok
   advice: ''
+  requested: 0.1095
+  dialled: 0.1095
+  error: 0.0
+  resolution: 0.0001
 - id: daps_x
   kind: dac
   feeds: exg
@@ -25443,6 +25623,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.0517578125e-05
+  lsb_units: 3.0517578125e-05
 - id: kpz
   kind: pot
   feeds: ez
@@ -25452,6 +25635,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.5
+  dialled: 0.5
+  error: 0.0
+  resolution: 0.0001
 - id: krz
   kind: pot
   feeds: ez
@@ -25461,6 +25648,10 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  requested: 0.696
+  dialled: 0.696
+  error: 0.0
+  resolution: 0.0001
 - id: daps_z
   kind: dac
   feeds: ezg
@@ -25470,6 +25661,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 3.0517578125e-05
+  error: 3.0517578125e-05
+  lsb_units: 3.0517578125e-05
 - id: nac
   kind: dac
   feeds: ''
@@ -25479,6 +25673,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 - id: nphic
   kind: dac
   feeds: ''
@@ -25488,6 +25685,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
+  lsb: 0.0
+  error: 0.0
+  lsb_units: 0.0
 static_check:
   tolerance: 0.001
   ics:
@@ -25756,7 +25956,7 @@ static_check:
     daps_z:
       output: 0.0016
 dynamic_check:
-  length: 60.0
+  length: 50.0
   tolerance: 0.5
   variables:
   - a
@@ -25771,3 +25971,7 @@ dynamic_check:
   - dr
   reference: reentry_check.csv
   coefficients: stairstep
+  digital_simulation:
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
