@@ -203,3 +203,62 @@ def test_optimum_on_a_bound_is_reported(tmp_path, capsys, low, high, side, at):
     r = json.loads((tmp_path / "t_optimize.json").read_text())
     assert r["on_bound"]["kc"] == side and r["optimum_dialled"]["kc"] == pytest.approx(at, abs=1e-12)
     assert f"the optimum of kc lies on its {side} bound {at:g}" in out
+
+
+def _passes_tape(tmp_path, passes: str) -> str:
+    text = (RUNTAPES / "optimize_minimax.yaml").read_text()
+    text = text.replace("patchboard: ../patchboards/", f"patchboard: {RUNTAPES.parent / 'patchboards'}/")
+    text = text.replace("ics: {x: 0.8, v: 0.0}", "ics: {x: 0.8, v: 0.0}\npots: {kp: 0.3, k1: 0.2, k2: 0.9}")
+    head, _, _ = text.partition("  conditions:")
+    text = head + passes + "  gradient: {max_iter: 25, tol: 1.0e-9}\n"
+    path = tmp_path / "passes.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+def test_sequential_passes_optimise_one_group_with_the_others_held(tmp_path):
+    """Pass 1 adjusts k1 with k2 held at the tape's 0.9; pass 2 adjusts k2 with k1 at its
+    pass-1 optimum: each pass's optimum is the 1-D minimum of the closed loop's Lyapunov
+    integral along its own coordinate (scipy), not the joint minimum."""
+    from scipy.optimize import minimize_scalar
+    tape = _passes_tape(tmp_path, "  passes:\n    - {name: position, parameters: [k1]}\n"
+                                  "    - {name: rate, parameters: [k2]}\n")
+    assert main(["optimize", tape, "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    r = json.loads((tmp_path / "o" / "passes_optimize.json").read_text())
+    p1, p2 = r["passes"]
+    assert (p1["name"], p1["parameters"], p2["parameters"]) == ("position", ["k1"], ["k2"])
+    assert r["start"]["values"] == pytest.approx({"k1": 0.2, "k2": 0.9})
+    assert r["start"]["J"] == pytest.approx(_lyapunov_J(0.2, 0.9, 0.3), rel=2e-4)
+    k1_ref = minimize_scalar(lambda k1: _lyapunov_J(k1, 0.9, 0.3), bounds=(0, 1), method="bounded",
+                             options={"xatol": 1e-8}).x
+    assert p1["values_after"]["k2"] == pytest.approx(0.9, abs=1e-12)    # held in pass 1
+    assert p1["values_after"]["k1"] == pytest.approx(k1_ref, abs=2e-3)
+    k1 = p1["values_after"]["k1"]
+    k2_ref = minimize_scalar(lambda k2: _lyapunov_J(k1, k2, 0.3), bounds=(0.05, 1), method="bounded",
+                             options={"xatol": 1e-8}).x
+    assert r["optimum"]["k1"] == pytest.approx(k1, abs=1e-12)            # held in pass 2
+    assert r["optimum"]["k2"] == pytest.approx(k2_ref, abs=2e-3)
+    assert r["start"]["J"] > p1["J_after"] > p2["J_after"]
+    assert p2["J_after"] == pytest.approx(_lyapunov_J(k1, r["optimum"]["k2"], 0.3), rel=2e-4)
+    # the joint optimum is lower still: two 1-D passes are not a joint search
+    joint = minimize(lambda z: _lyapunov_J(z[0], z[1], 0.3), [0.5, 0.5], method="Nelder-Mead",
+                     bounds=[(0, 1), (0.05, 1)], options={"xatol": 1e-8, "fatol": 1e-12})
+    assert joint.fun < p2["J_after"] * (1 - 1e-3)
+    terms = r["J_terms"]
+    assert sum(terms.values()) == pytest.approx(r["J"], rel=1e-9)
+
+
+@pytest.mark.parametrize("passes, message", [
+    ("  passes: []\n", "empty"),
+    ("  passes: fast\n", "a list of passes"),
+    ("  passes:\n    - {name: a, parameters: [kq]}\n", "not one of the optimised parameters"),
+    ("  passes:\n    - {name: a, parameters: []}\n", "adjusts nothing"),
+    ("  passes:\n    - {name: a}\n", "missing key 'parameters'"),
+    ("  passes:\n    - {name: a, parameters: [k1, k1]}\n", "named twice"),
+    ("  passes:\n    - {name: a, parameters: [k1], grid: 3}\n", "grid"),
+])
+def test_bad_passes_are_refused(tmp_path, capsys, passes, message):
+    tape = _passes_tape(tmp_path, passes)
+    assert main(["optimize", tape, "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "passes.yaml" in err and "line" in err

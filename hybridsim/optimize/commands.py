@@ -70,8 +70,20 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     params = spec.parameters
     t0 = time.perf_counter()
     grid = None
+    pres = None
     with _bar(con, quiet) as bar:
-        if spec.grid:
+        if spec.passes:
+            from .passes import run_passes, start_point
+            u0 = start_point(params, tape_values(tape, params))
+            tasks = {ps.name: bar.add_task(f"pass {ps.name}", total=2, info="") for ps in spec.passes}
+            pres = run_passes(ev, params, spec.passes, u0, grid=spec.grid, gradient=spec.gradient,
+                              counter=lambda: ev.evaluations,
+                              progress=lambda name, done, total, j: bar.update(
+                                  tasks[name], completed=done, info=f"J = {j:.6g}"))
+            u, J = pres.u, pres.J
+            grid_u = u0
+            gres = None
+        elif spec.grid:
             n = int(np.prod([p.grid for p in params]))
             task = bar.add_task("grid search", total=n, info="")
             grid = grid_search(ev, [p.grid for p in params])
@@ -80,9 +92,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         else:
             u = np.full(len(params), 0.5)
             J = float(ev(u[None])[0])
-        grid_u = u.copy()
-        gres = None
-        if spec.gradient is not None and spec.gradient.max_iter > 0:
+        if pres is None:
+            grid_u = u.copy()
+            gres = None
+        if pres is None and spec.gradient is not None and spec.gradient.max_iter > 0:
             g = spec.gradient
             task = bar.add_task("gradient search", total=g.max_iter, info="")
             gres = gradient_search(ev, u, J, max_iter=g.max_iter, tol=g.tol, fd_step=g.step,
@@ -100,7 +113,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     bounds = {p.label: p.on_bound(v) for p, v in zip(params, values)}
     # ---- report
     t = Table(title=f"Optimum of {tape.name}", title_justify="left")
-    for col in ("parameter", "low", "high", "grid best", "optimum", "dialled", "dial step", "on a bound"):
+    for col in ("parameter", "low", "high", "start" if pres else "grid best", "optimum", "dialled",
+                "dial step", "on a bound"):
         t.add_column(col, justify="left" if col in ("parameter", "on a bound") else "right",
                      no_wrap=col not in ("parameter", "on a bound"))
     gvals = ev.values(params, grid_u[None])[0]
@@ -115,6 +129,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     for cond, j in zip(spec.conditions, final.per_condition[0]):
         c.add_row(escape(cond.name) + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
                   f"{j:.6g}")
+    trace = ev.run_single(spec.conditions[0], values)
+    terms = _terms(ev, trace)
     report = {
         "tape": tape.file, "mode": "constants", "parameters": names,
         "low": [p.low for p in params], "high": [p.high for p in params],
@@ -132,7 +148,17 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
         "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
         "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
+        "J_terms": terms,
     }
+    if pres is not None:
+        start_values = ev.values(params, grid_u[None])[0]
+        start_trace = ev.run_single(spec.conditions[0], start_values)
+        report["start"] = {"values": dict(zip(names, start_values.tolist())),
+                           "J": float(ev.evaluate(grid_u[None]).J[0]), "J_terms": _terms(ev, start_trace)}
+        report["passes"] = [{"name": r.name, "parameters": [names[i] for i in r.members],
+                             "J_before": r.J_before, "J_grid": r.J_grid, "J_after": r.J_after, "runs": r.runs,
+                             "values_after": dict(zip(names, ev.values(params, r.u_after[None])[0].tolist()))}
+                            for r in pres.passes]
     files = {}
     stem = Path(tape.file).stem
     if grid is not None and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
@@ -153,7 +179,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         files["index_plot"] = xy_plot(outdir / f"{stem}_index.png", {"J": (xs, grid.J)},
                                       title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
                                       ylabel="J", styles={"J": "o-"})
-    trace = ev.run_single(spec.conditions[0], values)
+    trace = ev.run_single(spec.conditions[0], values)    # the optimum's run (the start's ran last)
     if trace.t.shape[0] > 1:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
                                            title=f"{tape.name} — optimum ({spec.conditions[0].name})")
@@ -166,6 +192,24 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     if not quiet:
         con.print(t)
         con.print(c)
+        if pres is not None:
+            pt = Table(title="Sequential passes (each group optimised with the others held)",
+                       title_justify="left")
+            for col in ("pass", "parameters", "J before", "J after", "runs"):
+                pt.add_column(col, justify="left" if col in ("pass", "parameters") else "right")
+            for r in report["passes"]:
+                pt.add_row(escape(r["name"]), escape(", ".join(r["parameters"])), f"{r['J_before']:.6g}",
+                           f"{r['J_after']:.6g}", str(r["runs"]))
+            con.print(pt)
+        tt = Table(title="Index terms" + (" (start → optimum)" if pres is not None else ""), title_justify="left")
+        tt.add_column("term")
+        if pres is not None:
+            tt.add_column("start", justify="right")
+        tt.add_column("optimum", justify="right")
+        for k, v in terms.items():
+            row = [escape(k)] + ([f"{report['start']['J_terms'][k]:.6g}"] if pres is not None else []) + [f"{v:.6g}"]
+            tt.add_row(*row)
+        con.print(tt)
         for p in params:
             if bounds[p.label]:
                 side = bounds[p.label]
@@ -175,6 +219,27 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
               f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
+
+
+def _terms(ev, trace) -> dict[str, float]:
+    """Each index term's weighted contribution for one run's trace (nominal condition)."""
+    series = {k: np.asarray(v)[None] for k, v in trace.as_dict().items()}
+    return dict(ev.index.breakdown(trace.t, series))
+
+
+def tape_values(tape, params) -> list[float]:
+    """The parameters' present values on the tape: pot settings, component parameters
+    (the tape's, else the patch's), constant DAC values (0 without one)."""
+    out = []
+    for p in params:
+        c = tape.patch[p.id]
+        if p.kind == "pot":
+            out.append(float(tape.pots.get(p.id, c.params.get("setting", 0.0))))
+        elif p.kind == "param":
+            out.append(float(tape.params.get(p.id, {}).get(p.name, c.params[p.name])))
+        else:
+            out.append(float(c.params.get("value", 0.0)))
+    return out
 
 
 # ---------------------------------------------------------------------- schedules

@@ -23,6 +23,10 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
       conditions:                       # minimax: J is the worst over these
         - {name: nominal}
         - {name: stiff, pots: {kx: 0.9}, ics: {x: 0.7}, params: {...}, dac_scale: {c: 1.2}}
+      passes:                           # optional: optimise groups of parameters in turn
+        - {name: pitch, parameters: [kpy, kry]}     # (the others held at their present
+        - {name: yaw, parameters: [kpz, krz]}       #  values, each group at its optimum
+        - {name: roll, parameters: [kpx, krx]}      #  once its pass is done; seed §6.2)
       grid: true                        # systematic grid search first
       gradient: {max_iter: 30, tol: 1.0e-6, step: 1.0e-3}   # then conjugate gradients
 """
@@ -38,7 +42,7 @@ from ..tape.tables import check_table, table_from_spec
 from ..yamlio import Node
 
 SECTION_KEYS = {"parameters", "schedules", "update", "lookahead", "index", "conditions", "grid",
-                "gradient", "output"}
+                "gradient", "output", "passes"}
 
 
 @dataclass
@@ -127,6 +131,15 @@ class GradientSettings:
 
 
 @dataclass
+class Pass:
+    """One pass of a sequential optimisation: the parameters it adjusts (indices into
+    :attr:`OptimizeSpec.parameters`); every other parameter is held where it is."""
+
+    name: str
+    members: list[int]
+
+
+@dataclass
 class OptimizeSpec:
     parameters: list[Parameter]
     schedules: list[Schedule]
@@ -136,6 +149,7 @@ class OptimizeSpec:
     lookahead: float | None = None
     grid: bool = True
     gradient: GradientSettings | None = field(default_factory=GradientSettings)
+    passes: list[Pass] = field(default_factory=list)
 
 
 def load_spec(tape: RunTape) -> OptimizeSpec:
@@ -212,7 +226,39 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     else:
         gradient = GradientSettings()
     grid = node.get_typed("grid", bool, "true or false", True)
-    return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient)
+    passes = _passes(node, params)
+    return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient, passes)
+
+
+def _passes(node: Node, params: list[Parameter]) -> list[Pass]:
+    """The ``passes:`` list: each a name and the labels of the parameters it adjusts."""
+    items = node.get_typed("passes", list, "a list of passes {name, parameters}", None)
+    if items is None:
+        return []
+    if not params:
+        raise node.error("passes", "passes over gain schedules", "passes of constant 'parameters'")
+    if not items:
+        raise node.error("passes", "the list of passes is empty", "at least one pass")
+    labels = [p.label for p in params]
+    out = []
+    for i, item in enumerate(items):
+        if not isinstance(item, Node) or not isinstance(item, dict):
+            raise node.error("passes", f"pass {item!r}", "{name: NAME, parameters: [ID, …]}")
+        item.unknown_keys({"name", "parameters"}, "a pass")
+        name = item.get_typed("name", str, "a name", f"pass {i + 1}")
+        members = item.need("parameters", list, "a list of parameter ids")
+        if not members:
+            raise item.error("parameters", f"pass '{name}' adjusts nothing", "at least one parameter id")
+        idx = []
+        for m in members:
+            if not isinstance(m, str) or m not in labels:
+                raise item.error("parameters", f"'{m}' in pass '{name}' is not one of the optimised "
+                                 "parameters", "one of " + ", ".join(labels))
+            if labels.index(m) in idx:
+                raise item.error("parameters", f"'{m}' is named twice in pass '{name}'", "each id once")
+            idx.append(labels.index(m))
+        out.append(Pass(name, idx))
+    return out
 
 
 def _parameter(item: Node, tape: RunTape) -> Parameter:
