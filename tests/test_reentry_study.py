@@ -194,3 +194,42 @@ def test_delay_time_must_be_a_number() -> None:
     with pytest.raises(ExpressionError, match="2 arguments"):
         parse("delay(x)", known={"x"})
     assert parse("delay(x, 0.2)", known={"x"})({"x": 3.0}) == 3.0   # no history: at rest
+
+
+# ---------------------------------------------------------------- blending logic (Eq. 4.2-24)
+def _blending(tmp_path: Path, mixed: int):
+    """One pitch axis, rigid body: q' = Ke*aero + Kj*jet, theta' = q, propellant w' = jet^2.
+    The aero command dc = Kth*(thc - theta) - Kq*q saturates at dmax on a 5 deg step.
+    Single-control-system logic (Fig. 4.2-7a): the surface while |dc| <= dmax, else the
+    jets alone (the surface off).  Mixed logic (Fig. 4.2-7b): the surface always, limited
+    at dmax, and the jets for the command beyond the limit (|dc| - dmax > d0)."""
+    dc = "(Kth*(thc - th) - Kq*q)"
+    single_jet = f"relay({dc}, dmax, h, 1)"
+    mixed_jet = f"relay({dc}, dmax + d0, h, 1)"
+    jet = f"({mixed}*{mixed_jet} + {1 - mixed}*{single_jet})"
+    aero = f"limit({dc}, -dmax, dmax)*({mixed} + {1 - mixed}*(1 - {single_jet}*{single_jet}))"
+    text = ("problem: 1\npatchboard: pb.yaml\n"
+            "states: {th: {ic: 0.0}, q: {ic: 0.0}, w: {ic: 0.0}}\n"
+            # Ke*dmax = 0.5 deg/s^2 of surface, Kj = 0.3 deg/s^2 of jets (K6 of the stand-in)
+            "constants: {Ke: 0.05, Kj: 0.3, dmax: 10.0, d0: 0.5, h: 0.2, Kth: 4.0, Kq: 6.0, thc: 5.0}\n"
+            f"equations: {{th: \"q\", q: \"Ke*{aero} + Kj*{jet}\", w: \"{jet}*{jet}\"}}\n"
+            "run: {length: 40.0, step: 0.01}\n")
+    (tmp_path / "pb.yaml").write_text("patchboard: x\ncomponents:\n  - {id: x, type: integrator, inputs: [x]}\n")
+    f = tmp_path / f"blend{mixed}.yaml"
+    f.write_text(text)
+    prob = problem_from_mapping(parse_yaml(text, str(f)), str(f))
+    return simulate(prob).states_at([20.0, 40.0])
+
+
+def test_mixed_blending_uses_less_propellant_than_single_on_a_saturating_command(tmp_path: Path) -> None:
+    single = _blending(tmp_path, 0)
+    mixed = _blending(tmp_path, 1)
+    # both logics bring the 5 deg step in (seed 4.2: the same performance) ...
+    for s in (single, mixed):
+        assert abs(s["th"][-1] - 5.0) < 0.05 and abs(s["q"][-1]) < 0.05
+    # ... the mixed logic with the surface still working at its limit: less jet firing time
+    # (seed 7.2: mixed operation saves propellant where both systems are effective)
+    assert single["w"][-1] > 0.5 and mixed["w"][-1] > 0.0
+    assert mixed["w"][-1] < 0.8 * single["w"][-1]
+    # no firing after the transient: the saving is not a late limit cycle of either
+    assert single["w"][-1] - single["w"][0] < 1e-9 and mixed["w"][-1] - mixed["w"][0] < 1e-9

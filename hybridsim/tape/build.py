@@ -178,6 +178,8 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     }
     if problem.pace:
         tape["pace"] = {k: problem.pace[k] for k in problem.pace}
+    if problem.optimize:
+        tape["optimize"] = _plain(problem.optimize)
     tape["pot_tolerance"] = sc.pot_tolerance
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
@@ -251,3 +253,12 @@ def print_build(sc: Scaling, con) -> None:
         con.print(f"[yellow]warning:[/] {w}", highlight=False)
     for n in sc.notes:
         con.print(f"note: {n}", highlight=False)
+
+
+def _plain(node: Any) -> Any:
+    """A YAML node tree as plain dicts and lists (for a section copied into the tape)."""
+    if isinstance(node, dict):
+        return {k: _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node

@@ -36,6 +36,8 @@ def cmd_build(args: argparse.Namespace) -> int:
         if sc is not None and not args.quiet:
             print_build(sc, con)
         raise
+    if "optimize" in res.tape:
+        _check_optimize(res.tape_path)
     if args.json:
         print(json.dumps({k: res.tape[k] for k in ("pot_listing", "scaling", "pots", "ics", "params")},
                          indent=2, default=str))
@@ -56,3 +58,11 @@ def _check_pace(problem_file: str) -> None:
     if prob.pace:
         pace_settings(SimpleNamespace(sections={"pace": prob.pace}, file=prob.file,
                                       time_scale=prob.time_scale))
+
+
+def _check_optimize(tape_path) -> None:
+    """The built tape's ``optimize:`` section (copied from the problem) against its patch:
+    an unknown pot or a bad index is refused now, naming the built tape's line."""
+    from ..optimize.spec import load_spec
+    from .runtape import load_tape
+    load_spec(load_tape(tape_path))

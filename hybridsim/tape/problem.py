@@ -44,7 +44,7 @@ from .tables import check_table, float_list, table_from_spec
 
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
-                "dynamic_check", "output", "tape", "digital", "reference", "pace"}
+                "dynamic_check", "output", "tape", "digital", "reference", "pace", "optimize"}
 BUILTINS = {"pi": math.pi}
 #: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
@@ -92,6 +92,8 @@ class Problem:
     dynamic_check: dict[str, Any] = field(default_factory=dict)
     #: the run tape's ``pace:`` section, copied into the built tape as it is (paced runs)
     pace: dict[str, Any] = field(default_factory=dict)
+    #: the run tape's ``optimize:`` section (machine component ids), copied into the built tape
+    optimize: dict[str, Any] = field(default_factory=dict)
     output: str | None = None
     tape: Path | None = None
     description: str = ""
@@ -233,7 +235,7 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     if missing:
         raise enode.error(None, f"no equation for state '{missing[0]}'", f"{missing[0]}: its derivative")
     sections = {}
-    for key in ("scaling", "static_check", "dynamic_check", "pace"):
+    for key in ("scaling", "static_check", "dynamic_check", "pace", "optimize"):
         sections[key] = data.get_typed(key, dict, "a mapping", Node()) or Node()
     tape = data.get_typed("tape", str, "a path", None)
     reference = _reference_settings(data)

@@ -27,6 +27,10 @@ states:
   de:  {unit: deg,   ic: 0.0, max: 25.0, label: "elevon"}
   da:  {unit: deg,   ic: 0.0, max: 20.0, label: "aileron"}
   dr:  {unit: deg,   ic: 0.0, max: 20.0, label: "rudder"}
+  # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt)
+  wy:  {unit: N,     ic: 0.0, label: "pitch APS propellant"}
+  wx:  {unit: N,     ic: 0.0, label: "roll APS propellant"}
+  wz:  {unit: N,     ic: 0.0, label: "yaw APS propellant"}
 constants:
   # surfaces (vehicle.yaml 'surfaces': chosen)
   tau_e: 0.1
@@ -45,6 +49,11 @@ constants:
   K23: 0.00515924
   K24: 0.0322453
   K25: 0.323581
+  # APS propellant flow while a jet fires [N/s of propellant weight] = thrust/Isp (vehicle.yaml
+  # 'jets': 3000 N pitch and yaw, 2000 N roll, Isp 290 s; chosen); |M|/(l*Isp) = F/Isp
+  wfy: 10.344828
+  wfx: 6.896552
+  wfz: 10.344828
   # APS switching lines E = kp*(attitude error) + kr*rate (Eqs. 4.2-1 to 4.2-3), relays with
   # dead band dbj and hysteresis hj on E [deg] (Fig. 4.2-1).  Starting (non-optimised) gains:
   # kp = 1 and kr = the straight-line slope 3*rate_max/(8a) of Fig. 4.2-2b with
@@ -106,6 +115,10 @@ equations:
   de:  "limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -rate_e, rate_e)"
   da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
   dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
+  # propellant: |jet| = jet*jet for a three-level jet command (0 or +-1)
+  wy:  "wfy*(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))"
+  wx:  "wfx*(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))"
+  wz:  "wfz*(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))"
 time_scale: 1000
 # kernel: straight-line (the table-driven kernel is ~4x slower on this 100-element patch)
 run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 100, kernel: straight}
@@ -123,3 +136,33 @@ dynamic_check: {length: 50.0, tolerance: 0.5, coefficients: stairstep}   # the D
 pace: {mode: paced, time_scale: 1000, realtime: true}
 output: ../../out/reentry
 tape: built/reentry.yaml
+# The APS optimisation of seed 6.2 (hybridsim optimize built/reentry.yaml), in the machine's
+# terms (component ids, MU):  J = J_error + J_fuel with
+#   J_error = integral of (a1 e_alpha^2 + a2 e_phi^2) dt over 0..395 s, a1 = a2 = 1 /(deg^2 s)
+#             (chosen); ea = (alpha_c - a)/3 MU and ephi = (phi_c - phi)/5 MU, so weights 9 and 25;
+#   J_fuel  = b (W_pitch + W_roll + W_yaw), W per axis = integral of |M|/(l Isp) dt [N] from the
+#             propellant integrators wy, wx, wz (1000 N per MU); b = 0.2 /N (chosen: the two
+#             terms about equal at the starting gains, so neither swamps the other, as the seed's
+#             b_i are meant to).
+# Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the
+# switching lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed,
+# then roll (seed 6.2).  Engineering gains = pot x 10/3 (kpy, kry, krz), x 2 (kpx, kpz), x 20 (krx).
+optimize:
+  parameters:
+    - {pot: kpy, low: 0.03, high: 0.9, grid: 5}
+    - {pot: kry, low: 0.1, high: 1.0, grid: 5}
+    - {pot: kpz, low: 0.05, high: 1.0, grid: 5}
+    - {pot: krz, low: 0.1, high: 1.0, grid: 5}
+    - {pot: kpx, low: 0.05, high: 1.0, grid: 5}
+    - {pot: krx, low: 0.02, high: 0.5, grid: 5}
+  passes:
+    - {name: pitch, parameters: [kpy, kry]}
+    - {name: yaw, parameters: [kpz, krz]}
+    - {name: roll, parameters: [kpx, krx]}
+  index:
+    - {integral: "ea**2", weight: 9.0}
+    - {integral: "ephi**2", weight: 25.0}
+    - {final: "wy", weight: 200.0}
+    - {final: "wx", weight: 200.0}
+    - {final: "wz", weight: 200.0}
+  gradient: {max_iter: 6, tol: 1.0e-4, step: 2.0e-2}
