@@ -53,3 +53,39 @@ def test_malformed_problems_give_one_clear_error_exit_2(tmp_path, capsys, old, n
     assert "Traceback" not in err
     for w in words:
         assert w in err, err
+
+
+@pytest.mark.parametrize("section, words", [
+    ("pace: fast", ["problem.yaml", "'pace' is 'fast'", "a mapping"]),
+    ("pace: {mode: warp}", ["problem.yaml", "line 16", "pace mode 'warp'", "paced or unpaced"]),
+    ("pace: {time_scale: .nan}", ["problem.yaml", "line 16", "pace time_scale", "a positive number"]),
+    ("pace: {time_scale: -1000}", ["problem.yaml", "line 16", "pace time_scale", "a positive number"]),
+    ("pace: {speed: 1000}", ["problem.yaml", "unknown key 'speed'"]),
+    ("optimize: {parameters: [{pot: nope, low: 0, high: 1}], index: [{final: x}]}",
+     ["t.yaml", "'nope' is not a pot of the patch"]),
+    ("optimize: {parameters: [{pot: kv, low: 0, high: 1}]}", ["t.yaml", "missing key 'index'"]),
+    ("optimize: [1, 2]", ["problem.yaml", "'optimize' is", "a mapping"]),
+])
+def test_bad_pace_and_optimize_sections_of_a_problem(tmp_path, capsys, section, words):
+    p = _bad(tmp_path, "dynamic_check: {tolerance: 0.1}", "dynamic_check: {tolerance: 0.1}\n" + section)
+    assert main(["tape", "build", str(p), "-o", str(tmp_path / "t.yaml"), "--quiet"]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+def test_pace_and_optimize_of_a_problem_go_into_the_built_tape(tmp_path):
+    p = _bad(tmp_path, "dynamic_check: {tolerance: 0.1}",
+             "dynamic_check: {tolerance: 0.1}\npace: {mode: paced, time_scale: 50}\n"
+             "optimize: {parameters: [{pot: kv, low: 0.05, high: 0.5, grid: 3}], index: [{integral: \"x**2\"}]}")
+    out = tmp_path / "t.yaml"
+    assert main(["tape", "build", str(p), "-o", str(out), "--quiet"]) == 0
+    tape = load_tape(out)
+    assert dict(tape.sections["pace"]) == {"mode": "paced", "time_scale": 50}
+    from hybridsim.digital.pacing import pace_settings
+    from hybridsim.optimize.spec import load_spec
+    s = pace_settings(tape)
+    assert (s.mode, s.time_scale) == ("paced", 50.0)
+    spec = load_spec(tape)
+    assert [(q.id, q.low, q.high) for q in spec.parameters] == [("kv", 0.05, 0.5)]

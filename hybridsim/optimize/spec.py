@@ -215,11 +215,11 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                              f"interval {update:g} s", "lookahead ≥ update")
     index = _index(node)
     conditions = _conditions(node, tape)
-    grad = node.get("gradient", {})
+    grad = node.get("gradient")
     gradient: GradientSettings | None
     if grad is False:
         gradient = None
-    elif isinstance(grad, dict):
+    elif isinstance(grad, Node):
         grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
         gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
                                     grad.number("tol", 1e-6), grad.number("step", 1e-3))
