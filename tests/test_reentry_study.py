@@ -233,3 +233,79 @@ def test_mixed_blending_uses_less_propellant_than_single_on_a_saturating_command
     assert mixed["w"][-1] < 0.8 * single["w"][-1]
     # no firing after the transient: the saving is not a late limit cycle of either
     assert single["w"][-1] - single["w"][0] < 1e-9 and mixed["w"][-1] - mixed["w"][0] < 1e-9
+
+
+# ---------------------------------------------------------------- three-axis phase plane
+from hybridsim.synth.phase_plane import PhasePlaneDesign, simulate as simulate_axis  # noqa: E402
+from hybridsim.synth.phase_plane_axes import inertia_matrix, simulate_axes  # noqa: E402
+
+
+def _designs(levels: dict, delay: float = 0.0, compensate: bool = False) -> dict:
+    return {a: PhasePlaneDesign(levels=(lv,), dead_band=0.0087, hysteresis=0.0017, rate_dead_band=1e-4,
+                                delay=delay, compensate=compensate) for a, lv in levels.items()}
+
+
+def test_uncoupled_axes_are_three_one_axis_phase_planes() -> None:
+    I = inertia_matrix(2.007e6, 1.41e7, 1.33e7, 0.0)
+    levels = {"x": 0.006, "y": 0.0053, "z": 0.0056}
+    e0 = {"x": 0.1, "y": -0.08, "z": 0.05}
+    for delay, comp in ((0.0, False), (0.14, False), (0.14, True)):
+        ds = _designs(levels, delay, comp)
+        run = simulate_axes(ds, I, e0, t_end=40.0, dt=0.01)
+        for k, a in enumerate("xyz"):
+            one = simulate_axis(ds[a], e0[a], 0.0, 40.0, 0.01)
+            assert run.axes[a].pulses == one.pulses
+            assert np.allclose(run.axes[a].e1, one.e1, rtol=0, atol=1e-12)
+            assert run.axes[a].impulse == pytest.approx(one.impulse * np.diag(I)[k], rel=1e-12)
+
+
+def test_a_roll_jet_alone_accelerates_yaw_by_ixz_over_iz() -> None:
+    # Eqs. 4.1-4/4.1-6: I_x p' - I_xz r' = L, I_z r' - I_xz p' = 0  ->  r'/p' = I_xz/I_z
+    I = inertia_matrix(2.007e6, 1.41e7, 1.33e7, 2.0e5)
+    ds = _designs({"x": 0.006, "y": 0.0053, "z": 0.0056})
+    ds["z"] = PhasePlaneDesign(levels=(0.0056,), dead_band=1.0, rate_dead_band=1.0)   # yaw jets never fire
+    run = simulate_axes(ds, I, {"x": 0.1, "y": 0.0, "z": 0.0}, t_end=2.0, dt=0.01)
+    assert run.axes["x"].pulses == 1 and run.axes["z"].pulses == 0
+    ratio = run.axes["z"].e2[1:] / run.axes["x"].e2[1:]
+    assert np.allclose(ratio, 2.0e5 / 1.33e7, rtol=1e-12)
+    # the roll rate from L over the effective inertia (I_x I_z - I_xz^2)/I_z
+    L = 0.006 * 2.007e6
+    assert run.axes["x"].e2[-1] == pytest.approx(-L * 2.0 * 1.33e7 / (2.007e6 * 1.33e7 - 4e10), rel=1e-12)
+
+
+def test_delay_compensation_removes_the_limit_cycle_and_saves_propellant(tmp_path: Path) -> None:
+    import json
+    src = (STUDY / "phaseplane_10deg.yaml").read_text().replace("t_end: 90", "t_end: 60")
+    f = tmp_path / "pp.yaml"
+    f.write_text(src)
+    assert main(["synth", "phaseplane", str(f), "--out", str(tmp_path), "--quiet"]) == 0
+    runs = json.loads((tmp_path / "pp_phaseplane.json").read_text())["runs"]
+    none, unc, comp = (runs[k] for k in ("no delay", "delay 0.14 s, uncompensated", "delay 0.14 s, compensated"))
+    for axis in ("roll", "pitch", "yaw"):
+        assert unc["axes"][axis]["limit_cycle"] and not comp["axes"][axis]["limit_cycle"]
+        assert not none["axes"][axis]["limit_cycle"]
+        assert abs(comp["axes"][axis]["final_error_rad"]) < 0.0087
+    assert comp["propellant_total"] < 0.3 * unc["propellant_total"]
+    assert comp["propellant_total"] == pytest.approx(none["propellant_total"], rel=0.02)
+    # propellant = impulse / (arm * Isp), per axis
+    assert comp["axes"]["roll"]["propellant"] == pytest.approx(comp["axes"]["roll"]["impulse_torque_s"] / (6 * 290))
+
+
+@pytest.mark.parametrize("old, new, words", [
+    ("xz: 2.0e5}", "xz: 2.0e7}", ["I_xz", "positive definite"]),
+    ("torques: {x: 12000.0, y: 75000.0, z: 75000.0}", "torques: {x: 12000.0, y: 75000.0}", ["missing key 'z'"]),
+    ("isp: 290.0", "isp: .nan", ["'isp'", "a number"]),
+    ("isp: 290.0", "isp: -290.0", ["'isp'"]),
+    ("arms: {x: 6.0, y: 25.0, z: 25.0}", "arms: {x: 6.0, y: 25.0, z: 25.0, w: 1.0}", ["unknown key 'w'"]),
+    ("kind: phase_plane_axes", "kind: phase_plane_axes\nwhatever: 1", ["unknown key 'whatever'"]),
+])
+def test_bad_three_axis_phase_plane_files(tmp_path: Path, capsys, old, new, words) -> None:
+    src = (STUDY / "phaseplane_10deg.yaml").read_text()
+    assert old in src
+    f = tmp_path / "pp.yaml"
+    f.write_text(src.replace(old, new))
+    assert main(["synth", "phaseplane", str(f), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "pp.yaml" in err and "line" in err and "Traceback" not in err
+    for w in words:
+        assert w in err, err

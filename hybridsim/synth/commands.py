@@ -232,6 +232,8 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from .plots import phase_plane_plot
+    if _file_kind(args.file) == "phase_plane_axes":
+        return _phaseplane_axes(args)
     con = _console(args)
     problem = load_phase_plane_problem(args.file)
     design = problem.design
@@ -294,4 +296,72 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         print("synth phaseplane: " + "; ".join(
             f"{n}: impulse {r.impulse:.4g}, limit cycle {'yes' if r.limit_cycle else 'no'}"
             for n, r in results.items()))
+    return 0
+
+
+def _file_kind(path: str) -> str | None:
+    from ..yamlio import Node, load_yaml
+    doc = load_yaml(path, "phase-plane file")
+    return doc.get("kind") if isinstance(doc, Node) else None
+
+
+def _phaseplane_axes(args: argparse.Namespace) -> int:
+    """Three coupled axes (``kind: phase_plane_axes``): no delay, the delay uncompensated
+    and compensated; pulses, impulse and propellant per axis."""
+    from dataclasses import replace
+
+    from ..report.plots import xy_plot
+    from .inputs import load_phase_plane_axes_problem
+    from .phase_plane_axes import AXES, simulate_axes
+    con = _console(args)
+    pr = load_phase_plane_axes_problem(args.file)
+    d0 = pr.designs["x"]
+    cases = {}
+    if d0.delay > 0:
+        cases["no delay"] = {a: replace(d, delay=0.0, compensate=False) for a, d in pr.designs.items()}
+        cases[f"delay {d0.delay:g} s, uncompensated"] = {a: replace(d, compensate=False)
+                                                        for a, d in pr.designs.items()}
+        if d0.compensate:
+            cases[f"delay {d0.delay:g} s, compensated"] = dict(pr.designs)
+    else:
+        cases["design"] = dict(pr.designs)
+    runs = {name: simulate_axes(ds, pr.inertia, pr.e1_0, arms=pr.arms, isp=pr.isp, t_end=pr.t_end, dt=pr.dt)
+            for name, ds in cases.items()}
+    names = {"x": "roll", "y": "pitch", "z": "yaw"}
+    doc = {"title": pr.title, "inertia": pr.inertia, "isp_s": pr.isp,
+           "initial_error_rad": pr.e1_0, "levels_rad_s2": {a: pr.designs[a].levels[0] for a in AXES},
+           "runs": {name: {"propellant_total": r.propellant, "notes": r.notes,
+                           "axes": {names[a]: {"pulses": ax.pulses, "impulse_torque_s": ax.impulse,
+                                               "propellant": ax.propellant, "late_pulses": ax.late_pulses,
+                                               "limit_cycle": ax.limit_cycle,
+                                               "arrival_in_dead_band_s": ax.arrival_time,
+                                               "final_error_rad": float(ax.e1[-1]),
+                                               "final_rate_rad_s": float(ax.e2[-1])}
+                                    for a, ax in r.axes.items()}}
+                    for name, r in runs.items()}}
+    stem = Path(args.file).stem
+    out_json = _target(args, pr.files, "settings", f"{stem}_phaseplane.json")
+    out_png = _target(args, pr.files, "plot", f"{stem}_phaseplane.png")
+    write_json(out_json, as_plain(doc))
+    series = {f"{names[a]}, {name}": (np.degrees(r.axes[a].e1), np.degrees(r.axes[a].e2))
+              for name, r in runs.items() for a in AXES}
+    xy_plot(out_png, series, title=f"{pr.title}: three coupled axes (I_xz)",
+            xlabel="attitude error [deg]", ylabel="rate [deg/s]")
+    table = Table(title=f"{pr.title}: three coupled axes, {pr.t_end:g} s")
+    for col in ("run", "axis", "pulses", f"pulses in last {next(iter(runs.values())).settle_window:g} s",
+                "limit cycle", "impulse [torque·s]", "propellant", "in dead band at [s]"):
+        table.add_column(escape(col), justify="left" if col in ("run", "axis") else "right")
+    for name, r in runs.items():
+        for a in AXES:
+            ax = r.axes[a]
+            table.add_row(name if a == "x" else "", names[a], str(ax.pulses), str(ax.late_pulses),
+                          "[red]yes[/]" if ax.limit_cycle else "no", _g(ax.impulse), _g(ax.propellant),
+                          "–" if ax.arrival_time is None else f"{ax.arrival_time:.2f}")
+        table.add_row("", "total", "", "", "", "", _g(r.propellant), "")
+    con.print(table)
+    con.print(escape(f"wrote {out_json}, {out_png}"))
+    if args.quiet:
+        print("synth phaseplane: " + "; ".join(
+            f"{n}: propellant {r.propellant:.4g}, limit cycle "
+            f"{'yes' if any(ax.limit_cycle for ax in r.axes.values()) else 'no'}" for n, r in runs.items()))
     return 0

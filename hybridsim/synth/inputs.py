@@ -551,3 +551,78 @@ def as_plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     return value
+
+
+# ------------------------------------------------------------------ three-axis phase plane
+
+@dataclass
+class PhasePlaneAxesProblem:
+    """A parsed ``kind: phase_plane_axes`` file."""
+
+    designs: dict[str, PhasePlaneDesign]
+    inertia: np.ndarray
+    arms: dict[str, float]
+    isp: float
+    e1_0: dict[str, float]
+    t_end: float
+    dt: float
+    files: dict[str, Path]
+    title: str
+
+
+def _axis_numbers(node: Node, key: str, *, positive: bool = True, nonnegative: bool = False) -> dict[str, float]:
+    sub = node.need(key, Node, "a mapping x: …, y: …, z: …")
+    sub.unknown_keys({"x", "y", "z"}, f"'{key}'")
+    return {a: _number(sub, a, positive=positive, nonnegative=nonnegative) for a in ("x", "y", "z")}
+
+
+def load_phase_plane_axes_problem(path: str | Path) -> PhasePlaneAxesProblem:
+    """Read a three-axis phase-plane file (``kind: phase_plane_axes``).
+
+    Keys: ``inertia`` (``x``, ``y``, ``z``, ``xz``); ``torques``, ``arms`` and ``initial``
+    per axis (``x``, ``y``, ``z``: roll, pitch, yaw; errors in rad); ``isp`` [s];
+    ``dead_band``, ``hysteresis``, ``rate_dead_band``, ``delay``, ``compensate``,
+    ``switching``, ``rate_max`` as for one axis (common to the three); ``run``
+    (``t_end``, ``dt``); ``output`` (``settings``, ``plot``)."""
+    from .phase_plane_axes import inertia_matrix
+    path = Path(path)
+    doc = load_yaml(path, "phase-plane file")
+    doc.unknown_keys({"kind", "title", "inertia", "torques", "arms", "isp", "dead_band", "hysteresis",
+                      "rate_dead_band", "delay", "compensate", "switching", "rate_max", "initial", "run",
+                      "output"}, "a three-axis phase-plane file")
+    _kind(doc, "phase_plane_axes")
+    inode = doc.need("inertia", Node, "a mapping x, y, z, xz")
+    inode.unknown_keys({"x", "y", "z", "xz"}, "'inertia'")
+    ix, iy, iz = (_number(inode, a, positive=True) for a in ("x", "y", "z"))
+    ixz = _number(inode, "xz", 0.0)
+    try:
+        inertia = inertia_matrix(ix, iy, iz, ixz)
+    except HybridsimError as exc:
+        raise exc.located(str(path), f"line {inode.line_of('xz') if 'xz' in inode else inode.line}") from None
+    torques = _axis_numbers(doc, "torques")
+    arms = _axis_numbers(doc, "arms")
+    initial = _axis_numbers(doc, "initial", positive=False)
+    isp = _number(doc, "isp", positive=True)
+    run = _section(doc, "run") or _empty(doc)
+    run.unknown_keys({"t_end", "dt"}, "run")
+    t_end, dt = _number(run, "t_end", 60.0, positive=True), _number(run, "dt", 0.01, positive=True)
+    if dt >= t_end:
+        raise run.error("dt", f"dt {dt} is not shorter than t_end {t_end}", "dt < t_end")
+    switching = doc.get_typed("switching", str, "parabola or line", "parabola")
+    designs = {}
+    for k, a in enumerate(("x", "y", "z")):
+        level = torques[a] / inertia[k, k]
+        try:
+            designs[a] = PhasePlaneDesign(
+                levels=(level,), dead_band=_number(doc, "dead_band", 0.0, nonnegative=True),
+                hysteresis=_number(doc, "hysteresis", 0.0, nonnegative=True),
+                rate_dead_band=_number(doc, "rate_dead_band", 0.0, nonnegative=True),
+                delay=_number(doc, "delay", 0.0, nonnegative=True),
+                compensate=doc.get_typed("compensate", bool, "true or false", True), switching=switching,
+                rate_max=_number(doc, "rate_max", float(np.sqrt(2 * level * max(abs(initial[a]), 1e-6))),
+                                 positive=True))
+        except HybridsimError as exc:
+            raise exc.located(str(path), "line 1") from None
+    return PhasePlaneAxesProblem(designs, inertia, arms, isp, initial, t_end, dt,
+                                 _outputs(doc, path.parent, {"settings", "plot"}),
+                                 doc.get_typed("title", str, "a string", path.stem))
