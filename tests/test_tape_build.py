@@ -64,7 +64,7 @@ def test_malformed_problems_give_one_clear_error_exit_2(tmp_path, capsys, old, n
     ("optimize: {parameters: [{pot: nope, low: 0, high: 1}], index: [{final: x}]}",
      ["t.yaml", "'nope' is not a pot of the patch"]),
     ("optimize: {parameters: [{pot: kv, low: 0, high: 1}]}", ["t.yaml", "missing key 'index'"]),
-    ("optimize: [1, 2]", ["problem.yaml", "'optimize' is", "a mapping"]),
+    ("optimize: [1, 2]", ["t.yaml", "'optimize' is not a mapping"]),
 ])
 def test_bad_pace_and_optimize_sections_of_a_problem(tmp_path, capsys, section, words):
     p = _bad(tmp_path, "dynamic_check: {tolerance: 0.1}", "dynamic_check: {tolerance: 0.1}\n" + section)
