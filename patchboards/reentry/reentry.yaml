@@ -35,13 +35,13 @@ components:
   - {id: de, type: integrator, inputs: [{from: kde, gain: 10}], represents: "de"}
   - {id: kde, type: pot, setting: 0.5, input: nlde}
   # pitch jets: switching line E_y = kpy (a - alpha_c) + kry q (Eq. 4.2-2), APS on until 240 s, relay, 0.14 s valve delay
-  - {id: ey, type: summer, inputs: [kpy, kry], represents: "kpy*(a - alpha_c) + (kry + tc*kpy)*q", scale: 10.0}
+  - {id: ey, type: summer, inputs: [kpy, kry], represents: "kpy*(a - alpha_c) + kry*q", scale: 10.0}
   - {id: kpy, type: pot, setting: 0.5, input: ea, realises: "kpy"}
-  - {id: kry, type: pot, setting: 0.5, input: nq, realises: "kry + tc*kpy"}
-  - {id: eyg, type: summer, inputs: [daps_y], represents: "-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q)", scale: 10.0}
+  - {id: kry, type: pot, setting: 0.5, input: nq, realises: "kry"}
+  - {id: eyg, type: summer, inputs: [daps_y], represents: "-aps_on*(kpy*(a - alpha_c) + kry*q)", scale: 10.0}
   - {id: daps_y, type: dac, input: ey, realises: "aps_on"}
-  - {id: jy, type: relay, input: eyg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1)"}
-  - {id: jyd, type: delay, input: jy, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14)"}
+  - {id: jy, type: relay, input: eyg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1)"}
+  - {id: jyd, type: delay, input: jy, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14)"}
   - {id: njyd, type: inverter, inputs: [jyd]}
   # ---- lateral: beta, p, r, phi, psi
   - {id: b, type: integrator, inputs: [dK7, {from: dK8, gain: 10}, dK9, dK10, dK11], represents: "b"}
@@ -99,21 +99,21 @@ components:
   - {id: dr, type: integrator, inputs: [{from: kdr, gain: 10}], represents: "dr"}
   - {id: kdr, type: pot, setting: 0.5, input: nldr}
   # roll and yaw jets: E_x = kpx (phi - phi_c) + krx p, E_z = kpz psi + krz r (Eqs. 4.2-1, 4.2-3)
-  - {id: ex, type: summer, inputs: [kpx, {from: krx, gain: 10}], represents: "kpx*(phi - phi_c) + (krx + tc*kpx)*p", scale: 10.0}
+  - {id: ex, type: summer, inputs: [kpx, {from: krx, gain: 10}], represents: "kpx*(phi - phi_c) + krx*p", scale: 10.0}
   - {id: kpx, type: pot, setting: 0.5, input: ephi, realises: "kpx"}
-  - {id: krx, type: pot, setting: 0.5, input: np, realises: "krx + tc*kpx"}
-  - {id: exg, type: summer, inputs: [daps_x], represents: "-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p)", scale: 10.0}
+  - {id: krx, type: pot, setting: 0.5, input: np, realises: "krx"}
+  - {id: exg, type: summer, inputs: [daps_x], represents: "-aps_on*(kpx*(phi - phi_c) + krx*p)", scale: 10.0}
   - {id: daps_x, type: dac, input: ex, realises: "aps_on"}
-  - {id: jx, type: relay, input: exg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1)"}
-  - {id: jxd, type: delay, input: jx, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14)"}
+  - {id: jx, type: relay, input: exg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1)"}
+  - {id: jxd, type: delay, input: jx, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14)"}
   - {id: njxd, type: inverter, inputs: [jxd]}
-  - {id: ez, type: summer, inputs: [kpz, krz], represents: "kpz*psi + (krz + tc*kpz)*r", scale: 10.0}
+  - {id: ez, type: summer, inputs: [kpz, krz], represents: "kpz*psi + krz*r", scale: 10.0}
   - {id: kpz, type: pot, setting: 0.5, input: npsi, realises: "kpz"}
-  - {id: krz, type: pot, setting: 0.5, input: nr, realises: "krz + tc*kpz"}
-  - {id: ezg, type: summer, inputs: [daps_z], represents: "-aps_on*(kpz*psi + (krz + tc*kpz)*r)", scale: 10.0}
+  - {id: krz, type: pot, setting: 0.5, input: nr, realises: "krz"}
+  - {id: ezg, type: summer, inputs: [daps_z], represents: "-aps_on*(kpz*psi + krz*r)", scale: 10.0}
   - {id: daps_z, type: dac, input: ez, realises: "aps_on"}
-  - {id: jz, type: relay, input: ezg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1)"}
-  - {id: jzd, type: delay, input: jz, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)"}
+  - {id: jz, type: relay, input: ezg, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, scale: 2.0, represents: "relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1)"}
+  - {id: jzd, type: delay, input: jz, time: 0.14, scale: 2.0, represents: "delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)"}
   - {id: njzd, type: inverter, inputs: [jzd]}
   # ---- APS propellant: W = integral of (F/Isp)|jet| dt, one integrator per axis, |jet| = jet*jet (jet 0 or +-1)
   - {id: fy, type: multiplier, x: jyd, y: njyd}

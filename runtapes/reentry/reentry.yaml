@@ -66,9 +66,8 @@ constants:
   krz: 2.32
   dbj: 0.3
   hj: 0.06
-  # delay compensation: the switching line is evaluated at the attitude predicted tc ahead
-  # (tc = 0: uncompensated; tc = 0.14: the valve delay, seed §6.2 / App. E)
-  tc: 0.0
+  # (no delay compensation on this tape: the jets fire through the 0.14 s valve delay as
+  # they are; compensation is studied with 'synth phaseplane', phaseplane_10deg.yaml)
 coefficients:
   K1: {csv: coefficients.csv, column: K1, time_column: t}
   K2: {csv: coefficients.csv, column: K2, time_column: t}
@@ -106,19 +105,19 @@ coefficients:
   KRR: "K_r_r*lat_on"
 equations:
   a:   "K1*a + q + K2*de"
-  q:   "K3*a + K4*q + K5*de + K6*delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14)"
+  q:   "K3*a + K4*q + K5*de + K6*delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14)"
   b:   "K7*b + K8*p + K9*r + K10*phi + K11*dr"
-  p:   "K12*b + K13*p + K14*r + K15*da + K16*dr + K22*delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14) + K24*delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)"
-  r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14) + K25*delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)"
+  p:   "K12*b + K13*p + K14*r + K15*da + K16*dr + K22*delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14) + K24*delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)"
+  r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14) + K25*delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)"
   phi: "p"
   psi: "r"
   de:  "limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -rate_e, rate_e)"
   da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
   dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
   # propellant: |jet| = jet*jet for a three-level jet command (0 or +-1)
-  wy:  "wfy*(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))"
-  wx:  "wfx*(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))"
-  wz:  "wfz*(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))"
+  wy:  "wfy*(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))"
+  wx:  "wfx*(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))"
+  wz:  "wfz*(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))"
 time_scale: 1000
 # kernel: straight-line (the table-driven kernel is ~4x slower on this 100-element patch)
 run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 100, kernel: straight}
@@ -141,20 +140,21 @@ tape: built/reentry.yaml
 #   J_error = integral of (a1 e_alpha^2 + a2 e_phi^2) dt over 0..395 s, a1 = a2 = 1 /(deg^2 s)
 #             (chosen); ea = (alpha_c - a)/3 MU and ephi = (phi_c - phi)/5 MU, so weights 9 and 25;
 #   J_fuel  = b (W_pitch + W_roll + W_yaw), W per axis = integral of |M|/(l Isp) dt [N] from the
-#             propellant integrators wy, wx, wz (1000 N per MU); b = 0.2 /N (chosen: the two
-#             terms about equal at the starting gains, so neither swamps the other, as the seed's
-#             b_i are meant to).
+#             propellant integrators wy, wx, wz (1000 N per MU); b = 0.05 /N (chosen: J_fuel a
+#             quarter of J_error at the starting gains, so fuel does not swamp control quality,
+#             as the seed's b_i are meant to; with b = 0.2 the optimum switched the pitch jets
+#             off altogether, the elevons doing all of the pitch control).
 # Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the
 # switching lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed,
 # then roll (seed 6.2).  Engineering gains = pot x 10/3 (kpy, kry, krz), x 2 (kpx, kpz), x 20 (krx).
 optimize:
   parameters:
-    - {pot: kpy, low: 0.03, high: 0.9, grid: 5}
-    - {pot: kry, low: 0.1, high: 1.0, grid: 5}
-    - {pot: kpz, low: 0.05, high: 1.0, grid: 5}
-    - {pot: krz, low: 0.1, high: 1.0, grid: 5}
-    - {pot: kpx, low: 0.05, high: 1.0, grid: 5}
-    - {pot: krx, low: 0.02, high: 0.5, grid: 5}
+    - {pot: kpy, low: 0.03, high: 0.9, grid: 4}
+    - {pot: kry, low: 0.1, high: 1.0, grid: 4}
+    - {pot: kpz, low: 0.05, high: 1.0, grid: 4}
+    - {pot: krz, low: 0.1, high: 1.0, grid: 4}
+    - {pot: kpx, low: 0.05, high: 1.0, grid: 4}
+    - {pot: krx, low: 0.02, high: 0.5, grid: 4}
   passes:
     - {name: pitch, parameters: [kpy, kry]}
     - {name: yaw, parameters: [kpz, krz]}
@@ -162,7 +162,7 @@ optimize:
   index:
     - {integral: "ea**2", weight: 9.0}
     - {integral: "ephi**2", weight: 25.0}
-    - {final: "wy", weight: 200.0}
-    - {final: "wx", weight: 200.0}
-    - {final: "wz", weight: 200.0}
-  gradient: {max_iter: 6, tol: 1.0e-4, step: 2.0e-2}
+    - {final: "wy", weight: 50.0}
+    - {final: "wx", weight: 50.0}
+    - {final: "wz", weight: 50.0}
+  gradient: {max_iter: 4, tol: 1.0e-4, step: 2.0e-2}
