@@ -34,6 +34,7 @@ SUMMARIES = {
     "run": "run a tape: pots, checks, run, reports",
     "check": "static and dynamic check of a run tape",
     "tape": "run tapes: build one from a problem file",
+    "preprocess": "raw trajectory/aero/inertia data → coefficient tables",
     "patch": "validate a patchboard and list its components in evaluation order",
     "pots": "set the pots from a run tape and list them",
     "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
