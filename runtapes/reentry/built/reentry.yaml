@@ -8,16 +8,16 @@ patchboard: ../../../patchboards/reentry/reentry.yaml
 time_scale: 1000.0
 pots:
   kq_a: 1.0
-  kjy: 0.1015883333
+  kjy: 0.2031766667
   kde: 0.8
   kde1: 0.5
   kde2: 0.125
   kpy: 0.3
   kry: 0.738
-  kjxp: 0.068618
-  kjzp: 0.00644906
-  kjxr: 0.0017197467
-  kjzr: 0.1078603333
+  kjxp: 0.137236
+  kjzp: 0.01289812
+  kjxr: 0.0034394933
+  kjzr: 0.2157206667
   kphi: 1.0
   kpsi: 0.6
   kda: 1.0
@@ -30,6 +30,9 @@ pots:
   krx: 0.1095
   kpz: 0.5
   krz: 0.696
+  kfy: 0.41379312
+  kfx: 0.27586208
+  kfz: 0.41379312
 ics:
   a: 0.0
   q: 0.0
@@ -41,6 +44,9 @@ ics:
   psi: 0.0
   da: 0.0
   dr: 0.0
+  wy: 0.0
+  wx: 0.0
+  wz: 0.0
 params:
   a:
     rate: 1000.0
@@ -62,6 +68,12 @@ params:
     rate: 1000.0
   dr:
     rate: 1000.0
+  wy:
+    rate: 100.0
+  wx:
+    rate: 100.0
+  wz:
+    rate: 100.0
 dacs:
   dK1:
     time:
@@ -24695,6 +24707,9 @@ run:
   - psi
   - da
   - dr
+  - wy
+  - wx
+  - wz
 output: ../../../out/reentry
 problem: ../reentry.yaml
 scaling:
@@ -24740,6 +24755,18 @@ scaling:
       max: 20.0
       from: given
       unit: deg
+    wy:
+      max: 500.0
+      from: 'estimated: peak 250.1 × margin 1.2'
+      unit: N
+    wx:
+      max: 1000.0
+      from: 'estimated: peak 442.2 × margin 1.2'
+      unit: N
+    wz:
+      max: 200.0
+      from: 'estimated: peak 114.7 × margin 1.2'
+      unit: N
   signals:
     a:
       represents: a
@@ -24787,24 +24814,24 @@ scaling:
       scale: 200.0
       from: as 'lde'
     ey:
-      represents: kpy*(a - alpha_c) + (kry + tc*kpy)*q
+      represents: kpy*(a - alpha_c) + kry*q
       scale: 10.0
       from: given
     eyg:
-      represents: -aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q)
+      represents: -aps_on*(kpy*(a - alpha_c) + kry*q)
       scale: 10.0
       from: given
     jy:
-      represents: relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1)
-      scale: 1.0
+      represents: relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1)
+      scale: 2.0
       from: given
     jyd:
-      represents: delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14)
-      scale: 1.0
+      represents: delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14)
+      scale: 2.0
       from: given
     njyd:
-      represents: -(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))
-      scale: 1.0
+      represents: -(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))
+      scale: 2.0
       from: as 'jyd'
     b:
       represents: b
@@ -24897,45 +24924,72 @@ scaling:
       scale: 200.0
       from: as 'ldr'
     ex:
-      represents: kpx*(phi - phi_c) + (krx + tc*kpx)*p
+      represents: kpx*(phi - phi_c) + krx*p
       scale: 10.0
       from: given
     exg:
-      represents: -aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p)
+      represents: -aps_on*(kpx*(phi - phi_c) + krx*p)
       scale: 10.0
       from: given
     jx:
-      represents: relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1)
-      scale: 1.0
+      represents: relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1)
+      scale: 2.0
       from: given
     jxd:
-      represents: delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14)
-      scale: 1.0
+      represents: delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14)
+      scale: 2.0
       from: given
     njxd:
-      represents: -(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))
-      scale: 1.0
+      represents: -(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))
+      scale: 2.0
       from: as 'jxd'
     ez:
-      represents: kpz*psi + (krz + tc*kpz)*r
+      represents: kpz*psi + krz*r
       scale: 10.0
       from: given
     ezg:
-      represents: -aps_on*(kpz*psi + (krz + tc*kpz)*r)
+      represents: -aps_on*(kpz*psi + krz*r)
       scale: 10.0
       from: given
     jz:
-      represents: relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1)
-      scale: 1.0
+      represents: relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1)
+      scale: 2.0
       from: given
     jzd:
-      represents: delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)
-      scale: 1.0
+      represents: delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)
+      scale: 2.0
       from: given
     njzd:
-      represents: -(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))
-      scale: 1.0
+      represents: -(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))
+      scale: 2.0
       from: as 'jzd'
+    fy:
+      represents: (delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))*(-(delay(relay(-aps_on*(kpy*(a
+        - alpha_c) + kry*q), dbj, hj, 1), 0.14)))
+      scale: 4.0
+      from: product of the inputs' scales
+    fx:
+      represents: (delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))*(-(delay(relay(-aps_on*(kpx*(phi
+        - phi_c) + krx*p), dbj, hj, 1), 0.14)))
+      scale: 4.0
+      from: product of the inputs' scales
+    fz:
+      represents: (delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))*(-(delay(relay(-aps_on*(kpz*psi
+        + krz*r), dbj, hj, 1), 0.14)))
+      scale: 4.0
+      from: product of the inputs' scales
+    wy:
+      represents: wy
+      scale: 1000.0
+      from: given
+    wx:
+      represents: wx
+      scale: 1000.0
+      from: given
+    wz:
+      represents: wz
+      scale: 1000.0
+      from: given
   rates:
     a: 1000.0
     q: 1000.0
@@ -24947,10 +25001,13 @@ scaling:
     psi: 1000.0
     da: 1000.0
     dr: 1000.0
+    wy: 100.0
+    wx: 100.0
+    wz: 100.0
   equations:
   - d[a]/3/dt = -(1000/1000)·(dK1(t)·[a]/3 + 1.0000·[-(q)]/3 + dK2(t)·[de]/25)      a
-  - d[q]/3/dt = -(1000/1000)·(dK3(t)·[a]/3 + dK4(t)·[q]/3 + 10·dK5(t)·[de]/25 + 0.1016·[-(delay(relay(-aps_on*(kpy*(a
-    - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))]/1)      q
+  - d[q]/3/dt = -(1000/1000)·(dK3(t)·[a]/3 + dK4(t)·[q]/3 + 10·dK5(t)·[de]/25 + 0.2032·[-(delay(relay(-aps_on*(kpy*(a
+    - alpha_c) + kry*q), dbj, hj, 1), 0.14))]/2)      q
   - '[-(q)]/3 = -([q]/3)      nq'
   - '[alpha_c - a]/3 = -([a]/3 + [-alpha_c]/3)      ea'
   - '[K_q*q - K_alpha*(alpha_c - a)]/100 = -(dKa(t)·[alpha_c - a]/3 + 10·dKq(t)·[q]/3)      decn'
@@ -24960,17 +25017,17 @@ scaling:
     - K_alpha*(alpha_c - a), -20.0, 20.0)]/100 + 10·0.1250·[de]/25)      sde'
   - '[-(limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -20.0, 20.0))]/200
     = -([limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -20.0, 20.0)]/200)      nlde'
-  - '[kpy*(a - alpha_c) + (kry + tc*kpy)*q]/10 = -(0.3000·[alpha_c - a]/3 + 0.7380·[-(q)]/3)      ey'
-  - '[-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q)]/10 = -(daps_y(t)·[kpy*(a - alpha_c) + (kry + tc*kpy)*q]/10)      eyg'
-  - '[-(delay(relay(-aps_on*(kpy*(a - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14))]/1 = -([delay(relay(-aps_on*(kpy*(a
-    - alpha_c) + (kry + tc*kpy)*q), dbj, hj, 1), 0.14)]/1)      njyd'
+  - '[kpy*(a - alpha_c) + kry*q]/10 = -(0.3000·[alpha_c - a]/3 + 0.7380·[-(q)]/3)      ey'
+  - '[-aps_on*(kpy*(a - alpha_c) + kry*q)]/10 = -(daps_y(t)·[kpy*(a - alpha_c) + kry*q]/10)      eyg'
+  - '[-(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))]/2 = -([delay(relay(-aps_on*(kpy*(a
+    - alpha_c) + kry*q), dbj, hj, 1), 0.14)]/2)      njyd'
   - d[b]/3/dt = -(1000/1000)·(dK7(t)·[b]/3 + 10·dK8(t)·[p]/5 + dK9(t)·[r]/3 + dK10(t)·[phi]/5 + dK11(t)·[dr]/20)      b
   - d[p]/5/dt = -(1000/1000)·(10·dK12(t)·[b]/3 + dK13(t)·[p]/5 + dK14(t)·[r]/3 + 10·dK15(t)·[da]/20 +
-    10·dK16(t)·[dr]/20 + 0.0686·[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj,
-    1), 0.14))]/1 + 0.0064·[-(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))]/1)      p
+    10·dK16(t)·[dr]/20 + 0.1372·[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))]/2
+    + 0.0129·[-(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))]/2)      p
   - d[r]/3/dt = -(1000/1000)·(dK17(t)·[b]/3 + dK18(t)·[p]/5 + dK19(t)·[r]/3 + dK20(t)·[da]/20 + 10·dK21(t)·[dr]/20
-    + 0.0017·[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))]/1 + 0.1079·[-(delay(relay(-aps_on*(kpz*psi
-    + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))]/1)      r
+    + 0.0034·[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))]/2 + 0.2157·[-(delay(relay(-aps_on*(kpz*psi
+    + krz*r), dbj, hj, 1), 0.14))]/2)      r
   - d[phi]/5/dt = -(1000/1000)·(1.0000·[-(p)]/5)      phi
   - d[psi]/5/dt = -(1000/1000)·(0.6000·[-(r)]/3)      psi
   - '[-(p)]/5 = -([p]/5)      np'
@@ -24991,14 +25048,20 @@ scaling:
     10·0.1000·[dr]/20)      sdr'
   - '[-(limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -20.0, 20.0))]/200 = -([limit((-limit(KRR*r,
     -dmax_r, dmax_r) - dr)/tau_r, -20.0, 20.0)]/200)      nldr'
-  - '[kpx*(phi - phi_c) + (krx + tc*kpx)*p]/10 = -(0.5000·[phi_c - phi]/5 + 10·0.1095·[-(p)]/5)      ex'
-  - '[-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p)]/10 = -(daps_x(t)·[kpx*(phi - phi_c) + (krx + tc*kpx)*p]/10)      exg'
-  - '[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14))]/1 = -([delay(relay(-aps_on*(kpx*(phi
-    - phi_c) + (krx + tc*kpx)*p), dbj, hj, 1), 0.14)]/1)      njxd'
-  - '[kpz*psi + (krz + tc*kpz)*r]/10 = -(0.5000·[-(psi)]/5 + 0.6960·[-(r)]/3)      ez'
-  - '[-aps_on*(kpz*psi + (krz + tc*kpz)*r)]/10 = -(daps_z(t)·[kpz*psi + (krz + tc*kpz)*r]/10)      ezg'
-  - '[-(delay(relay(-aps_on*(kpz*psi + (krz + tc*kpz)*r), dbj, hj, 1), 0.14))]/1 = -([delay(relay(-aps_on*(kpz*psi
-    + (krz + tc*kpz)*r), dbj, hj, 1), 0.14)]/1)      njzd'
+  - '[kpx*(phi - phi_c) + krx*p]/10 = -(0.5000·[phi_c - phi]/5 + 10·0.1095·[-(p)]/5)      ex'
+  - '[-aps_on*(kpx*(phi - phi_c) + krx*p)]/10 = -(daps_x(t)·[kpx*(phi - phi_c) + krx*p]/10)      exg'
+  - '[-(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))]/2 = -([delay(relay(-aps_on*(kpx*(phi
+    - phi_c) + krx*p), dbj, hj, 1), 0.14)]/2)      njxd'
+  - '[kpz*psi + krz*r]/10 = -(0.5000·[-(psi)]/5 + 0.6960·[-(r)]/3)      ez'
+  - '[-aps_on*(kpz*psi + krz*r)]/10 = -(daps_z(t)·[kpz*psi + krz*r]/10)      ezg'
+  - '[-(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))]/2 = -([delay(relay(-aps_on*(kpz*psi
+    + krz*r), dbj, hj, 1), 0.14)]/2)      njzd'
+  - d[wy]/1000/dt = -(100/1000)·(0.4138·[(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1),
+    0.14))*(-(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14)))]/4)      wy
+  - d[wx]/1000/dt = -(100/1000)·(0.2759·[(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1),
+    0.14))*(-(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14)))]/4)      wx
+  - d[wz]/1000/dt = -(100/1000)·(0.4138·[(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))*(-(delay(relay(-aps_on*(kpz*psi
+    + krz*r), dbj, hj, 1), 0.14)))]/4)      wz
   warnings:
   - 'DAC ''dKa'': poorly scaled (largest value 0.0431 MU below 0.05)'
   - 'DAC ''dK10'': poorly scaled (largest value 0.0274 MU below 0.05)'
@@ -25006,16 +25069,71 @@ scaling:
   - 'pot ''kjxr'': poorly scaled (setting below 0.05)'
   - 'DAC ''dKpha'': poorly scaled (largest value 0.0450 MU below 0.05)'
   notes:
-  - '18 of 23 pots exactly settable with round scale factors; cannot for ''kjy'' (0.101588 → 0.1016, 0.00011
-    relative), ''kjxp'' (0.068618 → 0.0686, 0.00026 relative), ''kjzp'' (0.00644906 → 0.0064, 0.0076 relative),
-    ''kjxr'' (0.00171975 → 0.0017, 0.011 relative), ''kjzr'' (0.10786 → 0.1079, 0.00037 relative): the
-    coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r = 3, phi = 5, psi = 5, de = 25, da
-    = 20, dr = 20) are not round numbers'
+  - '18 of 26 pots exactly settable with round scale factors; cannot for ''kjy'' (0.203177 → 0.2032, 0.00011
+    relative), ''kjxp'' (0.137236 → 0.1372, 0.00026 relative), ''kjzp'' (0.0128981 → 0.0129, 0.00015 relative),
+    ''kjxr'' (0.00343949 → 0.0034, 0.011 relative), ''kjzr'' (0.215721 → 0.2157, 9.6e-05 relative), ''kfy''
+    (0.413793 → 0.4138, 1.7e-05 relative), ''kfx'' (0.275862 → 0.2759, 0.00014 relative), ''kfz'' (0.413793
+    → 0.4138, 1.7e-05 relative): the coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r =
+    3, phi = 5, psi = 5, de = 25, da = 20, dr = 20) are not round numbers'
 pace:
   mode: paced
   time_scale: 1000
   realtime: true
 pot_tolerance: 0.02
+optimize:
+  parameters:
+  - pot: kpy
+    low: 0.03
+    high: 0.9
+    grid: 4
+  - pot: kry
+    low: 0.1
+    high: 1.0
+    grid: 4
+  - pot: kpz
+    low: 0.05
+    high: 1.0
+    grid: 4
+  - pot: krz
+    low: 0.1
+    high: 1.0
+    grid: 4
+  - pot: kpx
+    low: 0.05
+    high: 1.0
+    grid: 4
+  - pot: krx
+    low: 0.02
+    high: 0.5
+    grid: 4
+  passes:
+  - name: pitch
+    parameters:
+    - kpy
+    - kry
+  - name: yaw
+    parameters:
+    - kpz
+    - krz
+  - name: roll
+    parameters:
+    - kpx
+    - krx
+  index:
+  - integral: ea**2
+    weight: 9.0
+  - integral: ephi**2
+    weight: 25.0
+  - final: wy
+    weight: 50.0
+  - final: wx
+    weight: 50.0
+  - final: wz
+    weight: 50.0
+  gradient:
+    max_iter: 4
+    tol: 0.0001
+    step: 0.02
 pot_listing:
 - id: dK1
   kind: dac
@@ -25095,12 +25213,12 @@ pot_listing:
   feeds: q
   expression: K6
   value: 0.304765
-  setting: 0.101588333333
+  setting: 0.203176666667
   gain: 1.0
   flag: ok
   advice: ''
-  requested: 0.101588333333
-  dialled: 0.1016
+  requested: 0.203176666667
+  dialled: 0.2032
   error: 0.000114842583629
   resolution: 0.0001
 - id: dKa
@@ -25182,7 +25300,7 @@ pot_listing:
 - id: kry
   kind: pot
   feeds: ey
-  expression: kry + tc*kpy
+  expression: kry
   value: 2.46
   setting: 0.738
   gain: 1.0
@@ -25329,12 +25447,12 @@ pot_listing:
   feeds: p
   expression: K22
   value: 0.34309
-  setting: 0.068618
+  setting: 0.137236
   gain: 1.0
   flag: ok
   advice: ''
-  requested: 0.068618
-  dialled: 0.0686
+  requested: 0.137236
+  dialled: 0.1372
   error: 0.00026232183975
   resolution: 0.0001
 - id: kjzp
@@ -25342,13 +25460,13 @@ pot_listing:
   feeds: p
   expression: K24
   value: 0.0322453
-  setting: 0.00644906
+  setting: 0.01289812
   gain: 1.0
   flag: low
   advice: poorly scaled (setting below 0.05)
-  requested: 0.00644906
-  dialled: 0.0064
-  error: 0.00760731021265
+  requested: 0.01289812
+  dialled: 0.0129
+  error: 0.00014575767631
   resolution: 0.0001
 - id: dK17
   kind: dac
@@ -25415,12 +25533,12 @@ pot_listing:
   feeds: r
   expression: K23
   value: 0.00515924
-  setting: 0.00171974666667
+  setting: 0.00343949333333
   gain: 1.0
   flag: low
   advice: poorly scaled (setting below 0.05)
-  requested: 0.00171974666667
-  dialled: 0.0017
+  requested: 0.00343949333333
+  dialled: 0.0034
   error: 0.0114823113482
   resolution: 0.0001
 - id: kjzr
@@ -25428,13 +25546,13 @@ pot_listing:
   feeds: r
   expression: K25
   value: 0.323581
-  setting: 0.107860333333
+  setting: 0.215720666667
   gain: 1.0
   flag: ok
   advice: ''
-  requested: 0.107860333333
-  dialled: 0.1079
-  error: 0.000367759540888
+  requested: 0.215720666667
+  dialled: 0.2157
+  error: 9.58029056096e-05
   resolution: 0.0001
 - id: kphi
   kind: pot
@@ -25604,7 +25722,7 @@ pot_listing:
 - id: krx
   kind: pot
   feeds: ex
-  expression: krx + tc*kpx
+  expression: krx
   value: 2.19
   setting: 0.1095
   gain: 10.0
@@ -25642,7 +25760,7 @@ pot_listing:
 - id: krz
   kind: pot
   feeds: ez
-  expression: krz + tc*kpz
+  expression: krz
   value: 2.32
   setting: 0.696
   gain: 1.0
@@ -25664,6 +25782,45 @@ pot_listing:
   lsb: 3.0517578125e-05
   error: 3.0517578125e-05
   lsb_units: 3.0517578125e-05
+- id: kfy
+  kind: pot
+  feeds: wy
+  expression: wfy
+  value: 10.344828
+  setting: 0.41379312
+  gain: 1.0
+  flag: ok
+  advice: ''
+  requested: 0.41379312
+  dialled: 0.4138
+  error: 1.66266660018e-05
+  resolution: 0.0001
+- id: kfx
+  kind: pot
+  feeds: wx
+  expression: wfx
+  value: 6.896552
+  setting: 0.27586208
+  gain: 1.0
+  flag: ok
+  advice: ''
+  requested: 0.27586208
+  dialled: 0.2759
+  error: 0.000137459994502
+  resolution: 0.0001
+- id: kfz
+  kind: pot
+  feeds: wz
+  expression: wfz
+  value: 10.344828
+  setting: 0.41379312
+  gain: 1.0
+  flag: ok
+  advice: ''
+  requested: 0.41379312
+  dialled: 0.4138
+  error: 1.66266660018e-05
+  resolution: 0.0001
 - id: nac
   kind: dac
   feeds: ''
@@ -25701,6 +25858,9 @@ static_check:
     psi: -0.02
     da: -0.075
     dr: 0.05
+    wy: 0.0
+    wx: 0.0
+    wz: 0.0
   states:
     a: 0.5
     q: -0.1
@@ -25712,6 +25872,9 @@ static_check:
     de: 2.0
     da: -1.5
     dr: 1.0
+    wy: 0.0
+    wx: 0.0
+    wz: 0.0
   dacs:
     dK1: 0.0022063676778
     dK2: 0.00103167558058
@@ -25851,6 +26014,21 @@ static_check:
       output: 0.0
     njzd:
       output: -0.0
+    fy:
+      output: -0.0
+    fx:
+      output: -0.0
+    fz:
+      output: -0.0
+    wy:
+      output: 0.0
+      derivative: 0.0
+    wx:
+      output: 0.0
+      derivative: 0.0
+    wz:
+      output: 0.0
+      derivative: 0.0
     dK1:
       output: 0.0003677279463
     kq_a:
@@ -25955,6 +26133,12 @@ static_check:
       output: -0.0116
     daps_z:
       output: 0.0016
+    kfy:
+      output: -0.0
+    kfx:
+      output: -0.0
+    kfz:
+      output: -0.0
 dynamic_check:
   length: 50.0
   tolerance: 0.5
@@ -25969,6 +26153,9 @@ dynamic_check:
   - psi
   - da
   - dr
+  - wy
+  - wx
+  - wz
   reference: reentry_check.csv
   coefficients: stairstep
   digital_simulation:
