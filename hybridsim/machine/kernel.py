@@ -29,8 +29,11 @@ from .patchboard import Patch
 
 #: Above this many components ``auto`` picks the table-driven kernel.
 TABLE_THRESHOLD = 400
-#: Straight-line code is emitted in functions of this many components.
-CHUNK = 100
+#: Straight-line code is emitted in functions of this many components.  A patch just over
+#: the size pays dearly for the split (the 109-element reentry patch: 7.2 µs/step in two
+#: functions against 2.3 µs/step in one, same machine and load), so a patch of up to 128
+#: stays one function.
+CHUNK = 128
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table")
 
