@@ -37,6 +37,7 @@ class BuildResult:
     tape_path: Path
     files: list[Path]
     tape: dict
+    autopatch: Any = None          # the generated patch (patch: auto), else None
 
 
 def _f(x: Any) -> Any:
@@ -62,11 +63,25 @@ def default_tape_path(problem: Problem) -> Path:
     return Path(problem.file).resolve().parent / f"{stem}_tape.yaml"
 
 
+def default_patch_path(problem: Problem, tape_path: Path) -> Path:
+    """Where a generated patch goes: the problem's ``patchboard:`` (with ``patch: auto``),
+    else beside the tape as ``<tape-stem>_patch.yaml``."""
+    if problem.patchboard is not None:
+        return problem.patchboard
+    return tape_path.with_name(tape_path.stem + "_patch.yaml")
+
+
 def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
-               time_scale: float | None = None, allow_faults: bool = False) -> BuildResult:
+               time_scale: float | None = None, allow_faults: bool = False,
+               patch: str | None = None) -> BuildResult:
     """Build the run tape of a problem.  Raises :class:`ScalingError` (listing attached as
-    ``.scaling``) when the wiring cannot realise the equations or a pot is impossible."""
-    problem = load_problem(problem_path)
+    ``.scaling``) when the wiring cannot realise the equations or a pot is impossible.
+
+    ``patch="auto"``: generate the annotated patch from the equations first (as the
+    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`)."""
+    if patch not in (None, "auto", "manual"):
+        raise InputError(f"patch mode {patch!r}", expected="auto or manual")
+    problem = load_problem(problem_path, patch)
     if time_scale is not None:
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
@@ -79,8 +94,18 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
                        header: str = "# Run tape written by 'hybridsim tape build' — rebuild it from the "
                                      "problem file.\n") -> BuildResult:
     """Build the run tape of a loaded problem (``patch``: an annotated patch to use instead of
-    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written)."""
-    sc = scale_problem(problem, patch)
+    loading the problem's; ``edit(tape_dict)``: last changes before the tape is written).
+    A problem with ``patch: auto`` (and no ``patch`` given) has its patch generated first."""
+    reference = None
+    auto = None
+    if patch is None and problem.patch_mode == "auto":
+        from .autopatch import generate_patch, write_patch
+        auto = generate_patch(problem)
+        reference = auto.reference
+        pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
+        write_patch(pb_path, auto.text)
+        problem.patchboard = pb_path
+    sc = scale_problem(problem, patch, reference=reference)
     if sc.faults and not allow_faults:
         err = ScalingError(f"{len(sc.faults)} scaling fault(s): " + "; ".join(sc.faults),
                            file=str(problem.patchboard), expected="a patch that realises the equations")
@@ -151,7 +176,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
         ref = sc.reference
     nrec = int(round(dlen / (step * every)))
     tref = np.arange(nrec + 1) * step * every
-    envr = ref.env_at(tref)
+    envr = ref.env_at(stairstep_sample_times(tref, interrupt, length) if mode == "stairstep" else tref)
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
@@ -185,23 +210,54 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
         "warnings": sc.warnings,
         "notes": sc.notes,
     }
-    if problem.pace:
-        tape["pace"] = {k: problem.pace[k] for k in problem.pace}
+    if auto is not None:
+        tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
     tape["pot_tolerance"] = sc.pot_tolerance
-    if problem.raw is not None and "optimize" in problem.raw:
-        tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
     tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
     tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
+    for key in ("pace", "optimize"):     # passed on to the parts that read them
+        if problem.raw is not None and key in problem.raw:
+            tape[key] = _relocated(_plain(problem.raw[key]), Path(problem.file).resolve().parent, tape_dir)
     if edit is not None:
         edit(tape)
     text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
     write_text(tape_path, text)
     files.insert(0, tape_path)
-    return BuildResult(problem, sc, tape_path, files, tape)
+    if auto is not None:
+        files.append(Path(problem.patchboard))
+    return BuildResult(problem, sc, tape_path, files, tape, auto)
+
+
+def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:
+    """The times to evaluate a stairstep reference at: the hybrid records the sample at the end
+    of the run with the last interval's DAC values still held (no transfer follows), so there
+    the reference reads its coefficients a hair before the end."""
+    t = np.array(tref, dtype=float)
+    if len(t) and abs(t[-1] - run_length) <= 1e-9 * max(1.0, run_length):
+        t[-1] -= 1e-7 * interrupt
+    return t
+
+
+def _plain(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+def _relocated(node: Any, src: Path, dst: Path) -> Any:
+    """Every ``csv:`` path in a copied section, made relative to the tape instead of the problem."""
+    if isinstance(node, dict):
+        return {k: (_rel(src / v, dst) if k == "csv" and isinstance(v, str) else _relocated(v, src, dst))
+                for k, v in node.items()}
+    if isinstance(node, list):
+        return [_relocated(v, src, dst) for v in node]
+    return node
 
 
 def check_length(dyn, length: float, sample: float, file: str) -> float:

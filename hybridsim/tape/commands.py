@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from rich.console import Console
 
@@ -17,6 +18,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
     b.add_argument("--time-scale", type=float, help="override the problem's time scale β")
+    b.add_argument("--patch", choices=("auto", "manual"),
+                   help="auto: generate the annotated patchboard from the equations (written to the "
+                        "problem's 'patchboard' when it says 'patch: auto', else beside the tape as "
+                        "TAPE_patch.yaml); manual: use the problem's patchboard (default: what the "
+                        "problem file says)")
     b.add_argument("--quiet", action="store_true", help="no tables")
     b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
     b.set_defaults(func=cmd_build)
@@ -26,11 +32,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from ..checks.digital_sim import reporting_progress
     from .build import build_tape, print_build
-    con = Console()
+    con = Console(stderr=True) if args.json else Console()   # --json: stdout holds the JSON alone
+    bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
+                   TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=Console(stderr=True),
+                   transient=True, disable=args.quiet)
+    tasks: dict[str, object] = {}
+
+    def simulated(name: str, t: float, length: float) -> None:   # every digital simulation reports here
+        key = f"digital simulation of {name}: {length:g} s"
+        if key not in tasks:
+            tasks[key] = bar.add_task(key, total=length)
+        bar.update(tasks[key], completed=t)
+
     _check_pace(args.problem)
     try:
-        res = build_tape(args.problem, args.out, time_scale=args.time_scale)
+        with bar, reporting_progress(simulated):
+            res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
@@ -39,10 +59,19 @@ def cmd_build(args: argparse.Namespace) -> int:
     if "optimize" in res.tape:
         _check_optimize(res.tape_path)
     if args.json:
-        print(json.dumps({k: res.tape[k] for k in ("pot_listing", "scaling", "pots", "ics", "params")},
-                         indent=2, default=str))
+        keys = ("pot_listing", "scaling", "pots", "ics", "params") + (("autopatch",) if res.autopatch else ())
+        print(json.dumps({k: res.tape[k] for k in keys}, indent=2, default=str))
     elif not args.quiet:
         print_build(res.scaling, con)
+    if res.autopatch is not None and not args.json:
+        from ..report.autopatch_table import autopatch_table
+        if not args.quiet:
+            con.print(autopatch_table(res.autopatch.summary()))
+            for d in res.autopatch.dfgs:
+                con.print(f"  DFG {d['id']} = {d['represents']}: {d['breakpoints']} breakpoints, worst error "
+                          f"{d['worst_error_mu']:.2g} MU", highlight=False, markup=False)
+        con.print(f"patchboard generated: {Path(res.problem.patchboard).resolve()}  ({res.autopatch.total} components, "
+                  f"{res.autopatch.inverters} inverter(s))", highlight=False)
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)
     return 0
@@ -55,9 +84,9 @@ def _check_pace(problem_file: str) -> None:
     from ..digital.pacing import pace_settings
     from .problem import load_problem
     prob = load_problem(problem_file)
-    if prob.pace:
-        pace_settings(SimpleNamespace(sections={"pace": prob.pace}, file=prob.file,
-                                      time_scale=prob.time_scale))
+    pace = prob.raw.get("pace") if prob.raw is not None else None
+    if pace is not None:
+        pace_settings(SimpleNamespace(sections={"pace": pace}, file=prob.file, time_scale=prob.time_scale))
 
 
 def _check_optimize(tape_path) -> None:

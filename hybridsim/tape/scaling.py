@@ -203,6 +203,37 @@ def _margin(problem: Problem) -> float:
     return float(m)
 
 
+def estimate_length(problem: Problem) -> float:
+    """Problem seconds of the digital simulation that estimates scales (``scaling:
+    estimate_length``, default the whole run): a long problem's scales from its first part."""
+    length = float(problem.run["length"])
+    v = problem.scaling.get("estimate_length", length)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0 < v <= length:
+        raise problem.scaling.error("estimate_length", f"estimate_length {v!r}",
+                                    f"problem seconds, more than 0 and at most the run length {length:g}")
+    return float(v)
+
+
+def coefficient_grid(problem: Problem, reference) -> np.ndarray:
+    """Times at which coefficients are scanned for their largest magnitude: the whole run
+    (and the digital simulation's own points), whatever span the simulation covered."""
+    return np.union1d(reference.grid(), np.linspace(0.0, float(problem.run["length"]), 4001))
+
+
+def state_maxima(problem: Problem, reference) -> tuple[dict[str, float], dict[str, str]]:
+    """Every state's full scale: given, or the digital simulation's peak × margin (rounded up)."""
+    margin = _margin(problem)
+    est = reference.maxima()
+    maxima, maxima_from = {}, {}
+    for s, st in problem.states.items():
+        if st.max is not None:
+            maxima[s], maxima_from[s] = st.max, "given"
+        else:
+            maxima[s] = round_scale(max(est[s], 1e-12) * margin)
+            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+    return maxima, maxima_from
+
+
 def _fraction(problem: Problem, key: str, default: float) -> float:
     v = problem.scaling.get(key, default)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v < 1.0:
@@ -295,21 +326,13 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
                 except ExpressionError:
                     raise
     if reference is None:
-        reference = simulate(problem)
-    # maxima of the states
-    est = reference.maxima()
-    maxima, maxima_from = {}, {}
-    for s, st in problem.states.items():
-        if st.max is not None:
-            maxima[s], maxima_from[s] = st.max, "given"
-        else:
-            maxima[s] = round_scale(max(est[s], 1e-12) * margin)
-            maxima_from[s] = f"estimated: peak {fmt(est[s], 4)} × margin {margin:g}"
+        reference = simulate(problem, estimate_length(problem))
+    maxima, maxima_from = state_maxima(problem, reference)
     sc = Scaling(problem, patch, {}, maxima, maxima_from, reference=reference, pot_tolerance=pot_tol)
     length = float(problem.run["length"])
     interrupt = float(problem.run.get("interrupt") or default_interrupt(length, float(problem.run["step"])))
     sc.update_points = np.arange(int(round(length / interrupt))) * interrupt
-    tgrid = reference.grid()
+    tgrid = coefficient_grid(problem, reference)
     # signals: represented expressions and their scales, in evaluation order
     for cid in patch.order:
         c = patch[cid]
@@ -321,6 +344,22 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
                 src = sc.signals.get(c.inputs[0].source)
                 if src and src.expr is not None:
                     e = parse(f"-({src.expr.text})", known=known, tables=tables, what=f"'{cid}'")
+            elif c.kind == "function" and "time" not in c.tables:
+                # a function of problem time represents its own expression, at its scale
+                e = parse(c.spec["expr"], known=known, tables=tables, what=f"'expr' of '{cid}'")
+                if scale is None:
+                    scale = c.params["scale"]
+            elif c.kind in ("abs", "sign", "min", "max"):
+                ports = {k: sc.signals.get(w.source) for k, w in c.ports.items()}
+                if all(s is not None and s.expr is not None for s in ports.values()):
+                    if c.kind in ("abs", "sign"):
+                        e = parse(f"{c.kind}({ports['input'].expr.text})", known=known, tables=tables,
+                                  what=f"'{cid}'")
+                        if c.kind == "sign" and scale is None:
+                            scale = 1.0
+                    elif ports["a"].scale == ports["b"].scale:   # min/max of MU = of the quantities
+                        e = parse(f"{c.kind}({ports['a'].expr.text}, {ports['b'].expr.text})",
+                                  known=known, tables=tables, what=f"'{cid}'")
             elif c.kind in ("limiter", "deadband", "adc", "multiplier"):
                 ports = {k: sc.signals.get(w.source) for k, w in c.ports.items()}
                 if all(s is not None and s.expr is not None for s in ports.values()):
@@ -352,7 +391,7 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
             lin = _single_state(e, problem)
             if lin is not None:
                 X, how = abs(lin[1]) * maxima[lin[0]], f"max of {lin[0]}"
-            elif c.kind in ("inverter", "limiter", "deadband", "adc") and (src or c.ports):
+            elif c.kind in ("inverter", "limiter", "deadband", "adc", "abs", "min", "max") and (src or c.ports):
                 s0 = src or sc.signals[next(iter(c.ports.values())).source]
                 X, how = s0.scale, f"as '{s0.id}'"
             elif c.kind == "multiplier":
@@ -383,7 +422,14 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
     npts = 64
     tpts = rng.uniform(0.0, length, npts)
     spts = {s: rng.uniform(-1.0, 1.0, npts) * maxima[s] for s in problem.states}
-    env = problem.env(tpts, spts)
+    # a coefficient realised by a DAC that is zero at every sample (a schedule's baseline, such as
+    # a blending ratio that starts at 0) carries no information about the wiring: identify the
+    # junctions with it at 1 (its settings still follow from its own table)
+    tenv = problem.time_env(tpts)
+    idle = {n: np.ones(npts) for cid, e in realises.items() if patch[cid].kind == "dac"
+            for n in e.names if n in problem.coefficients
+            and not np.any(np.broadcast_to(np.asarray(tenv[n], dtype=float), tpts.shape))}
+    env = problem.env(tpts, spts, override=idle)
     rhs = problem.rhs(env)
     for cid in patch.order:
         c = patch[cid]
@@ -418,11 +464,19 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
             cols.append(np.broadcast_to(np.asarray(r * sc.signals[tm.source].expr(env), dtype=float),
                                         tpts.shape))
         A = np.column_stack(cols)
-        a, *_ = np.linalg.lstsq(A, target, rcond=None)
+        # a term whose signal is identically zero over the check points (an input that is 0,
+        # a gust switched off) cannot be told from the others: it is not counted for the rank
+        live = np.any(A != 0.0, axis=0)
+        # a dead term keeps the coefficient its wiring gives: unit size, the sign an inverting
+        # amplifier needs for a positive setting (it cannot be checked, only accepted)
+        a = np.array([-1.0 if tm.realises is None else
+                      -float(np.sign(np.atleast_1d(tm.realises(env))[0]) or 1.0) for tm in terms])
+        if np.any(live):
+            a[live] = np.linalg.lstsq(A[:, live], target, rcond=None)[0]
         resid = float(np.linalg.norm(A @ a - target))
         norm = float(np.linalg.norm(target)) + 1e-300
         what = f"d({sig.expr.text})/dt" if c.kind == "integrator" else sig.expr.text
-        if np.linalg.matrix_rank(A) < len(terms):
+        if np.linalg.matrix_rank(A[:, live]) < int(live.sum()):
             raise ScalingError(f"the inputs of '{cid}' are not independent (two inputs carry the same "
                                f"signal)", file=pfile, place=patch.place(cid),
                                expected="one input per term of the equation")
@@ -525,7 +579,7 @@ def _settability(sc: Scaling) -> None:
 
 def _single_state(e: Expr, problem: Problem) -> tuple[str, float] | None:
     """``(state, c)`` when ``e`` is exactly c·state."""
-    if e.names & (set(problem.coefficients) | set(problem.inputs) | {"t"}) or e.sites:
+    if e.names & (set(problem.coefficients) | set(problem.inputs) | set(problem.defines) | {"t"}) or e.sites:
         return None
     states = [s for s in e.names if s in problem.states]
     if len(states) != 1:
