@@ -17,6 +17,14 @@ Grammar: numbers, names, ``+ - * / **``, unary minus, comparisons
     ramp(t, t0)               t − t0 from t0 on, else 0
     pulse(t, start, width[, period])   1 for ``width`` from ``start`` (every ``period``), else 0
     pulses(t, start, width, period)    the alternating train: +1, −1, +1 … for ``width`` every ``period``
+    delay(x, T)               x(t - T), T a constant >= 0 (0 before T has elapsed, as the
+                              machine's delay at reset); for piecewise-constant x (jet commands)
+
+``delay`` without a context (scaling, static check) is ``x`` itself (a history at rest);
+the digital simulation keeps its history (:class:`Context`): it samples ``x`` at the start
+of every integration segment, where a relay or table may have changed it, and ends a
+segment where a sampled change comes out of the delay - exact for the piecewise-constant
+signals a patch's transport delay carries (valve delays of reaction jets).
 
 Discontinuous functions (``abs sign min max limit deadband relay relay2 switch``
 and comparisons) are *sites*: each call has a mode (which branch is active) that an
@@ -56,7 +64,7 @@ SITES: dict[str, tuple[int, int]] = {
 #: are (no site modes): their breaks are in time, not in the state.
 TIME_FUNCTIONS: dict[str, tuple[int, int]] = {"step": (2, 2), "ramp": (2, 2), "pulse": (3, 4),
                                               "pulses": (4, 4)}
-FUNCTIONS = sorted(set(SMOOTH) | set(SITES) - {"gt", "ge", "lt", "le"} | {"table"} | set(TIME_FUNCTIONS))
+FUNCTIONS = sorted(set(SMOOTH) | set(SITES) - {"gt", "ge", "lt", "le"} | {"table", "delay"} | set(TIME_FUNCTIONS))
 
 
 def time_function(name: str, a):
@@ -271,6 +279,33 @@ class Context:
     modes: dict[int, float] = field(default_factory=dict)
     args: dict[int, tuple] = field(default_factory=dict)
     kinds: dict[int, str] = field(default_factory=dict)
+    #: delay() histories: id -> [(time, value), ...] (a change per entry), delay times, and the
+    #: delayed value held over the present segment; ``record_time`` set: sample the inputs now.
+    delay_history: dict[int, list] = field(default_factory=dict)
+    delay_time: dict[int, float] = field(default_factory=dict)
+    delay_held: dict[int, float] = field(default_factory=dict)
+    record_time: float | None = None
+
+    def delayed(self, did: int, t: float) -> float:
+        """The delayed input's value at ``t`` from its history (0 before the first sample)."""
+        value = 0.0
+        for tk, v in self.delay_history.get(did, ()):
+            if tk <= t + 1e-9 * max(1.0, abs(t)):
+                value = v
+            else:
+                break
+        return value
+
+    def next_delay_change(self, t0: float) -> float:
+        """The first time after ``t0`` at which a sampled change comes out of a delay."""
+        out = math.inf
+        for did, hist in self.delay_history.items():
+            T = self.delay_time[did]
+            for tk, _ in hist:
+                if tk + T > t0 + 1e-9 * max(1.0, abs(t0)):
+                    out = min(out, tk + T)
+                    break
+        return out
 
 
 # ---------------------------------------------------------------------------- tree
@@ -393,6 +428,15 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
                 arg = build(n.args[1])
                 return lambda env, ctx: np.interp(arg(env, ctx), xs, ys)
             nargs = len(n.args)
+            if fname == "delay":
+                if nargs != 2:
+                    raise fail(f"delay() takes 2 arguments, not {nargs}", "delay(x, T)")
+                if not isinstance(n.args[1], ast.Constant):
+                    raise fail("the delay time must be a number", "delay(x, T) with T a number")
+                T_value = float(build(n.args[1])({}, None))
+                if not (math.isfinite(T_value) and T_value >= 0):
+                    raise fail(f"delay time {T_value:g}", "a delay time >= 0")
+                return delay_node(build(n.args[0]), T_value)
             if fname in TIME_FUNCTIONS:
                 lo, hi = TIME_FUNCTIONS[fname]
                 if not lo <= nargs <= hi:
@@ -420,6 +464,26 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
                        "one of " + ", ".join(FUNCTIONS))
         raise fail(f"'{ast.unparse(n)}' is not allowed", "numbers, names, + - * / **, comparisons, "
                    "calls of " + ", ".join(FUNCTIONS))
+
+    def delay_node(x: Callable, T: float) -> Callable:
+        did = _SITE_COUNTER.n
+        _SITE_COUNTER.n += 1
+
+        def fn(env, ctx):
+            xv = x(env, ctx)
+            if ctx is None or ctx.phase == "fresh":
+                return xv
+            ctx.delay_time[did] = T
+            if ctx.record_time is not None:
+                hist = ctx.delay_history.setdefault(did, [])
+                v = float(xv)
+                if (hist and hist[-1][1] != v) or (not hist and v != 0.0):
+                    hist.append((ctx.record_time, v))
+                ctx.delay_held[did] = ctx.delayed(did, ctx.record_time - T)
+            elif did not in ctx.delay_held:
+                ctx.delay_held[did] = ctx.delayed(did, float(env["t"]) - T)
+            return ctx.delay_held[did]
+        return fn
 
     def site(kind: str, args: list[Callable]) -> Callable:
         sid = _SITE_COUNTER.n

@@ -16,7 +16,10 @@ it out of its present mode (with their crossing direction); when one fires, the
 segment ends exactly there (root-found by scipy), the site takes its new mode —
 relays from their hysteresis state — and integration restarts from that point.
 Segments also end at the knots of time tables and, for a stairstep reference,
-at every data update point (where all modes are re-decided).  The integrator is
+at every data update point (where all modes are re-decided).  A ``delay(x, T)``
+samples ``x`` at the start of every segment and the segment ends where a sampled
+change comes out of the delay (exact for the piecewise-constant jet commands a
+valve delay carries).  The integrator is
 ``DOP853`` with ``rtol = 1e-10`` by default; a problem file may choose another
 (``reference: {method, rtol, atol}``).  A switching function exactly on its break
 point where modes are decided (an IC on a dead-band edge) takes the branch the flow
@@ -185,6 +188,10 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
     report = _progress.get()
     for t1 in stops:
         while t0 < t1 - 1e-12 * max(1.0, t1):
+            ctx.record_time = t0            # delay() inputs are sampled at segment starts
+            evaluate(t0, y)
+            ctx.record_time = None
+            t_seg = min(t1, ctx.next_delay_change(t0))
             evs, meta = [], []
             for sid, mode in list(ctx.modes.items()):
                 kind = ctx.kinds[sid]
@@ -195,7 +202,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                     ev.direction = direction
                     evs.append(ev)
                     meta.append((sid, kind, new))
-            sol = solve_ivp(f, (t0, t1), y, method=method, rtol=rtol, atol=atol_v, events=evs or None,
+            sol = solve_ivp(f, (t0, t_seg), y, method=method, rtol=rtol, atol=atol_v, events=evs or None,
                             dense_output=True)
             if sol.status < 0:
                 raise ScalingError(f"the digital simulation failed at t = {sol.t[-1]:g} s: {sol.message}",
@@ -227,6 +234,8 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                 t0 = float(te)
             else:
                 t0 = tend
+                if t0 < t1 - 1e-12 * max(1.0, t1):     # a delayed change arrives: re-decide there
+                    decide(t0, y)
         # at a table knot / update point: coefficients may jump, re-decide every mode there
         if t1 < length:
             decide(t1, y)

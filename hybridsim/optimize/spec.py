@@ -28,6 +28,10 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
         - {name: nominal}
         - {name: stiff, pots: {kx: 0.9}, ics: {x: 0.7}, params: {...}, dac_scale: {c: 1.2}}
         - {name: wind B, dacs: {aw: {csv: winds.csv, column: aw_B}}}   # another table, same scale
+      passes:                           # optional: optimise groups of parameters in turn
+        - {name: pitch, parameters: [kpy, kry]}     # (the others held at their present
+        - {name: yaw, parameters: [kpz, krz]}       #  values, each group at its optimum
+        - {name: roll, parameters: [kpx, krx]}      #  once its pass is done; seed §6.2)
       grid: true                        # systematic grid search first
       gradient: {max_iter: 30, tol: 1.0e-6, step: 1.0e-3}   # then conjugate gradients
 """
@@ -43,7 +47,7 @@ from ..tape.tables import check_table, resample, table_from_spec
 from ..yamlio import Node
 
 SECTION_KEYS = {"parameters", "schedules", "update", "lookahead", "index", "conditions", "grid",
-                "gradient", "output"}
+                "gradient", "output", "passes"}
 
 
 @dataclass
@@ -135,6 +139,15 @@ class GradientSettings:
 
 
 @dataclass
+class Pass:
+    """One pass of a sequential optimisation: the parameters it adjusts (indices into
+    :attr:`OptimizeSpec.parameters`); every other parameter is held where it is."""
+
+    name: str
+    members: list[int]
+
+
+@dataclass
 class OptimizeSpec:
     parameters: list[Parameter]
     schedules: list[Schedule]
@@ -144,6 +157,7 @@ class OptimizeSpec:
     lookahead: float | None = None
     grid: bool = True
     gradient: GradientSettings | None = field(default_factory=GradientSettings)
+    passes: list[Pass] = field(default_factory=list)
 
 
 def load_spec(tape: RunTape) -> OptimizeSpec:
@@ -235,18 +249,50 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                              f"interval {update:g} s", "lookahead ≥ update")
     index = _index(node)
     conditions = _conditions(node, tape)
-    grad = node.get("gradient", {})
+    grad = node.get("gradient")
     gradient: GradientSettings | None
     if grad is False:
         gradient = None
-    elif isinstance(grad, dict):
+    elif isinstance(grad, Node):
         grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
         gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
                                     grad.number("tol", 1e-6), grad.number("step", 1e-3))
     else:
         gradient = GradientSettings()
     grid = node.get_typed("grid", bool, "true or false", True)
-    return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient)
+    passes = _passes(node, params)
+    return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient, passes)
+
+
+def _passes(node: Node, params: list[Parameter]) -> list[Pass]:
+    """The ``passes:`` list: each a name and the labels of the parameters it adjusts."""
+    items = node.get_typed("passes", list, "a list of passes {name, parameters}", None)
+    if items is None:
+        return []
+    if not params:
+        raise node.error("passes", "passes over gain schedules", "passes of constant 'parameters'")
+    if not items:
+        raise node.error("passes", "the list of passes is empty", "at least one pass")
+    labels = [p.label for p in params]
+    out = []
+    for i, item in enumerate(items):
+        if not isinstance(item, Node) or not isinstance(item, dict):
+            raise node.error("passes", f"pass {item!r}", "{name: NAME, parameters: [ID, …]}")
+        item.unknown_keys({"name", "parameters"}, "a pass")
+        name = item.get_typed("name", str, "a name", f"pass {i + 1}")
+        members = item.need("parameters", list, "a list of parameter ids")
+        if not members:
+            raise item.error("parameters", f"pass '{name}' adjusts nothing", "at least one parameter id")
+        idx = []
+        for m in members:
+            if not isinstance(m, str) or m not in labels:
+                raise item.error("parameters", f"'{m}' in pass '{name}' is not one of the optimised "
+                                 "parameters", "one of " + ", ".join(labels))
+            if labels.index(m) in idx:
+                raise item.error("parameters", f"'{m}' is named twice in pass '{name}'", "each id once")
+            idx.append(labels.index(m))
+        out.append(Pass(name, idx))
+    return out
 
 
 def _parameter(item: Node, tape: RunTape) -> Parameter:
