@@ -56,10 +56,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         code = args.func(args)
     except HybridsimError as exc:
-        from rich.console import Console
-        from rich.markup import escape
-        Console(stderr=True, highlight=False).print(f"[bold red]error:[/] {escape(str(exc))}",
-                                                    markup=True, soft_wrap=True)
+        from .report.terminal import console, styled
+        console(stderr=True).print(styled(("error:", "bold red"), " ", str(exc)), soft_wrap=True)
         return exc.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -9,6 +9,8 @@ file, line and what was expected.
 from __future__ import annotations
 
 import math
+import os
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -16,13 +18,86 @@ import yaml
 
 from .errors import InputError
 
+#: Largest input file read (tapes, patchboards, problems, CSV tables): a bigger one is refused
+#: before it is read, so that a wrong path (a disk image, a log) cannot exhaust memory.
+MAX_INPUT_BYTES = 32 * 1024 * 1024
+#: Deepest nesting of YAML collections accepted (real files nest fewer than ten levels).
+MAX_DEPTH = 100
+#: Most YAML nodes a document may expand to through aliases (guards against alias bombs).
+MAX_NODES = 1_000_000
+#: Longest scalar string in a YAML input (an expression, a name) in characters.
+MAX_SCALAR = 100_000
+
+
+def _kind_of(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def read_input_bytes(path: str | Path, what: str = "file",
+                     cls: type[InputError] = InputError) -> bytes:
+    """The bytes of an input file, refused unless it is a regular file of at most
+    :data:`MAX_INPUT_BYTES` (checked before opening, so a FIFO never blocks)."""
+    path = Path(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise cls(f"{what} not found", file=str(path), expected="an existing file") from None
+    except OSError as exc:
+        raise cls(f"cannot read {what}: {exc.strerror}", file=str(path)) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise cls(f"the {what} is {_kind_of(st.st_mode)}", file=str(path),
+                  expected="a regular file")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise cls(f"the {what} is {st.st_size / 2**20:.0f} MiB", file=str(path),
+                  expected=f"an input file of at most {MAX_INPUT_BYTES // 2**20} MiB")
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_INPUT_BYTES + 1)
+    except OSError as exc:
+        raise cls(f"cannot read {what}: {exc.strerror}", file=str(path)) from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise cls(f"the {what} is larger than {MAX_INPUT_BYTES // 2**20} MiB", file=str(path),
+                  expected="a smaller input file")
+    return data
+
+
+def read_input_text(path: str | Path, what: str = "file",
+                    cls: type[InputError] = InputError) -> str:
+    """An input file as UTF-8 text; bytes that are not UTF-8 (a binary or UTF-16 file) are an
+    error naming the line, as is a NUL character."""
+    data = read_input_bytes(path, what, cls)
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        hint = " (UTF-16?)" if data[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+        raise cls(f"the {what} is not UTF-8 text{hint}: byte 0x{data[exc.start]:02x}",
+                  file=str(path), place=f"line {line}", expected="a UTF-8 text file") from None
+    nul = text.find("\0")
+    if nul >= 0:
+        raise cls(f"the {what} holds a NUL character (a binary file?)", file=str(path),
+                  place=f"line {text.count(chr(10), 0, nul) + 1}", expected="a text file")
+    return text
+
 
 class Node(dict):
-    """A YAML mapping with the line of the mapping and of each key (1-based)."""
+    """A YAML mapping with the line of the mapping and of each key (1-based).
+
+    Hashable by identity (as is :class:`Seq`): a mapping or list written where a name is
+    expected is then simply an unknown name in every lookup, and the reader's own error
+    (naming the file, line and the names it knows) follows, never a ``TypeError``."""
 
     file: str | None = None
     line: int = 0
     key_lines: dict
+    __hash__ = object.__hash__
 
     def line_of(self, key: str) -> int:
         return self.key_lines.get(key, self.line)
@@ -46,9 +121,11 @@ class Node(dict):
         if key not in self:
             return default
         value = self[key]
-        if types is float:
+        if types is float or types is int:
             number = as_number(value)
-            if number is not None:
+            if number is not None and not math.isfinite(number):
+                raise self.error(key, f"'{key}' is {number:g}", what or "a finite number")
+            if number is not None and types is float:
                 return number
         if types is not object and (not isinstance(value, types) or
                                     (isinstance(value, bool) and types in (int, float))):
@@ -56,17 +133,34 @@ class Node(dict):
         return value
 
     def number(self, key: str, default: float | None = None, *, positive: bool = False,
-               nonnegative: bool = False) -> float:
+               nonnegative: bool = False, maximum: float | None = None) -> float:
         """A finite number at ``key`` (``default`` when absent; required when no default)."""
+        return read_number(self, key, default, positive=positive, nonnegative=nonnegative,
+                           maximum=maximum)
+
+    def text(self, key: str, default: str = "") -> str:
+        """A name or description at ``key``: a string (a number written as a name is read as
+        its text); a list or mapping there is an error."""
+        v = self.get_typed(key, (str, int, float), "a string", default)
+        return str(v) if v is not None else default
+
+    def integer(self, key: str, default: int | None = None, *, minimum: int | None = None,
+                maximum: int | None = None) -> int:
+        """A whole number at ``key`` within ``minimum``..``maximum`` (``default`` when absent)."""
         if key not in self:
             if default is None:
-                raise self.error(None, f"missing key '{key}'", "a number")
-            return float(default)
-        v = self.get_typed(key, float, "a number")
-        if not math.isfinite(v) or (positive and not v > 0) or (nonnegative and v < 0):
-            raise self.error(key, f"'{key}' is {v:g}", "a positive number" if positive else
-                             "a number ≥ 0" if nonnegative else "a finite number")
-        return v
+                raise self.error(None, f"missing key '{key}'", "a whole number")
+            return int(default)
+        v = self[key]
+        number = as_number(v)
+        if number is None or not math.isfinite(number) or number != int(number):
+            raise self.error(key, f"'{key}' is {v!r}", "a whole number")
+        n = int(number)
+        if (minimum is not None and n < minimum) or (maximum is not None and n > maximum):
+            bounds = (f"{minimum} ≤ {key} ≤ {maximum}" if minimum is not None and maximum is not None
+                      else f"{key} ≥ {minimum}" if minimum is not None else f"{key} ≤ {maximum}")
+            raise self.error(key, f"'{key}' is {n}", f"a whole number, {bounds}")
+        return n
 
     def unknown_keys(self, allowed: set[str] | frozenset[str], context: str) -> None:
         """Error on the first key not in ``allowed`` (catches typos)."""
@@ -77,14 +171,42 @@ class Node(dict):
 
 
 class Seq(list):
-    """A YAML sequence with the line of each item."""
+    """A YAML sequence with the line of each item (hashable by identity, see :class:`Node`)."""
 
     file: str | None = None
     line: int = 0
     item_lines: list
+    __hash__ = object.__hash__
 
     def line_of(self, i: int) -> int:
         return self.item_lines[i] if i < len(self.item_lines) else self.line
+
+
+def read_number(node: Any, key: str, default: float | None = None, *, file: str | None = None,
+                positive: bool = False, nonnegative: bool = False, maximum: float | None = None,
+                what: str = "") -> float:
+    """The number at ``node[key]``: finite (never NaN or ±inf), > 0 with ``positive``, ≥ 0 with
+    ``nonnegative``, at most ``maximum``; ``default`` when absent (required when None).
+    ``node`` may be a :class:`Node` (the error names its line) or a plain mapping (Python
+    callers; ``file`` names the file)."""
+    file = getattr(node, "file", None) or file
+    place = node.where(key) if hasattr(node, "where") and key in node else (
+        node.where() if hasattr(node, "where") else None)
+    label = f"{what} '{key}'" if what else f"'{key}'"
+    if key not in node:
+        if default is None:
+            raise InputError(f"missing key '{key}'" + (f" in {what}" if what else ""), file=file,
+                             place=place, expected="a number")
+        return float(default)
+    v = as_number(node[key])
+    expected = ("a positive number" if positive else "a number ≥ 0" if nonnegative
+                else "a finite number") + (f" ≤ {maximum:g}" if maximum is not None else "")
+    if v is None:
+        raise InputError(f"{label} is {node[key]!r}", file=file, place=place, expected=expected)
+    if (not math.isfinite(v) or (positive and not v > 0) or (nonnegative and v < 0)
+            or (maximum is not None and v > maximum)):
+        raise InputError(f"{label} is {v:g}", file=file, place=place, expected=expected)
+    return v
 
 
 def as_number(value: Any) -> float | None:
@@ -112,7 +234,69 @@ def _type_name(types: type | tuple) -> str:
 
 
 class _LineLoader(yaml.SafeLoader):
-    pass
+    """SafeLoader with line numbers, a nesting-depth limit and an alias-expansion limit."""
+
+    hybridsim_file: str | None = None
+    _depth = 0
+
+    def _fail(self, message: str, mark, expected: str) -> InputError:
+        return InputError(message, file=self.hybridsim_file,
+                          place=f"line {mark.line + 1}" if mark else None, expected=expected)
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise self._fail(f"nesting deeper than {MAX_DEPTH} levels",
+                                 self.peek_event().start_mark, "a flatter file")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_document(self, node):
+        _check_expansion(node, self)
+        return super().construct_document(node)
+
+
+def _check_expansion(root: yaml.Node, loader: _LineLoader) -> None:
+    """Refuse a document whose aliases expand to more than :data:`MAX_NODES` nodes, or that
+    refers to itself (each node's expanded size is counted once, so this is linear)."""
+    sizes: dict[int, int] = {}
+    active: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if done:
+            active.discard(key)
+            children = _children(node)
+            sizes[key] = 1 + sum(sizes[id(c)] for c in children)
+            if sizes[key] > MAX_NODES:
+                raise loader._fail(f"the aliases expand to more than {MAX_NODES:,} nodes",
+                                   node.start_mark, "a document without alias bombs")
+            continue
+        if key in sizes:
+            continue
+        if key in active:
+            raise loader._fail("an alias refers to the node that holds it", node.start_mark,
+                               "no recursive aliases")
+        if isinstance(node, yaml.ScalarNode):
+            if len(node.value) > MAX_SCALAR:
+                raise loader._fail(f"a value of {len(node.value):,} characters", node.start_mark,
+                                   f"values of at most {MAX_SCALAR:,} characters")
+            sizes[key] = 1
+            continue
+        active.add(key)
+        stack.append((node, True))
+        stack.extend((c, False) for c in _children(node) if id(c) not in sizes)
+
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    return []
 
 
 def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> Node:
@@ -160,6 +344,8 @@ def parse_yaml(text: str, file: str | None = None) -> Any:
                          expected="well-formed YAML") from None
     except yaml.YAMLError as exc:
         raise InputError(f"not valid YAML: {exc}", file=file) from None
+    except RecursionError:
+        raise InputError("nesting too deep to read", file=file, expected="a flatter file") from None
     finally:
         loader.dispose()
 
@@ -167,13 +353,7 @@ def parse_yaml(text: str, file: str | None = None) -> Any:
 def load_yaml(path: str | Path, what: str = "file") -> Node:
     """Load a YAML file whose top level must be a mapping."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{what} not found", file=str(path), expected="an existing file") from None
-    except OSError as exc:
-        raise InputError(f"cannot read {what}: {exc.strerror}", file=str(path)) from None
-    data = parse_yaml(text, str(path))
+    data = parse_yaml(read_input_text(path, what), str(path))
     if not isinstance(data, Node):
         raise InputError(f"the {what} must be a YAML mapping at top level", file=str(path),
                          place="line 1", expected="'key: value' lines")

@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 import argparse
+from ..report.terminal import console as make_console, styled
 
-from rich.console import Console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -33,7 +33,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     from ..tape.runtape import load_tape
     from .setup import setup_machine
     from .static_check import apply_faults
-    con = Console()
+    con = make_console()
     tape = load_tape(args.tape)
     if not (tape.sections.get("static_check") or tape.sections.get("dynamic_check")):
         raise InputError("the tape carries no static-check values and no dynamic-check case",
@@ -42,7 +42,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                                   "(static_check/dynamic_check sections)")
     faults = apply_faults(tape, args.fault)
     for f in faults:
-        con.print(f"[yellow]injected:[/] {f}", highlight=False)
+        con.print(styled(("injected:", "yellow"), f" {f}"))
     console = analog_from_tape(tape, kernel=args.kernel)
     out = output_dir(tape, args.out)
     rep = setup_machine(tape, console, None if args.json else con, static=not args.dynamic,
@@ -53,6 +53,6 @@ def cmd_check(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(data, indent=2, default=str))
     else:
-        con.print(("[bold green]PASS[/]" if rep.passed else "[bold red]FAIL[/]")
-                  + f" — report in {out}/check.json", highlight=False)
+        con.print(styled(("PASS", "bold green") if rep.passed else ("FAIL", "bold red"),
+                         f" — report in {out}/check.json"))
     return 0 if rep.passed else 1

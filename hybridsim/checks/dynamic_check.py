@@ -12,6 +12,7 @@ import numpy as np
 
 from ..errors import InputError, TableError
 from ..digital.console import analog_from_tape
+from ..report.terminal import cell
 
 
 @dataclass
@@ -101,5 +102,5 @@ def dynamic_table(rep: DynamicReport, title: str = "dynamic check"):
     for v, e in rep.errors.items():
         ok = e <= rep.tolerance
         tab.add_row(v, f"{e:.4f}", f"{rep.at_time[v]:.4g}", f"{rep.tolerance:g}",
-                    "pass" if ok else "[bold red]FAIL[/]")
+                    cell("pass") if ok else cell("FAIL", "bold red"))
     return tab

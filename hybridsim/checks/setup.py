@@ -9,6 +9,7 @@ from pathlib import Path
 from ..report.files import write_json
 from .dynamic_check import DynamicReport, dynamic_check, dynamic_table
 from .static_check import StaticReport, static_check, static_table
+from ..report.terminal import styled
 
 
 @dataclass
@@ -44,10 +45,11 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
         rep.static = static_check(tape, console)
         if report_to is not None:
             report_to.print(static_table(rep.static))
-            report_to.print(("[green]static check passed[/]" if rep.static.passed else
-                             "[bold red]static check FAILED:[/] " + ", ".join(rep.static.failed_ids))
-                            + (f"; overloads: {', '.join(rep.static.overloads)}" if rep.static.overloads
-                               else ""))
+            report_to.print(styled(("static check passed", "green") if rep.static.passed else
+                                   ("static check FAILED:", "bold red"),
+                                   "" if rep.static.passed else " " + ", ".join(rep.static.failed_ids),
+                                   f"; overloads: {', '.join(rep.static.overloads)}"
+                                   if rep.static.overloads else ""))
     for iid, ic in tape.ics.items():
         console.set_ic(iid, ic)
     console.reset()
@@ -58,9 +60,9 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
             rep.files["dynamic_plot"] = rep.dynamic.plot
         if report_to is not None:
             report_to.print(dynamic_table(rep.dynamic))
-            report_to.print("[green]dynamic check passed[/]" if rep.dynamic.passed else
-                            "[bold red]dynamic check FAILED:[/] " + ", ".join(rep.dynamic.failed
-                                                                           or [rep.dynamic.status]))
+            report_to.print(styled(("dynamic check passed", "green")) if rep.dynamic.passed else
+                            styled(("dynamic check FAILED:", "bold red"),
+                                   " " + ", ".join(rep.dynamic.failed or [rep.dynamic.status])))
     if out_dir:
         rep.files["setup_json"] = write_json(Path(out_dir) / "setup.json", rep.as_dict())
     return rep

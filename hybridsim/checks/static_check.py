@@ -14,12 +14,14 @@ Faults can be injected (``hybridsim check --fault …``) to see them caught:
 from __future__ import annotations
 
 import copy
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
 from ..machine.patchboard import patch_from_mapping
-from ..yamlio import load_yaml
+from ..yamlio import as_number, load_yaml
+from ..report.terminal import cell
 
 
 @dataclass
@@ -126,7 +128,19 @@ def parse_fault(spec: str) -> tuple[str, str, str | None, str | None]:
                          expected="gain:ID:N=G, sign:ID:N, wire:ID:N=SRC or pot:ID=K")
     rest, _, value = rest.partition("=")
     cid, _, n = rest.partition(":")
+    if kind in ("gain", "pot") and value:
+        _fault_number(spec, value, kind)
     return kind, cid, n or None, value or None
+
+
+def _fault_number(spec: str, value: str, kind: str) -> float:
+    """The number after '=' of a gain or pot fault: finite, and a pot's within 0..1."""
+    v = as_number(value)
+    if v is None or not math.isfinite(v) or (kind == "pot" and not 0.0 <= v <= 1.0):
+        raise InputError(f"fault '{spec}': '{value}' is not a usable {kind} value", place="--fault",
+                         expected="a pot setting 0..1 (pot:ID=K)" if kind == "pot"
+                         else "a finite gain (gain:ID:N=G)")
+    return v
 
 
 def apply_faults(tape, specs: list[str]) -> list[str]:
@@ -135,7 +149,7 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
         return []
     data = load_yaml(tape.patch.file, "patchboard")
     data = copy.deepcopy(data)
-    comps = {c["id"]: c for c in data["components"]}
+    comps = {c.get("id"): c for c in data.get("components") or [] if isinstance(c, dict)}
     done = []
     changed_patch = False
     for spec in specs:
@@ -147,8 +161,8 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
         if kind == "pot":
             if value is None:
                 raise InputError(f"fault '{spec}' needs =K", place="--fault", expected="pot:ID=K")
-            tape.pots[cid] = float(value)
-            done.append(f"pot '{cid}' set to {float(value):g}")
+            tape.pots[cid] = _fault_number(spec, value, kind)
+            done.append(f"pot '{cid}' set to {tape.pots[cid]:g}")
             continue
         if n is None:
             raise InputError(f"fault '{spec}' needs the input number", place="--fault",
@@ -164,7 +178,7 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
                 raise InputError(f"fault '{spec}': '{cid}' has {len(inputs)} inputs", place="--fault")
             wire = dict(inputs[i])
             if kind == "gain":
-                wire["gain"] = float(value or 10)
+                wire["gain"] = _fault_number(spec, value, kind) if value else 10.0
             elif kind == "wire":
                 wire["from"] = value
             else:
@@ -206,7 +220,7 @@ def static_table(rep: StaticReport, title: str = "static check"):
     for r in rep.rows:
         style = "" if r.flag == "ok" else "bold red"
         tab.add_row(r.id, r.kind, r.quantity, f"{r.expected:+.5f}", f"{r.measured:+.5f}",
-                    f"{r.difference:+.2e}", f"{r.limit:.1e}", f"[{style}]{r.flag}[/]" if style else r.flag)
+                    f"{r.difference:+.2e}", f"{r.limit:.1e}", cell(r.flag, style))
     return tab
 
 

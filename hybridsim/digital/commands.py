@@ -4,14 +4,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from ..argtypes import number, whole
 from ..report.pot_listing import pot_listing
 from ..report.run_report import print_run, write_run_outputs
 from ..tape.runtape import load_tape
 from .console import DigitalConsole
 from .report import print_pace, write_pace_outputs
+from ..report.terminal import console, styled, description_column
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -27,11 +28,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
     g.add_argument("--unpaced", dest="pace_mode", action="store_const", const="unpaced",
                    help="fast-time: as fast as the machine allows")
-    p.add_argument("--time-scale", type=float, metavar="X",
+    p.add_argument("--time-scale", type=number(positive=True, maximum=1e9), metavar="X",
                    help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
-    p.add_argument("--inject-slow", type=float, metavar="MS",
+    p.add_argument("--inject-slow", type=number(nonnegative=True, maximum=60_000, unit=" ms"), metavar="MS",
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
-    p.add_argument("--slow-every", type=int, metavar="N", help="run the injected slow task every N-th interrupt")
+    p.add_argument("--slow-every", type=whole(minimum=1, maximum=10**9), metavar="N", help="run the injected slow task every N-th interrupt")
     p.set_defaults(func=cmd_run, pace_mode=None)
 
 
@@ -44,7 +45,7 @@ def output_dir(tape, out: str | None) -> Path:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    con = Console()
+    con = console()
     tape = load_tape(args.tape)
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
@@ -60,8 +61,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
         pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
-            con.print("[bold red]setup checks failed: the run is not started[/] "
-                      f"(report in {outdir}/setup.json)", highlight=False)
+            con.print(styled(("setup checks failed: the run is not started", "bold red"),
+                             f" (report in {outdir}/setup.json)"))
             return 1
     # --- end of setup
     digital.prepare()   # compile/load the kernel before the clock starts
@@ -74,11 +75,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
-        con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
-                  highlight=False)
+        con.print(styled((ev.text, "bold red" if ev.kind == "overrun" else "bold yellow")))
 
     # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+    with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                   TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
                   auto_refresh=not paced) as bar:
         task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)

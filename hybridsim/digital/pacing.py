@@ -31,6 +31,7 @@ pacing only decides *when* in wall time each interval runs.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -95,7 +96,7 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
         for key in ("time_scale", "drop_factor", "drop_increment", "min_time_scale", "spin_us"):
             if key in node:
                 v = node[key]
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < math.inf:
                     raise InputError(f"pace {key} is {v!r}", file=tape.file, place=where(key),
                                      expected="a positive number")
                 setattr(s, key, float(v))

@@ -64,6 +64,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from ..errors import InputError
+from ..yamlio import read_number
 
 Writes = Mapping[str, float]
 
@@ -409,8 +410,8 @@ def build_program(section: Any, ctx: TaskContext, inject_slow_ms: float | None =
                              expected="a list of {program: NAME, ...}")
         for n, spec in enumerate(specs):
             tasks.append(_build_task(spec, n, ctx))
-        slow_ms = _number(section, "slow_task_ms", 0.0, ctx)
-        every = int(_number(section, "slow_every", 1, ctx))
+        slow_ms = _number(section, "slow_task_ms", 0.0, ctx, MAX_SLOW_MS)
+        every = max(1, int(_number(section, "slow_every", 1, ctx)))
         start = int(_number(section, "slow_start", 0, ctx))
     if inject_slow_ms is not None:
         slow_ms = float(inject_slow_ms)
@@ -422,14 +423,12 @@ def build_program(section: Any, ctx: TaskContext, inject_slow_ms: float | None =
     return DigitalProgram(tasks)
 
 
-def _number(node: Any, key: str, default: float, ctx: TaskContext) -> float:
-    if key not in node:
-        return float(default)
-    v = node[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0:
-        raise InputError(f"'{key}' is {v!r}", file=ctx.file, place=_place(node, key),
-                         expected="a non-negative number")
-    return float(v)
+#: Longest slow digital task a tape may ask for (a minute per interrupt).
+MAX_SLOW_MS = 60_000.0
+
+
+def _number(node: Any, key: str, default: float, ctx: TaskContext, maximum: float = 1e9) -> float:
+    return read_number(node, key, default, file=ctx.file, nonnegative=True, maximum=maximum)
 
 
 def _build_task(spec: Any, n: int, ctx: TaskContext) -> DigitalTask:
@@ -449,6 +448,10 @@ def _build_task(spec: Any, n: int, ctx: TaskContext) -> DigitalTask:
                 raise InputError(f"digital program '{name}' has no parameter '{k}'", file=ctx.file,
                                  place=_place(spec, k), expected="one of " + ", ".join(sorted(allowed)))
     label = str(spec.get("label", f"{name}{n + 1}"))
+    for k, v in params.items():    # every number a task is given is finite (NaN would pass on)
+        if isinstance(v, float) and not np.isfinite(v):
+            raise InputError(f"digital task '{label}': '{k}' is {v}", file=ctx.file,
+                             place=_place(spec, k), expected="a finite number")
     try:
         return factory(label, params, ctx)
     except InputError as exc:

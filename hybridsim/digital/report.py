@@ -16,6 +16,7 @@ from rich.table import Table
 
 from ..report.files import write_csv, write_npz
 from ..report.plots import pyplot, save_figure
+from ..report.terminal import styled, cell
 
 if TYPE_CHECKING:
     from .console import RunResult
@@ -49,16 +50,16 @@ def pace_table(result: "RunResult") -> Table:
         c = p["cycle_us"]
         bud = p.get("budget_us", {}).get("min", float("nan"))
         fits = "" if mode != "paced" else (
-            " [green]within budget[/]" if c["max"] <= bud else " [red]over budget[/]")
-        t.add_row("cycle time", f"min {_us(c['min'])}  median {_us(c['median'])}  p99 {_us(c['p99'])}  "
-                                f"max {_us(c['max'])}{fits}")
+            ("within budget", "green") if c["max"] <= bud else ("over budget", "red"))
+        t.add_row("cycle time", styled(f"min {_us(c['min'])}  median {_us(c['median'])}  p99 {_us(c['p99'])}  "
+                                       f"max {_us(c['max'])}", *((" ", fits) if fits else ())))
         if "digital_us" in p and "analog_us" in p:
             t.add_row("  digital / analog", f"median {_us(p['digital_us']['median'])} / "
                                             f"{_us(p['analog_us']['median'])}")
     if mode == "paced":
         n = p.get("overruns", 0)
-        t.add_row("overruns", "[green]none[/]" if n == 0 else
-                  f"[red]{n}[/] (analog in HOLD {p.get('hold_s', 0) * 1e3:.3f} ms in all)")
+        t.add_row("overruns", cell("none", "green") if n == 0 else
+                  styled((str(n), "red"), f" (analog in HOLD {p.get('hold_s', 0) * 1e3:.3f} ms in all)"))
         t.add_row("time-scale drops", str(p.get("time_scale_drops", 0)))
         if "lateness_us" in p:
             t.add_row("wake-up lateness", f"median {_us(p['lateness_us']['median'])}, "

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
 from rich.table import Table
 
 from .patchboard import load_patchboard
+from ..report.terminal import console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -30,7 +30,7 @@ def cmd_patch(args: argparse.Namespace) -> int:
         ins = [f"{w.source}×{w.gain:g}" for w in c.inputs] + [f"{k}={w.source}" for k, w in c.ports.items()]
         prm = ", ".join(f"{k}={v:g}" for k, v in c.params.items())
         t.add_row(str(i), cid, c.kind, ", ".join(ins), prm)
-    Console().print(t)
+    console().print(t)
     return 0
 
 
@@ -39,5 +39,5 @@ def cmd_pots(args: argparse.Namespace) -> int:
     from ..report.pot_listing import pot_listing, pot_table
     from ..tape.runtape import load_tape
     tape = load_tape(args.tape)
-    Console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))
+    console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))
     return 0

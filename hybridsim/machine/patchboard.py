@@ -116,7 +116,8 @@ def patch_from_mapping(data: dict, file: str | None = None) -> Patch:
     if not isinstance(data, Node):
         data = _as_node(data, file)
     data.unknown_keys({"patchboard", "name", "description", "components"}, "a patchboard")
-    name = str(data.get("patchboard") or data.get("name") or Path(file or "patch").stem)
+    name = data.text("patchboard") or data.text("name") or Path(file or "patch").stem
+    data.text("description")
     items = data.need("components", list, "a list of components")
     if not items:
         raise data.error("components", "the patchboard has no components", "at least one component",

@@ -11,6 +11,8 @@ parameter), the optimised run's strip chart, and an optimised run tape that
 """
 from __future__ import annotations
 
+from rich.console import Console
+
 import argparse
 import os
 import time
@@ -18,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
+from ..report.terminal import console, description_column
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -38,7 +40,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _bar(con: Console, quiet: bool) -> Progress:
-    return Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+    return Progress(description_column(), BarColumn(),
                     TextColumn("{task.completed}/{task.total}"), TextColumn("{task.fields[info]}"),
                     TimeElapsedColumn(), console=con, transient=True, disable=quiet)
 
@@ -47,7 +49,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     from ..digital.commands import output_dir
     from ..tape.runtape import load_tape
     from .spec import load_spec
-    con = Console()
+    con = console()
     tape = load_tape(args.tape)
     spec = load_spec(tape)
     if args.no_grid:

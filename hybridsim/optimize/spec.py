@@ -252,7 +252,7 @@ def _conditions(node: Node, tape: RunTape) -> list[Condition]:
         if not isinstance(item, Node):
             raise node.error("conditions", f"condition {item!r}", "{name: NAME, pots: {...}, …}")
         item.unknown_keys({"name", "pots", "ics", "params", "dac_scale"}, "a condition")
-        cond = Condition(str(item.get("name", f"condition {i + 1}")))
+        cond = Condition(item.text("name", f"condition {i + 1}"))
         for key, kind, target in (("pots", "pot", cond.pots), ("ics", "integrator", cond.ics),
                                   ("dac_scale", "dac", cond.dac_scale)):
             sub = item.get_typed(key, dict, "a mapping id: value", {})

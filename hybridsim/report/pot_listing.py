@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from rich.markup import escape
 from rich.table import Table
+from .terminal import cell
 
 if TYPE_CHECKING:
     from ..machine.console import AnalogConsole
@@ -79,6 +80,6 @@ def pot_table(rows: list[dict], title: str = "pot listing") -> Table:
         style = "" if flag == "ok" else ("yellow" if flag == "low" else "bold red")
         tab.add_row(row["id"], row["kind"], row.get("feeds", ""), _num(row.get("gain"), "{:g}"),
                     escape(str(row["expression"])), _num(row.get("value"), "{:.6g}"),
-                    _num(row.get("setting"), "{:.4f}"), f"[{style}]{flag}[/]" if style else flag,
+                    _num(row.get("setting"), "{:.4f}"), cell(flag, style),
                     escape(str(row.get("advice", ""))))
     return tab

@@ -2,16 +2,18 @@
 leaves: trace (.npz and .csv), JSON summary, strip-chart PNG — each written whole."""
 from __future__ import annotations
 
+from rich.console import Console
+
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from rich.console import Console
 from rich.table import Table
 
 from .files import write_csv, write_json, write_npz
 from .plots import strip_chart
 from .pot_listing import pot_table
+from .terminal import console as make_console
 
 if TYPE_CHECKING:
     from ..digital.console import RunResult
@@ -94,7 +96,7 @@ def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path
 
 
 def print_run(result: "RunResult", console: Console | None = None, pots: list[dict] | None = None) -> None:
-    con = console or Console()
+    con = console or make_console()
     if pots:
         con.print(pot_table(pots, "Pot listing"))
     con.print(overload_table(result))

@@ -6,11 +6,12 @@ file's ``output:`` section, else ``./out/<input name>/``).
 """
 from __future__ import annotations
 
+from rich.console import Console
+
 import argparse
 from pathlib import Path
 
 import numpy as np
-from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
@@ -21,6 +22,7 @@ from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
 from .output_feedback import OutputFeedbackResult, optimise_output_feedback
 from .phase_plane import minimum_time, patch_settings, simulate
 from .weight_grid import absolute_error_criterion, weight_grid
+from ..report.terminal import console, cell
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -77,7 +79,7 @@ def _target(args: argparse.Namespace, files: dict[str, Path], key: str, name: st
 
 
 def _console(args: argparse.Namespace) -> Console:
-    return Console(quiet=bool(args.quiet), highlight=False)
+    return console(quiet=bool(args.quiet))
 
 
 def _g(x: float) -> str:
@@ -267,7 +269,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         table.add_column(escape(col), justify="right" if col != "run" else "left")
     for name, r in results.items():
         table.add_row(name, _g(r.impulse), str(r.pulses), str(r.late_pulses),
-                      "[red]yes[/]" if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
+                      cell("yes", "red") if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
     con.print(table)
     relay = settings["relay"]
     st = Table(title="relay / DFG settings (machine units)")

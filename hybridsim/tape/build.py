@@ -27,6 +27,7 @@ from ..errors import InputError, ScalingError
 from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
 from .scaling import Scaling, scale_problem, scaled_equations
+from ..report.terminal import styled
 
 
 @dataclass
@@ -208,12 +209,12 @@ def print_build(sc: Scaling, con) -> None:
             rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
             tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
     con.print(tab)
-    con.print("[bold]scaled equations[/] (problem time, β = %g):" % sc.beta)
+    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
     for line in scaled_equations(sc):
         con.print("  " + line, highlight=False, markup=False)
     from ..report.pot_listing import pot_table
     con.print(pot_table(listing_of(sc)))
     for f in sc.faults:
-        con.print(f"[bold red]fault:[/] {f}", highlight=False)
+        con.print(styled(("fault:", "bold red"), f" {f}"))
     for w in sc.warnings:
-        con.print(f"[yellow]warning:[/] {w}", highlight=False)
+        con.print(styled(("warning:", "yellow"), f" {w}"))

@@ -2,8 +2,9 @@
 from __future__ import annotations
 
 import argparse
+from ..argtypes import number
+from ..report.terminal import console
 
-from rich.console import Console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -16,7 +17,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("problem", help="problem file (YAML)")
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
-    b.add_argument("--time-scale", type=float, help="override the problem's time scale β")
+    b.add_argument("--time-scale", type=number(positive=True, maximum=1e9), help="override the problem's time scale β")
     b.add_argument("--quiet", action="store_true", help="no tables")
     b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
     b.set_defaults(func=cmd_build)
@@ -27,7 +28,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
     from .build import build_tape, print_build
-    con = Console()
+    con = console()
     try:
         res = build_tape(args.problem, args.out, time_scale=args.time_scale)
     except ScalingError as exc:

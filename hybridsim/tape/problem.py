@@ -134,7 +134,7 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     data.unknown_keys(PROBLEM_KEYS, "a problem file")
     if data.get("problem", 1) != 1:
         raise data.error("problem", f"problem format {data.get('problem')!r} is not known", "problem: 1")
-    name = str(data.get("name") or Path(file).stem)
+    name = data.text("name") or Path(file).stem
     pb = data.need("patchboard", str, "the path of the annotated patchboard")
     pb_path = Path(pb) if Path(pb).is_absolute() else base / pb
     if not pb_path.exists():
@@ -231,7 +231,7 @@ def problem_from_mapping(data: Node, file: str) -> Problem:
     prob = Problem(file=str(file), name=name, patchboard=pb_path, states=states, constants=constants,
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
-                   tape=(base / tape) if tape else None, description=str(data.get("description", "")),
+                   tape=(base / tape) if tape else None, description=data.text("description"),
                    raw=data, **sections)
     return prob
 

@@ -49,6 +49,8 @@ TAPE_KEYS = {"runtape", "name", "description", "patchboard", "time_scale", "pots
 #: Sections other parts of hybridsim read; kept as they are.
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
                   "check_case", "pot_listing", "built_from", "optimize", "setup", "faults"}
+#: Most integration steps in one run (10¹¹ steps take days at the kernels' speed).
+MAX_STEPS = 1e11
 RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
 
 
@@ -144,7 +146,7 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
         raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
                          "a path relative to the tape")
     patch = load_patchboard(pb_path)
-    name = str(data.get("name") or patch.name)
+    name = data.text("name") or patch.name
     time_scale = data.number("time_scale", 1.0, positive=True)
     run_node = data.need("run", dict, "a 'run:' section with length and step")
     run_node.unknown_keys(RUN_KEYS, "the 'run' section")
@@ -189,6 +191,9 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     interrupt = node.number("interrupt", length, positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
+        if not ratio <= MAX_STEPS:
+            raise node.error(what, f"{what} {value:g} s is {ratio:.3g} steps of {step:g} s",
+                             f"at most {MAX_STEPS:.0e} steps in a run")
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
             raise node.error(what, f"{what} {value:g} s is not a whole number of steps of {step:g} s",
                              "a multiple of the step (interrupt points fall on step boundaries)")
@@ -202,9 +207,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
             if rid not in patch.components:
                 raise InputError(f"cannot record unknown component '{rid}'", file=file,
                                  place=f"line {record.line_of(i)}", expected="a patched component id")
-    every = node.get_typed("record_every", int, "a whole number of steps", 1)
-    if every < 1:
-        raise node.error("record_every", f"record_every {every}", "at least 1")
+    every = node.integer("record_every", 1, minimum=1)
     kernel = node.get_typed("kernel", str, "auto, straight or table", "auto")
     if kernel not in ("auto", "straight", "table"):
         raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight or table")
