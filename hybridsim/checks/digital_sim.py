@@ -95,9 +95,23 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
     ctx = Context(phase="decide")
     eqs = [problem.equations[s] for s in names]
 
+    for s, v in zip(names, y):
+        if not np.isfinite(v):
+            raise ScalingError(f"the initial condition of '{s}' is {v}", file=problem.file,
+                               expected="a finite IC")
+
     def evaluate(t, yv):
         env = problem.env(t, dict(zip(names, yv)), hold)
-        return np.array([float(e(env, ctx)) for e in eqs])
+        with np.errstate(all="ignore"):
+            dy = np.array([float(e(env, ctx)) for e in eqs])
+        if not np.all(np.isfinite(dy)):   # stop at once (scipy would shrink its step for ever)
+            j = int(np.flatnonzero(~np.isfinite(dy))[0])
+            state = ", ".join(f"{s} = {v:.6g}" for s, v in zip(names, yv))
+            raise ScalingError(f"the digital simulation: d{names[j]}/dt = '{eqs[j].text}' is "
+                               f"{dy[j]} at t = {t:.6g} s ({state})", file=problem.file,
+                               place=f"equation of '{names[j]}'",
+                               expected="equations that stay finite along the solution")
+        return dy
 
     evaluate(0.0, y)            # decide every site's mode at the start
     ctx.phase = "frozen"

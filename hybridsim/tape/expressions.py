@@ -48,6 +48,9 @@ SITES: dict[str, tuple[int, int]] = {
     "gt": (2, 2), "ge": (2, 2), "lt": (2, 2), "le": (2, 2),
 }
 FUNCTIONS = sorted(set(SMOOTH) | set(SITES) - {"gt", "ge", "lt", "le"} | {"table"})
+#: Longest expression text and deepest syntax tree accepted.
+MAX_LENGTH = 10_000
+MAX_DEPTH = 60
 _CMP = {ast.Gt: "gt", ast.GtE: "ge", ast.Lt: "lt", ast.LtE: "le"}
 _BIN = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 
@@ -259,8 +262,18 @@ class Expr:
         self.node = node
         self.tables = tables
 
+    file: str | None = None
+    place: str | None = None
+
     def __call__(self, env: dict, ctx: Context | None = None):
-        return self._fn(env, ctx)
+        try:
+            return self._fn(env, ctx)
+        except (ArithmeticError, ValueError) as exc:   # 1/x at x = 0, overflow, log(-1) …
+            if isinstance(exc, ExpressionError):
+                raise
+            raise ExpressionError(f"'{self.text}' cannot be evaluated: {exc}", file=self.file,
+                                  place=self.place, expected="an expression defined where it "
+                                  "is evaluated") from None
 
     def __repr__(self) -> str:
         return f"Expr({self.text!r})"
@@ -290,8 +303,16 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
         raise ExpressionError(f"{what} is {text!r}", file=file, place=place,
                               expected="a number or an expression")
     src = text.strip()
+    if len(src) > MAX_LENGTH:
+        raise ExpressionError(f"{what} of {len(src):,} characters", file=file, place=place,
+                              expected=f"at most {MAX_LENGTH:,} characters")
     try:
         tree = ast.parse(src, mode="eval")
+        if _depth(tree) > MAX_DEPTH:
+            raise RecursionError
+    except (RecursionError, MemoryError):
+        raise ExpressionError(f"{what} '{src[:40]}…' nests deeper than {MAX_DEPTH} levels", file=file, place=place,
+                              expected="a flatter expression (use intermediate names)") from None
     except SyntaxError as exc:
         raise ExpressionError(f"{what} '{src}' does not parse: {exc.msg} at column {exc.offset}",
                               file=file, place=place,
@@ -302,10 +323,12 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
     known_set = None if known is None else set(known)
     tables = tables or {}
 
-    def fail(msg: str, expected: str) -> ExpressionError:
-        return ExpressionError(f"{what} '{src}': {msg}", file=file, place=place, expected=expected)
+    shown = src if len(src) <= 80 else src[:77] + "…"
 
-    def build(n: ast.AST) -> Callable:
+    def fail(msg: str, expected: str) -> ExpressionError:
+        return ExpressionError(f"{what} '{shown}': {msg}", file=file, place=place, expected=expected)
+
+    def build_node(n: ast.AST) -> Callable:
         if isinstance(n, ast.Constant):
             if isinstance(n.value, bool) or not isinstance(n.value, (int, float)):
                 raise fail(f"{n.value!r} is not a number", "numbers and names only")
@@ -398,8 +421,52 @@ def parse(text: Any, *, known: Iterable[str] | None = None, tables: dict | None 
             return _moded(kind, a, ctx.modes[sid])
         return fn
 
-    fn = build(tree.body)
-    return Expr(src, fn, names, sites, tree.body, used_tables)
+    def folded(n: ast.AST) -> Callable:
+        """``build(n)``; a part without names is evaluated now (constant folding), so that
+        ``1/0`` or ``10**400`` is an error at parse time, not in the middle of a run."""
+        f = build_node(n)
+        if isinstance(n, ast.Constant) or not _constant(n):
+            return f
+        try:
+            with np.errstate(all="raise"):
+                v = float(f({}, None))
+        except (ArithmeticError, ValueError, FloatingPointError) as exc:
+            raise fail(f"'{ast.unparse(n)}' cannot be evaluated ({exc})",
+                       "a constant part that is a finite number") from None
+        if not math.isfinite(v):
+            raise fail(f"'{ast.unparse(n)}' is {v}", "a constant part that is a finite number")
+        return lambda env, ctx: v
+
+    build = folded
+    try:
+        fn = build(tree.body)
+    except RecursionError:
+        raise ExpressionError(f"{what} nests too deeply", file=file, place=place,
+                              expected="a flatter expression (use intermediate names)") from None
+    expr = Expr(src, fn, names, sites, tree.body, used_tables)
+    expr.file, expr.place = file, place
+    return expr
+
+
+def _constant(n: ast.AST) -> bool:
+    """True when ``n`` names no variable and calls only smooth functions (it can be folded)."""
+    funcs = {id(m.func) for m in ast.walk(n) if isinstance(m, ast.Call)}
+    for m in ast.walk(n):
+        if isinstance(m, ast.Call) and getattr(m.func, "id", None) not in SMOOTH:
+            return False
+        if isinstance(m, ast.Name) and id(m) not in funcs:
+            return False
+    return True
+
+
+def _depth(tree: ast.AST) -> int:
+    """The nesting depth of an expression's syntax tree (without recursion)."""
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((c, d + 1) for c in ast.iter_child_nodes(node))
+    return deepest
 
 
 def breaks(kind: str, args: tuple) -> list[float]:
