@@ -5,12 +5,14 @@ the tape.  Error = largest |hybrid − digital| in % of full scale (1 MU)."""
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, TableError
+from ..yamlio import as_number, read_input_text
 from ..digital.console import analog_from_tape
 from ..report.terminal import cell
 
@@ -45,10 +47,19 @@ def read_reference(path: Path) -> dict[str, np.ndarray]:
     if not path.exists():
         raise TableError("dynamic-check reference not found", file=str(path),
                          expected="the CSV written by 'hybridsim tape build' (rebuild the tape)")
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
-    header = rows[0]
-    data = np.array([[float(c) for c in r] for r in rows[1:] if r], dtype=float)
+    rows = [r for r in csv.reader(read_input_text(path, "dynamic-check reference", TableError)
+                                  .splitlines()) if r]
+    if len(rows) < 2:
+        raise TableError("the dynamic-check reference has no data rows", file=str(path),
+                         place="line 1", expected="a header row and data rows (rebuild the tape)")
+    header = [h.strip() for h in rows[0]]
+    data = np.empty((len(rows) - 1, len(header)))
+    for i, r in enumerate(rows[1:]):
+        values = [as_number(c) for c in r]
+        if len(r) != len(header) or any(v is None or not math.isfinite(v) for v in values):
+            raise TableError(f"row {i + 1} is not {len(header)} finite numbers", file=str(path),
+                             place=f"line {i + 2}", expected="the CSV written by 'hybridsim tape build'")
+        data[i] = values
     return {h: data[:, j] for j, h in enumerate(header)}
 
 

@@ -23,6 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
+from .cache import cache_subdir, heal_call, warn
 from .codegen import TABLE_SOURCE, straight_line_source, table_program
 from .layout import Layout
 from .patchboard import Patch
@@ -36,9 +37,8 @@ KERNEL_KINDS = ("auto", "straight", "table")
 
 
 def cache_dir() -> Path:
-    d = Path(os.environ.get("HYBRIDSIM_CACHE", Path.home() / ".cache" / "hybridsim")) / "kernels"
-    d.mkdir(parents=True, exist_ok=True)
-    return d
+    """The directory of generated kernel sources (``$HYBRIDSIM_CACHE/kernels``)."""
+    return cache_subdir("kernels")
 
 
 def _support_digest() -> str:
@@ -57,7 +57,15 @@ def _load_module(source: str, stem: str) -> ModuleType:
     if name in sys.modules:
         return sys.modules[name]
     path = cache_dir() / f"{name}.py"
-    if not path.exists():
+    try:
+        whole = path.read_bytes() == source.encode()
+    except FileNotFoundError:
+        whole = None
+    except OSError:
+        whole = False
+    if not whole:
+        if whole is False:   # truncated, emptied or garbage (a killed writer, a full disk …)
+            warn(f"the cached kernel source {path} was damaged; written again")
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(source, encoding="utf-8")
         os.replace(tmp, path)
@@ -83,7 +91,7 @@ class Kernel:
     def _timed(self, name: str, fn, *args):
         first = name not in self.compile_seconds
         t0 = time.perf_counter()
-        out = fn(*args)
+        out = heal_call(fn, *args) if first else fn(*args)
         if first:
             self.compile_seconds[name] = time.perf_counter() - t0
         return out

@@ -236,9 +236,8 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
 
     Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
     (the result is a tape to run and check, not to optimise again)."""
-    from ..report.files import write_text
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
+    from ..report.files import output_directory, write_text
+    outdir = output_directory(outdir)
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import HybridsimError, InputError, TableError
-from ..yamlio import Node, Seq, load_yaml
+from ..yamlio import Node, Seq, load_yaml, read_input_text
 from .gain_schedule import (DEFAULT_LATERAL_FIXED, LATERAL_COEFFICIENTS, LATERAL_EFFECTOR,
                             LATERAL_GAINS, LATERAL_REQUESTED, LONGITUDINAL_COEFFICIENTS,
                             LONGITUDINAL_EFFECTOR, LONGITUDINAL_REQUESTED, AxisTables)
@@ -131,11 +131,7 @@ def _section(node: Node, key: str, required: bool = False) -> Node | None:
 
 def read_table_csv(path: Path) -> dict[str, np.ndarray]:
     """A CSV table with a header row; every cell must be a number."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TableError("coefficient table not found", file=str(path),
-                         expected="an existing CSV file") from None
+    text = read_input_text(path, "coefficient table", TableError)
     rows = list(csv.reader(text.splitlines()))
     rows = [(i + 1, r) for i, r in enumerate(rows) if r and not r[0].lstrip().startswith("#")]
     if not rows:

@@ -10,22 +10,23 @@ from __future__ import annotations
 
 import csv
 import difflib
+import math
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, TableError
-from ..yamlio import Node
+from ..yamlio import Node, as_number, read_input_text
 
 
 def float_list(spec: Node, key: str) -> list[float]:
     """``spec[key]`` as a list of numbers, or an error naming the item's line."""
     v = spec.need(key, list, "a list of numbers")
     for i, e in enumerate(v):
-        if isinstance(e, bool) or not isinstance(e, (int, float)):
+        if isinstance(e, bool) or not isinstance(e, (int, float)) or not math.isfinite(e):
             raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
                              place=f"line {v.line_of(i)}" if hasattr(v, "line_of") else None,
-                             expected="a number")
+                             expected="a finite number")
     return [float(e) for e in v]
 
 
@@ -34,8 +35,7 @@ def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
     if not path.exists():
         raise node.error(key, f"table file '{path.name}' not found in {path.parent}",
                          "an existing CSV file", TableError)
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
+    rows = list(csv.reader(read_input_text(path, "table file", TableError).splitlines()))
     if not rows:
         raise TableError("empty table file", file=str(path), place="line 1", expected="a header row")
     header = [h.strip() for h in rows[0]]
@@ -47,11 +47,11 @@ def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
             raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
                              expected=f"{len(header)} fields as in the header")
         for h, cell in zip(header, row):
-            try:
-                cols[h].append(float(cell))
-            except ValueError:
-                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
-                                 place=f"line {ln}", expected="a number") from None
+            value = as_number(cell)
+            if value is None or not math.isfinite(value):
+                raise TableError(f"'{cell.strip()}' in column '{h}' is not a finite number",
+                                 file=str(path), place=f"line {ln}", expected="a finite number")
+            cols[h].append(value)
     return {h: np.asarray(v) for h, v in cols.items()}
 
 

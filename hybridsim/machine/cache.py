@@ -1,0 +1,113 @@
+"""Where compiled code lives on disk, and how a damaged entry heals.
+
+Everything hybridsim compiles goes under one directory, ``$HYBRIDSIM_CACHE`` (default
+``~/.cache/hybridsim``): the generated kernel sources (``kernels/``) and numba's cache of
+every ``cache=True`` function — the generated kernels *and* the package's own compiled
+helpers (:mod:`hybridsim.machine.support`, ``numba/``), so an installed package directory is
+never written.  numba reads its cache directory (``NUMBA_CACHE_DIR``) when it is imported
+and when a function is decorated; :func:`configure_numba` runs first thing in
+``hybridsim.machine`` (before any numba import there) and sets it, unless the user has set
+``NUMBA_CACHE_DIR`` themself.
+
+A truncated, emptied or garbage entry — a generated source, a numba index (``.nbi``) or
+data file (``.nbc``) — is found when it is loaded, removed, and rebuilt, with one warning
+line on stderr (:func:`heal_call`); never a traceback, never the same failure next run.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Any, Callable
+
+from ..errors import HybridsimError
+
+
+class CacheError(HybridsimError, OSError):
+    """The cache directory cannot be used (``HYBRIDSIM_CACHE`` names a file, no permission)."""
+
+
+def cache_root(create: bool = True) -> Path:
+    """``$HYBRIDSIM_CACHE`` (default ``~/.cache/hybridsim``), made if absent."""
+    env = os.environ.get("HYBRIDSIM_CACHE")
+    root = Path(env) if env else Path.home() / ".cache" / "hybridsim"
+    if root.exists() and not root.is_dir():
+        raise CacheError("the cache directory is a file", file=str(root), place="HYBRIDSIM_CACHE",
+                         expected="a directory (or unset HYBRIDSIM_CACHE for ~/.cache/hybridsim)")
+    if create:
+        try:
+            root.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise CacheError(f"cannot make the cache directory: {exc.strerror}", file=str(root),
+                             place="HYBRIDSIM_CACHE", expected="a writable directory") from None
+    return root
+
+
+def cache_subdir(name: str) -> Path:
+    d = cache_root() / name
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise CacheError("a cache entry is in the way", file=str(d), expected="a directory") from None
+    return d
+
+
+def numba_cache_dir() -> Path:
+    """Where numba keeps the compiled code of hybridsim's functions."""
+    return cache_root(create=False) / "numba"
+
+
+def configure_numba() -> None:
+    """Point numba's cache at :func:`numba_cache_dir` (before any ``@njit(cache=True)``)."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    try:
+        d = str(numba_cache_dir())
+    except CacheError:
+        return      # reported when a kernel is compiled; nothing is cached before that
+    os.environ["NUMBA_CACHE_DIR"] = d
+    config = sys.modules.get("numba.core.config")
+    if config is not None:      # numba already imported by the caller: set it there too
+        config.CACHE_DIR = d
+
+
+def _damaged_entries(exc: BaseException) -> list[Path]:
+    """The numba cache files a failed load was reading (empty: not a cache failure)."""
+    paths: list[Path] = []
+    tb = exc.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        if frame.f_code.co_filename.replace("\\", "/").endswith("numba/core/caching.py"):
+            me = frame.f_locals.get("self")
+            index = getattr(me, "_index_path", None)
+            if index:
+                base = Path(index)
+                stem = base.name[:-len(".nbi")] if base.name.endswith(".nbi") else base.stem
+                paths.append(base)
+                paths.extend(base.parent.glob(f"{stem}.*.nbc"))
+        tb = tb.tb_next
+    return list(dict.fromkeys(paths))
+
+
+def warn(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+def heal_call(fn: Callable, *args: Any, what: str = "kernel") -> Any:
+    """``fn(*args)``; when numba fails to load a damaged cache entry, remove it, say so in
+    one line, and call again (numba then compiles afresh and rewrites the entry)."""
+    for _ in range(8):
+        try:
+            return fn(*args)
+        except Exception as exc:  # noqa: BLE001 - only cache failures are handled, others re-raised
+            damaged = _damaged_entries(exc)
+            if not damaged:
+                raise
+            for p in damaged:
+                try:
+                    p.unlink()
+                except FileNotFoundError:
+                    pass
+            warn(f"the compiled-code cache entry {damaged[0]} was damaged "
+                 f"({type(exc).__name__}); removed, compiling the {what} again")
+    return fn(*args)
