@@ -23,6 +23,26 @@ OVERLOAD_POLICIES = ("flag", "hold", "stop")
 STATUS_TEXT = {0: "completed", 1: "overload", 2: "non-finite value (overload beyond range)"}
 
 
+
+#: Largest trace the recorder allocates (times and recorded signals, 8 bytes each).
+RECORDER_LIMIT_BYTES = 2 * 1024 ** 3
+
+
+def recorder_bytes(n_records: int, n_signals: int) -> int:
+    """Memory of a recorded trace: ``n_records`` samples of time plus ``n_signals`` values."""
+    return int(n_records) * (int(n_signals) + 1) * 8
+
+
+def check_recorder_memory(n_records: int, n_signals: int, file: str | None = None,
+                          place: str | None = None) -> None:
+    """Refuse, before allocating, a trace larger than :data:`RECORDER_LIMIT_BYTES`, with the fix."""
+    need = recorder_bytes(n_records, n_signals)
+    if need > RECORDER_LIMIT_BYTES:
+        raise InputError(f"the run would record {n_records:,} samples of {n_signals} signals "
+                         f"({need / 2**30:.3g} GiB)", file=file, place=place,
+                         expected=f"a trace of at most {RECORDER_LIMIT_BYTES / 2**30:g} GiB: a larger "
+                                  "'record_every', fewer signals in 'record', or a shorter run")
+
 @dataclass
 class MachineState:
     """Everything needed to put the console back exactly where it was."""
@@ -217,7 +237,8 @@ class AnalogConsole:
     def _ensure_capacity(self, nsteps: int) -> None:
         need = int(self._cnt[0]) + nsteps // self.record_every + 2
         if need > self._rec_t.shape[0]:
-            cap = max(need, 2 * self._rec_t.shape[0], 64)
+            check_recorder_memory(need, len(self._rec_idx))
+            cap = max(need, min(2 * self._rec_t.shape[0], need + RECORDER_LIMIT_BYTES // 16 // (1 + len(self._rec_idx))), 64)
             rt = np.zeros(cap)
             rv = np.zeros((cap, len(self._rec_idx)))
             n = int(self._cnt[0])
@@ -389,6 +410,7 @@ class AnalogConsole:
                 tables = tables[None]
             tables = np.ascontiguousarray(tables)
         nrec = n_intervals * steps_per_interval // self.record_every + 2
+        check_recorder_memory(n * nrec, len(self._rec_idx))
         REC_T = np.zeros((n, nrec))
         REC_V = np.zeros((n, nrec, len(self._rec_idx)))
         CNT = np.zeros((n, 2), dtype=np.int64)

@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..machine.console import check_recorder_memory
 from ..machine.patchboard import Patch, load_patchboard
 from ..yamlio import Node, load_yaml
 from .tables import table_from_spec, resample
@@ -219,9 +220,13 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
         policy = ovl.get_typed("policy", str, "flag, hold or stop", "flag")
         if policy not in ("flag", "hold", "stop"):
             raise ovl.error("policy", f"unknown overload policy '{policy}'", "flag, hold or stop")
-    return RunSettings(length=length, step=step, method=method, interrupt=interrupt,
-                       record=list(record) if record else None, record_every=every, kernel=kernel,
-                       overload_threshold=threshold, overload_policy=policy)
+    settings = RunSettings(length=length, step=step, method=method, interrupt=interrupt,
+                           record=list(record) if record else None, record_every=every, kernel=kernel,
+                           overload_threshold=threshold, overload_policy=policy)
+    n_signals = len(record) if record else max(1, len(patch.integrators))
+    check_recorder_memory(settings.total_steps // every + 2, n_signals, file,
+                          node.where("record_every" if "record_every" in node else "length"))
+    return settings
 
 
 def _component_values(data: Node, key: str, patch: Patch, kinds: tuple[str, ...],

@@ -49,7 +49,8 @@ def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
         for h, cell in zip(header, row):
             value = as_number(cell)
             if value is None or not math.isfinite(value):
-                raise TableError(f"'{cell.strip()}' in column '{h}' is not a finite number",
+                raise TableError(f"'{cell.strip()}' in column '{h}' is not a "
+                                 + ("number" if value is None else "finite number"),
                                  file=str(path), place=f"line {ln}", expected="a finite number")
             cols[h].append(value)
     return {h: np.asarray(v) for h, v in cols.items()}
