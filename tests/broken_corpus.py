@@ -399,9 +399,23 @@ def cli_cases() -> list[Case]:
     return [Case(name, "(command line)", argv, nothing, mentions=m) for name, argv, m in specs]
 
 
+#: The test suite runs every whole-file, CSV and command-line case and one key case in
+#: :data:`KEY_SAMPLE` (chosen by a stable hash of the case name, so the same every run).
+KEY_SAMPLE = 4
+
+
 def all_cases() -> list[Case]:
     seen: set[str] = set()
     return key_cases(seen) + file_cases() + csv_cases() + cli_cases()
+
+
+def suite_cases() -> list[Case]:
+    """The cases the test suite runs (``HYBRIDSIM_CORPUS=all`` in the environment: all)."""
+    import zlib
+    every = os.environ.get("HYBRIDSIM_CORPUS") == "all"
+    seen: set[str] = set()
+    keys = [c for c in key_cases(seen) if every or zlib.crc32(c.name.encode()) % KEY_SAMPLE == 0]
+    return keys + file_cases() + csv_cases() + cli_cases()
 
 
 # ------------------------------------------------------------------ running a case

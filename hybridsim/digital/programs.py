@@ -146,7 +146,11 @@ class PDControl(DigitalTask):
 
     def inputs(self):
         names = [self.measure]
-        for s in (self.rate, self.ref, self.kp, self.kd, self.ki):
+        for key, s in (("rate", self.rate), ("reference", self.ref), ("kp", self.kp), ("kd", self.kd),
+                       ("ki", self.ki)):
+            if s is not None and (isinstance(s, bool) or not isinstance(s, (str, int, float))):
+                raise InputError(f"digital task '{self.label}': '{key}' is {s!r}",
+                                 expected="a signal name or a number")
             if isinstance(s, str):
                 names.append(s)
         return names

@@ -176,16 +176,20 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                              f"interval {update:g} s", "lookahead ≥ update")
     index = _index(node)
     conditions = _conditions(node, tape)
-    grad = node.get("gradient", {})
+    grad = node.get("gradient")
     gradient: GradientSettings | None
-    if grad is False:
-        gradient = None
-    elif isinstance(grad, dict):
-        grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
-        gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
-                                    grad.number("tol", 1e-6), grad.number("step", 1e-3))
-    else:
+    if grad is None:
         gradient = GradientSettings()
+    elif grad is False:
+        gradient = None
+    elif isinstance(grad, Node):
+        grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
+        gradient = GradientSettings(grad.integer("max_iter", 30, minimum=0, maximum=100_000),
+                                    grad.number("tol", 1e-6, positive=True),
+                                    grad.number("step", 1e-3, positive=True, maximum=1.0))
+    else:
+        raise node.error("gradient", f"'gradient' is {grad!r}",
+                         "a mapping {max_iter, tol, step}, or false")
     grid = node.get_typed("grid", bool, "true or false", True)
     return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient)
 

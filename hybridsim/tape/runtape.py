@@ -208,7 +208,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
             if rid not in patch.components:
                 raise InputError(f"cannot record unknown component '{rid}'", file=file,
                                  place=f"line {record.line_of(i)}", expected="a patched component id")
-    every = node.integer("record_every", 1, minimum=1)
+    every = node.integer("record_every", 1, minimum=1, maximum=10**12)
     kernel = node.get_typed("kernel", str, "auto, straight or table", "auto")
     if kernel not in ("auto", "straight", "table"):
         raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight or table")

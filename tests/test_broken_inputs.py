@@ -1,0 +1,245 @@
+"""Issue 11: nothing breaks, nothing is lost, nothing escapes.
+
+The generated corpus of broken inputs (tests/broken_corpus.py) runs in-process through
+``hybridsim.cli.main``: every case ends in one clear line and exit 2 (or, for a mutant that
+is a valid input, its normal outcome), never a traceback, a hang or accepted garbage.
+"""
+from __future__ import annotations
+
+import collections
+import json
+import os
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import broken_corpus as bc
+from hybridsim.cli import main
+from hybridsim.errors import HybridsimError, InputError
+from hybridsim.report.files import OutputError, write_json, write_text
+from hybridsim.yamlio import load_yaml, parse_yaml
+
+CASES = bc.suite_cases()
+OUTCOMES: collections.Counter = collections.Counter()
+
+
+@pytest.fixture(scope="module")
+def base(tmp_path_factory):
+    """The example trees (runs shortened), each example run once so kernels are compiled
+    before the 10 s limit applies to a case."""
+    root = bc.make_base(tmp_path_factory.mktemp("base"))
+    warm = tmp_path_factory.mktemp("warm")
+    bc.prepare(bc.Case("warm-up", "", [], lambda r: None), warm, root)
+    done = set()
+    for rel, argv in bc.example_files().items():
+        if argv[0] in ("run", "check") and rel not in done:
+            done.add(rel)
+            a = [x.replace("{root}", str(warm)) for x in argv]
+            cwd = os.getcwd()
+            os.chdir(warm)
+            try:
+                main(a)
+            except SystemExit:
+                pass
+            finally:
+                os.chdir(cwd)
+    return root
+
+
+def test_corpus_is_large_enough():
+    assert len(bc.all_cases()) >= 300
+    assert len(CASES) >= 300
+    kinds = {c.argv[0] for c in CASES}
+    assert {"run", "check", "patch", "tape", "optimize", "synth"} <= kinds
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name[:120])
+def test_broken_input(case, base, tmp_path):
+    bc.prepare(case, tmp_path, base)
+    out = bc.run_case(case, tmp_path)
+    OUTCOMES[out.cls] += 1
+    assert out.cls in ("good", "valid"), f"{out.cls}: exit {out.code}: {out.line}\n{out.detail[-3000:]}"
+    assert out.seconds < bc.CASE_SECONDS
+
+
+# ------------------------------------------------------------------ loaders, by hypothesis
+yaml_text = st.text(st.characters(blacklist_categories=("Cs",)), max_size=400)
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(text=yaml_text)
+def test_parse_yaml_raises_only_input_errors(text):
+    try:
+        parse_yaml(text, "f.yaml")
+    except InputError as exc:
+        assert "f.yaml" in str(exc)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.binary(max_size=300))
+def test_load_yaml_of_any_bytes(tmp_path, data):
+    f = tmp_path / "x.yaml"
+    f.write_bytes(data)
+    try:
+        load_yaml(f)
+    except InputError as exc:
+        assert str(f) in str(exc)
+
+
+scalars = st.one_of(st.none(), st.booleans(), st.integers(), st.floats(allow_nan=True),
+                    st.text(max_size=20))
+trees = st.recursive(scalars, lambda c: st.one_of(st.lists(c, max_size=4),
+                                                  st.dictionaries(st.text(min_size=1, max_size=8), c,
+                                                                  max_size=4)), max_leaves=20)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(run=trees, pots=trees)
+def test_tape_loader_on_random_sections(tmp_path_factory, run, pots):
+    import yaml
+    d = tmp_path_factory.mktemp("h")
+    (d / "p.yaml").write_text((bc.ROOT / "patchboards/damped.yaml").read_text())
+    tape = {"runtape": 1, "patchboard": "p.yaml", "pots": pots, "run": run}
+    (d / "t.yaml").write_text(yaml.safe_dump(tape))
+    from hybridsim.tape.runtape import load_tape
+    try:
+        load_tape(d / "t.yaml")
+    except HybridsimError as exc:
+        assert "t.yaml" in str(exc)
+
+
+# ------------------------------------------------------------------ outputs
+def test_output_over_a_fifo_is_refused(tmp_path):
+    fifo = tmp_path / "summary.json"
+    os.mkfifo(fifo)
+    with pytest.raises(OutputError, match="FIFO"):
+        write_json(fifo, {"a": 1})
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+
+
+def test_output_over_a_symlink_or_directory_is_refused(tmp_path):
+    target = tmp_path / "elsewhere.txt"
+    target.write_text("keep")
+    link = tmp_path / "out.txt"
+    link.symlink_to(target)
+    with pytest.raises(OutputError, match="symbolic link"):
+        write_text(link, "new")
+    assert target.read_text() == "keep" and link.is_symlink()
+    (tmp_path / "d.txt").mkdir()
+    with pytest.raises(OutputError, match="directory"):
+        write_text(tmp_path / "d.txt", "x")
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
+def test_run_whose_output_is_a_fifo_exits_2(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    os.mkfifo(out / "damped_summary.json")
+    tape = tmp_path / "damped.yaml"
+    tape.write_text((bc.ROOT / "runtapes/damped.yaml").read_text()
+                    .replace("../patchboards", str(bc.ROOT / "patchboards")))
+    assert main(["run", str(tape), "--quiet", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "damped_summary.json" in err and "FIFO" in err and "Traceback" not in err
+
+
+def test_files_honour_the_umask(tmp_path):
+    old = os.umask(0o022)
+    try:
+        p = write_text(tmp_path / "a.txt", "x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(p).st_mode) == 0o644
+
+
+def test_json_is_strict(tmp_path):
+    p = write_json(tmp_path / "s.json", {"peak": float("inf"), "err": [1.0, float("nan")], "ok": 2.0})
+    text = p.read_text()
+    assert "NaN" not in text and "Infinity" not in text
+    data = json.loads(text)
+    assert data["peak"] is None and data["peak_nonfinite"] == "inf"
+    assert data["err"] == [1.0, None] and data["err_nonfinite"] == {"1": "nan"}
+    assert data["ok"] == 2.0
+
+
+def test_stale_temporary_of_a_dead_writer_is_removed(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+    stale = tmp_path / f".s.json.tmp-{dead}-abc.json"
+    stale.write_text("half")
+    write_json(tmp_path / "s.json", {})
+    assert not stale.exists()
+
+
+# ------------------------------------------------------------------ messages are not rewritten
+def test_message_text_is_not_rewritten(tmp_path):
+    tape = tmp_path / "t.yaml"
+    tape.write_text("runtape: 1\npatchboard: p.yaml\nrun: {length: 1, step: 0.1}\nbogus:id: [x]\n")
+    (tmp_path / "p.yaml").write_text((bc.ROOT / "patchboards/damped.yaml").read_text())
+    r = subprocess.run([sys.executable, "-m", "hybridsim.cli", "run", str(tape)], capture_output=True,
+                       text=True, env=dict(os.environ, COLUMNS="300"))
+    assert r.returncode == 2
+    assert "bogus:id" in r.stderr and "🆔" not in r.stderr
+
+
+# ------------------------------------------------------------------ the cache
+def _run(tmp_path, cache, *extra):
+    tape = tmp_path / "damped.yaml"
+    if not tape.exists():
+        tape.write_text((bc.ROOT / "runtapes/damped.yaml").read_text()
+                        .replace("../patchboards", str(bc.ROOT / "patchboards")))
+    env = dict(os.environ, HYBRIDSIM_CACHE=str(cache))
+    env.pop("NUMBA_CACHE_DIR", None)
+    return subprocess.run([sys.executable, "-m", "hybridsim.cli", "run", str(tape), "--quiet",
+                           "--out", str(tmp_path / "out"), *extra], capture_output=True, text=True,
+                          env=env, timeout=600)
+
+
+def _compiled_files(d: Path) -> set[Path]:
+    return {p for p in d.rglob("*") if p.suffix in (".nbi", ".nbc")}
+
+
+def test_cache_heals_and_package_is_never_written(tmp_path):
+    import hybridsim
+    package = Path(hybridsim.__file__).parent
+    before = _compiled_files(package)
+    cache = tmp_path / "cache"
+    r = _run(tmp_path, cache)
+    assert r.returncode == 0, r.stderr
+    assert _compiled_files(package) == before          # nothing new in the package directory
+    entries = sorted(_compiled_files(cache / "numba"))
+    assert entries, "numba's cache is under $HYBRIDSIM_CACHE/numba"
+    # damage every kind of entry: garbage index, emptied data, truncated generated source
+    index = [p for p in entries if p.suffix == ".nbi"]
+    data = [p for p in entries if p.suffix == ".nbc"]
+    index[0].write_bytes(b"garbage")
+    data[0].write_bytes(b"")
+    src = next((cache / "kernels").glob("*.py"))
+    src.write_text(src.read_text()[:50])
+    r = _run(tmp_path, cache)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    warnings = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")]
+    assert 1 <= len(warnings) <= 3, r.stderr
+    r = _run(tmp_path, cache)      # healed: the next run is clean
+    assert r.returncode == 0 and "warning" not in r.stderr, r.stderr
+
+
+def test_cache_naming_a_file_is_a_clear_error(tmp_path):
+    f = tmp_path / "cachefile"
+    f.write_text("")
+    r = _run(tmp_path, f)
+    assert r.returncode == 2
+    assert "HYBRIDSIM_CACHE" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_outcome_classes_are_reported():
+    """Prints the corpus's outcome classes (run last in this module)."""
+    if OUTCOMES:
+        print("\ncorpus outcomes:", dict(OUTCOMES))
+    assert OUTCOMES.get("traceback", 0) == OUTCOMES.get("hang", 0) == OUTCOMES.get("exit 0", 0) == 0
