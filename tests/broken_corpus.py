@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import io
 import math
 import os
@@ -106,6 +107,7 @@ def _command_for(rel: str, data: Any) -> list[str] | None:
     return None
 
 
+@functools.lru_cache(maxsize=None)
 def example_files() -> dict[str, list[str]]:
     """Every example YAML file (relative path) with the command that reads it."""
     out: dict[str, list[str]] = {}
@@ -236,7 +238,7 @@ def _optional(key: Any) -> bool:
 def key_cases(seen: set[str]) -> list[Case]:
     cases: list[Case] = []
     for rel, argv in example_files().items():
-        base = _shorten(_plain(ROOT / rel))
+        base = _shorten(copy.deepcopy(_plain(ROOT / rel)))
         for path in _walk(base):
             if any(p in INFORMATIONAL for p in path):
                 continue
@@ -401,9 +403,10 @@ def cli_cases() -> list[Case]:
 
 #: The test suite runs every whole-file, CSV and command-line case and one key case in
 #: :data:`KEY_SAMPLE` (chosen by a stable hash of the case name, so the same every run).
-KEY_SAMPLE = 4
+KEY_SAMPLE = 6
 
 
+@functools.lru_cache(maxsize=None)
 def all_cases() -> list[Case]:
     seen: set[str] = set()
     return key_cases(seen) + file_cases() + csv_cases() + cli_cases()
@@ -446,6 +449,24 @@ def prepare(case: Case, root: Path, base: Path) -> None:
     case.make(root)
 
 
+@contextlib.contextmanager
+def quick_figures():
+    """matplotlib's layout and PNG rendering replaced by a stub for the corpus: the cases are
+    about reading input; drawing a valid mutant's strip chart would be most of their time.
+    hybridsim's own plotting code and its whole-file writing still run."""
+    from matplotlib.figure import Figure
+    saved = Figure.savefig, Figure.tight_layout
+
+    def savefig(self, fname, *a, **kw):
+        with open(fname, "wb") as fh:
+            fh.write(b"\x89PNG stub\n")
+    Figure.savefig, Figure.tight_layout = savefig, lambda self, *a, **kw: None
+    try:
+        yield
+    finally:
+        Figure.savefig, Figure.tight_layout = saved
+
+
 def run_case(case: Case, root: Path) -> Outcome:
     """Run ``case`` in-process in ``root``; classify the outcome."""
     import time
@@ -461,7 +482,7 @@ def run_case(case: Case, root: Path) -> Outcome:
     cwd = os.getcwd()
     try:
         os.chdir(root)
-        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out), quick_figures():
             try:
                 code = main(argv)
             except SystemExit as exc:  # argparse

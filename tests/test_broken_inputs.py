@@ -35,19 +35,17 @@ def base(tmp_path_factory):
     root = bc.make_base(tmp_path_factory.mktemp("base"))
     warm = tmp_path_factory.mktemp("warm")
     bc.prepare(bc.Case("warm-up", "", [], lambda r: None), warm, root)
-    done = set()
-    for rel, argv in bc.example_files().items():
-        if argv[0] in ("run", "check") and rel not in done:
-            done.add(rel)
-            a = [x.replace("{root}", str(warm)) for x in argv]
-            cwd = os.getcwd()
-            os.chdir(warm)
-            try:
+    for argv in bc.example_files().values():
+        a = [x.replace("{root}", str(warm)) for x in argv]
+        cwd = os.getcwd()
+        os.chdir(warm)
+        try:
+            with bc.quick_figures():
                 main(a)
-            except SystemExit:
-                pass
-            finally:
-                os.chdir(cwd)
+        except SystemExit:
+            pass
+        finally:
+            os.chdir(cwd)
     return root
 
 

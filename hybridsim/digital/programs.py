@@ -451,7 +451,10 @@ def _build_task(spec: Any, n: int, ctx: TaskContext) -> DigitalTask:
             if k not in allowed:
                 raise InputError(f"digital program '{name}' has no parameter '{k}'", file=ctx.file,
                                  place=_place(spec, k), expected="one of " + ", ".join(sorted(allowed)))
-    label = str(spec.get("label", f"{name}{n + 1}"))
+    label = spec.get("label", f"{name}{n + 1}")
+    if not isinstance(label, str) or not label:
+        raise InputError(f"digital task label {label!r}", file=ctx.file, place=_place(spec, "label"),
+                         expected="a name")
     for k, v in params.items():    # every number a task is given is finite (NaN would pass on)
         if isinstance(v, float) and not np.isfinite(v):
             raise InputError(f"digital task '{label}': '{k}' is {v}", file=ctx.file,

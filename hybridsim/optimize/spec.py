@@ -128,6 +128,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         params.append(_parameter(item, tape))
     schedules: list[Schedule] = []
     for item in node.get_typed("schedules", list, "a list of schedules", []) or []:
+        if not isinstance(item, Node):
+            raise node.error("schedules", f"schedule {item!r}", "a mapping {dac: ID, initial: …}")
         item.unknown_keys({"dac", "initial", "slope_low", "slope_high", "grid", "low", "high"},
                           "a schedule")
         dac = item.need("dac", str, "a DAC id")
@@ -225,7 +227,7 @@ def _parameter(item: Node, tape: RunTape) -> Parameter:
     if kind == "pot" and not (0.0 <= low and high <= 1.0):
         raise item.error("high" if high > 1 else "low", f"pot range {low:g}…{high:g} leaves 0…1",
                          "0 ≤ low < high ≤ 1 (a pot above 1 needs gain 10 on its amplifier input)")
-    return Parameter(kind, cid, name, low, high, item.get_typed("grid", int, "a whole number", 5))
+    return Parameter(kind, cid, name, low, high, item.integer("grid", 5, minimum=1, maximum=1000))
 
 
 def _index(node: Node) -> list[IndexTerm]:
@@ -248,8 +250,11 @@ def _index(node: Node) -> list[IndexTerm]:
 
 def _conditions(node: Node, tape: RunTape) -> list[Condition]:
     items = node.get_typed("conditions", list, "a list of conditions", None)
-    if not items:
+    if items is None:
         return [Condition("nominal")]
+    if not items:
+        raise node.error("conditions", "'conditions' is an empty list",
+                         "at least one condition (or no 'conditions' key for the nominal case)")
     out = []
     patch = tape.patch
     for i, item in enumerate(items):
@@ -268,7 +273,8 @@ def _conditions(node: Node, tape: RunTape) -> list[Condition]:
                 if key == "dac_scale" and cid not in tape.dacs:
                     raise sub.error(cid, f"DAC '{cid}' has no coefficient table to scale",
                                     "a DAC with a table under 'dacs'")
-                target[cid] = sub.get_typed(cid, float, "a number")
+                target[cid] = (sub.get_typed(cid, float, "a number") if kind != "pot" else
+                               sub.number(cid, maximum=1.0, nonnegative=True))
         prm = item.get_typed("params", dict, "a mapping id: {name: value}", {})
         for cid, vals in prm.items():
             c = patch.components.get(cid)
