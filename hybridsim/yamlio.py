@@ -333,7 +333,10 @@ _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _co
 
 def parse_yaml(text: str, file: str | None = None) -> Any:
     """Parse YAML text into :class:`Node`/:class:`Seq` containers with line numbers."""
-    loader = _LineLoader(text)
+    try:
+        loader = _LineLoader(text)
+    except yaml.YAMLError as exc:     # the reader refuses control characters at once
+        raise InputError(f"not valid YAML: {exc}", file=file, expected="printable text") from None
     loader.hybridsim_file = file
     try:
         return loader.get_single_data()

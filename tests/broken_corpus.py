@@ -67,6 +67,7 @@ class Case:
     make: Callable[[Path], None]         # change the copy
     may_pass: bool = False               # the mutant may be a valid input
     mentions: str | None = None          # what the error line must name (default: the file name)
+    key_case: bool = False               # a mutation of one key (sampled in the suite)
 
     def __repr__(self) -> str:
         return self.name
@@ -255,7 +256,7 @@ def key_cases(seen: set[str]) -> list[Case]:
                 text = _dump(_set(base, path, new, delete=label == "missing"))
                 where = ".".join(str(p) for p in path)
                 cases.append(Case(f"{rel}:{where}:{label}", rel, argv, _writer(rel, text),
-                                  may_pass=may_pass))
+                                  may_pass=may_pass, key_case=True))
     return cases
 
 
@@ -344,7 +345,8 @@ def csv_cases() -> list[Case]:
         if not users:
             continue
         user_rel, argv = users[0]
-        lines = csv_path.read_text(encoding="utf-8").splitlines()
+        lines = [ln for ln in csv_path.read_text(encoding="utf-8").splitlines()
+                 if ln.strip() and not ln.lstrip().startswith("#")]
         header, rows = lines[0], lines[1:]
         ncol = len(header.split(","))
 
@@ -396,7 +398,7 @@ def cli_cases() -> list[Case]:
         specs.append((f"run --slow-every {v}", ["run", tape, "--quiet", "--out", "{root}/o", "--paced",
                                                 "--inject-slow", "1", "--slow-every", v], "--slow-every"))
     for v in ("gain:v:1=abc", "gain:v:1=nan", "gain:v:1=inf", "gain", "gain:nosuch:1=2", "nosuch:v",
-              "ic:v=nan", "pot:kx=inf", "gain:v:99=2", "::::", "gain:v:1="):
+              "ic:v=nan", "pot:kx=inf", "gain:v:99=2", "::::", "gain:v:1=-", "pot:kx=2"):
         specs.append((f"check --fault {v}", ["check", built, "--out", "{root}/o", "--fault", v], "fault"))
     return [Case(name, "(command line)", argv, nothing, mentions=m) for name, argv, m in specs]
 
@@ -416,9 +418,8 @@ def suite_cases() -> list[Case]:
     """The cases the test suite runs (``HYBRIDSIM_CORPUS=all`` in the environment: all)."""
     import zlib
     every = os.environ.get("HYBRIDSIM_CORPUS") == "all"
-    seen: set[str] = set()
-    keys = [c for c in key_cases(seen) if every or zlib.crc32(c.name.encode()) % KEY_SAMPLE == 0]
-    return keys + file_cases() + csv_cases() + cli_cases()
+    return [c for c in all_cases() if every or not c.key_case
+            or zlib.crc32(c.name.encode()) % KEY_SAMPLE == 0]
 
 
 # ------------------------------------------------------------------ running a case
@@ -506,8 +507,13 @@ def run_case(case: Case, root: Path) -> Outcome:
     if code == 2:
         mention = case.mentions or Path(case.target).name
         joined = " ".join(text.split())
-        ok = len(errors) == 1 and mention in joined
-        return Outcome("good" if ok else "other error", code, line, seconds, text)
+        if len(errors) == 1 and mention in joined:
+            return Outcome("good", code, line, seconds, text)
+        if len(errors) == 1 and case.may_pass:
+            # a valid input a design tool cannot serve ("no real gain gives these roots"): its
+            # one-line refusal is the documented outcome
+            return Outcome("valid", code, line, seconds, text)
+        return Outcome("other error", code, line, seconds, text)
     if code in (0, 1, 130):
         return Outcome("valid" if case.may_pass else "exit 0", code, line or out.getvalue()[-200:], seconds, text)
     return Outcome("other error", code, line, seconds, text)

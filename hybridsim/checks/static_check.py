@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..machine.patchboard import patch_from_mapping
-from ..yamlio import as_number, load_yaml
+from ..yamlio import as_number, load_yaml, read_number
 from ..report.terminal import cell
 
 
@@ -77,16 +77,29 @@ def _section(tape, name: str) -> dict:
     return sec
 
 
+def _mapping(node, key: str, file: str) -> dict:
+    """``node[key]`` as a mapping ({} when absent); anything else there is an error."""
+    v = node.get(key, {}) if isinstance(node, dict) else {}
+    if v is None:
+        return {}
+    if not isinstance(v, dict):
+        raise InputError(f"'{key}' is {v!r}", file=file,
+                         place=node.where(key) if hasattr(node, "where") else None,
+                         expected="a mapping (rebuild the tape with 'hybridsim tape build')")
+    return v
+
+
 def static_check(tape, console) -> StaticReport:
     """Run the static check on ``console`` (set up from ``tape``); leaves it reset at the tape ICs."""
     sec = _section(tape, "static_check")
-    tol = float(sec.get("tolerance", 1e-3))
-    expected = sec.get("expected", {})
-    for iid, v in sec.get("ics", {}).items():
-        console.set_ic(iid, float(v))
+    tol = read_number(sec, "tolerance", 1e-3, file=tape.file, positive=True)
+    expected = _mapping(sec, "expected", tape.file)
+    for iid in (ics := _mapping(sec, "ics", tape.file)):
+        console.set_ic(iid, read_number(ics, iid, file=tape.file, what="static-check IC"))
     console.reset()
-    for did, v in sec.get("dacs", {}).items():
-        console.set_dac(did, float(v))
+    for did in (dacs := _mapping(sec, "dacs", tape.file)):
+        console.set_dac(did, read_number(dacs, did, file=tape.file, what="static-check DAC"))
+    _mapping(sec, "states", tape.file)
     out = console.evaluate()
     der = console.derivatives()
     rep = StaticReport(tolerance=tol)
@@ -96,13 +109,15 @@ def static_check(tape, console) -> StaticReport:
             continue
         c = patch[cid]
         m = out[cid]
-        r = StaticRow(cid, c.kind, "output", float(row["output"]), float(m), tol)
+        row = _mapping(expected, cid, tape.file)
+        r = StaticRow(cid, c.kind, "output", read_number(row, "output", file=tape.file), float(m), tol)
         if abs(r.difference) > tol:
             r.flag = "FAULT"
         rep.rows.append(r)
         if "derivative" in row and cid in der:
             d_lim = tol * console.p[console.layout.slot(cid, "rf")] * sum(w.gain for w in c.inputs)
-            d = StaticRow(cid, c.kind, "derivative", float(row["derivative"]), float(der[cid]), d_lim)
+            d = StaticRow(cid, c.kind, "derivative", read_number(row, "derivative", file=tape.file),
+                          float(der[cid]), d_lim)
             if abs(d.difference) > d_lim:
                 d.flag = "FAULT"
             rep.rows.append(d)

@@ -85,6 +85,11 @@ def analog_from_tape(tape: RunTape, kernel: "str | Kernel | None" = None, *,
     return console
 
 
+#: Under overload policy 'flag' a run whose amplifier peaks above this many times full scale
+#: is reported as an overload (exit 1), not as completed: a machine saturates near 1.
+RUNAWAY_FACTOR = 10.0
+
+
 @dataclass
 class RunResult:
     """What a run produced, and why it ended."""
@@ -485,6 +490,16 @@ class DigitalConsole:
 
     def _result(self, status: str, reason: str, wall: float) -> RunResult:
         a = self.analog
+        if status == "completed":
+            runaway = {cid: p for cid, p in a.peaks().items()
+                       if not p <= RUNAWAY_FACTOR * self.tape.run.overload_threshold}
+            if runaway:   # under 'flag' the run goes on, but such values mean nothing
+                cid = max(runaway, key=lambda c: runaway[c] if np.isfinite(runaway[c]) else np.inf)
+                status = "overload"
+                reason = (f"ran to the end, but '{cid}' ran away to {runaway[cid]:.3g} MU, more than "
+                          f"{RUNAWAY_FACTOR:g}× full scale (overload policy 'flag'"
+                          + (f"; also {', '.join(c for c in runaway if c != cid)[:80]}" if len(runaway) > 1 else "")
+                          + "): the results are not meaningful — rescale, or use policy 'stop'")
         return RunResult(tape=self.tape, trace=a.trace(), status=status, reason=reason, steps=a.k,
                          problem_time=a.time, wall_seconds=wall, overloads=a.overloads(),
                          peaks=a.peaks(), relay_switches=a.relay_switches(),

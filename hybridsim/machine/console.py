@@ -315,8 +315,22 @@ class AnalogConsole:
     def _reason(self, st: int) -> str:
         lamps = self.overloads()
         first = min(lamps, key=lambda o: o.first_time) if lamps else None
-        where = f" of '{first.id}' at t = {first.first_time:g} s (peak {first.peak:.3g} MU)" if first else ""
-        return STATUS_TEXT.get(st, "stopped") + where
+        lamp = f" of '{first.id}' at t = {first.first_time:g} s (peak {first.peak:.3g} MU)" if first else ""
+        if st == 2:
+            bad = self.non_finite()
+            if bad:   # the kernel stops at the step the value became non-finite: that time
+                lit = (f"; first overload lamp '{first.id}' at t = {first.first_time:g} s"
+                       if first else "")
+                return (f"non-finite value of '{bad[0]}' at t = {self.time:g} s" +
+                        (f" (also {', '.join(bad[1:4])})" if len(bad) > 1 else "") + lit)
+        return STATUS_TEXT.get(st, "stopped") + lamp
+
+    def non_finite(self) -> list[str]:
+        """Components whose output is NaN or ±inf now, in evaluation order (the first is the
+        one the others computed from)."""
+        with np.errstate(invalid="ignore"):
+            return [cid for cid in self.patch.order
+                    if cid in self.layout.signal and not np.isfinite(self.v[self.layout.signal[cid]])]
 
     # ------------------------------------------------------------------ reading
     def read(self, cid: str) -> float:

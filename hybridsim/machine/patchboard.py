@@ -16,6 +16,7 @@ expected.
 from __future__ import annotations
 
 import copy
+import math
 import hashlib
 import json
 import re
@@ -221,9 +222,9 @@ def _component(item: Node, file: str | None, line: int) -> Component:
     for prm in ctype.params:
         if prm.name in item:
             v = item[prm.name]
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise PatchError(f"'{prm.name}' of '{cid}' is {v!r}", file=file,
-                                 place=_line(item, prm.name, line), expected="a number")
+                                 place=_line(item, prm.name, line), expected="a finite number")
             v = float(v)
         elif prm.default is None:
             raise PatchError(f"{tname} '{cid}' needs '{prm.name}'", file=file, place=where,
@@ -235,7 +236,7 @@ def _component(item: Node, file: str | None, line: int) -> Component:
     for tp in ctype.table_params:
         v = item.get(tp)
         if not isinstance(v, list) or len(v) < 2 or not all(
-                isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
+                isinstance(e, (int, float)) and not isinstance(e, bool) and math.isfinite(e) for e in v):
             raise PatchError(f"{tname} '{cid}' needs '{tp}' as a list of at least two numbers",
                              file=file, place=_line(item, tp, line), expected=f"{tp}: [n1, n2, ...]")
         comp.tables[tp] = [float(e) for e in v]
@@ -248,7 +249,11 @@ def _component(item: Node, file: str | None, line: int) -> Component:
             raise PatchError(f"dfg '{cid}' breakpoints x are not increasing", file=file, place=where,
                              expected="strictly increasing x")
     for key in ANNOTATION_KEYS & set(item):
-        comp.notes[key] = item[key]
+        v = item[key]
+        if isinstance(v, (list, dict)) or v is None or (isinstance(v, float) and not math.isfinite(v)):
+            raise PatchError(f"'{key}' of '{cid}' is {v!r}", file=file, place=_line(item, key, line),
+                             expected="a string or a number (an annotation)")
+        comp.notes[key] = v
     return comp
 
 

@@ -39,6 +39,10 @@ def _kind(doc: Node, expected: str) -> None:
         raise doc.error("kind", f"kind is '{kind}'", f"kind: {expected}")
 
 
+#: Most steps of a design tool's own simulation (phase plane, weight grid).
+MAX_SIMULATION_STEPS = 1e8
+
+
 def _number(node: Node, key: str, default: float | None = None, *, positive: bool = False,
             nonnegative: bool = False) -> float:
     if default is None and key not in node:
@@ -195,6 +199,8 @@ def _column(spec: Node, role: str, columns: dict[str, np.ndarray], n: int,
         if isinstance(value, bool):
             raise spec.error(role, f"'{role}' is {value!r}", "a column name or a number")
         if isinstance(value, _NUMBER):
+            if not np.isfinite(value):
+                raise spec.error(role, f"'{role}' is {value}", "a finite number or a column name")
             return np.full(n, float(value))
         if isinstance(value, str):
             if value not in columns:
@@ -498,6 +504,9 @@ def load_phase_plane_problem(path: str | Path) -> PhasePlaneProblem:
     run = _section(doc, "run") or _empty(doc)
     run.unknown_keys({"t_end", "dt"}, "run")
     t_end, dt = _number(run, "t_end", 60.0, positive=True), _number(run, "dt", 0.01, positive=True)
+    if t_end / dt > MAX_SIMULATION_STEPS:
+        raise run.error("t_end", f"t_end {t_end:g} s is {t_end / dt:.3g} steps of dt {dt:g} s",
+                        f"at most {MAX_SIMULATION_STEPS:.0e} steps")
     if dt >= t_end:
         raise run.error("dt", f"dt {dt} is not shorter than t_end {t_end}", "dt < t_end")
     quantum = _number_list(doc, "quantum", required=False) or [0.0, 0.0]
