@@ -7,6 +7,7 @@ from pathlib import Path
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..argtypes import number, whole
+from ..report.files import deferred_interrupt
 from ..report.pot_listing import pot_listing
 from ..report.run_report import print_run, write_run_outputs
 from ..tape.runtape import load_tape
@@ -78,16 +79,21 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.print(styled((ev.text, "bold red" if ev.kind == "overrun" else "bold yellow")))
 
     # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
-    with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                  TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
-                  auto_refresh=not paced) as bar:
-        task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
-        result = digital.run(progress=lambda done, total: bar.update(task, completed=done, refresh=paced),
-                             notify=notify)
-    pace_files = write_pace_outputs(result, outdir)
-    result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
-    files = write_run_outputs(result, outdir)
-    files.update(pace_files)
+    # Ctrl-C during the run ends it at an interrupt (the digital console's own handler); from
+    # the run's end until the summary is written it is held back and said in the summary
+    with deferred_interrupt(holding=False) as late:
+        with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                      TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
+                      auto_refresh=not paced) as bar:
+            task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
+            result = digital.run(progress=lambda done, total: bar.update(task, completed=done,
+                                                                         refresh=paced),
+                                 notify=notify)
+            late.holding = True
+        pace_files = write_pace_outputs(result, outdir)
+        result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
+        files = write_run_outputs(result, outdir, interrupted=late)
+        files.update(pace_files)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)

@@ -9,14 +9,18 @@ is removed by the next write into that directory once its process is gone.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
 import math
 import os
 import re
+import signal
 import stat
 import tempfile
+import threading
+import time
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -29,6 +33,39 @@ _TMP = re.compile(r"^\..+\.tmp-(\d+)-")
 
 class OutputError(HybridsimError, OSError):
     """An output path that cannot be written: not a regular file, or not writable."""
+
+
+class InterruptLatch(list):
+    """Ctrl-C presses held back by :func:`deferred_interrupt` (truthy once one came).
+    While ``holding`` is False a Ctrl-C raises ``KeyboardInterrupt`` as usual."""
+
+    holding: bool = True
+
+
+@contextlib.contextmanager
+def deferred_interrupt(holding: bool = True):
+    """Hold Ctrl-C (SIGINT) back while the block runs, so the files it writes are whole and
+    its summary can say that an interrupt came; yields an :class:`InterruptLatch`.  Handlers
+    installed inside the block (the digital console's) take over while they are in place."""
+    latch = InterruptLatch()
+    latch.holding = holding
+    if threading.current_thread() is not threading.main_thread():
+        yield latch
+        return
+
+    def hold(signum, frame):
+        if not latch.holding:
+            raise KeyboardInterrupt
+        latch.append(time.monotonic())
+    try:
+        old = signal.signal(signal.SIGINT, hold)
+    except (ValueError, OSError):
+        yield latch
+        return
+    try:
+        yield latch
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 def _umask() -> int:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 from rich.table import Table
 
-from .files import write_csv, write_json, write_npz
+from .files import check_output_path, output_directory, write_csv, write_json, write_npz
 from .plots import strip_chart
 from .pot_listing import pot_table
 from .terminal import console as make_console
@@ -72,11 +72,20 @@ def summary_table(result: "RunResult") -> Table:
     return t
 
 
-def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path]:
-    """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths."""
-    outdir = Path(outdir)
+def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None) -> dict[str, Path]:
+    """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths.
+
+    The old summary goes first and the new one last, so a trace is never left beside a
+    summary of another run (a process killed in between leaves a trace and no summary).
+    ``interrupted``: a latch of :func:`~hybridsim.report.files.deferred_interrupt`; a Ctrl-C
+    that came after the run (while its files were written) is said in the summary."""
+    outdir = output_directory(outdir)
     tr = result.trace
     stem = Path(result.tape.file).stem
+    summary_path = outdir / f"{stem}_summary.json"
+    check_output_path(summary_path)
+    if summary_path.exists():
+        summary_path.unlink()
     files = {
         "trace_npz": write_npz(outdir / f"{stem}_trace.npz",
                                {"t": tr.t, **{n: tr.values[:, j] for j, n in enumerate(tr.names)}}),
@@ -89,9 +98,17 @@ def write_run_outputs(result: "RunResult", outdir: str | Path) -> dict[str, Path
             title=f"{result.tape.name} — {result.status}",
             events=[(o.first_time, o.id) for o in result.overloads]
             + list(getattr(result, "chart_events", [])))  # overruns, time-scale drops
-    data = summary(result)
-    data["files"] = {k: str(v) for k, v in files.items()}
-    files["summary"] = write_json(outdir / f"{stem}_summary.json", data)
+    for _ in range(2):   # once more if Ctrl-C came while the summary itself was written
+        seen = len(interrupted or ())
+        if seen and result.status != "interrupted":
+            result.reason = (f"{result.status}: {result.reason}; then interrupted by the operator "
+                             "(Ctrl-C) after the run, while its files were written (they are whole)")
+            result.status = "interrupted"
+        data = summary(result)
+        data["files"] = {k: str(v) for k, v in files.items()}
+        files["summary"] = write_json(summary_path, data)
+        if len(interrupted or ()) == seen:
+            break
     return files
 
 
