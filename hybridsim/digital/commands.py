@@ -23,7 +23,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("tape", help="run tape (YAML)")
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
-    p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
+    p.add_argument("--quiet", action="store_true",
+                   help="print nothing but errors (the summary files still say everything)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="what-if override, repeatable: kx=0.4 (pot), ic.x=0.3, x.rate=10 (parameter), "
+                        "run.step=5e-4, pace.time_scale=500, time_scale=100")
+    p.add_argument("--json", action="store_true",
+                   help="print the run summary as JSON on stdout (everything else goes to stderr)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--paced", dest="pace_mode", action="store_const", const="paced",
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
@@ -31,6 +37,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="fast-time: as fast as the machine allows")
     p.add_argument("--time-scale", type=number(positive=True, maximum=1e9), metavar="X",
                    help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
+    p.add_argument("--realtime", action="store_true", default=None,
+                   help="paced runs: real-time scheduling of the frame loop where the OS permits "
+                        "(SCHED_FIFO, mlockall, one CPU; pace.realtime)")
     p.add_argument("--inject-slow", type=number(nonnegative=True, maximum=60_000, unit=" ms"), metavar="MS",
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
     p.add_argument("--slow-every", type=whole(minimum=1, maximum=10**9), metavar="N", help="run the injected slow task every N-th interrupt")
@@ -45,14 +54,36 @@ def output_dir(tape, out: str | None) -> Path:
     return Path("out") / Path(tape.file).stem
 
 
+def write_run_page(outdir: Path, result, files: dict, pots: list[dict] | None, setup) -> Path:
+    """The one-page HTML report beside the run's other files (hybridsim.report.html_report)."""
+    import json
+    from ..report.html_report import write_html_report
+    summary = json.loads(Path(files["summary"]).read_text(encoding="utf-8"))
+    images = {label: files[key] for key, label in (("strip_chart", "strip chart of the run"),
+                                                   ("cycle_plot", "digital cycle time against its budget"))
+              if files.get(key)}
+    if setup is not None and setup.files.get("dynamic_plot"):
+        images["dynamic check: hybrid against the digital simulation"] = setup.files["dynamic_plot"]
+    return write_html_report(Path(outdir) / f"{Path(result.tape.file).stem}_report.html", summary,
+                             pots=pots, setup=setup.as_dict() if setup is not None else None, images=images)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
-    con = console()
-    tape = load_tape(args.tape)
+    as_json = getattr(args, "json", False)
+    con = console(stderr=True) if as_json else console()
+    if args.quiet:
+        # --quiet: nothing but errors on the terminal; overruns, time-scale drops, lit lamps and
+        # warnings are in the summary files (the JSON summary, the interrupt log)
+        import warnings
+        warnings.simplefilter("ignore")
+    tape = load_tape(args.tape, getattr(args, "set", None))
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
-                             slow_every=getattr(args, "slow_every", None))
+                             slow_every=getattr(args, "slow_every", None),
+                             realtime=getattr(args, "realtime", None))
     pots = pot_listing(tape, digital.analog)
+    setup = None
     outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
     # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
@@ -62,8 +93,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
         pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
-            con.print(styled(("setup checks failed: the run is not started", "bold red"),
-                             f" (report in {outdir}/setup.json)"))
+            console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
+                                              f" (report in {outdir}/setup.json)"))
             return 1
     # --- end of setup
     digital.prepare()   # compile/load the kernel before the clock starts
@@ -76,6 +107,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         con.file.flush()
 
     def notify(ev) -> None:  # the operator is told at once, on the console
+        if args.quiet:
+            return
+        if ev.kind == "realtime":
+            con.print(ev.text)
+            return
         con.print(styled((ev.text, "bold red" if ev.kind == "overrun" else "bold yellow")))
 
     # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
@@ -94,11 +130,19 @@ def cmd_run(args: argparse.Namespace) -> int:
         result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
         files = write_run_outputs(result, outdir, interrupted=late)
         files.update(pace_files)
+        files["html_report"] = write_run_page(outdir, result, files, pots, setup)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)
-    con.print(f"{result.status}: {result.reason}; files in {outdir}/ "
-              f"({', '.join(Path(f).name for f in files.values())})", highlight=False)
+    line = (f"{result.status}: {result.reason}; files in {outdir}/ "
+            f"({', '.join(Path(f).name for f in files.values())})")
+    if not args.quiet:
+        con.print(line)
+    elif result.status != "completed":
+        console(stderr=True).print(styled((f"{result.status}:", "bold red"),
+                                          f" {result.reason} (files in {outdir}/)"))
+    if as_json:   # the summary exactly as written to its file
+        print(Path(files["summary"]).read_text(encoding="utf-8"), end="")
     if result.status == "interrupted":
         return 130
     return 0 if result.status == "completed" else 1

@@ -23,7 +23,7 @@ import yaml
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
-from ..report.terminal import console, description_column
+from ..report.terminal import cell, console, description_column, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -88,24 +88,34 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             g = spec.gradient
             task = bar.add_task("gradient search", total=g.max_iter, info="")
             gres = gradient_search(ev, u, J, max_iter=g.max_iter, tol=g.tol, fd_step=g.step,
+                                   resolution=np.array([p.dial_step for p in params]),
                                    progress=lambda it, j: bar.update(task, completed=it, info=f"J = {j:.6g}"))
             u, J = gres.u, gres.J
     wall = time.perf_counter() - t0
     values = ev.values(params, u[None])[0]
     final = ev.evaluate(u[None])
     names = [p.label for p in params]
+    # the dialled optimum: what the tape sets (pots at their resolution, DACs at their LSB)
+    dialled = np.array([p.dialled(v) for p, v in zip(params, values)])
+    u_dialled = (dialled - np.array([p.low for p in params])) / np.array([p.high - p.low for p in params])
+    final_dialled = ev.evaluate(u_dialled[None])
+    bounds = {p.label: p.on_bound(v) for p, v in zip(params, values)}
     # ---- report
     t = Table(title=f"Optimum of {tape.name}", title_justify="left")
-    for col in ("parameter", "low", "high", "grid best", "optimum"):
-        t.add_column(col, justify="left" if col == "parameter" else "right")
+    for col in ("parameter", "low", "high", "grid best", "optimum", "dialled", "dial step", "on a bound"):
+        t.add_column(col, justify="left" if col in ("parameter", "on a bound") else "right",
+                     no_wrap=col not in ("parameter", "on a bound"))
     gvals = ev.values(params, grid_u[None])[0]
-    for p, gv, v in zip(params, gvals, values):
-        t.add_row(escape(p.label), f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.5g}")
+    for p, gv, v, dv in zip(params, gvals, values, dialled):
+        t.add_row(p.label, f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
+                  f"{p.resolution:.3g}" if p.resolution else "–",
+                  {"low": cell(f"low ({p.low:g})", "yellow"), "high": cell(f"high ({p.high:g})", "yellow")}.get(
+                      bounds[p.label], ""))
     c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
     c.add_column("condition")
     c.add_column("J", justify="right")
     for cond, j in zip(spec.conditions, final.per_condition[0]):
-        c.add_row(escape(cond.name) + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
+        c.add_row(cond.name + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
                   f"{j:.6g}")
     report = {
         "tape": tape.file, "mode": "constants", "parameters": names,
@@ -118,6 +128,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
             "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
         "optimum": dict(zip(names, values.tolist())), "J": float(final.J[0]),
+        "optimum_dialled": dict(zip(names, dialled.tolist())), "J_dialled": float(final_dialled.J[0]),
+        "dial_step": {p.label: p.resolution for p in params},
+        "on_bound": bounds,
+        "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
         "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
         "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
     }
@@ -146,16 +160,27 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
                                            title=f"{tape.name} — optimum ({spec.conditions[0].name})")
     overrides: dict[str, dict[str, float]] = {}
-    for p, v in zip(params, values):
+    for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    files["tape"] = write_optimised_tape(tape, outdir, overrides, {})
+    ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                  [p.label for p in params if p.kind != "pot"])
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+    report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
         con.print(t)
         con.print(c)
-    con.print(f"optimum J = {final.J[0]:.6g} after {ev.evaluations} fast-time runs in {wall:.2f} s; "
-              f"optimised tape {files['tape']}", highlight=False)
+        for p in params:
+            if bounds[p.label]:
+                side = bounds[p.label]
+                con.print(styled(("note:", "yellow"), f" the optimum of {p.label} lies on its {side} bound "
+                                 f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside "
+                                 "the range searched"))
+    if not quiet:
+        con.print(_verification_line(ver), highlight=False)
+    con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
+              f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
 
 
@@ -201,7 +226,9 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
                                            title=f"{tape.name} — optimised schedule")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    files["tape"] = write_optimised_tape(tape, outdir, {}, dacs)
+    ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
+                  {sc.dac: sc.table_scale for sc in spec.schedules})
+    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
     report = {
         "tape": tape.file, "mode": "schedules", "gains": res.names,
         "update_s": spec.update, "lookahead_s": spec.lookahead,
@@ -211,17 +238,42 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                      "runs": u.evaluations} for u in res.updates],
         "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
         "runs": opt.ev.evaluations, "wall_s": wall,
+        "verification": ver.as_dict(),
         "files": {k: str(v) for k, v in files.items()},
     }
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
         con.print(t)
+        con.print(_verification_line(ver), highlight=False)
     con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
               f"runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
     return 0
 
 
 # ---------------------------------------------------------------------- output tape
+def _verify(tape, outdir: Path, pots: dict[str, float], others: list[str], schedules=None, table_scales=None):
+    """The optimised tape rebuilt from the tape's problem at the optimum (checks valid there),
+    or a :class:`~hybridsim.optimize.verify.Verification` saying why it cannot be."""
+    from .verify import Verification, verified_tape
+    if others:
+        return Verification(why_not=f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} not a pot: "
+                                    f"only pot settings map back to the problem's constants")
+    from ..errors import HybridsimError
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    try:
+        return verified_tape(tape, Path(outdir) / f"{Path(tape.file).stem}_optimised.yaml", pots, schedules,
+                             table_scales)
+    except HybridsimError as exc:   # the optimum stands; only its checks could not be rebuilt
+        return Verification(why_not=f"rebuilding from the problem failed: {exc}")
+
+
+def _verification_line(ver):
+    if ver.tape is not None:
+        return (f"optimised tape rebuilt from the problem at the optimum (checks valid there): "
+                f"hybridsim check {ver.tape}")
+    return styled(("note:", "yellow"), f" the optimised tape carries no checks: {ver.why_not}")
+
+
 def _plain(node):
     if isinstance(node, dict):
         return {k: _plain(v) for k, v in node.items()}
@@ -241,8 +293,14 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)
+    # check values computed for the old settings would fail (or point at a reference that is not
+    # here): a tape that could not be rebuilt at the optimum carries no checks (see _verify)
+    for key in ("static_check", "dynamic_check", "pot_listing"):
+        data.pop(key, None)
     rel = lambda p: os.path.relpath(Path(p).resolve(), outdir.resolve())  # noqa: E731
     data["patchboard"] = rel(tape.patch.file)
+    if data.get("problem"):
+        data["problem"] = rel(tape.directory / data["problem"])
     for did, spec in list((data.get("dacs") or {}).items()):
         if isinstance(spec, dict) and "csv" in spec:
             spec["csv"] = rel(tape.directory / spec["csv"])
@@ -251,7 +309,7 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
         kind = patch[cid].kind
         for name, v in vals.items():
             if kind == "pot" and name == "setting":
-                data.setdefault("pots", {})[cid] = round(float(v), 4)
+                data.setdefault("pots", {})[cid] = float(v)     # the dialled value
             elif kind == "integrator" and name == "ic":
                 data.setdefault("ics", {})[cid] = float(v)
             elif kind == "dac" and name == "value":

@@ -5,6 +5,7 @@ from __future__ import annotations
 from rich.console import Console
 
 import math
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -35,7 +36,7 @@ def summary(result: "RunResult") -> dict:
     """The JSON run summary."""
     tape = result.tape
     return {
-        "tape": tape.file, "name": tape.name, "patchboard": tape.patch.file,
+        "tape": tape.file, "name": tape.name, "patchboard": os.path.normpath(tape.patch.file),
         "status": result.status, "reason": result.reason,
         "steps": result.steps, "problem_time_s": result.problem_time,
         "wall_time_s": result.wall_seconds, "ns_per_step": result.ns_per_step,
@@ -72,6 +73,28 @@ def summary_table(result: "RunResult") -> Table:
     return t
 
 
+def engineering_units(tape) -> dict[str, tuple[float, str]]:
+    """Channel → (scale, label) for the strip chart's engineering axis, from the scaling a
+    built tape records (``scaling.signals``: what each output represents, its full scale;
+    ``scaling.maxima``: the states' units).  Hand-patched tapes have none: MU only."""
+    sc = tape.sections.get("scaling")
+    if not isinstance(sc, dict) or not isinstance(sc.get("signals"), dict):
+        return {}
+    maxima = sc.get("maxima") if isinstance(sc.get("maxima"), dict) else {}
+    out = {}
+    for sid, sig in sc["signals"].items():
+        if not isinstance(sig, dict):
+            continue
+        scale, rep = sig.get("scale"), str(sig.get("represents", sid))
+        if not isinstance(scale, (int, float)) or isinstance(scale, bool) or not math.isfinite(scale):
+            continue
+        bare = rep.strip().lstrip("-").strip().strip("()").strip()
+        info = maxima.get(bare) if isinstance(maxima, dict) else None
+        unit = info.get("unit", "") if isinstance(info, dict) else ""
+        out[str(sid)] = (float(scale), f"{rep} [{unit}]" if unit else rep)
+    return out
+
+
 def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None) -> dict[str, Path]:
     """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths.
 
@@ -96,6 +119,7 @@ def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None)
         files["strip_chart"] = strip_chart(
             outdir / f"{stem}_strip.png", tr.t, tr.as_dict(),
             title=f"{result.tape.name} — {result.status}",
+            engineering=engineering_units(result.tape),
             events=[(o.first_time, o.id) for o in result.overloads]
             + list(getattr(result, "chart_events", [])))  # overruns, time-scale drops
     for _ in range(2):   # once more if Ctrl-C came while the summary itself was written
