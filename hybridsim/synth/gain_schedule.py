@@ -398,6 +398,13 @@ def _row(table: Mapping[str, np.ndarray], k: int) -> dict[str, float]:
     return {name: float(col[k]) for name, col in table.items()}
 
 
+def _finite(K: np.ndarray, where: str) -> None:
+    """Gains that are numbers (absurd requested roots or coefficients give inf/NaN)."""
+    if not np.all(np.isfinite(K)):
+        raise SynthesisError(f"{where}: the gains are not finite ({K.ravel().tolist()})",
+                             expected="requested roots and coefficients of a plausible size")
+
+
 def synthesize_schedule(time: np.ndarray, longitudinal: AxisTables | None,
                         lateral: AxisTables | None,
                         tolerance: float = EIGENVALUE_TOLERANCE) -> GainSchedule:
@@ -430,6 +437,7 @@ def synthesize_schedule(time: np.ndarray, longitudinal: AxisTables | None,
                     raise SynthesisError(f"{where}: {exc.message}", expected=exc.expected) from None
                 A, B = longitudinal_matrices(c, e)
                 K = np.array([[g["K_alpha"], g["K_q"]]])
+                _finite(K, where)
                 err[k] = match_eigenvalues(np.linalg.eigvals(A - B @ K), short_period_roots(z, w))
                 _verify(err[k], tolerance, where)
                 ka[k], kq[k] = g["K_alpha"], g["K_q"]
@@ -460,6 +468,7 @@ def synthesize_schedule(time: np.ndarray, longitudinal: AxisTables | None,
                 except SynthesisError as exc:
                     raise SynthesisError(f"{where}: {exc.message}", expected=exc.expected) from None
                 g = chosen.gains
+                _finite(lateral_gain_matrix(g), where)
                 err[k] = match_eigenvalues(np.linalg.eigvals(A - B @ lateral_gain_matrix(g)), roots)
                 _verify(err[k], tolerance, where)
                 ncand[k] = len(cands)

@@ -24,6 +24,7 @@ import numpy as np
 import yaml
 
 from ..errors import InputError, ScalingError
+from ..yamlio import read_number
 from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
 from .runtape import default_interrupt
@@ -126,7 +127,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
             if k not in problem.states:
                 raise stc["ics"].error(k, f"'{k}' in static_check ics is not a state",
                                        "one of " + ", ".join(problem.states))
-            states[k] = float(v)
+            states[k] = read_number(choice, k, file=problem.file, what="static-check IC")
     else:
         raise stc.error("ics", f"static_check ics {choice!r}", "test, problem, or {state: value}")
     env0 = problem.env(0.0, states)
@@ -190,9 +191,11 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     if problem.raw is not None and "optimize" in problem.raw:
         tape["optimize"] = problem.raw["optimize"]      # read and checked by hybridsim.optimize.spec
     tape["pot_listing"] = listing
-    tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
+    tape["static_check"] = {"tolerance": read_number(stc, "tolerance", 1e-3, file=problem.file,
+                                                     positive=True), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
-    tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
+    tape["dynamic_check"] = {"length": dlen, "tolerance": read_number(dyn, "tolerance", 0.1, file=problem.file,
+                                                                      positive=True),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
     if edit is not None:
