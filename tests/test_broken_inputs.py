@@ -241,3 +241,99 @@ def test_outcome_classes_are_reported():
     if OUTCOMES:
         print("\ncorpus outcomes:", dict(OUTCOMES))
     assert OUTCOMES.get("traceback", 0) == OUTCOMES.get("hang", 0) == OUTCOMES.get("exit 0", 0) == 0
+
+
+# ------------------------------------------------------------------ signals
+def _tape(tmp_path: Path) -> Path:
+    tape = tmp_path / "damped.yaml"
+    tape.write_text((bc.ROOT / "runtapes/damped.yaml").read_text()
+                    .replace("../patchboards", str(bc.ROOT / "patchboards")))
+    return tape
+
+
+def test_ctrl_c_while_the_files_are_written_is_said_in_the_summary(tmp_path, monkeypatch, capsys):
+    """SIGINT delivered while the outputs are written (here: from inside the pace-file
+    writer): the files are finished, the summary says what happened, exit 130."""
+    import signal as sig
+    from hybridsim.digital import commands as dc
+    real = dc.write_pace_outputs
+
+    def interrupted_writer(*a, **kw):
+        os.kill(os.getpid(), sig.SIGINT)
+        return real(*a, **kw)
+    monkeypatch.setattr(dc, "write_pace_outputs", interrupted_writer)
+    out = tmp_path / "out"
+    with bc.quick_figures():
+        rc = main(["run", str(_tape(tmp_path)), "--quiet", "--out", str(out)])
+    assert rc == 130
+    summary = json.loads((out / "damped_summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert "after the run" in summary["reason"] and "whole" in summary["reason"]
+    assert (out / "damped_trace.npz").exists()
+
+
+def test_ctrl_c_during_integration_and_sigkill(tmp_path):
+    import signal as sig
+    import time
+    tape = _tape(tmp_path)
+    out = tmp_path / "out"
+    env = dict(os.environ, COLUMNS="200")
+    cmd = [sys.executable, "-m", "hybridsim.cli", "run", str(tape), "--out", str(out), "--paced",
+           "--time-scale", "5"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    for line in p.stdout:              # the run has started (30 s problem time at 5x: 6 s wall)
+        if line.startswith("run "):
+            break
+    time.sleep(1.0)
+    p.send_signal(sig.SIGINT)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 130, err
+    summary = json.loads((out / "damped_summary.json").read_text())
+    assert summary["status"] == "interrupted" and "Ctrl-C" in summary["reason"]
+    # SIGKILL in the middle of a run: the next run leaves no temporaries and a consistent pair
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    for line in p.stdout:
+        if line.startswith("run "):
+            break
+    time.sleep(0.5)
+    p.kill()
+    p.wait(timeout=60)
+    r = subprocess.run([sys.executable, "-m", "hybridsim.cli", "run", str(tape), "--quiet",
+                        "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert not [f for f in out.iterdir() if ".tmp-" in f.name]
+    summary = json.loads((out / "damped_summary.json").read_text())
+    assert summary["status"] == "completed"
+    assert os.path.getmtime(out / "damped_summary.json") >= os.path.getmtime(out / "damped_trace.npz")
+
+
+def test_optimize_interrupted_writes_the_best_so_far(tmp_path, monkeypatch):
+    """Ctrl-C in the gradient search (here raised by the second gradient evaluation): the best
+    candidate so far, its J, the history and a tape marked interrupted are written; exit 130."""
+    import yaml
+    from hybridsim.optimize import search
+    real, calls = search._gradient, []
+
+    def gradient(*a, **kw):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+    monkeypatch.setattr(search, "_gradient", gradient)
+    tape = tmp_path / "opt.yaml"
+    tape.write_text((bc.ROOT / "runtapes/optimize_damping.yaml").read_text()
+                    .replace("../patchboards", str(bc.ROOT / "patchboards")))
+    out = tmp_path / "out"
+    with bc.quick_figures():
+        rc = main(["optimize", str(tape), "--quiet", "--out", str(out)])
+    assert rc == 130
+    report = json.loads(next(out.glob("*_optimize.json")).read_text())
+    assert report["interrupted"] is True
+    hist = report["gradient"]["history"]
+    assert len(hist) == 2                     # the start and the one accepted step
+    assert report["J"] == pytest.approx(hist[-1]["J"], rel=1e-12)
+    assert hist[-1]["J"] < hist[0]["J"]
+    written = yaml.safe_load(next(out.glob("*_optimised.yaml")).read_text())
+    assert written["description"].startswith("INTERRUPTED")
+    (dialled,) = report["optimum_dialled"].values()
+    assert written["pots"]["kc"] == pytest.approx(dialled, abs=1e-12)

@@ -162,10 +162,17 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     overrides: dict[str, dict[str, float]] = {}
     for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
-                  [p.label for p in params if p.kind != "pot"])
-    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
-    report["verification"] = ver.as_dict()
+    interrupted = gres is not None and gres.interrupted
+    if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
+        report["interrupted"] = True
+        report["status"] = ("interrupted by the operator (Ctrl-C) in the gradient search: the optimum "
+                            "is the best candidate so far")
+        files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
+    else:
+        ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                      [p.label for p in params if p.kind != "pot"])
+        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+        report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
@@ -177,11 +184,12 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                 con.print(styled(("note:", "yellow"), f" the optimum of {p.label} lies on its {side} bound "
                                  f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside "
                                  "the range searched"))
-    if not quiet:
+    if not quiet and not interrupted:
         con.print(_verification_line(ver), highlight=False)
-    con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
+    con.print(("interrupted (Ctrl-C): best candidate so far, " if interrupted else "") +
+              f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
               f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
-    return 0
+    return 130 if interrupted else 0
 
 
 # ---------------------------------------------------------------------- schedules
@@ -283,7 +291,7 @@ def _plain(node):
 
 
 def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, float]],
-                         dacs: dict[str, dict]) -> Path:
+                         dacs: dict[str, dict], interrupted: bool = False) -> Path:
     """The tape with the optimum set: pots/ICs/parameters, constant or scheduled DACs.
 
     Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
@@ -293,6 +301,9 @@ def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, floa
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)
+    if interrupted:
+        data["description"] = ("INTERRUPTED optimisation (Ctrl-C): the settings are the best candidate "
+                               "found so far, not an optimum. " + str(data.get("description", "")))
     # check values computed for the old settings would fail (or point at a reference that is not
     # here): a tape that could not be rebuilt at the optimum carries no checks (see _verify)
     for key in ("static_check", "dynamic_check", "pot_listing"):

@@ -47,6 +47,7 @@ class GradientResult:
     stop: str = ""
     last_step: np.ndarray | None = None     # the last accepted step, normalised coordinates
     bracket_dial_steps: float | None = None  # widest final line-search bracket, in dial steps
+    interrupted: bool = False                # Ctrl-C ended the search: u, J are the best so far
 
 
 def grid_search(f: BatchObjective, points_per_axis: list[int]) -> GridResult:
@@ -116,8 +117,21 @@ def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, 
         evals += 1
     J = J0
     history = [(J, u.copy())]
+    try:
+        u, J, it, evals, stop, last_step, bracket = _iterate(
+            f, u, J, history, max_iter, tol, fd_step, line_points, res, progress, evals)
+    except KeyboardInterrupt:   # Ctrl-C: the best point accepted so far, its J and the history
+        J, u = history[-1]
+        return GradientResult(u.copy(), J, len(history) - 1, evals, history,
+                              "interrupted by the operator (Ctrl-C)", None, None, interrupted=True)
+    return GradientResult(u, J, it, evals, history, stop, last_step, bracket)
+
+
+def _iterate(f, u, J, history, max_iter, tol, fd_step, line_points, res, progress, evals):
+    """The iterations of :func:`gradient_search` (each accepted point appended to ``history``)."""
     g_prev = direction = None
     stop = f"reached {max_iter} iterations"
+    last_step = bracket = None
     it = 0
     for it in range(1, max_iter + 1):
         g, n = _gradient(f, u, fd_step)
@@ -168,4 +182,4 @@ def gradient_search(f: BatchObjective, u0: np.ndarray, J0: float | None = None, 
         if res is not None and np.all(np.abs(last_step) < res):
             stop = "step below the dial resolution"
             break
-    return GradientResult(u, J, it, evals, history, stop, last_step, bracket)
+    return u, J, it, evals, stop, last_step, bracket
