@@ -144,6 +144,14 @@ def _shorten(data: Any) -> Any:
     return data
 
 
+def _check_command(rel: str, argv: list[str], path: tuple) -> list[str]:
+    """The command that reads the key at ``path``: a tape's check sections are read by
+    ``hybridsim check`` (``optimize`` drops them and rebuilds the checks at the optimum)."""
+    if argv[0] == "optimize" and path and path[0] in ("static_check", "dynamic_check"):
+        return ["check", "{root}/" + rel, "--out", "{root}/out_check"]
+    return argv
+
+
 def _dump(data: Any) -> str:
     return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=10_000)
 
@@ -246,6 +254,7 @@ def key_cases(seen: set[str]) -> list[Case]:
             value = _get(base, path)
             sig = _signature(argv, base, path)
             under_expr = any(str(p) in EXPRESSION_KEYS for p in path)
+            case_argv = _check_command(rel, argv, path)
             muts = [] if isinstance(path[-1], int) else [("missing", None, True)]
             muts += _mutations(value, under_expr)
             for label, new, may_pass in muts:
@@ -255,7 +264,7 @@ def key_cases(seen: set[str]) -> list[Case]:
                 seen.add(key)
                 text = _dump(_set(base, path, new, delete=label == "missing"))
                 where = ".".join(str(p) for p in path)
-                cases.append(Case(f"{rel}:{where}:{label}", rel, argv, _writer(rel, text),
+                cases.append(Case(f"{rel}:{where}:{label}", rel, case_argv, _writer(rel, text),
                                   may_pass=may_pass, key_case=True))
     return cases
 
@@ -345,6 +354,9 @@ def csv_cases() -> list[Case]:
         if not users:
             continue
         user_rel, argv = users[0]
+        if "dynamic_check" in (ROOT / user_rel).read_text(encoding="utf-8") and \
+                csv_path.name in str((_plain(ROOT / user_rel) or {}).get("dynamic_check")):
+            argv = _check_command(user_rel, argv, ("dynamic_check",))
         lines = [ln for ln in csv_path.read_text(encoding="utf-8").splitlines()
                  if ln.strip() and not ln.lstrip().startswith("#")]
         header, rows = lines[0], lines[1:]

@@ -435,6 +435,9 @@ def synthesize_schedule(time: np.ndarray, longitudinal: AxisTables | None,
                     g = synthesize_longitudinal(c, e, z, w)
                 except SynthesisError as exc:
                     raise SynthesisError(f"{where}: {exc.message}", expected=exc.expected) from None
+                except (np.linalg.LinAlgError, FloatingPointError, OverflowError) as exc:
+                    raise SynthesisError(f"{where}: cannot be computed ({exc})",
+                                         expected="requested roots and coefficients of a plausible size") from None
                 A, B = longitudinal_matrices(c, e)
                 K = np.array([[g["K_alpha"], g["K_q"]]])
                 _finite(K, where)
@@ -467,6 +470,9 @@ def synthesize_schedule(time: np.ndarray, longitudinal: AxisTables | None,
                     chosen = select_lateral(cands, previous)
                 except SynthesisError as exc:
                     raise SynthesisError(f"{where}: {exc.message}", expected=exc.expected) from None
+                except (np.linalg.LinAlgError, FloatingPointError, OverflowError) as exc:
+                    raise SynthesisError(f"{where}: cannot be computed ({exc})",
+                                         expected="requested roots and coefficients of a plausible size") from None
                 g = chosen.gains
                 _finite(lateral_gain_matrix(g), where)
                 err[k] = match_eigenvalues(np.linalg.eigvals(A - B @ lateral_gain_matrix(g)), roots)

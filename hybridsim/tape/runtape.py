@@ -252,6 +252,9 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
     if method not in ("euler", "heun", "rk4"):
         raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
+    if not length / step <= MAX_STEPS:
+        raise node.error("length", f"length {length:g} s is {length / step:.3g} steps of {step:g} s",
+                         f"at most {MAX_STEPS:.0e} steps in a run")
     interrupt = node.number("interrupt", default_interrupt(length, step), positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
