@@ -187,9 +187,10 @@ def test_message_text_is_not_rewritten(tmp_path):
 
 # ------------------------------------------------------------------ the cache
 def _run(tmp_path, cache, *extra):
-    tape = tmp_path / "damped.yaml"
+    """Run the bouncing ball (its comparator calls a compiled helper of the package)."""
+    tape = tmp_path / "bouncing_ball.yaml"
     if not tape.exists():
-        tape.write_text((bc.ROOT / "runtapes/damped.yaml").read_text()
+        tape.write_text((bc.ROOT / "runtapes/bouncing_ball.yaml").read_text()
                         .replace("../patchboards", str(bc.ROOT / "patchboards")))
     env = dict(os.environ, HYBRIDSIM_CACHE=str(cache))
     env.pop("NUMBA_CACHE_DIR", None)
@@ -211,7 +212,8 @@ def test_cache_heals_and_package_is_never_written(tmp_path):
     assert r.returncode == 0, r.stderr
     assert _compiled_files(package) == before          # nothing new in the package directory
     entries = sorted(_compiled_files(cache / "numba"))
-    assert entries, "numba's cache is under $HYBRIDSIM_CACHE/numba"
+    # the package's own helper (support.comparator_next) is cached there, not in the package
+    assert any(p.name.startswith("support.comparator_next") for p in entries), entries
     # damage every kind of entry: garbage index, emptied data, truncated generated source
     index = [p for p in entries if p.suffix == ".nbi"]
     data = [p for p in entries if p.suffix == ".nbc"]
