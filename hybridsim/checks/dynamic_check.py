@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, TableError
-from ..yamlio import as_number, read_input_text
+from ..yamlio import as_number, read_input_text, read_number
 from ..digital.console import analog_from_tape
 from ..report.terminal import cell
 
@@ -70,9 +70,29 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
     if not sec:
         raise InputError("the tape has no 'dynamic_check' section", file=tape.file,
                          expected="a tape written by 'hybridsim tape build'")
-    tol = float(sec.get("tolerance", 0.1))
-    variables = list(sec.get("variables", []))
-    ref = read_reference(tape.directory / sec["reference"])
+    if not isinstance(sec, dict):
+        raise InputError(f"'dynamic_check' is {sec!r}", file=tape.file,
+                         expected="a mapping (rebuild the tape with 'hybridsim tape build')")
+    tol = read_number(sec, "tolerance", 0.1, file=tape.file, positive=True)
+    variables = sec.get("variables", [])
+    if not isinstance(variables, list) or not all(isinstance(v, str) for v in variables):
+        raise InputError(f"dynamic_check variables {variables!r}", file=tape.file,
+                         place=sec.where("variables") if hasattr(sec, "where") else None,
+                         expected="a list of recorded component ids")
+    reference = sec.get("reference")
+    if not isinstance(reference, str):
+        raise InputError(f"dynamic_check reference {reference!r}", file=tape.file,
+                         place=sec.where("reference") if hasattr(sec, "where") else None,
+                         expected="the name of the reference CSV beside the tape")
+    mode = sec.get("coefficients", "continuous")
+    if not isinstance(mode, str) or mode not in ("continuous", "stairstep"):
+        raise InputError(f"dynamic_check coefficients {mode!r}", file=tape.file,
+                         place=sec.where("coefficients") if hasattr(sec, "where") else None,
+                         expected="continuous or stairstep (how the reference was computed)")
+    if not isinstance(sec.get("digital_simulation", {}), dict):
+        raise InputError(f"dynamic_check digital_simulation {sec['digital_simulation']!r}",
+                         file=tape.file, expected="a mapping {method, rtol, atol}")
+    ref = read_reference(tape.directory / reference)
     for v in variables:
         if v not in ref:
             raise TableError(f"column '{v}' missing in the dynamic-check reference",
@@ -80,7 +100,7 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
                              expected="columns " + ", ".join(ref))
     run = tape.run
     interrupt = run.interrupt or run.length
-    dlen = float(sec.get("length", run.length))
+    dlen = read_number(sec, "length", run.length, file=tape.file, positive=True)
     if not 0.0 < dlen <= run.length * (1 + 1e-12):
         raise InputError(f"dynamic check length {dlen:g} s is outside the run (0 … {run.length:g} s)",
                          file=tape.file, place="dynamic_check.length",
