@@ -97,3 +97,22 @@ class RunStopped(HybridsimError, RuntimeError):
 
 class SynthesisError(HybridsimError, ValueError):
     """A design tool cannot do what was asked (e.g. an unstabilising start gain)."""
+
+
+def numerical_failures_as(cls: type[HybridsimError], what: str, file_arg: str):
+    """Decorator for a command whose inputs are read and type-checked but whose numbers may
+    still be absurd (a maximum of 1e308, a delay of 1e300 s): the linear algebra or float
+    overflow that follows becomes one ``cls`` error naming the input file, not a traceback."""
+    import functools
+
+    def wrap(fn):
+        @functools.wraps(fn)
+        def run(args):
+            import numpy as np
+            try:
+                return fn(args)
+            except (np.linalg.LinAlgError, OverflowError, FloatingPointError) as exc:
+                raise cls(f"{what} cannot be computed: {exc}", file=getattr(args, file_arg, None),
+                          expected="numbers of a plausible size for the problem") from None
+        return run
+    return wrap

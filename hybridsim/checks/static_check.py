@@ -74,6 +74,9 @@ def _section(tape, name: str) -> dict:
     if not sec:
         raise InputError(f"the tape has no '{name}' section", file=tape.file,
                          expected="a tape written by 'hybridsim tape build'")
+    if not isinstance(sec, dict):
+        raise InputError(f"'{name}' is {sec!r}", file=tape.file,
+                         expected="a mapping (rebuild the tape with 'hybridsim tape build')")
     return sec
 
 

@@ -196,8 +196,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                          "optimise constants and schedules in separate tapes or passes")
     update = lookahead = None
     if schedules:
-        update = node.number("update")
-        lookahead = node.number("lookahead", update)
+        update = node.number("update", positive=True, maximum=tape.run.length)
+        lookahead = node.number("lookahead", update, positive=True, maximum=tape.run.length)
         step = tape.run.interrupt or tape.run.length
         for key, value in (("update", update), ("lookahead", lookahead)):
             ratio = value / step

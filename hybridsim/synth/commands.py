@@ -15,6 +15,7 @@ import numpy as np
 from rich.markup import escape
 from rich.table import Table
 
+from ..errors import SynthesisError, numerical_failures_as
 from ..report.files import write_json
 from .gain_schedule import schedule_document, synthesize_schedule, write_schedule
 from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
@@ -97,6 +98,7 @@ def _g(x: float) -> str:
 
 # ------------------------------------------------------------------ gains
 
+@numerical_failures_as(SynthesisError, "the gain schedule", "file")
 def cmd_gains(args: argparse.Namespace) -> int:
     from .plots import schedule_plot
     con = _console(args)
@@ -164,6 +166,7 @@ def _result_doc(result: OutputFeedbackResult, problem) -> dict:
             "step_history": [h.step for h in result.history[1:]]}
 
 
+@numerical_failures_as(SynthesisError, "the output feedback", "file")
 def cmd_outfb(args: argparse.Namespace) -> int:
     from ..report.plots import xy_plot
     con = _console(args)
@@ -199,6 +202,7 @@ def cmd_outfb(args: argparse.Namespace) -> int:
     return 0 if result.converged else 1
 
 
+@numerical_failures_as(SynthesisError, "the weight grid", "file")
 def cmd_outfb_grid(args: argparse.Namespace) -> int:
     from ..errors import InputError
     con = _console(args)
@@ -239,6 +243,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------ phase plane
 
+@numerical_failures_as(SynthesisError, "the phase-plane design", "file")
 def cmd_phaseplane(args: argparse.Namespace) -> int:
     from dataclasses import replace
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 from ..argtypes import number
+from ..errors import ScalingError, numerical_failures_as
 from ..report.terminal import console
 
 
@@ -24,6 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
+@numerical_failures_as(ScalingError, "the scaling", "problem")
 def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
