@@ -129,7 +129,9 @@ def _shorten(data: Any) -> Any:
     if not isinstance(data, dict):
         return data
     run = data.get("run")
-    if isinstance(run, dict) and isinstance(run.get("length"), (int, float)):
+    opt = data.get("optimize")
+    schedules = isinstance(opt, dict) and opt.get("schedules")   # these need the whole run
+    if isinstance(run, dict) and isinstance(run.get("length"), (int, float)) and not schedules:
         interrupt = run.get("interrupt")
         if isinstance(interrupt, (int, float)) and interrupt > 0:
             run["length"] = min(run["length"], MAX_INTERRUPTS * interrupt)

@@ -197,7 +197,7 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     update = lookahead = None
     if schedules:
         update = node.number("update", positive=True, maximum=tape.run.length)
-        lookahead = node.number("lookahead", update, positive=True, maximum=tape.run.length)
+        lookahead = node.number("lookahead", update, positive=True, maximum=1e9)
         step = tape.run.interrupt or tape.run.length
         for key, value in (("update", update), ("lookahead", lookahead)):
             ratio = value / step
