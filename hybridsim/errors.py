@@ -102,7 +102,8 @@ class SynthesisError(HybridsimError, ValueError):
 def numerical_failures_as(cls: type[HybridsimError], what: str, file_arg: str):
     """Decorator for a command whose inputs are read and type-checked but whose numbers may
     still be absurd (a maximum of 1e308, a delay of 1e300 s): the linear algebra or float
-    overflow that follows becomes one ``cls`` error naming the input file, not a traceback."""
+    overflow that follows becomes one ``cls`` error naming the input file, not a traceback;
+    an error of the tool without a file gets the input file's name."""
     import functools
 
     def wrap(fn):
@@ -111,6 +112,8 @@ def numerical_failures_as(cls: type[HybridsimError], what: str, file_arg: str):
             import numpy as np
             try:
                 return fn(args)
+            except HybridsimError as exc:     # a refusal deep in the tool: say which file
+                raise exc.located(getattr(args, file_arg, None))
             except (np.linalg.LinAlgError, OverflowError, FloatingPointError) as exc:
                 raise cls(f"{what} cannot be computed: {exc}", file=getattr(args, file_arg, None),
                           expected="numbers of a plausible size for the problem") from None

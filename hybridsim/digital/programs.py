@@ -147,15 +147,16 @@ class PDControl(DigitalTask):
         self.limit = float(params.get("limit", 1.0))
         self.sign = float(params.get("sign", -1.0))
         self.output = _need_name(params, "output", ctx)
+        for key, s in (("rate", self.rate), ("reference", self.ref), ("kp", self.kp), ("kd", self.kd),
+                       ("ki", self.ki)):
+            if s is not None and (isinstance(s, bool) or not isinstance(s, (str, int, float))):
+                raise InputError(f"digital task '{self.label}': '{key}' is {s!r}", file=ctx.file,
+                                 place=_place(params, key), expected="a signal name or a number")
         self.reset()
 
     def inputs(self):
         names = [self.measure]
-        for key, s in (("rate", self.rate), ("reference", self.ref), ("kp", self.kp), ("kd", self.kd),
-                       ("ki", self.ki)):
-            if s is not None and (isinstance(s, bool) or not isinstance(s, (str, int, float))):
-                raise InputError(f"digital task '{self.label}': '{key}' is {s!r}",
-                                 expected="a signal name or a number")
+        for s in (self.rate, self.ref, self.kp, self.kd, self.ki):
             if isinstance(s, str):
                 names.append(s)
         return names

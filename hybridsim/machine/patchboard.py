@@ -271,6 +271,9 @@ def _component(item: Node, file: str | None, line: int) -> Component:
                              expected="strictly increasing x")
     for key in ANNOTATION_KEYS & set(item):
         v = item[key]
+        if key == "scale" and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
+            raise PatchError(f"'scale' of '{cid}' is {v!r}", file=file, place=_line(item, key, line),
+                             expected="a positive number (the full scale this output represents)")
         if isinstance(v, (list, dict)) or v is None or (isinstance(v, float) and not math.isfinite(v)):
             raise PatchError(f"'{key}' of '{cid}' is {v!r}", file=file, place=_line(item, key, line),
                              expected="a string or a number (an annotation)")
