@@ -242,6 +242,8 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
     tape.dacs = _dac_tables(data, tape, base)
     if "output" in data:
         tape.output = base / data.need("output", str, "a directory path")
+    if "problem" in data:     # the problem file a built tape came from (optimize rebuilds from it)
+        data.get_typed("problem", str, "the path of the problem file")
     tape.sections = {k: data[k] for k in data if k in EXTRA_SECTIONS}
     return tape
 
