@@ -22,6 +22,9 @@ COMMANDS = {
     "pots": "hybridsim.machine.commands",
     "optimize": "hybridsim.optimize.commands",
     "synth": "hybridsim.synth.commands",
+    "trim": "hybridsim.synth.model_commands",
+    "linearize": "hybridsim.synth.model_commands",
+    "modes": "hybridsim.synth.model_commands",
     "bench": "hybridsim.bench",
 }
 
@@ -37,6 +40,9 @@ SUMMARIES = {
     "pots": "set the pots from a run tape and list them",
     "optimize": "optimise pots, parameters or gain schedules by fast-time runs",
     "synth": "design tools: gain schedules, LQ output feedback, phase plane",
+    "trim": "trim a problem at an operating point (Newton)",
+    "linearize": "A, B, C, D about the trim (numerical Jacobians)",
+    "modes": "open-loop eigenvalues, damping, frequency, dominant states",
     "bench": "benchmark harness: speed-ups against scipy, Python, C and the targets",
 }
 

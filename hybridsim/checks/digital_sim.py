@@ -114,7 +114,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
                                expected="a finite IC")
 
     def evaluate(t, yv):
-        env = problem.env(t, dict(zip(names, yv)), hold)
+        env = problem.env(t, dict(zip(names, yv)), hold, ctx)
         with np.errstate(all="ignore"):
             dy = np.array([float(e(env, ctx)) for e in eqs])
         if not np.all(np.isfinite(dy)):   # stop at once (scipy would shrink its step for ever)

@@ -23,7 +23,7 @@ from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
 from .output_feedback import OutputFeedbackResult, optimise_output_feedback
 from .phase_plane import minimum_time, patch_settings, simulate
 from .weight_grid import absolute_error_criterion, weight_grid
-from ..report.terminal import console, cell
+from ..report.terminal import cell, console, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -54,6 +54,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                       "score the closed loop by the integrated absolute errors of a "
                                       "positioning run (DLR Section 5, Eq. 56).")
     _common(og, "output-feedback file with a 'grid' section")
+    og.add_argument("--without", metavar="OUT1,OUT2",
+                    help="with a flight test: fly the best controller also with the gains of these "
+                         "outputs zeroed (e.g. the pendulum angles: damping off) and compare")
+    og.add_argument("--turbulence", action="store_true",
+                    help="with a flight test that has a turbulence section: the best controller's "
+                         "position hold in each turbulence level (RMS, peak)")
     og.set_defaults(func=cmd_outfb_grid)
 
     pp = tools.add_parser("phaseplane", help="reaction-jet switching curves, delay compensation",
@@ -62,6 +68,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                       "delay compensation; relay/DFG settings and a phase-plane plot.")
     _common(pp, "phase-plane file (kind: phase_plane)")
     pp.set_defaults(func=cmd_phaseplane)
+
+    tr = tools.add_parser("trim-history", help="trim unknowns along a trajectory from the trim equations",
+                          description="Solve the trim equations simultaneously at every point of a "
+                                      "trajectory table (seed 000 Fig. 3.3-3: trim gimbal angle and "
+                                      "angle of attack) and write the trim histories as a CSV.")
+    _common(tr, "trim file (kind: trim)")
+    tr.set_defaults(func=cmd_trim_history)
 
 
 def _common(p: argparse.ArgumentParser, what: str) -> None:
@@ -204,41 +217,186 @@ def cmd_outfb(args: argparse.Namespace) -> int:
 
 @numerical_failures_as(SynthesisError, "the weight grid", "file")
 def cmd_outfb_grid(args: argparse.Namespace) -> int:
+    from rich.progress import Progress
+
     from ..errors import InputError
     con = _console(args)
     problem = load_output_feedback_problem(args.file)
-    if problem.grid_run is None:
+    if problem.grid_run is None and problem.flight_test is None:
         raise InputError("no 'grid' section", file=args.file,
-                         expected="grid: {axes: [...], run: {x0, score, t_end, dt}}")
-    grid = weight_grid(problem.plant, problem.K_y0, problem.grid_axes, problem.grid_run,
-                       problem.settings)
+                         expected="grid: {axes: [...], run: {x0, score, t_end, dt}} or "
+                                  "grid: {axes: [...], flight_test: {...}}")
+    ft = problem.flight_test
+    total = int(np.prod([len(a.values) for a in problem.grid_axes]))
+    with Progress(transient=True, disable=bool(args.quiet)) as bar:
+        task = bar.add_task("weight grid" + (" (nonlinear flight tests)" if ft else ""), total=total)
+        grid = weight_grid(problem.plant, problem.K_y0, problem.grid_axes, problem.grid_run,
+                           problem.settings, flight_test=ft, progress=lambda: bar.advance(task))
     stem = Path(args.file).stem
     out_json = _grid_target(args, problem.files, stem)
-    start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
-    best = grid.best
+    if ft is not None:
+        start = ft.fly(problem.K_y0)
+        start_score = start.raw_score
+    else:
+        start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
+    feasible = [p for p in grid.points if p.feasible and np.isfinite(p.score)]
+    best = grid.best if feasible else None
+    peak_name = (lambda k: k if isinstance(k, str) else problem.inputs[k])
     doc = {"axes": [{"name": a.name, "matrix": a.matrix, "index": a.index, "values": a.values}
                     for a in problem.grid_axes],
+           "scored_by": "nonlinear flight test (digital simulation)" if ft else "linear closed loop",
            "points": [{"weights": p.weights, "J": p.result.J, "score_eq56": p.score,
+                       "raw_score_eq56": p.flight.raw_score if p.flight is not None else p.score,
+                       "feasible": p.feasible, "violations": p.violations,
+                       "peaks": {peak_name(k): v for k, v in p.peaks.items()},
                        "converged": p.result.converged, "K_y": p.result.K_y} for p in grid.points],
-           "best": {"weights": best.weights, "score_eq56": best.score, "K_y": best.result.K_y},
+           "best": None if best is None else {"weights": best.weights, "score_eq56": best.score,
+                                              "K_y": best.result.K_y,
+                                              "interior": _interior(grid, best)},
            "start_gain_score_eq56": start_score}
-    write_json(out_json, as_plain(doc))
-    table = Table(title="weight grid: each controller scored by Eq. 56 (∫ Σ|Δ| dt)")
+    crit = "Eq. 25 (∫ Σ Δ² dt)" if ft is not None and ft.criterion == "energy" else "Eq. 56 (∫ Σ|Δ| dt)"
+    doc["criterion"] = crit
+    table = Table(title=f"weight grid: each controller scored by {crit}" +
+                  (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
         table.add_column(escape(name), justify="right")
-    for col in ("J = tr(P)/n", "J* (Eq. 56)", "converged"):
+    for col in ("J = tr(P)/n", "J* (Eq. 56)", "peak asked", "authority"):
         table.add_column(col, justify="right")
     for i, p in enumerate(grid.points):
-        style = "bold green" if i == grid.best_index else None
-        table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J), _g(p.score),
-                      "yes" if p.result.converged else "no", style=style)
+        style = "bold green" if best is not None and p is best else None
+        raw = p.flight.raw_score if p.flight is not None else p.score
+        table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J),
+                      _g(raw) if p.feasible else f"({_g(raw)})" if np.isfinite(raw) else "-",
+                      ", ".join(f"{peak_name(k)} {v:.3g}" for k, v in p.peaks.items()),
+                      "ok" if p.feasible else cell("rejected", "red"), style=style)
     con.print(table)
+    rejected = [p for p in grid.points if not p.feasible]
+    con.print(f"{len(rejected)} of {len(grid.points)} controllers rejected: they reach an "
+              "actuator's authority or rate limit (score in parentheses, not used)")
+    if best is None:
+        write_json(out_json, as_plain(doc))
+        con.print(styled(("no controller of the grid stays within the actuator limits", "red")))
+        if args.quiet:
+            print(f"synth outfb-grid: {len(grid.points)} points, none within the actuator limits")
+        return 1
     con.print(_gain_table(f"best controller (J* = {best.score:.6g}; start gain J* = "
                           f"{start_score:.6g})", best.result.K_y, problem.inputs, problem.outputs))
+    con.print(escape(f"best at {best.weights}: " +
+                     ("interior to the grid" if doc["best"]["interior"] else "ON THE GRID'S EDGE")))
+    if len(problem.grid_axes) == 2 and min(len(a.values) for a in problem.grid_axes) >= 2:
+        from ..report.plots import contour_plot
+        a0, a1 = problem.grid_axes
+        Z = np.array([p.score for p in grid.points], float).reshape(len(a0.values), len(a1.values))
+        png = out_json.with_name(f"{stem}_grid_J.png")
+        contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
+                     title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
+                     xlabel=a0.name, ylabel=a1.name,
+                     marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
+        con.print(escape(f"wrote {png}"))
+        doc["plot"] = str(png)
+    if ft is not None and ft.turbulence is not None and args.turbulence:
+        doc["turbulence"] = _turbulence_hold(con, ft, best.result.K_y,
+                                             out_json.with_name(f"{stem}_turbulence.png"))
+    if ft is not None and args.without:
+        doc["comparison"] = _fly_comparison(con, ft, best.result.K_y, problem, args.without,
+                                            out_json.with_name(f"{stem}_best_flight.png"))
+    write_json(out_json, as_plain(doc))
     con.print(escape(f"wrote {out_json}"))
     if args.quiet:
-        print(f"synth outfb-grid: {len(grid.points)} points, best {best.weights} J* {best.score:.6g}")
+        print(f"synth outfb-grid: {len(grid.points)} points, {len(rejected)} rejected, best "
+              f"{best.weights} J* {best.score:.6g}")
     return 0
+
+
+def _interior(grid, best) -> bool:
+    """True when the best point is not on the edge of any grid axis with more than two values."""
+    for ax_name in grid.names:
+        values = sorted({p.weights[ax_name] for p in grid.points})
+        if len(values) > 2 and best.weights[ax_name] in (values[0], values[-1]):
+            return False
+    return True
+
+
+def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) -> dict:
+    """Fly the best controller as it is and with the gains of the outputs ``without`` set to
+    zero (seed Fig. 12: integrated pendulum damping on and off); plot both."""
+    from ..errors import InputError
+    names = [n.strip() for n in without.split(",") if n.strip()]
+    bad = [n for n in names if n not in problem.outputs]
+    if bad:
+        raise InputError(f"--without names '{bad[0]}'", place="--without",
+                         expected="outputs of the file: " + ", ".join(problem.outputs))
+    K_off = K_y.copy()
+    for n in names:
+        K_off[:, problem.outputs.index(n)] = 0.0
+    runs = {"as designed": ft.fly(K_y), f"without {', '.join(names)}": ft.fly(K_off)}
+    t = next(iter(runs.values())).t
+    channels = {}
+    for label, r in runs.items():
+        for name, trace in r.traces.items():
+            if name in r.scores or name in [lim.state for lim in ft.limits]:
+                channels.setdefault(name, {})[label] = trace
+    _overlay_chart(png, t, channels)
+    table = Table(title="best controller flown nonlinearly (seed Fig. 12)")
+    table.add_column("score expression")
+    for label in runs:
+        table.add_column(escape(f"∫|·|dt {label}"), justify="right")
+    for name in next(iter(runs.values())).scores:
+        table.add_row(escape(name), *(_g(r.scores[name]) for r in runs.values()))
+    for lim in ft.limits:
+        table.add_row(escape(f"max |{lim.state}| (authority {lim.authority:g})"),
+                      *(_g(r.peaks[lim.state]) for r in runs.values()))
+    con.print(table)
+    con.print(escape(f"wrote {png}"))
+    return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
+                    "violations": r.violations} for label, r in runs.items()}
+
+
+def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
+    """Seed Fig. 13: position hold of the best controller in each turbulence level."""
+    from ..report.plots import pyplot, save_figure
+    res = ft.hold(K_y)
+    (nx, _), (ny, _) = ft.turbulence.position
+    table = Table(title="position hold in turbulence (seed Fig. 13): load position error")
+    for c in ("level", "σ gust [m/s]", "RMS north", "peak north", "RMS east", "peak east", "max |actuators|"):
+        table.add_column(escape(c), justify="left" if c == "level" else "right")
+    for level, r in res.items():
+        table.add_row(level, _g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
+                      f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
+                      ", ".join(f"{k} {v:.3g}" for k, v in r["peaks"].items()))
+    con.print(table)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for level, r in res.items():
+        ax.plot(r[ny]["trace"], r[nx]["trace"], lw=0.7, label=f"{level} (σ {r['sigma']:g} m/s)")
+    ax.set_xlabel(f"east: {ny}")
+    ax.set_ylabel(f"north: {nx}")
+    ax.set_aspect("equal", "datalim")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("load position in position hold, turbulence levels", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, png)
+    con.print(escape(f"wrote {png}"))
+    return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
+                    ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
+            for level, r in res.items()}
+
+
+def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:
+    from ..report.plots import pyplot, save_figure
+    plt = pyplot()
+    fig, axes = plt.subplots(len(channels), 1, figsize=(9, 1.8 * len(channels)), sharex=True,
+                             squeeze=False)
+    for ax, (name, curves) in zip(axes[:, 0], channels.items()):
+        for label, y in curves.items():
+            ax.plot(t, y, lw=1.0, label=label)
+        ax.set_ylabel(name, fontsize=7)
+        ax.grid(True, lw=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    return save_figure(fig, png)
 
 
 # ------------------------------------------------------------------ phase plane
@@ -310,4 +468,40 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         print("synth phaseplane: " + "; ".join(
             f"{n}: impulse {r.impulse:.4g}, limit cycle {'yes' if r.limit_cycle else 'no'}"
             for n, r in results.items()))
+    return 0
+
+
+# ------------------------------------------------------------------ trim
+
+def cmd_trim_history(args: argparse.Namespace) -> int:
+    from .trim_history import load_trim_problem, solve_trim, write_trim
+    con = _console(args)
+    problem = load_trim_problem(args.file)
+    result = solve_trim(problem)
+    stem = Path(args.file).stem
+    if args.out:
+        path = Path(args.out) / f"{stem}.csv"
+    elif problem.output is not None:
+        path = problem.output
+    else:
+        path = Path("out") / stem / f"{stem}.csv"
+    write_trim(result, problem, path)
+    time = result.time
+    table = Table(title=f"trim: {escape(problem.name)} ({time.size} points, {_g(time[0])} to "
+                        f"{_g(time[-1])} s)")
+    for col in ("unknown", "min", "max", f"t = {_g(time[0])}", f"t = {_g(time[time.size // 2])}",
+                f"t = {_g(time[-1])}"):
+        table.add_column(escape(col), justify="left" if col == "unknown" else "right")
+    for name in result.names:
+        v = result.values[name]
+        table.add_row(name, _g(v.min()), _g(v.max()), _g(v[0]), _g(v[time.size // 2]), _g(v[-1]))
+    con.print(table)
+    res = Table(title="trim residuals at the solution")
+    for col in ("equation", "max |residual|", "max relative"):
+        res.add_column(col, justify="left" if col == "equation" else "right")
+    for name, r in result.residuals.items():
+        res.add_row(name, f"{np.max(np.abs(r)):.3e}", f"{np.max(np.abs(r) / result.scales[name]):.3e}")
+    con.print(res)
+    console().print(f"trim solved at {time.size} points in {result.iterations} Newton steps, "
+                                   f"largest relative residual {result.worst_relative:.2e}; wrote {path}")
     return 0
