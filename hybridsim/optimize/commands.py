@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 from ..report.terminal import cell, console, description_column, styled

@@ -12,7 +12,6 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-from rich.markup import escape
 from rich.table import Table
 
 from ..errors import SynthesisError, numerical_failures_as
@@ -130,7 +129,7 @@ def cmd_gains(args: argparse.Namespace) -> int:
                         f"{_g(time[-1])} s; every point in the CSV)")
     for col in ("gain", f"t = {_g(time[0])}", f"t = {_g(time[mid])}", f"t = {_g(time[-1])}",
                 "min", "max"):
-        table.add_column(escape(col), justify="left" if col == "gain" else "right")
+        table.add_column(str(col), justify="left" if col == "gain" else "right")
     for name, col in schedule.columns.items():
         if np.all(col == col[0]) and col[0] == 0.0:
             continue                                   # a side condition's fixed zero gain
@@ -138,13 +137,13 @@ def cmd_gains(args: argparse.Namespace) -> int:
     con.print(table)
     check = Table(title="closed-loop eigenvalue check (requested vs achieved)")
     for col in ("axis / effectors", "points", "max |λ - λ_req|", "real roots (min-max)"):
-        check.add_column(escape(col), justify="right" if col != "axis / effectors" else "left")
+        check.add_column(str(col), justify="right" if col != "axis / effectors" else "left")
     for key, err in schedule.eigen_error.items():
         nc = schedule.candidates[key]
         check.add_row(key, str(err.size), f"{np.max(err):.2e}", f"{nc.min()}-{nc.max()}")
     con.print(check)
-    con.print(escape(f"requested: {schedule_document(schedule)['requested']}"))
-    con.print(escape(f"wrote {tape}, {csv}, {plot}"))
+    con.print(str(f"requested: {schedule_document(schedule)['requested']}"))
+    con.print(str(f"wrote {tape}, {csv}, {plot}"))
     if args.quiet:
         print(f"synth gains: {len(schedule.columns)} gain columns at {len(schedule.time)} points, "
               f"max eigenvalue error {schedule.max_eigen_error:.2e}")
@@ -208,7 +207,7 @@ def cmd_outfb(args: argparse.Namespace) -> int:
                         ("weights", problem.weights_note)):
         summary.add_row(name, value)
     con.print(summary)
-    con.print(escape(f"wrote {out_json}, {out_png}"))
+    con.print(str(f"wrote {out_json}, {out_png}"))
     if args.quiet:
         print(f"synth outfb: J {J[0]:.6g} -> {result.J:.6g}, |grad| {result.gradient_norm:.2e}, "
               f"{result.reason}")
@@ -259,7 +258,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     table = Table(title=f"weight grid: each controller scored by {crit}" +
                   (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
-        table.add_column(escape(name), justify="right")
+        table.add_column(str(name), justify="right")
     for col in ("J = tr(P)/n", "J* (Eq. 56)", "peak asked", "authority"):
         table.add_column(col, justify="right")
     for i, p in enumerate(grid.points):
@@ -281,7 +280,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         return 1
     con.print(_gain_table(f"best controller (J* = {best.score:.6g}; start gain J* = "
                           f"{start_score:.6g})", best.result.K_y, problem.inputs, problem.outputs))
-    con.print(escape(f"best at {best.weights}: " +
+    con.print(str(f"best at {best.weights}: " +
                      ("interior to the grid" if doc["best"]["interior"] else "ON THE GRID'S EDGE")))
     if len(problem.grid_axes) == 2 and min(len(a.values) for a in problem.grid_axes) >= 2:
         from ..report.plots import contour_plot
@@ -292,7 +291,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                      title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
                      xlabel=a0.name, ylabel=a1.name,
                      marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
-        con.print(escape(f"wrote {png}"))
+        con.print(str(f"wrote {png}"))
         doc["plot"] = str(png)
     if ft is not None and ft.turbulence is not None and args.turbulence:
         doc["turbulence"] = _turbulence_hold(con, ft, best.result.K_y,
@@ -301,7 +300,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         doc["comparison"] = _fly_comparison(con, ft, best.result.K_y, problem, args.without,
                                             out_json.with_name(f"{stem}_best_flight.png"))
     write_json(out_json, as_plain(doc))
-    con.print(escape(f"wrote {out_json}"))
+    con.print(str(f"wrote {out_json}"))
     if args.quiet:
         print(f"synth outfb-grid: {len(grid.points)} points, {len(rejected)} rejected, best "
               f"{best.weights} J* {best.score:.6g}")
@@ -340,14 +339,14 @@ def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) 
     table = Table(title="best controller flown nonlinearly (seed Fig. 12)")
     table.add_column("score expression")
     for label in runs:
-        table.add_column(escape(f"∫|·|dt {label}"), justify="right")
+        table.add_column(str(f"∫|·|dt {label}"), justify="right")
     for name in next(iter(runs.values())).scores:
-        table.add_row(escape(name), *(_g(r.scores[name]) for r in runs.values()))
+        table.add_row(str(name), *(_g(r.scores[name]) for r in runs.values()))
     for lim in ft.limits:
-        table.add_row(escape(f"max |{lim.state}| (authority {lim.authority:g})"),
+        table.add_row(str(f"max |{lim.state}| (authority {lim.authority:g})"),
                       *(_g(r.peaks[lim.state]) for r in runs.values()))
     con.print(table)
-    con.print(escape(f"wrote {png}"))
+    con.print(str(f"wrote {png}"))
     return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
                     "violations": r.violations} for label, r in runs.items()}
 
@@ -359,7 +358,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     (nx, _), (ny, _) = ft.turbulence.position
     table = Table(title="position hold in turbulence (seed Fig. 13): load position error")
     for c in ("level", "σ gust [m/s]", "RMS north", "peak north", "RMS east", "peak east", "max |actuators|"):
-        table.add_column(escape(c), justify="left" if c == "level" else "right")
+        table.add_column(str(c), justify="left" if c == "level" else "right")
     for level, r in res.items():
         table.add_row(level, _g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
                       f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
@@ -377,7 +376,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     ax.set_title("load position in position hold, turbulence levels", fontsize=9)
     fig.tight_layout()
     save_figure(fig, png)
-    con.print(escape(f"wrote {png}"))
+    con.print(str(f"wrote {png}"))
     return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
                     ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
             for level, r in res.items()}
@@ -441,7 +440,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
                         f"{problem.e2_0:g} rad/s ({problem.t_end:g} s)")
     for col in ("run", "∫|u| dt [rad/s]", "pulses", f"pulses in last {results[next(iter(results))].settle_window:g} s",
                 "limit cycle", "final e1 [rad]"):
-        table.add_column(escape(col), justify="right" if col != "run" else "left")
+        table.add_column(str(col), justify="right" if col != "run" else "left")
     for name, r in results.items():
         table.add_row(name, _g(r.impulse), str(r.pulses), str(r.late_pulses),
                       cell("yes", "red") if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
@@ -463,7 +462,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         st.add_row("delay compensated", str(settings["delay_compensation"]["enabled"]))
         st.add_row("lead pot on e2", _g(settings["delay_compensation"]["lead_pot_e2"]))
     con.print(st)
-    con.print(escape(f"wrote {out_json}, {out_png}"))
+    con.print(str(f"wrote {out_json}, {out_png}"))
     if args.quiet:
         print("synth phaseplane: " + "; ".join(
             f"{n}: impulse {r.impulse:.4g}, limit cycle {'yes' if r.limit_cycle else 'no'}"
@@ -487,11 +486,11 @@ def cmd_trim_history(args: argparse.Namespace) -> int:
         path = Path("out") / stem / f"{stem}.csv"
     write_trim(result, problem, path)
     time = result.time
-    table = Table(title=f"trim: {escape(problem.name)} ({time.size} points, {_g(time[0])} to "
+    table = Table(title=f"trim: {str(problem.name)} ({time.size} points, {_g(time[0])} to "
                         f"{_g(time[-1])} s)")
     for col in ("unknown", "min", "max", f"t = {_g(time[0])}", f"t = {_g(time[time.size // 2])}",
                 f"t = {_g(time[-1])}"):
-        table.add_column(escape(col), justify="left" if col == "unknown" else "right")
+        table.add_column(str(col), justify="left" if col == "unknown" else "right")
     for name in result.names:
         v = result.values[name]
         table.add_row(name, _g(v.min()), _g(v.max()), _g(v[0]), _g(v[time.size // 2]), _g(v[-1]))
