@@ -203,7 +203,8 @@ def read_number(node: Any, key: str, default: float | None = None, *, file: str 
         return float(default)
     v = as_number(node[key])
     expected = ("a positive number" if positive else "a number ≥ 0" if nonnegative
-                else "a finite number") + (f" ≤ {maximum:g}" if maximum is not None else "")
+                else "a number" if v is None else "a finite number") + (
+                    f" ≤ {maximum:g}" if maximum is not None else "")
     if v is None:
         raise InputError(f"{label} is {node[key]!r}", file=file, place=place, expected=expected)
     if (not math.isfinite(v) or (positive and not v > 0) or (nonnegative and v < 0)
