@@ -24,7 +24,8 @@ def float_list(spec: Node, key: str) -> list[float]:
     v = spec.need(key, list, "a list of numbers")
     for i, e in enumerate(v):
         if isinstance(e, bool) or not isinstance(e, (int, float)) or not math.isfinite(e):
-            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
+            gap = " (a gap in the table)" if isinstance(e, float) else ""
+            raise InputError(f"'{key}' item {i + 1} is {e!r}{gap}", file=spec.file,
                              place=f"line {v.line_of(i)}" if hasattr(v, "line_of") else None,
                              expected="a finite number")
     return [float(e) for e in v]
