@@ -189,16 +189,17 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
 
 
 def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dict] | None = None,
-                    setup: "SetupReport | None" = None) -> dict[str, Path]:
+                    setup: "SetupReport | None" = None, interrupted=None) -> dict[str, Path]:
     """Every file of a run into ``outdir``: pacing files, trace, summary, strip chart, HTML
-    report (the files ``hybridsim run`` leaves).  Returns them by kind."""
+    report (the files ``hybridsim run`` leaves).  Returns them by kind.  ``interrupted``: the
+    held-back Ctrl-C of :func:`hybridsim.report.files.deferred_interrupt`, said in the summary."""
     from .digital.report import write_pace_outputs
     from .report.html_report import write_html_report
     from .report.run_report import write_run_outputs
     outdir = Path(outdir)
     pace_files = write_pace_outputs(result, outdir)
     result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
-    files = write_run_outputs(result, outdir)
+    files = write_run_outputs(result, outdir, interrupted=interrupted)
     files.update(pace_files)
     summary = json.loads(Path(files["summary"]).read_text(encoding="utf-8"))
     images = {label: files[key] for key, label in (("strip_chart", "strip chart of the run"),

@@ -14,12 +14,14 @@ Faults can be injected (``hybridsim check --fault …``) to see them caught:
 from __future__ import annotations
 
 import copy
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
 from ..machine.patchboard import patch_from_mapping
-from ..yamlio import load_yaml
+from ..yamlio import as_number, load_yaml, read_number
+from ..report.terminal import cell
 
 
 @dataclass
@@ -72,19 +74,35 @@ def _section(tape, name: str) -> dict:
     if not sec:
         raise InputError(f"the tape has no '{name}' section", file=tape.file,
                          expected="a tape written by 'hybridsim tape build'")
+    if not isinstance(sec, dict):
+        raise InputError(f"'{name}' is {sec!r}", file=tape.file,
+                         expected="a mapping (rebuild the tape with 'hybridsim tape build')")
     return sec
+
+
+def _mapping(node, key: str, file: str) -> dict:
+    """``node[key]`` as a mapping ({} when absent); anything else there is an error."""
+    v = node.get(key, {}) if isinstance(node, dict) else {}
+    if v is None:
+        return {}
+    if not isinstance(v, dict):
+        raise InputError(f"'{key}' is {v!r}", file=file,
+                         place=node.where(key) if hasattr(node, "where") else None,
+                         expected="a mapping (rebuild the tape with 'hybridsim tape build')")
+    return v
 
 
 def static_check(tape, console) -> StaticReport:
     """Run the static check on ``console`` (set up from ``tape``); leaves it reset at the tape ICs."""
     sec = _section(tape, "static_check")
-    tol = float(sec.get("tolerance", 1e-3))
-    expected = sec.get("expected", {})
-    for iid, v in sec.get("ics", {}).items():
-        console.set_ic(iid, float(v))
+    tol = read_number(sec, "tolerance", 1e-3, file=tape.file, positive=True)
+    expected = _mapping(sec, "expected", tape.file)
+    for iid in (ics := _mapping(sec, "ics", tape.file)):
+        console.set_ic(iid, read_number(ics, iid, file=tape.file, what="static-check IC"))
     console.reset()
-    for did, v in sec.get("dacs", {}).items():
-        console.set_dac(did, float(v))
+    for did in (dacs := _mapping(sec, "dacs", tape.file)):
+        console.set_dac(did, read_number(dacs, did, file=tape.file, what="static-check DAC"))
+    _mapping(sec, "states", tape.file)
     out = console.evaluate()
     der = console.derivatives()
     rep = StaticReport(tolerance=tol)
@@ -94,13 +112,15 @@ def static_check(tape, console) -> StaticReport:
             continue
         c = patch[cid]
         m = out[cid]
-        r = StaticRow(cid, c.kind, "output", float(row["output"]), float(m), tol)
+        row = _mapping(expected, cid, tape.file)
+        r = StaticRow(cid, c.kind, "output", read_number(row, "output", file=tape.file), float(m), tol)
         if abs(r.difference) > tol:
             r.flag = "FAULT"
         rep.rows.append(r)
         if "derivative" in row and cid in der:
             d_lim = tol * console.p[console.layout.slot(cid, "rf")] * sum(w.gain for w in c.inputs)
-            d = StaticRow(cid, c.kind, "derivative", float(row["derivative"]), float(der[cid]), d_lim)
+            d = StaticRow(cid, c.kind, "derivative", read_number(row, "derivative", file=tape.file),
+                          float(der[cid]), d_lim)
             if abs(d.difference) > d_lim:
                 d.flag = "FAULT"
             rep.rows.append(d)
@@ -126,7 +146,19 @@ def parse_fault(spec: str) -> tuple[str, str, str | None, str | None]:
                          expected="gain:ID:N=G, sign:ID:N, wire:ID:N=SRC or pot:ID=K")
     rest, _, value = rest.partition("=")
     cid, _, n = rest.partition(":")
+    if kind in ("gain", "pot") and value:
+        _fault_number(spec, value, kind)
     return kind, cid, n or None, value or None
+
+
+def _fault_number(spec: str, value: str, kind: str) -> float:
+    """The number after '=' of a gain or pot fault: finite, and a pot's within 0..1."""
+    v = as_number(value)
+    if v is None or not math.isfinite(v) or (kind == "pot" and not 0.0 <= v <= 1.0):
+        raise InputError(f"fault '{spec}': '{value}' is not a usable {kind} value", place="--fault",
+                         expected="a pot setting 0..1 (pot:ID=K)" if kind == "pot"
+                         else "a finite gain (gain:ID:N=G)")
+    return v
 
 
 def apply_faults(tape, specs: list[str]) -> list[str]:
@@ -135,7 +167,7 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
         return []
     data = load_yaml(tape.patch.file, "patchboard")
     data = copy.deepcopy(data)
-    comps = {c["id"]: c for c in data["components"]}
+    comps = {c.get("id"): c for c in data.get("components") or [] if isinstance(c, dict)}
     done = []
     changed_patch = False
     for spec in specs:
@@ -147,8 +179,8 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
         if kind == "pot":
             if value is None:
                 raise InputError(f"fault '{spec}' needs =K", place="--fault", expected="pot:ID=K")
-            tape.pots[cid] = float(value)
-            done.append(f"pot '{cid}' set to {float(value):g}")
+            tape.pots[cid] = _fault_number(spec, value, kind)
+            done.append(f"pot '{cid}' set to {tape.pots[cid]:g}")
             continue
         if n is None:
             raise InputError(f"fault '{spec}' needs the input number", place="--fault",
@@ -164,7 +196,7 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
                 raise InputError(f"fault '{spec}': '{cid}' has {len(inputs)} inputs", place="--fault")
             wire = dict(inputs[i])
             if kind == "gain":
-                wire["gain"] = float(value or 10)
+                wire["gain"] = _fault_number(spec, value, kind) if value else 10.0
             elif kind == "wire":
                 wire["from"] = value
             else:
@@ -207,7 +239,7 @@ def static_table(rep: StaticReport, title: str = "static check"):
     for r in rep.rows:
         style = "" if r.flag == "ok" else "bold red"
         tab.add_row(r.id, r.kind, r.quantity, f"{r.expected:+.5f}", f"{r.measured:+.5f}",
-                    f"{r.difference:+.2e}", f"{r.limit:.1e}", f"[{style}]{r.flag}[/]" if style else r.flag)
+                    f"{r.difference:+.2e}", f"{r.limit:.1e}", cell(r.flag, style))
     return tab
 
 

@@ -4,15 +4,17 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from ..argtypes import number, whole
+from ..report.files import deferred_interrupt
 from ..report.pot_listing import pot_listing
 from ..api import write_run_files
 from ..report.run_report import print_run
 from ..tape.runtape import load_tape
 from .console import DigitalConsole
 from .report import print_pace
+from ..report.terminal import console, styled, description_column
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -34,14 +36,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="keep wall-clock time at the time scale (the tape's pace.mode by default)")
     g.add_argument("--unpaced", dest="pace_mode", action="store_const", const="unpaced",
                    help="fast-time: as fast as the machine allows")
-    p.add_argument("--time-scale", type=float, metavar="X",
+    p.add_argument("--time-scale", type=number(positive=True, maximum=1e9), metavar="X",
                    help="time scale β to keep when paced (default: pace.time_scale, else the tape's)")
     p.add_argument("--realtime", action="store_true", default=None,
                    help="paced runs: real-time scheduling of the frame loop where the OS permits "
                         "(SCHED_FIFO, mlockall, one CPU; pace.realtime)")
-    p.add_argument("--inject-slow", type=float, metavar="MS",
+    p.add_argument("--inject-slow", type=number(nonnegative=True, maximum=60_000, unit=" ms"), metavar="MS",
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
-    p.add_argument("--slow-every", type=int, metavar="N", help="run the injected slow task every N-th interrupt")
+    p.add_argument("--slow-every", type=whole(minimum=1, maximum=10**9), metavar="N", help="run the injected slow task every N-th interrupt")
     p.set_defaults(func=cmd_run, pace_mode=None)
 
 
@@ -55,7 +57,7 @@ def output_dir(tape, out: str | None) -> Path:
 
 def cmd_run(args: argparse.Namespace) -> int:
     as_json = getattr(args, "json", False)
-    con = Console(stderr=True) if as_json else Console()
+    con = console(stderr=True) if as_json else console()
     if args.quiet:
         # --quiet: nothing but errors on the terminal; overruns, time-scale drops, lit lamps and
         # warnings are in the summary files (the JSON summary, the interrupt log)
@@ -78,8 +80,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
         pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
         if not setup.passed:
-            Console(stderr=True).print("[bold red]setup checks failed: the run is not started[/] "
-                      f"(report in {outdir}/setup.json)", highlight=False)
+            console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
+                                              f" (report in {outdir}/setup.json)"))
             return 1
     # --- end of setup
     digital.prepare()   # compile/load the kernel before the clock starts
@@ -95,29 +97,33 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.quiet:
             return
         if ev.kind == "realtime":
-            con.print(ev.text, highlight=False, markup=False)
+            con.print(ev.text)
             return
-        con.print(f"[bold red]{ev.text}[/]" if ev.kind == "overrun" else f"[bold yellow]{ev.text}[/]",
-                  highlight=False)
+        con.print(styled((ev.text, "bold red" if ev.kind == "overrun" else "bold yellow")))
 
     # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                  TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
-                  auto_refresh=not paced) as bar:
-        task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
-        result = digital.run(progress=lambda done, total: bar.update(task, completed=done, refresh=paced),
-                             notify=notify)
-    files = write_run_files(result, outdir, pots=pots, setup=setup)
+    # Ctrl-C during the run ends it at an interrupt (the digital console's own handler); from
+    # the run's end until the summary is written it is held back and said in the summary
+    with deferred_interrupt(holding=False) as late:
+        with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                      TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
+                      auto_refresh=not paced) as bar:
+            task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
+            result = digital.run(progress=lambda done, total: bar.update(task, completed=done,
+                                                                         refresh=paced),
+                                 notify=notify)
+            late.holding = True
+        files = write_run_files(result, outdir, pots=pots, setup=setup, interrupted=late)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)
     line = (f"{result.status}: {result.reason}; files in {outdir}/ "
             f"({', '.join(Path(f).name for f in files.values())})")
     if not args.quiet:
-        con.print(line, highlight=False)
+        con.print(line)
     elif result.status != "completed":
-        Console(stderr=True).print(f"[bold red]{result.status}:[/] {result.reason} (files in {outdir}/)",
-                                   highlight=False)
+        console(stderr=True).print(styled((f"{result.status}:", "bold red"),
+                                          f" {result.reason} (files in {outdir}/)"))
     if as_json:   # the summary exactly as written to its file
         print(Path(files["summary"]).read_text(encoding="utf-8"), end="")
     if result.status == "interrupted":

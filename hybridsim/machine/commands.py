@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
 from rich.table import Table
 
 from .patchboard import load_patchboard
+from ..report.terminal import console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -32,7 +32,7 @@ def cmd_patch(args: argparse.Namespace) -> int:
                         + [f"{k}={v}" for k, v in c.spec.items()]
                         + ([f"table: {len(c.tables['time'])} points"] if "time" in c.tables else []))
         t.add_row(str(i), cid, c.kind, ", ".join(ins), prm)
-    Console().print(t)
+    console().print(t)
     return 0
 
 
@@ -41,5 +41,5 @@ def cmd_pots(args: argparse.Namespace) -> int:
     from ..report.pot_listing import pot_listing, pot_table
     from ..tape.runtape import load_tape
     tape = load_tape(args.tape)
-    Console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))
+    console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))
     return 0

@@ -137,7 +137,8 @@ def patch_from_mapping(data: dict, file: str | None = None) -> Patch:
     if not isinstance(data, Node):
         data = _as_node(data, file)
     data.unknown_keys({"patchboard", "name", "description", "components"}, "a patchboard")
-    name = str(data.get("patchboard") or data.get("name") or Path(file or "patch").stem)
+    name = data.text("patchboard") or data.text("name") or Path(file or "patch").stem
+    data.text("description")
     items = data.need("components", list, "a list of components")
     if not items:
         raise data.error("components", "the patchboard has no components", "at least one component",
@@ -256,7 +257,7 @@ def _component(item: Node, file: str | None, line: int) -> Component:
     for tp in ctype.table_params:
         v = item.get(tp)
         if not isinstance(v, list) or len(v) < 2 or not all(
-                isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
+                isinstance(e, (int, float)) and not isinstance(e, bool) and math.isfinite(e) for e in v):
             raise PatchError(f"{tname} '{cid}' needs '{tp}' as a list of at least two numbers",
                              file=file, place=_line(item, tp, line), expected=f"{tp}: [n1, n2, ...]")
         comp.tables[tp] = [float(e) for e in v]
@@ -269,7 +270,14 @@ def _component(item: Node, file: str | None, line: int) -> Component:
             raise PatchError(f"dfg '{cid}' breakpoints x are not increasing", file=file, place=where,
                              expected="strictly increasing x")
     for key in ANNOTATION_KEYS & set(item):
-        comp.notes[key] = item[key]
+        v = item[key]
+        if key == "scale" and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
+            raise PatchError(f"'scale' of '{cid}' is {v!r}", file=file, place=_line(item, key, line),
+                             expected="a positive number (the full scale this output represents)")
+        if isinstance(v, (list, dict)) or v is None or (isinstance(v, float) and not math.isfinite(v)):
+            raise PatchError(f"'{key}' of '{cid}' is {v!r}", file=file, place=_line(item, key, line),
+                             expected="a string or a number (an annotation)")
+        comp.notes[key] = v
     _spec(comp, item, file, line)
     return comp
 

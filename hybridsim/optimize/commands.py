@@ -11,6 +11,8 @@ parameter), the optimised run's strip chart, and an optimised run tape that
 """
 from __future__ import annotations
 
+from rich.console import Console
+
 import argparse
 import os
 import time
@@ -18,10 +20,9 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from rich.console import Console
-from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
+from ..report.terminal import cell, console, description_column, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -38,7 +39,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _bar(con: Console, quiet: bool) -> Progress:
-    return Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+    return Progress(description_column(), BarColumn(),
                     TextColumn("{task.completed}/{task.total}"), TextColumn("{task.fields[info]}"),
                     TimeElapsedColumn(), console=con, transient=True, disable=quiet)
 
@@ -47,7 +48,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     from ..digital.commands import output_dir
     from ..tape.runtape import load_tape
     from .spec import load_spec
-    con = Console()
+    con = console()
     tape = load_tape(args.tape)
     spec = load_spec(tape)
     if args.no_grid:
@@ -119,15 +120,15 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                      no_wrap=col not in ("parameter", "on a bound"))
     gvals = ev.values(params, grid_u[None])[0]
     for p, gv, v, dv in zip(params, gvals, values, dialled):
-        t.add_row(escape(p.label), f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
+        t.add_row(p.label, f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
                   f"{p.resolution:.3g}" if p.resolution else "–",
-                  {"low": f"[yellow]low ({p.low:g})[/]", "high": f"[yellow]high ({p.high:g})[/]"}.get(
+                  {"low": cell(f"low ({p.low:g})", "yellow"), "high": cell(f"high ({p.high:g})", "yellow")}.get(
                       bounds[p.label], ""))
     c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
     c.add_column("condition")
     c.add_column("J", justify="right")
     for cond, j in zip(spec.conditions, final.per_condition[0]):
-        c.add_row(escape(cond.name) + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
+        c.add_row(cond.name + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
                   f"{j:.6g}")
     trace = ev.run_single(spec.conditions[0], values)
     terms = _terms(ev, trace)
@@ -192,10 +193,17 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     overrides: dict[str, dict[str, float]] = {}
     for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
-                  [p.label for p in params if p.kind != "pot"])
-    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
-    report["verification"] = ver.as_dict()
+    interrupted = gres is not None and gres.interrupted
+    if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
+        report["interrupted"] = True
+        report["status"] = ("interrupted by the operator (Ctrl-C) in the gradient search: the optimum "
+                            "is the best candidate so far")
+        files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
+    else:
+        ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                      [p.label for p in params if p.kind != "pot"])
+        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+        report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
@@ -222,14 +230,15 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         for p in params:
             if bounds[p.label]:
                 side = bounds[p.label]
-                con.print(f"[yellow]note:[/] the optimum of {escape(p.label)} lies on its {side} bound "
-                          f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside the "
-                          f"range searched", highlight=False)
-    if not quiet:
+                con.print(styled(("note:", "yellow"), f" the optimum of {p.label} lies on its {side} bound "
+                                 f"{p.low if side == 'low' else p.high:g}: the true optimum may lie outside "
+                                 "the range searched"))
+    if not quiet and not interrupted:
         con.print(_verification_line(ver), highlight=False)
-    con.print(f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
+    con.print(("interrupted (Ctrl-C): best candidate so far, " if interrupted else "") +
+              f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
               f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
-    return 0
+    return 130 if interrupted else 0
 
 
 def _terms(ev, trace) -> dict[str, float]:
@@ -341,9 +350,9 @@ def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         c.add_column(col, justify="left" if col in ("condition", "term") else "right")
     for row in cmp_rows:
         for tm in row["terms"]:
-            c.add_row(escape(row["condition"]), escape(tm["term"]), f"{tm['baseline']:.5g}",
+            c.add_row(row["condition"], tm["term"], f"{tm['baseline']:.5g}",
                       f"{tm['optimum']:.5g}", f"{tm['optimum'] - tm['baseline']:+.4g}")
-        c.add_row(escape(row["condition"]), "[bold]J[/]", f"{row['J_baseline']:.5g}", f"{row['J_optimum']:.5g}",
+        c.add_row(row["condition"], cell("J", "bold"), f"{row['J_baseline']:.5g}", f"{row['J_optimum']:.5g}",
                   f"{row['J_optimum'] - row['J_baseline']:+.4g}")
     if not quiet:
         con.print(t)
@@ -373,11 +382,11 @@ def _verify(tape, outdir: Path, pots: dict[str, float], others: list[str], sched
         return Verification(why_not=f"rebuilding from the problem failed: {exc}")
 
 
-def _verification_line(ver) -> str:
+def _verification_line(ver):
     if ver.tape is not None:
         return (f"optimised tape rebuilt from the problem at the optimum (checks valid there): "
                 f"hybridsim check {ver.tape}")
-    return f"[yellow]note:[/] the optimised tape carries no checks: {escape(ver.why_not)}"
+    return styled(("note:", "yellow"), f" the optimised tape carries no checks: {ver.why_not}")
 
 
 def _plain(node):
@@ -389,17 +398,19 @@ def _plain(node):
 
 
 def write_optimised_tape(tape, outdir: Path, overrides: dict[str, dict[str, float]],
-                         dacs: dict[str, dict]) -> Path:
+                         dacs: dict[str, dict], interrupted: bool = False) -> Path:
     """The tape with the optimum set: pots/ICs/parameters, constant or scheduled DACs.
 
     Paths are rewritten relative to ``outdir``; the ``optimize:`` section is dropped
     (the result is a tape to run and check, not to optimise again)."""
-    from ..report.files import write_text
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
+    from ..report.files import output_directory, write_text
+    outdir = output_directory(outdir)
     data = _plain(tape.raw)
     data.pop("optimize", None)
     data.pop("output", None)
+    if interrupted:
+        data["description"] = ("INTERRUPTED optimisation (Ctrl-C): the settings are the best candidate "
+                               "found so far, not an optimum. " + str(data.get("description", "")))
     # check values computed for the old settings would fail (or point at a reference that is not
     # here): a tape that could not be rebuilt at the optimum carries no checks (see _verify)
     for key in ("static_check", "dynamic_check", "pot_listing"):

@@ -175,6 +175,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         params.append(_parameter(item, tape))
     schedules: list[Schedule] = []
     for item in node.get_typed("schedules", list, "a list of schedules", []) or []:
+        if not isinstance(item, Node):
+            raise node.error("schedules", f"schedule {item!r}", "a mapping {dac: ID, initial: …}")
         item.unknown_keys({"dac", "initial", "slope_low", "slope_high", "grid", "low", "high", "units"},
                           "a schedule")
         dac = item.need("dac", str, "a DAC id")
@@ -236,8 +238,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                          "optimise constants and schedules in separate tapes or passes")
     update = lookahead = None
     if schedules:
-        update = node.number("update")
-        lookahead = node.number("lookahead", update)
+        update = node.number("update", positive=True, maximum=tape.run.length)
+        lookahead = node.number("lookahead", update, positive=True, maximum=1e9)
         step = tape.run.interrupt or tape.run.length
         for key, value in (("update", update), ("lookahead", lookahead)):
             ratio = value / step
@@ -251,14 +253,18 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     conditions = _conditions(node, tape)
     grad = node.get("gradient")
     gradient: GradientSettings | None
-    if grad is False:
+    if grad is None:
+        gradient = GradientSettings()
+    elif grad is False:
         gradient = None
     elif isinstance(grad, Node):
         grad.unknown_keys({"max_iter", "tol", "step"}, "'gradient'")
-        gradient = GradientSettings(grad.get_typed("max_iter", int, "a whole number", 30),
-                                    grad.number("tol", 1e-6), grad.number("step", 1e-3))
+        gradient = GradientSettings(grad.integer("max_iter", 30, minimum=0, maximum=100_000),
+                                    grad.number("tol", 1e-6, positive=True),
+                                    grad.number("step", 1e-3, positive=True, maximum=1.0))
     else:
-        gradient = GradientSettings()
+        raise node.error("gradient", f"'gradient' is {grad!r}",
+                         "a mapping {max_iter, tol, step}, or false")
     grid = node.get_typed("grid", bool, "true or false", True)
     passes = _passes(node, params)
     return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient, passes)
@@ -329,7 +335,7 @@ def _parameter(item: Node, tape: RunTape) -> Parameter:
     prm = {**c.params, **tape.params.get(cid, {})}
     resolution = (float(prm["resolution"]) if kind == "pot" else
                   2.0 ** (1.0 - float(prm["bits"])) if kind == "dac" else 0.0)
-    return Parameter(kind, cid, name, low, high, item.get_typed("grid", int, "a whole number", 5), resolution)
+    return Parameter(kind, cid, name, low, high, item.integer("grid", 5, minimum=1, maximum=1000), resolution)
 
 
 def _index(node: Node) -> list[IndexTerm]:
@@ -352,15 +358,18 @@ def _index(node: Node) -> list[IndexTerm]:
 
 def _conditions(node: Node, tape: RunTape) -> list[Condition]:
     items = node.get_typed("conditions", list, "a list of conditions", None)
-    if not items:
+    if items is None:
         return [Condition("nominal")]
+    if not items:
+        raise node.error("conditions", "'conditions' is an empty list",
+                         "at least one condition (or no 'conditions' key for the nominal case)")
     out = []
     patch = tape.patch
     for i, item in enumerate(items):
         if not isinstance(item, Node):
             raise node.error("conditions", f"condition {item!r}", "{name: NAME, pots: {...}, …}")
         item.unknown_keys({"name", "pots", "ics", "params", "dac_scale", "dacs"}, "a condition")
-        cond = Condition(str(item.get("name", f"condition {i + 1}")))
+        cond = Condition(item.text("name", f"condition {i + 1}"))
         for key, kind, target in (("pots", "pot", cond.pots), ("ics", "integrator", cond.ics),
                                   ("dac_scale", "dac", cond.dac_scale)):
             sub = item.get_typed(key, dict, "a mapping id: value", {})
@@ -372,7 +381,8 @@ def _conditions(node: Node, tape: RunTape) -> list[Condition]:
                 if key == "dac_scale" and cid not in tape.dacs:
                     raise sub.error(cid, f"DAC '{cid}' has no coefficient table to scale",
                                     "a DAC with a table under 'dacs'")
-                target[cid] = sub.get_typed(cid, float, "a number")
+                target[cid] = (sub.get_typed(cid, float, "a number") if kind != "pot" else
+                               sub.number(cid, maximum=1.0, nonnegative=True))
         prm = item.get_typed("params", dict, "a mapping id: {name: value}", {})
         for cid, vals in prm.items():
             c = patch.components.get(cid)

@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from rich.markup import escape
 from rich.table import Table
+from .terminal import cell
 
 if TYPE_CHECKING:
     from ..machine.console import AnalogConsole
@@ -188,9 +188,9 @@ def pot_table(rows: list[dict], title: str = "pot listing"):
         gain = row.get("gain")
         feeds = str(row.get("feeds", "")) + ("" if gain is None or (isinstance(gain, float) and math.isnan(gain))
                                              or gain == 1 else f" ×{gain:g}")
-        tab.add_row(row["id"], row["kind"], feeds, escape(str(row["expression"])), _num(row.get("value"), "{:.6g}"),
+        tab.add_row(row["id"], row["kind"], feeds, str(row["expression"]), _num(row.get("value"), "{:.6g}"),
                     _num(row.get("requested"), "{:.6g}"), _dialled(row), _error(row),
-                    f"[{style}]{flag}[/]" if style else flag)
+                    cell(flag, style))
         advice = "; ".join(x for x in (row.get("advice", ""), dac_note(row) if row["kind"] == "dac" else "") if x)
         if advice:
             notes.append(Text.assemble((f"  {row['id']}", "bold"), f" ({flag}): {advice}"))

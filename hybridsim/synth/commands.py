@@ -6,14 +6,15 @@ file's ``output:`` section, else ``./out/<input name>/``).
 """
 from __future__ import annotations
 
+from rich.console import Console
+
 import argparse
 from pathlib import Path
 
 import numpy as np
-from rich.console import Console
-from rich.markup import escape
 from rich.table import Table
 
+from ..errors import SynthesisError, numerical_failures_as
 from ..report.files import write_json
 from .gain_schedule import schedule_document, synthesize_schedule, write_schedule
 from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
@@ -21,6 +22,7 @@ from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
 from .output_feedback import OutputFeedbackResult, optimise_output_feedback
 from .phase_plane import minimum_time, patch_settings, simulate
 from .weight_grid import absolute_error_criterion, weight_grid
+from ..report.terminal import cell, console, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -99,7 +101,7 @@ def _grid_target(args: argparse.Namespace, files: dict[str, Path], stem: str) ->
 
 
 def _console(args: argparse.Namespace) -> Console:
-    return Console(quiet=bool(args.quiet), highlight=False)
+    return console(quiet=bool(args.quiet))
 
 
 def _g(x: float) -> str:
@@ -108,6 +110,7 @@ def _g(x: float) -> str:
 
 # ------------------------------------------------------------------ gains
 
+@numerical_failures_as(SynthesisError, "the gain schedule", "file")
 def cmd_gains(args: argparse.Namespace) -> int:
     from .plots import schedule_plot
     con = _console(args)
@@ -126,7 +129,7 @@ def cmd_gains(args: argparse.Namespace) -> int:
                         f"{_g(time[-1])} s; every point in the CSV)")
     for col in ("gain", f"t = {_g(time[0])}", f"t = {_g(time[mid])}", f"t = {_g(time[-1])}",
                 "min", "max"):
-        table.add_column(escape(col), justify="left" if col == "gain" else "right")
+        table.add_column(str(col), justify="left" if col == "gain" else "right")
     for name, col in schedule.columns.items():
         if np.all(col == col[0]) and col[0] == 0.0:
             continue                                   # a side condition's fixed zero gain
@@ -134,13 +137,13 @@ def cmd_gains(args: argparse.Namespace) -> int:
     con.print(table)
     check = Table(title="closed-loop eigenvalue check (requested vs achieved)")
     for col in ("axis / effectors", "points", "max |λ - λ_req|", "real roots (min-max)"):
-        check.add_column(escape(col), justify="right" if col != "axis / effectors" else "left")
+        check.add_column(str(col), justify="right" if col != "axis / effectors" else "left")
     for key, err in schedule.eigen_error.items():
         nc = schedule.candidates[key]
         check.add_row(key, str(err.size), f"{np.max(err):.2e}", f"{nc.min()}-{nc.max()}")
     con.print(check)
-    con.print(escape(f"requested: {schedule_document(schedule)['requested']}"))
-    con.print(escape(f"wrote {tape}, {csv}, {plot}"))
+    con.print(str(f"requested: {schedule_document(schedule)['requested']}"))
+    con.print(str(f"wrote {tape}, {csv}, {plot}"))
     if args.quiet:
         print(f"synth gains: {len(schedule.columns)} gain columns at {len(schedule.time)} points, "
               f"max eigenvalue error {schedule.max_eigen_error:.2e}")
@@ -175,6 +178,7 @@ def _result_doc(result: OutputFeedbackResult, problem) -> dict:
             "step_history": [h.step for h in result.history[1:]]}
 
 
+@numerical_failures_as(SynthesisError, "the output feedback", "file")
 def cmd_outfb(args: argparse.Namespace) -> int:
     from ..report.plots import xy_plot
     con = _console(args)
@@ -203,13 +207,14 @@ def cmd_outfb(args: argparse.Namespace) -> int:
                         ("weights", problem.weights_note)):
         summary.add_row(name, value)
     con.print(summary)
-    con.print(escape(f"wrote {out_json}, {out_png}"))
+    con.print(str(f"wrote {out_json}, {out_png}"))
     if args.quiet:
         print(f"synth outfb: J {J[0]:.6g} -> {result.J:.6g}, |grad| {result.gradient_norm:.2e}, "
               f"{result.reason}")
     return 0 if result.converged else 1
 
 
+@numerical_failures_as(SynthesisError, "the weight grid", "file")
 def cmd_outfb_grid(args: argparse.Namespace) -> int:
     from rich.progress import Progress
 
@@ -253,7 +258,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     table = Table(title=f"weight grid: each controller scored by {crit}" +
                   (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
-        table.add_column(escape(name), justify="right")
+        table.add_column(str(name), justify="right")
     for col in ("J = tr(P)/n", "J* (Eq. 56)", "peak asked", "authority"):
         table.add_column(col, justify="right")
     for i, p in enumerate(grid.points):
@@ -262,20 +267,20 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J),
                       _g(raw) if p.feasible else f"({_g(raw)})" if np.isfinite(raw) else "-",
                       ", ".join(f"{peak_name(k)} {v:.3g}" for k, v in p.peaks.items()),
-                      "ok" if p.feasible else "[red]rejected[/]", style=style)
+                      "ok" if p.feasible else cell("rejected", "red"), style=style)
     con.print(table)
     rejected = [p for p in grid.points if not p.feasible]
-    con.print(escape(f"{len(rejected)} of {len(grid.points)} controllers rejected: they reach an "
-                     "actuator's authority or rate limit (score in parentheses, not used)"))
+    con.print(f"{len(rejected)} of {len(grid.points)} controllers rejected: they reach an "
+              "actuator's authority or rate limit (score in parentheses, not used)")
     if best is None:
         write_json(out_json, as_plain(doc))
-        con.print("[red]no controller of the grid stays within the actuator limits[/]")
+        con.print(styled(("no controller of the grid stays within the actuator limits", "red")))
         if args.quiet:
             print(f"synth outfb-grid: {len(grid.points)} points, none within the actuator limits")
         return 1
     con.print(_gain_table(f"best controller (J* = {best.score:.6g}; start gain J* = "
                           f"{start_score:.6g})", best.result.K_y, problem.inputs, problem.outputs))
-    con.print(escape(f"best at {best.weights}: " +
+    con.print(str(f"best at {best.weights}: " +
                      ("interior to the grid" if doc["best"]["interior"] else "ON THE GRID'S EDGE")))
     if len(problem.grid_axes) == 2 and min(len(a.values) for a in problem.grid_axes) >= 2:
         from ..report.plots import contour_plot
@@ -286,7 +291,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                      title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
                      xlabel=a0.name, ylabel=a1.name,
                      marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
-        con.print(escape(f"wrote {png}"))
+        con.print(str(f"wrote {png}"))
         doc["plot"] = str(png)
     if ft is not None and ft.turbulence is not None and args.turbulence:
         doc["turbulence"] = _turbulence_hold(con, ft, best.result.K_y,
@@ -295,7 +300,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         doc["comparison"] = _fly_comparison(con, ft, best.result.K_y, problem, args.without,
                                             out_json.with_name(f"{stem}_best_flight.png"))
     write_json(out_json, as_plain(doc))
-    con.print(escape(f"wrote {out_json}"))
+    con.print(str(f"wrote {out_json}"))
     if args.quiet:
         print(f"synth outfb-grid: {len(grid.points)} points, {len(rejected)} rejected, best "
               f"{best.weights} J* {best.score:.6g}")
@@ -334,14 +339,14 @@ def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) 
     table = Table(title="best controller flown nonlinearly (seed Fig. 12)")
     table.add_column("score expression")
     for label in runs:
-        table.add_column(escape(f"∫|·|dt {label}"), justify="right")
+        table.add_column(str(f"∫|·|dt {label}"), justify="right")
     for name in next(iter(runs.values())).scores:
-        table.add_row(escape(name), *(_g(r.scores[name]) for r in runs.values()))
+        table.add_row(str(name), *(_g(r.scores[name]) for r in runs.values()))
     for lim in ft.limits:
-        table.add_row(escape(f"max |{lim.state}| (authority {lim.authority:g})"),
+        table.add_row(str(f"max |{lim.state}| (authority {lim.authority:g})"),
                       *(_g(r.peaks[lim.state]) for r in runs.values()))
     con.print(table)
-    con.print(escape(f"wrote {png}"))
+    con.print(str(f"wrote {png}"))
     return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
                     "violations": r.violations} for label, r in runs.items()}
 
@@ -353,7 +358,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     (nx, _), (ny, _) = ft.turbulence.position
     table = Table(title="position hold in turbulence (seed Fig. 13): load position error")
     for c in ("level", "σ gust [m/s]", "RMS north", "peak north", "RMS east", "peak east", "max |actuators|"):
-        table.add_column(escape(c), justify="left" if c == "level" else "right")
+        table.add_column(str(c), justify="left" if c == "level" else "right")
     for level, r in res.items():
         table.add_row(level, _g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
                       f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
@@ -371,7 +376,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     ax.set_title("load position in position hold, turbulence levels", fontsize=9)
     fig.tight_layout()
     save_figure(fig, png)
-    con.print(escape(f"wrote {png}"))
+    con.print(str(f"wrote {png}"))
     return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
                     ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
             for level, r in res.items()}
@@ -395,6 +400,7 @@ def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:
 
 # ------------------------------------------------------------------ phase plane
 
+@numerical_failures_as(SynthesisError, "the phase-plane design", "file")
 def cmd_phaseplane(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
@@ -436,10 +442,10 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
                         f"{problem.e2_0:g} rad/s ({problem.t_end:g} s)")
     for col in ("run", "∫|u| dt [rad/s]", "pulses", f"pulses in last {results[next(iter(results))].settle_window:g} s",
                 "limit cycle", "final e1 [rad]"):
-        table.add_column(escape(col), justify="right" if col != "run" else "left")
+        table.add_column(str(col), justify="right" if col != "run" else "left")
     for name, r in results.items():
         table.add_row(name, _g(r.impulse), str(r.pulses), str(r.late_pulses),
-                      "[red]yes[/]" if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
+                      cell("yes", "red") if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
     con.print(table)
     relay = settings["relay"]
     st = Table(title="relay / DFG settings (machine units)")
@@ -458,7 +464,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
         st.add_row("delay compensated", str(settings["delay_compensation"]["enabled"]))
         st.add_row("lead pot on e2", _g(settings["delay_compensation"]["lead_pot_e2"]))
     con.print(st)
-    con.print(escape(f"wrote {out_json}, {out_png}"))
+    con.print(str(f"wrote {out_json}, {out_png}"))
     if args.quiet:
         print("synth phaseplane: " + "; ".join(
             f"{n}: impulse {r.impulse:.4g}, limit cycle {'yes' if r.limit_cycle else 'no'}"
@@ -550,11 +556,11 @@ def cmd_trim_history(args: argparse.Namespace) -> int:
         path = Path("out") / stem / f"{stem}.csv"
     write_trim(result, problem, path)
     time = result.time
-    table = Table(title=f"trim: {escape(problem.name)} ({time.size} points, {_g(time[0])} to "
+    table = Table(title=f"trim: {str(problem.name)} ({time.size} points, {_g(time[0])} to "
                         f"{_g(time[-1])} s)")
     for col in ("unknown", "min", "max", f"t = {_g(time[0])}", f"t = {_g(time[time.size // 2])}",
                 f"t = {_g(time[-1])}"):
-        table.add_column(escape(col), justify="left" if col == "unknown" else "right")
+        table.add_column(str(col), justify="left" if col == "unknown" else "right")
     for name in result.names:
         v = result.values[name]
         table.add_row(name, _g(v.min()), _g(v.max()), _g(v[0]), _g(v[time.size // 2]), _g(v[-1]))
@@ -565,6 +571,6 @@ def cmd_trim_history(args: argparse.Namespace) -> int:
     for name, r in result.residuals.items():
         res.add_row(name, f"{np.max(np.abs(r)):.3e}", f"{np.max(np.abs(r) / result.scales[name]):.3e}")
     con.print(res)
-    Console(highlight=False).print(f"trim solved at {time.size} points in {result.iterations} Newton steps, "
+    console().print(f"trim solved at {time.size} points in {result.iterations} Newton steps, "
                                    f"largest relative residual {result.worst_relative:.2e}; wrote {path}")
     return 0

@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 from rich.console import Console
-from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
 from ..report.files import write_json
+from ..report.terminal import console
 from ..yamlio import load_yaml
 from .inputs import as_plain
 from .linearize import LinearModel, linearize, load_linear_model, step_response_check
@@ -90,7 +90,7 @@ def _trim_table(point: OperatingPoint, res: TrimResult) -> Table:
 
 
 def cmd_trim(args: argparse.Namespace) -> int:
-    con = Console(quiet=bool(args.quiet), highlight=False)
+    con = console(quiet=bool(args.quiet))
     point = load_operating_point(args.file, parse_assignments(args.set))
     res = trim(point)
     out = _outdir(args, point) / f"{Path(args.file).stem}_trim.json"
@@ -102,7 +102,7 @@ def cmd_trim(args: argparse.Namespace) -> int:
         con.print("no trim section: the point is used as given")
     else:
         con.print(_trim_table(point, res))
-    con.print(escape(f"max |residual| {res.max_residual:.3e} after {res.iterations} Newton steps "
+    con.print(str(f"max |residual| {res.max_residual:.3e} after {res.iterations} Newton steps "
                      f"(history {', '.join(f'{h:.1e}' for h in res.history)}); wrote {out}"))
     if args.quiet:
         print(f"trim: max |residual| {res.max_residual:.3e} in {res.iterations} steps")
@@ -117,7 +117,7 @@ def _linear_at(point: OperatingPoint) -> tuple[TrimResult, LinearModel]:
 
 
 def cmd_linearize(args: argparse.Namespace) -> int:
-    con = Console(quiet=bool(args.quiet), highlight=False)
+    con = console(quiet=bool(args.quiet))
     sets = parse_assignments(args.set)
     point = load_operating_point(args.file, sets)
     res, lin = _linear_at(point)
@@ -132,14 +132,14 @@ def cmd_linearize(args: argparse.Namespace) -> int:
     for gi in groups:
         for gj in groups:
             M = lin.block("A", gi, gj)
-            t.add_row(escape(f"A[{gi} <- {gj}]"), f"{M.shape[0]} x {M.shape[1]}", _g(float(np.max(np.abs(M)))))
+            t.add_row(str(f"A[{gi} <- {gj}]"), f"{M.shape[0]} x {M.shape[1]}", _g(float(np.max(np.abs(M)))))
         Bg = lin.block("B", gi)
-        t.add_row(escape(f"B[{gi}]"), f"{Bg.shape[0]} x {Bg.shape[1]}", _g(float(np.max(np.abs(Bg)))))
+        t.add_row(str(f"B[{gi}]"), f"{Bg.shape[0]} x {Bg.shape[1]}", _g(float(np.max(np.abs(Bg)))))
     t.add_row("C", f"{lin.C.shape[0]} x {lin.C.shape[1]}", _g(float(np.max(np.abs(lin.C)))))
     t.add_row("D", f"{lin.D.shape[0]} x {lin.D.shape[1]}", _g(float(np.max(np.abs(lin.D)))))
     con.print(t)
     ss = lin.state_space()
-    con.print(escape(f"trim residual {res.max_residual:.3e}; Jacobian check (Richardson vs central "
+    con.print(str(f"trim residual {res.max_residual:.3e}; Jacobian check (Richardson vs central "
                      f"differences) {lin.check:.2e} of max |entry|; control.StateSpace: "
                      f"{'built' if ss is not None else 'python-control not installed'}"))
     doc: dict = {"trim_residual": res.max_residual, "jacobian_check": lin.check,
@@ -161,7 +161,7 @@ def cmd_linearize(args: argparse.Namespace) -> int:
         for k, v in sorted(chk["per_state"].items(), key=lambda kv: -kv[1]):
             ct.add_row(k, f"{100 * v:.3f} %")
         con.print(ct)
-        con.print(escape(f"worst {chk['worst_state']}: {100 * chk['worst']:.3f} % of the input's effect; "
+        con.print(str(f"worst {chk['worst_state']}: {100 * chk['worst']:.3f} % of the input's effect; "
                          f"wrote {plot}"))
         doc["step_check"] = {k: chk[k] for k in ("input", "amplitude", "length", "per_state",
                                                   "worst_state", "worst")}
@@ -178,9 +178,9 @@ def cmd_linearize(args: argparse.Namespace) -> int:
         plot = outdir / f"{stem}_bode_{inp}_{outp}.png"
         from .plots import bode_plot
         bode_plot(plot, omega, curves, title=f"G {inp} -> {outp}: {point.title}")
-        con.print(escape(f"wrote {plot}"))
+        con.print(str(f"wrote {plot}"))
     write_json(outdir / f"{stem}_linearize.json", as_plain(doc))
-    con.print(escape("wrote " + ", ".join(str(f) for f in files)))
+    con.print(str("wrote " + ", ".join(str(f) for f in files)))
     if args.quiet:
         print(f"linearize: {len(lin.states)} states, trim residual {res.max_residual:.2e}, "
               f"Jacobian check {lin.check:.1e}" +
@@ -193,7 +193,7 @@ def cmd_linearize(args: argparse.Namespace) -> int:
 def _modes_table(title: str, ms: list[Mode]) -> Table:
     t = Table(title=title)
     for c in ("mode", "Re λ", "Im λ", "ω_n [rad/s]", "ζ", "class", "dominant states (participation)"):
-        t.add_column(escape(c), justify="right" if c not in ("mode", "class") and not c.startswith("dom")
+        t.add_column(str(c), justify="right" if c not in ("mode", "class") and not c.startswith("dom")
                      else "left")
     for m in ms:
         t.add_row(m.number, f"{m.eigenvalue.real:.4g}", f"{m.eigenvalue.imag:.4g}" + (" ±" if m.pair else ""),
@@ -233,7 +233,7 @@ def _linear_source(args) -> tuple[LinearModel, dict, OperatingPoint | None]:
 
 
 def cmd_modes(args: argparse.Namespace) -> int:
-    con = Console(quiet=bool(args.quiet), highlight=False)
+    con = console(quiet=bool(args.quiet))
     lin, classes, point = _linear_source(args)
     ms = modes(lin.A, lin.states, classes)
     outdir = _outdir(args, point)
@@ -244,7 +244,7 @@ def cmd_modes(args: argparse.Namespace) -> int:
     for klass, w in expected.items():
         found = of_class(ms, klass)
         errs = [abs(m.natural_frequency - w) / w for m in found]
-        con.print(escape(f"{klass}: expected ω_n {w:.5g} rad/s; found " +
+        con.print(str(f"{klass}: expected ω_n {w:.5g} rad/s; found " +
                          (", ".join(f"{m.natural_frequency:.5g} ({100 * e:.3f} %)" for m, e in zip(found, errs))
                           or "no mode of this class")))
         doc.setdefault("expected", {})[klass] = {"expected": w, "found": [m.natural_frequency for m in found]}
@@ -265,7 +265,7 @@ def cmd_modes(args: argparse.Namespace) -> int:
         rows = _sweep(args, name, vals)
         _sweep_report(con, outdir, stem, name, rows, doc)
     out = write_json(outdir / f"{stem}_modes.json", as_plain(doc))
-    con.print(escape(f"wrote {out}"))
+    con.print(str(f"wrote {out}"))
     if args.quiet:
         unstable = [m for m in ms if m.eigenvalue.real > 1e-9]
         print(f"modes: {len(ms)} modes, {len(unstable)} unstable" +
@@ -294,8 +294,8 @@ def _sweep_report(con: Console, outdir: Path, stem: str, name: str, rows: list[d
     t.add_column(name, justify="right")
     klasses = sorted({k for r in rows for k in r["expected"]})
     for k in klasses:
-        t.add_column(escape(f"{k} expected ω_n"), justify="right")
-        t.add_column(escape(f"{k} found ω_n"), justify="right")
+        t.add_column(str(f"{k} expected ω_n"), justify="right")
+        t.add_column(str(f"{k} found ω_n"), justify="right")
         t.add_column("max error", justify="right")
     entries = []
     for r in rows:
@@ -313,5 +313,5 @@ def _sweep_report(con: Console, outdir: Path, stem: str, name: str, rows: list[d
     plot = outdir / f"{stem}_sweep_{name}.png"
     pole_map(plot, {f"{name} = {r['value']:g}": np.array([m.eigenvalue for m in r["modes"]]) for r in rows},
              title=f"{stem}: open-loop poles, sweep of {name}")
-    con.print(escape(f"wrote {plot}"))
+    con.print(str(f"wrote {plot}"))
     doc.setdefault("sweeps", {})[name] = entries

@@ -24,10 +24,12 @@ import numpy as np
 import yaml
 
 from ..errors import InputError, ScalingError
+from ..yamlio import read_number
 from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
 from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
+from ..report.terminal import styled
 
 
 @dataclass
@@ -150,7 +152,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
             if k not in problem.states:
                 raise stc["ics"].error(k, f"'{k}' in static_check ics is not a state",
                                        "one of " + ", ".join(problem.states))
-            states[k] = float(v)
+            states[k] = read_number(choice, k, file=problem.file, what="static-check IC")
     else:
         raise stc.error("ics", f"static_check ics {choice!r}", "test, problem, or {state: value}")
     env0 = problem.env(0.0, states)
@@ -214,9 +216,11 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
         tape["autopatch"] = {"patchboard": _rel(problem.patchboard, tape_dir), **auto.summary()}
     tape["pot_tolerance"] = sc.pot_tolerance
     tape["pot_listing"] = listing
-    tape["static_check"] = {"tolerance": float(stc.get("tolerance", 1e-3)), "ics": check_ics,
+    tape["static_check"] = {"tolerance": read_number(stc, "tolerance", 1e-3, file=problem.file,
+                                                     positive=True), "ics": check_ics,
                             "states": states, "dacs": dac0, "expected": expected}
-    tape["dynamic_check"] = {"length": dlen, "tolerance": float(dyn.get("tolerance", 0.1)),
+    tape["dynamic_check"] = {"length": dlen, "tolerance": read_number(dyn, "tolerance", 0.1, file=problem.file,
+                                                                      positive=True),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
     for key in ("pace", "optimize"):     # passed on to the parts that read them
@@ -308,14 +312,14 @@ def print_build(sc: Scaling, con) -> None:
             rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
             tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
     con.print(tab)
-    con.print("[bold]scaled equations[/] (problem time, β = %g):" % sc.beta)
+    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
     for line in scaled_equations(sc):
         con.print("  " + line, highlight=False, markup=False)
     from ..report.pot_listing import pot_table
     con.print(pot_table(listing_of(sc)))
     for f in sc.faults:
-        con.print(f"[bold red]fault:[/] {f}", highlight=False)
+        con.print(styled(("fault:", "bold red"), f" {f}"))
     for w in sc.warnings:
-        con.print(f"[yellow]warning:[/] {w}", highlight=False)
+        con.print(styled(("warning:", "yellow"), f" {w}"))
     for n in sc.notes:
-        con.print(f"note: {n}", highlight=False)
+        con.print(f"note: {n}")

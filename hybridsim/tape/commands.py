@@ -3,8 +3,10 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from ..argtypes import number
+from ..errors import ScalingError, numerical_failures_as
+from ..report.terminal import console
 
-from rich.console import Console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("problem", help="problem file (YAML)")
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
-    b.add_argument("--time-scale", type=float, help="override the problem's time scale β")
+    b.add_argument("--time-scale", type=number(positive=True, maximum=1e9), help="override the problem's time scale β")
     b.add_argument("--patch", choices=("auto", "manual"),
                    help="auto: generate the annotated patchboard from the equations (written to the "
                         "problem's 'patchboard' when it says 'patch: auto', else beside the tape as "
@@ -29,15 +31,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
+@numerical_failures_as(ScalingError, "the scaling", "problem")
 def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from ..checks.digital_sim import reporting_progress
     from .build import build_tape, print_build
-    con = Console(stderr=True) if args.json else Console()   # --json: stdout holds the JSON alone
+    con = console(stderr=True) if args.json else console()   # --json: stdout holds the JSON alone
     bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
-                   TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=Console(stderr=True),
+                   TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console(stderr=True),
                    transient=True, disable=args.quiet)
     tasks: dict[str, object] = {}
 

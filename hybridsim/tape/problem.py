@@ -197,7 +197,7 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
     data.unknown_keys(PROBLEM_KEYS, "a problem file")
     if data.get("problem", 1) != 1:
         raise data.error("problem", f"problem format {data.get('problem')!r} is not known", "problem: 1")
-    name = str(data.get("name") or Path(file).stem)
+    name = data.text("name") or Path(file).stem
     file_mode = data.get_typed("patch", str, "auto or manual", "manual")
     if file_mode not in ("auto", "manual"):
         raise data.error("patch", f"patch {file_mode!r}", "auto (generate the patchboard) or manual")
@@ -308,7 +308,7 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
     prob = Problem(file=str(file), name=name, patchboard=pb_path, states=states, constants=constants,
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
-                   tape=(base / tape) if tape else None, description=str(data.get("description", "")),
+                   tape=(base / tape) if tape else None, description=data.text("description"),
                    raw=data, reference=reference, defines=defines, patch_mode=mode,
                    autopatch=data.get_typed("autopatch", dict, "a mapping of generator options", Node()) or Node(),
                    machine=data.get_typed("machine", dict, "a mapping of element type to count", Node()) or Node(),

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..machine.console import check_recorder_memory
 from ..machine.patchboard import Patch, load_patchboard
 from ..yamlio import Node, load_yaml
 from .tables import table_from_spec, resample
@@ -55,6 +56,8 @@ DEFAULT_POT_TOLERANCE = 1e-3
 EXTRA_SECTIONS = {"problem", "scaling", "static_check", "dynamic_check", "digital", "pace",
                   "check_case", "pot_listing", "built_from", "optimize", "setup", "faults",
                   "autopatch", "sweep"}
+#: Most integration steps in one run (10¹¹ steps take days at the kernels' speed).
+MAX_STEPS = 1e11
 RUN_KEYS = {"length", "step", "method", "interrupt", "record", "record_every", "kernel", "overload"}
 
 
@@ -204,7 +207,7 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
         raise data.error("patchboard", f"patchboard '{pb}' not found (looked in {pb_path.parent})",
                          "a path relative to the tape")
     patch = load_patchboard(pb_path)
-    name = str(data.get("name") or patch.name)
+    name = data.text("name") or patch.name
     time_scale = data.number("time_scale", 1.0, positive=True)
     run_node = data.need("run", dict, "a 'run:' section with length and step")
     run_node.unknown_keys(RUN_KEYS, "the 'run' section")
@@ -240,6 +243,8 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
     tape.dacs = _dac_tables(data, tape, base)
     if "output" in data:
         tape.output = base / data.need("output", str, "a directory path")
+    if "problem" in data:     # the problem file a built tape came from (optimize rebuilds from it)
+        data.get_typed("problem", str, "the path of the problem file")
     tape.sections = {k: data[k] for k in data if k in EXTRA_SECTIONS}
     return tape
 
@@ -250,9 +255,15 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
     if method not in ("euler", "heun", "rk4"):
         raise node.error("method", f"unknown method '{method}'", "euler, heun or rk4")
+    if not length / step <= MAX_STEPS:
+        raise node.error("length", f"length {length:g} s is {length / step:.3g} steps of {step:g} s",
+                         f"at most {MAX_STEPS:.0e} steps in a run")
     interrupt = node.number("interrupt", default_interrupt(length, step), positive=True)
     for what, value in (("interrupt", interrupt), ("length", length)):
         ratio = value / step
+        if not ratio <= MAX_STEPS:
+            raise node.error(what, f"{what} {value:g} s is {ratio:.3g} steps of {step:g} s",
+                             f"at most {MAX_STEPS:.0e} steps in a run")
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
             raise node.error(what, f"{what} {value:g} s is not a whole number of steps of {step:g} s",
                              "a multiple of the step (interrupt points fall on step boundaries)")
@@ -266,9 +277,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
             if rid not in patch.components:
                 raise InputError(f"cannot record unknown component '{rid}'", file=file,
                                  place=f"line {record.line_of(i)}", expected="a patched component id")
-    every = node.get_typed("record_every", int, "a whole number of steps", 1)
-    if every < 1:
-        raise node.error("record_every", f"record_every {every}", "at least 1")
+    every = node.integer("record_every", 1, minimum=1, maximum=10**12)
     kernel = node.get_typed("kernel", str, "auto, straight or table", "auto")
     if kernel not in ("auto", "straight", "table"):
         raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight or table")
@@ -280,9 +289,13 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
         policy = ovl.get_typed("policy", str, "flag, hold or stop", "flag")
         if policy not in ("flag", "hold", "stop"):
             raise ovl.error("policy", f"unknown overload policy '{policy}'", "flag, hold or stop")
-    return RunSettings(length=length, step=step, method=method, interrupt=interrupt,
-                       record=list(record) if record else None, record_every=every, kernel=kernel,
-                       overload_threshold=threshold, overload_policy=policy)
+    settings = RunSettings(length=length, step=step, method=method, interrupt=interrupt,
+                           record=list(record) if record else None, record_every=every, kernel=kernel,
+                           overload_threshold=threshold, overload_policy=policy)
+    n_signals = len(record) if record else max(1, len(patch.integrators))
+    check_recorder_memory(settings.total_steps // every + 2, n_signals, file,
+                          node.where("record_every" if "record_every" in node else "length"))
+    return settings
 
 
 def _component_values(data: Node, key: str, patch: Patch, kinds: tuple[str, ...],

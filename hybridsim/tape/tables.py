@@ -10,22 +10,24 @@ from __future__ import annotations
 
 import csv
 import difflib
+import math
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, TableError
-from ..yamlio import Node
+from ..yamlio import Node, as_number, read_input_text
 
 
 def float_list(spec: Node, key: str) -> list[float]:
     """``spec[key]`` as a list of numbers, or an error naming the item's line."""
     v = spec.need(key, list, "a list of numbers")
     for i, e in enumerate(v):
-        if isinstance(e, bool) or not isinstance(e, (int, float)):
-            raise InputError(f"'{key}' item {i + 1} is {e!r}", file=spec.file,
+        if isinstance(e, bool) or not isinstance(e, (int, float)) or not math.isfinite(e):
+            gap = " (a gap in the table)" if isinstance(e, float) else ""
+            raise InputError(f"'{key}' item {i + 1} is {e!r}{gap}", file=spec.file,
                              place=f"line {v.line_of(i)}" if hasattr(v, "line_of") else None,
-                             expected="a number")
+                             expected="a finite number")
     return [float(e) for e in v]
 
 
@@ -35,8 +37,7 @@ def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
     if not path.exists():
         raise node.error(key, f"table file '{path.name}' not found in {path.parent}",
                          "an existing CSV file", TableError)
-    with open(path, newline="", encoding="utf-8") as fh:
-        lines = fh.read().splitlines()
+    lines = read_input_text(path, "table file", TableError).splitlines()
     # '#' lines at the top are comments: a data file's provenance header
     skip = next((i for i, ln in enumerate(lines) if not ln.lstrip().startswith("#")), len(lines))
     rows = list(csv.reader(lines[skip:]))
@@ -52,11 +53,12 @@ def read_csv_columns(path: Path, node: Node, key: str) -> dict[str, np.ndarray]:
             raise TableError(f"row has {len(row)} fields", file=str(path), place=f"line {ln}",
                              expected=f"{len(header)} fields as in the header")
         for h, cell in zip(header, row):
-            try:
-                cols[h].append(float(cell))
-            except ValueError:
-                raise TableError(f"'{cell.strip()}' in column '{h}' is not a number", file=str(path),
-                                 place=f"line {ln}", expected="a number") from None
+            value = as_number(cell)
+            if value is None or not math.isfinite(value):
+                raise TableError(f"'{cell.strip()}' in column '{h}' is not a "
+                                 + ("number" if value is None else "finite number"),
+                                 file=str(path), place=f"line {ln}", expected="a finite number")
+            cols[h].append(value)
     return {h: np.asarray(v) for h, v in cols.items()}
 
 
