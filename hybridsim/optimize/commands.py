@@ -215,7 +215,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             for col in ("pass", "parameters", "J before", "J after", "runs"):
                 pt.add_column(col, justify="left" if col in ("pass", "parameters") else "right")
             for r in report["passes"]:
-                pt.add_row(escape(r["name"]), escape(", ".join(r["parameters"])), f"{r['J_before']:.6g}",
+                pt.add_row(r["name"], ", ".join(r["parameters"]), f"{r['J_before']:.6g}",
                            f"{r['J_after']:.6g}", str(r["runs"]))
             con.print(pt)
         tt = Table(title="Index terms" + (" (start → optimum)" if pres is not None else ""), title_justify="left")
@@ -224,7 +224,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
             tt.add_column("start", justify="right")
         tt.add_column("optimum", justify="right")
         for k, v in terms.items():
-            row = [escape(k)] + ([f"{report['start']['J_terms'][k]:.6g}"] if pres is not None else []) + [f"{v:.6g}"]
+            row = [k] + ([f"{report['start']['J_terms'][k]:.6g}"] if pres is not None else []) + [f"{v:.6g}"]
             tt.add_row(*row)
         con.print(tt)
         for p in params:

@@ -523,16 +523,16 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     table = Table(title=f"{pr.title}: three coupled axes, {pr.t_end:g} s")
     for col in ("run", "axis", "pulses", f"pulses in last {next(iter(runs.values())).settle_window:g} s",
                 "limit cycle", "impulse [torque·s]", "propellant", "in dead band at [s]"):
-        table.add_column(escape(col), justify="left" if col in ("run", "axis") else "right")
+        table.add_column(col, justify="left" if col in ("run", "axis") else "right")
     for name, r in runs.items():
         for a in AXES:
             ax = r.axes[a]
             table.add_row(name if a == "x" else "", names[a], str(ax.pulses), str(ax.late_pulses),
-                          "[red]yes[/]" if ax.limit_cycle else "no", _g(ax.impulse), _g(ax.propellant),
+                          cell("yes", "red") if ax.limit_cycle else "no", _g(ax.impulse), _g(ax.propellant),
                           "–" if ax.arrival_time is None else f"{ax.arrival_time:.2f}")
         table.add_row("", "total", "", "", "", "", _g(r.propellant), "")
     con.print(table)
-    con.print(escape(f"wrote {out_json}, {out_png}"))
+    con.print(f"wrote {out_json}, {out_png}")
     if args.quiet:
         print("synth phaseplane: " + "; ".join(
             f"{n}: propellant {r.propellant:.4g}, limit cycle "
