@@ -257,7 +257,7 @@ def test_ctrl_c_while_the_files_are_written_is_said_in_the_summary(tmp_path, mon
     """SIGINT delivered while the outputs are written (here: from inside the pace-file
     writer): the files are finished, the summary says what happened, exit 130."""
     import signal as sig
-    from hybridsim.digital import commands as dc
+    from hybridsim.digital import report as dc      # the pace-file writer the run's file writer calls
     real = dc.write_pace_outputs
 
     def interrupted_writer(*a, **kw):

@@ -29,7 +29,7 @@ CASES = {
     "expr does not parse": (_fn("expr: \"sin(t\""), "does not parse", "an expression of t"),
     "expr with memory": (_fn("expr: \"relay(t, 0.1)\""), "not available in a function source", "step"),
     "expr table without table": (_fn("expr: \"table(t)\""), "table() takes a table name", "an expression of t"),
-    "scale zero": (_fn("expr: t, scale: 0"), "'scale' of function 'f' is 0", "scale > 0"),
+    "scale zero": (_fn("expr: t, scale: 0"), "'scale' of 'f' is 0", "a positive number"),
     "scale nan": (_fn("expr: t, scale: .nan"), "'scale' of 'f' is nan", "a finite number"),
     "scale huge": (_fn("expr: t, scale: 1.0e+400"), "'scale' of 'f' is inf", "a finite number"),
     "scale text": (_fn("expr: t, scale: big"), "'scale' of 'f' is 'big'", "a finite number"),
