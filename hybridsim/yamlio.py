@@ -106,6 +106,9 @@ class Node(dict):
         src = getattr(self, "set_by", {}).get(key) if key is not None else None
         if src is not None:       # a what-if from the command line (hybridsim.tape.overrides)
             return f"--set {src}"
+        inherited = getattr(self, "inherited", {}).get(key) if key is not None else None
+        if inherited is not None:  # an entry taken over from an extended file (tape.problem)
+            return inherited
         return f"line {self.line_of(key) if key is not None else self.line}"
 
     def error(self, key: str | None, message: str, expected: str | None = None,

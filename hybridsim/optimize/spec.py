@@ -38,6 +38,7 @@ minimises, under which conditions, and how it searches (seed 000 Section 2).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ..errors import InputError
 import numpy as np
@@ -115,10 +116,32 @@ class Schedule:
 
 @dataclass
 class IndexTerm:
-    kind: str          # integral | peak | final | rms
+    """One weighted term of J.  ``window`` limits it to problem times t0 ≤ t ≤ t1; ``tables``
+    are functions of problem time (name → (t, values)) its expressions may use beside the
+    recorded signals.  A ``hydraulic`` term (seed 000 §4.4.3–4.4.4) is the weight change of a
+    hydraulic system sized for the surface quantity x = ``expression`` (a deflection rate or
+    angle): max over the window of (c0 + c1·Hm(t))·(|x(t)| − design), with the sensitivity
+    ∂W/∂x = c0 + c1·Hm of Eqs. 4.4-15 to 4.4-18 and Hm = ``hinge_moment``."""
+
+    kind: str          # integral | peak | final | rms | hydraulic
     expression: str
     weight: float = 1.0
     place: str = ""
+    window: tuple[float, float] | None = None
+    tables: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    design: float = 0.0                              # hydraulic: the design value of x
+    sensitivity: tuple[float, float] = (0.0, 0.0)    # hydraulic: (c0, c1) of dW/dx = c0 + c1*Hm
+    hinge_moment: str = "0"                          # hydraulic: Hm, an expression
+
+    @property
+    def label(self) -> str:
+        """The term as the reports name it."""
+        what = (f"{self.kind}({self.expression})" if self.kind != "hydraulic" else
+                f"hydraulic(|{self.expression}| - {self.design:g}; dW/dx = {self.sensitivity[0]:g} + "
+                f"{self.sensitivity[1]:g}*Hm, Hm = {self.hinge_moment})")
+        if self.window is not None:
+            what += f"[{self.window[0]:g}…{self.window[1]:g} s]"
+        return f"{what}×{self.weight:g}"
 
 
 @dataclass
@@ -249,7 +272,7 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
         if lookahead < update:
             raise node.error("lookahead", f"look-ahead {lookahead:g} s is shorter than the update "
                              f"interval {update:g} s", "lookahead ≥ update")
-    index = _index(node)
+    index = _index(node, tape)
     conditions = _conditions(node, tape)
     grad = node.get("gradient")
     gradient: GradientSettings | None
@@ -338,19 +361,70 @@ def _parameter(item: Node, tape: RunTape) -> Parameter:
     return Parameter(kind, cid, name, low, high, item.integer("grid", 5, minimum=1, maximum=1000), resolution)
 
 
-def _index(node: Node) -> list[IndexTerm]:
+INDEX_KINDS = ("integral", "peak", "final", "rms", "hydraulic")
+
+
+def _index(node: Node, tape: RunTape | None = None) -> list[IndexTerm]:
+    """The ``index:`` list.  ``tape`` (for ``tables`` and ``window``): their files are read
+    beside the tape, their times checked against the run's length."""
     items = node.need("index", list, "a list of index terms")
     terms = []
     for i, item in enumerate(items):
         if not isinstance(item, Node):
-            raise node.error("index", f"index term {item!r}", "{integral: EXPR} or peak/final/rms")
-        item.unknown_keys({"integral", "peak", "final", "rms", "weight"}, "an index term")
-        kinds = [k for k in ("integral", "peak", "final", "rms") if k in item]
+            raise node.error("index", f"index term {item!r}", "{integral: EXPR} or peak/final/rms/hydraulic")
+        item.unknown_keys({*INDEX_KINDS, "weight", "window", "tables", "design", "sensitivity",
+                           "hinge_moment"}, "an index term")
+        kinds = [k for k in INDEX_KINDS if k in item]
         if len(kinds) != 1:
-            raise item.error(None, "an index term has exactly one of integral, peak, final, rms",
+            raise item.error(None, "an index term has exactly one of " + ", ".join(INDEX_KINDS),
                              "{integral: EXPR, weight: W}")
-        expr = item[kinds[0]]
-        terms.append(IndexTerm(kinds[0], str(expr), item.number("weight", 1.0), item.where(kinds[0])))
+        kind = kinds[0]
+        expr = item[kind]
+        if not isinstance(expr, (str, int, float)) or isinstance(expr, bool):
+            raise item.error(kind, f"'{kind}' is {expr!r}", "an expression over recorded signals and t")
+        term = IndexTerm(kind, str(expr), item.number("weight", 1.0), item.where(kind))
+        length = tape.run.length if tape is not None else None
+        if "window" in item:
+            w = item["window"]
+            if (not isinstance(w, list) or len(w) != 2
+                    or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in w)
+                    or not all(np.isfinite(w)) or not w[0] < w[1]):
+                raise item.error("window", f"window {w!r}", "[t0, t1] with finite t0 < t1 (problem seconds)")
+            if w[0] < 0 or (length is not None and w[1] > length * (1 + 1e-12)):
+                raise item.error("window", f"window {w[0]:g}…{w[1]:g} s leaves the run (0…"
+                                 f"{length if length is not None else 'its length'} s)",
+                                 "0 ≤ t0 < t1 ≤ the run's length")
+            term.window = (float(w[0]), float(w[1]))
+        tabs = item.get_typed("tables", dict, "a mapping name: {csv: FILE, column: NAME} or {time, values}",
+                              None)
+        if tabs:
+            cache: dict = {}
+            base = tape.directory if tape is not None else Path(".")
+            for name, spec in tabs.items():
+                if not isinstance(spec, Node):
+                    raise tabs.error(name, f"table '{name}' is {spec!r}",
+                                     "{csv: FILE, column: NAME} or {time: [...], values: [...]}")
+                spec.unknown_keys({"time", "values", "csv", "column", "time_column"}, f"table '{name}'")
+                if tape is not None and name in tape.patch.components:
+                    raise tabs.error(name, f"table '{name}' has the name of a component of the patch",
+                                     "a name that is not a recorded signal")
+                t, y, _src, wfile, wplace = table_from_spec(name, spec, base, tape.file if tape else None, cache)
+                check_table(name, t, y, 0.0, length if length is not None else float(t[-1]), wfile, wplace)
+                term.tables[str(name)] = (np.asarray(t, float), np.asarray(y, float))
+        extra = [k for k in ("design", "sensitivity", "hinge_moment") if k in item]
+        if kind == "hydraulic":
+            term.design = item.number("design", 0.0)
+            sens = item.need("sensitivity", list, "[c0, c1]: dW/dx = c0 + c1*Hm (Eqs. 4.4-15 to 4.4-18)")
+            if (len(sens) != 2 or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in sens)
+                    or not all(np.isfinite(sens)) or max(abs(float(x)) for x in sens) > 1e12):
+                raise item.error("sensitivity", f"sensitivity {sens!r}", "[c0, c1], two finite numbers")
+            term.sensitivity = (float(sens[0]), float(sens[1]))
+            hm = item.get_typed("hinge_moment", (str, int, float), "an expression (the hinge moment)", "0")
+            term.hinge_moment = str(hm)
+        elif extra:
+            raise item.error(extra[0], f"'{extra[0]}' belongs to a hydraulic term, not to '{kind}'",
+                             "design, sensitivity and hinge_moment only with 'hydraulic: EXPR'")
+        terms.append(term)
     if not terms:
         raise node.error("index", "the performance index is empty", "at least one term")
     return terms

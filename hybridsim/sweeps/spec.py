@@ -222,7 +222,7 @@ def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
     spec.traces = list(traces)
     if "index" in node:
         from ..optimize.spec import _index
-        spec.index = _index(node)
+        spec.index = _index(node, tape)
     return spec
 
 

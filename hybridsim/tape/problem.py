@@ -64,7 +64,7 @@ from .tables import check_table, float_list, table_from_spec
 PROBLEM_KEYS = {"problem", "name", "description", "patchboard", "states", "constants", "coefficients",
                 "inputs", "functions", "equations", "time_scale", "run", "scaling", "static_check",
                 "dynamic_check", "output", "tape", "digital", "reference", "patch", "define", "autopatch",
-                "machine", "pace", "optimize"}
+                "machine", "pace", "optimize", "extends"}
 BUILTINS = {"pi": math.pi}
 #: scipy ``solve_ivp`` methods the digital simulation may use (``reference: {method}``).
 REFERENCE_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
@@ -188,11 +188,72 @@ class Problem:
 def load_problem(path: str | Path, patch: str | None = None) -> Problem:
     """Read a problem file; ``patch="auto"`` asks for automatic patching whatever the file says."""
     path = Path(path)
-    data = load_yaml(path, "problem file")
-    return problem_from_mapping(data, str(path), patch)
+    return problem_from_mapping(load_yaml(path, "problem file"), str(path), patch)
+
+
+#: sections of an extended problem merged entry by entry (the others are replaced whole)
+MERGED_SECTIONS = ("states", "constants", "coefficients", "inputs", "functions", "define", "equations")
+
+
+def extended_problem(data: Node, path: Path, _seen: tuple[Path, ...] = ()) -> Node:
+    """A problem file with ``extends: BASE`` is BASE with the file's sections on top: a
+    variant of a study (another command, another schedule) without a copy of its equations.
+
+    The mapping sections of :data:`MERGED_SECTIONS` are merged entry by entry (the variant's
+    entries replace or add to the base's); every other key of the variant replaces the
+    base's whole.  BASE lies in the same directory (relative paths mean the same in both);
+    an entry taken from it is named in errors by its line in BASE."""
+    if "extends" not in data:
+        return data
+    rel = data.need("extends", str, "the file name of the problem this one extends")
+    base_path = (path.parent / rel)
+    if Path(rel).name != rel or not base_path.is_file():
+        raise data.error("extends", f"'{rel}' is not a problem file beside {path.name}",
+                         "the file name of a problem in the same directory")
+    me = path.resolve()
+    if base_path.resolve() in _seen + (me,):
+        raise data.error("extends", f"'{rel}' extends {path.name} again (a cycle)",
+                         "a chain of problem files without cycles")
+    base = extended_problem(load_yaml(base_path, "problem file"), base_path, _seen + (me,))
+    out = Node()
+    out.file, out.line = data.file, data.line
+    out.key_lines = {}
+    out.inherited = {}
+
+    def take(node: Node, key: str, value) -> None:
+        out[key] = value
+        out.key_lines[key] = node.line_of(key)
+        if node is not data:
+            out.inherited[key] = f"line {node.line_of(key)} of {base_path.name} (extended)"
+    for key in base:
+        if key != "extends":
+            take(base, key, base[key])
+    for key in data:
+        if key == "extends":
+            continue
+        old, new = out.get(key), data[key]
+        if key in MERGED_SECTIONS and isinstance(old, Node) and isinstance(new, Node):
+            merged = Node()
+            merged.file, merged.line = new.file, new.line
+            merged.key_lines, merged.inherited = {}, {}
+            for k, v in old.items():
+                merged[k] = v
+                merged.key_lines[k] = old.line_of(k)
+                merged.inherited[k] = old.where(k) + ("" if "extended" in old.where(k) else
+                                                      f" of {base_path.name} (extended)")
+            for k, v in new.items():
+                merged[k] = v
+                merged.key_lines[k] = new.line_of(k)
+                merged.inherited.pop(k, None)
+            new = merged
+        out[key] = new
+        out.key_lines[key] = data.line_of(key)
+        out.inherited.pop(key, None)
+    return out
 
 
 def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Problem:
+    data = extended_problem(data, Path(file))
     base = Path(file).resolve().parent
     data.unknown_keys(PROBLEM_KEYS, "a problem file")
     if data.get("problem", 1) != 1:

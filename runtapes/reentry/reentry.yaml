@@ -135,26 +135,33 @@ dynamic_check: {length: 50.0, tolerance: 0.5, coefficients: stairstep}   # the D
 pace: {mode: paced, time_scale: 1000, realtime: true}
 output: ../../out/reentry
 tape: built/reentry.yaml
-# The APS optimisation of seed 6.2 (hybridsim optimize built/reentry.yaml), in the machine's
-# terms (component ids, MU):  J = J_error + J_fuel with
-#   J_error = integral of (a1 e_alpha^2 + a2 e_phi^2) dt over 0..395 s, a1 = a2 = 1 /(deg^2 s)
-#             (chosen); ea = (alpha_c - a)/3 MU and ephi = (phi_c - phi)/5 MU, so weights 9 and 25;
-#   J_fuel  = b (W_pitch + W_roll + W_yaw), W per axis = integral of |M|/(l Isp) dt [N] from the
-#             propellant integrators wy, wx, wz (1000 N per MU); b = 0.05 /N (chosen: J_fuel a
-#             quarter of J_error at the starting gains, so fuel does not swamp control quality,
-#             as the seed's b_i are meant to; with b = 0.2 the optimum switched the pitch jets
-#             off altogether, the elevons doing all of the pitch control).
-# Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the
-# switching lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed,
-# then roll (seed 6.2).  Engineering gains = pot x 10/3 (kpy, kry, krz), x 2 (kpx, kpz), x 20 (krx).
+# The APS optimisation of seed 6.2 (hybridsim optimize built/reentry.yaml; the whole study with
+# its beta = 100 / 1000 comparison and figures: python runtapes/reentry/study.py).  J in seconds:
+#   J = J_error + J_fuel
+#   J_error = integral over 0..395 s of (a1 e_alpha^2 + a2 e_phi^2) dt,  a1 = a2 = 1/e_ref^2 with
+#             e_ref = 1 deg, the height of the command pulses: J_error is the time, in seconds,
+#             that an error as large as the command would have to last to cost as much
+#             (J_error/395 s = the mean-square error in command heights);
+#   J_fuel  = b (W_pitch + W_roll + W_yaw),  b = T/W_budget = 395 s / 4413 N = 0.08951 s/N, with
+#             W_budget = 1 % of the stand-in booster's weight (45 000 kg x g = 441 kN; chosen, a
+#             plausible reentry APS attitude-control allowance): spending the whole allowance costs
+#             as much as an error of the command's size throughout the flight.
+# In the machine's terms (component ids, MU): ea = (alpha_c - a)/3 deg and ephi = (phi_c - phi)/5 deg
+# per MU, so the weights 9 a1 and 25 a2; the propellant integrators wy, wx, wz carry 1000 N per MU,
+# so the weight 1000 b = 89.51.  (The earlier b = 0.05 s/N with a 4 x 4 grid stayed at the start:
+# its grid straddled the good region; b = 0.2 s/N switched the pitch jets off.)
+# Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the switching
+# lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed, then roll
+# (seed 6.2).  Engineering gains = pot x 10/3 (kpy, kry, krz), x 2 (kpx, kpz), x 20 (krx)
+# (python runtapes/reentry/engineering_laws.py REPORT prints the laws in deg and deg/s).
 optimize:
   parameters:
-    - {pot: kpy, low: 0.03, high: 0.9, grid: 4}
-    - {pot: kry, low: 0.1, high: 1.0, grid: 4}
-    - {pot: kpz, low: 0.05, high: 1.0, grid: 4}
-    - {pot: krz, low: 0.1, high: 1.0, grid: 4}
-    - {pot: kpx, low: 0.05, high: 1.0, grid: 4}
-    - {pot: krx, low: 0.02, high: 0.5, grid: 4}
+    - {pot: kpy, low: 0.03, high: 0.6, grid: 7}
+    - {pot: kry, low: 0.05, high: 1.0, grid: 6}
+    - {pot: kpz, low: 0.05, high: 1.0, grid: 6}
+    - {pot: krz, low: 0.05, high: 1.0, grid: 6}
+    - {pot: kpx, low: 0.05, high: 1.0, grid: 6}
+    - {pot: krx, low: 0.02, high: 0.5, grid: 6}
   passes:
     - {name: pitch, parameters: [kpy, kry]}
     - {name: yaw, parameters: [kpz, krz]}
@@ -162,7 +169,7 @@ optimize:
   index:
     - {integral: "ea**2", weight: 9.0}
     - {integral: "ephi**2", weight: 25.0}
-    - {final: "wy", weight: 50.0}
-    - {final: "wx", weight: 50.0}
-    - {final: "wz", weight: 50.0}
-  gradient: {max_iter: 4, tol: 1.0e-4, step: 2.0e-2}
+    - {final: "wy", weight: 89.51}
+    - {final: "wx", weight: 89.51}
+    - {final: "wz", weight: 89.51}
+  gradient: {max_iter: 6, tol: 1.0e-4, step: 2.0e-2}
