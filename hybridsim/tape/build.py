@@ -294,8 +294,9 @@ def listing_of(sc: Scaling) -> list[dict]:
         if s.kind == "pot":
             row.update(requested=s.setting, dialled=s.dialled, error=s.error, resolution=s.resolution)
         else:
-            row.update(lsb=s.resolution, error=s.error,
-                       lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale else None)
+            # a DAC flagged beyond 'ok'/'low' (e.g. one whose table is all zero) has no LSB figure
+            row.update(lsb=s.resolution or None, error=s.error if s.resolution else None,
+                       lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale and s.resolution else None)
         rows.append(row)
     return rows
 

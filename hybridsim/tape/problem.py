@@ -220,14 +220,20 @@ def extended_problem(data: Node, path: Path, _seen: tuple[Path, ...] = ()) -> No
     out.key_lines = {}
     out.inherited = {}
 
-    def take(node: Node, key: str, value) -> None:
-        out[key] = value
-        out.key_lines[key] = node.line_of(key)
-        if node is not data:
-            out.inherited[key] = f"line {node.line_of(key)} of {base_path.name} (extended)"
+    def named(node: Node) -> Node:
+        """A base section whose entries say, in errors, that they are the base's."""
+        copy = Node()
+        copy.file, copy.line, copy.key_lines = node.file, node.line, dict(node.key_lines)
+        copy.inherited = {k: (node.where(k) if "extended" in node.where(k) else
+                              f"{node.where(k)} of {base_path.name} (extended)") for k in node}
+        copy.update(node)
+        return copy
+
     for key in base:
         if key != "extends":
-            take(base, key, base[key])
+            out[key] = named(base[key]) if isinstance(base[key], Node) else base[key]
+            out.key_lines[key] = base.line_of(key)
+            out.inherited[key] = f"line {base.line_of(key)} of {base_path.name} (extended)"
     for key in data:
         if key == "extends":
             continue
@@ -236,11 +242,10 @@ def extended_problem(data: Node, path: Path, _seen: tuple[Path, ...] = ()) -> No
             merged = Node()
             merged.file, merged.line = new.file, new.line
             merged.key_lines, merged.inherited = {}, {}
-            for k, v in old.items():
+            for k, v in old.items():      # (old is a named() copy: its places say where)
                 merged[k] = v
                 merged.key_lines[k] = old.line_of(k)
-                merged.inherited[k] = old.where(k) + ("" if "extended" in old.where(k) else
-                                                      f" of {base_path.name} (extended)")
+                merged.inherited[k] = old.where(k)
             for k, v in new.items():
                 merged[k] = v
                 merged.key_lines[k] = new.line_of(k)

@@ -27,10 +27,12 @@ states:
   de:  {unit: deg,   ic: 0.0, max: 25.0, label: "elevon"}
   da:  {unit: deg,   ic: 0.0, max: 20.0, label: "aileron"}
   dr:  {unit: deg,   ic: 0.0, max: 20.0, label: "rudder"}
-  # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt)
-  wy:  {unit: N,     ic: 0.0, label: "pitch APS propellant"}
-  wx:  {unit: N,     ic: 0.0, label: "roll APS propellant"}
-  wz:  {unit: N,     ic: 0.0, label: "yaw APS propellant"}
+  # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt); the maxima are
+  # given (not estimated) so that every tape of the study - the optimiser's candidates, the
+  # triangular-wave variant - carries the same 2000 N per MU that the optimize: weights assume
+  wy:  {unit: N,     ic: 0.0, max: 2000.0, label: "pitch APS propellant"}
+  wx:  {unit: N,     ic: 0.0, max: 2000.0, label: "roll APS propellant"}
+  wz:  {unit: N,     ic: 0.0, max: 2000.0, label: "yaw APS propellant"}
 constants:
   # surfaces (vehicle.yaml 'surfaces': chosen)
   tau_e: 0.1
@@ -147,8 +149,8 @@ tape: built/reentry.yaml
 #             plausible reentry APS attitude-control allowance): spending the whole allowance costs
 #             as much as an error of the command's size throughout the flight.
 # In the machine's terms (component ids, MU): ea = (alpha_c - a)/3 deg and ephi = (phi_c - phi)/5 deg
-# per MU, so the weights 9 a1 and 25 a2; the propellant integrators wy, wx, wz carry 1000 N per MU,
-# so the weight 1000 b = 89.51.  (The earlier b = 0.05 s/N with a 4 x 4 grid stayed at the start:
+# per MU, so the weights 9 a1 and 25 a2; the propellant integrators wy, wx, wz carry 2000 N per MU
+# (their given maxima), so the weight 2000 b = 179.02.  (The earlier b = 0.05 s/N with a 4 x 4 grid stayed at the start:
 # its grid straddled the good region; b = 0.2 s/N switched the pitch jets off.)
 # Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the switching
 # lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed, then roll
@@ -169,7 +171,7 @@ optimize:
   index:
     - {integral: "ea**2", weight: 9.0}
     - {integral: "ephi**2", weight: 25.0}
-    - {final: "wy", weight: 89.51}
-    - {final: "wx", weight: 89.51}
-    - {final: "wz", weight: 89.51}
+    - {final: "wy", weight: 179.02}
+    - {final: "wx", weight: 179.02}
+    - {final: "wz", weight: 179.02}
   gradient: {max_iter: 6, tol: 1.0e-4, step: 2.0e-2}

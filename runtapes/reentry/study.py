@@ -1,0 +1,303 @@
+"""The APS optimisation of the reentry study (seed 000 §6.2, Table 6.2-1, Figs. 6.2-4 to 6.2-8)
+from the run outputs: the optimisation at β = 1000 (the built tape) and at β = 100 (the same
+problem built at that time scale), paced runs of the starting and the optimised tapes at both
+time scales (J scored on their traces), the optimum's setup checks (§5.5: the optimised tape is
+rebuilt from the problem and passes its static and dynamic check before its run), the
+triangular-wave rate-command test with the starting and the optimised gains, and the figures.
+
+    hybridsim tape build runtapes/reentry/reentry.yaml             # the beta = 1000 tape
+    hybridsim tape build runtapes/reentry/reentry_triangle.yaml    # the Fig. 6.2-8 tape
+    python runtapes/reentry/study.py --figures runtapes/reentry/figures
+
+Writes ``table.md`` (the table the README quotes) and ``study.json`` to ``--out`` (default
+``out/reentry_study``), the optimiser's reports under ``OUT/beta1000`` and ``OUT/beta100``, and
+``fig_6_2_4_moments.png`` … ``fig_6_2_8_triangle.png`` to ``--figures`` when given.
+``--reuse`` takes the optimisation reports already in ``--out`` (figures and tables only).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from rich.console import Console
+from rich.progress import Progress
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+# the jets of vehicle.yaml: thrust [N] x lever arm [m] per firing axis
+JET_MOMENT = {"pitch": 3000.0 * 25.0, "roll": 2000.0 * 6.0, "yaw": 3000.0 * 25.0}
+JETS = {"pitch": "jyd", "roll": "jxd", "yaw": "jzd"}
+PROPELLANT = {"pitch": "wy", "roll": "wx", "yaw": "wz"}
+
+
+def scales(tape) -> dict[str, float]:
+    """Problem units per MU of every signal of a built tape."""
+    return {k: float(v["scale"]) for k, v in (tape.sections["scaling"]["signals"] or {}).items()}
+
+
+def components(index, trace) -> dict:
+    """J and its components from one run's trace: J_error (alpha, phi), J_fuel, propellant [N]."""
+    d = trace.as_dict()
+    terms = [v for _, v in index.breakdown(trace.t, {k: np.asarray(x)[None] for k, x in d.items()})]
+    by = {t.expression: v for t, v in zip(index.terms, terms)}
+    out = {"J": float(sum(terms)), "J_error_alpha": by["ea**2"], "J_error_phi": by["ephi**2"]}
+    out["J_error"] = out["J_error_alpha"] + out["J_error_phi"]
+    out["J_fuel"] = by["wy"] + by["wx"] + by["wz"]
+    return out
+
+
+def propellant(trace, sc: dict) -> dict[str, float]:
+    d = trace.as_dict()
+    return {axis: float(np.asarray(d[w])[-1] * sc[w]) for axis, w in PROPELLANT.items()}
+
+
+def peaks(trace, sc: dict) -> dict[str, float]:
+    """Largest attitude errors [deg] and surface rates [deg/s] of a run."""
+    d = trace.as_dict()
+    return {"e_alpha_deg": float(np.max(np.abs(d["ea"])) * sc["ea"]),
+            "e_phi_deg": float(np.max(np.abs(d["ephi"])) * sc["ephi"]),
+            "psi_deg": float(np.max(np.abs(d["psi"])) * sc["psi"])}
+
+
+def run_paced(api, tape_path: Path, beta: float, out: Path, set_: dict | None = None, checks="auto"):
+    """One paced run of a tape at time scale beta (the files to ``out``)."""
+    return api.run(tape_path, paced=True, time_scale=beta, out=out, set=set_, checks=checks)
+
+
+def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
+    import hybridsim.api as api
+    from engineering_laws import LAWS, gains
+    from hybridsim.optimize.index import PerformanceIndex
+    from hybridsim.optimize.spec import load_spec
+    tape1000 = HERE / "built" / "reentry.yaml"
+    triangle = HERE / "built" / "reentry_triangle.yaml"
+    for p in (tape1000, triangle):
+        if not p.exists():
+            raise SystemExit(f"{p} is missing: hybridsim tape build runtapes/reentry/{p.name}")
+    out.mkdir(parents=True, exist_ok=True)
+    tape100 = out / "beta100" / "reentry.yaml"
+    doc: dict = {"cases": {}}
+    with Progress(console=con, transient=True) as bar:
+        task = bar.add_task("reentry study", total=9)
+        if not (reuse and tape100.exists()):
+            api.build(HERE / "reentry.yaml", tape100, time_scale=100.0)
+        bar.advance(task)
+        reports = {}
+        for beta, tp in ((1000, tape1000), (100, tape100)):
+            rdir = out / f"beta{beta}"
+            rpath = rdir / "reentry_optimize.json"
+            if not (reuse and rpath.exists()):
+                api.optimize(tp, rdir)
+            reports[beta] = json.loads(rpath.read_text(encoding="utf-8"))
+            bar.advance(task)
+        base = api.load_tape(tape1000)
+        spec = load_spec(base)
+        index = PerformanceIndex.build(spec.index, list(base.patch.components), base.file)
+        sc = scales(base)
+        # paced runs: the starting tape and the optimised tape at both time scales
+        traces = {}
+        for beta, tp in ((1000, tape1000), (100, tape100)):
+            rep = reports[beta]
+            opt = Path(rep["files"]["tape"])
+            start = run_paced(api, tp, beta, out / f"run_start_{beta}")
+            best = run_paced(api, opt, beta, out / f"run_optimum_{beta}")
+            for name, res, tpath in (("start", start, tp), ("optimum", best, opt)):
+                tsc = scales(api.load_tape(tpath)) if tpath != tape1000 else sc
+                case = components(index, res.trace) if tsc == sc else None
+                if case is None:       # another scaling (beta = 100 rebuild): score with its own spec
+                    t2 = api.load_tape(tp)
+                    idx2 = PerformanceIndex.build(load_spec(t2).index, list(t2.patch.components), t2.file)
+                    case = components(idx2, res.trace)
+                case.update(propellant_N=propellant(res.trace, tsc), peaks=peaks(res.trace, tsc),
+                            overruns=len(res.overruns), wall_s=res.wall_seconds,
+                            achieved_time_scale=res.achieved_time_scale,
+                            setup_checks=None if res.setup is None else bool(res.setup.passed),
+                            J_optimiser=rep["start"]["J"] if name == "start" else rep["J_dialled"])
+                doc["cases"][f"{name} beta={beta}"] = case
+                traces[(name, beta)] = res.trace
+            bar.advance(task)
+        rep = reports[1000]
+        doc["verification"] = rep.get("verification")
+        # the engineering laws (deg, deg/s)
+        laws = {}
+        for title, values in (("start", rep["start"]["values"]), ("optimum", rep["optimum_dialled"])):
+            laws[title] = {law: list(kk) for law, kk in gains(tape1000, values).items()}
+        doc["laws"] = laws
+        doc["optimum_pots"] = {b: reports[b]["optimum_dialled"] for b in reports}
+        doc["on_bound"] = rep["on_bound"]
+        doc["passes"] = rep["passes"]
+        doc["runs"] = {b: reports[b]["runs"] for b in reports}
+        # the triangular-wave test, starting and optimised gains (the optimum as what-if pots)
+        tri_start = run_paced(api, triangle, 1000, out / "run_triangle_start")
+        bar.advance(task)
+        tri_best = run_paced(api, triangle, 1000, out / "run_triangle_optimum",
+                             set_={k: v for k, v in rep["optimum_dialled"].items()}, checks=False)
+        bar.advance(task)
+        tsc = scales(api.load_tape(triangle))
+        doc["triangle"] = {}
+        for name, res in (("start", tri_start), ("optimum", tri_best)):
+            d = res.trace.as_dict()
+            doc["triangle"][name] = {
+                "propellant_N": propellant(res.trace, tsc),
+                "setup_checks": None if res.setup is None else bool(res.setup.passed),
+                "rms_e_alpha_deg": float(np.sqrt(np.mean((np.asarray(d["ea"]) * tsc["ea"]) ** 2))),
+                "rms_e_phi_deg": float(np.sqrt(np.mean((np.asarray(d["ephi"]) * tsc["ephi"]) ** 2))),
+                "overruns": len(res.overruns)}
+        traces["tri_start"], traces["tri_best"] = tri_start.trace, tri_best.trace
+        bar.advance(task)
+    c = doc["cases"]
+    j1, j100 = c["optimum beta=1000"]["J"], c["optimum beta=100"]["J"]
+    doc["beta_difference"] = abs(j1 - j100) / j1
+    table = _table(doc, LAWS)
+    from hybridsim.report.files import write_json, write_text
+    write_text(out / "table.md", table)
+    write_json(out / "study.json", doc)
+    con.print(table, markup=False, highlight=False)
+    if figures is not None:
+        figures.mkdir(parents=True, exist_ok=True)
+        _figures(figures, traces, sc, tsc, doc)
+        con.print(f"figures written to {figures}")
+    return doc
+
+
+def _table(doc: dict, LAWS: dict) -> str:
+    c = doc["cases"]
+    lines = ["| gains | β (paced) | J | J_error: α + φ | J_fuel | propellant pitch / roll / yaw = total [N] | "
+             "peak e_α / e_φ / ψ [°] | overruns | setup checks |", "|---|---|---|---|---|---|---|---|---|"]
+    for key in ("start beta=1000", "optimum beta=1000", "start beta=100", "optimum beta=100"):
+        x = c[key]
+        w = x["propellant_N"]
+        pk = x["peaks"]
+        lines.append(f"| {key.split()[0]} | {key.split('=')[1]} | {x['J']:.2f} | {x['J_error_alpha']:.2f} + "
+                     f"{x['J_error_phi']:.2f} = {x['J_error']:.2f} | {x['J_fuel']:.2f} | {w['pitch']:.0f} / "
+                     f"{w['roll']:.0f} / {w['yaw']:.0f} = {sum(w.values()):.0f} | {pk['e_alpha_deg']:.2f} / "
+                     f"{pk['e_phi_deg']:.2f} / {pk['psi_deg']:.2f} | {x['overruns']} | "
+                     f"{'passed' if x['setup_checks'] else 'none on the tape' if x['setup_checks'] is None else 'FAILED'} |")
+    lines.append("")
+    lines.append(f"β = 100 against β = 1000: optimum J differs by {100 * doc['beta_difference']:.3g} %.")
+    lines.append("")
+    for title in ("start", "optimum"):
+        lines.append(f"{title}: " + "; ".join(
+            f"{law.split()[0]} = {kp:.3g} {LAWS[law][3]} + {kr:.3g} {LAWS[law][4]}"
+            for law, (kp, kr) in doc["laws"][title].items()))
+        lines.append("")
+    bounds = [k for k, v in doc["on_bound"].items() if v]
+    lines.append("on a bound: " + (", ".join(f"{k} ({doc['on_bound'][k]})" for k in bounds) if bounds else "none"))
+    return "\n".join(lines) + "\n"
+
+
+def _figures(fig_dir: Path, traces: dict, sc: dict, tsc: dict, doc: dict) -> None:
+    from hybridsim.report.plots import pyplot, save_figure
+    plt = pyplot()
+    s, o = traces[("start", 1000)], traces[("optimum", 1000)]
+    ds, do = s.as_dict(), o.as_dict()
+    cs, co = doc["cases"]["start beta=1000"], doc["cases"]["optimum beta=1000"]
+    legend = (f"non-optimised (J = {cs['J']:.1f})", f"optimised (J = {co['J']:.1f})")
+
+    def pair(ax, f, label):
+        ax.plot(s.t, f(ds), color="tab:red", lw=0.8, ls="--", label=legend[0])
+        ax.plot(o.t, f(do), color="tab:blue", lw=0.8, label=legend[1])
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(True, lw=0.3)
+        ax.tick_params(labelsize=7)
+
+    def finish(fig, axes, title, path):
+        axes[0].legend(fontsize=7, loc="upper right")
+        axes[-1].set_xlabel("time after separation [s]")
+        fig.suptitle(title, fontsize=9)
+        fig.tight_layout()
+        save_figure(fig, fig_dir / path)
+
+    # Fig. 6.2-4: APS control moment per body axis
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8.5, 7))
+    for ax, axis in zip(axes, ("pitch", "roll", "yaw")):
+        j, m = JETS[axis], JET_MOMENT[axis]
+        pair(ax, lambda d, j=j, m=m: np.asarray(d[j]) * sc[j] * m / 1e3, f"{axis} APS moment [kN·m]")
+        ax.set_xlim(0, 250)
+    finish(fig, axes, "Fig. 6.2-4 (stand-in): APS control moment per body axis, non-optimised vs optimised "
+           "gains\n(jet command after the 0.14 s valve delay x thrust x lever arm; APS off at 240 s)",
+           "fig_6_2_4_moments.png")
+    # Fig. 6.2-5: attitude errors
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8.5, 7))
+    pair(axes[0], lambda d: -np.asarray(d["ea"]) * sc["ea"], "e_α = α − α_c [°]")
+    pair(axes[1], lambda d: -np.asarray(d["ephi"]) * sc["ephi"], "e_φ = φ − φ_c [°]")
+    pair(axes[2], lambda d: np.asarray(d["psi"]) * sc["psi"], "ψ (ψ_c = 0) [°]")
+    finish(fig, axes, f"Fig. 6.2-5 (stand-in): attitude errors; J_error {cs['J_error']:.1f} → {co['J_error']:.1f}, "
+           f"J_fuel {cs['J_fuel']:.1f} → {co['J_fuel']:.1f} (J in s, weights of reentry.yaml)",
+           "fig_6_2_5_errors.png")
+    # Fig. 6.2-6: the optimised response
+    fig, axes = plt.subplots(5, 1, sharex=True, figsize=(8.5, 10))
+    for ax, (sig, cmd, label) in zip(axes[:2], (("a", "nac", "α [°]"), ("phi", "nphic", "φ [°]"))):
+        ax.plot(o.t, np.asarray(do[sig]) * sc[sig], color="tab:blue", lw=0.8, label="response")
+        ax.plot(o.t, -np.asarray(do[cmd]) * sc[cmd], color="0.3", lw=0.8, ls=":", label="command")
+        ax.set_ylabel(label, fontsize=8)
+        ax.legend(fontsize=7, loc="upper right")
+    for ax, (sig, label) in zip(axes[2:], (("de", "δe [°]"), ("da", "δa [°]"), ("dr", "δr [°]"))):
+        ax.plot(o.t, np.asarray(do[sig]) * sc[sig], color="tab:blue", lw=0.8)
+        ax.set_ylabel(label, fontsize=8)
+    for ax in axes:
+        ax.grid(True, lw=0.3)
+        ax.tick_params(labelsize=7)
+        for x in (220, 240):
+            ax.axvline(x, color="0.6", lw=0.6, ls="--")
+    axes[-1].set_xlabel("time after separation [s]")
+    fig.suptitle("Fig. 6.2-6 (stand-in): alternating 1° pitch and bank pulses with the optimised APS gains\n"
+                 "(elevons throughout, rudder and aileron on at 220 s, APS off at 240 s)", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, fig_dir / "fig_6_2_6_optimised_response.png")
+    # Fig. 6.2-7: jet firings and propellant
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8.5, 7))
+    for ax, axis in zip(axes, ("pitch", "roll", "yaw")):
+        w = PROPELLANT[axis]
+        pair(ax, lambda d, w=w: np.asarray(d[w]) * sc[w], f"{axis} propellant [N]")
+        ax.set_xlim(0, 250)
+    finish(fig, axes, "Fig. 6.2-7 (stand-in): APS propellant used per axis, non-optimised vs optimised gains "
+           f"(total {sum(cs['propellant_N'].values()):.0f} → {sum(co['propellant_N'].values()):.0f} N)",
+           "fig_6_2_7_propellant.png")
+    # Fig. 6.2-8: the triangular-wave rate-command test
+    ts, tb = traces["tri_start"], traces["tri_best"]
+    a, b = ts.as_dict(), tb.as_dict()
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(8.5, 8.5))
+    for ax, (sig, cmd, label) in zip(axes[:2], (("a", "nac", "α [°]"), ("phi", "nphic", "φ [°]"))):
+        ax.plot(ts.t, -np.asarray(a[cmd]) * tsc[cmd], color="0.3", lw=0.8, ls=":", label="command")
+        ax.plot(ts.t, np.asarray(a[sig]) * tsc[sig], color="tab:red", lw=0.8, ls="--", label="non-optimised")
+        ax.plot(tb.t, np.asarray(b[sig]) * tsc[sig], color="tab:blue", lw=0.8, label="optimised")
+        ax.set_ylabel(label, fontsize=8)
+    for ax, axis in zip(axes[2:], ("pitch", "roll")):
+        j, m = JETS[axis], JET_MOMENT[axis]
+        ax.plot(ts.t, np.asarray(a[j]) * tsc[j] * m / 1e3, color="tab:red", lw=0.8, ls="--")
+        ax.plot(tb.t, np.asarray(b[j]) * tsc[j] * m / 1e3, color="tab:blue", lw=0.8)
+        ax.set_ylabel(f"{axis} APS [kN·m]", fontsize=8)
+    for ax in axes:
+        ax.grid(True, lw=0.3)
+        ax.tick_params(labelsize=7)
+    axes[0].legend(fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("time after separation [s]")
+    t0, t1 = doc["triangle"]["start"], doc["triangle"]["optimum"]
+    fig.suptitle("Fig. 6.2-8 (stand-in): triangular-wave rate commands (0.04°/s pulses, 50 s wide); propellant "
+                 f"{sum(t0['propellant_N'].values()):.0f} → {sum(t1['propellant_N'].values()):.0f} N", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, fig_dir / "fig_6_2_8_triangle.png")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default="out/reentry_study")
+    p.add_argument("--figures", help="write the Fig. 6.2-4 to 6.2-8 plots here")
+    p.add_argument("--reuse", action="store_true", help="take the optimisation reports already in --out")
+    a = p.parse_args(argv)
+    con = Console()
+    from hybridsim.errors import HybridsimError
+    try:
+        study(Path(a.out), Path(a.figures) if a.figures else None, a.reuse, con)
+    except HybridsimError as e:
+        con.print(f"error: {e}", highlight=False)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
