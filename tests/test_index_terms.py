@@ -49,10 +49,12 @@ def _tape(tmp_path, index: list, **opt) -> str:
 
 
 def _hydraulic_numpy(t, x, v, design=0.1, c0=100.0, c1=0.05, window=(5.0, 15.0)):
-    """max over the window of (c0 + c1*Hm)*(|v| - design), Hm = H(t)*|x|, H from 1000 to 3000."""
-    sel = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
-    H = 1000.0 + 2000.0 * t[sel] / 40.0
-    return float(np.max((c0 + c1 * H * np.abs(x[sel])) * (np.abs(v[sel]) - design)))
+    """(c0 + c1*Hm)*(max |v| - design) over the window, Hm = H(t)*|x| at the instant of the
+    largest |v|, H from 1000 to 3000 N m over 0..40 s (seed Eqs. 4.4-15 to 4.4-18)."""
+    sel = np.flatnonzero((t >= window[0] - 1e-9) & (t <= window[1] + 1e-9))
+    i = sel[np.argmax(np.abs(v[sel]))]
+    H = 1000.0 + 2000.0 * t[i] / 40.0
+    return float((c0 + c1 * H * abs(x[i])) * (abs(v[i]) - design))
 
 
 def test_window_and_hydraulic_terms_against_the_closed_form_and_numpy(tmp_path):

@@ -9,8 +9,8 @@ integral   ∫ expr dt (trapezoid over the recorded samples)
 peak       max over time of expr
 final      expr at the last sample
 rms        √(mean of expr²)
-hydraulic  max over time of (c0 + c1·Hm)·(|x| − x_design): the weight change of a
-           hydraulic system sized for the surface rate or deflection x (seed 000
+hydraulic  (c0 + c1·Hm(t*))·(|x(t*)| − x_design) at t* where |x| is largest: the weight
+           change of a hydraulic system sized for the surface rate or deflection x (seed 000
            §4.4.3–4.4.4, Eqs. 4.4-15 to 4.4-18; see :class:`~hybridsim.optimize.spec.IndexTerm`)
 =========  ==============================================
 
@@ -85,9 +85,12 @@ class PerformanceIndex:
             elif term.kind == "final":
                 v = y[:, -1]
             elif term.kind == "hydraulic":
+                # the largest excursion sizes the system; its sensitivity is the one there
                 c0, c1 = term.sensitivity
                 h = np.broadcast_to(np.asarray(hm(env), dtype=float), shape)
-                v = ((c0 + c1 * h) * (np.abs(y) - term.design)).max(axis=1)
+                k = np.argmax(np.abs(y), axis=1)[:, None]
+                x_max = np.take_along_axis(np.abs(y), k, axis=1)[:, 0]
+                v = (c0 + c1 * np.take_along_axis(h, k, axis=1)[:, 0]) * (x_max - term.design)
             else:
                 v = np.sqrt(np.mean(y ** 2, axis=1))
             total += term.weight * v

@@ -118,10 +118,11 @@ class Schedule:
 class IndexTerm:
     """One weighted term of J.  ``window`` limits it to problem times t0 ≤ t ≤ t1; ``tables``
     are functions of problem time (name → (t, values)) its expressions may use beside the
-    recorded signals.  A ``hydraulic`` term (seed 000 §4.4.3–4.4.4) is the weight change of a
-    hydraulic system sized for the surface quantity x = ``expression`` (a deflection rate or
-    angle): max over the window of (c0 + c1·Hm(t))·(|x(t)| − design), with the sensitivity
-    ∂W/∂x = c0 + c1·Hm of Eqs. 4.4-15 to 4.4-18 and Hm = ``hinge_moment``."""
+    recorded signals.  A ``hydraulic`` term (seed 000 §4.4.3–4.4.4) is the weight change
+    ΔW = (∂W/∂x)·Δx of a hydraulic system sized for the surface quantity x = ``expression`` (a
+    deflection rate or angle): Δx = max |x| over the window − ``design``, the sensitivity
+    ∂W/∂x = c0 + c1·Hm of Eqs. 4.4-15 to 4.4-18 taken at the hinge moment Hm =
+    ``hinge_moment`` of the instant where |x| is largest (the one that sizes the system)."""
 
     kind: str          # integral | peak | final | rms | hydraulic
     expression: str

@@ -27,12 +27,10 @@ states:
   de:  {unit: deg,   ic: 0.0, max: 25.0, label: "elevon"}
   da:  {unit: deg,   ic: 0.0, max: 20.0, label: "aileron"}
   dr:  {unit: deg,   ic: 0.0, max: 20.0, label: "rudder"}
-  # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt); the maxima are
-  # given (not estimated) so that every tape of the study - the optimiser's candidates, the
-  # triangular-wave variant - carries the same 2000 N per MU that the optimize: weights assume
-  wy:  {unit: N,     ic: 0.0, max: 2000.0, label: "pitch APS propellant"}
-  wx:  {unit: N,     ic: 0.0, max: 2000.0, label: "roll APS propellant"}
-  wz:  {unit: N,     ic: 0.0, max: 2000.0, label: "yaw APS propellant"}
+  # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt)
+  wy:  {unit: N,     ic: 0.0, label: "pitch APS propellant"}
+  wx:  {unit: N,     ic: 0.0, label: "roll APS propellant"}
+  wz:  {unit: N,     ic: 0.0, label: "yaw APS propellant"}
 constants:
   # surfaces (vehicle.yaml 'surfaces': chosen)
   tau_e: 0.1
@@ -139,7 +137,7 @@ output: ../../out/reentry
 tape: built/reentry.yaml
 # The APS optimisation of seed 6.2 (hybridsim optimize built/reentry.yaml; the whole study with
 # its beta = 100 / 1000 comparison and figures: python runtapes/reentry/study.py).  J in seconds:
-#   J = J_error + J_fuel
+#   J = J_error + J_fuel + J_hyd
 #   J_error = integral over 0..395 s of (a1 e_alpha^2 + a2 e_phi^2) dt,  a1 = a2 = 1/e_ref^2 with
 #             e_ref = 1 deg, the height of the command pulses: J_error is the time, in seconds,
 #             that an error as large as the command would have to last to cost as much
@@ -149,9 +147,22 @@ tape: built/reentry.yaml
 #             plausible reentry APS attitude-control allowance): spending the whole allowance costs
 #             as much as an error of the command's size throughout the flight.
 # In the machine's terms (component ids, MU): ea = (alpha_c - a)/3 deg and ephi = (phi_c - phi)/5 deg
-# per MU, so the weights 9 a1 and 25 a2; the propellant integrators wy, wx, wz carry 2000 N per MU
-# (their given maxima), so the weight 2000 b = 179.02.  (The earlier b = 0.05 s/N with a 4 x 4 grid stayed at the start:
-# its grid straddled the good region; b = 0.2 s/N switched the pitch jets off.)
+# per MU, so the weights 9 a1 and 25 a2; the propellant integrators wy, wx, wz carry 1000 N per MU
+# (the scale the patch gives them), so the weight 1000 b = 89.51.  (The earlier b = 0.05 s/N on a
+# 4 x 4 grid stayed at the start: its grid straddled the good region; b = 0.2 s/N switched the
+# pitch jets off.)
+#   J_hyd   = b x the hydraulic-weight term of seed 4.4.3-4.4.4 over 340..395 s (the window the seed
+#             names, where the weight is sensitive to elevon rate and deflection and rudder rate):
+#             each 'hydraulic' term is max over the window of (c0 + c1 Hm)(|x| - x_design), the
+#             sensitivity dW/dx = c0 + c1 Hm of Eqs. 4.4-15 to 4.4-17 (c0 = 100 N/(deg/s), -10 N/deg,
+#             20 N/(deg/s) as printed; c1: the OCR drops the exponents of the elevon terms - chosen
+#             1e-5 (7.8e-5, 1.7e-5), so that both parts are of one size at the design hinge moment
+#             2.03e6 N m of Table 4.4-1 - and 2.5e-4 for the rudder rate as printed), Hm = hinge
+#             moment from hinge_moments.csv (per degree, make_hinge_moments.py: App. C method) times
+#             |deflection|; x_design = 0, so that the term is the linearised hydraulic weight the
+#             surface motion calls for (a design value d only subtracts the constant (c0 + c1 Hm) d).
+#             A newton of hydraulic system counts as a newton of propellant: the weight is b.  The
+#             APS is off from 240 s, so J_hyd hardly depends on the jets' gains; it is reported.
 # Parameters: the position and rate gains of the pitch, yaw and roll jets (pots of the switching
 # lines E = kp*(error) + kr*rate), optimised pitch first, then yaw with pitch fixed, then roll
 # (seed 6.2).  Engineering gains = pot x 10/3 (kpy, kry, krz), x 2 (kpx, kpz), x 20 (krx)
@@ -171,7 +182,17 @@ optimize:
   index:
     - {integral: "ea**2", weight: 9.0}
     - {integral: "ephi**2", weight: 25.0}
-    - {final: "wy", weight: 179.02}
-    - {final: "wx", weight: 179.02}
-    - {final: "wz", weight: 179.02}
+    - {final: "wy", weight: 89.51}
+    - {final: "wx", weight: 89.51}
+    - {final: "wz", weight: 89.51}
+    # J_hyd: elevon rate 200*lde, elevon deflection 25*de, rudder rate 200*ldr (deg/s, deg)
+    - {hydraulic: "200*lde", design: 0.0, sensitivity: [100.0, 7.8e-5], hinge_moment: "He*abs(25*de)",
+       window: [340.0, 395.0], weight: 0.08951,
+       tables: {He: {csv: hinge_moments.csv, column: Hm_e_per_deg, time_column: t}}}
+    - {hydraulic: "25*de", design: 0.0, sensitivity: [-10.0, 1.7e-5], hinge_moment: "He*abs(25*de)",
+       window: [340.0, 395.0], weight: 0.08951,
+       tables: {He: {csv: hinge_moments.csv, column: Hm_e_per_deg, time_column: t}}}
+    - {hydraulic: "200*ldr", design: 0.0, sensitivity: [20.0, 2.5e-4], hinge_moment: "Hr*abs(20*dr)",
+       window: [340.0, 395.0], weight: 0.08951,
+       tables: {Hr: {csv: hinge_moments.csv, column: Hm_r_per_deg, time_column: t}}}
   gradient: {max_iter: 6, tol: 1.0e-4, step: 2.0e-2}
