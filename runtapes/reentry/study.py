@@ -62,9 +62,25 @@ def peaks(trace, sc: dict) -> dict[str, float]:
             "psi_deg": float(np.max(np.abs(d["psi"])) * sc["psi"])}
 
 
-def run_paced(api, tape_path: Path, beta: float, out: Path, set_: dict | None = None, checks="auto"):
-    """One paced run of a tape at time scale beta (the files to ``out``)."""
-    return api.run(tape_path, paced=True, time_scale=beta, out=out, set=set_, checks=checks)
+def run_paced(api, tape_path: Path, beta: float, out: Path, set_: dict | None = None, checks: bool = True):
+    """The setup checks of a tape that carries them (static, and dynamic against the digital
+    simulation), then one paced run at time scale beta whatever they said (the files to
+    ``out``).  Returns (run result, check summary or None)."""
+    tape = api.load_tape(tape_path)
+    check = None
+    if checks and (tape.sections.get("static_check") or tape.sections.get("dynamic_check")):
+        rep = api.check(tape, out=out / "check")
+        dyn = rep.dynamic
+        check = {"passed": bool(rep.passed), "static": bool(rep.static.passed) if rep.static else None,
+                 "dynamic": bool(dyn.passed) if dyn else None,
+                 "dynamic_worst_percent_fs": max(dyn.errors.values()) if dyn else None,
+                 "dynamic_worst": max(dyn.errors, key=dyn.errors.get) if dyn else None,
+                 "dynamic_at_s": dyn.at_time[max(dyn.errors, key=dyn.errors.get)] if dyn else None,
+                 "dynamic_length_s": dyn.length if dyn else None}
+    tape = api.load_tape(tape_path, set=set_)
+    tape.run.record = list(tape.patch.components)     # every signal: the index and the figures read them
+    res = api.run(tape, paced=True, time_scale=beta, out=out, checks=False)
+    return res, check
 
 
 def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
@@ -102,9 +118,9 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
         for beta, tp in ((1000, tape1000), (100, tape100)):
             rep = reports[beta]
             opt = Path(rep["files"]["tape"])
-            start = run_paced(api, tp, beta, out / f"run_start_{beta}")
-            best = run_paced(api, opt, beta, out / f"run_optimum_{beta}")
-            for name, res, tpath in (("start", start, tp), ("optimum", best, opt)):
+            start, chk_s = run_paced(api, tp, beta, out / f"run_start_{beta}")
+            best, chk_o = run_paced(api, opt, beta, out / f"run_optimum_{beta}")
+            for name, res, tpath, chk in (("start", start, tp, chk_s), ("optimum", best, opt, chk_o)):
                 tsc = scales(api.load_tape(tpath)) if tpath != tape1000 else sc
                 case = components(index, res.trace) if tsc == sc else None
                 if case is None:       # another scaling (beta = 100 rebuild): score with its own spec
@@ -114,7 +130,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
                 case.update(propellant_N=propellant(res.trace, tsc), peaks=peaks(res.trace, tsc),
                             overruns=len(res.overruns), wall_s=res.wall_seconds,
                             achieved_time_scale=res.achieved_time_scale,
-                            setup_checks=None if res.setup is None else bool(res.setup.passed),
+                            setup_checks=chk,
                             J_optimiser=rep["start"]["J"] if name == "start" else rep["J_dialled"])
                 doc["cases"][f"{name} beta={beta}"] = case
                 traces[(name, beta)] = res.trace
@@ -131,10 +147,10 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
         doc["passes"] = rep["passes"]
         doc["runs"] = {b: reports[b]["runs"] for b in reports}
         # the triangular-wave test, starting and optimised gains (the optimum as what-if pots)
-        tri_start = run_paced(api, triangle, 1000, out / "run_triangle_start")
+        tri_start, tri_chk = run_paced(api, triangle, 1000, out / "run_triangle_start")
         bar.advance(task)
-        tri_best = run_paced(api, triangle, 1000, out / "run_triangle_optimum",
-                             set_={k: v for k, v in rep["optimum_dialled"].items()}, checks=False)
+        tri_best, _ = run_paced(api, triangle, 1000, out / "run_triangle_optimum",
+                                set_={k: v for k, v in rep["optimum_dialled"].items()}, checks=False)
         bar.advance(task)
         tsc = scales(api.load_tape(triangle))
         doc["triangle"] = {}
@@ -142,7 +158,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
             d = res.trace.as_dict()
             doc["triangle"][name] = {
                 "propellant_N": propellant(res.trace, tsc),
-                "setup_checks": None if res.setup is None else bool(res.setup.passed),
+                "setup_checks": tri_chk if name == "start" else None,
                 "rms_e_alpha_deg": float(np.sqrt(np.mean((np.asarray(d["ea"]) * tsc["ea"]) ** 2))),
                 "rms_e_phi_deg": float(np.sqrt(np.mean((np.asarray(d["ephi"]) * tsc["ephi"]) ** 2))),
                 "overruns": len(res.overruns)}
@@ -175,7 +191,7 @@ def _table(doc: dict, LAWS: dict) -> str:
                      f"{x['J_error_phi']:.2f} = {x['J_error']:.2f} | {x['J_fuel']:.2f} | {w['pitch']:.0f} / "
                      f"{w['roll']:.0f} / {w['yaw']:.0f} = {sum(w.values()):.0f} | {pk['e_alpha_deg']:.2f} / "
                      f"{pk['e_phi_deg']:.2f} / {pk['psi_deg']:.2f} | {x['overruns']} | "
-                     f"{'passed' if x['setup_checks'] else 'none on the tape' if x['setup_checks'] is None else 'FAILED'} |")
+                     f"{_checks(x['setup_checks'])} |")
     lines.append("")
     lines.append(f"β = 100 against β = 1000: optimum J differs by {100 * doc['beta_difference']:.3g} %.")
     lines.append("")
@@ -187,6 +203,14 @@ def _table(doc: dict, LAWS: dict) -> str:
     bounds = [k for k, v in doc["on_bound"].items() if v]
     lines.append("on a bound: " + (", ".join(f"{k} ({doc['on_bound'][k]})" for k in bounds) if bounds else "none"))
     return "\n".join(lines) + "\n"
+
+
+def _checks(c: dict | None) -> str:
+    if c is None:
+        return "none on the tape"
+    dyn = (f"dynamic {'passed' if c['dynamic'] else 'FAILED'} (worst {c['dynamic_worst']} "
+           f"{c['dynamic_worst_percent_fs']:.2f} % FS at {c['dynamic_at_s']:g} s, 0-{c['dynamic_length_s']:g} s)")
+    return f"static {'passed' if c['static'] else 'FAILED'}, {dyn}"
 
 
 def _figures(fig_dir: Path, traces: dict, sc: dict, tsc: dict, doc: dict) -> None:

@@ -25075,65 +25075,7 @@ scaling:
     (0.413793 → 0.4138, 1.7e-05 relative), ''kfx'' (0.275862 → 0.2759, 0.00014 relative), ''kfz'' (0.413793
     → 0.4138, 1.7e-05 relative): the coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r =
     3, phi = 5, psi = 5, de = 25, da = 20, dr = 20) are not round numbers'
-pace:
-  mode: paced
-  time_scale: 1000
-  realtime: true
 pot_tolerance: 0.02
-optimize:
-  parameters:
-  - pot: kpy
-    low: 0.03
-    high: 0.9
-    grid: 4
-  - pot: kry
-    low: 0.1
-    high: 1.0
-    grid: 4
-  - pot: kpz
-    low: 0.05
-    high: 1.0
-    grid: 4
-  - pot: krz
-    low: 0.1
-    high: 1.0
-    grid: 4
-  - pot: kpx
-    low: 0.05
-    high: 1.0
-    grid: 4
-  - pot: krx
-    low: 0.02
-    high: 0.5
-    grid: 4
-  passes:
-  - name: pitch
-    parameters:
-    - kpy
-    - kry
-  - name: yaw
-    parameters:
-    - kpz
-    - krz
-  - name: roll
-    parameters:
-    - kpx
-    - krx
-  index:
-  - integral: ea**2
-    weight: 9.0
-  - integral: ephi**2
-    weight: 25.0
-  - final: wy
-    weight: 50.0
-  - final: wx
-    weight: 50.0
-  - final: wz
-    weight: 50.0
-  gradient:
-    max_iter: 4
-    tol: 0.0001
-    step: 0.02
 pot_listing:
 - id: dK1
   kind: dac
@@ -25830,9 +25772,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 - id: nphic
   kind: dac
   feeds: ''
@@ -25842,9 +25784,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 static_check:
   tolerance: 0.001
   ics:
@@ -26162,3 +26104,106 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+pace:
+  mode: paced
+  time_scale: 1000
+  realtime: true
+optimize:
+  parameters:
+  - pot: kpy
+    low: 0.03
+    high: 0.6
+    grid: 7
+  - pot: kry
+    low: 0.05
+    high: 1.0
+    grid: 6
+  - pot: kpz
+    low: 0.05
+    high: 1.0
+    grid: 6
+  - pot: krz
+    low: 0.05
+    high: 1.0
+    grid: 6
+  - pot: kpx
+    low: 0.05
+    high: 1.0
+    grid: 6
+  - pot: krx
+    low: 0.02
+    high: 0.5
+    grid: 6
+  passes:
+  - name: pitch
+    parameters:
+    - kpy
+    - kry
+  - name: yaw
+    parameters:
+    - kpz
+    - krz
+  - name: roll
+    parameters:
+    - kpx
+    - krx
+  index:
+  - integral: ea**2
+    weight: 9.0
+  - integral: ephi**2
+    weight: 25.0
+  - final: wy
+    weight: 89.51
+  - final: wx
+    weight: 89.51
+  - final: wz
+    weight: 89.51
+  - hydraulic: 200*lde
+    design: 0.0
+    sensitivity:
+    - 100.0
+    - 7.8e-05
+    hinge_moment: He*abs(25*de)
+    window:
+    - 340.0
+    - 395.0
+    weight: 0.08951
+    tables:
+      He:
+        csv: ../hinge_moments.csv
+        column: Hm_e_per_deg
+        time_column: t
+  - hydraulic: 25*de
+    design: 0.0
+    sensitivity:
+    - -10.0
+    - 1.7e-05
+    hinge_moment: He*abs(25*de)
+    window:
+    - 340.0
+    - 395.0
+    weight: 0.08951
+    tables:
+      He:
+        csv: ../hinge_moments.csv
+        column: Hm_e_per_deg
+        time_column: t
+  - hydraulic: 200*ldr
+    design: 0.0
+    sensitivity:
+    - 20.0
+    - 0.00025
+    hinge_moment: Hr*abs(20*dr)
+    window:
+    - 340.0
+    - 395.0
+    weight: 0.08951
+    tables:
+      Hr:
+        csv: ../hinge_moments.csv
+        column: Hm_r_per_deg
+        time_column: t
+  gradient:
+    max_iter: 6
+    tol: 0.0001
+    step: 0.02
