@@ -24,7 +24,7 @@ from engineering_laws import gains  # noqa: E402
 
 def _short_tape(tmp_path: Path, length: float) -> Path:
     """The built tape over its first ``length`` s, optimising the pitch pass alone on a 3 x 3
-    grid (every path absolute, so that the copy runs from tmp_path)."""
+    grid (no gradient search), J = J_error + J_fuel (every path absolute, so that the copy runs from tmp_path)."""
     data = yaml.safe_load(BUILT.read_text())
     for key in ("patchboard", "problem"):
         data[key] = str((BUILT.parent / data[key]).resolve())
@@ -32,9 +32,12 @@ def _short_tape(tmp_path: Path, length: float) -> Path:
     data.pop("output", None)
     data["run"]["length"] = length
     opt = data["optimize"]
-    opt["parameters"] = [dict(p, grid=3) for p in opt["parameters"] if p["pot"] in ("kpy", "kry")]
+    # a 3 x 3 grid around the full study's pitch optimum (kpy 0.21, kry 0.43)
+    opt["parameters"] = [{"pot": "kpy", "low": 0.1, "high": 0.3, "grid": 3},
+                         {"pot": "kry", "low": 0.3, "high": 0.75, "grid": 3}]  # start 0.3, 0.738 inside
     opt["passes"] = [opt["passes"][0]]
     opt["gradient"] = False
+    opt["index"] = [t for t in opt["index"] if "hydraulic" not in t]   # its window is 340-395 s
     path = tmp_path / "reentry.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
     return path

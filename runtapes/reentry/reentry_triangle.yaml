@@ -16,5 +16,10 @@ description: >-
 coefficients:
   alpha_c: {csv: commands.csv, column: alpha_c_tri, time_column: t}
   phi_c: {csv: commands.csv, column: phi_c_tri, time_column: t}
+# Dynamic check 0-25 s (pitch jets firing on the first ramp from ~15 s): from 27.9 s pitch pulses
+# of the ramp graze the dead-band edge and fire at slightly different times on the machine than
+# in the digital simulation (de 0.60 % FS at 27.9 s, 1.6 % at 33.6 s over 0-50 s) - the grazing
+# relay of reentry.yaml's dynamic-check note, on this command.
+dynamic_check: {length: 25.0, tolerance: 0.5, coefficients: stairstep}
 tape: built/reentry_triangle.yaml
 output: ../../out/reentry_triangle
