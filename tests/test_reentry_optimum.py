@@ -84,11 +84,14 @@ def test_pitch_pass_lowers_J_and_the_optimum_passes_its_checks(tmp_path: Path) -
     # the components against numpy on the optimised tape's own run, from the CLI
     assert r["verification"]["rebuilt"], r["verification"]
     opt = Path(r["files"]["tape"])
-    run = tmp_path / "run"
-    assert main(["run", str(opt), "--unpaced", "--set", "run.length=60", "--out", str(run), "--quiet"]) == 0
-    tr = np.load(run / "reentry_optimised_trace.npz")
-    ej = 9.0 * np.trapezoid(tr["ea"] ** 2, tr["t"])
-    fuel = 89.51 * tr["wy"][-1]
+    import hybridsim.api as api
+    tape = api.load_tape(opt, set=["run.length=60"])
+    tape.run.record = ["ea", "wy"]
+    res = api.run(tape, unpaced=True, checks=True)      # raises unless its setup checks pass
+    assert res.setup is not None and res.setup.passed
+    tr = res.trace
+    ej = 9.0 * np.trapezoid(np.asarray(tr["ea"]) ** 2, tr.t)
+    fuel = 89.51 * np.asarray(tr["wy"])[-1]
     assert ej == pytest.approx(best[names[0]], rel=1e-6)
     assert fuel == pytest.approx(best[names[2]], rel=1e-6)
     # optimise, then verify (§5.5): rebuilt from the problem at the optimum, the optimised tape
