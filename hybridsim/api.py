@@ -215,8 +215,12 @@ def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dic
 
 # ---------------------------------------------------------------------- build, check
 def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
-          time_scale: float | None = None) -> "BuildResult":
+          time_scale: float | None = None, patch: str | None = None) -> "BuildResult":
     """Build the run tape of a problem file (``hybridsim tape build``).
+
+    The problem's ``pace:`` section is checked first and the built tape's ``optimize:``
+    section against its patch after, so that a bad one is refused now, naming its line,
+    rather than when the tape is first run or optimised.
 
     Parameters
     ----------
@@ -227,6 +231,9 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
         beside it).
     time_scale : float, optional
         Override of the problem's β.
+    patch : {"auto", "manual"}, optional
+        Generate the annotated patchboard from the equations, or use the problem's
+        (default: what the problem file says).
 
     Returns
     -------
@@ -235,12 +242,29 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
         (the mapping written).
     """
     from .tape.build import build_tape
-    return build_tape(problem_path, out, time_scale=time_scale)
+    _check_pace(problem_path)
+    res = build_tape(problem_path, out, time_scale=time_scale, patch=patch)
+    if "optimize" in res.tape:
+        from .optimize.spec import load_spec
+        load_spec(load_tape(res.tape_path))
+    return res
+
+
+def _check_pace(problem_file: "str | Path") -> None:
+    """A problem's ``pace:`` section, refused naming the problem file's line."""
+    from types import SimpleNamespace
+
+    from .digital.pacing import pace_settings
+    from .tape.problem import load_problem
+    prob = load_problem(problem_file)
+    pace = prob.raw.get("pace") if prob.raw is not None else None
+    if pace is not None:
+        pace_settings(SimpleNamespace(sections={"pace": pace}, file=prob.file, time_scale=prob.time_scale))
 
 
 def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = True,
           faults: Sequence[str] | None = None, out: "str | Path | None" = None,
-          kernel: str | None = None) -> "SetupReport":
+          kernel: str | None = None, report_to: Any = None) -> "SetupReport":
     """Static and/or dynamic check of a built run tape (``hybridsim check``).
 
     Parameters
@@ -253,6 +277,10 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         ``pot:ID=K``.
     out : path, optional
         Directory for ``check.json``, ``setup.json`` and the dynamic-check plot (``None``: no files).
+    kernel : {"auto", "straight", "table"}, optional
+        Override of the tape's kernel.
+    report_to : rich.console.Console, optional
+        Where the faults injected and the checks' listing are printed (default: silent).
 
     Returns
     -------
@@ -270,8 +298,12 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
                          expected="a tape written by 'hybridsim tape build PROBLEM' "
                                   "(static_check/dynamic_check sections)")
     injected = apply_faults(tape, list(faults or []))
+    if report_to is not None:
+        from .report.terminal import styled
+        for f in injected:
+            report_to.print(styled(("injected:", "yellow"), f" {f}"))
     console = analog_from_tape(tape, kernel=kernel)
-    rep = setup_machine(tape, console, None, static=static, dynamic=dynamic,
+    rep = setup_machine(tape, console, report_to, static=static, dynamic=dynamic,
                         out_dir=None if out is None else Path(out))
     rep.faults = injected
     if out is not None:
@@ -309,13 +341,18 @@ class OptimizeResult:
             return float(self.report["J"])
         return float(max(self.report["J_whole_run"].values()))
 
+    @property
+    def interrupted(self) -> bool:
+        """Ctrl-C ended the search: the optimum is the best candidate so far."""
+        return bool(self.report.get("interrupted"))
+
     def load_tape(self) -> "RunTape":
         """The optimised tape, ready to :func:`run`."""
         return load_tape(self.tape_path)
 
 
 def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, grid: bool = True,
-             gradient: bool = True) -> OptimizeResult:
+             gradient: bool = True, report_to: Any = None, quiet: bool = True) -> OptimizeResult:
     """Optimise the tape's ``optimize:`` parameters or gain schedules (``hybridsim optimize``).
 
     Parameters
@@ -326,15 +363,19 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
         Output directory (default: the tape's ``output``, else ``./out/NAME``).
     grid, gradient : bool
         Skip the grid search / the gradient search with False.
+    report_to : rich.console.Console, optional
+        Where the study reports (progress bars, tables, the result line); default: a
+        buffer, kept as ``text``.
+    quiet : bool
+        Only the one-line result (no tables, no progress bars).
 
     Returns
     -------
     OptimizeResult
+        ``interrupted`` when Ctrl-C ended the search (the best candidate so far is written).
     """
-    from rich.console import Console as RichConsole
-
-    from .optimize import commands as oc
     from .optimize.spec import load_spec
+    from .optimize.study import optimise_constants, optimise_schedules
     tape = _tape(tape)
     spec = load_spec(tape)
     if not grid:
@@ -342,14 +383,19 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
     if not gradient:
         spec.gradient = None
     outdir = Path(out) if out is not None else default_output_dir(tape)
-    buf = io.StringIO()
-    con = RichConsole(file=buf, width=120, color_system=None)
-    (oc._schedules if spec.schedules else oc._constants)(tape, spec, outdir, con, True)
+    buf = None
+    con = report_to
+    if con is None:
+        from rich.console import Console as RichConsole
+        buf = io.StringIO()
+        con = RichConsole(file=buf, width=120, color_system=None)
+    (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
     report_path = outdir / f"{Path(tape.file).stem}_optimize.json"
     report = json.loads(report_path.read_text(encoding="utf-8"))
     files = {k: Path(v) for k, v in report.get("files", {}).items()}
     files["report"] = report_path
-    return OptimizeResult(report=report, tape_path=files["tape"], files=files, text=buf.getvalue().strip())
+    return OptimizeResult(report=report, tape_path=files["tape"], files=files,
+                          text="" if buf is None else buf.getvalue().strip())
 
 
 # ---------------------------------------------------------------------- sweep

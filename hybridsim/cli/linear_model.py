@@ -22,11 +22,11 @@ from ..errors import InputError
 from ..report.files import write_json
 from ..report.terminal import console
 from ..yamlio import load_yaml
-from .inputs import as_plain
-from .linearize import LinearModel, linearize, load_linear_model, step_response_check
-from .modes import Mode, modes, of_class
-from .operating_point import Model, OperatingPoint, load_operating_point, parse_assignments
-from .trim import TrimResult, trim
+from ..synth.inputs import as_plain
+from ..synth.linearize import LinearModel, linearize, load_linear_model, step_response_check
+from ..synth.modes import Mode, modes, of_class
+from ..synth.operating_point import Model, OperatingPoint, load_operating_point, parse_assignments
+from ..synth.trim import TrimResult, trim
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -176,7 +176,7 @@ def cmd_linearize(args: argparse.Namespace) -> int:
             p2 = load_operating_point(args.file, {**sets, **extra})
             curves[item] = _linear_at(p2)[1].frequency_response(inp, outp, omega)
         plot = outdir / f"{stem}_bode_{inp}_{outp}.png"
-        from .plots import bode_plot
+        from ..synth.plots import bode_plot
         bode_plot(plot, omega, curves, title=f"G {inp} -> {outp}: {point.title}")
         con.print(str(f"wrote {plot}"))
     write_json(outdir / f"{stem}_linearize.json", as_plain(doc))
@@ -214,15 +214,15 @@ def _linear_source(args) -> tuple[LinearModel, dict, OperatingPoint | None]:
         lin = _linear_at(point)[1]
         return lin, point.classes or lin.partition, point
     if doc.get("kind") == "output_feedback":
-        from .inputs import load_output_feedback_problem
+        from ..synth.inputs import load_output_feedback_problem
         ofp = load_output_feedback_problem(path)
         return (LinearModel(ofp.plant.A, ofp.plant.B, ofp.plant.C, np.zeros((len(ofp.outputs), len(ofp.inputs))),
                             ofp.states, ofp.inputs, ofp.outputs, title=path.stem), {}, None)
     if "problem" in doc:
-        from .operating_point import problem_with_constants
+        from ..synth.operating_point import problem_with_constants
         prob = problem_with_constants(path, parse_assignments(args.set))
         model = Model(prob)
-        from .linearize import jacobian
+        from ..synth.linearize import jacobian
         A, _ = jacobian(lambda x: model.rhs(x), model.x0(), model.scale())
         return LinearModel(A, np.zeros((len(model.names), 0)), np.eye(len(model.names)),
                            np.zeros((len(model.names), 0)), model.names, [], model.names,
@@ -289,7 +289,7 @@ def _sweep(args, name: str, values: list[float]) -> list[dict]:
 
 
 def _sweep_report(con: Console, outdir: Path, stem: str, name: str, rows: list[dict], doc: dict) -> None:
-    from .plots import pole_map
+    from ..synth.plots import pole_map
     t = Table(title=f"sweep of {name}: classes with an expected frequency")
     t.add_column(name, justify="right")
     klasses = sorted({k for r in rows for k in r["expected"]})

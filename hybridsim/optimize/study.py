@@ -1,4 +1,4 @@
-"""``hybridsim optimize TAPE``: the hybrid optimiser between fast-time runs.
+"""The hybrid optimiser between fast-time runs, as a study (``hybridsim optimize TAPE``).
 
 Constant parameters: grid search over the whole box, then conjugate-gradient
 search from the grid minimum; every candidate is scored by whole fast-time runs
@@ -7,13 +7,13 @@ piecewise-linear optimisation of :mod:`hybridsim.optimize.schedule`.
 
 Writes a JSON report, a contour plot of J over the grid (or J against the
 parameter), the optimised run's strip chart, and an optimised run tape that
-``hybridsim run`` takes as it is.
+``hybridsim run`` takes as it is.  The study reports on the console it is given
+(tables, progress bars; ``quiet``: the one-line result only).
 """
 from __future__ import annotations
 
 from rich.console import Console
 
-import argparse
 import os
 import time
 from pathlib import Path
@@ -22,20 +22,7 @@ import numpy as np
 import yaml
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
-from ..report.terminal import cell, console, description_column, styled
-
-
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("optimize", help="optimise pots, parameters or gain schedules by fast-time runs",
-                       description="Grid search then gradient search over the tape's 'optimize:' "
-                                   "parameters (minimax over its adverse conditions), or look-ahead "
-                                   "optimisation of piecewise-linear gain schedules.")
-    p.add_argument("tape", help="run tape with an 'optimize:' section")
-    p.add_argument("--out", help="output directory (default: the tape's output, else ./out/NAME)")
-    p.add_argument("--no-grid", action="store_true", help="skip the grid search")
-    p.add_argument("--no-gradient", action="store_true", help="skip the gradient search")
-    p.add_argument("--quiet", action="store_true", help="only the one-line result")
-    p.set_defaults(func=cmd_optimize)
+from ..report.terminal import cell, description_column, styled
 
 
 def _bar(con: Console, quiet: bool) -> Progress:
@@ -44,25 +31,11 @@ def _bar(con: Console, quiet: bool) -> Progress:
                     TimeElapsedColumn(), console=con, transient=True, disable=quiet)
 
 
-def cmd_optimize(args: argparse.Namespace) -> int:
-    from ..digital.commands import output_dir
-    from ..tape.runtape import load_tape
-    from .spec import load_spec
-    con = console()
-    tape = load_tape(args.tape)
-    spec = load_spec(tape)
-    if args.no_grid:
-        spec.grid = False
-    if args.no_gradient:
-        spec.gradient = None
-    outdir = output_dir(tape, args.out)
-    if spec.schedules:
-        return _schedules(tape, spec, outdir, con, args.quiet)
-    return _constants(tape, spec, outdir, con, args.quiet)
-
-
 # ---------------------------------------------------------------------- constants
-def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+    """Grid search, then gradient search (or the spec's sequential passes), minimax over
+    the conditions; writes the report, plots and the optimised tape.  Returns 130 when
+    Ctrl-C ended the search (the best candidate so far is written), else 0."""
     from ..report.files import write_json
     from ..report.plots import contour_plot, strip_chart, xy_plot
     from .evaluate import CandidateEvaluator
@@ -263,7 +236,9 @@ def tape_values(tape, params) -> list[float]:
 
 
 # ---------------------------------------------------------------------- schedules
-def _schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+    """Look-ahead optimisation of the spec's gain schedules; writes the report, plots,
+    the schedule CSV and the optimised tape.  Returns 0."""
     from ..report.files import write_csv, write_json
     from ..report.plots import strip_chart, xy_plot
     from .schedule import ScheduleOptimizer

@@ -37,7 +37,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     from ..errors import ScalingError
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from ..checks.digital_sim import reporting_progress
-    from .build import build_tape, print_build
+    from ..api import build
+    from ..tape.build import print_build
     con = console(stderr=True) if args.json else console()   # --json: stdout holds the JSON alone
     bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
                    TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console(stderr=True),
@@ -50,17 +51,14 @@ def cmd_build(args: argparse.Namespace) -> int:
             tasks[key] = bar.add_task(key, total=length)
         bar.update(tasks[key], completed=t)
 
-    _check_pace(args.problem)
     try:
         with bar, reporting_progress(simulated):
-            res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
+            res = build(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
             print_build(sc, con)
         raise
-    if "optimize" in res.tape:
-        _check_optimize(res.tape_path)
     if args.json:
         keys = ("pot_listing", "scaling", "pots", "ics", "params") + (("autopatch",) if res.autopatch else ())
         print(json.dumps({k: res.tape[k] for k in keys}, indent=2, default=str))
@@ -78,23 +76,3 @@ def cmd_build(args: argparse.Namespace) -> int:
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)
     return 0
-
-
-def _check_pace(problem_file: str) -> None:
-    """A problem's ``pace:`` section is refused here, naming the problem file's line, rather
-    than when the built tape is first run."""
-    from types import SimpleNamespace
-    from ..digital.pacing import pace_settings
-    from .problem import load_problem
-    prob = load_problem(problem_file)
-    pace = prob.raw.get("pace") if prob.raw is not None else None
-    if pace is not None:
-        pace_settings(SimpleNamespace(sections={"pace": pace}, file=prob.file, time_scale=prob.time_scale))
-
-
-def _check_optimize(tape_path) -> None:
-    """The built tape's ``optimize:`` section (copied from the problem) against its patch:
-    an unknown pot or a bad index is refused now, naming the built tape's line."""
-    from ..optimize.spec import load_spec
-    from .runtape import load_tape
-    load_spec(load_tape(tape_path))

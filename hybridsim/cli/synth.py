@@ -16,12 +16,12 @@ from rich.table import Table
 
 from ..errors import SynthesisError, numerical_failures_as
 from ..report.files import write_json
-from .gain_schedule import schedule_document, synthesize_schedule, write_schedule
-from .inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
+from ..synth.gain_schedule import schedule_document, synthesize_schedule, write_schedule
+from ..synth.inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
                      load_phase_plane_problem)
-from .output_feedback import OutputFeedbackResult, optimise_output_feedback
-from .phase_plane import minimum_time, patch_settings, simulate
-from .weight_grid import absolute_error_criterion, weight_grid
+from ..synth.output_feedback import OutputFeedbackResult, optimise_output_feedback
+from ..synth.phase_plane import minimum_time, patch_settings, simulate
+from ..synth.weight_grid import absolute_error_criterion, weight_grid
 from ..report.terminal import cell, console, styled
 
 
@@ -112,7 +112,7 @@ def _g(x: float) -> str:
 
 @numerical_failures_as(SynthesisError, "the gain schedule", "file")
 def cmd_gains(args: argparse.Namespace) -> int:
-    from .plots import schedule_plot
+    from ..synth.plots import schedule_plot
     con = _console(args)
     problem = load_gain_problem(args.file)
     schedule = synthesize_schedule(problem.time, problem.longitudinal, problem.lateral)
@@ -404,7 +404,7 @@ def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:
 def cmd_phaseplane(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from .plots import phase_plane_plot
+    from ..synth.plots import phase_plane_plot
     if _file_kind(args.file) == "phase_plane_axes":
         return _phaseplane_axes(args)
     con = _console(args)
@@ -484,8 +484,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from ..report.plots import xy_plot
-    from .inputs import load_phase_plane_axes_problem
-    from .phase_plane_axes import AXES, simulate_axes
+    from ..synth.inputs import load_phase_plane_axes_problem
+    from ..synth.phase_plane_axes import AXES, simulate_axes
     con = _console(args)
     pr = load_phase_plane_axes_problem(args.file)
     d0 = pr.designs["x"]
@@ -543,7 +543,7 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
 # ------------------------------------------------------------------ trim
 
 def cmd_trim_history(args: argparse.Namespace) -> int:
-    from .trim_history import load_trim_problem, solve_trim, write_trim
+    from ..synth.trim_history import load_trim_problem, solve_trim, write_trim
     con = _console(args)
     problem = load_trim_problem(args.file)
     result = solve_trim(problem)

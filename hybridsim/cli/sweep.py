@@ -53,7 +53,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.vary or any(v is not None for v in (args.mode, args.runs, args.seed, args.chunk)) or args.trace:
         section = dict(tape.sections.get("sweep") or {})
         if args.vary:
-            from .spec import vary_flags
+            from ..sweeps.spec import vary_flags
             section["vary"] = vary_flags(args.vary)
         for key in ("mode", "runs", "seed", "chunk"):
             if getattr(args, key) is not None:

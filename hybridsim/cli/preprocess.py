@@ -19,7 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_preprocess(args: argparse.Namespace) -> int:
     from rich.table import Table
-    from .preprocess import K_MEANING, preprocess
+    from ..tape.preprocess import K_MEANING, preprocess
     vd, K, path = preprocess(args.vehicle, args.out)
     con = Console()
     if not args.quiet:

@@ -12,8 +12,9 @@ from ..report.pot_listing import pot_listing
 from ..api import write_run_files
 from ..report.run_report import print_run
 from ..tape.runtape import load_tape
-from .console import DigitalConsole
-from .report import print_pace
+from ..digital.console import DigitalConsole
+from ..digital.report import print_pace
+from . import output_dir
 from ..report.terminal import console, styled, description_column
 
 
@@ -45,14 +46,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
     p.add_argument("--slow-every", type=whole(minimum=1, maximum=10**9), metavar="N", help="run the injected slow task every N-th interrupt")
     p.set_defaults(func=cmd_run, pace_mode=None)
-
-
-def output_dir(tape, out: str | None) -> Path:
-    if out:
-        return Path(out)
-    if tape.output is not None:
-        return tape.output
-    return Path("out") / Path(tape.file).stem
 
 
 def cmd_run(args: argparse.Namespace) -> int:

@@ -1,6 +1,6 @@
 """The ``hybridsim`` command line.  It holds no logic of its own: each command
-module (``hybridsim.<part>.commands``) adds its sub-parser and does its work
-through the package API.  Every :class:`~hybridsim.errors.HybridsimError` ends
+module (``hybridsim.cli.<command>``) adds its sub-parser, parses its arguments, does its
+work through the API (:mod:`hybridsim.api`) or the parts, and prints.  Every :class:`~hybridsim.errors.HybridsimError` ends
 as one line on stderr and its exit code (2 for bad input), never a traceback.
 """
 from __future__ import annotations
@@ -9,24 +9,25 @@ import argparse
 import importlib
 import importlib.util
 import sys
+from pathlib import Path
 
-from .errors import HybridsimError
+from ..errors import HybridsimError
 
 #: Sub-command → the module that adds it (only that module is imported to run it,
 #: so that a run does not pay for the imports of the design tools).
 COMMANDS = {
-    "run": "hybridsim.digital.commands",
-    "check": "hybridsim.checks.commands",
-    "tape": "hybridsim.tape.commands",
-    "preprocess": "hybridsim.tape.preprocess_commands",
-    "patch": "hybridsim.machine.commands",
-    "pots": "hybridsim.machine.commands",
-    "optimize": "hybridsim.optimize.commands",
-    "synth": "hybridsim.synth.commands",
-    "sweep": "hybridsim.sweeps.commands",
-    "trim": "hybridsim.synth.model_commands",
-    "linearize": "hybridsim.synth.model_commands",
-    "modes": "hybridsim.synth.model_commands",
+    "run": "hybridsim.cli.run",
+    "check": "hybridsim.cli.check",
+    "tape": "hybridsim.cli.tape",
+    "preprocess": "hybridsim.cli.preprocess",
+    "patch": "hybridsim.cli.patch",
+    "pots": "hybridsim.cli.pots",
+    "optimize": "hybridsim.cli.optimize",
+    "synth": "hybridsim.cli.synth",
+    "sweep": "hybridsim.cli.sweep",
+    "trim": "hybridsim.cli.linear_model",
+    "linearize": "hybridsim.cli.linear_model",
+    "modes": "hybridsim.cli.linear_model",
     "bench": "hybridsim.bench",
 }
 
@@ -74,8 +75,14 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def output_dir(tape, out: str | None) -> Path:
+    """Where a command writes: ``--out``, else the tape's ``output``, else ``./out/NAME``."""
+    from ..api import default_output_dir
+    return Path(out) if out else default_output_dir(tape)
+
+
 def _version() -> str:
-    from . import __version__
+    from .. import __version__
     return __version__
 
 
@@ -90,14 +97,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         code = args.func(args)
     except HybridsimError as exc:
-        from .report.terminal import console, styled
+        from ..report.terminal import console, styled
         console(stderr=True).print(styled(("error:", "bold red"), " ", str(exc)), soft_wrap=True)
         return exc.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
     return int(code or 0)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -7,7 +7,6 @@ import re
 from ..report.terminal import console as make_console, styled
 
 
-
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("check", help="static and dynamic check of a run tape",
                        description="Set the pots from the tape and run the static check (every amplifier "
@@ -35,33 +34,18 @@ def faulted_dir_name(specs: list[str]) -> str:
 
 def cmd_check(args: argparse.Namespace) -> int:
     import json
-    from ..digital.commands import output_dir
-    from ..digital.console import analog_from_tape
-    from ..errors import InputError
-    from ..report.files import write_json
-    from ..tape.runtape import load_tape
-    from .setup import setup_machine
-    from .static_check import apply_faults
+    from . import output_dir
+    from ..api import check, load_tape
     con = make_console()
     tape = load_tape(args.tape)
-    if not (tape.sections.get("static_check") or tape.sections.get("dynamic_check")):
-        raise InputError("the tape carries no static-check values and no dynamic-check case",
-                         file=tape.file, place="top level",
-                         expected="a tape written by 'hybridsim tape build PROBLEM' "
-                                  "(static_check/dynamic_check sections)")
-    faults = apply_faults(tape, args.fault)
-    for f in faults:
-        con.print(styled(("injected:", "yellow"), f" {f}"))
-    console = analog_from_tape(tape, kernel=args.kernel)
     out = output_dir(tape, args.out)
-    if faults:   # a faulted check reports beside the good one, never over it
+    if args.fault:   # a faulted check reports beside the good one, never over it
         out = out / faulted_dir_name(args.fault)
-    rep = setup_machine(tape, console, None if args.json else con, static=not args.dynamic,
-                        dynamic=not args.static, out_dir=out)
-    data = rep.as_dict()
-    data["faults_injected"] = faults
-    write_json(out / "check.json", data)
+    rep = check(tape, static=not args.dynamic, dynamic=not args.static, faults=args.fault, out=out,
+                kernel=args.kernel, report_to=None if args.json else con)
     if args.json:
+        data = rep.as_dict()
+        data["faults_injected"] = rep.faults
         print(json.dumps(data, indent=2, default=str))
     else:
         con.print(styled(("PASS", "bold green") if rep.passed else ("FAIL", "bold red"),
