@@ -25,9 +25,9 @@ COMMANDS = {
     "optimize": "hybridsim.cli.optimize",
     "synth": "hybridsim.cli.synth",
     "sweep": "hybridsim.cli.sweep",
-    "trim": "hybridsim.cli.linear_model",
-    "linearize": "hybridsim.cli.linear_model",
-    "modes": "hybridsim.cli.linear_model",
+    "trim": "hybridsim.cli.trim",
+    "linearize": "hybridsim.cli.linearize",
+    "modes": "hybridsim.cli.modes",
     "bench": "hybridsim.bench",
 }
 

@@ -6,7 +6,6 @@ file's ``output:`` section, else ``./out/<input name>/``).
 """
 from __future__ import annotations
 
-from rich.console import Console
 
 import argparse
 from pathlib import Path
@@ -23,6 +22,7 @@ from ..synth.output_feedback import OutputFeedbackResult, optimise_output_feedba
 from ..synth.phase_plane import minimum_time, patch_settings, simulate
 from ..synth.weight_grid import absolute_error_criterion, weight_grid
 from ..report.terminal import cell, console, styled
+from .design_args import design_console, file_arguments, g, output_file
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -39,20 +39,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                      "the requested short-period / Dutch-roll, spiral and roll roots, "
                                      "verify them by the closed-loop eigenvalues and write the "
                                      "schedule as DAC coefficient tables (YAML + CSV).")
-    _common(g, "gain-synthesis file (kind: gain_synthesis)")
+    file_arguments(g, "gain-synthesis file (kind: gain_synthesis)")
     g.set_defaults(func=cmd_gains)
 
     o = tools.add_parser("outfb", help="LQ optimal output feedback (steepest descent, Armijo)",
                          description="Minimise trace(P)/n over K_y for x' = (A - B K_y C) x from a "
                                      "stabilising start gain (DLR Eqs. 29-46).")
-    _common(o, "output-feedback file (kind: output_feedback)")
+    file_arguments(o, "output-feedback file (kind: output_feedback)")
     o.set_defaults(func=cmd_outfb)
 
     og = tools.add_parser("outfb-grid", help="grid over weights, each controller scored by Eq. 56",
                           description="For every combination of the grid's weights optimise K_y and "
                                       "score the closed loop by the integrated absolute errors of a "
                                       "positioning run (DLR Section 5, Eq. 56).")
-    _common(og, "output-feedback file with a 'grid' section")
+    file_arguments(og, "output-feedback file with a 'grid' section")
     og.add_argument("--without", metavar="OUT1,OUT2",
                     help="with a flight test: fly the best controller also with the gains of these "
                          "outputs zeroed (e.g. the pendulum angles: damping off) and compare")
@@ -65,30 +65,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                           description="Minimum-time switching curves with dead band and hysteresis "
                                       "for a single-axis rigid body with jets; runs with and without "
                                       "delay compensation; relay/DFG settings and a phase-plane plot.")
-    _common(pp, "phase-plane file (kind: phase_plane)")
+    file_arguments(pp, "phase-plane file (kind: phase_plane)")
     pp.set_defaults(func=cmd_phaseplane)
 
     tr = tools.add_parser("trim-history", help="trim unknowns along a trajectory from the trim equations",
                           description="Solve the trim equations simultaneously at every point of a "
                                       "trajectory table (seed 000 Fig. 3.3-3: trim gimbal angle and "
                                       "angle of attack) and write the trim histories as a CSV.")
-    _common(tr, "trim file (kind: trim)")
+    file_arguments(tr, "trim file (kind: trim)")
     tr.set_defaults(func=cmd_trim_history)
-
-
-def _common(p: argparse.ArgumentParser, what: str) -> None:
-    p.add_argument("file", help=what)
-    p.add_argument("--out", help="output directory (default: the file's 'output' section, "
-                                 "else ./out/NAME)")
-    p.add_argument("--quiet", action="store_true", help="no tables, only the one-line result")
-
-
-def _target(args: argparse.Namespace, files: dict[str, Path], key: str, name: str) -> Path:
-    if args.out:
-        return Path(args.out) / name
-    if key in files:
-        return files[key]
-    return Path("out") / Path(args.file).stem / name
 
 
 def _grid_target(args: argparse.Namespace, files: dict[str, Path], stem: str) -> Path:
@@ -97,15 +82,7 @@ def _grid_target(args: argparse.Namespace, files: dict[str, Path], stem: str) ->
     if not args.out and "grid_result" not in files and "result" in files:
         res = Path(files["result"])
         return res.with_name(f"{res.stem}_grid{res.suffix}")
-    return _target(args, files, "grid_result", f"{stem}_grid.json")
-
-
-def _console(args: argparse.Namespace) -> Console:
-    return console(quiet=bool(args.quiet))
-
-
-def _g(x: float) -> str:
-    return f"{x:.6g}"
+    return output_file(args, files, "grid_result", f"{stem}_grid.json")
 
 
 # ------------------------------------------------------------------ gains
@@ -113,27 +90,27 @@ def _g(x: float) -> str:
 @numerical_failures_as(SynthesisError, "the gain schedule", "file")
 def cmd_gains(args: argparse.Namespace) -> int:
     from ..synth.plots import schedule_plot
-    con = _console(args)
+    con = design_console(args)
     problem = load_gain_problem(args.file)
     schedule = synthesize_schedule(problem.time, problem.longitudinal, problem.lateral)
     stem = Path(args.file).stem
-    tape = _target(args, problem.outputs, "tape", f"{stem}_gains.yaml")
-    csv = _target(args, problem.outputs, "csv", f"{stem}_gains.csv")
-    plot = _target(args, problem.outputs, "plot", f"{stem}_gains.png")
+    tape = output_file(args, problem.outputs, "tape", f"{stem}_gains.yaml")
+    csv = output_file(args, problem.outputs, "csv", f"{stem}_gains.csv")
+    plot = output_file(args, problem.outputs, "plot", f"{stem}_gains.png")
     write_schedule(schedule, tape, csv)
     schedule_plot(plot, schedule, title=f"gain schedule: {stem}")
 
     time = schedule.time
     mid = time.size // 2
-    table = Table(title=f"gain schedule ({time.size} table points, {_g(time[0])} to "
-                        f"{_g(time[-1])} s; every point in the CSV)")
-    for col in ("gain", f"t = {_g(time[0])}", f"t = {_g(time[mid])}", f"t = {_g(time[-1])}",
+    table = Table(title=f"gain schedule ({time.size} table points, {g(time[0])} to "
+                        f"{g(time[-1])} s; every point in the CSV)")
+    for col in ("gain", f"t = {g(time[0])}", f"t = {g(time[mid])}", f"t = {g(time[-1])}",
                 "min", "max"):
         table.add_column(str(col), justify="left" if col == "gain" else "right")
     for name, col in schedule.columns.items():
         if np.all(col == col[0]) and col[0] == 0.0:
             continue                                   # a side condition's fixed zero gain
-        table.add_row(name, _g(col[0]), _g(col[mid]), _g(col[-1]), _g(col.min()), _g(col.max()))
+        table.add_row(name, g(col[0]), g(col[mid]), g(col[-1]), g(col.min()), g(col.max()))
     con.print(table)
     check = Table(title="closed-loop eigenvalue check (requested vs achieved)")
     for col in ("axis / effectors", "points", "max |λ - λ_req|", "real roots (min-max)"):
@@ -158,7 +135,7 @@ def _gain_table(title: str, K: np.ndarray, inputs: list[str], outputs: list[str]
     for o in outputs:
         t.add_column(o, justify="right")
     for i, name in enumerate(inputs):
-        t.add_row(name, *(_g(v) for v in K[i]))
+        t.add_row(name, *(g(v) for v in K[i]))
     return t
 
 
@@ -181,12 +158,12 @@ def _result_doc(result: OutputFeedbackResult, problem) -> dict:
 @numerical_failures_as(SynthesisError, "the output feedback", "file")
 def cmd_outfb(args: argparse.Namespace) -> int:
     from ..report.plots import xy_plot
-    con = _console(args)
+    con = design_console(args)
     problem = load_output_feedback_problem(args.file)
     result = optimise_output_feedback(problem.plant, problem.K_y0, problem.settings)
     stem = Path(args.file).stem
-    out_json = _target(args, problem.files, "result", f"{stem}_outfb.json")
-    out_png = _target(args, problem.files, "plot", f"{stem}_outfb_J.png")
+    out_json = output_file(args, problem.files, "result", f"{stem}_outfb.json")
+    out_png = output_file(args, problem.files, "plot", f"{stem}_outfb_J.png")
     write_json(out_json, as_plain(_result_doc(result, problem)))
     J = result.J_history()
     xy_plot(out_png, {"J = trace(P)/n": (np.arange(J.size), J)}, title=f"{stem}: J per accepted step",
@@ -197,13 +174,13 @@ def cmd_outfb(args: argparse.Namespace) -> int:
     summary.add_column("quantity")
     summary.add_column("value", justify="right")
     eig = np.linalg.eigvals(problem.plant.closed_loop(result.K_y))
-    for name, value in (("J(K_y0)", _g(J[0])), ("J(K_y)", _g(result.J)),
+    for name, value in (("J(K_y0)", g(J[0])), ("J(K_y)", g(result.J)),
                         ("|dJ/dK_y|", f"{result.gradient_norm:.3e}"),
                         ("eps", f"{problem.settings.eps:.3e}"),
                         ("iterations (accepted)", f"{result.iterations} ({J.size - 1})"),
                         ("Newton polish steps", str(len(result.newton_steps))),
                         ("stopped because", result.reason),
-                        ("slowest closed-loop root", _g(float(np.max(eig.real)))),
+                        ("slowest closed-loop root", g(float(np.max(eig.real)))),
                         ("weights", problem.weights_note)):
         summary.add_row(name, value)
     con.print(summary)
@@ -219,7 +196,7 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     from rich.progress import Progress
 
     from ..errors import InputError
-    con = _console(args)
+    con = design_console(args)
     problem = load_output_feedback_problem(args.file)
     if problem.grid_run is None and problem.flight_test is None:
         raise InputError("no 'grid' section", file=args.file,
@@ -264,8 +241,8 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     for i, p in enumerate(grid.points):
         style = "bold green" if best is not None and p is best else None
         raw = p.flight.raw_score if p.flight is not None else p.score
-        table.add_row(*(_g(p.weights[n]) for n in grid.names), _g(p.result.J),
-                      _g(raw) if p.feasible else f"({_g(raw)})" if np.isfinite(raw) else "-",
+        table.add_row(*(g(p.weights[n]) for n in grid.names), g(p.result.J),
+                      g(raw) if p.feasible else f"({g(raw)})" if np.isfinite(raw) else "-",
                       ", ".join(f"{peak_name(k)} {v:.3g}" for k, v in p.peaks.items()),
                       "ok" if p.feasible else cell("rejected", "red"), style=style)
     con.print(table)
@@ -341,10 +318,10 @@ def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) 
     for label in runs:
         table.add_column(str(f"∫|·|dt {label}"), justify="right")
     for name in next(iter(runs.values())).scores:
-        table.add_row(str(name), *(_g(r.scores[name]) for r in runs.values()))
+        table.add_row(str(name), *(g(r.scores[name]) for r in runs.values()))
     for lim in ft.limits:
         table.add_row(str(f"max |{lim.state}| (authority {lim.authority:g})"),
-                      *(_g(r.peaks[lim.state]) for r in runs.values()))
+                      *(g(r.peaks[lim.state]) for r in runs.values()))
     con.print(table)
     con.print(str(f"wrote {png}"))
     return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
@@ -360,7 +337,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     for c in ("level", "σ gust [m/s]", "RMS north", "peak north", "RMS east", "peak east", "max |actuators|"):
         table.add_column(str(c), justify="left" if c == "level" else "right")
     for level, r in res.items():
-        table.add_row(level, _g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
+        table.add_row(level, g(r["sigma"]), f"{r[nx]['rms']:.3g}", f"{r[nx]['peak']:.3g}",
                       f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
                       ", ".join(f"{k} {v:.3g}" for k, v in r["peaks"].items()))
     con.print(table)
@@ -407,7 +384,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
     from ..synth.plots import phase_plane_plot
     if _file_kind(args.file) == "phase_plane_axes":
         return _phaseplane_axes(args)
-    con = _console(args)
+    con = design_console(args)
     problem = load_phase_plane_problem(args.file)
     design = problem.design
     runs = {}
@@ -423,8 +400,8 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
     settings = patch_settings(design, problem.error_max, problem.rate_max, problem.dfg_segments)
     t_min = minimum_time(problem.e1_0, problem.e2_0, design.levels[-1])
     stem = Path(args.file).stem
-    out_json = _target(args, problem.files, "settings", f"{stem}_phaseplane.json")
-    out_png = _target(args, problem.files, "plot", f"{stem}_phaseplane.png")
+    out_json = output_file(args, problem.files, "settings", f"{stem}_phaseplane.json")
+    out_png = output_file(args, problem.files, "plot", f"{stem}_phaseplane.png")
     doc = {"title": problem.title, "patch_settings": settings,
            "minimum_time_s": t_min,
            "runs": {name: {"impulse_rad_s": r.impulse,
@@ -444,7 +421,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
                 "limit cycle", "final e1 [rad]"):
         table.add_column(str(col), justify="right" if col != "run" else "left")
     for name, r in results.items():
-        table.add_row(name, _g(r.impulse), str(r.pulses), str(r.late_pulses),
+        table.add_row(name, g(r.impulse), str(r.pulses), str(r.late_pulses),
                       cell("yes", "red") if r.limit_cycle else "no", f"{r.final_error[0]:.3e}")
     con.print(table)
     relay = settings["relay"]
@@ -452,17 +429,17 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
     st.add_column("setting")
     st.add_column("value", justify="right")
     st.add_row("analytic minimum time (largest level)", f"{t_min:.4g} s")
-    st.add_row("dead band E_d", _g(relay["dead_band_MU"]))
-    st.add_row("hysteresis E_h", _g(relay["hysteresis_MU"]))
-    st.add_row("levels", ", ".join(_g(v) for v in relay["levels_MU"]))
+    st.add_row("dead band E_d", g(relay["dead_band_MU"]))
+    st.add_row("hysteresis E_h", g(relay["hysteresis_MU"]))
+    st.add_row("levels", ", ".join(g(v) for v in relay["levels_MU"]))
     if "dfg" in settings:
         st.add_row("DFG breakpoints", str(len(settings["dfg"]["x_MU"])))
         st.add_row("DFG max error", f"{settings['dfg']['max_error_MU']:.2e} MU")
     if "switching_line" in settings:
-        st.add_row("switching line slope pot", _g(settings["switching_line"]["pot"]))
+        st.add_row("switching line slope pot", g(settings["switching_line"]["pot"]))
     if "delay_compensation" in settings:
         st.add_row("delay compensated", str(settings["delay_compensation"]["enabled"]))
-        st.add_row("lead pot on e2", _g(settings["delay_compensation"]["lead_pot_e2"]))
+        st.add_row("lead pot on e2", g(settings["delay_compensation"]["lead_pot_e2"]))
     con.print(st)
     con.print(str(f"wrote {out_json}, {out_png}"))
     if args.quiet:
@@ -486,7 +463,7 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     from ..report.plots import xy_plot
     from ..synth.inputs import load_phase_plane_axes_problem
     from ..synth.phase_plane_axes import AXES, simulate_axes
-    con = _console(args)
+    con = design_console(args)
     pr = load_phase_plane_axes_problem(args.file)
     d0 = pr.designs["x"]
     cases = {}
@@ -513,8 +490,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
                                     for a, ax in r.axes.items()}}
                     for name, r in runs.items()}}
     stem = Path(args.file).stem
-    out_json = _target(args, pr.files, "settings", f"{stem}_phaseplane.json")
-    out_png = _target(args, pr.files, "plot", f"{stem}_phaseplane.png")
+    out_json = output_file(args, pr.files, "settings", f"{stem}_phaseplane.json")
+    out_png = output_file(args, pr.files, "plot", f"{stem}_phaseplane.png")
     write_json(out_json, as_plain(doc))
     series = {f"{names[a]}, {name}": (np.degrees(r.axes[a].e1), np.degrees(r.axes[a].e2))
               for name, r in runs.items() for a in AXES}
@@ -528,9 +505,9 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
         for a in AXES:
             ax = r.axes[a]
             table.add_row(name if a == "x" else "", names[a], str(ax.pulses), str(ax.late_pulses),
-                          cell("yes", "red") if ax.limit_cycle else "no", _g(ax.impulse), _g(ax.propellant),
+                          cell("yes", "red") if ax.limit_cycle else "no", g(ax.impulse), g(ax.propellant),
                           "–" if ax.arrival_time is None else f"{ax.arrival_time:.2f}")
-        table.add_row("", "total", "", "", "", "", _g(r.propellant), "")
+        table.add_row("", "total", "", "", "", "", g(r.propellant), "")
     con.print(table)
     con.print(f"wrote {out_json}, {out_png}")
     if args.quiet:
@@ -544,26 +521,21 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
 
 def cmd_trim_history(args: argparse.Namespace) -> int:
     from ..synth.trim_history import load_trim_problem, solve_trim, write_trim
-    con = _console(args)
+    con = design_console(args)
     problem = load_trim_problem(args.file)
     result = solve_trim(problem)
     stem = Path(args.file).stem
-    if args.out:
-        path = Path(args.out) / f"{stem}.csv"
-    elif problem.output is not None:
-        path = problem.output
-    else:
-        path = Path("out") / stem / f"{stem}.csv"
+    path = output_file(args, {} if problem.output is None else {"csv": problem.output}, "csv", f"{stem}.csv")
     write_trim(result, problem, path)
     time = result.time
-    table = Table(title=f"trim: {str(problem.name)} ({time.size} points, {_g(time[0])} to "
-                        f"{_g(time[-1])} s)")
-    for col in ("unknown", "min", "max", f"t = {_g(time[0])}", f"t = {_g(time[time.size // 2])}",
-                f"t = {_g(time[-1])}"):
+    table = Table(title=f"trim: {str(problem.name)} ({time.size} points, {g(time[0])} to "
+                        f"{g(time[-1])} s)")
+    for col in ("unknown", "min", "max", f"t = {g(time[0])}", f"t = {g(time[time.size // 2])}",
+                f"t = {g(time[-1])}"):
         table.add_column(str(col), justify="left" if col == "unknown" else "right")
     for name in result.names:
         v = result.values[name]
-        table.add_row(name, _g(v.min()), _g(v.max()), _g(v[0]), _g(v[time.size // 2]), _g(v[-1]))
+        table.add_row(name, g(v.min()), g(v.max()), g(v[0]), g(v[time.size // 2]), g(v[-1]))
     con.print(table)
     res = Table(title="trim residuals at the solution")
     for col in ("equation", "max |residual|", "max relative"):

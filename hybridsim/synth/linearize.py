@@ -255,3 +255,46 @@ def step_response_check(point: OperatingPoint, trimmed: TrimResult, lin: LinearM
             "nonlinear": {s: sol[s] - trimmed.x[model.index(s)] for s in lin.states},
             "linear": {s: X[:, i] for i, s in enumerate(lin.states)}}
 
+
+def trim_and_linearize(point: OperatingPoint) -> tuple[TrimResult, LinearModel]:
+    """The point trimmed (Newton), and A, B, C, D about the trim."""
+    from .trim import trim
+    res = trim(point)
+    return res, linearize(point, res)
+
+
+def linear_model_of_file(path: str | Path, constants: Mapping[str, float] | None = None
+                         ) -> tuple[LinearModel, dict, OperatingPoint | None]:
+    """The linear model a file names, its mode classes, and its operating point (if any).
+
+    The file is a linear model written by ``hybridsim linearize`` (.json/.npz), an
+    operating-point file (trimmed and linearised, ``constants`` set), a ``synth``
+    output-feedback file (its plant) or a problem file (linearised at its ICs)."""
+    from ..yamlio import load_yaml
+    from .operating_point import Model, load_operating_point, problem_with_constants
+    path = Path(path)
+    constants = dict(constants or {})
+    if path.suffix in (".json", ".npz"):
+        lin = load_linear_model(path)
+        return lin, dict(lin.partition), None
+    doc = load_yaml(path, "file")
+    if doc.get("kind") == "operating_point":
+        point = load_operating_point(path, constants)
+        lin = trim_and_linearize(point)[1]
+        return lin, point.classes or lin.partition, point
+    if doc.get("kind") == "output_feedback":
+        from .inputs import load_output_feedback_problem
+        ofp = load_output_feedback_problem(path)
+        return (LinearModel(ofp.plant.A, ofp.plant.B, ofp.plant.C, np.zeros((len(ofp.outputs), len(ofp.inputs))),
+                            ofp.states, ofp.inputs, ofp.outputs, title=path.stem), {}, None)
+    if "problem" in doc:
+        prob = problem_with_constants(path, constants)
+        model = Model(prob)
+        A, _ = jacobian(lambda x: model.rhs(x), model.x0(), model.scale())
+        return LinearModel(A, np.zeros((len(model.names), 0)), np.eye(len(model.names)),
+                           np.zeros((len(model.names), 0)), model.names, [], model.names,
+                           title=prob.name), {}, None
+    raise InputError("not a file 'modes' can read", file=str(path),
+                     expected="a linear model (.json/.npz), kind: operating_point, kind: output_feedback, "
+                              "or a problem file (problem: 1)")
+

@@ -87,3 +87,22 @@ def modes(A: np.ndarray, states: Sequence[str], classes: Mapping[str, Sequence[s
 
 def of_class(ms: Sequence[Mode], klass: str, pairs_only: bool = True) -> list[Mode]:
     return [m for m in ms if m.klass == klass and (m.pair or not pairs_only)]
+
+
+def modes_over(path, constants: Mapping[str, float] | None, name: str, values: Sequence[float],
+               progress=None) -> list[dict]:
+    """The modes of an operating-point file for each value of the constant ``name`` (the
+    other ``constants`` held): per value ``{"value", "modes", "expected"}``;
+    ``progress()`` after each."""
+    from .linearize import trim_and_linearize
+    from .operating_point import load_operating_point
+    rows = []
+    for v in values:
+        point = load_operating_point(path, {**dict(constants or {}), name: v})
+        lin = trim_and_linearize(point)[1]
+        rows.append({"value": v, "modes": modes(lin.A, lin.states, point.classes or lin.partition),
+                     "expected": point.expected_values()})
+        if progress:
+            progress()
+    return rows
+
