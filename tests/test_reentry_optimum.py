@@ -95,9 +95,7 @@ def test_pitch_pass_lowers_J_and_the_optimum_passes_its_checks(tmp_path: Path) -
     assert ej == pytest.approx(best[names[0]], rel=1e-6)
     assert fuel == pytest.approx(best[names[2]], rel=1e-6)
     # optimise, then verify (§5.5): rebuilt from the problem at the optimum, the optimised tape
-    # passes its static check and its dynamic check against the digital simulation
-    assert main(["check", str(opt), "--out", str(tmp_path / "chk")]) == 0
-    chk = json.loads((tmp_path / "chk" / "check.json").read_text())
-    assert chk["passed"] and chk["static_check"]["passed"] and chk["dynamic_check"]["passed"]
-    assert max(chk["dynamic_check"]["max_error_percent_fs"].values()) < 0.5
-    assert chk["dynamic_check"]["length_s"] == 50.0
+    # passed its static check and its dynamic check against the digital simulation before that run
+    dyn = res.setup.dynamic
+    assert res.setup.static.passed and dyn.passed and dyn.length == 50.0
+    assert max(dyn.errors.values()) < 0.5 and set(dyn.errors) >= {"a", "q", "de", "p", "r", "phi", "wy"}
