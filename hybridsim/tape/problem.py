@@ -38,7 +38,10 @@ constants, coefficients, inputs and *earlier* defines (a define that names itsel
 later one is an implicit algebraic equation, an error).  Defines may be used in the
 equations, in a patch's ``represents`` and in one another; the digital simulation
 evaluates them once per right-hand side (their discontinuities are event sites like
-the equations'), and automatic patching makes each one a shared signal.
+the equations'), and automatic patching makes each one a shared signal.  A define
+written ``{expr: EXPR, max: X}`` is a named signal with a given full scale: automatic
+patching gives it a summer of its own, named after it, at scale X (a signal the
+performance index, a plot or a person reads by name).
 
 ``patch: auto`` (or ``hybridsim tape build --patch auto``) generates the annotated
 patchboard from the equations (:mod:`hybridsim.tape.autopatch`); ``patchboard:`` is then
@@ -129,6 +132,7 @@ class Problem:
     raw: Node | None = None
     reference: dict[str, Any] = field(default_factory=lambda: dict(REFERENCE_DEFAULTS))
     defines: dict[str, Expr] = field(default_factory=dict)
+    define_max: dict[str, float] = field(default_factory=dict)   # defines given a full scale
     patch_mode: str = "manual"        # manual | auto
     autopatch: dict[str, Any] = field(default_factory=dict)
     machine: dict[str, Any] = field(default_factory=dict)
@@ -286,7 +290,7 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
                               | set(BUILTINS), tables=functions, file=file, place=inode.where(iname),
                               what=f"input '{iname}'")
         taken.add(iname)
-    defines = _defines(data, file, taken, functions)
+    defines, define_max = _defines(data, file, taken, functions)
     taken |= set(defines)
     enode = data.need("equations", dict, "a mapping of state name to its derivative")
     known = taken
@@ -309,21 +313,29 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
                    coefficients=coefficients, inputs=inputs, functions=functions, equations=equations,
                    time_scale=time_scale, run=dict(run), output=data.get_typed("output", str, "a path", None),
                    tape=(base / tape) if tape else None, description=data.text("description"),
-                   raw=data, reference=reference, defines=defines, patch_mode=mode,
+                   raw=data, reference=reference, defines=defines, define_max=define_max, patch_mode=mode,
                    autopatch=data.get_typed("autopatch", dict, "a mapping of generator options", Node()) or Node(),
                    machine=data.get_typed("machine", dict, "a mapping of element type to count", Node()) or Node(),
                    **sections)
     return prob
 
 
-def _defines(data: Node, file: str, taken: set[str], functions: dict) -> dict[str, Expr]:
-    """The ``define:`` section: named intermediate variables, each over earlier names."""
+def _defines(data: Node, file: str, taken: set[str], functions: dict) -> tuple[dict[str, Expr], dict[str, float]]:
+    """The ``define:`` section: named intermediate variables, each over earlier names, and
+    the full scales given for some (``name: {expr: EXPR, max: X}``)."""
     dnode = data.get_typed("define", dict, "a mapping of name to an expression", Node())
     defines: dict[str, Expr] = {}
+    maxima: dict[str, float] = {}
     names = list(dnode)
     for i, dname in enumerate(names):
         _check_name(dname, dnode, "define", taken | set(defines))
         spec = dnode[dname]
+        if isinstance(spec, dict):
+            # a named signal with a given full scale: one element of its own at that scale
+            spec.unknown_keys({"expr", "max"}, f"define '{dname}'")
+            mx = spec.number("max", positive=True, maximum=1e12)
+            maxima[dname] = float(mx)
+            spec = spec.need("expr", str, "an expression (a string)")
         if isinstance(spec, bool) or not isinstance(spec, (str, int, float)):
             raise dnode.error(dname, f"define '{dname}' is {spec!r}", "an expression (a string) or a number")
         if isinstance(spec, float) and not math.isfinite(spec):
@@ -341,7 +353,7 @@ def _defines(data: Node, file: str, taken: set[str], functions: dict) -> dict[st
                               "an expression over t, states, constants, coefficients, inputs and earlier "
                               "defines (solve the equation for the variable)")
         defines[dname] = e
-    return defines
+    return defines, maxima
 
 
 def _reference_settings(data: Node) -> dict[str, Any]:

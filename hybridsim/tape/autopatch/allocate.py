@@ -138,7 +138,7 @@ class Allocator:
             return X
         if k == "sqrt":
             return math.sqrt(self.scale[n.inputs[0]])
-        if k in ("limit", "deadband", "max0"):
+        if k in ("limit", "deadband", "max0", "delay"):
             return self.scale[n.inputs[0]]
         if k == "relay":
             m = abs(n.params["magnitude"])
@@ -249,8 +249,10 @@ class Allocator:
         for jk, j in g.junctions.items():
             kept = []
             for src, c in j.terms:
-                if not c.varies and g.value(c) == 0.0:
+                if not c.varies and g.value(c) == 0.0 and c.is_number:
                     continue
+                # a named constant that is 0 keeps its pot (set to 0): a what-if or the optimiser
+                # turns it up without new wiring
                 kept.append((src, c))
             j.terms = kept
             if not kept:
@@ -260,7 +262,7 @@ class Allocator:
                 if c.varies:
                     self.term_kind[(jk, i)] = ("dac", 0)
                 else:
-                    self.term_kind[(jk, i)] = ("pot", 1 if g.value(c) > 0 else -1)
+                    self.term_kind[(jk, i)] = ("pot", 1 if g.value(c) >= 0 else -1)
                 self.term_peak[(jk, i)] = self.coef_peak(c)
         beta = self.problem.time_scale
         self.rates: dict[str, float] = {}
@@ -286,7 +288,8 @@ class Allocator:
     def allocate(self) -> Allocation:
         self.scales()
         self.terms()
-        pol = assign_signs(self.graph, self.term_kind)
+        fixed = tuple(self.graph.named.get(x, x) for x in self.opts.positive)
+        pol = assign_signs(self.graph, self.term_kind, fixed=fixed)
         return self.emit(pol)
 
     def emit(self, pol: Polarity) -> Allocation:
@@ -338,10 +341,20 @@ class Allocator:
 
         groups: dict[str, list[dict]] = {k: [] for k in (
             "integrator", "summer", "inverter", "multiplier", "divider", "sqrt", "dfg", "limiter", "deadband",
-            "abs", "sign", "relay", "comparator", "switch", "function", "reference", "pot", "dac")}
+            "abs", "sign", "relay", "delay", "comparator", "switch", "function", "reference", "pot", "dac")}
         dfg_report: list[dict] = []
         res = self.opts.pot_resolution
         bits = self.opts.dac_bits
+
+        # a pot that alone realises one named constant carries the constant's name (what the
+        # optimiser, a --set and the verification of an optimum address it by)
+        realised: dict[str, int] = {}
+        for jk, j in g.junctions.items():
+            for i, (s, c) in enumerate(j.terms):
+                if self.term_kind[(jk, i)][0] == "pot":
+                    t = _magnitude(c, g).text
+                    realised[t] = realised.get(t, 0) + 1
+        named = {t for t, n in realised.items() if n == 1 and t in self.problem.constants}
 
         def wires(jk: str, jid: str) -> list:
             out = []
@@ -353,11 +366,11 @@ class Allocator:
                     out.append(sid if gain == 1 else {"from": sid, "gain": gain})
                     continue
                 if kind == "pot":
-                    vid = uniq(f"k_{jid}_{sid}")
+                    mag = _magnitude(c, g)
+                    vid = uniq(mag.text if mag.text in named else f"k_{jid}_{sid}")
                     pot = {"id": vid, "type": "pot", "setting": 0.5, "input": sid}
                     if res is not None:
                         pot["resolution"] = res
-                    mag = c if g.value(c) > 0 else -c
                     if not (mag.is_number and float(mag.text) == 1.0):
                         pot["realises"] = mag.text
                     groups["pot"].append(pot)
@@ -425,6 +438,10 @@ class Allocator:
                                         "levels": n.params["levels"], "represents": text, "scale": X})
                 if self.opts.locate:
                     groups["relay"][-1]["locate"] = True
+            elif k == "delay":
+                x = n.inputs[0]
+                groups["delay"].append({"id": cid, "type": "delay", "input": src(x, pol.ports[(key, 0)]),
+                                        "time": n.params["time"], "represents": text, "scale": X})
             elif k == "abs":
                 groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
                                       "represents": text, "scale": X})
@@ -479,6 +496,11 @@ class Allocator:
         report.append({"id": cid, "represents": text, "breakpoints": len(xs), "worst_error_mu": worst})
         return {"id": cid, "type": "dfg", "input": sid, "x": [_r(v) for v in xs], "y": [_r(v) for v in ys],
                 "represents": text, "scale": F}
+
+
+def _magnitude(c: Coef, g: Graph) -> Coef:
+    """The coefficient a pot realises: ``|c|`` (a pot cannot change sign; a zero stays as written)."""
+    return -c if g.value(c) < 0 else c
 
 
 def _r(v: float) -> float:

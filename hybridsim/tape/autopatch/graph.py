@@ -22,6 +22,7 @@ expression               element
 ``max(a, b)``            ``b + max(a − b, 0)``: a limiter at 0 (``min`` likewise)
 ``deadband(a, d)``       dead-band
 ``relay relay2``         relay (three-level, two-level)
+``delay(a, T)``          transport delay (T a constant, problem seconds)
 ``a > b`` …              comparator (logic 0/1)
 ``switch(c, a, b)``      comparator on ``c`` driving an electronic switch
 sum needed as one wire   summer (``sin(x + y)``, ``relay(θ + k·q, …)``)
@@ -101,6 +102,7 @@ class Graph:
         self._where = ""
         self._place: str | None = None
         self._uses: dict[str, int] = {}
+        self.named: dict[str, str] = {}     # define with a given scale → its summer
         self.add(SigNode("1", "one", "1", "ref"))
         for s in problem.states:
             self.add(SigNode(s, "state", s, s))
@@ -196,6 +198,11 @@ class Graph:
             self._define_lin[name] = lin
             if is_coef(lin):
                 pass
+            elif name in p.define_max:
+                # a named signal with a given full scale: its own summer, named after it
+                key = self.sum_node(lin, text=name, name=name, forced_scale=p.define_max[name])
+                self.named[name] = key
+                self._define_lin[name] = {(key,): Coef.number(1.0)}
             elif len(lin) == 1 and next(iter(lin.values())).text in ("1", "-1") and next(iter(lin)):
                 # the define is ±(one signal): that element carries the define's name
                 (mono, c), = lin.items()
@@ -320,9 +327,11 @@ class Graph:
                 self.add(SigNode(key, "switch", f"switch({tx[0]}, {tx[1]}, {tx[2]})",
                                  f"sw_{self.nodes[a].name}", (cmp, a, b), where=self._where))
             return {(key,): Coef.number(1.0)}
+        if fname == "delay":
+            return self.delay(args[0], args[1], n)
         raise self.error(f"{fname}() of a signal has no element on the machine",
                          "functions of one signal (sin cos tan exp log atan abs sqrt table), products, "
-                         "quotients, limit, deadband, relay, min, max, switch", n)
+                         "quotients, limit, deadband, relay, delay, min, max, switch", n)
 
     # ------------------------------------------------------------------ signals
     def value(self, c: Coef) -> float:
@@ -572,6 +581,28 @@ class Graph:
         if key not in self.nodes:
             self.add(SigNode(key, kind, text, f"{label}_{xn.name}", (x,), params=params, where=self._where))
         return {(key,): Coef.number(float(out_sign))}
+
+    def delay(self, arg: LinComb, time: LinComb, n: ast.AST) -> LinComb:
+        """``delay(arg, T)``: a transport-delay element on ``±arg`` (a summer first when
+        ``arg`` is a sum); linear, so ``delay(c·x, T) = c·delay(x, T)`` and the constant
+        factor stays on the consumer's pot."""
+        if not is_coef(time) or coef_of(time).varies:
+            raise self.error("delay() needs a constant delay time to be patched",
+                             "a constant number of problem seconds", n)
+        T = self.value(coef_of(time))
+        factor = Coef.number(1.0)
+        aff = self.affine(arg)
+        if aff is not None and aff[2].is_number and float(aff[2].text) == 0 and self.value(aff[1]) != 0:
+            x, factor, _ = aff
+        else:
+            x, sign = self.signal(arg, n)
+            factor = Coef.number(float(sign))
+        key = f"delay({x},{T!r})"
+        if key not in self.nodes:
+            xn = self.nodes[x]
+            self.add(SigNode(key, "delay", f"delay({xn.text}, {coef_of(time).text})", f"del_{xn.name}", (x,),
+                             params={"time": T}, where=self._where))
+        return {(key,): factor}
 
     def comparator(self, diff: LinComb, n: ast.AST) -> str:
         x, sign = self.signal(diff, n)

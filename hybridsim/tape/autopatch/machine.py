@@ -18,6 +18,7 @@ comparators     32    comparator
 relays          32    relay, switch (logic-driven switches)
 references       4    reference (±1 MU supplies)
 functions       24    function (sources of a function of time)
+delays           8    delay (transport delays: the valve dead times)
 =============  =====  ===========================================
 
 A problem's ``machine:`` section overrides any of these counts.  Options
@@ -25,7 +26,10 @@ A problem's ``machine:`` section overrides any of these counts.  Options
 machine's 16), ``pot_resolution`` (default the servo-set pots' 1e-4; 0 for exact pots),
 ``margin`` (headroom on estimated scales, default the scaling's 1.2), ``locate`` (true:
 relays and comparators locate their switching instant inside the step instead of
-switching on the step boundary; default false, the machine's sampled logic).
+switching on the step boundary; default false, the machine's sampled logic),
+``positive`` (states and scaled defines whose element must make them at + sign — the
+signals a recorder or a performance index reads by name — even where the other sign
+would save an inverter).
 """
 from __future__ import annotations
 
@@ -39,14 +43,14 @@ from ..problem import Problem
 
 DEFAULT_MACHINE: dict[str, int] = {
     "integrators": 100, "summers": 150, "pots": 300, "multipliers": 40, "dfgs": 24, "dacs": 64,
-    "limiters": 40, "comparators": 32, "relays": 32, "references": 4, "functions": 24,
+    "limiters": 40, "comparators": 32, "relays": 32, "references": 4, "functions": 24, "delays": 8,
 }
 POOL_OF: dict[str, str] = {
     "integrator": "integrators", "summer": "summers", "inverter": "summers", "pot": "pots",
     "multiplier": "multipliers", "divider": "multipliers", "sqrt": "multipliers", "dfg": "dfgs",
     "dac": "dacs", "limiter": "limiters", "deadband": "limiters", "comparator": "comparators",
     "relay": "relays", "switch": "relays", "reference": "references", "abs": "limiters", "sign": "limiters",
-    "min": "limiters", "max": "limiters", "function": "functions",
+    "min": "limiters", "max": "limiters", "function": "functions", "delay": "delays",
 }
 MAX_COUNT = 100000
 
@@ -58,6 +62,7 @@ class Options:
     dac_bits: int | None = None
     pot_resolution: float | None = None
     margin: float = 1.2
+    positive: tuple[str, ...] = ()
 
 
 def machine_of(problem: Problem) -> dict[str, int]:
@@ -78,7 +83,7 @@ def machine_of(problem: Problem) -> dict[str, int]:
 
 def options_of(problem: Problem) -> Options:
     node = problem.autopatch
-    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin", "locate"}
+    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin", "locate", "positive"}
     node.unknown_keys(allowed, "the 'autopatch' section")
     opt = Options(margin=_number(problem.scaling, "margin", 1.2, 1.0, 100.0, "a number ≥ 1"))
     opt.dfg_accuracy = _number(node, "dfg_accuracy", opt.dfg_accuracy, 1e-9, 0.1,
@@ -90,6 +95,16 @@ def options_of(problem: Problem) -> Options:
         if not isinstance(node["locate"], bool):
             raise node.error("locate", f"'locate' is {node['locate']!r}", "true or false", AutopatchError)
         opt.locate = node["locate"]
+    if "positive" in node:
+        names = node["positive"]
+        if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
+            raise node.error("positive", f"'positive' is {names!r}",
+                             "a list of state names and scaled defines", AutopatchError)
+        for x in names:
+            if x not in problem.states and x not in problem.define_max:
+                raise node.error("positive", f"'{x}' in 'positive' is not a state or a define with a 'max'",
+                                 "names of states, or of defines written {expr: ..., max: ...}", AutopatchError)
+        opt.positive = tuple(names)
     if "pot_resolution" in node:
         opt.pot_resolution = _number(node, "pot_resolution", 1e-4, 0.0, 0.1, "a pot step from 0 to 0.1")
     return opt

@@ -4,8 +4,8 @@ inverter is needed.
 Summers and integrators invert, pots cannot change sign, so a pot term ``c·x`` into a
 junction whose output is ``π·Q`` needs ``x`` at the sign ``−π·sign(c)``.  Multiplying
 DACs carry signed values, so they take either sign; DFGs and relays make either sign
-by their breakpoints and magnitude; limiters and dead-bands pass the sign of their
-input through; a multiplier makes the product of its inputs' signs; references come
+by their breakpoints and magnitude; limiters, dead-bands and delays pass the sign of
+their input through; a multiplier makes the product of its inputs' signs; references come
 as +1 and −1.  A signal needed at the sign its element does not make gets an
 inverter.
 
@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 from .graph import Graph
 
-PASS_THROUGH = ("limit", "deadband", "max0", "sign")
+PASS_THROUGH = ("limit", "deadband", "max0", "sign", "delay")
 FREE = ("dfg", "relay")
 REFERENCE = ("one", "zero")
 
@@ -44,10 +44,11 @@ class Polarity:
 
 
 def assign_signs(graph: Graph, term_kinds: dict[tuple[str, int], tuple[str, int]],
-                 sweeps: int = 6) -> Polarity:
-    """Choose every sign.  ``term_kinds[(junction, i)] = ("pot" | "wire", sign of c) | ("dac", 0)``."""
-    junctions = [k for k, n in graph.nodes.items() if n.junction]
-    pi = {k: 1 for k in junctions}
+                 sweeps: int = 6, fixed: tuple[str, ...] = ()) -> Polarity:
+    """Choose every sign.  ``term_kinds[(junction, i)] = ("pot" | "wire", sign of c) | ("dac", 0)``;
+    the junctions in ``fixed`` keep the + sign."""
+    junctions = [k for k, n in graph.nodes.items() if n.junction and k not in fixed]
+    pi = {k: 1 for k, n in graph.nodes.items() if n.junction}
     best = _evaluate(graph, pi, term_kinds)
     for _ in range(sweeps):
         improved = False

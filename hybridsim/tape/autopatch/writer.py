@@ -17,7 +17,7 @@ GROUP_TITLES = {
     "inverter": "inverters (where a sign is missing)", "multiplier": "multipliers", "divider": "dividers",
     "sqrt": "square roots", "dfg": "function generators (DFG)", "limiter": "limiters", "deadband": "dead-bands",
     "abs": "absolute values", "sign": "signs", "function": "functions of time",
-    "relay": "relays", "comparator": "comparators", "switch": "switches", "reference": "references",
+    "relay": "relays", "delay": "transport delays", "comparator": "comparators", "switch": "switches", "reference": "references",
     "pot": "pots (settings come from the run tape)", "dac": "multiplying DACs (tables come from the run tape)",
 }
 
