@@ -75,15 +75,30 @@ def default_patch_path(problem: Problem, tape_path: Path) -> Path:
 
 def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
                time_scale: float | None = None, allow_faults: bool = False,
-               patch: str | None = None) -> BuildResult:
+               patch: str | None = None, sets: list[str] | None = None) -> BuildResult:
     """Build the run tape of a problem.  Raises :class:`ScalingError` (listing attached as
     ``.scaling``) when the wiring cannot realise the equations or a pot is impossible.
 
     ``patch="auto"``: generate the annotated patch from the equations first (as the
-    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`)."""
+    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`);
+    ``"manual"``: the problem's patchboard; any other text: the path of an annotated
+    patchboard to use (a hand patch of a problem that is otherwise auto-patched).
+    ``sets``: ``NAME=VALUE`` overrides of the problem's constants."""
+    from ..yamlio import load_yaml
+    from .overrides import apply_constant_sets
+    from .problem import problem_from_mapping
+    given = None
     if patch not in (None, "auto", "manual"):
-        raise InputError(f"patch mode {patch!r}", expected="auto or manual")
-    problem = load_problem(problem_path, patch)
+        given = Path(patch)
+        if not given.is_file():
+            raise InputError(f"patchboard '{patch}' not found", file="the command line", place=f"--patch {patch}",
+                             expected="auto, manual or the path of an annotated patchboard")
+    data = load_yaml(Path(problem_path), "problem file")
+    if sets:
+        apply_constant_sets(data, sets)
+    problem = problem_from_mapping(data, str(problem_path), "auto" if given is not None else patch)
+    if given is not None:
+        problem.patch_mode, problem.patchboard = "manual", given.resolve()
     if time_scale is not None:
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")

@@ -20,11 +20,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
     b.add_argument("--time-scale", type=number(positive=True, maximum=1e9), help="override the problem's time scale β")
-    b.add_argument("--patch", choices=("auto", "manual"),
+    b.add_argument("--patch", metavar="auto|manual|PATCHBOARD",
                    help="auto: generate the annotated patchboard from the equations (written to the "
                         "problem's 'patchboard' when it says 'patch: auto', else beside the tape as "
-                        "TAPE_patch.yaml); manual: use the problem's patchboard (default: what the "
-                        "problem file says)")
+                        "TAPE_patch.yaml); manual: use the problem's patchboard; PATCHBOARD: use that "
+                        "annotated patchboard (default: what the problem file says)")
+    b.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
+                   help="build with a constant of the problem set to VALUE (repeatable)")
     b.add_argument("--quiet", action="store_true", help="no tables")
     b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
     b.set_defaults(func=cmd_build)
@@ -53,7 +55,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     _check_pace(args.problem)
     try:
         with bar, reporting_progress(simulated):
-            res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
+            res = build_tape(args.problem, args.out, time_scale=args.time_scale, patch=args.patch,
+                             sets=args.sets)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:

@@ -13,9 +13,13 @@ the ``--set`` it came from::
     --set time_scale=100     a top-level setting of the tape
 
 Values are read as YAML scalars (``0.4``, ``5e-4``, ``true``, ``rk4``).
+
+``hybridsim tape build PROBLEM --set NAME=VALUE`` sets a *constant of the problem* instead
+(:func:`apply_constant_sets`): the tape is built at that value, its checks with it.
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Iterable
 
 import yaml
@@ -81,5 +85,35 @@ def apply_overrides(data: Node, sets: Iterable[str]) -> list[str]:
             node = child
         node[path[-1]] = value
         node.set_by = {**getattr(node, "set_by", {}), path[-1]: text}
+        done.append(text)
+    return done
+
+
+def apply_constant_sets(data: Node, sets: Iterable[str]) -> list[str]:
+    """``tape build PROBLEM --set NAME=VALUE``: replace constants of a problem file's
+    mapping before it is read, so the tape is built (and its checks computed) at the new
+    value.  Only existing constants, only finite numbers; an error names the ``--set``."""
+    done = []
+    consts = data.get("constants")
+    for text in sets:
+        key, sep, raw = text.partition("=")
+        key = key.strip()
+        if not sep or not key or not raw.strip():
+            raise InputError(f"--set {text!r} is not a constant override", file="the command line",
+                             place=f"--set {text}", expected="NAME=VALUE, NAME a constant of the problem")
+        if not isinstance(consts, dict) or key not in consts:
+            names = ", ".join(consts) if isinstance(consts, dict) else "none"
+            raise InputError(f"--set {text!r}: '{key}' is not a constant of the problem", file="the command line",
+                             place=f"--set {text}", expected=f"one of its constants ({names})")
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            value = raw.strip()
+        num = as_number(value)
+        if num is None or isinstance(value, bool) or not math.isfinite(num):
+            raise InputError(f"--set {text!r}: {raw.strip()!r} is not a finite number", file="the command line",
+                             place=f"--set {text}", expected="a finite number")
+        consts[key] = float(num)
+        consts.set_by = {**getattr(consts, "set_by", {}), key: text}
         done.append(text)
     return done

@@ -8,14 +8,25 @@
 # aileron on at 220 s, APS off at 240 s, alternating 1 deg pitch and bank pulses).
 # STAND-IN vehicle data (vehicle.yaml), not the seed's GDC/B-9U booster.
 # Angles in degrees, rates in deg/s (the seed's engineering units, §6.2).
+# The blending logic of the pitch axis (Eq. 4.2-24, Fig. 4.2-7) is selected by the constants
+# 'blend' and 'mixed' below: blend = 0 is the seed's §6.2 strategy (the optimisation's).
 #   hybridsim tape build runtapes/reentry/reentry.yaml     # -> runtapes/reentry/built/reentry.yaml
+#   hybridsim tape build runtapes/reentry/reentry.yaml --set blend=1 --set mixed=1 -o ...   # mixed logic
+# The patch is generated from these equations (patch: auto); the hand-wired patch of the same
+# problem is kept for comparison:
+#   hybridsim tape build runtapes/reentry/reentry.yaml --patch patchboards/reentry/reentry.yaml \
+#       -o runtapes/reentry/built/reentry_hand.yaml
 problem: 1
 name: booster reentry, three axes, APS + aero (seed 000 §6.2)
 description: >-
   Alternating 1 deg pitch and bank command pulses, 10 s wide, every 20 s; elevons on
   throughout, rudder and aileron on at 220 s, APS off at 240 s; jets through a 0.14 s
   valve delay.  Stand-in data (vehicle.yaml).
-patchboard: ../../patchboards/reentry/reentry.yaml
+patch: auto
+patchboard: ../../patchboards/reentry/reentry_auto.yaml
+# signals the optimiser's index reads by name (ea, ephi, wy, wx, wz) at + sign; the blending
+# selectors keep their pots whatever their value, so a change of logic changes data, not wiring
+autopatch: {positive: [ea, ephi, wy, wx, wz], adjustable: [blend, single]}
 states:
   a:   {unit: deg,   ic: 0.0, max: 3.0, label: "angle of attack perturbation"}
   q:   {unit: deg/s, ic: 0.0, max: 3.0, label: "pitch rate"}
@@ -28,9 +39,9 @@ states:
   da:  {unit: deg,   ic: 0.0, max: 20.0, label: "aileron"}
   dr:  {unit: deg,   ic: 0.0, max: 20.0, label: "rudder"}
   # APS propellant weight used per axis (seed 6.2: W = integral of |M|/(l*Isp) dt)
-  wy:  {unit: N,     ic: 0.0, label: "pitch APS propellant"}
-  wx:  {unit: N,     ic: 0.0, label: "roll APS propellant"}
-  wz:  {unit: N,     ic: 0.0, label: "yaw APS propellant"}
+  wy:  {unit: N,     ic: 0.0, max: 1000.0, label: "pitch APS propellant"}
+  wx:  {unit: N,     ic: 0.0, max: 1000.0, label: "roll APS propellant"}
+  wz:  {unit: N,     ic: 0.0, max: 1000.0, label: "yaw APS propellant"}
 constants:
   # surfaces (vehicle.yaml 'surfaces': chosen)
   tau_e: 0.1
@@ -66,6 +77,19 @@ constants:
   krz: 2.32
   dbj: 0.3
   hj: 0.06
+  # Blending logic of the pitch axis (Eq. 4.2-24, Fig. 4.2-7), selected by data (pots and DAC
+  # tables, the same wiring: a change does not recompile the kernel):
+  #   blend = 0: the §6.2 strategy - elevons always, the pitch jets on their switching line
+  #              (until 240 s); the optimisation's setting
+  #   blend = 1, mixed = 0: single-control-system logic - the elevons while their command is
+  #              within the surface limit; beyond it the jets alone (the elevon command cut off)
+  #   blend = 1, mixed = 1: mixed logic - the elevons always (held at their limit) and the jets
+  #              for the part of the command beyond the limit
+  # The limit detector: |elevon command| > dmax_e, off again below dmax_e - hb (hb chosen).
+  blend: 0.0
+  mixed: 0.0
+  hb: 1.0
+  single: "blend*(1 - mixed)"
   # (no delay compensation on this tape: the jets fire through the 0.14 s valve delay as
   # they are; compensation is studied with 'synth phaseplane', phaseplane_10deg.yaml)
 coefficients:
@@ -103,21 +127,39 @@ coefficients:
   KPA: "K_p_a*lat_on"
   KPHA: "K_phi_a*lat_on"
   KRR: "K_r_r*lat_on"
+define:
+  # attitude errors [deg] and the APS switching lines E = kp*(attitude - command) + kr*rate
+  # (Eqs. 4.2-1 to 4.2-3, Fig. 4.2-2b), named signals at given full scales
+  ea:   {expr: "alpha_c - a", max: 3.0}
+  ephi: {expr: "phi_c - phi", max: 5.0}
+  ey:   {expr: "kry*q - kpy*ea", max: 10.0}
+  ex:   {expr: "krx*p - kpx*ephi", max: 10.0}
+  ez:   {expr: "kpz*psi + krz*r", max: 10.0}
+  # elevon command (Eq. 4.2-4), not yet limited, and the limit detector of the blending logic
+  dec:  "K_alpha*ea - K_q*q"
+  sat:  "relay(dec, dmax_e, hb, 1)**2"
+  # jet commands (-1, 0, +1) through the 0.14 s valve delay; the pitch jets gated by the
+  # blending logic (blend = 0: on their switching line throughout, as in §6.2)
+  jy:   "delay(relay(-aps_on*ey*(1 - blend + blend*sat), dbj, hj, 1), 0.14)"
+  jx:   "delay(relay(-aps_on*ex, dbj, hj, 1), 0.14)"
+  jz:   "delay(relay(-aps_on*ez, dbj, hj, 1), 0.14)"
 equations:
   a:   "K1*a + q + K2*de"
-  q:   "K3*a + K4*q + K5*de + K6*delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14)"
+  q:   "K3*a + K4*q + K5*de + K6*jy"
   b:   "K7*b + K8*p + K9*r + K10*phi + K11*dr"
-  p:   "K12*b + K13*p + K14*r + K15*da + K16*dr + K22*delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14) + K24*delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)"
-  r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14) + K25*delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14)"
+  p:   "K12*b + K13*p + K14*r + K15*da + K16*dr + K22*jx + K24*jz"
+  r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*jx + K25*jz"
   phi: "p"
   psi: "r"
-  de:  "limit((-limit(K_q*q - K_alpha*(alpha_c - a), -dmax_e, dmax_e) - de)/tau_e, -rate_e, rate_e)"
+  # the elevon command limited at dmax_e and, in single-control-system logic, cut off while
+  # it exceeds the limit (the jets then act alone)
+  de:  "limit((limit(dec, -dmax_e, dmax_e)*(1 - single*sat) - de)/tau_e, -rate_e, rate_e)"
   da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
   dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
   # propellant: |jet| = jet*jet for a three-level jet command (0 or +-1)
-  wy:  "wfy*(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpy*(a - alpha_c) + kry*q), dbj, hj, 1), 0.14))"
-  wx:  "wfx*(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpx*(phi - phi_c) + krx*p), dbj, hj, 1), 0.14))"
-  wz:  "wfz*(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))*(delay(relay(-aps_on*(kpz*psi + krz*r), dbj, hj, 1), 0.14))"
+  wy:  "wfy*jy*jy"
+  wx:  "wfx*jx*jx"
+  wz:  "wfz*jz*jz"
 time_scale: 1000
 # kernel: straight-line (the table-driven kernel is ~4x slower on this 100-element patch)
 run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 100, kernel: straight}

@@ -200,7 +200,7 @@ class Allocator:
             # pot, if it costs at most a factor DIRECT_SPAN of resolution
             cands = []
             for s, c in j.terms:
-                if c.varies or g_value_zero(c):
+                if c.varies or g_value_zero(c) or self.adjustable(c):
                     continue
                 Xd = self.coef_peak(c) * self.scale[s]
                 if X <= Xd <= DIRECT_SPAN * X and all(
@@ -244,15 +244,42 @@ class Allocator:
         return round_scale(float(np.max(np.abs(fv))) or 1.0)
 
     # ------------------------------------------------------------------ terms and gains
+    def adjustable(self, c: Coef) -> bool:
+        """Does the coefficient name one of the problem's adjustable constants
+        (``autopatch: {adjustable: [...]}``)?  Its pot is kept at 0 and at a setting of 1."""
+        if not self.opts.adjustable:
+            return False
+        import re
+        return bool(set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", c.text)) & set(self.opts.adjustable))
+
+    def sign_of(self, c: Coef) -> int:
+        """The sign of a constant coefficient; a coefficient that is 0 because an adjustable
+        constant is 0 takes the sign it has with those constants at 1 (so turning it up
+        changes a setting, never the wiring)."""
+        v = self.graph.value(c)
+        if v == 0.0 and self.adjustable(c):
+            p = self.problem
+            env = dict(p.time_env(0.0))
+            for name in self.opts.adjustable:
+                if env.get(name) == 0.0:
+                    env[name] = 1.0
+            e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
+            v = float(e(env))
+        return 1 if v >= 0 else -1
+
+    def magnitude(self, c: Coef) -> Coef:
+        """The coefficient a pot realises: ``|c|`` (a pot cannot change sign)."""
+        return -c if self.sign_of(c) < 0 else c
+
     def terms(self) -> None:
         g = self.graph
         for jk, j in g.junctions.items():
             kept = []
             for src, c in j.terms:
-                if not c.varies and g.value(c) == 0.0 and c.is_number:
+                if not c.varies and g.value(c) == 0.0 and not self.adjustable(c):
                     continue
-                # a named constant that is 0 keeps its pot (set to 0): a what-if or the optimiser
-                # turns it up without new wiring
+                # a coefficient over an adjustable constant keeps its pot at 0: a what-if, the
+                # optimiser or a selector turns it up without new wiring
                 kept.append((src, c))
             j.terms = kept
             if not kept:
@@ -262,7 +289,7 @@ class Allocator:
                 if c.varies:
                     self.term_kind[(jk, i)] = ("dac", 0)
                 else:
-                    self.term_kind[(jk, i)] = ("pot", 1 if g.value(c) >= 0 else -1)
+                    self.term_kind[(jk, i)] = ("pot", self.sign_of(c))
                 self.term_peak[(jk, i)] = self.coef_peak(c)
         beta = self.problem.time_scale
         self.rates: dict[str, float] = {}
@@ -281,7 +308,8 @@ class Allocator:
             self.rates[jk] = rate
             for i, nd in enumerate(need):
                 self.gains[(jk, i)] = 10 if nd > rate * (1 + 1e-12) else 1
-                if self.term_kind[(jk, i)][0] == "pot" and abs(nd / (rate * self.gains[(jk, i)]) - 1.0) <= UNITY:
+                if self.term_kind[(jk, i)][0] == "pot" and abs(nd / (rate * self.gains[(jk, i)]) - 1.0) <= UNITY \
+                        and not self.adjustable(j.terms[i][1]):
                     self.term_kind[(jk, i)] = ("wire", self.term_kind[(jk, i)][1])
 
     # ------------------------------------------------------------------ emission
@@ -352,7 +380,7 @@ class Allocator:
         for jk, j in g.junctions.items():
             for i, (s, c) in enumerate(j.terms):
                 if self.term_kind[(jk, i)][0] == "pot":
-                    t = _magnitude(c, g).text
+                    t = self.magnitude(c).text
                     realised[t] = realised.get(t, 0) + 1
         named = {t for t, n in realised.items() if n == 1 and t in self.problem.constants}
 
@@ -366,7 +394,7 @@ class Allocator:
                     out.append(sid if gain == 1 else {"from": sid, "gain": gain})
                     continue
                 if kind == "pot":
-                    mag = _magnitude(c, g)
+                    mag = self.magnitude(c)
                     vid = uniq(mag.text if mag.text in named else f"k_{jid}_{sid}")
                     pot = {"id": vid, "type": "pot", "setting": 0.5, "input": sid}
                     if res is not None:
@@ -496,11 +524,6 @@ class Allocator:
         report.append({"id": cid, "represents": text, "breakpoints": len(xs), "worst_error_mu": worst})
         return {"id": cid, "type": "dfg", "input": sid, "x": [_r(v) for v in xs], "y": [_r(v) for v in ys],
                 "represents": text, "scale": F}
-
-
-def _magnitude(c: Coef, g: Graph) -> Coef:
-    """The coefficient a pot realises: ``|c|`` (a pot cannot change sign; a zero stays as written)."""
-    return -c if g.value(c) < 0 else c
 
 
 def _r(v: float) -> float:

@@ -29,7 +29,9 @@ relays and comparators locate their switching instant inside the step instead of
 switching on the step boundary; default false, the machine's sampled logic),
 ``positive`` (states and scaled defines whose element must make them at + sign — the
 signals a recorder or a performance index reads by name — even where the other sign
-would save an inverter).
+would save an inverter), ``adjustable`` (constants whose pots stay pots: a term over
+one is patched even where the constant is 0, and never replaced by a plain wire where
+its setting is exactly 1 — selectors and what-ifs that change a setting, not the wiring).
 """
 from __future__ import annotations
 
@@ -63,6 +65,7 @@ class Options:
     pot_resolution: float | None = None
     margin: float = 1.2
     positive: tuple[str, ...] = ()
+    adjustable: tuple[str, ...] = ()
 
 
 def machine_of(problem: Problem) -> dict[str, int]:
@@ -83,7 +86,7 @@ def machine_of(problem: Problem) -> dict[str, int]:
 
 def options_of(problem: Problem) -> Options:
     node = problem.autopatch
-    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin", "locate", "positive"}
+    allowed = {"dfg_accuracy", "dac_bits", "pot_resolution", "margin", "locate", "positive", "adjustable"}
     node.unknown_keys(allowed, "the 'autopatch' section")
     opt = Options(margin=_number(problem.scaling, "margin", 1.2, 1.0, 100.0, "a number ≥ 1"))
     opt.dfg_accuracy = _number(node, "dfg_accuracy", opt.dfg_accuracy, 1e-9, 0.1,
@@ -105,6 +108,16 @@ def options_of(problem: Problem) -> Options:
                 raise node.error("positive", f"'{x}' in 'positive' is not a state or a define with a 'max'",
                                  "names of states, or of defines written {expr: ..., max: ...}", AutopatchError)
         opt.positive = tuple(names)
+    if "adjustable" in node:
+        names = node["adjustable"]
+        if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
+            raise node.error("adjustable", f"'adjustable' is {names!r}", "a list of constant names",
+                             AutopatchError)
+        for x in names:
+            if x not in problem.constants:
+                raise node.error("adjustable", f"'{x}' in 'adjustable' is not a constant of the problem",
+                                 "names of constants", AutopatchError)
+        opt.adjustable = tuple(names)
     if "pot_resolution" in node:
         opt.pot_resolution = _number(node, "pot_resolution", 1e-4, 0.0, 0.1, "a pot step from 0 to 0.1")
     return opt
