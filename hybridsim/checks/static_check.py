@@ -103,8 +103,10 @@ def static_check(tape, console) -> StaticReport:
     for did in (dacs := _mapping(sec, "dacs", tape.file)):
         console.set_dac(did, read_number(dacs, did, file=tape.file, what="static-check DAC"))
     _mapping(sec, "states", tape.file)
-    out = console.evaluate()
+    out, saved = _evaluate_at_rest(console)
     der = console.derivatives()
+    for (cid, i), v in saved.items():      # the delays' reset values back
+        console.p[i] = v
     rep = StaticReport(tolerance=tol)
     patch = console.patch
     for cid, row in expected.items():
@@ -135,6 +137,22 @@ def static_check(tape, console) -> StaticReport:
         console.set_ic(iid, v)
     console.reset()
     return rep
+
+
+def _evaluate_at_rest(console) -> tuple[dict[str, float], dict[tuple[str, int], float]]:
+    """Every output at the check ICs, with each transport delay *at rest* — its line full of
+    its input's present value, as the equations' ``delay()`` has it without a history — rather
+    than at its reset value: a delay's wiring is checked like any element's.  Returns the
+    outputs and the delays' reset values (parameter slot → value) to restore."""
+    delays = console.patch.of_kind("delay")
+    out = console.evaluate()
+    slots = {c.id: console.layout.slot(c.id, "initial") for c in delays}
+    saved = {(cid, i): float(console.p[i]) for cid, i in slots.items()}
+    for _ in range(len(delays)):          # a delay of a delay settles in as many passes
+        for c in delays:
+            console.p[slots[c.id]] = out[c.ports["input"].source]
+        out = console.evaluate()
+    return out, saved
 
 
 # ------------------------------------------------------------------------ faults

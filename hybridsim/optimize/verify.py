@@ -8,9 +8,9 @@ setting is proportional to it, so the constant at the optimum is the old one tim
 dialled/old setting.  A scheduled DAC must realise a time-varying coefficient: the
 schedule (MU at every interrupt, over the DAC's scale) becomes that coefficient's table,
 and the dynamic check compares against a stairstep reference, as the DAC delivers it.
-The scaling is held — the same maxima, signal scales and integrator rates as the tape —
-so the machine program is the one the optimiser ran, only its coefficients move; a
-rebuilt pot setting that does not come out at the optimum's is refused.
+The scaling is held — the same maxima, signal scales, integrator rates and time scale β
+as the tape — so the machine program is the one the optimiser ran, only its coefficients
+move; a rebuilt pot setting that does not come out at the optimum's is refused.
 """
 from __future__ import annotations
 
@@ -51,6 +51,9 @@ def verified_tape(tape, out: Path, pots: dict[str, float], schedules: dict[str, 
         ver.why_not = "the tape was not built from a problem file: there are no equations to verify against"
         return ver
     problem = load_problem(tape.directory / rel)
+    # the tape's own time scale (a tape built with --time-scale differs from its problem file's):
+    # the held integrator rates are those of that β, and so must the rebuilt settings be
+    problem.time_scale = float(tape.time_scale)
     if problem.patch_mode == "auto":   # the patch the tape was built with, as generated then
         problem.patchboard = Path(tape.patch.file)
     patch = load_patchboard(problem.patchboard)

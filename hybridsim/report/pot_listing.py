@@ -135,7 +135,7 @@ def _num(x, fmt: str) -> str:
 def dac_note(row: dict) -> str:
     """A DAC's resolution against its signal: bits, LSB in MU, of the peak, in table units."""
     lsb = row.get("lsb")
-    if lsb is None:
+    if not lsb:      # not worked out: a DAC the scaling flagged (clips, mismatch) before its LSB
         return ""
     bits = row.get("bits") or int(round(1.0 - math.log2(lsb)))
     peak = row.get("peak", row.get("setting"))

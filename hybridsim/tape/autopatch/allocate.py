@@ -99,13 +99,23 @@ class Allocator:
         return float(v.max()) if v.size else 0.0
 
     def coef_peak(self, c: Coef) -> float:
+        """The largest magnitude of a coefficient over the run; one over adjustable constants
+        also with them at 0 and at 1 (its input gain must allow every setting of a selector)."""
         p = self.problem
         e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
-        if not c.varies:
-            return abs(float(e(p.time_env(0.0))))
-        with np.errstate(all="ignore"):
-            v = np.broadcast_to(np.asarray(e(p.time_env(self.cgrid)), dtype=float), self.cgrid.shape)
-        return float(np.max(np.abs(v)))
+        lifts = [{}]
+        if self.adjustable(c):     # a selector's settings 0 and 1 as well as its own
+            lifts += [{x: 1.0 for x in self.opts.adjustable}, {x: 0.0 for x in self.opts.adjustable}]
+        out = 0.0
+        for lift in lifts:
+            if not c.varies:
+                out = max(out, abs(float(e({**p.time_env(0.0), **lift}))))
+                continue
+            with np.errstate(all="ignore"):
+                v = np.broadcast_to(np.asarray(e({**p.time_env(self.cgrid), **lift}), dtype=float),
+                                    self.cgrid.shape)
+            out = max(out, float(np.max(np.abs(v))))
+        return out
 
     # ------------------------------------------------------------------ scales
     def scales(self) -> None:
@@ -145,6 +155,10 @@ class Allocator:
             if m == 0:
                 raise AutopatchError(f"{n.where}: '{n.text}' has magnitude 0", file=self.problem.file,
                                      expected="a relay with a non-zero output level")
+            # a delay of the relay's steps overshoots them (its cubic interpolation of the samples
+            # across a jump): then the relay switches to half of full scale, not to full scale
+            if any(d.kind == "delay" and d.inputs[0] == n.key for d in g.nodes.values()):
+                return 2.0 * m
             return m
         if k == "switch":
             c, a, b = n.inputs
@@ -462,7 +476,7 @@ class Allocator:
                 groups["relay"].append({"id": cid, "type": "relay", "input": src(x, None),
                                         "deadband": _r(n.params["deadband"] / Xi),
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
-                                        "magnitude": float(nat * q * (1 if m > 0 else -1)),
+                                        "magnitude": _r(nat * q * m / X),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
                 if self.opts.locate:
                     groups["relay"][-1]["locate"] = True

@@ -1,0 +1,260 @@
+"""Automatic patching of what the reentry study needs: transport delays, named signals at a
+given scale (``define: {e: {expr, max}}``), signals kept at + sign, pots named after their
+constant, selectors that change data and not wiring (``autopatch: {adjustable}``,
+``tape build --set``), a hand patch for an auto-patched problem (``--patch FILE``), and the
+optimum rebuilt at its tape's own time scale."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hybridsim import api
+from hybridsim.checks.digital_sim import simulate
+from hybridsim.cli import main
+from hybridsim.machine import load_patchboard
+from hybridsim.report.pot_listing import dac_note
+from hybridsim.tape.build import build_tape
+from hybridsim.tape.problem import load_problem
+from hybridsim.tape.runtape import load_tape
+
+from test_autopatch import _check, write_problem
+
+
+def test_delayed_relay_loop_through_a_delay_element(tmp_path):
+    # x'' = -0.5 relay(x + 2 v) (t - 0.3) - c v: the valve-delay loop of the reentry jets
+    vdot = "-0.5*delay(relay(x + 2*v, 0.05, 0.01, 1), 0.3) - c*v"
+    p = write_problem(tmp_path, vdot=vdot, length=6.0)
+    res = build_tape(p, tmp_path / "t.yaml")
+    patch = load_patchboard(res.problem.patchboard)
+    (d,) = patch.of_kind("delay")
+    assert d.params["time"] == 0.3 and patch[d.ports["input"].source].kind == "relay"
+    assert res.autopatch.counts["delay"] == 1
+    # the static check's ICs (x 0.5, v -0.4 of full scale) fire the relay: the delay is checked
+    # at rest (its line full of the relay's output), as the equations' delay() without history
+    tape = load_tape(res.tape_path)
+    assert abs(tape.sections["static_check"]["expected"][d.id]["output"]) == 0.5
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    # against the event-exact digital simulation: relays sampled at the step start (h = 2 ms)
+    assert max(rep.dynamic.errors.values()) < 1.0, rep.dynamic.errors
+    # the delay matters: without it the loop's response differs
+    (tmp_path / "plain").mkdir()
+    plain = load_problem(write_problem(tmp_path / "plain", vdot="-0.5*relay(x + 2*v, 0.05, 0.01, 1) - c*v"))
+    a = simulate(res.problem).states_at([6.0])["x"][0]
+    assert abs(simulate(plain).states_at([6.0])["x"][0] - a) > 0.05
+
+
+def test_a_relay_feeding_a_delay_switches_to_half_scale(tmp_path):
+    # the delay's cubic interpolation overshoots a jump: the relay leaves it headroom
+    p = write_problem(tmp_path, vdot="-w2*x - c*v + 0.5*delay(relay(x, 0.1, 0.02, 1), 0.2)")
+    res = build_tape(p, tmp_path / "t.yaml")
+    patch = load_patchboard(res.problem.patchboard)
+    (r,) = patch.of_kind("relay")
+    assert abs(r.params["magnitude"]) == 0.5 and float(r.notes["scale"]) == 2.0
+    assert _check(res.tape_path, tmp_path).static.passed
+
+
+def test_scaled_define_positive_sign_and_pots_named_after_their_constant(tmp_path):
+    extra = ('define: {e: {expr: "x - 0.5*v", max: 2.0}}\n'
+             "autopatch: {positive: [e]}")
+    p = write_problem(tmp_path, vdot="-w2*e - c*v", extra=extra)
+    res = build_tape(p, tmp_path / "t.yaml")
+    patch = load_patchboard(res.problem.patchboard)
+    e = patch["e"]
+    assert e.kind == "summer" and e.notes["represents"] == "e" and float(e.notes["scale"]) == 2.0
+    # w2 and c each realised by one pot: the pot carries the constant's name
+    assert patch["w2"].kind == "pot" and patch["w2"].notes["realises"] == "w2"
+    assert patch["c"].kind == "pot"
+    tape = load_tape(res.tape_path)
+    # w2 = 4 on e (2 units per MU) into v (2 per MU) at rate r and beta 10: 4*2*10/(2*r*gain)
+    rate = tape.params["v"]["rate"] if "v" in tape.params else None
+    gain = next(w.gain for w in patch["v" if "v" in patch.components else "negv"].inputs if w.source == "w2")
+    rate = rate or float(res.scaling.rates["v" if "v" in patch.components else "negv"])
+    assert tape.pots["w2"] == pytest.approx(4.0 * 2.0 * 10 / (2.0 * rate * gain), rel=1e-12)
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed and rep.dynamic.passed, (rep.static.failed_ids, rep.dynamic.errors)
+
+
+def test_positive_keeps_a_state_at_plus_sign(tmp_path):
+    # w' = jet^2 with the jet also driving v (the reentry's propellant integrators): the
+    # cheapest patch makes -w; 'positive' asks for +w (an inverter on the jet)
+    ids = {}
+    for extra in ("", "autopatch: {positive: [w]}"):
+        p = write_problem(tmp_path, extra=extra)
+        text = p.read_text().replace("  v: {ic: 0.0, max: 2.0}", "  v: {ic: 0.0, max: 2.0}\n  w: {ic: 0.0, max: 5.0}")
+        text = text.replace('  v: "-w2*x - c*v"\n', '  v: "-w2*x - c*v + 0.3*relay(x, 0.1, 0.02, 1)"\n'
+                            '  w: "relay(x, 0.1, 0.02, 1)*relay(x, 0.1, 0.02, 1)"\n')
+        p.write_text(text)
+        res = build_tape(p, tmp_path / "t.yaml")
+        patch = load_patchboard(res.problem.patchboard)
+        ids[extra] = ({c.id for c in patch.integrators}, res.autopatch.inverters)
+        assert _check(res.tape_path, tmp_path).static.passed
+    (plain, inv0), (pos, inv1) = ids.values()
+    assert "negw" in plain and "w" in pos and "w" not in plain, ids
+    assert inv1 == inv0 + 1
+
+
+SELECTOR = """\
+problem: 1
+name: pitch axis, aero/APS blending
+patch: auto
+patchboard: blend_patch.yaml
+autopatch: {{adjustable: [blend, single], positive: [w]}}
+states:
+  th: {{unit: deg, ic: -5.0, max: 10.0}}
+  q:  {{unit: deg/s, ic: 0.0, max: 5.0}}
+  de: {{unit: deg, ic: 0.0, max: 20.0}}
+  w:  {{unit: s, ic: 0.0, max: 50.0}}
+constants:
+  Ke: 0.05      # deg/s^2 per deg of elevon (Ke*dmax = 0.5 deg/s^2 of surface)
+  Kj: 0.3       # deg/s^2 of the jets (K6 of the reentry stand-in)
+  dmax: 10.0
+  tau: 0.1
+  rate: 20.0
+  Kth: 4.0
+  Kq: 6.0
+  kp: 1.0
+  kr: 2.0
+  db: 0.3
+  hj: 0.06
+  hb: 1.0
+  blend: 1.0
+  mixed: {mixed}
+  single: "blend*(1 - mixed)"
+define:
+  dec: "-Kth*th - Kq*q"
+  sat: "relay(dec, dmax, hb, 1)**2"
+  u:   {{expr: "-(kp*th + kr*q)*(1 - blend + blend*sat)", max: 50.0}}
+  jet: "relay(u, db, hj, 1)"
+equations:
+  th: "q"
+  q:  "Ke*de + Kj*jet"
+  de: "limit((limit(dec, -dmax, dmax)*(1 - single*sat) - de)/tau, -rate, rate)"
+  w:  "jet*jet"
+time_scale: 1
+run: {{length: 30.0, step: 0.001, interrupt: 0.1, method: rk4, record_every: 10}}
+static_check: {{ics: {{th: 2.0, q: -0.5, de: 3.0}}, tolerance: 0.001}}
+dynamic_check: {{length: 30.0, tolerance: 1.0}}
+tape: blend.yaml
+"""
+
+
+def test_blending_selector_changes_data_not_wiring_and_mixed_saves_propellant_on_the_console(tmp_path):
+    """Eq. 4.2-24 / Fig. 4.2-7 on the analog console: a 5 deg error whose elevon command
+    (20 deg) exceeds the 10 deg limit.  Single-control-system logic: the jets alone while the
+    command is beyond the limit; mixed: the surface at its limit and the jets.  The selector
+    is the constant 'mixed' (tape build --set mixed=1): pots and DAC tables change, the patch
+    and its kernel do not."""
+    f = tmp_path / "blend.yaml"
+    f.write_text(SELECTOR.format(mixed=0.0))
+    runs, patches, keys = {}, {}, {}
+    for mode, sets in (("single", []), ("mixed", ["mixed=1"])):
+        res = build_tape(f, tmp_path / f"{mode}.yaml", sets=sets)
+        patches[mode] = (tmp_path / "blend_patch.yaml").read_text()
+        keys[mode] = load_patchboard(tmp_path / "blend_patch.yaml").wiring_key()
+        tape = load_tape(res.tape_path)
+        runs[mode] = (tape, api.run(tape, unpaced=True, checks=True))   # static + dynamic check first
+        assert runs[mode][1].setup.passed
+    assert patches["single"] == patches["mixed"] and keys["single"] == keys["mixed"]
+    # the selector is data: the pot that cuts the surface off is set in single logic, 0 in mixed
+    single_tape, mixed_tape = runs["single"][0], runs["mixed"][0]
+    (cut,) = [c.id for c in single_tape.patch.of_kind("pot") if "single" in str(c.notes.get("realises"))]
+    assert single_tape.pots[cut] > 0.05 and mixed_tape.pots[cut] == 0.0
+    W = {}
+    for mode, (tape, run) in runs.items():
+        th = run.trace["th"] * float(tape.sections["scaling"]["signals"]["th"]["scale"])
+        W[mode] = float(run.trace["w"][-1]) * 50.0          # jet-on seconds (w scale 50 s per MU)
+        assert abs(th[-1]) < 0.1                             # both logics bring the error in
+    # the console against the digital simulation of the same logic (independent code)
+    ref_single = simulate(load_problem(f)).states_at([30.0])["w"][0]
+    f2 = tmp_path / "blend_m.yaml"
+    f2.write_text(SELECTOR.format(mixed=1.0))
+    ref_mixed = simulate(load_problem(f2)).states_at([30.0])["w"][0]
+    assert W["single"] == pytest.approx(ref_single, rel=0.02)
+    assert W["mixed"] == pytest.approx(ref_mixed, rel=0.02)
+    # seed §7.2: the mixed logic uses less propellant (the surface keeps working at its limit)
+    assert W["single"] > 1.0 and W["mixed"] < 0.8 * W["single"], W
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--set", "zz=1"], ["--set 'zz=1'", "'zz' is not a constant", "w2"]),
+    (["--set", "w2=nan"], ["--set 'w2=nan'", "finite number"]),
+    (["--set", "w2=fast"], ["'fast'", "finite number"]),
+    (["--set", "w2"], ["--set 'w2'", "NAME=VALUE"]),
+    (["--patch", "nosuch.yaml"], ["patchboard 'nosuch.yaml' not found", "auto, manual"]),
+])
+def test_bad_build_overrides_are_one_clear_error(tmp_path, capsys, args, words):
+    p = write_problem(tmp_path)
+    assert main(["tape", "build", str(p), "--quiet", *args]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+def test_build_set_changes_the_constant_and_its_pot(tmp_path):
+    p = write_problem(tmp_path)
+    a = load_tape(build_tape(p, tmp_path / "a.yaml").tape_path)
+    b = load_tape(build_tape(p, tmp_path / "b.yaml", sets=["c=0.2"]).tape_path)
+    assert b.pots["c"] == pytest.approx(a.pots["c"] / 2, rel=1e-12)
+    assert b.pots["w2"] == a.pots["w2"]
+
+
+def test_hand_patch_of_an_auto_patched_problem(tmp_path):
+    from conftest_problems import OSC_PATCH
+    p = write_problem(tmp_path, patchboard="patchboard: gen.yaml")
+    (tmp_path / "hand.yaml").write_text(OSC_PATCH)
+    assert main(["tape", "build", str(p), "--quiet", "--patch", str(tmp_path / "hand.yaml"),
+                 "-o", str(tmp_path / "h.yaml")]) == 0
+    assert not (tmp_path / "gen.yaml").exists()          # nothing generated
+    tape = load_tape(tmp_path / "h.yaml")
+    assert set(tape.pots) == {"kx", "kc", "kv"}
+    assert main(["check", str(tmp_path / "h.yaml"), "--out", str(tmp_path / "o")]) == 0
+
+
+@pytest.mark.parametrize("extra, words", [
+    ('define: {e: {expr: "x", max: .nan}}', ["'max' is nan", "a positive number"]),
+    ('define: {e: {expr: "x", max: 1e999}}', ["'max'"]),
+    ('define: {e: {expr: "x", max: -2}}', ["'max'", "positive"]),
+    ('define: {e: {expr: "x", max: 1e20}}', ["'max'"]),
+    ('define: {e: {max: 2}}', ["missing key 'expr'"]),
+    ('define: {e: {expr: "x", max: 2, scale: 1}}', ["unknown key 'scale'"]),
+    ('define: {e: {expr: 3, max: 2}}', ["'expr'", "an expression"]),
+    ("autopatch: {positive: [zz]}", ["'zz' in 'positive' is not a state"]),
+    ("autopatch: {positive: x}", ["'positive' is 'x'", "a list"]),
+    ("autopatch: {adjustable: [x]}", ["'x' in 'adjustable' is not a constant"]),
+    ("autopatch: {adjustable: .nan}", ["'adjustable' is nan", "a list"]),
+])
+def test_bad_scaled_defines_and_sign_options(tmp_path, capsys, extra, words):
+    p = write_problem(tmp_path, extra=extra)
+    assert main(["tape", "build", str(p), "--quiet"]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "Traceback" not in err and "p.yaml" in err and "line 9" in err, err
+    for w in words:
+        assert w in err, err
+
+
+def test_optimum_rebuilt_at_the_tapes_own_time_scale(tmp_path):
+    """A tape built with --time-scale 100 from a problem at beta = 10: the verification holds
+    the tape's integrator rates, so it must rebuild at the tape's beta (at the problem file's
+    every integrator input came out 10x off, the 'scaling faults' of the reentry rebuild)."""
+    from hybridsim.optimize.verify import verified_tape
+    p = write_problem(tmp_path)
+    tape = load_tape(build_tape(p, tmp_path / "t.yaml", time_scale=100.0).tape_path)
+    assert tape.time_scale == 100.0
+    pots = {"w2": tape.pots["w2"] * 0.8, "c": tape.pots["c"]}
+    pots = {k: float(f"{v:.4f}") for k, v in pots.items()}
+    ver = verified_tape(tape, tmp_path / "verified.yaml", pots)
+    assert ver.tape is not None, ver.why_not
+    rebuilt = load_tape(ver.tape)
+    assert rebuilt.time_scale == 100.0
+    assert rebuilt.pots["w2"] == pytest.approx(pots["w2"], abs=1e-12)
+    # w2 at the optimum: the pot is proportional to the constant
+    assert ver.constants["w2"] == pytest.approx(4.0 * pots["w2"] / tape.pots["w2"], rel=1e-12)
+
+
+def test_dac_note_of_a_flagged_dac_without_an_lsb():
+    # a DAC the scaling flagged (clips) has no LSB worked out: the listing says nothing of it
+    # rather than failing on log2(0)
+    assert dac_note({"lsb": 0.0, "peak": 1.2}) == ""
+    assert "16 bits" in dac_note({"lsb": 2.0 ** -15, "bits": 16, "peak": 0.5, "error": 6e-5})
