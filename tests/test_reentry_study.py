@@ -309,3 +309,43 @@ def test_bad_three_axis_phase_plane_files(tmp_path: Path, capsys, old, new, word
     assert "pp.yaml" in err and "line" in err and "Traceback" not in err
     for w in words:
         assert w in err, err
+
+
+# ---------------------------------------------------------------- the auto-patched tape against the hand patch
+def _problem_units(tape, res) -> dict[str, np.ndarray]:
+    """Every integrator's trace in the problem's units, by the state it represents."""
+    sc = tape.sections["scaling"]["signals"]
+    out = {}
+    for c in tape.patch.integrators:
+        rep = c.notes["represents"]
+        sgn, name = (-1.0, rep[1:]) if rep.startswith("-") else (1.0, rep)
+        out[name] = sgn * float(sc[c.id]["scale"]) * np.asarray(res.trace[c.id])
+    return out
+
+
+def test_auto_patched_tape_passes_its_checks_and_agrees_with_the_hand_patch():
+    """The study's main tape is auto-patched from reentry.yaml; the hand patch of the same
+    problem (built/reentry_hand.yaml) is the comparison.  Both pass static and dynamic checks;
+    over the dynamic check's 0-50 s their states agree within 0.2 % of full scale, and over the
+    whole 395 s the propellant per axis within 1 % (after 53.6 s a grazing yaw firing may move
+    by a step between two patches whose pots and DACs round differently; README)."""
+    from hybridsim import api
+    from hybridsim.tape.runtape import load_tape
+    built = STUDY / "built"
+    runs = {}
+    for name in ("reentry.yaml", "reentry_hand.yaml"):
+        tape = load_tape(built / name)
+        res = api.run(tape, unpaced=True, checks=True)
+        assert res.setup.static.passed and res.setup.dynamic.passed, name
+        runs[name] = (tape, res)
+    (ta, ra), (th, rh) = runs["reentry.yaml"], runs["reentry_hand.yaml"]
+    assert ta.sections.get("autopatch") and not th.sections.get("autopatch")
+    assert np.array_equal(ra.t, rh.t)
+    a, h = _problem_units(ta, ra), _problem_units(th, rh)
+    assert set(a) == set(h)
+    early = ra.t <= 50.0 + 1e-9
+    maxima = {s: float(v["max"]) for s, v in ta.sections["scaling"]["maxima"].items()}
+    worst = {s: float(np.max(np.abs(a[s][early] - h[s][early]))) / maxima[s] * 100 for s in a}
+    assert max(worst.values()) < 0.2, worst
+    for w in ("wy", "wx", "wz"):
+        assert a[w][-1] > 10.0 and abs(a[w][-1] - h[w][-1]) <= 0.01 * h[w][-1], (w, a[w][-1], h[w][-1])

@@ -10,9 +10,9 @@ components:
   - {id: negv_H, type: integrator, inputs: [{from: aH_y, gain: 10}], represents: "-v_H"}
   - {id: negw_H, type: integrator, inputs: [{from: k_negw_H_aH_z, gain: 10}], represents: "-w_H"}
   - {id: th_H, type: integrator, inputs: [{from: k_th_H_negq_H, gain: 10}], represents: th_H}
-  - {id: negq_H, type: integrator, inputs: [{from: k_negq_H_m_fMu_Va_ua, gain: 10}, {from: m_fMq_Va_q_H, gain: 10}, {from: k_negq_H_db_s, gain: 10}], represents: "-q_H"}
+  - {id: negq_H, type: integrator, inputs: [{from: k_negq_H_m_fMu_Va_ua, gain: 10}, {from: m_fMq_Va_q_H, gain: 10}, {from: M_db, gain: 10}], represents: "-q_H"}
   - {id: ph_H, type: integrator, inputs: [{from: k_ph_H_negp_H, gain: 10}], represents: ph_H}
-  - {id: negp_H, type: integrator, inputs: [k_negp_H_negva, {from: k_negp_H_m_fLp_Va_p_H, gain: 10}, k_negp_H_da_s], represents: "-p_H"}
+  - {id: negp_H, type: integrator, inputs: [k_negp_H_negva, {from: k_negp_H_m_fLp_Va_p_H, gain: 10}, L_da], represents: "-p_H"}
   - {id: ps_H, type: integrator, inputs: [{from: negr_H, gain: 10}], represents: ps_H}
   - {id: r_H, type: integrator, inputs: [k_r_H_negva, {from: k_r_H_r_H, gain: 10}, k_r_H_fn, ps_H], represents: r_H}
   - {id: dx, type: integrator, inputs: [{from: negdu, gain: 10}], represents: dx}
@@ -20,7 +20,7 @@ components:
   - {id: dz, type: integrator, inputs: [k_dz_negdw], represents: dz}
   - {id: negdu, type: integrator, inputs: [k_negdu_negm_VL_uL, {from: k_negdu_negd_m_dx_F_S_Ls, gain: 10}, {from: k_negdu_negaH_x, gain: 10}], represents: "-du"}
   - {id: dv, type: integrator, inputs: [k_dv_m_VL_vL, {from: k_dv_d_m_dy_F_S_Ls, gain: 10}, {from: k_dv_aH_y, gain: 10}], represents: dv}
-  - {id: dw, type: integrator, inputs: [k_dw_m_VL_wL, {from: k_dw_d_m_dz_F_S_Ls, gain: 10}, k_dw_negref, k_dw_aH_z], represents: dw}
+  - {id: dw, type: integrator, inputs: [k_dw_m_VL_wL, {from: k_dw_d_m_dz_F_S_Ls, gain: 10}, g, k_dw_aH_z], represents: dw}
   - {id: negps_L, type: integrator, inputs: [{from: k_negps_L_r_L, gain: 10}], represents: "-ps_L"}
   - {id: r_L, type: integrator, inputs: [k_r_L_negm_ub_ub_fCN_fatan_d_vb_sqrt_s18, k_r_L_negm_fCN_fatan_d_vb_sqrt_s18_vb_vb, r_L], represents: r_L}
   - {id: db_s, type: integrator, inputs: [{from: k_db_s_neglim_s24, gain: 10}], represents: db_s}
@@ -32,7 +32,7 @@ components:
   - {id: negs4, type: summer, inputs: [{from: m_ua_ua, gain: 10}, {from: m_va_va, gain: 10}, k_negs4_m_wa_wa], represents: "-(ua*ua + va*va + wa*wa)", scale: 10.0}
   - {id: s5, type: summer, inputs: [k_s5_negm_dx_dx, k_s5_negm_dy_dy, {from: k_s5_negm_dz_dz, gain: 10}], represents: "dx*dx + dy*dy + dz*dz", scale: 200.0}
   - {id: s6, type: summer, inputs: [negm_du_dx, negm_dv_dy, {from: k_s6_negm_dw_dz, gain: 10}], represents: "du*dx + dv*dy + dw*dz", scale: 25.0}
-  - {id: negs7, type: summer, inputs: [{from: k_negs7_Ls, gain: 10}, negref, k_negs7_Lrate], represents: "-(c_S*Ls - c_S*l_0 + d_S*Lrate)", scale: 4960760.000000001}
+  - {id: negs7, type: summer, inputs: [{from: c_S, gain: 10}, negref, d_S], represents: "-(c_S*Ls - c_S*l_0 + d_S*Lrate)", scale: 4960760.000000001}
   - {id: F_S, type: summer, inputs: [{from: k_F_S_negmax0_s7, gain: 10}], represents: F_S, scale: 500000.0}
   - {id: aH_x, type: summer, inputs: [negm_fsin_th_H_fn, k_aH_x_ua, k_aH_x_m_Va_ua, {from: k_aH_x_negd_m_dx_F_S_Ls, gain: 10}], represents: aH_x, scale: 10.0}
   - {id: aH_y, type: summer, inputs: [m_fn_fcos_th_H_fsin_ph_H, k_aH_y_va, k_aH_y_m_Va_va, {from: k_aH_y_negd_m_dy_F_S_Ls, gain: 10}], represents: aH_y, scale: 10.0}
@@ -50,9 +50,9 @@ components:
   - {id: s28, type: summer, inputs: [k_s28_negdx], represents: dx, scale: 10.0}
   - {id: s21, type: summer, inputs: [k_s21_negm_dx_dx, {from: k_s21_negm_dz_dz, gain: 10}], represents: "dx*dx + dz*dz", scale: 200.0}
   - {id: s22, type: summer, inputs: [{from: k_s22_negm_du_dz, gain: 10}, k_s22_m_dw_dx], represents: "57.29578*du*dz - 57.29578*dw*dx", scale: 2000.0}
-  - {id: negs23, type: summer, inputs: [{from: k_negs23_negth_H, gain: 10}, k_negs23_fn_2, negq_H], represents: "-(-K_th*th_H + K_th*th_ref + db_u + db_t - (-K_b1*X_trgt - K_b3*Y_trgt) - K_q*q_H - K_b1*x_H - K_b2*u_H - K_b3*y_H - K_b4*v_H - 57.29578*K_b5*atan(-(dy/dz)) - K_b6*ph_Pd - 57.29578*K_b7*atan((dx/dz)) - K_b8*th_Pd)", scale: 19.15}
+  - {id: negs23, type: summer, inputs: [{from: K_th, gain: 10}, k_negs23_fn_2, negq_H], represents: "-(-K_th*th_H + K_th*th_ref + db_u + db_t - (-K_b1*X_trgt - K_b3*Y_trgt) - K_q*q_H - K_b1*x_H - K_b2*u_H - K_b3*y_H - K_b4*v_H - 57.29578*K_b5*atan(-(dy/dz)) - K_b6*ph_Pd - 57.29578*K_b7*atan((dx/dz)) - K_b8*th_Pd)", scale: 19.15}
   - {id: s24, type: summer, inputs: [neglim_s23, k_s24_db_s], represents: "1/tau_s*limit(-K_th*th_H + K_th*th_ref + db_u + db_t - (-K_b1*X_trgt - K_b3*Y_trgt) - K_q*q_H - K_b1*x_H - K_b2*u_H - K_b3*y_H - K_b4*v_H - 57.29578*K_b5*atan(-(dy/dz)) - K_b6*ph_Pd - 57.29578*K_b7*atan((dx/dz)) - K_b8*th_Pd, -auth_b, auth_b) - 1/tau_s*db_s", scale: 191.5}
-  - {id: negs25, type: summer, inputs: [{from: k_negs25_negph_H, gain: 10}, k_negs25_fn_3, negp_H], represents: "-(-K_ph*ph_H + K_ph*ph_ref + da_u + da_t - (-K_a1*X_trgt - K_a3*Y_trgt) - K_p*p_H - K_a1*x_H - K_a2*u_H - K_a3*y_H - K_a4*v_H - 57.29578*K_a5*atan(-(dy/dz)) - K_a6*ph_Pd - 57.29578*K_a7*atan((dx/dz)) - K_a8*th_Pd)", scale: 7.35}
+  - {id: negs25, type: summer, inputs: [{from: K_ph, gain: 10}, k_negs25_fn_3, negp_H], represents: "-(-K_ph*ph_H + K_ph*ph_ref + da_u + da_t - (-K_a1*X_trgt - K_a3*Y_trgt) - K_p*p_H - K_a1*x_H - K_a2*u_H - K_a3*y_H - K_a4*v_H - 57.29578*K_a5*atan(-(dy/dz)) - K_a6*ph_Pd - 57.29578*K_a7*atan((dx/dz)) - K_a8*th_Pd)", scale: 7.35}
   - {id: s26, type: summer, inputs: [{from: k_s26_neglim_s25, gain: 10}, da_s], represents: "1/tau_s*limit(-K_ph*ph_H + K_ph*ph_ref + da_u + da_t - (-K_a1*X_trgt - K_a3*Y_trgt) - K_p*p_H - K_a1*x_H - K_a2*u_H - K_a3*y_H - K_a4*v_H - 57.29578*K_a5*atan(-(dy/dz)) - K_a6*ph_Pd - 57.29578*K_a7*atan((dx/dz)) - K_a8*th_Pd, -auth_a, auth_a) - 1/tau_s*da_s", scale: 20.0}
   # inverters (where a sign is missing)
   - {id: negth_H, type: inverter, inputs: [th_H]}
@@ -167,11 +167,11 @@ components:
   - {id: k_negw_H_aH_z, type: pot, setting: 0.5, input: aH_z, resolution: 1.0e-05}
   - {id: k_th_H_negq_H, type: pot, setting: 0.5, input: negq_H, resolution: 1.0e-05}
   - {id: k_negq_H_m_fMu_Va_ua, type: pot, setting: 0.5, input: m_fMu_Va_ua, resolution: 1.0e-05, realises: aero_H}
-  - {id: k_negq_H_db_s, type: pot, setting: 0.5, input: db_s, resolution: 1.0e-05, realises: M_db}
+  - {id: M_db, type: pot, setting: 0.5, input: db_s, resolution: 1.0e-05, realises: M_db}
   - {id: k_ph_H_negp_H, type: pot, setting: 0.5, input: negp_H, resolution: 1.0e-05}
   - {id: k_negp_H_negva, type: pot, setting: 0.5, input: negva, resolution: 1.0e-05, realises: "-aero_H*L_v"}
   - {id: k_negp_H_m_fLp_Va_p_H, type: pot, setting: 0.5, input: m_fLp_Va_p_H, resolution: 1.0e-05, realises: aero_H}
-  - {id: k_negp_H_da_s, type: pot, setting: 0.5, input: da_s, resolution: 1.0e-05, realises: L_da}
+  - {id: L_da, type: pot, setting: 0.5, input: da_s, resolution: 1.0e-05, realises: L_da}
   - {id: k_r_H_negva, type: pot, setting: 0.5, input: negva, resolution: 1.0e-05, realises: "aero_H*N_v"}
   - {id: k_r_H_r_H, type: pot, setting: 0.5, input: r_H, resolution: 1.0e-05, realises: "-(aero_H*N_r - N_dp*K_r)"}
   - {id: k_r_H_fn, type: pot, setting: 0.5, input: fn, resolution: 1.0e-05, realises: "2.59475488833e-05"}
@@ -184,7 +184,7 @@ components:
   - {id: k_dv_aH_y, type: pot, setting: 0.5, input: aH_y, resolution: 1.0e-05}
   - {id: k_dw_m_VL_wL, type: pot, setting: 0.5, input: m_VL_wL, resolution: 1.0e-05, realises: "aero_L*q_A*C_D/m_L"}
   - {id: k_dw_d_m_dz_F_S_Ls, type: pot, setting: 0.5, input: d_m_dz_F_S_Ls, resolution: 1.0e-05, realises: "1/m_L"}
-  - {id: k_dw_negref, type: pot, setting: 0.5, input: negref, resolution: 1.0e-05, realises: g}
+  - {id: g, type: pot, setting: 0.5, input: negref, resolution: 1.0e-05, realises: g}
   - {id: k_dw_aH_z, type: pot, setting: 0.5, input: aH_z, resolution: 1.0e-05}
   - {id: k_negps_L_r_L, type: pot, setting: 0.5, input: r_L, resolution: 1.0e-05}
   - {id: k_r_L_negm_ub_ub_fCN_fatan_d_vb_sqrt_s18, type: pot, setting: 0.5, input: negm_ub_ub_fCN_fatan_d_vb_sqrt_s18, resolution: 1.0e-05, realises: "aero_L*q_A*l_C/I_Lz"}
@@ -199,8 +199,8 @@ components:
   - {id: k_s5_negm_dy_dy, type: pot, setting: 0.5, input: negm_dy_dy, resolution: 1.0e-05}
   - {id: k_s5_negm_dz_dz, type: pot, setting: 0.5, input: negm_dz_dz, resolution: 1.0e-05}
   - {id: k_s6_negm_dw_dz, type: pot, setting: 0.5, input: negm_dw_dz, resolution: 1.0e-05}
-  - {id: k_negs7_Ls, type: pot, setting: 0.5, input: Ls, resolution: 1.0e-05, realises: c_S}
-  - {id: k_negs7_Lrate, type: pot, setting: 0.5, input: Lrate, resolution: 1.0e-05, realises: d_S}
+  - {id: c_S, type: pot, setting: 0.5, input: Ls, resolution: 1.0e-05, realises: c_S}
+  - {id: d_S, type: pot, setting: 0.5, input: Lrate, resolution: 1.0e-05, realises: d_S}
   - {id: k_F_S_negmax0_s7, type: pot, setting: 0.5, input: negmax0_s7, resolution: 1.0e-05}
   - {id: k_aH_x_ua, type: pot, setting: 0.5, input: ua, resolution: 1.0e-05, realises: "-aero_H*m_H*X_u/m_H"}
   - {id: k_aH_x_m_Va_ua, type: pot, setting: 0.5, input: m_Va_ua, resolution: 1.0e-05, realises: "aero_H*0.5*rho*f_e/m_H"}
@@ -233,9 +233,9 @@ components:
   - {id: k_s21_negm_dz_dz, type: pot, setting: 0.5, input: negm_dz_dz, resolution: 1.0e-05}
   - {id: k_s22_negm_du_dz, type: pot, setting: 0.5, input: negm_du_dz, resolution: 1.0e-05, realises: "57.29578"}
   - {id: k_s22_m_dw_dx, type: pot, setting: 0.5, input: m_dw_dx, resolution: 1.0e-05, realises: "57.29578"}
-  - {id: k_negs23_negth_H, type: pot, setting: 0.5, input: negth_H, resolution: 1.0e-05, realises: K_th}
+  - {id: K_th, type: pot, setting: 0.5, input: negth_H, resolution: 1.0e-05, realises: K_th}
   - {id: k_negs23_fn_2, type: pot, setting: 0.5, input: fn_2, resolution: 1.0e-05}
   - {id: k_s24_db_s, type: pot, setting: 0.5, input: db_s, resolution: 1.0e-05, realises: "1/tau_s"}
-  - {id: k_negs25_negph_H, type: pot, setting: 0.5, input: negph_H, resolution: 1.0e-05, realises: K_ph}
+  - {id: K_ph, type: pot, setting: 0.5, input: negph_H, resolution: 1.0e-05, realises: K_ph}
   - {id: k_negs25_fn_3, type: pot, setting: 0.5, input: fn_3, resolution: 1.0e-05}
   - {id: k_s26_neglim_s25, type: pot, setting: 0.5, input: neglim_s25, resolution: 1.0e-05, realises: "1/tau_s"}

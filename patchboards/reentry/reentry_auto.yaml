@@ -21,13 +21,13 @@ components:
   - {id: ea, type: summer, inputs: [c_ea_ref, a], represents: ea, scale: 3.0}
   - {id: ey, type: summer, inputs: [kry, kpy], represents: ey, scale: 10.0}
   - {id: negdec, type: summer, inputs: [c_negdec_ea, {from: c_negdec_negq, gain: 10}], represents: "-dec", scale: 20.0}
-  - {id: s4, type: summer, inputs: [{from: c_s4_ey, gain: 10}, c_s4_negm_t_ey], represents: "-aps_on*(1 - blend)*ey - aps_on*blend*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1)*ey", scale: 1.0}
+  - {id: uy, type: summer, inputs: [c_uy_ey, c_uy_negm_t_ey], represents: uy, scale: 10.0}
   - {id: ephi, type: summer, inputs: [c_ephi_ref, phi], represents: ephi, scale: 5.0}
   - {id: ex, type: summer, inputs: [{from: krx, gain: 10}, kpx], represents: ex, scale: 10.0}
-  - {id: s7, type: summer, inputs: [{from: c_s7_ex, gain: 10}], represents: "-aps_on*ex", scale: 1.0}
+  - {id: ux, type: summer, inputs: [c_ux_ex], represents: ux, scale: 10.0}
   - {id: ez, type: summer, inputs: [kpz, krz], represents: ez, scale: 10.0}
-  - {id: s9, type: summer, inputs: [{from: c_s9_ez, gain: 10}], represents: "-aps_on*ez", scale: 1.0}
-  - {id: s10, type: summer, inputs: [{from: k_s10_neglim_dec, gain: 10}, k_s10_m_t_lim_dec, {from: de, gain: 10}], represents: "1/tau_e*limit(dec, -dmax_e, dmax_e) - single/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de", scale: 25.0}
+  - {id: uz, type: summer, inputs: [c_uz_ez], represents: uz, scale: 10.0}
+  - {id: s10, type: summer, inputs: [{from: k_s10_neglim_dec, gain: 10}, {from: k_s10_m_t_lim_dec, gain: 10}, {from: de, gain: 10}], represents: "1/tau_e*limit(dec, -dmax_e, dmax_e) - single/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de", scale: 25.0}
   - {id: s11, type: summer, inputs: [{from: c_s11_b, gain: 10}, {from: c_s11_negp, gain: 10}, c_s11_ref, {from: c_s11_phi, gain: 10}], represents: "KBA*b + KPA*p - KPHA*phi_c + KPHA*phi", scale: 2.0}
   - {id: s12, type: summer, inputs: [lim_s11, {from: da, gain: 10}], represents: "-1/tau_a*limit(KBA*b + KPA*p - KPHA*phi_c + KPHA*phi, -dmax_a, dmax_a) - 1/tau_a*da", scale: 20.0}
   - {id: s13, type: summer, inputs: [{from: c_s13_negr, gain: 10}], represents: "KRR*r", scale: 5.0}
@@ -45,9 +45,9 @@ components:
   - {id: negsat, type: multiplier, x: relay_dec, y: negrelay_dec, represents: "-sat", scale: 1.0}
   - {id: negm_t_ey, type: multiplier, x: negsat, y: ey, represents: "-(sat*ey)", scale: 10.0}
   - {id: m_t_lim_dec, type: multiplier, x: negsat, y: neglim_dec, represents: "sat*limit(dec, -dmax_e, dmax_e)", scale: 20.0}
-  - {id: negm_jy_jy, type: multiplier, x: jy, y: negjy, represents: "-(jy*jy)", scale: 1.0}
-  - {id: negm_jx_jx, type: multiplier, x: jx, y: negjx, represents: "-(jx*jx)", scale: 1.0}
-  - {id: negm_jz_jz, type: multiplier, x: jz, y: negjz, represents: "-(jz*jz)", scale: 1.0}
+  - {id: negm_jy_jy, type: multiplier, x: jy, y: negjy, represents: "-(jy*jy)", scale: 4.0}
+  - {id: negm_jx_jx, type: multiplier, x: jx, y: negjx, represents: "-(jx*jx)", scale: 4.0}
+  - {id: negm_jz_jz, type: multiplier, x: jz, y: negjz, represents: "-(jz*jz)", scale: 4.0}
   # limiters
   - {id: neglim_dec, type: limiter, input: negdec, low: -1.0, high: 1.0, represents: "-limit(dec, -dmax_e, dmax_e)", scale: 20.0}
   - {id: neglim_s10, type: limiter, input: negs10, low: -0.8, high: 0.8, represents: "-limit(1/tau_e*limit(dec, -dmax_e, dmax_e) - single/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)", scale: 25.0}
@@ -57,13 +57,13 @@ components:
   - {id: neglim_s14, type: limiter, input: negs14, low: -0.4, high: 0.4, represents: "-limit(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) - 1/tau_r*dr, -rate_r, rate_r)", scale: 50.0}
   # relays
   - {id: relay_dec, type: relay, input: negdec, deadband: 1.0, hysteresis: 0.05, magnitude: -1.0, levels: 3, represents: "relay(dec, dmax_e, hb, 1)", scale: 1.0}
-  - {id: relay_s4, type: relay, input: s4, deadband: 0.3, hysteresis: 0.06, magnitude: 1.0, levels: 3, represents: "relay(-aps_on*(1 - blend)*ey - aps_on*blend*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1)*ey, dbj, hj, 1)", scale: 1.0}
-  - {id: relay_s7, type: relay, input: s7, deadband: 0.3, hysteresis: 0.06, magnitude: 1.0, levels: 3, represents: "relay(-aps_on*ex, dbj, hj, 1)", scale: 1.0}
-  - {id: relay_s9, type: relay, input: s9, deadband: 0.3, hysteresis: 0.06, magnitude: 1.0, levels: 3, represents: "relay(-aps_on*ez, dbj, hj, 1)", scale: 1.0}
+  - {id: relay_uy, type: relay, input: uy, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, levels: 3, represents: "relay(uy, dbj, hj, 1)", scale: 2.0}
+  - {id: relay_ux, type: relay, input: ux, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, levels: 3, represents: "relay(ux, dbj, hj, 1)", scale: 2.0}
+  - {id: relay_uz, type: relay, input: uz, deadband: 0.03, hysteresis: 0.006, magnitude: 0.5, levels: 3, represents: "relay(uz, dbj, hj, 1)", scale: 2.0}
   # transport delays
-  - {id: jy, type: delay, input: relay_s4, time: 0.14, represents: jy, scale: 1.0}
-  - {id: jx, type: delay, input: relay_s7, time: 0.14, represents: jx, scale: 1.0}
-  - {id: jz, type: delay, input: relay_s9, time: 0.14, represents: jz, scale: 1.0}
+  - {id: jy, type: delay, input: relay_uy, time: 0.14, represents: jy, scale: 2.0}
+  - {id: jx, type: delay, input: relay_ux, time: 0.14, represents: jx, scale: 2.0}
+  - {id: jz, type: delay, input: relay_uz, time: 0.14, represents: jz, scale: 2.0}
   # references
   - {id: ref, type: reference, value: 1.0, represents: "1", scale: 1.0}
   # pots (settings come from the run tape)
@@ -110,11 +110,11 @@ components:
   - {id: c_ea_ref, type: dac, input: ref, realises: alpha_c}
   - {id: c_negdec_ea, type: dac, input: ea, realises: K_alpha}
   - {id: c_negdec_negq, type: dac, input: negq, realises: "-K_q"}
-  - {id: c_s4_ey, type: dac, input: ey, realises: "-aps_on*(1 - blend)"}
-  - {id: c_s4_negm_t_ey, type: dac, input: negm_t_ey, realises: "-aps_on*blend"}
+  - {id: c_uy_ey, type: dac, input: ey, realises: "-aps_on*(1 - blend)"}
+  - {id: c_uy_negm_t_ey, type: dac, input: negm_t_ey, realises: "-aps_on*blend"}
   - {id: c_ephi_ref, type: dac, input: ref, realises: phi_c}
-  - {id: c_s7_ex, type: dac, input: ex, realises: "-aps_on"}
-  - {id: c_s9_ez, type: dac, input: ez, realises: "-aps_on"}
+  - {id: c_ux_ex, type: dac, input: ex, realises: "-aps_on"}
+  - {id: c_uz_ez, type: dac, input: ez, realises: "-aps_on"}
   - {id: c_s11_b, type: dac, input: b, realises: KBA}
   - {id: c_s11_negp, type: dac, input: negp, realises: KPA}
   - {id: c_s11_ref, type: dac, input: ref, realises: "-KPHA*phi_c"}

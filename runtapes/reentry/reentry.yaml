@@ -138,11 +138,15 @@ define:
   # elevon command (Eq. 4.2-4), not yet limited, and the limit detector of the blending logic
   dec:  "K_alpha*ea - K_q*q"
   sat:  "relay(dec, dmax_e, hb, 1)**2"
-  # jet commands (-1, 0, +1) through the 0.14 s valve delay; the pitch jets gated by the
-  # blending logic (blend = 0: on their switching line throughout, as in §6.2)
-  jy:   "delay(relay(-aps_on*ey*(1 - blend + blend*sat), dbj, hj, 1), 0.14)"
-  jx:   "delay(relay(-aps_on*ex, dbj, hj, 1), 0.14)"
-  jz:   "delay(relay(-aps_on*ez, dbj, hj, 1), 0.14)"
+  # relay inputs: the switching lines gated by the APS schedule, the pitch line also by the
+  # blending logic (blend = 0: on throughout, as in §6.2); at the lines' own full scale
+  uy:   {expr: "-aps_on*ey*(1 - blend + blend*sat)", max: 10.0}
+  ux:   {expr: "-aps_on*ex", max: 10.0}
+  uz:   {expr: "-aps_on*ez", max: 10.0}
+  # jet commands (-1, 0, +1) through the 0.14 s valve delay
+  jy:   "delay(relay(uy, dbj, hj, 1), 0.14)"
+  jx:   "delay(relay(ux, dbj, hj, 1), 0.14)"
+  jz:   "delay(relay(uz, dbj, hj, 1), 0.14)"
 equations:
   a:   "K1*a + q + K2*de"
   q:   "K3*a + K4*q + K5*de + K6*jy"
@@ -174,7 +178,7 @@ static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -
 dynamic_check: {length: 50.0, tolerance: 0.5, coefficients: stairstep}   # the DACs deliver stairsteps
 # paced at 1000x: 395 s of problem time in 0.395 s of wall time, a DAC update every 1 ms of wall
 # time; realtime: SCHED_FIFO on one CPU where the system grants it (the run says when it does not)
-pace: {mode: paced, time_scale: 1000, realtime: true}
+pace: {mode: paced, realtime: true}
 output: ../../out/reentry
 tape: built/reentry.yaml
 # The APS optimisation of seed 6.2 (hybridsim optimize built/reentry.yaml), in the machine's

@@ -34395,6 +34395,7 @@ autopatch:
     relays: 32
     references: 4
     functions: 24
+    delays: 8
   dfgs: []
 pot_tolerance: 0.001
 pot_listing:

@@ -13,11 +13,11 @@ pots:
   k_negw_H_aH_z: 0.4
   k_th_H_negq_H: 0.1666666667
   k_negq_H_m_fMu_Va_ua: 0.2
-  k_negq_H_db_s: 0.36
+  M_db: 0.36
   k_ph_H_negp_H: 0.1666666667
   k_negp_H_negva: 0.6
   k_negp_H_m_fLp_Va_p_H: 0.25
-  k_negp_H_da_s: 0.6
+  L_da: 0.6
   k_r_H_negva: 0.25
   k_r_H_r_H: 0.14
   k_r_H_fn: 0.0025947549
@@ -30,7 +30,7 @@ pots:
   k_dv_aH_y: 0.2
   k_dw_m_VL_wL: 4.6305e-05
   k_dw_d_m_dz_F_S_Ls: 0.1546796084
-  k_dw_negref: 0.04905
+  g: 0.04905
   k_dw_aH_z: 0.1
   k_negps_L_r_L: 0.625
   k_r_L_negm_ub_ub_fCN_fatan_d_vb_sqrt_s18: 0.01378125
@@ -45,8 +45,8 @@ pots:
   k_s5_negm_dy_dy: 0.125
   k_s5_negm_dz_dz: 0.6125
   k_s6_negm_dw_dz: 0.28
-  k_negs7_Ls: 0.2036285861
-  k_negs7_Lrate: 0.001703679
+  c_S: 0.2036285861
+  d_S: 0.001703679
   k_F_S_negmax0_s7: 0.992152
   k_aH_x_ua: 0.02
   k_aH_x_m_Va_ua: 0.0006052797
@@ -79,10 +79,10 @@ pots:
   k_s21_negm_dz_dz: 0.6125
   k_s22_negm_du_dz: 0.501338075
   k_s22_m_dw_dx: 0.2864789
-  k_negs23_negth_H: 0.1044908616
+  K_th: 0.1044908616
   k_negs23_fn_2: 0.0522193211
   k_s24_db_s: 0.1566579634
-  k_negs25_negph_H: 0.2448979592
+  K_ph: 0.2448979592
   k_negs25_fn_3: 0.1360544218
   k_s26_neglim_s25: 0.3675
 ics:
@@ -1007,10 +1007,10 @@ scaling:
   - 'pot ''k_negdu_negm_VL_uL'': poorly scaled (setting below 0.05)'
   - 'pot ''k_dv_m_VL_vL'': poorly scaled (setting below 0.05)'
   - 'pot ''k_dw_m_VL_wL'': poorly scaled (setting below 0.05)'
-  - 'pot ''k_dw_negref'': poorly scaled (setting below 0.05)'
+  - 'pot ''g'': poorly scaled (setting below 0.05)'
   - 'pot ''k_r_L_negm_ub_ub_fCN_fatan_d_vb_sqrt_s18'': poorly scaled (setting below 0.05)'
   - 'pot ''k_r_L_negm_fCN_fatan_d_vb_sqrt_s18_vb_vb'': poorly scaled (setting below 0.05)'
-  - 'pot ''k_negs7_Lrate'': poorly scaled (setting below 0.05)'
+  - 'pot ''d_S'': poorly scaled (setting below 0.05)'
   - 'pot ''k_aH_x_ua'': poorly scaled (setting below 0.05)'
   - 'pot ''k_aH_x_m_Va_ua'': poorly scaled (setting below 0.05)'
   - 'pot ''k_aH_y_m_Va_va'': poorly scaled (setting below 0.05)'
@@ -1025,19 +1025,19 @@ scaling:
     3.9e-06 relative), ''k_dw_m_VL_wL'' (4.6305e-05 → 0.0001, 0.08 relative), ''k_dw_d_m_dz_F_S_Ls'' (0.15468
     → 0.1547, 2.5e-06 relative), ''k_r_L_negm_ub_ub_fCN_fatan_d_vb_sqrt_s18'' (0.0137812 → 0.0138, 9.1e-05
     relative), ''k_r_L_negm_fCN_fatan_d_vb_sqrt_s18_vb_vb'' (0.0137812 → 0.0138, 9.1e-05 relative), ''k_db_s_neglim_s24''
-    (0.638333 → 0.6383, 5.2e-06 relative), ''k_negs7_Ls'' (0.203629 → 0.2036, 6.9e-06 relative), ''k_negs7_Lrate''
-    (0.00170368 → 0.0017, 0.0022 relative), ''k_F_S_negmax0_s7'' (0.992152 → 0.9922, 2e-06 relative),
-    ''k_aH_x_m_Va_ua'' (0.00060528 → 0.0006, 0.0078 relative), ''k_aH_x_negd_m_dx_F_S_Ls'' (0.110485 →
-    0.1105, 4.1e-05 relative), ''k_aH_y_m_Va_va'' (0.00181584 → 0.0018, 0.0023 relative), ''k_aH_y_negd_m_dy_F_S_Ls''
-    (0.110485 → 0.1105, 4.1e-05 relative), ''k_aH_z_negd_m_dz_F_S_Ls'' (0.386699 → 0.3867, 2.5e-06 relative),
-    ''k_s20_negm_dw_dy'' (0.286479 → 0.2865, 3.8e-06 relative), ''k_s20_m_dv_dz'' (0.501338 → 0.5013,
-    3.8e-06 relative), ''k_s22_negm_du_dz'' (0.501338 → 0.5013, 3.8e-06 relative), ''k_s22_m_dw_dx'' (0.286479
-    → 0.2865, 3.8e-06 relative), ''k_negs23_negth_H'' (0.104491 → 0.1045, 8.2e-06 relative), ''k_negs23_fn_2''
-    (0.0522193 → 0.0522, 1.3e-05 relative), ''k_s24_db_s'' (0.156658 → 0.1567, 1.3e-05 relative), ''k_negs25_negph_H''
-    (0.244898 → 0.2449, 8.3e-06 relative), ''k_negs25_fn_3'' (0.136054 → 0.1361, 3.3e-05 relative): the
-    coefficients or the given maxima (x_H = 40, y_H = 40, u_H = 80, v_H = 10, w_H = 5, th_H = 0.3, q_H
-    = 0.5, ph_H = 0.3, p_H = 0.5, ps_H = 0.2, r_H = 0.2, dx = 5, dy = 5, dz = 35, du = 5, dv = 5, dw =
-    2, ps_L = 3.2, r_L = 2, db_s = 3, da_s = 2) are not round numbers'
+    (0.638333 → 0.6383, 5.2e-06 relative), ''c_S'' (0.203629 → 0.2036, 6.9e-06 relative), ''d_S'' (0.00170368
+    → 0.0017, 0.0022 relative), ''k_F_S_negmax0_s7'' (0.992152 → 0.9922, 2e-06 relative), ''k_aH_x_m_Va_ua''
+    (0.00060528 → 0.0006, 0.0078 relative), ''k_aH_x_negd_m_dx_F_S_Ls'' (0.110485 → 0.1105, 4.1e-05 relative),
+    ''k_aH_y_m_Va_va'' (0.00181584 → 0.0018, 0.0023 relative), ''k_aH_y_negd_m_dy_F_S_Ls'' (0.110485 →
+    0.1105, 4.1e-05 relative), ''k_aH_z_negd_m_dz_F_S_Ls'' (0.386699 → 0.3867, 2.5e-06 relative), ''k_s20_negm_dw_dy''
+    (0.286479 → 0.2865, 3.8e-06 relative), ''k_s20_m_dv_dz'' (0.501338 → 0.5013, 3.8e-06 relative), ''k_s22_negm_du_dz''
+    (0.501338 → 0.5013, 3.8e-06 relative), ''k_s22_m_dw_dx'' (0.286479 → 0.2865, 3.8e-06 relative), ''K_th''
+    (0.104491 → 0.1045, 8.2e-06 relative), ''k_negs23_fn_2'' (0.0522193 → 0.0522, 1.3e-05 relative), ''k_s24_db_s''
+    (0.156658 → 0.1567, 1.3e-05 relative), ''K_ph'' (0.244898 → 0.2449, 8.3e-06 relative), ''k_negs25_fn_3''
+    (0.136054 → 0.1361, 3.3e-05 relative): the coefficients or the given maxima (x_H = 40, y_H = 40, u_H
+    = 80, v_H = 10, w_H = 5, th_H = 0.3, q_H = 0.5, ph_H = 0.3, p_H = 0.5, ps_H = 0.2, r_H = 0.2, dx =
+    5, dy = 5, dz = 35, du = 5, dv = 5, dw = 2, ps_L = 3.2, r_L = 2, db_s = 3, da_s = 2) are not round
+    numbers'
 autopatch:
   patchboard: ../../../patchboards/auto/sling_load_analog.yaml
   components: 225
@@ -1066,6 +1066,7 @@ autopatch:
     relays: 32
     references: 4
     functions: 24
+    delays: 8
   dfgs:
   - id: negfsin_th_H
     represents: -sin(th_H)
@@ -1203,7 +1204,7 @@ pot_listing:
   dialled: 0.2
   error: 0.0
   resolution: 1.0e-05
-- id: k_negq_H_db_s
+- id: M_db
   kind: pot
   feeds: negq_H
   expression: M_db
@@ -1255,7 +1256,7 @@ pot_listing:
   dialled: 0.25
   error: 0.0
   resolution: 1.0e-05
-- id: k_negp_H_da_s
+- id: L_da
   kind: pot
   feeds: negp_H
   expression: L_da
@@ -1424,7 +1425,7 @@ pot_listing:
   dialled: 0.15468
   error: 2.53178451468e-06
   resolution: 1.0e-05
-- id: k_dw_negref
+- id: g
   kind: pot
   feeds: dw
   expression: g
@@ -1619,7 +1620,7 @@ pot_listing:
   dialled: 0.28
   error: 0.0
   resolution: 1.0e-05
-- id: k_negs7_Ls
+- id: c_S
   kind: pot
   feeds: negs7
   expression: c_S
@@ -1632,7 +1633,7 @@ pot_listing:
   dialled: 0.20363
   error: 6.94375114095e-06
   resolution: 1.0e-05
-- id: k_negs7_Lrate
+- id: d_S
   kind: pot
   feeds: negs7
   expression: d_S
@@ -2061,7 +2062,7 @@ pot_listing:
   dialled: 0.28648
   error: 3.83972432206e-06
   resolution: 1.0e-05
-- id: k_negs23_negth_H
+- id: K_th
   kind: pot
   feeds: negs23
   expression: K_th
@@ -2100,7 +2101,7 @@ pot_listing:
   dialled: 0.15666
   error: 1.30000000005e-05
   resolution: 1.0e-05
-- id: k_negs25_negph_H
+- id: K_ph
   kind: pot
   feeds: negs25
   expression: K_ph
@@ -2514,7 +2515,7 @@ static_check:
       output: -0.00666666666667
     k_negq_H_m_fMu_Va_ua:
       output: 0.0379856514701
-    k_negq_H_db_s:
+    M_db:
       output: 0.06
     k_ph_H_negp_H:
       output: -0.01
@@ -2522,7 +2523,7 @@ static_check:
       output: 0.09
     k_negp_H_m_fLp_Va_p_H:
       output: -0.0121510761397
-    k_negp_H_da_s:
+    L_da:
       output: -0.12
     k_r_H_negva:
       output: 0.0375
@@ -2548,7 +2549,7 @@ static_check:
       output: 4.28023918758e-06
     k_dw_d_m_dz_F_S_Ls:
       output: 0.0111740817693
-    k_dw_negref:
+    g:
       output: -0.04905
     k_dw_aH_z:
       output: 0.0152342227767
@@ -2578,9 +2579,9 @@ static_check:
       output: -0.0245
     k_s6_negm_dw_dz:
       output: -0.0014
-    k_negs7_Ls:
+    c_S:
       output: 0.101814293027
-    k_negs7_Lrate:
+    d_S:
       output: 5.99695001944e-05
     k_F_S_negmax0_s7:
       output: -0.0180600434117
@@ -2646,13 +2647,13 @@ static_check:
       output: -0.0060160569
     k_s22_m_dw_dx:
       output: 0.0011459156
-    k_negs23_negth_H:
+    K_th:
       output: -0.0104490861619
     k_negs23_fn_2:
       output: 0.0
     k_s24_db_s:
       output: 0.0261096605744
-    k_negs25_negph_H:
+    K_ph:
       output: 0.0163265306122
     k_negs25_fn_3:
       output: 0.0
