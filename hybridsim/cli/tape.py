@@ -55,7 +55,7 @@ def cmd_build(args: argparse.Namespace) -> int:
 
     try:
         with bar, reporting_progress(simulated):
-            res = build(args.problem, args.out, time_scale=args.time_scale, patch=args.patch, sets=args.sets)
+            res = build(args.problem, args.out, time_scale=args.time_scale, patch=args.patch, set=args.sets)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
