@@ -327,8 +327,8 @@ def test_auto_patched_tape_passes_its_checks_and_agrees_with_the_hand_patch():
     """The study's main tape is auto-patched from reentry.yaml; the hand patch of the same
     problem (built/reentry_hand.yaml) is the comparison.  Both pass static and dynamic checks;
     over the dynamic check's 0-50 s their states agree within 0.2 % of full scale, and over the
-    whole 395 s the propellant per axis within 1 % (after 53.6 s a grazing yaw firing may move
-    by a step between two patches whose pots and DACs round differently; README)."""
+    whole 395 s the propellant per axis within 1e-6 relative (measured: 14 digits; the two
+    patches realise the same coefficients, their jets fire on the same steps)."""
     from hybridsim import api
     from hybridsim.tape.runtape import load_tape
     built = STUDY / "built"
@@ -348,4 +348,4 @@ def test_auto_patched_tape_passes_its_checks_and_agrees_with_the_hand_patch():
     worst = {s: float(np.max(np.abs(a[s][early] - h[s][early]))) / maxima[s] * 100 for s in a}
     assert max(worst.values()) < 0.2, worst
     for w in ("wy", "wx", "wz"):
-        assert a[w][-1] > 10.0 and abs(a[w][-1] - h[w][-1]) <= 0.01 * h[w][-1], (w, a[w][-1], h[w][-1])
+        assert a[w][-1] > 10.0 and abs(a[w][-1] - h[w][-1]) <= 1e-6 * h[w][-1], (w, a[w][-1], h[w][-1])
