@@ -84,19 +84,13 @@ def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
     ``"manual"``: the problem's patchboard; any other text: the path of an annotated
     patchboard to use (a hand patch of a problem that is otherwise auto-patched).
     ``sets``: ``NAME=VALUE`` overrides of the problem's constants."""
-    from ..yamlio import load_yaml
-    from .overrides import apply_constant_sets
-    from .problem import problem_from_mapping
     given = None
     if patch not in (None, "auto", "manual"):
         given = Path(patch)
         if not given.is_file():
             raise InputError(f"patchboard '{patch}' not found", file="the command line", place=f"--patch {patch}",
                              expected="auto, manual or the path of an annotated patchboard")
-    data = load_yaml(Path(problem_path), "problem file")
-    if sets:
-        apply_constant_sets(data, sets)
-    problem = problem_from_mapping(data, str(problem_path), "auto" if given is not None else patch)
+    problem = load_problem(problem_path, "auto" if given is not None else patch, sets)
     if given is not None:
         problem.patch_mode, problem.patchboard = "manual", given.resolve()
     if time_scale is not None:

@@ -189,10 +189,14 @@ class Problem:
         return {s: self.equations[s](env, ctx) for s in self.states}
 
 
-def load_problem(path: str | Path, patch: str | None = None) -> Problem:
-    """Read a problem file; ``patch="auto"`` asks for automatic patching whatever the file says."""
+def load_problem(path: str | Path, patch: str | None = None, sets: list[str] | None = None) -> Problem:
+    """Read a problem file; ``patch="auto"`` asks for automatic patching whatever the file says;
+    ``sets``: ``NAME=VALUE`` overrides of its constants (``tape build --set``)."""
     path = Path(path)
     data = load_yaml(path, "problem file")
+    if sets:
+        from .overrides import apply_constant_sets
+        apply_constant_sets(data, sets)
     return problem_from_mapping(data, str(path), patch)
 
 
