@@ -7,7 +7,12 @@ description: |
   with dead band and hysteresis on straight switching lines, gated off at 240 s by a
   DAC, and a 0.14 s transport delay for the valves.  Written by hand in the annotation
   format the scaling program reads (patchboards/scaled/*.yaml); pot settings here are
-  placeholders: 'hybridsim tape build runtapes/reentry/reentry.yaml' computes them.
+  placeholders: the tape build computes them.  The study's main tape is auto-patched from
+  the same problem (patchboards/reentry/reentry_auto.yaml); this hand patch is its
+  comparison ('hybridsim tape build runtapes/reentry/reentry.yaml --patch
+  patchboards/reentry/reentry.yaml -o runtapes/reentry/built/reentry_hand.yaml').  It was
+  written before the problem's pitch blending logic and realises the problem at blend = 0
+  (the §6.2 strategy) only.
 components:
   # ---- pitch: alpha, q, elevon, pitch jets
   - {id: a, type: integrator, inputs: [dK1, kq_a, dK2], represents: "a"}
@@ -122,6 +127,6 @@ components:
   - {id: kfy, type: pot, setting: 0.5, input: fy, realises: "wfy"}
   - {id: kfx, type: pot, setting: 0.5, input: fx, realises: "wfx"}
   - {id: kfz, type: pot, setting: 0.5, input: fz, realises: "wfz"}
-  - {id: wy, type: integrator, inputs: [kfy], represents: "wy", scale: 1000.0}
-  - {id: wx, type: integrator, inputs: [kfx], represents: "wx", scale: 1000.0}
-  - {id: wz, type: integrator, inputs: [kfz], represents: "wz", scale: 1000.0}
+  - {id: wy, type: integrator, inputs: [kfy], represents: "wy"}
+  - {id: wx, type: integrator, inputs: [kfx], represents: "wx"}
+  - {id: wz, type: integrator, inputs: [kfz], represents: "wz"}

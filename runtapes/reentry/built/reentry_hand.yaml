@@ -24981,15 +24981,15 @@ scaling:
     wy:
       represents: wy
       scale: 1000.0
-      from: given
+      from: max of wy
     wx:
       represents: wx
       scale: 1000.0
-      from: given
+      from: max of wx
     wz:
       represents: wz
       scale: 1000.0
-      from: given
+      from: max of wz
   rates:
     a: 1000.0
     q: 1000.0
