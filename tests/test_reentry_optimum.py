@@ -17,7 +17,7 @@ from hybridsim.cli import main
 from conftest import RUNTAPES
 
 REENTRY = RUNTAPES / "reentry"
-BUILT = REENTRY / "built" / "reentry.yaml"
+BUILT = REENTRY / "built" / "reentry_hand.yaml"    # the hand patch: engineering_laws reads its summers
 sys.path.insert(0, str(REENTRY))
 from engineering_laws import gains  # noqa: E402
 

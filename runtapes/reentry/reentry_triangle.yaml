@@ -9,6 +9,10 @@
 problem: 1
 extends: reentry.yaml
 name: booster reentry, triangular-wave rate-command test (seed 000 Fig. 6.2-8)
+# the hand-wired patch (its signals - jets, surface rates, commands - are what the study's
+# figures read by name)
+patch: manual
+patchboard: ../../patchboards/reentry/reentry.yaml
 description: >-
   Alternating pitch and bank rate-command pulses of 0.04 deg/s, 50 s wide (a triangular
   wave of attitude command, 2 deg peak); elevons on throughout, rudder and aileron on at

@@ -26,7 +26,30 @@ from rich.console import Console
 from rich.progress import Progress
 
 HERE = Path(__file__).resolve().parent
+HAND_PATCH = HERE.parents[1] / "patchboards" / "reentry" / "reentry.yaml"
 sys.path.insert(0, str(HERE))
+
+
+def hydraulic_terms(b: float = 395.0 / 4413.0):
+    """J_hyd of seed 4.4.3-4.4.4 over 340..395 s, in seconds (weight b, as propellant): elevon rate,
+    elevon deflection and rudder rate of the hand patch (200*lde, 25*de, 200*ldr in deg/s, deg),
+    dW/dx = c0 + c1*Hm (Eqs. 4.4-15 to 4.4-17: c0 as printed; c1 exponents of the elevon terms
+    chosen, 1e-5, the OCR drops them; 2.5e-4 as printed), Hm = hinge moment per degree from
+    hinge_moments.csv (make_hinge_moments.py) times |deflection|, design 0."""
+    from hybridsim.optimize.spec import IndexTerm
+    from hybridsim.tape.tables import read_csv_columns
+    from hybridsim.yamlio import Node
+    node = Node()
+    node.file, node.line, node.key_lines = str(HERE / "hinge_moments.csv"), 1, {}
+    cols = read_csv_columns(HERE / "hinge_moments.csv", node, "csv")
+    He, Hr = (cols["t"], cols["Hm_e_per_deg"]), (cols["t"], cols["Hm_r_per_deg"])
+    w = (340.0, 395.0)
+    return [IndexTerm("hydraulic", "200*lde", b, window=w, tables={"He": He}, design=0.0,
+                      sensitivity=(100.0, 7.8e-5), hinge_moment="He*abs(25*de)"),
+            IndexTerm("hydraulic", "25*de", b, window=w, tables={"He": He}, design=0.0,
+                      sensitivity=(-10.0, 1.7e-5), hinge_moment="He*abs(25*de)"),
+            IndexTerm("hydraulic", "200*ldr", b, window=w, tables={"Hr": Hr}, design=0.0,
+                      sensitivity=(20.0, 2.5e-4), hinge_moment="Hr*abs(20*dr)")]
 # the jets of vehicle.yaml: thrust [N] x lever arm [m] per firing axis
 JET_MOMENT = {"pitch": 3000.0 * 25.0, "roll": 2000.0 * 6.0, "yaw": 3000.0 * 25.0}
 JETS = {"pitch": "jyd", "roll": "jxd", "yaw": "jzd"}
@@ -88,7 +111,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
     from engineering_laws import LAWS, gains
     from hybridsim.optimize.index import PerformanceIndex
     from hybridsim.optimize.spec import load_spec
-    tape1000 = HERE / "built" / "reentry.yaml"
+    tape1000 = HERE / "built" / "reentry_hand.yaml"     # the hand patch: its signals have names
     triangle = HERE / "built" / "reentry_triangle.yaml"
     for p in (tape1000, triangle):
         if not p.exists():
@@ -99,7 +122,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
     with Progress(console=con, transient=True) as bar:
         task = bar.add_task("reentry study", total=9)
         if not (reuse and tape100.exists()):
-            api.build(HERE / "reentry.yaml", tape100, time_scale=100.0)
+            api.build(HERE / "reentry.yaml", tape100, time_scale=100.0, patch=str(HAND_PATCH))
         bar.advance(task)
         reports = {}
         for beta, tp in ((1000, tape1000), (100, tape100)):
@@ -127,6 +150,9 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
                     t2 = api.load_tape(tp)
                     idx2 = PerformanceIndex.build(load_spec(t2).index, list(t2.patch.components), t2.file)
                     case = components(idx2, res.trace)
+                hyd = PerformanceIndex.build(hydraulic_terms(), list(base.patch.components), base.file)
+                d = res.trace.as_dict()
+                case["J_hyd"] = float(hyd.evaluate(res.trace.t, {k: np.asarray(x)[None] for k, x in d.items()})[0])
                 case.update(propellant_N=propellant(res.trace, tsc), peaks=peaks(res.trace, tsc),
                             overruns=len(res.overruns), wall_s=res.wall_seconds,
                             achieved_time_scale=res.achieved_time_scale,
@@ -181,14 +207,14 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
 
 def _table(doc: dict, LAWS: dict) -> str:
     c = doc["cases"]
-    lines = ["| gains | β (paced) | J | J_error: α + φ | J_fuel | propellant pitch / roll / yaw = total [N] | "
-             "peak e_α / e_φ / ψ [°] | overruns | setup checks |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| gains | β (paced) | J | J_error: α + φ | J_fuel | J_hyd | propellant pitch / roll / yaw = total [N] | "
+             "peak e_α / e_φ / ψ [°] | overruns | setup checks |", "|---|---|---|---|---|---|---|---|---|---|"]
     for key in ("start beta=1000", "optimum beta=1000", "start beta=100", "optimum beta=100"):
         x = c[key]
         w = x["propellant_N"]
         pk = x["peaks"]
         lines.append(f"| {key.split()[0]} | {key.split('=')[1]} | {x['J']:.2f} | {x['J_error_alpha']:.2f} + "
-                     f"{x['J_error_phi']:.2f} = {x['J_error']:.2f} | {x['J_fuel']:.2f} | {w['pitch']:.0f} / "
+                     f"{x['J_error_phi']:.2f} = {x['J_error']:.2f} | {x['J_fuel']:.2f} | {x['J_hyd']:.2f} | {w['pitch']:.0f} / "
                      f"{w['roll']:.0f} / {w['yaw']:.0f} = {sum(w.values()):.0f} | {pk['e_alpha_deg']:.2f} / "
                      f"{pk['e_phi_deg']:.2f} / {pk['psi_deg']:.2f} | {x['overruns']} | "
                      f"{_checks(x['setup_checks'])} |")

@@ -24757,16 +24757,16 @@ scaling:
       from: given
       unit: deg
     wy:
-      max: 500.0
-      from: 'estimated: peak 229.9 × margin 1.2'
+      max: 1000.0
+      from: given
       unit: N
     wx:
-      max: 2000.0
-      from: 'estimated: peak 899 × margin 1.2'
+      max: 1000.0
+      from: given
       unit: N
     wz:
-      max: 500.0
-      from: 'estimated: peak 237.2 × margin 1.2'
+      max: 1000.0
+      from: given
       unit: N
   signals:
     a:
@@ -24982,15 +24982,15 @@ scaling:
     wy:
       represents: wy
       scale: 1000.0
-      from: given
+      from: max of wy
     wx:
       represents: wx
       scale: 1000.0
-      from: given
+      from: max of wx
     wz:
       represents: wz
       scale: 1000.0
-      from: given
+      from: max of wz
   rates:
     a: 1000.0
     q: 1000.0
@@ -25075,7 +25075,7 @@ scaling:
     ''kjxr'' (0.00343949 → 0.0034, 0.011 relative), ''kjzr'' (0.215721 → 0.2157, 9.6e-05 relative), ''kfy''
     (0.413793 → 0.4138, 1.7e-05 relative), ''kfx'' (0.275862 → 0.2759, 0.00014 relative), ''kfz'' (0.413793
     → 0.4138, 1.7e-05 relative): the coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r =
-    3, phi = 5, psi = 5, de = 25, da = 20, dr = 20) are not round numbers'
+    3, phi = 5, psi = 5, de = 25, da = 20, dr = 20, wy = 1000, wx = 1000, wz = 1000) are not round numbers'
 pot_tolerance: 0.02
 pot_listing:
 - id: dK1
@@ -26107,7 +26107,6 @@ dynamic_check:
     atol: 1.0e-12
 pace:
   mode: paced
-  time_scale: 1000
   realtime: true
 optimize:
   parameters:
@@ -26159,51 +26158,6 @@ optimize:
     weight: 89.51
   - final: wz
     weight: 89.51
-  - hydraulic: 200*lde
-    design: 0.0
-    sensitivity:
-    - 100.0
-    - 7.8e-05
-    hinge_moment: He*abs(25*de)
-    window:
-    - 340.0
-    - 395.0
-    weight: 0.08951
-    tables:
-      He:
-        csv: ../hinge_moments.csv
-        column: Hm_e_per_deg
-        time_column: t
-  - hydraulic: 25*de
-    design: 0.0
-    sensitivity:
-    - -10.0
-    - 1.7e-05
-    hinge_moment: He*abs(25*de)
-    window:
-    - 340.0
-    - 395.0
-    weight: 0.08951
-    tables:
-      He:
-        csv: ../hinge_moments.csv
-        column: Hm_e_per_deg
-        time_column: t
-  - hydraulic: 200*ldr
-    design: 0.0
-    sensitivity:
-    - 20.0
-    - 0.00025
-    hinge_moment: Hr*abs(20*dr)
-    window:
-    - 340.0
-    - 395.0
-    weight: 0.08951
-    tables:
-      Hr:
-        csv: ../hinge_moments.csv
-        column: Hm_r_per_deg
-        time_column: t
   gradient:
     max_iter: 6
     tol: 0.0001
