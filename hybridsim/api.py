@@ -30,7 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
     from .checks.setup import SetupReport
-    from .digital.console import RunResult
+    from .digital.console import DigitalConsole, RunResult
     from .digital.pacing import PaceEvent
     from .machine.console import AnalogConsole, MachineState, Trace
     from .tape.build import BuildResult
@@ -115,7 +115,8 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         inject_slow_ms: float | None = None, slow_every: int | None = None,
         progress: Callable[[int, int], None] | None = None,
         notify: "Callable[[PaceEvent], None] | None" = None,
-        report_to: Any = None) -> "RunResult":
+        report_to: Any = None,
+        ready: "Callable[[DigitalConsole], None] | None" = None) -> "RunResult":
     """Run a tape on the digital console, as ``hybridsim run`` does.
 
     Parameters
@@ -147,12 +148,19 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         time-scale drop.
     report_to : rich.console.Console, optional
         Where the setup checks print their listing (default: silent).
+    ready : callable, optional
+        ``ready(digital_console)`` once the kernel is compiled/loaded, just before the clock
+        starts (the command line says there how the run is paced).
 
     Returns
     -------
     RunResult
         ``res.trace["x"]``, ``res.t``, ``res.overloads``, ``res.summary``, ``res.to_pandas()``;
-        ``res.setup`` is the setup report (or ``None``) and ``res.files`` the files written.
+        ``res.setup`` is the setup report (or ``None``), ``res.pots`` the pot listing (when
+        there is no setup report, which holds its own) and ``res.files`` the files written.
+
+    Ctrl-C during the run ends it at an interrupt (``status == "interrupted"``); from the
+    run's end until its files are written it is held back and said in the summary.
     """
     from .digital.console import DigitalConsole
     tape = _tape(tape_or_path, set)
@@ -179,12 +187,22 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
                                        "('hybridsim check' says where they fail)")
             err.setup = setup
             raise err
-    digital.prepare()
-    result = digital.run(progress=progress, notify=notify)
-    result.setup = setup
-    result.files = {}
-    if out is not None:
-        result.files = write_run_files(result, out, setup=setup)
+    pots = None
+    if setup is None:
+        from .report.pot_listing import pot_listing
+        pots = pot_listing(tape, digital.analog)
+    digital.prepare()   # compile/load the kernel before the clock starts
+    if ready is not None:
+        ready(digital)
+    from .report.files import deferred_interrupt
+    with deferred_interrupt(holding=False) as late:
+        result = digital.run(progress=progress, notify=notify)
+        late.holding = True
+        result.setup = setup
+        result.pots = pots
+        result.files = {}
+        if out is not None:
+            result.files = write_run_files(result, out, pots=pots, setup=setup, interrupted=late)
     return result
 
 

@@ -7,15 +7,10 @@ from pathlib import Path
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..argtypes import number, whole
-from ..report.files import deferred_interrupt
-from ..report.pot_listing import pot_listing
-from ..api import write_run_files
-from ..report.run_report import print_run
-from ..tape.runtape import load_tape
-from ..digital.console import DigitalConsole
 from ..digital.report import print_pace
-from . import output_dir
+from ..report.run_report import print_run
 from ..report.terminal import console, styled, description_column
+from . import output_dir
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -49,6 +44,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from ..api import load_tape, run
+    from ..errors import CheckFailed
     as_json = getattr(args, "json", False)
     con = console(stderr=True) if as_json else console()
     if args.quiet:
@@ -57,34 +54,30 @@ def cmd_run(args: argparse.Namespace) -> int:
         import warnings
         warnings.simplefilter("ignore")
     tape = load_tape(args.tape, getattr(args, "set", None))
-    digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
-                             time_scale=getattr(args, "time_scale", None),
-                             inject_slow_ms=getattr(args, "inject_slow", None),
-                             slow_every=getattr(args, "slow_every", None),
-                             realtime=getattr(args, "realtime", None))
-    pots = pot_listing(tape, digital.analog)
-    setup = None
     outdir = output_dir(tape, args.out)
-    paced = digital.pace.paced
-    # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
-    # ICs, dynamic check — only for tapes built by 'hybridsim tape build' (issue 3)
-    if tape.sections.get("static_check") or tape.sections.get("dynamic_check"):
-        from ..checks.setup import setup_machine
-        setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
-        pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
-        if not setup.passed:
-            console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
-                                              f" (report in {outdir}/setup.json)"))
-            return 1
-    # --- end of setup
-    digital.prepare()   # compile/load the kernel before the clock starts
-    if not args.quiet:
-        run = tape.run
-        interval = run.interrupt or run.length
-        how = (f"paced at {digital.pace.time_scale:,.6g}× real time, wall budget "
-               f"{interval / digital.pace.time_scale * 1e3:.4g} ms per interrupt" if paced else "unpaced (fast-time)")
-        con.print(f"run {tape.name}: {run.n_intervals} interrupts of {interval:g} s, {how}", highlight=False)
-        con.file.flush()
+    mode = getattr(args, "pace_mode", None)
+    bar: dict = {}
+
+    def ready(digital) -> None:   # kernel ready, clock not started: say how the run goes
+        paced = digital.pace.paced
+        if not args.quiet:
+            run_ = tape.run
+            interval = run_.interrupt or run_.length
+            how = (f"paced at {digital.pace.time_scale:,.6g}× real time, wall budget "
+                   f"{interval / digital.pace.time_scale * 1e3:.4g} ms per interrupt" if paced
+                   else "unpaced (fast-time)")
+            con.print(f"run {tape.name}: {run_.n_intervals} interrupts of {interval:g} s, {how}", highlight=False)
+            con.file.flush()
+        # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
+        shown = Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                         TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
+                         auto_refresh=not paced)
+        shown.start()
+        bar.update(progress=shown, paced=paced,
+                   task=shown.add_task(f"run {tape.name}", total=tape.run.n_intervals))
+
+    def progress(done: int, total: int) -> None:
+        bar["progress"].update(bar["task"], completed=done, refresh=bar["paced"])
 
     def notify(ev) -> None:  # the operator is told at once, on the console
         if args.quiet:
@@ -94,21 +87,25 @@ def cmd_run(args: argparse.Namespace) -> int:
             return
         con.print(styled((ev.text, "bold red" if ev.kind == "overrun" else "bold yellow")))
 
-    # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
-    # Ctrl-C during the run ends it at an interrupt (the digital console's own handler); from
-    # the run's end until the summary is written it is held back and said in the summary
-    with deferred_interrupt(holding=False) as late:
-        with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                      TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,
-                      auto_refresh=not paced) as bar:
-            task = bar.add_task(f"run {tape.name}", total=tape.run.n_intervals)
-            result = digital.run(progress=lambda done, total: bar.update(task, completed=done,
-                                                                         refresh=paced),
-                                 notify=notify)
-            late.holding = True
-        files = write_run_files(result, outdir, pots=pots, setup=setup, interrupted=late)
+    try:
+        # the setup as in seed Fig. 5.4-1 (pots listed, static check, ICs, dynamic check) for a
+        # tape built by 'hybridsim tape build'; then the run, its files (api.run)
+        result = run(tape, unpaced=mode == "unpaced", paced=mode == "paced", kernel=args.kernel,
+                     time_scale=getattr(args, "time_scale", None), out=outdir,
+                     realtime=getattr(args, "realtime", None),
+                     inject_slow_ms=getattr(args, "inject_slow", None),
+                     slow_every=getattr(args, "slow_every", None), progress=progress, notify=notify,
+                     report_to=None if args.quiet else con, ready=ready)
+    except CheckFailed:
+        console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
+                                          f" (report in {outdir}/setup.json)"))
+        return 1
+    finally:
+        if "progress" in bar:
+            bar["progress"].stop()
+    files = result.files
     if not args.quiet:
-        print_run(result, con, pots)
+        print_run(result, con, result.pots)
         print_pace(result, con)
     line = (f"{result.status}: {result.reason}; files in {outdir}/ "
             f"({', '.join(Path(f).name for f in files.values())})")
