@@ -178,9 +178,7 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
     if checks not in ("auto", True, False):
         raise InputError(f"checks={checks!r}", expected="'auto', True or False")
     if has_checks and checks is not False:
-        from .checks.setup import setup_machine
-        setup = setup_machine(tape, digital.analog, report_to,
-                              out_dir=None if out is None else Path(out))
+        setup = _setup(tape, digital.analog, report_to, out_dir=None if out is None else Path(out))
         if not setup.passed:
             err = CheckFailed("setup checks failed: the run is not started", file=tape.file,
                               expected="a tape whose static and dynamic checks pass "
@@ -189,7 +187,7 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
             raise err
     pots = None
     if setup is None:
-        from .report.pot_listing import pot_listing
+        from .tape.pot_listing import pot_listing
         pots = pot_listing(tape, digital.analog)
     digital.prepare()   # compile/load the kernel before the clock starts
     if ready is not None:
@@ -204,6 +202,17 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         if out is not None:
             result.files = write_run_files(result, out, pots=pots, setup=setup, interrupted=late)
     return result
+
+
+def _setup(tape: "RunTape", console: "AnalogConsole", report_to: Any = None, **kw: Any) -> "SetupReport":
+    """The setup of seed Fig. 5.4-1 (:func:`~hybridsim.checks.setup.setup_machine`), its pot
+    listing printed first on ``report_to`` (the listing's rendering is the report layer's)."""
+    from .checks.setup import setup_machine
+    if report_to is not None:
+        from .report.pot_listing import pot_table
+        from .tape.pot_listing import pot_listing
+        report_to.print(pot_table(pot_listing(tape, console), "pots set"))
+    return setup_machine(tape, console, report_to, **kw)
 
 
 def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dict] | None = None,
@@ -306,7 +315,6 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         ``passed``, ``static``, ``dynamic``, ``pots``, ``as_dict()``; ``faults`` lists the
         faults injected.
     """
-    from .checks.setup import setup_machine
     from .checks.static_check import apply_faults
     from .digital.console import analog_from_tape
     tape = _tape(tape)
@@ -321,7 +329,7 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         for f in injected:
             report_to.print(styled(("injected:", "yellow"), f" {f}"))
     console = analog_from_tape(tape, kernel=kernel)
-    rep = setup_machine(tape, console, report_to, static=static, dynamic=dynamic,
+    rep = _setup(tape, console, report_to, static=static, dynamic=dynamic,
                         out_dir=None if out is None else Path(out))
     rep.faults = injected
     if out is not None:

@@ -148,7 +148,7 @@ def test_define_is_one_shared_signal_and_the_digital_simulation_uses_it(tmp_path
     rep = _check(res.tape_path, tmp_path)
     assert rep.static.passed and rep.dynamic.passed, (rep.static.failed_ids, rep.dynamic.errors)
     # the digital simulation with the define agrees with the same equation written out
-    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.digital_sim import simulate
     from hybridsim.tape.problem import load_problem
     (tmp_path / "q").mkdir()
     q = write_problem(tmp_path / "q", vdot="-(w2*x + c*v) - 0.1*(w2*x + c*v)*x", vmax=2.5)
@@ -160,7 +160,7 @@ def test_define_is_one_shared_signal_and_the_digital_simulation_uses_it(tmp_path
 def test_define_with_a_relay_keeps_its_hysteresis_in_the_digital_simulation(tmp_path):
     # a relay with hysteresis inside a define: the digital simulation must see the same
     # limit cycle as the relay written in the equation (events, hysteresis state)
-    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.digital_sim import simulate
     from hybridsim.tape.problem import load_problem
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -293,7 +293,7 @@ def test_switch_comparison_sqrt_and_quotient(tmp_path):
     num, den = (patch[d.ports[k].source] for k in ("x", "y"))
     # the divider's scale is the quotient of its inputs' scales, and covers the quotient's range
     assert float(d.notes["scale"]) == pytest.approx(float(num.notes["scale"]) / float(den.notes["scale"]))
-    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.digital_sim import simulate
     from hybridsim.tape.problem import load_problem
     st = simulate(load_problem(p)).states_at(np.linspace(0, 3, 3001))
     assert float(d.notes["scale"]) >= np.max(np.abs(st["x"] / (2 + st["v"])))

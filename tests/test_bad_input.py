@@ -159,7 +159,7 @@ def test_check_of_a_tape_without_checks_says_so(capsys):
 
 def test_pot_listing_flags_a_dac_table_beyond_full_scale(tmp_path):
     from hybridsim.digital.console import analog_from_tape
-    from hybridsim.report.pot_listing import pot_listing
+    from hybridsim.tape.pot_listing import pot_listing
     from hybridsim.tape import load_tape
     _write(tmp_path, DAC_PATCH)
     tape = load_tape(_write(tmp_path, TAPE + "dacs:\n  d: {time: [0, 1], values: [0.5, 3.0], scale: 0.5}\n",

@@ -10,7 +10,7 @@ import pytest
 
 from hybridsim.cli import main
 from hybridsim.digital.console import DigitalConsole, analog_from_tape
-from hybridsim.report.pot_listing import pot_listing
+from hybridsim.tape.pot_listing import pot_listing
 from hybridsim.tape import load_tape
 from hybridsim.tape.build import build_tape
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hybridsim.checks.digital_sim import simulate
+from hybridsim.tape.digital_sim import simulate
 from hybridsim.cli import main
 from hybridsim.errors import ExpressionError, InputError, TableError
 from hybridsim.synth.inputs import read_table_csv

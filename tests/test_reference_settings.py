@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from hybridsim.checks.digital_sim import simulate
+from hybridsim.tape.digital_sim import simulate
 from hybridsim.cli import main
 from hybridsim.tape.problem import load_problem
 from hybridsim.tape.runtape import default_interrupt

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from hybridsim.checks.digital_sim import simulate
+from hybridsim.tape.digital_sim import simulate
 from hybridsim.errors import ScalingError
 from hybridsim.tape.build import build_tape
 from hybridsim.tape.problem import load_problem

@@ -281,7 +281,7 @@ def test_energy_criterion_is_the_integral_of_the_squares(tmp_path):
 def test_reference_states_between_an_event_and_its_restart(tmp_path):
     """A time that falls in the hair between a switching event and the restart after it gets
     the state there, not zeros (the digital simulation's dense output covers it)."""
-    from hybridsim.checks.digital_sim import simulate
+    from hybridsim.tape.digital_sim import simulate
     from hybridsim.tape.problem import load_problem
     (tmp_path / "p.yaml").write_text(
         "problem: 1\npatch: auto\nstates: {x: {ic: 1.0}}\n"

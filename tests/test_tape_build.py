@@ -94,7 +94,7 @@ def test_pace_and_optimize_of_a_problem_go_into_the_built_tape(tmp_path):
 def test_every_digital_simulation_reports_its_progress_to_the_end():
     """What the progress bar of `tape build` shows: t rises after every segment and ends at
     the simulated length; outside the block nobody is told."""
-    from hybridsim.checks.digital_sim import reporting_progress, simulate
+    from hybridsim.tape.digital_sim import reporting_progress, simulate
     from hybridsim.tape.problem import load_problem
     root = __import__("pathlib").Path(__file__).resolve().parent.parent
     problem = load_problem(root / "runtapes" / "problems" / "bouncing_ball.yaml")

@@ -33,14 +33,14 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
                   out_dir: str | Path | None = None) -> SetupReport:
     """Set up and check the machine as in seed Fig. 5.4-1.
 
-    ``report_to``: a rich Console for the printed listing (None: silent).  ``out_dir``:
-    where the JSON report and the dynamic-check strip chart go (None: no files).
-    The console is left in mode IC at the tape's ICs, ready for the run.
+    ``report_to``: a rich Console for the checks' tables (None: silent; the pot listing
+    is printed by the caller, :func:`hybridsim.api.run`/:func:`~hybridsim.api.check`, as the
+    report layer renders it).  ``out_dir``: where the JSON report and the dynamic-check strip
+    chart go (None: no files).  The console is left in mode IC at the tape's ICs, ready for
+    the run.
     """
-    from ..report.pot_listing import pot_listing, pot_table
+    from ..tape.pot_listing import pot_listing
     rep = SetupReport(pots=pot_listing(tape, console))
-    if report_to is not None:
-        report_to.print(pot_table(rep.pots, "pots set"))
     if static and tape.sections.get("static_check"):
         rep.static = static_check(tape, console)
         if report_to is not None:

@@ -14,7 +14,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_pots(args: argparse.Namespace) -> int:
     from ..digital.console import analog_from_tape
-    from ..report.pot_listing import pot_listing, pot_table
+    from ..report.pot_listing import pot_table
+    from ..tape.pot_listing import pot_listing
     from ..tape.runtape import load_tape
     tape = load_tape(args.tape)
     console().print(pot_table(pot_listing(tape, analog_from_tape(tape)), f"Pot listing — {tape.name}"))

@@ -36,9 +36,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-    from ..checks.digital_sim import reporting_progress
+    from ..tape.digital_sim import reporting_progress
     from ..api import build
-    from ..tape.build import print_build
     con = console(stderr=True) if args.json else console()   # --json: stdout holds the JSON alone
     bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
                    TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console(stderr=True),
@@ -76,3 +75,33 @@ def cmd_build(args: argparse.Namespace) -> int:
     con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
               highlight=False)
     return 0
+
+
+def print_build(sc, con) -> None:
+    """The scaling table, the scaled equations, the pot listing, faults and warnings."""
+    from rich.table import Table
+
+    from ..report.pot_listing import pot_table
+    from ..report.terminal import styled
+    from ..tape.build import listing_of
+    from ..tape.scaling import scaled_equations
+    tab = Table(title="scaling", title_justify="left")
+    for col in ("signal", "represents", "scale", "from"):
+        tab.add_column(col)
+    for s in sc.problem.states:
+        tab.add_row(f"state {s}", s, f"{sc.maxima[s]:.6g} {sc.problem.states[s].unit}", sc.maxima_from[s])
+    for sid, sig in sc.signals.items():
+        if sig.expr is not None:
+            rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
+            tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
+    con.print(tab)
+    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
+    for line in scaled_equations(sc):
+        con.print("  " + line, highlight=False, markup=False)
+    con.print(pot_table(listing_of(sc)))
+    for f in sc.faults:
+        con.print(styled(("fault:", "bold red"), f" {f}"))
+    for w in sc.warnings:
+        con.print(styled(("warning:", "yellow"), f" {w}"))
+    for n in sc.notes:
+        con.print(f"note: {n}")

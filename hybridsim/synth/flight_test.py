@@ -2,7 +2,7 @@
 
 The gain matrix ``K_y`` is written into the problem's gain constants, the
 problem starts at its trim and flies (the digital simulation,
-:mod:`hybridsim.checks.digital_sim`) with the ``set`` constants (e.g. a 20 m
+:mod:`hybridsim.tape.digital_sim`) with the ``set`` constants (e.g. a 20 m
 target offset).  The run is scored by seed Eq. 56,
 
     J* = ∫ Σ_i w_i |z_i(t)| dt,
@@ -22,7 +22,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ..checks.digital_sim import simulate
+from ..tape.digital_sim import simulate
 from ..errors import SynthesisError
 from ..tape.expressions import Expr
 from ..tape.problem import Problem, TimeTable

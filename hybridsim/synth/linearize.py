@@ -209,7 +209,7 @@ def step_response_check(point: OperatingPoint, trimmed: TrimResult, lin: LinearM
     """
     import scipy.linalg
 
-    from ..checks.digital_sim import simulate
+    from ..tape.digital_sim import simulate
     from ..tape.expressions import parse
     if inp not in lin.inputs:
         raise InputError(f"unknown input '{inp}'", expected="one of " + ", ".join(lin.inputs))

@@ -29,7 +29,6 @@ from ..report.files import write_csv, write_text
 from .problem import Problem, load_problem
 from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
-from ..report.terminal import styled
 
 
 @dataclass
@@ -171,7 +170,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     mode = dyn.get("coefficients", "continuous")
     if mode not in ("continuous", "stairstep"):
         raise dyn.error("coefficients", f"coefficients {mode!r}", "continuous or stairstep")
-    from ..checks.digital_sim import simulate
+    from .digital_sim import simulate
     if mode == "stairstep" or dlen > sc.reference.length + 1e-12:
         ref = simulate(problem, dlen, hold=interrupt if mode == "stairstep" else None)
     else:
@@ -298,28 +297,3 @@ def listing_of(sc: Scaling) -> list[dict]:
                        lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale else None)
         rows.append(row)
     return rows
-
-
-def print_build(sc: Scaling, con) -> None:
-    from rich.table import Table
-    tab = Table(title="scaling", title_justify="left")
-    for col in ("signal", "represents", "scale", "from"):
-        tab.add_column(col)
-    for s in sc.problem.states:
-        tab.add_row(f"state {s}", s, f"{sc.maxima[s]:.6g} {sc.problem.states[s].unit}", sc.maxima_from[s])
-    for sid, sig in sc.signals.items():
-        if sig.expr is not None:
-            rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
-            tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
-    con.print(tab)
-    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
-    for line in scaled_equations(sc):
-        con.print("  " + line, highlight=False, markup=False)
-    from ..report.pot_listing import pot_table
-    con.print(pot_table(listing_of(sc)))
-    for f in sc.faults:
-        con.print(styled(("fault:", "bold red"), f" {f}"))
-    for w in sc.warnings:
-        con.print(styled(("warning:", "yellow"), f" {w}"))
-    for n in sc.notes:
-        con.print(f"note: {n}")

@@ -304,7 +304,7 @@ def scale_problem(problem: Problem, patch: Patch | None = None, reference=None) 
 
 def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
     """One scaling with the maxima as they stand (given, else estimated and rounded up)."""
-    from ..checks.digital_sim import simulate
+    from .digital_sim import simulate
     pfile = patch.file
     known = problem.known_names()
     tables = problem.functions

@@ -61,7 +61,7 @@ def generate_patch(problem: Problem, reference=None) -> AutoPatch:
     graph = Graph(problem).build()
     graph.time_functions()
     if reference is None:
-        from ...checks.digital_sim import simulate
+        from ..digital_sim import simulate
         from ..scaling import estimate_length
         reference = simulate(problem, estimate_length(problem))
     alloc = Allocator(problem, graph, reference, opts).allocate()

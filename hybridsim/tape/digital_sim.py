@@ -36,8 +36,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..errors import ScalingError
-from ..tape.expressions import Context, breaks, exits
-from ..tape.problem import Problem, TimeTable
+from .expressions import Context, breaks, exits
+from .problem import Problem, TimeTable
 
 MAX_EVENTS = 20000
 
