@@ -378,7 +378,8 @@ class OptimizeResult:
 
 
 def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, grid: bool = True,
-             gradient: bool = True, report_to: Any = None, quiet: bool = True) -> OptimizeResult:
+             gradient: bool = True, report_to: Any = None, quiet: bool = True,
+             workers: int | None = None, scheduler: str | None = None) -> OptimizeResult:
     """Optimise the tape's ``optimize:`` parameters or gain schedules (``hybridsim optimize``).
 
     Parameters
@@ -394,6 +395,12 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
         buffer, kept as ``text``.
     quiet : bool
         Only the one-line result (no tables, no progress bars).
+    workers, scheduler : optional
+        Score each batch of candidates on Dask distributed, one task per worker's share of
+        the batch, gathered in order (bit-identical with the local run): a LocalCluster of
+        ``workers`` single-threaded processes, or the running cluster at ``scheduler``
+        (``tcp://HOST:8786``).  Constant parameters only (a gain schedule's look-ahead
+        batches start from the state at each update and run here).
 
     Returns
     -------
@@ -415,7 +422,18 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
         from rich.console import Console as RichConsole
         buf = io.StringIO()
         con = RichConsole(file=buf, width=120, color_system=None)
-    (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
+    if workers is not None or scheduler is not None:
+        if spec.schedules:
+            raise InputError("gain schedules are optimised in this process (each look-ahead batch starts "
+                             "from the state at its update)", file=tape.file, place="optimize: schedules",
+                             expected="no --workers/--scheduler for a schedule optimisation")
+        if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 4096):
+            raise InputError(f"workers={workers!r}", expected="a whole number of worker processes, 1 to 4096")
+        from .sweeps.cluster import TaskPool
+        with TaskPool(workers, scheduler) as pool:
+            optimise_constants(tape, spec, outdir, con, quiet, pool=pool)
+    else:
+        (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
     report_path = outdir / f"{Path(tape.file).stem}_optimize.json"
     report = json.loads(report_path.read_text(encoding="utf-8"))
     files = {k: Path(v) for k, v in report.get("files", {}).items()}

@@ -1,6 +1,11 @@
 """Fast-time evaluation of candidates: each candidate under each adverse condition
 is one run of a batch (one compiled call, parallel over the cores), and its
 score is the worst over the conditions (minimax, seed 000 §2.5).
+
+With a task pool (:class:`hybridsim.sweeps.cluster.TaskPool`, given by the API) the
+candidates of a call are cut into one batch per worker, each a task that
+:func:`score_candidates` runs on its worker, gathered in order: the runs of a batch are
+independent, so the scores are bit-identical with the one local batch.
 """
 from __future__ import annotations
 
@@ -37,9 +42,13 @@ class Evaluation:
 class CandidateEvaluator:
     """Scores constant-parameter candidates by whole fast-time runs of the tape."""
 
-    def __init__(self, tape: RunTape, spec: OptimizeSpec, index_builder=PerformanceIndex.build) -> None:
+    def __init__(self, tape: RunTape, spec: OptimizeSpec, index_builder=PerformanceIndex.build,
+                 pool=None) -> None:
         self.tape = tape
         self.spec = spec
+        #: a task pool (``map(fn, shared, items)``, ``workers``) scoring the candidates' batches
+        #: on its workers; ``None``: one batch in this process
+        self.pool = pool
         self.index = index_builder(spec.index, list(tape.patch.components), tape.file)
         record = list(dict.fromkeys((tape.run.record or []) + self.index.names)) or None
         self.console: AnalogConsole = analog_from_tape(tape, record=record)
@@ -73,6 +82,20 @@ class CandidateEvaluator:
 
     def evaluate(self, U: np.ndarray) -> Evaluation:
         """Score every row of normalised parameters ``U`` under every condition."""
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        if self.pool is None:
+            per = self.per_condition(U)
+        else:
+            k = max(1, min(len(U), int(getattr(self.pool, "workers", None) or 2)))
+            cuts = np.linspace(0, len(U), k + 1).round().astype(int)
+            parts = [U[a:b] for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
+            per = np.vstack(self.pool.map(score_candidates, (self.tape, self.spec), [(u, 1) for u in parts]))
+            self.evaluations += per.size
+        return Evaluation(per.max(axis=1), per, per.argmax(axis=1))
+
+    def per_condition(self, U: np.ndarray) -> np.ndarray:
+        """J of every row of ``U`` under every condition (candidates × conditions), as one
+        batch in this process."""
         params = self.spec.parameters
         vals = self.values(params, np.atleast_2d(U))
         conds = self.spec.conditions
@@ -90,8 +113,7 @@ class CandidateEvaluator:
                                      dac_tables=np.array(tables), dac_scale=self.dac_scale)
         self.evaluations += len(rows)
         J = self._score(res, len(rows))
-        per = J.reshape(len(vals), len(conds))
-        return Evaluation(per.max(axis=1), per, per.argmax(axis=1))
+        return J.reshape(len(vals), len(conds))
 
     def _score(self, res, n: int, t_from: float | None = None) -> np.ndarray:
         """J of the first ``n`` runs of a batch, all runs of one length scored in one call
@@ -118,3 +140,20 @@ class CandidateEvaluator:
         c.run_schedule(self.tape.run.n_intervals, self.tape.run.steps_per_interval, self.dac_ids,
                        self.dac_table_for(cond), self.dac_scale)
         return c.trace()
+
+
+#: Evaluators built in this process (a worker builds one per tape and spec it is sent).
+_EVALUATORS: dict[str, CandidateEvaluator] = {}
+
+
+def score_candidates(tape: RunTape, spec: OptimizeSpec, U: np.ndarray, threads: int | None = None) -> np.ndarray:
+    """J of the candidates ``U`` under every condition (candidates × conditions), one batch:
+    the task a pool's worker runs (``threads``: its numba threads)."""
+    if threads:
+        import numba
+        numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))
+    ev = _EVALUATORS.get(tape.file)
+    if ev is None or ev.tape is not tape or ev.spec is not spec:
+        ev = _EVALUATORS[tape.file] = CandidateEvaluator(tape, spec)
+    return ev.per_condition(U)
+

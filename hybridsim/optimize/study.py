@@ -32,15 +32,18 @@ def _bar(con: Console, quiet: bool) -> Progress:
 
 
 # ---------------------------------------------------------------------- constants
-def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
+def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool, pool=None) -> int:
     """Grid search, then gradient search (or the spec's sequential passes), minimax over
     the conditions; writes the report, plots and the optimised tape.  Returns 130 when
-    Ctrl-C ended the search (the best candidate so far is written), else 0."""
+    Ctrl-C ended the search (the best candidate so far is written), else 0.
+
+    ``pool``: a task pool (:class:`hybridsim.sweeps.cluster.TaskPool`) scoring each batch of
+    candidates on its workers, bit-identical with the batch run here."""
     from ..report.files import write_json
     from ..report.plots import contour_plot, strip_chart, xy_plot
     from .evaluate import CandidateEvaluator
     from .search import grid_search, gradient_search
-    ev = CandidateEvaluator(tape, spec)
+    ev = CandidateEvaluator(tape, spec, pool=pool)
     params = spec.parameters
     t0 = time.perf_counter()
     grid = None
@@ -122,6 +125,7 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
         "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
         "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
         "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
+        "engine": "local" if pool is None else "dask", "where": "this process" if pool is None else pool.where,
         "J_terms": terms,
     }
     if pres is not None:
@@ -210,7 +214,8 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
         con.print(_verification_line(ver), highlight=False)
     con.print(("interrupted (Ctrl-C): best candidate so far, " if interrupted else "") +
               f"optimum J = {final.J[0]:.6g} (continuous), {final_dialled.J[0]:.6g} as dialled, after "
-              f"{ev.evaluations} fast-time runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
+              f"{ev.evaluations} fast-time runs in {wall:.2f} s" + ("" if pool is None else f" on {pool.where}") +
+              f"; optimised tape {files['tape']}", highlight=False)
     return 130 if interrupted else 0
 
 

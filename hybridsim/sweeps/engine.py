@@ -202,49 +202,25 @@ def run_sweep(tape: RunTape, spec: SweepSpec, *, engine: str = "local", workers:
 
 
 def _run_dask(tape, spec, values, parts, results, workers, scheduler, progress, startup) -> str:
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise MissingDependency("a sweep on Dask needs dask[distributed], which is not installed",
-                                expected="pip install 'hybridsim[sweep]', or --local") from None
-    cluster = None
-    status = "completed"
+    from .cluster import TaskPool
     n = values.shape[0]
-    t0 = time.perf_counter()
-    if scheduler:
-        client = Client(scheduler, timeout=30)
-    else:
-        import logging
-        # worker logs off (a task's error still reaches here, raised by f.result())
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None, silence_logs=logging.CRITICAL)
-        client = Client(cluster)
-    try:
-        tape_f = client.scatter(tape, broadcast=True)
-        spec_f = client.scatter(spec, broadcast=True)
-        startup[0] = time.perf_counter() - t0
-        futs = {}
-        for i, (a, b) in enumerate(parts):
-            f = client.submit(run_chunk, tape_f, spec_f, values[a:b], 1, key=f"hybridsim-sweep-{id(values)}-{i}",
-                              pure=False)
-            futs[f] = i
-        done_runs = 0
+    done_runs = [0]
+
+    def keep(i: int, r: dict) -> None:
+        results[i] = r
+        a, b = parts[i]
+        done_runs[0] += b - a
+        if progress:
+            progress(done_runs[0], n)
+    with TaskPool(workers, scheduler) as pool:
+        t0 = time.perf_counter()
+        pool.shared(tape), pool.shared(spec)
+        startup[0] = pool.startup_s + time.perf_counter() - t0
         try:
-            for f in as_completed(list(futs)):
-                i = futs[f]
-                results[i] = f.result()
-                a, b = parts[i]
-                done_runs += b - a
-                if progress:
-                    progress(done_runs, n)
+            pool.run(run_chunk, (tape, spec), [(values[a:b], 1) for a, b in parts], keep)
         except KeyboardInterrupt:
-            status = "interrupted"
-            client.cancel(list(futs))
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    return status
+            return "interrupted"
+    return "completed"
 
 
 def _assemble(tape, spec, values, parts, results, status, engine, wall) -> SweepResult:
