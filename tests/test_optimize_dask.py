@@ -46,7 +46,7 @@ def test_cluster_optimum_and_J_are_the_local_ones_to_the_bit(cluster, tmp_path):
     assert dist["engine"] == "dask" and loc["engine"] == "local"
     assert dist["optimum"] == loc["optimum"] and dist["J"] == loc["J"]
     assert dist["J_per_condition"] == loc["J_per_condition"]
-    assert dist["grid"]["J"] == loc["grid"]["J"]                      # 49 points × 2 conditions
+    assert dist["grid"]["J"] == loc["grid"]["J"]                      # 49 points, worst of 2 conditions
     assert dist["gradient"]["history"] == loc["gradient"]["history"]  # every accepted step
     assert dist["runs"] == loc["runs"]
     # and the optimum is a minimum: J there is no worse than anywhere on the grid

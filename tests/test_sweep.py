@@ -106,6 +106,73 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
     assert len(rows) == data["runs_done"] and data["runs_done"] % 20 == 0
 
 
+def _descendants(pid: int) -> set[int]:
+    import psutil
+    try:
+        return {c.pid for c in psutil.Process(pid).children(recursive=True)}
+    except psutil.NoSuchProcess:
+        return set()
+
+
+def _is_worker(pid: int) -> bool:
+    """A worker process of a LocalCluster (started by multiprocessing's spawn)."""
+    import psutil
+    try:
+        return "spawn_main" in " ".join(psutil.Process(pid).cmdline())
+    except psutil.Error:
+        return False
+
+
+def test_ctrl_c_during_a_dask_sweep_keeps_what_finished_and_leaves_no_worker(tmp_path):
+    """SIGINT to the command line while a 2-worker LocalCluster runs: exit 130, the finished
+    chunks written and said, and every process the cluster started gone."""
+    pytest.importorskip("distributed")
+    psutil = pytest.importorskip("psutil")
+    runs = 100000   # ~25 CPU seconds a worker: 2000 tasks of 50 runs
+    cmd = [sys.executable, "-m", "hybridsim.cli", "sweep", str(DAMPED), "--vary", "kc=0.05:0.5",
+           "--runs", str(runs), "--chunk", "50", "--workers", "2", "--quiet", "--out", str(tmp_path)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen: set[int] = set()
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120 and p.poll() is None:   # the two worker processes started
+        seen |= _descendants(p.pid)
+        if sum(_is_worker(q) for q in seen) >= 2:
+            break
+        time.sleep(0.2)
+    workers = {q for q in seen if _is_worker(q)}
+    assert len(workers) >= 2
+
+    def busy(q: int) -> float:   # CPU seconds of a worker (its imports take ~2-3 s)
+        try:
+            c = psutil.Process(q).cpu_times()
+            return c.user + c.system
+        except psutil.Error:
+            return 0.0
+    t1 = time.monotonic()        # let chunks finish on the workers: ~4 CPU seconds each of the
+    while time.monotonic() - t1 < 60 and min(busy(q) for q in workers) < 4.0:   # ~30 in all
+        seen |= _descendants(p.pid)
+        time.sleep(0.5)
+    assert p.poll() is None, "the sweep ended before it could be interrupted"
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err[-2000:]
+    data = json.loads((tmp_path / "damped_sweep.json").read_text())
+    done = data["runs_done"]
+    assert data["status"] == "interrupted" and 0 < done < runs and done % 50 == 0
+    rows = list(csv.DictReader(open(tmp_path / "damped_sweep.csv")))
+    assert len(rows) == done
+    assert f"sweep interrupted: {done} of {runs} runs" in out
+    # no stray worker process: everything the cluster started has ended
+    t2 = time.monotonic()
+    left = seen
+    while time.monotonic() - t2 < 30:
+        left = {q for q in seen if psutil.pid_exists(q) and psutil.Process(q).status() != psutil.STATUS_ZOMBIE}
+        if not left:
+            break
+        time.sleep(0.5)
+    assert not left, f"{len(left)} of {len(seen)} processes left ({len(workers)} workers seen)"
+
+
 @pytest.mark.parametrize("spec, says", [
     ({}, "vary"),
     ({"vary": []}, "varies nothing"),
