@@ -242,7 +242,8 @@ def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dic
 
 # ---------------------------------------------------------------------- build, check
 def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
-          time_scale: float | None = None, patch: str | None = None) -> "BuildResult":
+          time_scale: float | None = None, patch: str | None = None,
+          set: "Sequence[str] | None" = None) -> "BuildResult":
     """Build the run tape of a problem file (``hybridsim tape build``).
 
     The problem's ``pace:`` section is checked first and the built tape's ``optimize:``
@@ -258,9 +259,11 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
         beside it).
     time_scale : float, optional
         Override of the problem's β.
-    patch : {"auto", "manual"}, optional
+    patch : {"auto", "manual"} or path, optional
         Generate the annotated patchboard from the equations, or use the problem's
-        (default: what the problem file says).
+        (default: what the problem file says), or use the annotated patchboard at that path.
+    set : list of str, optional
+        ``NAME=VALUE`` overrides of the problem's constants (``tape build --set``).
 
     Returns
     -------
@@ -270,7 +273,7 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
     """
     from .tape.build import build_tape
     _check_pace(problem_path)
-    res = build_tape(problem_path, out, time_scale=time_scale, patch=patch)
+    res = build_tape(problem_path, out, time_scale=time_scale, patch=patch, sets=list(set or []))
     if "optimize" in res.tape:
         from .optimize.spec import load_spec
         load_spec(load_tape(res.tape_path))

@@ -99,13 +99,23 @@ class Allocator:
         return float(v.max()) if v.size else 0.0
 
     def coef_peak(self, c: Coef) -> float:
+        """The largest magnitude of a coefficient over the run; one over adjustable constants
+        also with them at 0 and at 1 (its input gain must allow every setting of a selector)."""
         p = self.problem
         e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
-        if not c.varies:
-            return abs(float(e(p.time_env(0.0))))
-        with np.errstate(all="ignore"):
-            v = np.broadcast_to(np.asarray(e(p.time_env(self.cgrid)), dtype=float), self.cgrid.shape)
-        return float(np.max(np.abs(v)))
+        lifts = [{}]
+        if self.adjustable(c):     # a selector's settings 0 and 1 as well as its own
+            lifts += [{x: 1.0 for x in self.opts.adjustable}, {x: 0.0 for x in self.opts.adjustable}]
+        out = 0.0
+        for lift in lifts:
+            if not c.varies:
+                out = max(out, abs(float(e({**p.time_env(0.0), **lift}))))
+                continue
+            with np.errstate(all="ignore"):
+                v = np.broadcast_to(np.asarray(e({**p.time_env(self.cgrid), **lift}), dtype=float),
+                                    self.cgrid.shape)
+            out = max(out, float(np.max(np.abs(v))))
+        return out
 
     # ------------------------------------------------------------------ scales
     def scales(self) -> None:
@@ -138,13 +148,17 @@ class Allocator:
             return X
         if k == "sqrt":
             return math.sqrt(self.scale[n.inputs[0]])
-        if k in ("limit", "deadband", "max0"):
+        if k in ("limit", "deadband", "max0", "delay"):
             return self.scale[n.inputs[0]]
         if k == "relay":
             m = abs(n.params["magnitude"])
             if m == 0:
                 raise AutopatchError(f"{n.where}: '{n.text}' has magnitude 0", file=self.problem.file,
                                      expected="a relay with a non-zero output level")
+            # a delay of the relay's steps overshoots them (its cubic interpolation of the samples
+            # across a jump): then the relay switches to half of full scale, not to full scale
+            if any(d.kind == "delay" and d.inputs[0] == n.key for d in g.nodes.values()):
+                return 2.0 * m
             return m
         if k == "switch":
             c, a, b = n.inputs
@@ -200,7 +214,7 @@ class Allocator:
             # pot, if it costs at most a factor DIRECT_SPAN of resolution
             cands = []
             for s, c in j.terms:
-                if c.varies or g_value_zero(c):
+                if c.varies or g_value_zero(c) or self.adjustable(c):
                     continue
                 Xd = self.coef_peak(c) * self.scale[s]
                 if X <= Xd <= DIRECT_SPAN * X and all(
@@ -244,13 +258,42 @@ class Allocator:
         return round_scale(float(np.max(np.abs(fv))) or 1.0)
 
     # ------------------------------------------------------------------ terms and gains
+    def adjustable(self, c: Coef) -> bool:
+        """Does the coefficient name one of the problem's adjustable constants
+        (``autopatch: {adjustable: [...]}``)?  Its pot is kept at 0 and at a setting of 1."""
+        if not self.opts.adjustable:
+            return False
+        import re
+        return bool(set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", c.text)) & set(self.opts.adjustable))
+
+    def sign_of(self, c: Coef) -> int:
+        """The sign of a constant coefficient; a coefficient that is 0 because an adjustable
+        constant is 0 takes the sign it has with those constants at 1 (so turning it up
+        changes a setting, never the wiring)."""
+        v = self.graph.value(c)
+        if v == 0.0 and self.adjustable(c):
+            p = self.problem
+            env = dict(p.time_env(0.0))
+            for name in self.opts.adjustable:
+                if env.get(name) == 0.0:
+                    env[name] = 1.0
+            e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
+            v = float(e(env))
+        return 1 if v >= 0 else -1
+
+    def magnitude(self, c: Coef) -> Coef:
+        """The coefficient a pot realises: ``|c|`` (a pot cannot change sign)."""
+        return -c if self.sign_of(c) < 0 else c
+
     def terms(self) -> None:
         g = self.graph
         for jk, j in g.junctions.items():
             kept = []
             for src, c in j.terms:
-                if not c.varies and g.value(c) == 0.0:
+                if not c.varies and g.value(c) == 0.0 and not self.adjustable(c):
                     continue
+                # a coefficient over an adjustable constant keeps its pot at 0: a what-if, the
+                # optimiser or a selector turns it up without new wiring
                 kept.append((src, c))
             j.terms = kept
             if not kept:
@@ -260,7 +303,7 @@ class Allocator:
                 if c.varies:
                     self.term_kind[(jk, i)] = ("dac", 0)
                 else:
-                    self.term_kind[(jk, i)] = ("pot", 1 if g.value(c) > 0 else -1)
+                    self.term_kind[(jk, i)] = ("pot", self.sign_of(c))
                 self.term_peak[(jk, i)] = self.coef_peak(c)
         beta = self.problem.time_scale
         self.rates: dict[str, float] = {}
@@ -279,14 +322,16 @@ class Allocator:
             self.rates[jk] = rate
             for i, nd in enumerate(need):
                 self.gains[(jk, i)] = 10 if nd > rate * (1 + 1e-12) else 1
-                if self.term_kind[(jk, i)][0] == "pot" and abs(nd / (rate * self.gains[(jk, i)]) - 1.0) <= UNITY:
+                if self.term_kind[(jk, i)][0] == "pot" and abs(nd / (rate * self.gains[(jk, i)]) - 1.0) <= UNITY \
+                        and not self.adjustable(j.terms[i][1]):
                     self.term_kind[(jk, i)] = ("wire", self.term_kind[(jk, i)][1])
 
     # ------------------------------------------------------------------ emission
     def allocate(self) -> Allocation:
         self.scales()
         self.terms()
-        pol = assign_signs(self.graph, self.term_kind)
+        fixed = tuple(self.graph.named.get(x, x) for x in self.opts.positive)
+        pol = assign_signs(self.graph, self.term_kind, fixed=fixed)
         return self.emit(pol)
 
     def emit(self, pol: Polarity) -> Allocation:
@@ -338,10 +383,20 @@ class Allocator:
 
         groups: dict[str, list[dict]] = {k: [] for k in (
             "integrator", "summer", "inverter", "multiplier", "divider", "sqrt", "dfg", "limiter", "deadband",
-            "abs", "sign", "relay", "comparator", "switch", "function", "reference", "pot", "dac")}
+            "abs", "sign", "relay", "delay", "comparator", "switch", "function", "reference", "pot", "dac")}
         dfg_report: list[dict] = []
         res = self.opts.pot_resolution
         bits = self.opts.dac_bits
+
+        # a pot that alone realises one named constant carries the constant's name (what the
+        # optimiser, a --set and the verification of an optimum address it by)
+        realised: dict[str, int] = {}
+        for jk, j in g.junctions.items():
+            for i, (s, c) in enumerate(j.terms):
+                if self.term_kind[(jk, i)][0] == "pot":
+                    t = self.magnitude(c).text
+                    realised[t] = realised.get(t, 0) + 1
+        named = {t for t, n in realised.items() if n == 1 and t in self.problem.constants}
 
         def wires(jk: str, jid: str) -> list:
             out = []
@@ -353,11 +408,11 @@ class Allocator:
                     out.append(sid if gain == 1 else {"from": sid, "gain": gain})
                     continue
                 if kind == "pot":
-                    vid = uniq(f"k_{jid}_{sid}")
+                    mag = self.magnitude(c)
+                    vid = uniq(mag.text if mag.text in named else f"k_{jid}_{sid}")
                     pot = {"id": vid, "type": "pot", "setting": 0.5, "input": sid}
                     if res is not None:
                         pot["resolution"] = res
-                    mag = c if g.value(c) > 0 else -c
                     if not (mag.is_number and float(mag.text) == 1.0):
                         pot["realises"] = mag.text
                     groups["pot"].append(pot)
@@ -421,10 +476,14 @@ class Allocator:
                 groups["relay"].append({"id": cid, "type": "relay", "input": src(x, None),
                                         "deadband": _r(n.params["deadband"] / Xi),
                                         "hysteresis": _r(n.params["hysteresis"] / Xi),
-                                        "magnitude": float(nat * q * (1 if m > 0 else -1)),
+                                        "magnitude": _r(nat * q * m / X),
                                         "levels": n.params["levels"], "represents": text, "scale": X})
                 if self.opts.locate:
                     groups["relay"][-1]["locate"] = True
+            elif k == "delay":
+                x = n.inputs[0]
+                groups["delay"].append({"id": cid, "type": "delay", "input": src(x, pol.ports[(key, 0)]),
+                                        "time": n.params["time"], "represents": text, "scale": X})
             elif k == "abs":
                 groups["abs"].append({"id": cid, "type": "abs", "input": src(n.inputs[0], None),
                                       "represents": text, "scale": X})
