@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from hybridsim import api
-from hybridsim.checks.digital_sim import simulate
+from hybridsim.tape.digital_sim import simulate
 from hybridsim.cli import main
 from hybridsim.machine import load_patchboard
 from hybridsim.report.pot_listing import dac_note
