@@ -3,7 +3,7 @@
     python benchmarks/make_reference.py
 
 Deterministic (rng 12345 for the tables): running it again gives the same files.
-The definitions live in :mod:`hybridsim.bench` (so the installed package can use them).
+The definitions live in :mod:`hybridsim.bench.workload` (so the installed package can use them).
 """
 from pathlib import Path
 

@@ -27,7 +27,7 @@ COMMANDS = {
     "trim": "hybridsim.synth.model_commands",
     "linearize": "hybridsim.synth.model_commands",
     "modes": "hybridsim.synth.model_commands",
-    "bench": "hybridsim.bench",
+    "bench": "hybridsim.bench.command",
 }
 
 
