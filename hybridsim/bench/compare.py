@@ -9,9 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .workload import (A_ENTRIES, B_ENTRIES, DEG, LIMIT, LIMITER_GAINS, RELAYS, SPEC_BOUND,
-                       SPEC_LIMITER_SATURATED, SPEC_SWITCHES, STATE_NAMES, UMAX, X0, XMAX,
-                       coefficient_scales, coefficient_tables)
+from .workload import (A_ENTRIES, B_ENTRIES, DEG, LIMIT, LIMITER_GAINS, REFERENCE_TAPE, RELAYS,
+                       SPEC_BOUND, SPEC_LIMITER_SATURATED, SPEC_SWITCHES, STATE_NAMES, UMAX, X0,
+                       XMAX, coefficient_scales, coefficient_tables)
+
 
 def _median(xs):
     xs = [x for x in xs if x == x]
@@ -183,6 +184,8 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
             b.notes.append(f"{tape.name}: C compile failed: {exc}")
     times: dict[str, list[float]] = {"numba": [], "c": [], "c_nofma": []}
     c_runs = {}
+    limits = _equations_limits(b, cc) if path.name == REFERENCE_TAPE else {}
+    times.update({name: [] for name in limits})
     # warm-up round, then interleaved repetitions (ratios within one run)
     for rep in range(b.reps + 1):
         a.reset()
@@ -193,6 +196,11 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
             times["numba"].append(wall)
         for name, ck in cks.items():
             r = ck.run_schedule(a, n_int, spi, ids, table, scale)
+            c_runs[name] = r
+            if rep:
+                times[name].append(r.wall_seconds)
+        for name, limit_run in limits.items():
+            r = limit_run(n_int)
             c_runs[name] = r
             if rep:
                 times[name].append(r.wall_seconds)
@@ -212,12 +220,54 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
         res["max_diff_to_c_fma"] = float(np.max(np.abs(tr.values - c_runs["c"].values))) \
             if tr.values.size else 0.0
         res["c_compile_s"] = cks["c"].compile_seconds
+    if limits:
+        res["equations_limit"] = _limit_figures(times, c_runs, a, steps)
     # the same generated code, interpreted
     res.update(_interpreted(b, a, tape, min(steps, 2000 if b.quick else 20000)))
     if res.get("python_ns_per_step"):
         res["speedup_vs_python"] = res["python_ns_per_step"] / res["ns_per_step"]
     _ = METHODS
     return res
+
+def _equations_limits(b, cc) -> dict:
+    """The reference workload's equations written by hand (:mod:`.limit`), as runners
+    ``n_intervals → LimitRun``: C at -O3 -march=native, C without FMA, numba."""
+    from ..machine import c_emitter
+    from . import limit
+    out = {}
+    if cc:
+        try:
+            out = {"eq_c": limit.EquationsC(c_emitter.FLAGS_NATIVE).run,
+                   "eq_c_nofma": limit.EquationsC(c_emitter.FLAGS_NO_FMA).run}
+        except RuntimeError as exc:
+            b.notes.append(f"equations limit: C compile failed: {exc}")
+    out["eq_numba"] = limit.equations_rk4
+    limit.equations_rk4(1)   # compiled (or loaded) before the clock
+    return out
+
+
+def _limit_figures(times: dict, runs: dict, a, steps: int) -> dict:
+    """ns/step of each hand-written version, ours ÷ it repetition by repetition, and the
+    check that it integrates the same model (switch counts, largest state difference)."""
+    tr = a.trace()
+    states = np.array([tr[n] for n in STATE_NAMES]).T
+    sw = a.relay_switches()
+    ours_sw = (sw["jet_pitch"], sw["jet_roll"], sw["jet_yaw"])
+    out: dict = {"source": "hybridsim/bench/limit.py (written by hand from the spec)"}
+    for name in ("eq_c", "eq_c_nofma", "eq_numba"):
+        if name not in runs:
+            continue
+        r = runs[name]
+        n = min(len(states), len(r.samples))
+        out[name] = {"ns_per_step": 1e9 * _median(times[name]) / steps,
+                     "ratio": _median([x / y for x, y in zip(times["numba"], times[name])]),
+                     "switches": list(r.switches), "same_switches": tuple(r.switches) == ours_sw,
+                     "max_abs_state_diff_mu": float(np.max(np.abs(r.samples[:n] - states[:n])))}
+    if "eq_c_nofma" in runs:
+        out["c_nofma_bit_identical_to_numba"] = bool(np.array_equal(runs["eq_c_nofma"].samples,
+                                                                    runs["eq_numba"].samples))
+    return out
+
 
 def _interpreted(b, a, tape, max_steps: int) -> dict:
     try:

@@ -12,6 +12,27 @@ def _f(v, fmt="{:,.0f}") -> str:
 def _load(la) -> str:
     return "–" if not la else "/".join(f"{v:.2f}" for v in la)
 
+def limit_line(row: dict, lim: dict) -> str:
+    """The equations-limit line: the hand-written versions' ns/step and ours ÷ each, beside ours ÷
+    the patch's own C."""
+    parts = []
+    for name, label in (("eq_c", "C -O3 -march=native"), ("eq_c_nofma", "C without FMA"),
+                        ("eq_numba", "numba")):
+        e = lim.get(name)
+        if e:
+            parts.append(f"{label} {e['ns_per_step']:.1f} ns/step (ours ÷ it **{e['ratio']:.2f}**)")
+    checks = [e for e in (lim.get(n) for n in ("eq_c", "eq_c_nofma", "eq_numba")) if e]
+    same = all(e["same_switches"] for e in checks)
+    diff = max((e["max_abs_state_diff_mu"] for e in checks), default=float("nan"))
+    bit = lim.get("c_nofma_bit_identical_to_numba")
+    return ("- equations limit (the workload written by hand from the spec, `hybridsim/bench/limit.py`): "
+            + "; ".join(parts) + f"; ours {row['ns_per_step']:.1f} ns/step, ours ÷ the patch's C "
+            f"{_f(row.get('ratio_to_c'), '{:.2f}')}.  Same switch counts as the patch: "
+            f"{'yes' if same else '**no**'}; largest state difference {diff:.1e} MU (rounding: the patch "
+            "scales by gain 10 and integrates −rf·Σ)"
+            + ("" if bit is None else f"; hand C without FMA bit-identical to hand numba: {'yes' if bit else 'no'}"))
+
+
 def render_markdown(results: dict) -> str:
     m = results["machine"]
     L = ["# hybridsim benchmark results", "",
@@ -59,6 +80,10 @@ def render_markdown(results: dict) -> str:
             L.append(f"- Euler, h = 0.1 ms ({eu['steps']:,} steps): switches {tuple(eu['switches'])} — spec "
                      f"{tuple(eu['spec'])} → **{'matches' if eu['matches_spec'] else 'DIFFERS'}**; "
                      f"{eu['ns_per_step']:.1f} ns/step")
+        row = next((r for r in results["tapes"] if r.get("tape") == "runtapes/" + REFERENCE_TAPE), {})
+        lim = row.get("equations_limit")
+        if lim:
+            L.append(limit_line(row, lim))
         sc = ref.get("scipy")
         if sc:
             L.append(f"- scipy `solve_ivp` ({sc['method']}), {sc['intervals']} intervals: {sc['wall_s']:.2f} s "
@@ -143,6 +168,12 @@ def render_readme_section(results: dict) -> str:
                        f"The straight-line C of the same patch runs at {row.get('c_ns_per_step', 0):.0f} ns/step on this "
                        f"machine ({1e9 / row.get('c_ns_per_step', 1) / 1000:,.0f}×), so the kernel is at the C limit here; "
                        "the spec's 48–55 ns/step C figure was measured on a quieter machine of this kind.")
+        elif key == "limit_ratio":
+            lim = row.get("equations_limit", {}).get("eq_c", {})
+            why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {row.get('ns_per_step', 0):.0f} "
+                       f"ns/step, the hand-written C {lim.get('ns_per_step', 0):.0f} ns/step).  The patch computes "
+                       "more than the equations (inverting summers, pots, gain-10 inputs, −rf·Σ, an overload "
+                       "lamp on every amplifier every step) and keeps its rounding bit for bit.")
         elif key == "paced_highest":
             pc = ref.get("paced", {})
             lad = ", ".join(f"{r['time_scale']:,.0f}×: {r['overruns']}" for r in pc.get("ladder", []))

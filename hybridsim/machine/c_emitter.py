@@ -588,6 +588,31 @@ def _c_cache_dir() -> Path:
     return d
 
 
+def compile_shared(source: str, flags: tuple[str, ...], cc: str | None = None,
+                   stem: str = "hs") -> tuple[ctypes.CDLL, Path, float]:
+    """Compile C ``source`` with ``flags`` into a shared library in the C cache directory (once
+    per source, flags and compiler; written under a temporary name, then renamed) and load it.
+
+    Returns (library, its path, seconds spent compiling — 0 when it was there)."""
+    cc = cc or find_compiler()
+    if cc is None:
+        raise RuntimeError("no C compiler found (set $CC or install cc/gcc/clang)")
+    digest = hashlib.sha256((source + " ".join(flags) + cc).encode()).hexdigest()[:16]
+    d = _c_cache_dir()
+    c_path = d / f"{stem}_{digest}.c"
+    so_path = d / f"{stem}_{digest}.so"
+    t0 = time.perf_counter()
+    if not so_path.exists():
+        c_path.write_text(source, encoding="utf-8")
+        tmp = so_path.with_suffix(f".{os.getpid()}.tmp")
+        cmd = [cc, *flags, "-shared", "-fPIC", "-o", str(tmp), str(c_path), "-lm"]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0:
+            raise RuntimeError(f"C compile failed ({' '.join(cmd)}):\n{res.stderr[:2000]}")
+        os.replace(tmp, so_path)
+    return ctypes.CDLL(str(so_path)), so_path, time.perf_counter() - t0
+
+
 _I64 = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
 _F64 = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 
@@ -621,21 +646,7 @@ class CKernel:
         self.layout = layout or Layout(patch)
         self.flags = tuple(flags)
         self.source = c_source(patch, self.layout)
-        digest = hashlib.sha256((self.source + " ".join(self.flags) + self.cc).encode()).hexdigest()[:16]
-        d = _c_cache_dir()
-        self.c_path = d / f"hs_{digest}.c"
-        self.so_path = d / f"hs_{digest}.so"
-        t0 = time.perf_counter()
-        if not self.so_path.exists():
-            self.c_path.write_text(self.source, encoding="utf-8")
-            tmp = self.so_path.with_suffix(f".{os.getpid()}.tmp")
-            cmd = [self.cc, *self.flags, "-shared", "-fPIC", "-o", str(tmp), str(self.c_path), "-lm"]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0:
-                raise RuntimeError(f"C compile failed ({' '.join(cmd)}):\n{res.stderr[:2000]}")
-            os.replace(tmp, self.so_path)
-        self.compile_seconds = time.perf_counter() - t0
-        self.lib = ctypes.CDLL(str(self.so_path))
+        self.lib, self.so_path, self.compile_seconds = compile_shared(self.source, self.flags, self.cc)
         fn = self.lib.hs_run_schedule
         L, D, I = ctypes.c_long, ctypes.c_double, ctypes.c_int
         fn.argtypes = [_F64, _F64, _F64, _F64, L, L, L, L, L, D, I, _I64, _F64, _F64, _I64, L, _F64, _I64, L, L,
