@@ -82,16 +82,24 @@ static inline double comparator_next(double e, double st, double hy) {
     return st;
 }
 
-static inline double pwl(double u, const double *p, long o) {
-    long n = (long)p[o];
-    long xs = o + 1, ys = o + 1 + n;
-    if (u <= p[xs]) return p[ys];
-    if (u >= p[xs + n - 1]) return p[ys + n - 1];
+/* the breakpoint u lies after (-1 at or before the first, n-1 at or past the last): support.segment */
+static inline long segment(double u, const double *p, long xs, long n) {
+    if (u <= p[xs]) return -1;
+    if (u >= p[xs + n - 1]) return n - 1;
     long lo = 0, hi = n - 1;
     while (hi - lo > 1) {
         long mid = (lo + hi) >> 1;
         if (p[xs + mid] <= u) lo = mid; else hi = mid;
     }
+    return lo;
+}
+
+static inline double pwl(double u, const double *p, long o) {
+    long n = (long)p[o];
+    long xs = o + 1, ys = o + 1 + n;
+    long lo = segment(u, p, xs, n);
+    if (lo < 0) return p[ys];
+    if (lo >= n - 1) return p[ys + n - 1];
     double x0 = p[xs + lo];
     double f = (u - x0) / (p[xs + lo + 1] - x0);
     return p[ys + lo] + f * (p[ys + lo + 1] - p[ys + lo]);
@@ -118,15 +126,21 @@ static inline long noise_index(long k, double h, double interval) {
 
 static inline long pymod(long a, long b) { long r = a % b; return (r != 0 && ((r < 0) != (b < 0))) ? r + b : r; }
 
+/* where t - T falls among a delay's samples (support.delay_place): returns pos, sets kav, i0 */
+static inline double delay_place(const double *p, long o, double t, long *kav, long *i0) {
+    double r = t / p[o + 4];
+    double pos = r - p[o];
+    *kav = (long)ceil(r - 1e-6) - 1;
+    *i0 = (long)floor(pos + 1e-9);
+    if (*i0 < 0) *i0 = 0;
+    return pos;
+}
+
 static inline double delay_at(const double *m, const double *p, long o, double t) {
-    double steps = p[o], h = p[o + 4];
-    long buflen = (long)p[o + 2], base = (long)p[o + 3];
-    double r = t / h;
-    double pos = r - steps;
+    long kav, i0;
+    double pos = delay_place(p, o, t, &kav, &i0);
     if (pos < -1e-9) return p[o + 1];
-    long kav = (long)ceil(r - 1e-6) - 1;
-    long i0 = (long)floor(pos + 1e-9);
-    if (i0 < 0) i0 = 0;
+    long buflen = (long)p[o + 2], base = (long)p[o + 3];
     long lo = i0 - 1;
     if (lo > kav - 3) lo = kav - 3;
     if (lo < 0) lo = 0;
@@ -149,14 +163,11 @@ static inline void delay_write2(double *m, const double *p, long o, long k, doub
     m[base + buflen + pymod(k, buflen)] = du;
 }
 static inline double delay_hermite(const double *m, const double *p, long o, double t) {
-    double steps = p[o], h = p[o + 4];
-    long buflen = (long)p[o + 2], base = (long)p[o + 3];
-    double r = t / h;
-    double pos = r - steps;
+    long kav, i0;
+    double pos = delay_place(p, o, t, &kav, &i0);
     if (pos < -1e-9) return p[o + 1];
-    long kav = (long)ceil(r - 1e-6) - 1;
-    long i0 = (long)floor(pos + 1e-9);
-    if (i0 < 0) i0 = 0;
+    double h = p[o + 4];
+    long buflen = (long)p[o + 2], base = (long)p[o + 3];
     if (i0 >= kav) i0 = kav - 1;
     if (i0 < 0) return m[base];
     double s = pos - i0, q = 1.0 - s;
@@ -187,13 +198,9 @@ static inline double fpulses(double t, double s, double w, double per) {
 static inline double ftable(double u, const double *p, long o) {
     long n = (long)p[o + 1];
     long xs = o + 2, ys = xs + n, ds = ys + n;
-    if (u <= p[xs]) return p[ys];
-    if (u >= p[xs + n - 1]) return p[ys + n - 1];
-    long lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        long mid = (lo + hi) >> 1;
-        if (p[xs + mid] <= u) lo = mid; else hi = mid;
-    }
+    long lo = segment(u, p, xs, n);
+    if (lo < 0) return p[ys];
+    if (lo >= n - 1) return p[ys + n - 1];
     double x0 = p[xs + lo], hs = p[xs + lo + 1] - x0, s = (u - x0) / hs;
     double y0 = p[ys + lo], y1 = p[ys + lo + 1];
     if (p[o] < 0.5) return y0 + s * (y1 - y0);
@@ -325,18 +332,8 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
     double ga[NLOC], gb[NLOC], g[NLOC];
     for (long n = 0; n <= nsteps; n++) {
         long k = k0 + n;
-        start(x, p, m, v, dx, k, h);
-        int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
-        if (n == nsteps && !final) {
-            if (st == 2 || (st == 1 && stop_on_overload)) return st;
-            return 0;
-        }
-        if (k % rec_every == 0 && cnt[0] < nrec) {
-            long r = cnt[0];
-            rec_t[r] = k * h;
-            for (long j = 0; j < nrec_idx; j++) rec_v[r * nrec_idx + j] = v[rec_idx[j]];
-            cnt[0] = r + 1;
-        }
+        int st = step_start(x, p, m, v, dx, k, h, k % rec_every == 0 && !(n == nsteps && !final), rec_idx,
+                            nrec_idx, rec_t, rec_v, nrec, cnt, watch, nwatch, thr, ovl_t, ovl_peak);
         if (st == 2 || (st == 1 && stop_on_overload)) return st;
         if (n == nsteps) return 0;
         double t = k * h, t1 = t + h, ta = t;
@@ -392,6 +389,23 @@ static inline int check_ovl(const double *v, long k, double h, const long *watch
     return nw;
 }
 
+/* step k's start: every output, the lamps, and a sample when ``record`` (the twin of
+   codegen's _step_start) */
+static inline int step_start(DP x, DP p, DP m, DP v, double *dx, long k, double h, int record,
+                             const long *rec_idx, long nrec_idx, double *rec_t, double *rec_v, long nrec,
+                             long *cnt, const long *watch, long nwatch, double thr, double *ovl_t,
+                             double *ovl_peak) {
+    start(x, p, m, v, dx, k, h);
+    int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
+    if (record && cnt[0] < nrec) {
+        long r = cnt[0];
+        rec_t[r] = k * h;
+        for (long j = 0; j < nrec_idx; j++) rec_v[r * nrec_idx + j] = v[rec_idx[j]];
+        cnt[0] = r + 1;
+    }
+    return st;
+}
+
 /*RUN_STEPS*/
 static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, double h, int method,
                      const long *rec_idx, long nrec_idx, long rec_every, double *rec_t, double *rec_v,
@@ -401,20 +415,8 @@ static int run_steps(DP x, DP p, DP m, DP v, long k0, long nsteps, int final, do
     long krem = k0 % rec_every;   /* k % rec_every, kept by counting as the numba loop does */
     for (long n = 0; n <= nsteps; n++) {
         long k = k0 + n;
-        if (n == nsteps && !final) {
-            start(x, p, m, v, dx, k, h);
-            int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
-            if (st == 2 || (st == 1 && stop_on_overload)) return st;
-            return 0;
-        }
-        start(x, p, m, v, dx, k, h);
-        int st = check_ovl(v, k, h, watch, nwatch, thr, ovl_t, ovl_peak);
-        if (krem == 0 && cnt[0] < nrec) {
-            long r = cnt[0];
-            rec_t[r] = k * h;
-            for (long j = 0; j < nrec_idx; j++) rec_v[r * nrec_idx + j] = v[rec_idx[j]];
-            cnt[0] = r + 1;
-        }
+        int st = step_start(x, p, m, v, dx, k, h, krem == 0 && !(n == nsteps && !final), rec_idx, nrec_idx,
+                            rec_t, rec_v, nrec, cnt, watch, nwatch, thr, ovl_t, ovl_peak);
         if (st == 2 || (st == 1 && stop_on_overload)) return st;
         if (n == nsteps) return 0;
         double t = k * h;

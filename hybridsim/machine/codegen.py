@@ -93,6 +93,22 @@ def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     return new
 
 
+@njit(**_JIT)
+def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, rec_v, cnt,
+                watch, thr, ovl_t, ovl_peak):
+    """Step k's start: every output (start), the lamps, and the recorder unless this is the
+    run's end without its own sample (``last``).  Returns _check's status."""
+    start(x, p, m, v, dx, k, h, w, prog)
+    st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
+    if not last and k % rec_every == 0 and cnt[0] < rec_t.shape[0]:
+        r = cnt[0]
+        rec_t[r] = k * h
+        for j in range(rec_idx.shape[0]):
+            rec_v[r, j] = v[rec_idx[j]]
+        cnt[0] = r + 1
+    return st
+
+
 '''
 
 RUN_STEPS_SOURCE = '''
@@ -105,23 +121,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     k2 = np.zeros(nx)
     k3 = np.zeros(nx)
     xs = np.empty(nx)
-    nrec = rec_t.shape[0]
     for n in range(nsteps + 1):
         k = k0 + n
-        if n == nsteps and not final:
-            start(x, p, m, v, dx, k, h, w, prog)
-            st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-            if st == 2 or (st == 1 and stop_on_overload):
-                return st
-            return 0
-        start(x, p, m, v, dx, k, h, w, prog)
-        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-        if k % rec_every == 0 and cnt[0] < nrec:
-            r = cnt[0]
-            rec_t[r] = k * h
-            for j in range(rec_idx.shape[0]):
-                rec_v[r, j] = v[rec_idx[j]]
-            cnt[0] = r + 1
+        st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
+                         rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak)
         if st == 2 or (st == 1 and stop_on_overload):
             return st
         if n == nsteps:
@@ -240,21 +243,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     ga = np.zeros(max(nl, 1))
     gb = np.zeros(max(nl, 1))
     g = np.zeros(max(nl, 1))
-    nrec = rec_t.shape[0]
     for n in range(nsteps + 1):
         k = k0 + n
-        start(x, p, m, v, dx, k, h, w, prog)
-        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-        if n == nsteps and not final:
-            if st == 2 or (st == 1 and stop_on_overload):
-                return st
-            return 0
-        if k % rec_every == 0 and cnt[0] < nrec:
-            r = cnt[0]
-            rec_t[r] = k * h
-            for j in range(rec_idx.shape[0]):
-                rec_v[r, j] = v[rec_idx[j]]
-            cnt[0] = r + 1
+        st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
+                         rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak)
         if st == 2 or (st == 1 and stop_on_overload):
             return st
         if n == nsteps:
@@ -428,6 +420,8 @@ class _Emitter:
         self.redecl = False   # assign (not declare) the outputs: a second pass in the same scope
         self.event = False    # a located switching instant: the element ``jev`` switches there
         self.loc = {c.id: j for j, c in enumerate(located(patch))}
+        #: integrator id -> its derivative folded into coefficient x source terms (fold_derivatives)
+        self.folded: dict[str, list] = {}
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -548,7 +542,13 @@ class _Emitter:
         for c in self.patch.integrators:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
-            lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
+            if c.id in self.folded:
+                terms = [(self.xfmt.format(b[1]) if b[0] == "x" else f"s{b[1]}") if b else None
+                         for b, _ in self.folded[c.id]]
+                expr = " + ".join(f"{cf} * {t}" if t else cf for t, (_, cf) in zip(terms, self.folded[c.id]))
+                lines.append(f"{fmt.format(j)} = {expr}{d.end}")
+            else:
+                lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
             for ctl in ("hold", "reset"):
                 if ctl in c.ports:
                     lines += d.if_block(f"{self.ref(c.ports[ctl].source)} > 0.5",
@@ -635,7 +635,58 @@ class _Emitter:
         return lines
 
 
-def _fused_run_steps(patch: Patch, layout: Layout) -> str:
+#: Most terms a folded derivative may have (beyond it the integrator keeps its patch sum).
+MAX_FOLDED_TERMS = 64
+
+
+def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], list[str]]:
+    """The ``fast`` kernel's derivatives: each integrator's input expanded through the linear
+    elements between it and its sources (summers, inverters, pots, stairstep DACs, references,
+    ADCs) into ``Σ coefficient × source``, the sources being integrator states and the outputs
+    of every other element (relays, limiters, multipliers …), or 1 for a constant.
+
+    Returns (integrator id -> [(source, coefficient name)], the lines that compute the
+    coefficients from ``p``).  The coefficients are products of pot, DAC and rate settings and
+    the literal gains, computed where ``p`` is read into locals (at every interrupt), so a pot
+    or DAC stays data: nothing recompiles when it changes.  The rounding differs from the
+    patch's own sums (one product per term instead of pot, gain and −rf in turn)."""
+    comps = patch.components
+
+    def form(cid: str) -> list[tuple[tuple | None, tuple[str, ...]]]:
+        c = comps[cid]
+        o = layout.poff.get(cid, 0)
+        if c.kind == "integrator":
+            return [(("x", layout.state[cid]), ())]
+        if c.kind == "pot" or (c.kind == "dac" and not c.linear_hold and "input" in c.ports):
+            return [(b, (f"p[{o}]",) + fs) for b, fs in form(c.ports["input"].source)]
+        if (c.kind == "dac" and not c.linear_hold) or c.kind == "reference":
+            return [(None, (f"p[{o}]",))]
+        if c.kind == "adc":
+            return form(c.ports["input"].source)
+        if c.kind in ("summer", "inverter"):
+            return [(b, (_fmt(-w.gain),) + fs) for w in c.inputs for b, fs in form(w.source)]
+        return [(("s", layout.signal[cid]), ())]
+
+    folded: dict[str, list] = {}
+    lines: list[str] = []
+    for c in patch.integrators:
+        rf = layout.slot(c.id, "rf")
+        terms = [(b, (f"-p[{rf}]",) + ((_fmt(w.gain),) if w.gain != 1.0 else ()) + fs)
+                 for w in c.inputs for b, fs in form(w.source)]
+        if not terms or len(terms) > MAX_FOLDED_TERMS:
+            continue
+        merged: dict = {}
+        for b, fs in terms:
+            merged.setdefault(b, []).append(" * ".join(f"({f})" if f.startswith("-") else f for f in fs))
+        folded[c.id] = []
+        for b, products in merged.items():
+            name = f"cf{len(lines)}"
+            lines.append(f"{name} = " + " + ".join(products))
+            folded[c.id].append((b, name))
+    return folded, lines
+
+
+def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> str:
     """The run loop with ``start`` and every stage written out in the loop body over scalar
     locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
     ``_run`` does a whole schedule (the DAC rows loaded at each interrupt inside it);
@@ -644,7 +695,12 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`
     + :data:`SCHEDULE_SOURCE`, so the trace is bit-identical; but no calls per step or per
     interval (numba passes every array as seven arguments) and no stores of the stage
-    states, so LLVM keeps them in registers.
+    states, so LLVM keeps them in registers; the sampled elements' memory is kept in locals
+    too, and the outputs are stored to ``v`` only on the steps that read it (recorded, a
+    lamp may light, the interval's end).
+
+    ``rounding="fast"`` (the ``fast`` kernel): the derivatives folded into one coefficient per
+    source (:func:`fold_derivatives`), FMA contraction allowed — not bit-identical.
     """
     comps = [patch.components[cid] for cid in patch.order]
     nx = layout.n_states
@@ -653,21 +709,25 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
 
     timed = needs_time(patch)
 
+    folded, coefficients = fold_derivatives(patch, layout) if rounding == "fast" else ({}, [])
+
     def body(start: bool, xfmt: str, out: str, indent: str, at: str = "") -> list[str]:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
+        e.folded = folded
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
     def store(indent: str) -> list[str]:
         return ([f"{indent}x[{j}] = x{j}" for j in rng]
-                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched])
+                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched] + [f"{indent}#M_STORE#"])
 
     I2, I3, I4, I5 = " " * 8, " " * 12, " " * 16, " " * 20
-    src = ["", "@njit(**_JIT)",
+    # the fast kernel lets LLVM contract a*b + c into fused multiply-adds
+    src = ["", "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
            "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_ramp, dac_table,",
            "         rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, done):"]
-    src += [f"    x{j} = x[{j}]" for j in rng]
+    src += [f"    x{j} = x[{j}]" for j in rng] + ["    #M_LOAD#"]
     # Overload fast path: valid when ``watch`` is the layout's list and every peak is
     # finite at entry; otherwise the generic _check is called every step.
     watched = [int(i) for i in layout.watched()]
@@ -690,18 +750,36 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             "                load_ramps(p, dac_table, i, dac_slot, dac_scale, dac_q, dac_ramp,",
             "                           (k0 + (i - i0) * spi) * h, spi * h)",
             "        #P_RELOAD#",
+            *("        " + ln for ln in coefficients),
             "        final = i == i_last",
             "        kb = k0 + (i - i0) * spi",
             "        st = 0",
             "        for n in range(spi + 1):",
             "            k = kb + n"]
-    src += body(True, "x{}", "d{}", I3)
+    start_body = body(True, "x{}", "d{}", I3)
+    # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
+    # light), the interval's last step start (v is the console's state after a call).  Valid
+    # when nothing in the evaluation reads v back (it reads its locals).
+    v_store = re.compile(r"^\s*v\[(\d+)\] = s(\d+)$")
+    stores = [ln for ln in start_body if v_store.match(ln)]
+    rest = [ln for ln in start_body if not v_store.match(ln)]
+    deferred = not any(re.search(r"\bv\[", ln) for ln in rest)
+    if deferred:
+        last = {}
+        for ln in stores:            # the last store of each signal (a mode change evaluates again)
+            last[v_store.match(ln).group(1)] = ln.strip()
+        start_body = rest
+    src += start_body
     # The overload lamps on the fast path: while every watched |v| is within its limit
     # lim[i] (the threshold while its lamp is off, 1e300 once lit), _check would only raise
     # the latched peaks, kept here in locals (pk).  Otherwise the peaks are stored and
     # _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
-    src += [f"{I3}if fast and ({quiet}):"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
+    if deferred:
+        src += [f"{I3}quiet = fast and ({quiet})",
+                f"{I3}if not quiet or krem == 0 or n == spi:"] + [I4 + ln for ln in last.values()]
+        quiet = "True"
+    src += [f"{I3}if {'quiet' if deferred else f'fast and ({quiet})'}:"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
             f"{I4}st = 0",
             f"{I3}else:"] + [f"{I4}ovl_peak[{i}] = pk{i}" for i in watched] + [
             f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
@@ -742,6 +820,16 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     # p only changes at an interrupt (the DAC rows): read each constant slot into a local
     # there, so that the stores to v and m in the loop do not force reloads
     head, loop = src[:4], "\n".join(src[4:])
+    # The sampled elements' memory in locals too, when the loop only indexes m by literals
+    # (a helper given the whole m, e.g. a delay line, keeps it in the array)
+    if not re.search(r"\bm\b(?!\[\d+\])", loop):
+        mslots = sorted({int(q) for q in re.findall(r"\bm\[(\d+)\]", loop)})
+        loop = re.sub(r"\bm\[(\d+)\]", r"m_\1", loop)
+        loop = loop.replace("    #M_LOAD#", "\n".join(f"    m_{q} = m[{q}]" for q in mslots) or "    pass")
+        loop = loop.replace("#M_STORE#", "#M_STORE#" + "".join(f"; m[{q}] = m_{q}" for q in mslots))
+    else:
+        loop = loop.replace("    #M_LOAD#", "    pass")
+    loop = re.sub(r"(\s*)#M_STORE#(; )?([^\n]*)", lambda mt: (mt.group(1) + mt.group(3).replace("; ", mt.group(1))) if mt.group(3) else "", loop)
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
     loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
@@ -776,11 +864,14 @@ def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_sl
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
-                         fused: bool = True) -> str:
+                         fused: bool = True, rounding: str = "exact") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
     Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
-    loop calling ``start``/``stage``; both give the same trace)."""
+    loop calling ``start``/``stage``; both give the same trace).  ``rounding="fast"`` gives the
+    fused loop folded derivatives (:func:`fold_derivatives`) and FMA contraction: faster, and
+    not bit-identical with the other kernels (the generic and chunked loops are the same in
+    both roundings)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
     loop = LOOP_SOURCE
@@ -798,7 +889,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
-            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)

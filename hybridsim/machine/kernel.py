@@ -8,7 +8,10 @@ or the same patch with other pot/DAC values — does not recompile.
 
 Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
 above :data:`CHUNK` components), ``"table"`` (one interpreter for every patch)
-or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components).
+or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components) — all bit-identical —
+and ``"fast"``: the straight-line kernel with each integrator's input folded into one
+coefficient per source and fused multiply-adds (:func:`codegen.fold_derivatives`), which
+rounds differently (traces agree to rounding, not bit for bit).
 """
 from __future__ import annotations
 
@@ -36,7 +39,7 @@ TABLE_THRESHOLD = 400
 #: stays one function.
 CHUNK = 128
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
-KERNEL_KINDS = ("auto", "straight", "table")
+KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
 
 def cache_dir() -> Path:
@@ -131,7 +134,9 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
         prog = table_program(patch, layout)
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
-        module = _load_module(straight_line_source(patch, layout, chunk), patch.wiring_key())
+        rounding = "fast" if kind == "fast" else "exact"
+        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
+                              patch.wiring_key())
         prog = _dummy_prog()
     return Kernel(patch=patch, layout=layout, kind=kind, module=module, prog=prog,
                   source_path=module.__file__)

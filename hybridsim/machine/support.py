@@ -15,15 +15,14 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @njit(**_JIT)
-def pwl(u, p, o):
-    """Diode function generator: piecewise-linear through ``p[o+1 …]``, flat beyond the ends."""
-    n = int(p[o])
-    xs = o + 1
-    ys = o + 1 + n
+def segment(u, p, xs, n):
+    """Which of the ``n`` ascending breakpoints ``p[xs …]`` ``u`` lies after: ``lo`` with
+    ``p[xs+lo] <= u < p[xs+lo+1]`` (bisection); -1 at or before the first, n-1 at or past the
+    last.  The search of the DFG and of a function source's table."""
     if u <= p[xs]:
-        return p[ys]
+        return -1
     if u >= p[xs + n - 1]:
-        return p[ys + n - 1]
+        return n - 1
     lo = 0
     hi = n - 1
     while hi - lo > 1:
@@ -32,6 +31,20 @@ def pwl(u, p, o):
             lo = mid
         else:
             hi = mid
+    return lo
+
+
+@njit(**_JIT)
+def pwl(u, p, o):
+    """Diode function generator: piecewise-linear through ``p[o+1 …]``, flat beyond the ends."""
+    n = int(p[o])
+    xs = o + 1
+    ys = o + 1 + n
+    lo = segment(u, p, xs, n)
+    if lo < 0:
+        return p[ys]
+    if lo >= n - 1:
+        return p[ys + n - 1]
     x0 = p[xs + lo]
     f = (u - x0) / (p[xs + lo + 1] - x0)
     return p[ys + lo] + f * (p[ys + lo + 1] - p[ys + lo])
@@ -146,24 +159,32 @@ def delay_write2(m, p, o, k, u, du):
 
 
 @njit(**_JIT)
+def delay_place(p, o, t):
+    """Where ``t − T`` falls among a delay's step samples: (pos, the step number of t − T as a
+    float — below -1e-9 before the delay has started; kav, the last sample stored at t; i0,
+    the sample at or before t − T, at least 0).  Shared by both interpolations."""
+    r = t / p[o + 4]
+    pos = r - p[o]
+    kav = int(math.ceil(r - 1e-6)) - 1
+    i0 = int(math.floor(pos + 1e-9))
+    if i0 < 0:
+        i0 = 0
+    return pos, kav, i0
+
+
+@njit(**_JIT)
 def delay_hermite(m, p, o, t):
     """A delay of an integrator's output at problem time ``t``: cubic Hermite interpolation
     between the two step samples around ``t − T`` with the integrator's derivatives stored
     beside them.  Interpolation error O(h⁴); a jump in a derivative of the input on a step
     boundary stays outside the interval (so a delay that is a whole number of steps keeps
     the fourth order through the discontinuities a delay equation propagates)."""
-    steps = p[o]
+    pos, kav, i0 = delay_place(p, o, t)
+    if pos < -1e-9:
+        return p[o + 1]
     h = p[o + 4]
     buflen = int(p[o + 2])
     base = int(p[o + 3])
-    r = t / h
-    pos = r - steps
-    if pos < -1e-9:
-        return p[o + 1]
-    kav = int(math.ceil(r - 1e-6)) - 1
-    i0 = int(math.floor(pos + 1e-9))
-    if i0 < 0:
-        i0 = 0
     if i0 >= kav:
         i0 = kav - 1
     if i0 < 0:
@@ -249,18 +270,11 @@ def ftable(u, p, o):
     xs = o + 2
     ys = xs + n
     ds = ys + n
-    if u <= p[xs]:
+    lo = segment(u, p, xs, n)
+    if lo < 0:
         return p[ys]
-    if u >= p[xs + n - 1]:
+    if lo >= n - 1:
         return p[ys + n - 1]
-    lo = 0
-    hi = n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) >> 1
-        if p[xs + mid] <= u:
-            lo = mid
-        else:
-            hi = mid
     x0 = p[xs + lo]
     hs = p[xs + lo + 1] - x0
     s = (u - x0) / hs
@@ -349,18 +363,11 @@ def delay_at(m, p, o, t):
     4-point Lagrange (cubic) interpolation of the samples at the step starts, the stencil
     kept inside the samples stored so far and after the delay's start (one-sided there).
     Interpolation error O(h⁴); before ``T`` has elapsed, ``initial``."""
-    steps = p[o]
-    h = p[o + 4]
-    buflen = int(p[o + 2])
-    base = int(p[o + 3])
-    r = t / h
-    pos = r - steps
+    pos, kav, i0 = delay_place(p, o, t)
     if pos < -1e-9:
         return p[o + 1]
-    kav = int(math.ceil(r - 1e-6)) - 1
-    i0 = int(math.floor(pos + 1e-9))
-    if i0 < 0:
-        i0 = 0
+    buflen = int(p[o + 2])
+    base = int(p[o + 3])
     lo = i0 - 1
     if lo > kav - 3:
         lo = kav - 3

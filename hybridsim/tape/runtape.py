@@ -22,7 +22,7 @@ parameters, DAC tables, and run settings::
                             # default_interrupt — about 100 per run, never the whole run)
       record: [x, v]        # component ids (default: every integrator)
       record_every: 10      # steps
-      kernel: auto          # auto | straight | table
+      kernel: auto          # auto | straight | table (bit-identical) | fast (folded, FMA)
       overload: {threshold: 1.0, policy: flag}   # flag | hold | stop
     output: ../out/mathieu  # where reports go (relative to the tape)
 
@@ -278,9 +278,9 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
                 raise InputError(f"cannot record unknown component '{rid}'", file=file,
                                  place=f"line {record.line_of(i)}", expected="a patched component id")
     every = node.integer("record_every", 1, minimum=1, maximum=10**12)
-    kernel = node.get_typed("kernel", str, "auto, straight or table", "auto")
-    if kernel not in ("auto", "straight", "table"):
-        raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight or table")
+    kernel = node.get_typed("kernel", str, "auto, straight, table or fast", "auto")
+    if kernel not in ("auto", "straight", "table", "fast"):
+        raise node.error("kernel", f"unknown kernel '{kernel}'", "auto, straight, table or fast")
     ovl = node.get_typed("overload", dict, "{threshold: MU, policy: flag|hold|stop}", None)
     threshold, policy = 1.0, "flag"
     if ovl is not None:
