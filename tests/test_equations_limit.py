@@ -88,5 +88,6 @@ def test_harness_times_the_limit_beside_the_patch(tmp_path):
         assert lim[name]["ratio"] > 0 and lim[name]["same_switches"], lim[name]
         assert lim[name]["max_abs_state_diff_mu"] < 1e-8
     assert lim["c_nofma_bit_identical_to_numba"] is True
+    assert lim["fast"]["same_switches"] and 0 < lim["fast"]["max_abs_diff_to_exact_mu"] < 1e-12
     line = render.limit_line(row, lim)
     assert "ours ÷ the patch's C" in line and f"{lim['eq_c']['ratio']:.2f}" in line

@@ -94,3 +94,17 @@ def test_folded_derivatives_of_the_reference_patch():
     q = folded["q"]
     assert [b[0] if b else None for b, _ in q] == ["x", "x", "x", "x", "s", "s", None]
     assert all(ln.count("*") in (1, 2) for ln in lines)
+
+
+def test_fast_kernel_from_the_command_line(tmp_path, capsys):
+    import json
+
+    from hybridsim.cli import main
+    assert main(["run", str(RUNTAPES / "harmonic.yaml"), "--set", "run.kernel=fast", "--out",
+                 str(tmp_path), "--quiet"]) == 0
+    assert json.loads((tmp_path / "harmonic_summary.json").read_text())["kernel"] == "fast"
+    capsys.readouterr()
+    assert main(["run", str(RUNTAPES / "harmonic.yaml"), "--set", "run.kernel=fastest", "--out",
+                 str(tmp_path / "bad"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown kernel 'fastest'" in err[0] and "table or fast" in err[0]

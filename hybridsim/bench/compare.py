@@ -186,6 +186,11 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
     c_runs = {}
     limits = _equations_limits(b, cc) if path.name == REFERENCE_TAPE else {}
     times.update({name: [] for name in limits})
+    fast = None
+    if limits and a.kernel.kind == "straight":   # the same patch on the fast kernel, beside
+        fast = analog_from_tape(tape, "fast")
+        fast.warm_up()
+        times["fast"] = []
     # warm-up round, then interleaved repetitions (ratios within one run)
     for rep in range(b.reps + 1):
         a.reset()
@@ -199,6 +204,12 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
             c_runs[name] = r
             if rep:
                 times[name].append(r.wall_seconds)
+        if fast is not None:
+            fast.reset()
+            t0 = time.perf_counter()
+            fast.run_schedule(n_int, spi, ids, table, scale)
+            if rep:
+                times["fast"].append(time.perf_counter() - t0)
         for name, limit_run in limits.items():
             r = limit_run(n_int)
             c_runs[name] = r
@@ -221,7 +232,7 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
             if tr.values.size else 0.0
         res["c_compile_s"] = cks["c"].compile_seconds
     if limits:
-        res["equations_limit"] = _limit_figures(times, c_runs, a, steps)
+        res["equations_limit"] = _limit_figures(times, c_runs, a, steps, fast)
     # the same generated code, interpreted
     res.update(_interpreted(b, a, tape, min(steps, 2000 if b.quick else 20000)))
     if res.get("python_ns_per_step"):
@@ -246,9 +257,10 @@ def _equations_limits(b, cc) -> dict:
     return out
 
 
-def _limit_figures(times: dict, runs: dict, a, steps: int) -> dict:
+def _limit_figures(times: dict, runs: dict, a, steps: int, fast=None) -> dict:
     """ns/step of each hand-written version, ours ÷ it repetition by repetition, and the
-    check that it integrates the same model (switch counts, largest state difference)."""
+    check that it integrates the same model (switch counts, largest state difference); the
+    same for the ``fast`` kernel when it ran beside."""
     tr = a.trace()
     states = np.array([tr[n] for n in STATE_NAMES]).T
     sw = a.relay_switches()
@@ -263,6 +275,13 @@ def _limit_figures(times: dict, runs: dict, a, steps: int) -> dict:
                      "ratio": _median([x / y for x, y in zip(times["numba"], times[name])]),
                      "switches": list(r.switches), "same_switches": tuple(r.switches) == ours_sw,
                      "max_abs_state_diff_mu": float(np.max(np.abs(r.samples[:n] - states[:n])))}
+    if fast is not None and "eq_c" in times:
+        ft = fast.trace()
+        out["fast"] = {"ns_per_step": 1e9 * _median(times["fast"]) / steps,
+                       "ratio": _median([x / y for x, y in zip(times["fast"], times["eq_c"])]),
+                       "ratio_to_exact": _median([x / y for x, y in zip(times["fast"], times["numba"])]),
+                       "same_switches": fast.relay_switches() == sw,
+                       "max_abs_diff_to_exact_mu": float(np.max(np.abs(ft.values - tr.values)))}
     if "eq_c_nofma" in runs:
         out["c_nofma_bit_identical_to_numba"] = bool(np.array_equal(runs["eq_c_nofma"].samples,
                                                                     runs["eq_numba"].samples))

@@ -25,6 +25,12 @@ def limit_line(row: dict, lim: dict) -> str:
     same = all(e["same_switches"] for e in checks)
     diff = max((e["max_abs_state_diff_mu"] for e in checks), default=float("nan"))
     bit = lim.get("c_nofma_bit_identical_to_numba")
+    fk = lim.get("fast")
+    if fk:
+        parts.append(f"the patch on the `fast` kernel {fk['ns_per_step']:.1f} ns/step (÷ hand C **{fk['ratio']:.2f}**, "
+                     f"÷ the exact kernel {fk['ratio_to_exact']:.2f}; same switches: "
+                     f"{'yes' if fk['same_switches'] else '**no**'}, largest difference to the exact trace "
+                     f"{fk['max_abs_diff_to_exact_mu']:.1e} MU)")
     return ("- equations limit (the workload written by hand from the spec, `hybridsim/bench/limit.py`): "
             + "; ".join(parts) + f"; ours {row['ns_per_step']:.1f} ns/step, ours ÷ the patch's C "
             f"{_f(row.get('ratio_to_c'), '{:.2f}')}.  Same switch counts as the patch: "
@@ -207,7 +213,10 @@ def render_readme_section(results: dict) -> str:
         *[ln for ln in ref_lines if ln.startswith("- RK4") or ln.startswith("- Euler")], "",
         "Baselines: the same patch emitted as straight-line C (`hybridsim/machine/c_emitter.py`, same "
         "operation order; `cc -O3 -march=native`, and `-ffp-contract=off`, which gives a trace bit-identical "
-        "to the numba kernel), the generated code run by the Python interpreter, a hand-written plain Python "
+        "to the numba kernel); the *equations limit*: the reference workload written by hand from the spec "
+        "(`hybridsim/bench/limit.py`: x' = A(t)x + B(t)u, the three relays and the limiter, RK4, no patch), "
+        "in C at `-O3 -march=native` and without FMA, and in numba; "
+        "the generated code run by the Python interpreter, a hand-written plain Python "
         "loop and scipy `solve_ivp` of the reference model (RK45, rtol 1e-6, relays in the right-hand side — "
         "what a user would otherwise write), batch fast-time runs (64 runs, `numba.set_num_threads(1)` against "
         "all cores), paced runs (`hybridsim.digital.measure`), JIT compile cold (a fresh `HYBRIDSIM_CACHE`, "
