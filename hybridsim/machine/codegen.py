@@ -775,11 +775,10 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     # the latched peaks, kept here in locals (pk).  Otherwise the peaks are stored and
     # _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
+    src += [f"{I3}quiet = fast and ({quiet})"]
     if deferred:
-        src += [f"{I3}quiet = fast and ({quiet})",
-                f"{I3}if not quiet or krem == 0 or n == spi:"] + [I4 + ln for ln in last.values()]
-        quiet = "True"
-    src += [f"{I3}if {'quiet' if deferred else f'fast and ({quiet})'}:"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
+        src += [f"{I3}if not quiet or krem == 0 or n == spi:"] + [I4 + ln for ln in last.values()]
+    src += [f"{I3}if quiet:"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
             f"{I4}st = 0",
             f"{I3}else:"] + [f"{I4}ovl_peak[{i}] = pk{i}" for i in watched] + [
             f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
@@ -822,14 +821,16 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     head, loop = src[:4], "\n".join(src[4:])
     # The sampled elements' memory in locals too, when the loop only indexes m by literals
     # (a helper given the whole m, e.g. a delay line, keeps it in the array)
+    mslots: list[int] = []
     if not re.search(r"\bm\b(?!\[\d+\])", loop):
         mslots = sorted({int(q) for q in re.findall(r"\bm\[(\d+)\]", loop)})
         loop = re.sub(r"\bm\[(\d+)\]", r"m_\1", loop)
-        loop = loop.replace("    #M_LOAD#", "\n".join(f"    m_{q} = m[{q}]" for q in mslots) or "    pass")
-        loop = loop.replace("#M_STORE#", "#M_STORE#" + "".join(f"; m[{q}] = m_{q}" for q in mslots))
-    else:
-        loop = loop.replace("    #M_LOAD#", "    pass")
-    loop = re.sub(r"(\s*)#M_STORE#(; )?([^\n]*)", lambda mt: (mt.group(1) + mt.group(3).replace("; ", mt.group(1))) if mt.group(3) else "", loop)
+
+    def memory(mt: re.Match) -> str:   # the #M_LOAD# / #M_STORE# lines: m to locals and back
+        ind, what = mt.group(1), mt.group(2)
+        lines = [f"m_{q} = m[{q}]" if what == "LOAD" else f"m[{q}] = m_{q}" for q in mslots]
+        return "\n".join(ind + ln for ln in lines or ["pass"])
+    loop = re.sub(r"^( *)#M_(LOAD|STORE)#$", memory, loop, flags=re.M)
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
     loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
