@@ -1,12 +1,14 @@
-"""``hybridsim bench``: the command line of the harness (parses, runs, prints)."""
+"""``hybridsim bench``: the benchmark harness (:mod:`hybridsim.bench`) — parses, runs, prints."""
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
+from ..bench.harness import run_harness
 from ..errors import InputError
-from .harness import run_harness
 
-def add_parser(sub) -> None:
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark harness: speed-ups against scipy, Python, C and the targets",
                        description="Time every example tape and the reference workload; write "
                                    "results.json and RESULTS.md.")
@@ -23,7 +25,7 @@ def add_parser(sub) -> None:
                    help="skip the cold-compile and whole-process measurements")
     p.set_defaults(func=cmd_bench)
 
-def cmd_bench(args) -> int:
+def cmd_bench(args: argparse.Namespace) -> int:
     from rich.console import Console
     con = Console(stderr=True)
     if args.publish and (args.quick or args.out):

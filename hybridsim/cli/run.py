@@ -12,8 +12,9 @@ from ..report.pot_listing import pot_listing
 from ..api import write_run_files
 from ..report.run_report import print_run
 from ..tape.runtape import load_tape
-from .console import DigitalConsole
-from .report import print_pace
+from ..digital.console import DigitalConsole
+from ..digital.report import print_pace
+from . import output_dir
 from ..report.terminal import console, styled, description_column
 
 
@@ -23,7 +24,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "trace (.npz, .csv), a JSON summary and a strip chart.")
     p.add_argument("tape", help="run tape (YAML)")
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
-    p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
+    p.add_argument("--kernel", choices=("auto", "straight", "table", "fast"),
+                   help="override the tape's kernel (fast: folded coefficients and FMA, not bit-identical)")
     p.add_argument("--quiet", action="store_true",
                    help="print nothing but errors (the summary files still say everything)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -45,14 +47,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="add a slow digital task of MS milliseconds (forces overruns when paced)")
     p.add_argument("--slow-every", type=whole(minimum=1, maximum=10**9), metavar="N", help="run the injected slow task every N-th interrupt")
     p.set_defaults(func=cmd_run, pace_mode=None)
-
-
-def output_dir(tape, out: str | None) -> Path:
-    if out:
-        return Path(out)
-    if tape.output is not None:
-        return tape.output
-    return Path("out") / Path(tape.file).stem
 
 
 def cmd_run(args: argparse.Namespace) -> int:
