@@ -11,7 +11,9 @@ above :data:`CHUNK` components), ``"table"`` (one interpreter for every patch)
 or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components) — all bit-identical —
 and ``"fast"``: the straight-line kernel with each integrator's input folded into one
 coefficient per source and fused multiply-adds (:func:`codegen.fold_derivatives`), which
-rounds differently (traces agree to rounding, not bit for bit).
+rounds differently (traces agree to rounding, not bit for bit).  Folding is done in the
+fused loop only: a patch with located elements, or one above :data:`CHUNK` components, gets
+the same code under ``fast`` as under ``straight``.
 """
 from __future__ import annotations
 
