@@ -127,7 +127,7 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         Fast-time, or wall clock kept at the time scale (default: the tape's ``pace.mode``).
     time_scale : float, optional
         β to keep when paced.
-    kernel : {"auto", "straight", "table"}, optional
+    kernel : {"auto", "straight", "table", "fast"}, optional
         Override of the tape's kernel.
     set : mapping or list of str, optional
         What-if overrides (see :func:`load_tape`).
@@ -307,7 +307,7 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         ``pot:ID=K``.
     out : path, optional
         Directory for ``check.json``, ``setup.json`` and the dynamic-check plot (``None``: no files).
-    kernel : {"auto", "straight", "table"}, optional
+    kernel : {"auto", "straight", "table", "fast"}, optional
         Override of the tape's kernel.
     report_to : rich.console.Console, optional
         Where the faults injected and the checks' listing are printed (default: silent).

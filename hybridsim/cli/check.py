@@ -21,7 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", help="directory for check.json and dynamic_check.png "
                                  "(default: the tape's output directory)")
     p.add_argument("--json", action="store_true", help="print the JSON report instead of tables")
-    p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
+    p.add_argument("--kernel", choices=("auto", "straight", "table", "fast"),
+                   help="override the tape's kernel (fast: folded coefficients and FMA, not bit-identical)")
     p.set_defaults(func=cmd_check)
 
 
