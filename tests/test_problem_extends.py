@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hybridsim.checks.digital_sim import simulate
+from hybridsim.tape.digital_sim import simulate
 from hybridsim.cli import main
 from hybridsim.errors import HybridsimError
 from hybridsim.tape.problem import load_problem
