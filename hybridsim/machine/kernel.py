@@ -24,9 +24,10 @@ from types import ModuleType
 import numpy as np
 
 from .cache import cache_subdir, heal_call, warn
-from .codegen import TABLE_SOURCE, straight_line_source, table_program
+from .codegen import straight_line_source
 from .layout import Layout
 from .patchboard import Patch
+from .table import TABLE_SOURCE, table_program
 
 #: Above this many components ``auto`` picks the table-driven kernel.
 TABLE_THRESHOLD = 400
