@@ -1,0 +1,166 @@
+"""The table-driven kernel on random patches: every element kind it runs, wired at random
+(acyclic, so any level structure occurs), gives the straight-line kernel's trace bit for
+bit; and its op program groups a patch into few segments."""
+from __future__ import annotations
+
+import numpy as np
+
+from hybridsim.machine import AnalogConsole
+from hybridsim.machine.layout import Layout
+from hybridsim.machine.table import SEG, levels, table_program
+
+from conftest import make_patch
+
+#: Every element kind (cycled through, then drawn at random).
+KINDS = ["summer", "pot", "inverter", "multiplier", "limiter", "dac", "comparator", "relay", "adc",
+         "divider", "sqrt", "dfg", "deadband", "switch", "track_hold", "delay", "noise", "function",
+         "abs", "sign", "min", "max", "and", "or", "not", "flipflop", "monostable", "edge", "reference"]
+LOGIC = ("comparator", "and", "or", "not", "flipflop", "monostable", "edge")
+
+
+def random_patch_spec(seed: int, n: int = 40) -> list[dict]:
+    """A random acyclic patch with every element kind (cycled), wired to earlier elements."""
+    rng = np.random.default_rng(seed)
+    comps = [{"id": f"i{j}", "type": "integrator", "ic": round(float(rng.uniform(-0.5, 0.5)), 3),
+              "rate": 10, "inputs": []} for j in range(4)]
+    comps += [{"id": "r0", "type": "reference", "value": 0.5}]
+    names = [c["id"] for c in comps]
+    logic = []
+
+    def pick() -> str:
+        return str(rng.choice(names))
+
+    def pickl() -> str:   # a logic signal, once there is one
+        return str(rng.choice(logic)) if logic else pick()
+
+    for q in range(n):
+        kind = KINDS[q % len(KINDS)] if q < len(KINDS) else str(rng.choice(KINDS))
+        cid = f"{kind[:3]}{q}"
+        c = {"id": cid, "type": kind}
+        if kind == "summer":
+            c["inputs"] = [pick() if rng.random() < 0.8 else {"from": pick(), "gain": 10}
+                           for _ in range(int(rng.integers(1, 6)))]
+        elif kind == "inverter":
+            c["inputs"] = [pick()]
+        elif kind == "pot":
+            c.update(input=pick(), setting=round(float(rng.uniform(0.05, 0.95)), 4))
+        elif kind == "dac":
+            c.update(value=round(float(rng.uniform(-0.5, 0.5)), 3))
+            if rng.random() < 0.7:
+                c["input"] = pick()
+        elif kind in ("adc", "sqrt", "abs", "sign"):
+            c["input"] = pick()
+        elif kind in ("multiplier",):
+            c.update(x=pick(), y=pick())
+        elif kind == "divider":
+            den = f"den{q}"
+            comps.append({"id": den, "type": "max", "a": "r0", "b": pick()})
+            names.append(den)
+            c.update(x=pick(), y=den)
+        elif kind == "dfg":
+            c.update(input=pick(), x=[-1, -0.2, 0.3, 1], y=[-0.4, 0.0, 0.5, 0.7])
+        elif kind == "limiter":
+            c.update(input=pick(), low=-0.4, high=0.3)
+        elif kind == "deadband":
+            c.update(input=pick(), width=0.1)
+        elif kind == "comparator":
+            c.update(inputs=[pick() for _ in range(int(rng.integers(1, 3)))], hysteresis=0.05)
+        elif kind == "relay":
+            c.update(input=pick(), deadband=0.1, hysteresis=0.02, magnitude=0.5)
+        elif kind == "switch":
+            c.update(control=pickl(), a=pick(), b=pick())
+        elif kind == "track_hold":
+            c.update(input=pick(), control=pickl())
+        elif kind == "delay":
+            c.update(input=pick(), time=0.05)
+        elif kind == "noise":
+            c.update(amplitude=0.05, interval=0.03, seed=int(rng.integers(1, 99)))
+        elif kind == "function":
+            c.update(expr="0.3*sin(3*t) + 0.1*t", scale=1)
+        elif kind == "reference":
+            c.update(value=round(float(rng.uniform(-0.9, 0.9)), 3))
+        elif kind in ("min", "max", "and", "or"):
+            c.update(a=pick() if kind in ("min", "max") else pickl(), b=pick() if kind in ("min", "max") else pickl())
+        elif kind == "not":
+            c["input"] = pickl()
+        elif kind == "flipflop":
+            c.update(set=pickl(), reset=pickl())
+        elif kind in ("monostable", "edge"):
+            c["input"] = pickl()
+            if kind == "monostable":
+                c["width"] = 0.07
+        comps.append(c)
+        names.append(cid)
+        if kind in LOGIC:
+            logic.append(cid)
+    # integrator inputs: small pots on random elements, and damping on themselves
+    for j in range(4):
+        ins = []
+        for q in range(3):
+            pid = f"k{j}_{q}"
+            comps.append({"id": pid, "type": "pot", "setting": 0.1, "input": pick()})
+            ins.append(pid)
+        comps[j]["inputs"] = ins + [{"from": f"i{j}", "gain": 1}]
+    comps[0]["hold"] = logic[0]
+    comps[1]["reset"] = logic[1]
+    return comps
+
+
+def test_table_kernel_matches_straight_line_bit_for_bit_on_a_random_patch():
+    seed = 5     # a draw in which every relay and logic element changes state in the run
+    patch = make_patch(*random_patch_spec(seed))
+    assert {c.kind for c in patch.components.values()} >= set(KINDS) | {"integrator"}
+    rec = list(patch.order)
+    dacs = [c.id for c in patch.of_kind("dac")]
+    rows = np.random.default_rng(seed).uniform(-0.6, 0.6, (4, len(dacs)))
+    traces = {}
+    for kind, chunk in (("straight", None), ("table", None)):
+        for method in ("euler", "rk4"):
+            c = AnalogConsole(patch, step=0.01, method=method, record=rec, kernel=kind)
+            c.run_schedule(4, 60, dacs, rows, np.ones(len(dacs)))
+            traces[(kind, chunk, method)] = (c.trace().values, c.relay_switches())
+    for (kind, chunk, method), (vals, switches) in traces.items():
+        base, base_sw = traces[("straight", None, method)]
+        assert vals.shape == (241, len(rec))
+        np.testing.assert_array_equal(vals, base, err_msg=f"{kind} {chunk} {method}")
+        assert switches == base_sw
+    # the run exercised the sampled elements: relays switched, the logic changed state
+    vals = traces[("table", None, "rk4")][0]
+    moved = {patch.components[cid].kind for j, cid in enumerate(rec) if np.ptp(vals[:, j]) > 0}
+    assert set(LOGIC) | {"relay", "track_hold", "switch", "noise", "delay"} <= moved
+
+
+def test_levels_order_every_element_after_its_sources():
+    patch = make_patch(*random_patch_spec(3, n=60))
+    lev = levels(patch)
+    for c in patch.components.values():
+        if c.type.feedthrough:
+            for w in c.sources():
+                assert lev[c.id] > lev[w.source], (c.id, w.source)
+        else:
+            assert lev[c.id] == 0
+    seg = table_program(patch, Layout(patch))[0]
+    assert seg[0, 1] == 0 and seg[-1, 2] == len(patch.order)
+    assert np.all(seg[1:, 1] == seg[:-1, 2])          # the segments cover the rows, in order
+
+
+def _ring(stages: int):
+    comps = []
+    for i in range(stages):
+        j = (i - 1) % stages
+        comps += [{"id": f"v{i}", "type": "integrator", "inputs": [f"kx{i}", f"kc{i}", f"kn{i}"]},
+                  {"id": f"x{i}", "type": "integrator", "ic": 0.5 if i == 0 else 0.0, "inputs": [f"n{i}"]},
+                  {"id": f"n{i}", "type": "inverter", "inputs": [f"v{i}"]},
+                  {"id": f"kx{i}", "type": "pot", "setting": 0.9, "input": f"x{i}"},
+                  {"id": f"kc{i}", "type": "pot", "setting": 0.2, "input": f"v{i}"},
+                  {"id": f"kn{i}", "type": "pot", "setting": 0.05, "input": f"x{j}"}]
+    return make_patch(*comps)
+
+
+def test_a_ring_of_any_size_is_three_segments():
+    """Integrator outputs, then every pot, then every inverter: one loop each, whatever the size."""
+    for stages in (2, 40):
+        patch = _ring(stages)
+        seg = table_program(patch, Layout(patch))[0]
+        assert [int(s) for s in seg[:, 0]] == [SEG["copy"], SEG["pot"], SEG["sum1"]]
+        assert [int(s) for s in seg[:, 2] - seg[:, 1]] == [2 * stages, 3 * stages, stages]
