@@ -158,9 +158,17 @@ def _ring(stages: int):
 
 
 def test_a_ring_of_any_size_is_three_segments():
-    """Integrator outputs, then every pot, then every inverter: one loop each, whatever the size."""
+    """Integrator outputs, then every inverter, then every pot: one loop each, whatever the size;
+    in a stage only the inverters have a loop (the pots are read inside the integrators' sums)."""
     for stages in (2, 40):
         patch = _ring(stages)
-        seg = table_program(patch, Layout(patch))[0]
-        assert [int(s) for s in seg[:, 0]] == [SEG["copy"], SEG["pot"], SEG["sum1"]]
-        assert [int(s) for s in seg[:, 2] - seg[:, 1]] == [2 * stages, 3 * stages, stages]
+        prog = table_program(patch, Layout(patch))
+        seg, seg_s, srs, pk = prog[0], prog[10], prog[11], prog[12]
+        assert [int(s) for s in seg[:, 0]] == [SEG["copy"], SEG["sum1"], SEG["fold"]]
+        assert [int(s) for s in seg[:, 2] - seg[:, 1]] == [2 * stages, stages, 3 * stages]
+        assert [int(s) for s in seg_s[:, 0]] == [SEG["sum1"]]
+        assert int((pk >= 0).sum()) == 3 * stages          # every pot term, folded
+        layout = Layout(patch)
+        integ = prog[5]
+        a = int(integ[integ[:, 0] == layout.signal["v0"]][0, 3])
+        assert [int(q) for q in srs[a:a + 3]] == [layout.signal[s] for s in ("x0", "v0", f"x{stages - 1}")]

@@ -27,7 +27,7 @@ from .cache import cache_subdir, heal_call, warn
 from .codegen import straight_line_source
 from .layout import Layout
 from .patchboard import Patch
-from .table import TABLE_SOURCE, table_program
+from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 
 #: Above this many components ``auto`` picks the table-driven kernel.
 TABLE_THRESHOLD = 400
@@ -128,8 +128,9 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     layout = Layout(patch)
     kind = choose_kind(patch, kind)
     if kind == "table":
-        module = _load_module(TABLE_SOURCE, "table")
         prog = table_program(patch, layout)
+        module = (_load_module(TABLE_LOCATE_SOURCE, "table_located") if prog[9][1] > 0
+                  else _load_module(TABLE_SOURCE, "table"))
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
         module = _load_module(straight_line_source(patch, layout, chunk), patch.wiring_key())

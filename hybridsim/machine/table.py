@@ -33,6 +33,8 @@ only its inputs and writes only its own output and memory.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from .codegen import CHECK_SOURCE, HEADER, RUN_STEPS_LOCATE_SOURCE, SCHEDULE_SOURCE, has_modes, located
@@ -60,16 +62,16 @@ INTEG_PORTS = ("hold", "reset", "load", "load_value")
 #: dispatch on the ``ops`` row's kind (every element the others do not cover).
 SEG = {name: i for i, name in enumerate([
     "generic", "copy", "pot", "sum1", "sum2", "sum3", "sum", "dac", "dac_const", "multiplier",
-    "adc", "limiter", "reference"])}
+    "adc", "limiter", "fold"])}
 
 #: The body of one evaluation pass (segments, then the integrator derivatives), written
 #: into ``_pass`` and, with the run loop's own arrays, into every stage of the plain loop.
 PASS_BODY = """\
-{i}    for s in range(seg.shape[0]):
-{i}        op = seg[s, 0]
-{i}        r0 = seg[s, 1]
-{i}        r1 = seg[s, 2]
-{i}        if op == 2:      # pot
+{i}    for s in range({seg}.shape[0]):
+{i}        op = {seg}[s, 0]
+{i}        r0 = {seg}[s, 1]
+{i}        r1 = {seg}[s, 2]
+{i}        if op == 2 or op == 12:      # pot (folded into its readers in a stage)
 {i}            for r in range(r0, r1):
 {i}                {sig}[hot[r, 0]] = p[hot[r, 1]] * {sig}[hot[r, 2]]
 {i}        elif op == 1:    # integrator output
@@ -78,22 +80,22 @@ PASS_BODY = """\
 {i}        elif op == 3:    # inverter, or a summer of one input
 {i}            for r in range(r0, r1):
 {i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(gain[a] * {sig}[src[a]])
+{i}                {sig}[hot[r, 0]] = -(TERM(a))
 {i}        elif op == 4:    # summer of two inputs
 {i}            for r in range(r0, r1):
 {i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(gain[a] * {sig}[src[a]] + gain[a + 1] * {sig}[src[a + 1]])
+{i}                {sig}[hot[r, 0]] = -(TERM(a) + TERM(a + 1))
 {i}        elif op == 5:    # summer of three inputs
 {i}            for r in range(r0, r1):
 {i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -((gain[a] * {sig}[src[a]] + gain[a + 1] * {sig}[src[a + 1]])
-{i}                                   + gain[a + 2] * {sig}[src[a + 2]])
+{i}                {sig}[hot[r, 0]] = -((TERM(a) + TERM(a + 1))
+{i}                                   + TERM(a + 2))
 {i}        elif op == 6:    # summer of more inputs
 {i}            for r in range(r0, r1):
 {i}                a = hot[r, 1]
-{i}                acc = gain[a] * {sig}[src[a]]
+{i}                acc = TERM(a)
 {i}                for q in range(a + 1, a + hot[r, 2]):
-{i}                    acc += gain[q] * {sig}[src[q]]
+{i}                    acc += TERM(q)
 {i}                {sig}[hot[r, 0]] = -acc
 {i}        elif op == 7:    # multiplying DAC (stairstep)
 {i}            for r in range(r0, r1):
@@ -113,30 +115,61 @@ PASS_BODY = """\
 {i}                {sig}[hot[r, 0]] = min(max({sig}[hot[r, 2]], p[o]), p[o + 1])
 {i}        else:            # generic
 {i}            _generic(r0, r1, hot, ops, {x}, p, m, {sig}, {k}, {h}, {t}, {start}, {jev}, src, gain)
-{i}    for r in range(integ.shape[0]):
-{i}        a = integ[r, 3]
-{i}        acc = gain[a] * {sig}[src[a]]
-{i}        for q in range(a + 1, a + integ[r, 4]):
-{i}            acc += gain[q] * {sig}[src[q]]
-{i}        {dx}[integ[r, 1]] = -p[integ[r, 2] + 1] * acc
+{i}    for s in range(iseg.shape[0]):     # the integrators' derivatives, by number of inputs
+{i}        nt = iseg[s, 0]
+{i}        r0 = iseg[s, 1]
+{i}        r1 = iseg[s, 2]
+{i}        if nt == 1:
+{i}            for r in range(r0, r1):
+{i}                a = integ[r, 3]
+{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * TERM(a)
+{i}        elif nt == 2:
+{i}            for r in range(r0, r1):
+{i}                a = integ[r, 3]
+{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * (TERM(a) + TERM(a + 1))
+{i}        elif nt == 3:
+{i}            for r in range(r0, r1):
+{i}                a = integ[r, 3]
+{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
+{i}        else:
+{i}            for r in range(r0, r1):
+{i}                a = integ[r, 3]
+{i}                acc = TERM(a)
+{i}                for q in range(a + 1, a + nt):
+{i}                    acc += TERM(q)
+{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * acc
 {i}    for q in range(ictl.shape[0]):
 {i}        r = ictl[q]
 {i}        if integ[r, 5] >= 0 and {sig}[integ[r, 5]] > 0.5:
-{i}            {dx}[integ[r, 1]] = 0.0
+{i}            {dx}integ[r, 1]] = 0.0
 {i}        if integ[r, 6] >= 0 and {sig}[integ[r, 6]] > 0.5:
-{i}            {dx}[integ[r, 1]] = 0.0
+{i}            {dx}integ[r, 1]] = 0.0
 """
 
 
 I1, I2 = " " * 4, " " * 8   # the pass body is indented 4 more: the loop body, a stage branch
 
 
-def _pass_at(indent: str, x: str, sig: str, dx: str, k: str, h: str, t: str, start: str) -> str:
-    """The pass body over the loop's own arrays (textual: no call, no array refcounts)."""
-    return PASS_BODY.format(i=indent, x=x, sig=sig, dx=dx, k=k, h=h, t=t, start=start, jev="-1")
+def _body(folded: bool, **names: str) -> str:
+    """PASS_BODY with its names; ``folded``: a stage's pass, over the stage segments (no
+    integrator copies, no folded pots) with every summing term read through ``pc``/``srs``."""
+    term = (r"gain[\1] * (pc[\1] * {sig}[srs[\1]])" if folded else r"gain[\1] * {sig}[src[\1]]").format(**names)
+    seg = "seg_s" if folded else "seg"
+    return re.sub(r"TERM\(([^()]+)\)", term, PASS_BODY.format(seg=seg, **names))
 
 
-TABLE_SOURCE = HEADER + """
+def _pass_at(indent: str, x: str, sig: str, dx: str, k: str, h: str, t: str, start: str,
+             folded: bool = False) -> str:
+    """The pass body over the loop's own arrays (textual: no call, no array refcounts);
+    ``dx`` opens the subscript of a derivative (``"dx["``, ``"sl[q, "``)."""
+    return _body(folded, i=indent, x=x, sig=sig, dx=dx, k=k, h=h, t=t, start=start, jev="-1")
+
+
+def _pass_src(dx: str) -> str:
+    return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev")
+
+
+_COMMON = HEADER + """
 _INL = dict(_JIT, inline="always")   # inlined at numba IR level: no call, no array refcounts
 
 @njit(**_INL)
@@ -345,15 +378,15 @@ def _generic(r0, r1, hot, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
 
 
 @njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl):
-""" + PASS_BODY.format(x="x", sig="sig", dx="dx", k="k", h="h", t="t", start="start", jev="jev", i="") + """    return 0
+def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg):
+""" + _pass_src("dx[") + """    return 0
 
 
 @njit(**_JIT)
 def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
     # a step start after its pass: integrator reset/load (and a second pass when a state
     # changed), the delay lines' writes
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta = prog
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
     if meta[0] != 0:
         chg = 0.0
         for r in range(integ.shape[0]):
@@ -368,7 +401,7 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
                     x[j] = sig[integ[r, 8]]
                     chg = 1.0
         if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, -1, seg, hot, ops, src, gain, integ, ictl)
+            _pass(x, p, m, sig, dx, k, h, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
     if writes:
         for q in range(drows.shape[0]):
             r = drows[q]
@@ -381,8 +414,8 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
 
 @njit(**_JIT)
 def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta = prog
-    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
+    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg)
     if start and (meta[0] != 0 or (writes and drows.shape[0] > 0)):
         _start_rest(x, p, m, sig, dx, k, h, t, writes, prog)
     return 0
@@ -395,15 +428,15 @@ def start(x, p, m, v, dx, k, h, w, prog):
 
 @njit(**_JIT)
 def stage(x, p, m, dx, t, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta = prog
-    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
+    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
 
 
 # the same, inlined into the plain run loop (no call per stage)
 @njit(**_JIT)
 def probe(x, p, m, dx, t, g, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta = prog
-    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
+    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
     for j in range(lrows.shape[0]):
         r = lrows[j]
         o = ops[r, 3]
@@ -422,26 +455,38 @@ def event(x, p, m, v, dx, k, h, t, jev, w, prog):
 @njit(**_JIT)
 def n_located(prog):
     return prog[9][1]
-""" + CHECK_SOURCE + """
+""" + CHECK_SOURCE
+
+#: The plain run loop (a patch without located elements).
+PLAIN_LOOP_SOURCE = """
 @njit(**_JIT)
-def _run_steps_plain(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-                     rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
-    # codegen.RUN_STEPS_SOURCE with start and stage written out over the inlined pass: the
-    # same operations in the same order (so the same trace), no call per stage
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta = prog
+def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
+    # codegen.RUN_STEPS_SOURCE with the start and the stages written out over the pass body:
+    # the same operations in the same order (so the same trace), no call per stage
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg = prog
     rest = meta[0] != 0 or drows.shape[0] > 0
+    # p is constant within a call (DAC rows load between calls): each summing term's folded
+    # pot or DAC setting, 1.0 for a plain term (exact: 1.0·u = u), read once
+    pc = np.ones(src.shape[0])
+    for q in range(src.shape[0]):
+        if pk[q] >= 0:
+            pc[q] = p[pk[q]]
     nx = x.shape[0]
-    dx = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    k4 = np.zeros(nx)
-    xs = np.empty(nx)
+    sl = np.zeros((4, nx))     # slopes: the step start's (k1), then each stage's
+    dx = np.zeros(nx)          # k1 again, as a vector, for the reset/load pass and delay writes
     nrec = rec_t.shape[0]
+    nst = 0 if method == 0 else (1 if method == 1 else 3)
     for n in range(nsteps + 1):
         k = k0 + n
         t = k * h
-""" + _pass_at(I1, "x", "v", "dx", "k", "h", "t", "True") + """        if rest:
+        q = 0
+""" + _pass_at(I1, "x", "v", "sl[0, ", "k", "h", "t", "True") + """        if rest:
+            for i in range(nx):
+                dx[i] = sl[0, i]
             _start_rest(x, p, m, v, dx, k, h, t, True, prog)
+            for i in range(nx):
+                sl[0, i] = dx[i]
         st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
         if not (n == nsteps and not final):
             if k % rec_every == 0 and cnt[0] < nrec:
@@ -454,44 +499,30 @@ def _run_steps_plain(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx,
             return st
         if n == nsteps:
             return 0
-        if method == 0:
+        for q in range(nst):     # Heun: x + h·k1 at t + h; RK4: x + h/2·k1, x + h/2·k2 at t + h/2, x + h·k3 at t + h
+            c = h * 0.5 if (method == 2 and q < 2) else h
+            ts = t + 0.5 * h if (method == 2 and q < 2) else t + h
             for i in range(nx):
-                x[i] = x[i] + h * dx[i]
+                w[isig[i]] = x[i] + c * sl[q, i]     # the integrator outputs, straight into w
+            qq = q + 1
+""" + _pass_at(I2, "x", "w", "sl[qq, ", "0", "0.0", "ts", "False", folded=True) + """        if method == 0:
+            for i in range(nx):
+                x[i] = x[i] + h * sl[0, i]
         elif method == 1:
             for i in range(nx):
-                xs[i] = x[i] + h * dx[i]
-            ts = t + h
-""" + _pass_at(I2, "xs", "w", "k2", "0", "0.0", "ts", "False") + """            for i in range(nx):
-                x[i] = x[i] + (h * 0.5) * (dx[i] + k2[i])
+                x[i] = x[i] + (h * 0.5) * (sl[0, i] + sl[1, i])
         else:
             for i in range(nx):
-                xs[i] = x[i] + (h * 0.5) * dx[i]
-            ts = t + 0.5 * h
-""" + _pass_at(I2, "xs", "w", "k2", "0", "0.0", "ts", "False") + """            for i in range(nx):
-                xs[i] = x[i] + (h * 0.5) * k2[i]
-            ts = t + 0.5 * h
-""" + _pass_at(I2, "xs", "w", "k3", "0", "0.0", "ts", "False") + """            for i in range(nx):
-                xs[i] = x[i] + h * k3[i]
-            ts = t + h
-""" + _pass_at(I2, "xs", "w", "k4", "0", "0.0", "ts", "False") + """            for i in range(nx):
-                x[i] = x[i] + (h / 6.0) * (((dx[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i])
+                x[i] = x[i] + (h / 6.0) * (((sl[0, i] + 2.0 * sl[1, i]) + 2.0 * sl[2, i]) + sl[3, i])
         cnt[1] += 1
     return 0
 
-""" + RUN_STEPS_LOCATE_SOURCE.replace("def run_steps(", "def _run_steps_located(") + """
-#: The table kernel has both run loops; run_steps picks one per call (per interval, not per
-#: step) from the patch's number of located elements, so one module serves every patch.
-@njit(**_JIT)
-def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
-    if prog[9][1] > 0:
-        return _run_steps_located(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx,
-                                  rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
-                                  stop_on_overload)
-    return _run_steps_plain(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-                            rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload)
+"""
 
-""" + SCHEDULE_SOURCE
+#: Two modules, each compiled once for every patch: without and with located elements
+#: (the second has the run loop that splits a step at a switching instant).
+TABLE_SOURCE = _COMMON + PLAIN_LOOP_SOURCE + SCHEDULE_SOURCE
+TABLE_LOCATE_SOURCE = _COMMON + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
 
 
 def levels(patch: Patch) -> dict[str, int]:
@@ -505,8 +536,27 @@ def levels(patch: Patch) -> dict[str, int]:
     return lev
 
 
-def _seg_op(c, layout: Layout) -> str:
+#: Elements whose summing inputs a stage reads through ``pc``/``srs`` (a comparator sums only at
+#: a step start, so it never reads a folded output in a stage).
+SUMMING = ("summer", "inverter", "integrator", "comparator")
+
+
+def foldable(patch: Patch) -> set[str]:
+    """Pots and stairstep multiplying DACs read only as summing inputs: in a stage their
+    ``setting·input`` is computed inside each reader's sum (the same product, so the same
+    rounding) instead of in a row of its own."""
+    ported = {w.source for c in patch.components.values() for w in c.ports.values()}
+    summed_by_other = {w.source for c in patch.components.values() if c.kind not in SUMMING
+                       for w in c.inputs}
+    return {c.id for c in patch.components.values()
+            if (c.kind == "pot" or (c.kind == "dac" and not c.linear_hold and "input" in c.ports))
+            and c.id not in ported and c.id not in summed_by_other}
+
+
+def _seg_op(c, layout: Layout, fold: set[str] = frozenset()) -> str:
     """The segment operation that computes ``c``."""
+    if c.id in fold:
+        return "fold"
     kind = c.kind
     if kind == "integrator":
         return "copy"
@@ -526,7 +576,8 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
     """The arrays the table-driven kernel runs for ``patch`` (see :data:`TABLE_SOURCE`)."""
     lev = levels(patch)
     pos = {cid: i for i, cid in enumerate(patch.order)}
-    opname = {cid: _seg_op(patch.components[cid], layout) for cid in patch.order}
+    fold = foldable(patch)
+    opname = {cid: _seg_op(patch.components[cid], layout, fold) for cid in patch.order}
     rows = sorted(patch.order, key=lambda cid: (lev[cid], SEG[opname[cid]], pos[cid]))
     n = len(rows)
     ops = np.full((n, 10), -1, dtype=np.int64)
@@ -580,6 +631,8 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
             lrows[loc[cid]] = r
         name = opname[cid]
         hot[r, 0] = layout.signal[cid]
+        if name == "fold":
+            name = "pot"
         if name == "copy":
             hot[r, 1] = layout.state[cid]
         elif name.startswith("sum"):
@@ -592,16 +645,40 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
             hot[r, 1], hot[r, 2] = ops[r, 7], ops[r, 8]
         elif name == "adc":
             hot[r, 1] = ops[r, 7]
-    integ = np.zeros((len(patch.integrators), 10), dtype=np.int64)
-    for r, c in enumerate(patch.integrators):
+    integrators = sorted(patch.integrators, key=lambda c: len(c.inputs))   # grouped by inputs
+    integ = np.zeros((len(integrators), 10), dtype=np.int64)
+    iseg: list[list[int]] = []
+    for r, c in enumerate(integrators):
+        if iseg and iseg[-1][0] == len(c.inputs):
+            iseg[-1][2] = r + 1
+        else:
+            iseg.append([len(c.inputs), r, r + 1])
         integ[r] = (layout.signal[c.id], layout.state[c.id], layout.poff[c.id], len(src),
                     len(c.inputs),
                     *(layout.signal[c.ports[q].source] if q in c.ports else -1 for q in INTEG_PORTS),
                     layout.moff[c.id])
         span(c)
-    ictl = np.array([r for r, c in enumerate(patch.integrators) if "hold" in c.ports or "reset" in c.ports],
+    ictl = np.array([r for r, c in enumerate(integrators) if "hold" in c.ports or "reset" in c.ports],
                     dtype=np.int64)
     segs = np.array([s[:3] for s in seg], dtype=np.int64).reshape(-1, 3)
     meta = np.array([1 if has_modes(patch) else 0, len(loc)], dtype=np.int64)
+    # a stage: no integrator copies (the loop writes the stage state into w), no folded rows,
+    # every summing term of a folded element read as setting (pk: its p slot) × its input
+    seg_s = segs[~np.isin(segs[:, 0], [SEG["copy"], SEG["fold"]])].reshape(-1, 3)
+    srs = np.array(src, dtype=np.int64)
+    pk = np.full(len(src), -1, dtype=np.int64)
+    row_of = {cid: r for r, cid in enumerate(rows)}
+    integ_of = {c.id: r for r, c in enumerate(integrators)}
+    for c in patch.components.values():
+        if c.kind in SUMMING:
+            a = int(integ[integ_of[c.id], 3]) if c.kind == "integrator" else int(ops[row_of[c.id], 5])
+            for q, w in enumerate(c.inputs):
+                if w.source in fold:
+                    f = patch.components[w.source]
+                    srs[a + q] = layout.signal[f.ports["input"].source]
+                    pk[a + q] = layout.poff[f.id]
+    isig = np.array([layout.signal[c.id] for c in sorted(patch.integrators, key=lambda c: layout.state[c.id])],
+                    dtype=np.int64)
     return (segs, hot, ops, np.array(src, dtype=np.int64), np.array(gain, dtype=float), integ, ictl,
-            lrows, np.array(drows, dtype=np.int64), meta)
+            lrows, np.array(drows, dtype=np.int64), meta, seg_s, srs, pk, isig,
+            np.array(iseg, dtype=np.int64).reshape(-1, 3))
