@@ -6,24 +6,32 @@
 Generated patches, two families:
 
 * ``ring`` — a ring of damped second-order stages (two integrators, three pots, an
-  inverter: 6 components a stage), every stage nudged by its neighbour, so the state
-  stays bounded and every element is live;
-* ``ltv`` — a random sparse linear system (rng 7): n/4 integrators, each fed through
-  pots from 3 random others and from one multiplying DAC, with inverters where a sign is
-  needed.
+  inverter: 6 components a stage), every stage nudged by its neighbour and started from
+  its own initial condition (0.5·cos i), so the state stays bounded, every element is live
+  and no value decays into the subnormal range (where one multiplication costs ~100 times
+  as much, which would measure the arithmetic unit, not the kernel);
+* ``ltv`` — a random sparse linear system (rng 7): n/5 integrators, each fed through
+  pots from 3 random others, a self-damping pot and one multiplying DAC.
 
-Each (family, size, kind) is measured in a fresh process with an empty kernel cache
-(``HYBRIDSIM_CACHE`` in a temporary folder): *cold compile* = the kernel's own numba
-compile (``Kernel.compile_seconds``); *set-up* = the whole console set-up in that process,
-code generation and the first compile of the shared helpers included; *ns/step* = the best of 3 runs of
-enough RK4 steps for ≈0.2 s, and *ns/step/component*.  A measurement whose compile exceeds
-``--compile-limit`` seconds is stopped and reported as such.  Writes a Markdown section
-(default ``benchmarks/out/GROWTH.md``) and, with ``--json``, every figure.
+One fresh process per patch, all sharing one kernel cache that starts empty: the first
+process compiles the table-driven kernel (the *table kernel* row: its one compile, for
+every patch); in every patch's process the table kernel is loaded from the cache, and the
+straight-line kernel — generated from this patch's wiring, so never seen before — is
+compiled cold (only the shared helpers of ``support.py`` are cached after the first row).
+*Kernel compile* = the kernel's own numba compile (``Kernel.compile_seconds``: for a table
+row, loading the cached kernel); *set-up* = the whole console set-up (code generation or the
+op table included); *ns/step* = the best of 5 runs of enough RK4 steps for ≈0.2 s, the two
+kernels taking turns in the same process (the same load for both), and
+*ns/step/component*.  A process still compiling after ``--compile-limit`` seconds is
+stopped: its rows say so (the table row of that patch is timed before the straight-line
+compile starts, so it survives).  Writes a Markdown section (default
+``benchmarks/out/GROWTH.md``) and, with ``--json``, every figure.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import subprocess
@@ -42,23 +50,36 @@ sys.path.insert(0, {root!r})
 from hybridsim.machine.patchboard import load_patchboard
 from hybridsim.machine.console import AnalogConsole
 patch = load_patchboard({pb!r})
-t0 = time.perf_counter()
-con = AnalogConsole(patch, step=1e-3, method="rk4", kernel={kind!r}, record=[])
-con.warm_up()
-con.operate(1)
-setup_s = time.perf_counter() - t0
-compile_s = float(sum(con.kernel.compile_seconds.values()))
 n = len(patch.components)
 steps = int(max(200, min(2_000_000, 0.2 / max(n * 3e-9, 1e-9))))
-best = float("inf")
-for _ in range(3):
-    con.reset()
-    t1 = time.perf_counter()
-    con.operate(steps)
-    best = min(best, time.perf_counter() - t1)
-peak = float(np.max(np.abs(con.x))) if con.x.size else 0.0
-print(json.dumps({{"components": n, "kind": con.kernel.kind, "compile_s": compile_s, "setup_s": setup_s, "steps": steps,
-                  "ns_per_step": 1e9 * best / steps, "max_state_mu": peak}}))
+cons, rows = {{}}, {{}}
+
+def time_runs(kinds, rounds):
+    # best of `rounds` runs of `steps` steps, the kinds taking turns (the same load for each)
+    best = {{k: float("inf") for k in kinds}}
+    for _ in range(rounds):
+        for k in kinds:
+            cons[k].reset()
+            t1 = time.perf_counter()
+            cons[k].operate(steps)
+            best[k] = min(best[k], time.perf_counter() - t1)
+    for k in kinds:
+        rows[k]["ns_per_step"] = 1e9 * best[k] / steps
+        rows[k]["max_state_mu"] = float(np.max(np.abs(cons[k].x))) if cons[k].x.size else 0.0
+        print(json.dumps(rows[k]), flush=True)
+
+for kind in {kinds!r}:      # the table kernel first: timed alone too, in case the straight compile is stopped
+    t0 = time.perf_counter()
+    con = AnalogConsole(patch, step=1e-3, method="rk4", kernel=kind, record=[])
+    con.warm_up()
+    con.operate(1)
+    cons[kind] = con
+    rows[kind] = {{"components": n, "kind": kind, "steps": steps, "setup_s": time.perf_counter() - t0,
+                   "compile_s": float(sum(con.kernel.compile_seconds.values()))}}
+    if len(cons) == 1:
+        time_runs([kind], 3)
+if len(cons) > 1:
+    time_runs(list(cons), 5)
 """
 
 
@@ -70,7 +91,7 @@ def ring_patch(n_components: int) -> str:
         j = (i - 1) % stages
         lines += [
             f"  - {{id: v{i}, type: integrator, ic: 0.0, inputs: [kx{i}, kc{i}, kn{i}]}}",
-            f"  - {{id: x{i}, type: integrator, ic: {0.5 if i == 0 else 0.0}, inputs: [n{i}]}}",
+            f"  - {{id: x{i}, type: integrator, ic: {0.5 * math.cos(i):.4f}, inputs: [n{i}]}}",
             f"  - {{id: n{i}, type: inverter, inputs: [v{i}]}}",
             f"  - {{id: kx{i}, type: pot, setting: 0.9, input: x{i}}}",
             f"  - {{id: kc{i}, type: pot, setting: 0.2, input: v{i}}}",
@@ -99,24 +120,38 @@ def ltv_patch(n_components: int, seed: int = 7) -> str:
 FAMILIES = {"ring": ring_patch, "ltv": ltv_patch}
 
 
-def measure(family: str, size: int, kind: str, limit: float) -> dict:
+def measure(family: str, size: int, kinds: list[str], limit: float, cache: str) -> list[dict]:
+    """The rows of one patch, measured in one fresh process with kernel cache ``cache``."""
     with tempfile.TemporaryDirectory(prefix="hybridsim-growth-") as tmp:
         pb = Path(tmp) / f"{family}_{size}.yaml"
         pb.write_text(FAMILIES[family](size), encoding="utf-8")
-        env = {**os.environ, "HYBRIDSIM_CACHE": str(Path(tmp) / "cache")}
+        env = {**os.environ, "HYBRIDSIM_CACHE": cache}
         t0 = time.perf_counter()
+        status = "measured"
         try:
-            r = subprocess.run([sys.executable, "-c", WORKER.format(root=str(ROOT), pb=str(pb), kind=kind)],
-                               capture_output=True, text=True, timeout=limit + 120, env=env)
-        except subprocess.TimeoutExpired:
-            return {"family": family, "size": size, "kind": kind, "status": f"over {limit + 120:.0f} s"}
-        if r.returncode != 0:
-            return {"family": family, "size": size, "kind": kind,
-                    "status": "failed: " + (r.stderr.strip().splitlines() or ["?"])[-1][:120]}
-        out = json.loads(r.stdout.strip().splitlines()[-1])
-        out.update(family=family, size=size, status="measured", process_s=time.perf_counter() - t0)
-        out["ns_per_step_per_component"] = out["ns_per_step"] / out["components"]
-        return out
+            r = subprocess.run([sys.executable, "-c", WORKER.format(root=str(ROOT), pb=str(pb), kinds=kinds)],
+                               capture_output=True, text=True, timeout=limit, env=env)
+            out, err = r.stdout, r.stderr
+            if r.returncode != 0:
+                status = "failed: " + (err.strip().splitlines() or ["?"])[-1][:120]
+        except subprocess.TimeoutExpired as e:
+            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+            status = f"stopped after {limit:.0f} s (compiling)"
+    got: dict[str, dict] = {}
+    for line in out.strip().splitlines():
+        if line.startswith("{"):
+            row = json.loads(line)
+            got[row["kind"]] = row
+    rows = []
+    for kind in kinds:
+        row = got.get(kind)
+        if row is None:
+            rows.append({"family": family, "size": size, "kind": kind, "status": status})
+            continue
+        row.update(family=family, size=size, status="measured", process_s=time.perf_counter() - t0)
+        row["ns_per_step_per_component"] = row["ns_per_step"] / row["components"]
+        rows.append(row)
+    return rows
 
 
 def markdown(rows: list[dict], command: str) -> str:
@@ -124,9 +159,11 @@ def markdown(rows: list[dict], command: str) -> str:
     L = ["## Growth: step cost and compile time against patch size", "",
          f"Measured by `{command}` on {platform.machine()} with {os.cpu_count()} cores, Python "
          f"{platform.python_version()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
-         f"{load} (a shared VM: ratios within one run are what to read).  Each row is a fresh process "
-         "with an empty kernel cache; RK4, best of 3.", "",
-         "| family | components | kernel | cold compile [s] | set-up [s] | ns/step | ns/step/component | table ÷ straight |",
+         f"{load} at the end (a shared VM on which other jobs ran: absolute times are inflated and "
+         "noisy, ratios within one run are what to read).  One fresh process per patch, both kernels timed "
+         "in turns in it (RK4, best of 5); the straight-line kernel compiled cold for the patch, the table "
+         "kernel loaded from the cache after its one compile (the *table kernel* row).", "",
+         "| family | components | kernel | kernel compile [s] | set-up [s] | ns/step | ns/step/component | table ÷ straight |",
          "|---|--:|---|--:|--:|--:|--:|--:|"]
     by = {(r["family"], r["size"], r.get("kind")): r for r in rows}
     for r in rows:
@@ -146,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sizes", type=int, nargs="*", default=[10, 100, 1000, 10000])
     ap.add_argument("--kinds", nargs="*", default=["straight", "table"], choices=["straight", "table"])
     ap.add_argument("--families", nargs="*", default=["ring", "ltv"], choices=list(FAMILIES))
-    ap.add_argument("--compile-limit", type=float, default=600.0, help="seconds before a measurement is stopped")
+    ap.add_argument("--compile-limit", type=float, default=900.0, help="seconds before a measurement is stopped")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "GROWTH.md"))
     ap.add_argument("--json")
     args = ap.parse_args(argv)
@@ -156,12 +193,20 @@ def main(argv: list[str] | None = None) -> int:
     from hybridsim.report.files import write_json, write_text
     con = Console(stderr=True)
     rows = []
-    jobs = [(f, s, k) for f in args.families for s in args.sizes for k in args.kinds]
-    with Progress(console=con, transient=True) as bar:
-        task = bar.add_task("growth", total=len(jobs))
-        for f, s, k in jobs:
-            bar.update(task, description=f"{f} {s} {k}")
-            rows.append(measure(f, s, k, args.compile_limit))
+    kinds = sorted(args.kinds, key=lambda k: k != "table")     # the table kernel first in each process
+    jobs = [(f, s) for f in args.families for s in args.sizes]
+    with tempfile.TemporaryDirectory(prefix="hybridsim-growth-cache-") as cache, \
+            Progress(console=con, transient=True) as bar:
+        task = bar.add_task("growth", total=len(jobs) + ("table" in kinds))
+        if "table" in kinds:      # its one compile, cold, on the smallest patch
+            bar.update(task, description="table kernel: its one compile")
+            row = measure(args.families[0], min(args.sizes), ["table"], args.compile_limit, cache)[0]
+            row["kind"] = "table kernel"
+            rows.append(row)
+            bar.advance(task)
+        for f, s in jobs:
+            bar.update(task, description=f"{f} {s}: {', '.join(kinds)}")
+            rows += measure(f, s, kinds, args.compile_limit, cache)
             bar.advance(task)
     cmd = "python benchmarks/growth.py" + "".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
     md = markdown(rows, cmd.strip())

@@ -477,6 +477,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     dx = np.zeros(nx)          # k1 again, as a vector, for the reset/load pass and delay writes
     nrec = rec_t.shape[0]
     nst = 0 if method == 0 else (1 if method == 1 else 3)
+    krem = k0 % rec_every       # k % rec_every, kept by counting (no division per step)
     for n in range(nsteps + 1):
         k = k0 + n
         t = k * h
@@ -489,7 +490,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
                 sl[0, i] = dx[i]
         st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
         if not (n == nsteps and not final):
-            if k % rec_every == 0 and cnt[0] < nrec:
+            if krem == 0 and cnt[0] < nrec:
                 r = cnt[0]
                 rec_t[r] = k * h
                 for j in range(rec_idx.shape[0]):
@@ -515,6 +516,9 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
             for i in range(nx):
                 x[i] = x[i] + (h / 6.0) * (((sl[0, i] + 2.0 * sl[1, i]) + 2.0 * sl[2, i]) + sl[3, i])
         cnt[1] += 1
+        krem += 1
+        if krem == rec_every:
+            krem = 0
     return 0
 
 """
