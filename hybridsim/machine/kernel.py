@@ -7,8 +7,9 @@ and numba caches the compiled machine code beside it, so a second process —
 or the same patch with other pot/DAC values — does not recompile.
 
 Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
-above :data:`CHUNK` components), ``"table"`` (one interpreter for every patch)
-or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components).
+above :data:`CHUNK` components), ``"table"`` (one compiled program for every patch,
+driven by the patch's op tables: :mod:`hybridsim.machine.table`) or ``"auto"``
+(straight-line up to :data:`TABLE_THRESHOLD` components, table-driven above).
 """
 from __future__ import annotations
 
@@ -29,7 +30,10 @@ from .layout import Layout
 from .patchboard import Patch
 from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 
-#: Above this many components ``auto`` picks the table-driven kernel.
+#: Above this many components ``auto`` picks the table-driven kernel: a new wiring then costs
+#: no compile at all (the table kernel is compiled once for every patch), where the chunked
+#: straight-line kernel of 1 000 components takes about a minute to compile cold, for a step
+#: cost about 2-5 times lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
 #: Straight-line code is emitted in functions of this many components.  A patch just over
 #: the size pays dearly for the split (the 109-element reentry patch: 7.2 µs/step in two

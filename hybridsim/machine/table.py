@@ -1,33 +1,45 @@
 """The table-driven kernel: one compiled program for every patch, driven by op tables.
 
-No compile per patch: :data:`TABLE_SOURCE` is compiled once (and cached on disk); a patch
-becomes arrays (:func:`table_program`).  The evaluation is not an interpreter with a branch
-per component: the components are put in *levels* (a level reads only outputs of lower
-levels: integrators, delays and sources are level 0), and within a level grouped by
-operation, so that one pass is a short list of *segments*, each a tight compiled loop of one
-operation over its rows (pots, summers of one/two/many inputs, multipliers, DACs …).  A
-patch pays only for the operations it has: the rarer elements (relays, comparators, logic,
-functions, delays …) share one per-row dispatch, delay writes and located elements have
-their own short row lists, integrator modes run only when an integrator has a ``reset`` or
-``load`` port.
+No compile per patch: :data:`TABLE_SOURCE` (and :data:`TABLE_LOCATE_SOURCE`, for patches
+with located elements) is compiled once and cached on disk; a patch becomes arrays
+(:func:`table_program`).  The evaluation is not an interpreter with a branch per
+component: the components are put in *levels* (a level reads only outputs of lower levels:
+integrators, delays and sources are level 0), and within a level grouped by operation, so
+that one pass is a short list of *segments*, each a tight compiled loop of one operation
+over its rows (pots, summers of one/two/three/many inputs, multipliers, DACs, limiters …);
+the integrator derivatives are grouped by number of inputs the same way.  In an RK stage a
+pot or multiplying DAC read only by sums has no row at all: each reader computes
+``setting·input`` inside its sum (``pc``/``srs``: the same product, so the same rounding),
+and the loop writes the stage states straight into ``w``.  A patch pays only for what it
+has: the rarer elements (relays, comparators, logic, functions, delays …) share one
+per-row dispatch (``_generic``, a call per segment), delay writes and located elements have
+their own row lists, integrator modes run only when an integrator has a ``reset`` or
+``load`` port.  The pass is written out (as text, :data:`PASS_BODY`) in the run loop, at
+the step start and at the stage, so that no call — and, in numba, no array reference
+counting — happens per stage.
 
 Every element computes the same expression, with the same floating-point operations in the
 same order, as in the straight-line kernel (:mod:`hybridsim.machine.codegen`), so both give
-bit-identical traces; any topological order gives the same values, because an element reads
-only its inputs and writes only its own output and memory.
+bit-identical traces (a plain summing term is read as ``gain·(1.0·u)``: exact); any
+topological order gives the same values, because an element reads only its inputs and
+writes only its own output and memory.
 
-``prog`` = ``(seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta)``:
+``prog`` = ``(seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig,
+iseg)``:
 
 * ``seg`` rows ``[op, r0, r1]``: rows ``r0 … r1-1`` run operation ``op`` (:data:`SEG`);
+  ``seg_s``: the same without integrator copies and folded rows (a stage's);
 * ``hot`` rows ``[out, a, b, c]``: a row's output signal and up to three operands (signal
   indices, parameter offsets or a span of ``src``/``gain``), per operation;
 * ``ops`` rows (the generic form, for the per-row dispatch): ``[kind, signal, state, poff,
   moff, in_start, in_count, port0, port1, port2]`` (a DAC's ``state`` column is 1 for a
   linear hold, a located element's its event number; a function's ``in_start``/``in_count``
   locate its postfix program: op codes in ``src``, constants in ``gain``);
-* ``src``/``gain``: summing inputs (signal index, gain), spans referenced by rows;
+* ``src``/``gain``: summing inputs (signal index, gain), spans referenced by rows; ``srs``/``pk``:
+  a stage's source of each term and the p slot of its folded pot or DAC (−1: none);
 * ``integ`` rows ``[signal, state, poff, in_start, in_count, hold, reset, load, load_value,
-  moff]`` (signals, −1 none); ``ictl``: the rows of ``integ`` with ``hold`` or ``reset``;
+  moff]`` (signals, −1 none), in ``iseg`` segments ``[number of inputs, r0, r1]``; ``ictl``:
+  the rows of ``integ`` with ``hold`` or ``reset``; ``isig``: each state's signal;
 * ``lrows``: the ``ops`` rows of the located elements, by event number; ``drows``: the ``ops``
   rows of the delays; ``meta`` = ``[any integrator reset/load, number located]``.
 """
