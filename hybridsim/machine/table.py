@@ -515,8 +515,8 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
         for q in range(nst):     # Heun: x + h·k1 at t + h; RK4: x + h/2·k1, x + h/2·k2 at t + h/2, x + h·k3 at t + h
             c = h * 0.5 if (method == 2 and q < 2) else h
             ts = t + 0.5 * h if (method == 2 and q < 2) else t + h
-            for i in range(nx):
-                w[isig[i]] = x[i] + c * sl[q, i]     # the integrator outputs, straight into w
+            for i in range(isig.shape[0]):   # the integrator outputs, straight into w (x may
+                w[isig[i]] = x[i] + c * sl[q, i]   # have a dummy state when there is none)
             qq = q + 1
 """ + _pass_at(I2, "x", "w", "sl[qq, ", "0", "0.0", "ts", "False", folded=True) + """        if method == 0:
             for i in range(nx):
