@@ -184,6 +184,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--kinds", nargs="*", default=["straight", "table"], choices=["straight", "table"])
     ap.add_argument("--families", nargs="*", default=["ring", "ltv"], choices=list(FAMILIES))
     ap.add_argument("--compile-limit", type=float, default=900.0, help="seconds before a measurement is stopped")
+    ap.add_argument("--cache", help="a kernel cache to use as it is (the table kernel already compiled "
+                                    "there: no 'table kernel' row); default: a new, empty one")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "GROWTH.md"))
     ap.add_argument("--json")
     args = ap.parse_args(argv)
@@ -195,10 +197,11 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     kinds = sorted(args.kinds, key=lambda k: k != "table")     # the table kernel first in each process
     jobs = [(f, s) for f in args.families for s in args.sizes]
-    with tempfile.TemporaryDirectory(prefix="hybridsim-growth-cache-") as cache, \
+    with tempfile.TemporaryDirectory(prefix="hybridsim-growth-cache-") as tmp_cache, \
             Progress(console=con, transient=True) as bar:
+        cache = args.cache or tmp_cache
         task = bar.add_task("growth", total=len(jobs) + ("table" in kinds))
-        if "table" in kinds:      # its one compile, cold, on the smallest patch
+        if "table" in kinds and not args.cache:      # its one compile, cold, on the smallest patch
             bar.update(task, description="table kernel: its one compile")
             row = measure(args.families[0], min(args.sizes), ["table"], args.compile_limit, cache)[0]
             row["kind"] = "table kernel"
