@@ -39,14 +39,14 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 #: The example trees copied into each case's directory (relative paths between them kept).
 TREES = ("runtapes", "patchboards")
-#: Example files left out of the per-key corpus for now: the seed studies and the auto-patched
-#: reference workload (a build takes 5–20 s a case, which the CI budget cannot carry for
-#: hundreds of cases; and 50 of their cases still fail — see the issue note).  Their loaders
-#: are the shared ones the classic examples exercise.
-LEFT_OUT = ("runtapes/ascent/", "runtapes/reentry/", "runtapes/sling_load/", "patchboards/ascent/",
-            "patchboards/reentry/", "patchboards/auto/", "runtapes/problems/built/reentry_ref_auto",
-            "runtapes/problems/reentry_ref")
 CASE_SECONDS = 10
+#: The seed studies' example files: their mutants are big problems (a tape build with its
+#: digital simulations, a three-axis optimisation, 30 000-line built tapes), so the test suite
+#: runs one key case in :data:`STUDY_KEY_SAMPLE` of theirs and their whole-file and CSV cases
+#: once per file; ``HYBRIDSIM_CORPUS=all`` runs every case of theirs as of the others.
+STUDIES = ("runtapes/ascent/", "runtapes/reentry/", "runtapes/sling_load/", "patchboards/ascent/",
+           "patchboards/reentry/", "patchboards/auto/", "runtapes/problems/built/reentry_ref_auto",
+           "runtapes/problems/reentry_ref")
 #: Runs in the corpus are cut to this many interrupts (the corpus is about input, not work).
 MAX_INTERRUPTS = 8
 SYNTH_TOOLS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane"}
@@ -90,8 +90,14 @@ class Outcome:
 
 
 # ------------------------------------------------------------------ the example files
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_FAST_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+@functools.lru_cache(maxsize=None)
 def _plain(path: Path) -> Any:
-    return yaml.safe_load(path.read_text(encoding="utf-8"))
+    """The example file as plain data (shared: copy before changing it)."""
+    return yaml.load(path.read_text(encoding="utf-8"), Loader=_FAST_LOADER)
 
 
 def _command_for(rel: str, data: Any) -> list[str] | None:
@@ -122,8 +128,6 @@ def example_files() -> dict[str, list[str]]:
     for tree in TREES:
         for p in sorted((ROOT / tree).rglob("*.yaml")):
             rel = p.relative_to(ROOT).as_posix()
-            if rel.startswith(LEFT_OUT):
-                continue
             try:
                 argv = _command_for(rel, _plain(p))
             except yaml.YAMLError:
@@ -133,25 +137,40 @@ def example_files() -> dict[str, list[str]]:
     return out
 
 
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
+
 def _shorten(data: Any) -> Any:
-    """The example with its run cut to a few interrupts and its searches made small."""
+    """The example with its run cut to a few interrupts and its searches made small (the
+    corpus is about input, not work): ``run.length`` to :data:`MAX_INTERRUPTS` interrupts (a
+    gain-schedule optimisation: at least one update interval, its look-ahead within the run),
+    and what may not exceed the run with it (a dynamic check's length, the scaling's
+    ``estimate_length``); grids to 3 points, gradient searches to 2 iterations."""
     if not isinstance(data, dict):
         return data
     run = data.get("run")
-    opt = data.get("optimize")
-    schedules = isinstance(opt, dict) and opt.get("schedules")   # these need the whole run
-    if isinstance(run, dict) and isinstance(run.get("length"), (int, float)) and not schedules:
-        interrupt = run.get("interrupt")
-        if isinstance(interrupt, (int, float)) and interrupt > 0:
-            run["length"] = min(run["length"], MAX_INTERRUPTS * interrupt)
-    opt = data.get("optimize")
-    if isinstance(opt, dict):
-        for p in opt.get("parameters") or []:
+    opt = data.get("optimize") if isinstance(data.get("optimize"), dict) else {}
+    if isinstance(run, dict) and _number(run.get("length")) and _number(run.get("interrupt")):
+        keep = MAX_INTERRUPTS * run["interrupt"]
+        update, lookahead = opt.get("update"), opt.get("lookahead")
+        if opt.get("schedules") and _number(update):
+            keep = max(keep, update)
+            if _number(lookahead) and lookahead > keep:
+                opt["lookahead"] = keep
+        if run["length"] > keep:
+            run["length"] = keep
+            for section, key in (("dynamic_check", "length"), ("scaling", "estimate_length")):
+                sec = data.get(section)
+                if isinstance(sec, dict) and _number(sec.get(key)) and sec[key] > keep:
+                    sec[key] = keep
+    for group in ("parameters", "schedules"):
+        for p in opt.get(group) or []:
             if isinstance(p, dict) and isinstance(p.get("grid"), int):
                 p["grid"] = min(p["grid"], 3)
-        grad = opt.get("gradient")
-        if isinstance(grad, dict) and isinstance(grad.get("max_iter"), int):
-            grad["max_iter"] = min(grad["max_iter"], 2)
+    grad = opt.get("gradient")
+    if isinstance(grad, dict) and isinstance(grad.get("max_iter"), int):
+        grad["max_iter"] = min(grad["max_iter"], 2)
     return data
 
 
@@ -164,7 +183,7 @@ def _check_command(rel: str, argv: list[str], path: tuple) -> list[str]:
 
 
 def _dump(data: Any) -> str:
-    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=10_000)
+    return yaml.dump(data, Dumper=_FAST_DUMPER, sort_keys=False, allow_unicode=True, width=10_000)
 
 
 # ------------------------------------------------------------------ key mutations
@@ -273,11 +292,19 @@ def key_cases(seen: set[str]) -> list[Case]:
                 if key in seen:
                     continue
                 seen.add(key)
-                text = _dump(_set(base, path, new, delete=label == "missing"))
                 where = ".".join(str(p) for p in path)
-                cases.append(Case(f"{rel}:{where}:{label}", rel, case_argv, _writer(rel, text),
+                cases.append(Case(f"{rel}:{where}:{label}", rel, case_argv,
+                                  _mutant_writer(rel, base, path, new, label == "missing"),
                                   may_pass=may_pass, key_case=True))
     return cases
+
+
+def _mutant_writer(rel: str, base: Any, path: tuple, new: Any, delete: bool) -> Callable[[Path], None]:
+    """Writes the mutant when the case is prepared (making hundreds of copies of a large
+    built tape up front would cost minutes for the cases a run does not sample)."""
+    def make(root: Path) -> None:
+        _writer(rel, _dump(_set(base, path, new, delete=delete)))(root)
+    return make
 
 
 def _writer(rel: str, text: str | bytes) -> Callable[[Path], None]:
@@ -321,7 +348,8 @@ LIGHT = {"truncated", "empty", "non-UTF-8"}
 def file_cases() -> list[Case]:
     cases: list[Case] = []
     heavy_done: set[str] = set()
-    for rel, argv in example_files().items():
+    # the heavier variants once per command, on a classic example (the studies' files last)
+    for rel, argv in sorted(example_files().items(), key=lambda item: item[0].startswith(STUDIES)):
         command = " ".join(argv[:2]) if argv[0] == "synth" else argv[0]
         text = (ROOT / rel).read_text(encoding="utf-8")
         raw = text.encode("utf-8")
@@ -437,12 +465,22 @@ def all_cases() -> list[Case]:
     return key_cases(seen) + file_cases() + csv_cases() + cli_cases()
 
 
+STUDY_KEY_SAMPLE = 40
+STUDY_FILE_SAMPLE = 5
+
+
+def _sampled(case: Case) -> bool:
+    import zlib
+    if case.target.startswith(STUDIES):
+        return zlib.crc32(case.name.encode()) % (STUDY_KEY_SAMPLE if case.key_case else STUDY_FILE_SAMPLE) == 0
+    return not case.key_case or zlib.crc32(case.name.encode()) % KEY_SAMPLE == 0
+
+
 def suite_cases() -> list[Case]:
     """The cases the test suite runs (``HYBRIDSIM_CORPUS=all`` in the environment: all)."""
-    import zlib
-    every = os.environ.get("HYBRIDSIM_CORPUS") == "all"
-    return [c for c in all_cases() if every or not c.key_case
-            or zlib.crc32(c.name.encode()) % KEY_SAMPLE == 0]
+    if os.environ.get("HYBRIDSIM_CORPUS") == "all":
+        return list(all_cases())
+    return [c for c in all_cases() if _sampled(c)]
 
 
 # ------------------------------------------------------------------ running a case
@@ -463,13 +501,40 @@ def make_base(base: Path) -> Path:
         short = _shorten(copy.deepcopy(data))
         if short != data:
             (base / rel).write_text(_dump(short), encoding="utf-8")
+            _give_whole_run_scales(base, rel, data, short)
     return base
+
+
+def _give_whole_run_scales(base: Path, rel: str, data: Any, short: Any) -> None:
+    """A problem's scales may come from its whole run (a coefficient's largest magnitude, a
+    signal's estimated peak): cut to a few interrupts it would scale differently (a pot above
+    1).  Its hand-made patch in the copy is given, as ``scale:``, the scales its built tape
+    lists from the whole run, so that the cut problem is scaled as the whole one."""
+    run, cut = data.get("run"), short.get("run")
+    if not ("equations" in data and isinstance(run, dict) and isinstance(cut, dict)
+            and run.get("length") != cut.get("length") and data.get("patch", "manual") == "manual"
+            and isinstance(data.get("tape"), str) and isinstance(data.get("patchboard"), str)):
+        return
+    here = (ROOT / rel).parent
+    built, patch = (here / data["tape"]).resolve(), (here / data["patchboard"]).resolve()
+    try:
+        signals = _plain(built)["scaling"]["signals"]
+        prel = patch.relative_to(ROOT).as_posix()
+    except (OSError, KeyError, TypeError, ValueError):
+        return
+    board = copy.deepcopy(_plain(patch))
+    for comp in board.get("components") or []:
+        sig = signals.get(comp.get("id")) if isinstance(comp, dict) else None
+        if isinstance(sig, dict) and "scale" not in comp and _number(sig.get("scale")) and \
+                str(sig.get("from", "")).startswith(("estimated", "largest magnitude")):
+            comp["scale"] = sig["scale"]
+    (base / prel).write_text(_dump(board), encoding="utf-8")
 
 
 def prepare(case: Case, root: Path, base: Path) -> None:
     """Copy ``base`` into ``root`` and apply the case."""
-    for tree in TREES:
-        shutil.copytree(base / tree, root / tree, symlinks=True)
+    for tree in TREES:     # hard links: a case replaces the files it changes, never writes into them
+        shutil.copytree(base / tree, root / tree, symlinks=True, copy_function=os.link)
     case.make(root)
 
 
@@ -499,7 +564,7 @@ def run_case(case: Case, root: Path) -> Outcome:
     argv = [a.replace("{root}", str(root)) for a in case.argv]
     err, out = io.StringIO(), io.StringIO()
     old = signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(CASE_SECONDS)
+    signal.alarm(int(os.environ.get("HYBRIDSIM_CORPUS_SECONDS", CASE_SECONDS)))
     t0 = time.perf_counter()
     code: int | None
     detail = ""
@@ -540,3 +605,76 @@ def run_case(case: Case, root: Path) -> Outcome:
     if code in (0, 1, 130):
         return Outcome("valid" if case.may_pass else "exit 0", code, line or out.getvalue()[-200:], seconds, text)
     return Outcome("other error", code, line, seconds, text)
+
+
+# ------------------------------------------------------------------ the whole corpus, by hand
+def _run_in_worker(args: tuple[int, str, str]) -> tuple[int, Outcome]:
+    import tempfile
+    i, base, scratch = args
+    case = all_cases()[i]
+    with tempfile.TemporaryDirectory(dir=scratch) as d:
+        prepare(case, Path(d), Path(base))
+        return i, run_case(case, Path(d))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python tests/broken_corpus.py [--only PREFIX ...] [--jobs N] [--suite]``: run the corpus
+    (every case, or the suite's sample), print the count in each outcome class and every case
+    not ``good``/``valid``.  Exit 1 if any case is a traceback, hang, exit 0 or other error."""
+    import argparse
+    import collections
+    import json
+    import multiprocessing
+    import tempfile
+    import time
+
+    ap = argparse.ArgumentParser(description=main.__doc__)
+    ap.add_argument("--only", nargs="*", default=[], help="run only the cases about files under these prefixes")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--suite", action="store_true", help="the test suite's sample, not every case")
+    ap.add_argument("--jsonl", help="write one line per case here")
+    ap.add_argument("--refusals", action="store_true",
+                    help="only the cases that must be refused (not the mutants that may be valid)")
+    ap.add_argument("--skip", help="a --jsonl file of cases already run")
+    a = ap.parse_args(argv)
+    every = all_cases()
+    chosen = {id(c) for c in (suite_cases() if a.suite else every)}
+    done = set()
+    if a.skip:
+        done = {json.loads(ln)["case"] for ln in open(a.skip, encoding="utf-8") if ln.strip()}
+    ids = [i for i, c in enumerate(every) if id(c) in chosen and (not a.only or c.target.startswith(tuple(a.only)))
+           and not (a.refusals and c.may_pass) and c.name not in done]
+    print(f"{len(ids)} cases of {len(every)}", flush=True)
+    with tempfile.TemporaryDirectory() as scratch:
+        base = make_base(Path(scratch) / "base")
+        warm = Path(scratch) / "warm"
+        warm.mkdir()
+        prepare(Case("warm-up", "", [], lambda r: None), warm, base)
+        for rel, argv_ in example_files().items():
+            if a.only and not rel.startswith(tuple(a.only)):
+                continue
+            o = run_case(Case("warm-up " + rel, rel, argv_, lambda r: None, may_pass=True), warm)
+            print(f"warm-up {rel}: {o.cls} exit {o.code} in {o.seconds:.1f} s {o.line[:200]}", flush=True)
+        counts: collections.Counter = collections.Counter()
+        t0 = time.perf_counter()
+        out = open(a.jsonl, "w") if a.jsonl else None
+        ctx = multiprocessing.get_context("fork")
+        with ctx.Pool(a.jobs) as pool:
+            for n, (i, o) in enumerate(pool.imap_unordered(
+                    _run_in_worker, [(i, str(base), scratch) for i in ids]), 1):
+                counts[o.cls] += 1
+                c = every[i]
+                if out:
+                    out.write(json.dumps({"case": c.name, "class": o.cls, "code": o.code, "line": o.line,
+                                          "seconds": round(o.seconds, 2)}) + "\n")
+                    out.flush()
+                if o.cls not in ("good", "valid") or o.seconds > CASE_SECONDS / 2:
+                    print(f"{o.cls:12s} {o.seconds:5.1f} s  {c.name}: exit {o.code}: {o.line[:300]}", flush=True)
+                if n % 100 == 0:
+                    print(f"... {n}/{len(ids)} in {time.perf_counter() - t0:.0f} s: {dict(counts)}", flush=True)
+        print(f"{len(ids)} cases in {time.perf_counter() - t0:.0f} s: {dict(counts)}")
+    return 1 if set(counts) - {"good", "valid"} else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

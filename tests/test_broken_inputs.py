@@ -225,7 +225,7 @@ def test_cache_heals_and_package_is_never_written(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr
     warnings = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")]
-    assert 1 <= len(warnings) <= 3, r.stderr
+    assert len(warnings) == 1, r.stderr          # one line per run, however many entries healed
     r = _run(tmp_path, cache)      # healed: the next run is clean
     assert r.returncode == 0 and "warning" not in r.stderr, r.stderr
 

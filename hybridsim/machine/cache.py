@@ -10,8 +10,9 @@ and when a function is decorated; :func:`configure_numba` runs first thing in
 ``NUMBA_CACHE_DIR`` themself.
 
 A truncated, emptied or garbage entry — a generated source, a numba index (``.nbi``) or
-data file (``.nbc``) — is found when it is loaded, removed, and rebuilt, with one warning
-line on stderr (:func:`heal_call`); never a traceback, never the same failure next run.
+data file (``.nbc``) — is found when it is loaded, removed, and rebuilt (:func:`heal_call`),
+with one warning line on stderr per run however many entries were damaged
+(:func:`warn_damaged`); never a traceback, never the same failure next run.
 """
 from __future__ import annotations
 
@@ -93,6 +94,19 @@ def warn(message: str) -> None:
     print(f"warning: {message}", file=sys.stderr)
 
 
+#: Damaged cache entries found in this process (the first one is reported).
+_damaged_seen: list[Path] = []
+
+
+def warn_damaged(path: Path, why: str) -> None:
+    """Say once per run that the cache held damaged entries (a killed compile often leaves
+    several: a kernel's source, its index and its data); the later ones heal silently."""
+    _damaged_seen.append(Path(path))
+    if len(_damaged_seen) == 1:
+        warn(f"the compiled-code cache held damaged entries (first: {path}, {why}); "
+             f"each is removed and compiled again")
+
+
 def heal_call(fn: Callable, *args: Any, what: str = "kernel") -> Any:
     """``fn(*args)``; when numba fails to load a damaged cache entry, remove it, say so in
     one line, and call again (numba then compiles afresh and rewrites the entry)."""
@@ -108,6 +122,5 @@ def heal_call(fn: Callable, *args: Any, what: str = "kernel") -> Any:
                     p.unlink()
                 except FileNotFoundError:
                     pass
-            warn(f"the compiled-code cache entry {damaged[0]} was damaged "
-                 f"({type(exc).__name__}); removed, compiling the {what} again")
+            warn_damaged(damaged[0], f"{type(exc).__name__} loading the {what}")
     return fn(*args)

@@ -23,7 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
-from .cache import cache_subdir, heal_call, warn
+from .cache import cache_subdir, heal_call, warn_damaged
 from .codegen import TABLE_SOURCE, straight_line_source, table_program
 from .layout import Layout
 from .patchboard import Patch
@@ -68,7 +68,7 @@ def _load_module(source: str, stem: str) -> ModuleType:
         whole = False
     if not whole:
         if whole is False:   # truncated, emptied or garbage (a killed writer, a full disk …)
-            warn(f"the cached kernel source {path} was damaged; written again")
+            warn_damaged(path, "a truncated or garbage kernel source")
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(source, encoding="utf-8")
         os.replace(tmp, path)

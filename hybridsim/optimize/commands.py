@@ -66,7 +66,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     from ..report.files import write_json
     from ..report.plots import contour_plot, strip_chart, xy_plot
     from .evaluate import CandidateEvaluator
-    from .search import grid_search, gradient_search
+    from .search import grid_search, gradient_search, interruption
     ev = CandidateEvaluator(tape, spec)
     params = spec.parameters
     t0 = time.perf_counter()
@@ -87,8 +87,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         elif spec.grid:
             n = int(np.prod([p.grid for p in params]))
             task = bar.add_task("grid search", total=n, info="")
-            grid = grid_search(ev, [p.grid for p in params])
-            bar.update(task, completed=n, info=f"J = {grid.J[grid.best]:.6g}")
+            grid = grid_search(ev, [p.grid for p in params], progress=lambda done, total, j: bar.update(
+                task, completed=done, info=f"J = {j:.6g}"))
             u, J = grid.points[grid.best], float(grid.J[grid.best])
         else:
             u = np.full(len(params), 0.5)
@@ -96,7 +96,7 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         if pres is None:
             grid_u = u.copy()
             gres = None
-        if pres is None and spec.gradient is not None and spec.gradient.max_iter > 0:
+        if pres is None and not interruption(grid) and spec.gradient is not None and spec.gradient.max_iter > 0:
             g = spec.gradient
             task = bar.add_task("gradient search", total=g.max_iter, info="")
             gres = gradient_search(ev, u, J, max_iter=g.max_iter, tol=g.tol, fd_step=g.step,
@@ -138,7 +138,9 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
         "grid": None if grid is None else {
             "values": [ev.values(params, grid.points)[:, i].tolist() for i in range(len(params))],
             "J": grid.J.tolist(), "best": ev.values(params, grid.points[grid.best][None])[0].tolist(),
-            "best_J": float(grid.J[grid.best])},
+            "best_J": float(grid.J[grid.best]), "scored": grid.scored,
+            "history": [{"J": h["J"], "values": ev.values(params, np.array(h["u"])[None])[0].tolist()}
+                        for h in grid.history()]},
         "gradient": None if gres is None else {
             "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
             "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
@@ -162,7 +164,8 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
                             for r in pres.passes]
     files = {}
     stem = Path(tape.file).stem
-    if grid is not None and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
+    where = interruption(grid, gres, pres)
+    if grid is not None and not grid.interrupted and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
         vals = ev.values(params, grid.points)
         best = grid.points[grid.best]
         mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
@@ -193,10 +196,10 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     overrides: dict[str, dict[str, float]] = {}
     for p, v in zip(params, dialled):
         overrides.setdefault(p.id, {})[p.name] = float(v)
-    interrupted = gres is not None and gres.interrupted
+    interrupted = bool(where)
     if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
         report["interrupted"] = True
-        report["status"] = ("interrupted by the operator (Ctrl-C) in the gradient search: the optimum "
+        report["status"] = (f"interrupted by the operator (Ctrl-C) in {where}: the optimum "
                             "is the best candidate so far")
         files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
     else:

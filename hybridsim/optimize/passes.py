@@ -36,6 +36,7 @@ class PassesResult:
     u: np.ndarray
     J: float
     passes: list[PassResult] = field(default_factory=list)
+    interrupted: str = ""       # Ctrl-C ended the passes: where ("grid of pass pitch"); u, J best so far
 
 
 def start_point(params: list[Parameter], values: list[float]) -> np.ndarray:
@@ -69,19 +70,23 @@ def run_passes(f: BatchObjective, params: list[Parameter], passes: list[Pass], u
         J_before = J
         us, Js = u[idx].copy(), J
         J_grid = None
+        gres = None
         if grid:
             g = grid_search(sub, [params[i].grid for i in idx])
             if float(g.J[g.best]) < Js:
                 us, Js = g.points[g.best].copy(), float(g.J[g.best])
             J_grid = float(g.J[g.best])
+            if g.interrupted:
+                out.interrupted = f"the grid search of pass {ps.name}"
             if progress:
                 progress(ps.name, 1, 2, Js)
-        gres = None
-        if gradient is not None and gradient.max_iter > 0:
+        if not out.interrupted and gradient is not None and gradient.max_iter > 0:
             gres = gradient_search(sub, us, Js, max_iter=gradient.max_iter, tol=gradient.tol,
                                    fd_step=gradient.step,
                                    resolution=np.array([params[i].dial_step for i in idx]))
             us, Js = gres.u, gres.J
+            if gres.interrupted:
+                out.interrupted = f"the gradient search of pass {ps.name}"
         u_before = u.copy()
         u = u.copy()
         u[idx] = us
@@ -90,5 +95,7 @@ def run_passes(f: BatchObjective, params: list[Parameter], passes: list[Pass], u
             progress(ps.name, 2, 2, J)
         out.passes.append(PassResult(ps.name, list(ps.members), u_before, u.copy(), J_before, J_grid, J,
                                      counter() - runs0, gres))
+        if out.interrupted:      # Ctrl-C: the passes stop with the best point so far
+            break
     out.u, out.J = u, J
     return out

@@ -160,6 +160,8 @@ class ScheduleOptimizer:
             before = self.ev.evaluations
             if self.spec.grid:
                 gr = grid_search(f, [s.grid for s in self.sched])
+                if gr.interrupted:   # a schedule is only whole when every update is optimised
+                    raise KeyboardInterrupt
                 u, J = gr.points[gr.best], float(gr.J[gr.best])
             else:
                 u = (0.0 - self.lo) / np.where(self.hi > self.lo, self.hi - self.lo, 1.0)

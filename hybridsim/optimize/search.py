@@ -30,11 +30,22 @@ BatchObjective = Callable[[np.ndarray], np.ndarray]
 class GridResult:
     axes: list[np.ndarray]      # normalised grid values per parameter
     points: np.ndarray          # (n, d)
-    J: np.ndarray               # (n,)
+    J: np.ndarray               # (n,); NaN where a Ctrl-C came before the point was scored
+    interrupted: bool = False   # Ctrl-C ended the grid: only the batches done are scored
 
     @property
     def best(self) -> int:
         return int(np.nanargmin(np.where(np.isfinite(self.J), self.J, np.inf)))
+
+    @property
+    def scored(self) -> int:
+        """How many grid points were scored."""
+        return int(np.count_nonzero(~np.isnan(self.J)))
+
+    def history(self) -> list[dict]:
+        """The points scored, in the order they were, as ``{"u": [...], "J": J}``."""
+        return [{"u": p.tolist(), "J": float(j) if np.isfinite(j) else None}
+                for p, j in zip(self.points, self.J) if not np.isnan(j)]
 
 
 @dataclass
@@ -50,11 +61,48 @@ class GradientResult:
     interrupted: bool = False                # Ctrl-C ended the search: u, J are the best so far
 
 
-def grid_search(f: BatchObjective, points_per_axis: list[int]) -> GridResult:
-    """Every combination of the grid (``n`` evenly spaced values per axis; 1 → the middle)."""
+#: The grid is scored in up to this many batches, so that a Ctrl-C keeps the batches done.
+GRID_BATCHES = 8
+
+
+def grid_search(f: BatchObjective, points_per_axis: list[int], *, batches: int = GRID_BATCHES,
+                progress: Callable[[int, int, float], None] | None = None) -> GridResult:
+    """Every combination of the grid (``n`` evenly spaced values per axis; 1 → the middle),
+    scored in up to ``batches`` batches; ``progress(done, total, best J)`` after each.
+
+    Ctrl-C (SIGINT) during the grid is held until the batch running is scored (a compiled
+    batch cannot stop midway anyway); the grid stops there and the result is marked
+    ``interrupted``, with the points not reached left at NaN (at least the first batch is
+    scored once the grid has begun)."""
+    from ..report.files import deferred_interrupt
     axes = [np.linspace(0.0, 1.0, n) if n > 1 else np.array([0.5]) for n in points_per_axis]
     pts = np.array(list(itertools.product(*axes)), dtype=float)
-    return GridResult(axes, pts, np.asarray(f(pts), dtype=float))
+    J = np.full(len(pts), np.nan)
+    size = max(1, -(-len(pts) // max(1, batches)))
+    with deferred_interrupt() as latch:
+        for start in range(0, len(pts), size):
+            J[start:start + size] = np.asarray(f(pts[start:start + size]), dtype=float)
+            done = min(start + size, len(pts))
+            if progress:
+                finite = J[:done][np.isfinite(J[:done])]
+                progress(done, len(pts), float(finite.min()) if len(finite) else float("inf"))
+            if latch and done < len(pts):
+                return GridResult(axes, pts, J, interrupted=True)
+    if latch:       # the last batch was running: the grid is whole, the search stops after it
+        return GridResult(axes, pts, J, interrupted=True)
+    return GridResult(axes, pts, J)
+
+
+def interruption(grid: GridResult | None = None, gradient: "GradientResult | None" = None,
+                 passes=None) -> str:
+    """Where a Ctrl-C ended the search, for the report and the tape ('' if none did)."""
+    if passes is not None and getattr(passes, "interrupted", ""):
+        return passes.interrupted
+    if grid is not None and grid.interrupted:
+        return f"the grid search ({grid.scored} of {len(grid.J)} points scored)"
+    if gradient is not None and gradient.interrupted:
+        return "the gradient search"
+    return ""
 
 
 def _gradient(f: BatchObjective, u: np.ndarray, h: float) -> tuple[np.ndarray, int]:

@@ -230,7 +230,8 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
         mx = spec.get_typed("max", float, "a positive number", None)
         if mx is not None and not mx > 0:
             raise spec.error("max", f"max of '{sname}' is {mx:g}", "a positive number")
-        states[sname] = State(sname, str(spec.get("unit", "")), spec.get_typed("ic", float, "a number", 0.0),
+        spec.text("label")      # a description: a string, checked though not used
+        states[sname] = State(sname, spec.text("unit"), spec.get_typed("ic", float, "a number", 0.0),
                               mx, snode.line_of(sname))
     taken = set(states) | {"t"} | set(BUILTINS)
     # constants
