@@ -221,7 +221,12 @@ def _signature(argv: list[str], data: Any, path: tuple) -> str:
 
 
 #: Keys that document a file and are not read as input (the built tape's listings, notes).
-INFORMATIONAL = {"description", "note", "pot_listing", "scaling", "title", "built_from", "source"}
+INFORMATIONAL = {"description", "note", "title", "built_from", "source"}
+#: Sections of a built run tape that record how it was built (the scaling's listing, the
+#: pot listing, what the automatic patcher generated): written by ``tape build`` for people
+#: and the HTML report, never read as input by run, check or optimize.  In a problem file
+#: ``scaling:`` and ``autopatch:`` are input and are mutated.
+BUILD_RECORDS = {"pot_listing", "scaling", "autopatch"}
 #: Mappings whose keys are the user's names (pots, ICs, states …), not the schema's keys:
 #: one of their entries stands for all in the de-duplication of cases.
 ID_MAPS = {"pots", "ics", "params", "dacs", "states", "constants", "equations", "define", "maxima",
@@ -279,7 +284,7 @@ def key_cases(seen: set[str]) -> list[Case]:
     for rel, argv in example_files().items():
         base = _shorten(copy.deepcopy(_plain(ROOT / rel)))
         for path in _walk(base):
-            if any(p in INFORMATIONAL for p in path):
+            if any(p in INFORMATIONAL for p in path) or (argv[0] != "tape" and path[0] in BUILD_RECORDS):
                 continue
             value = _get(base, path)
             sig = _signature(argv, base, path)

@@ -339,3 +339,78 @@ def test_optimize_interrupted_writes_the_best_so_far(tmp_path, monkeypatch):
     assert written["description"].startswith("INTERRUPTED")
     (dialled,) = report["optimum_dialled"].values()
     assert written["pots"]["kc"] == pytest.approx(dialled, abs=1e-12)
+
+
+def _lines_until(p: subprocess.Popen, prefix: str) -> None:
+    """Read the child's stdout until a line starts with ``prefix`` (the known point)."""
+    for line in p.stdout:
+        if line.startswith(prefix):
+            return
+    raise AssertionError(f"no line starting {prefix!r}; stderr: {p.stderr.read()}")
+
+
+def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
+    """SIGINT once the grid search has begun (the 'optimize …' line is printed just before
+    it): the batch running is finished, the grid stops, and the best grid point so far, its
+    J, the points scored and a tape marked INTERRUPTED are written; exit 130."""
+    import signal as sig
+    import yaml
+    text = (bc.ROOT / "runtapes/optimize_damping.yaml").read_text().replace("../patchboards",
+                                                                            str(bc.ROOT / "patchboards"))
+    assert "    grid: 9\n" in text
+    tape = tmp_path / "opt.yaml"
+    tape.write_text(text.replace("    grid: 9\n", "    grid: 20000\n"))   # a grid of many batches
+    out = tmp_path / "out"
+    p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "optimize", str(tape), "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, COLUMNS="200"))
+    _lines_until(p, "optimize ")
+    p.send_signal(sig.SIGINT)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 130, err
+    assert "Traceback" not in err
+    report = json.loads((out / "opt_optimize.json").read_text())
+    assert report["interrupted"] is True and "grid search" in report["status"]
+    grid = report["grid"]
+    assert 1 <= grid["scored"] < 20000                    # stopped after whole batches
+    assert grid["scored"] % -(-20000 // 8) == 0 or grid["scored"] == 20000
+    assert len(grid["history"]) == grid["scored"]
+    best = min(h["J"] for h in grid["history"])
+    assert report["J"] == pytest.approx(best, rel=1e-9)     # the best candidate so far, re-scored
+    # J = x0²(1/(2c) + c/(2k)) with x0 = 0.8, k = 0.5 is least at c = √k: no candidate beats it
+    c = report["optimum"]["kc"]
+    assert report["J"] >= 0.64 * (1 / (2 * 0.5 ** 0.5) + 0.5 ** 0.5) * (1 - 1e-3)
+    assert report["J"] == pytest.approx(0.64 * (1 / (2 * c) + c), rel=2e-2)
+    assert report["gradient"] is None                     # no gradient search after the Ctrl-C
+    written = yaml.safe_load((out / "opt_optimised.yaml").read_text())
+    assert written["description"].startswith("INTERRUPTED")
+    assert written["pots"]["kc"] == pytest.approx(report["optimum_dialled"]["kc"], abs=1e-12)
+
+
+def test_run_ctrl_c_before_it_started_says_so(tmp_path):
+    """SIGINT while the kernel is compiled (a fresh cache: the known point is the generated
+    kernel source appearing in it): exit 130, and a summary that says the run was interrupted
+    before it started and that there is no trace; no trace file."""
+    import signal as sig
+    import time
+    cache = tmp_path / "cache"
+    out = tmp_path / "out"
+    env = dict(os.environ, HYBRIDSIM_CACHE=str(cache))
+    env.pop("NUMBA_CACHE_DIR", None)
+    out.mkdir()
+    (out / "damped_trace.npz").write_bytes(b"an earlier run's trace")
+    p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "run", str(_tape(tmp_path)), "--quiet",
+                          "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=env)
+    deadline = time.monotonic() + 300
+    while not list((cache / "kernels").glob("*.py")) and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert p.poll() is None, "the run ended before its kernel was compiled"
+    p.send_signal(sig.SIGINT)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 130, err
+    assert "Traceback" not in err and "before the run started" in err
+    summary = json.loads((out / "damped_summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["started"] is False
+    assert "before the run started" in summary["reason"] and "no trace" in summary["reason"]
+    assert not (out / "damped_trace.npz").exists() and not (out / "damped_trace.csv").exists()

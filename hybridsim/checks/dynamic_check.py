@@ -92,6 +92,9 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
     if not isinstance(sec.get("digital_simulation", {}), dict):
         raise InputError(f"dynamic_check digital_simulation {sec['digital_simulation']!r}",
                          file=tape.file, expected="a mapping {method, rtol, atol}")
+    if hasattr(sec, "get_typed"):   # how the reference was computed: recorded, checked as written
+        from ..tape.problem import reference_settings
+        reference_settings(sec, "digital_simulation")
     ref = read_reference(tape.directory / reference)
     for v in variables:
         if v not in ref:

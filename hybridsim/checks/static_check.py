@@ -102,7 +102,8 @@ def static_check(tape, console) -> StaticReport:
     console.reset()
     for did in (dacs := _mapping(sec, "dacs", tape.file)):
         console.set_dac(did, read_number(dacs, did, file=tape.file, what="static-check DAC"))
-    _mapping(sec, "states", tape.file)
+    for sname in (states := _mapping(sec, "states", tape.file)):   # the problem's state at the check
+        read_number(states, sname, file=tape.file, what="static-check state value")
     out = console.evaluate()
     der = console.derivatives()
     rep = StaticReport(tolerance=tol)

@@ -64,6 +64,21 @@ def cmd_run(args: argparse.Namespace) -> int:
         import warnings
         warnings.simplefilter("ignore")
     tape = load_tape(args.tape, getattr(args, "set", None))
+    outdir = output_dir(tape, args.out)
+    started: list[bool] = []
+    try:
+        return _run(args, tape, outdir, con, as_json, started)
+    except KeyboardInterrupt:
+        if started:
+            raise
+        from ..report.run_report import write_unstarted_summary
+        path = write_unstarted_summary(tape, outdir)
+        console(stderr=True).print(styled(("interrupted:", "bold red"), " before the run started; "
+                                          f"nothing ran, no trace (summary {path})"))
+        return 130
+
+
+def _run(args: argparse.Namespace, tape, outdir: Path, con, as_json: bool, started: list) -> int:
     digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
                              time_scale=getattr(args, "time_scale", None),
                              inject_slow_ms=getattr(args, "inject_slow", None),
@@ -71,7 +86,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                              realtime=getattr(args, "realtime", None))
     pots = pot_listing(tape, digital.analog)
     setup = None
-    outdir = output_dir(tape, args.out)
     paced = digital.pace.paced
     # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
     # ICs, dynamic check — only for tapes built by 'hybridsim tape build' (issue 3)
@@ -104,6 +118,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     # a paced run refreshes the bar itself, in the slack before a deadline, never from a thread
     # Ctrl-C during the run ends it at an interrupt (the digital console's own handler); from
     # the run's end until the summary is written it is held back and said in the summary
+    started.append(True)
     with deferred_interrupt(holding=False) as late:
         with Progress(description_column(), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                       TimeElapsedColumn(), console=con, transient=True, disable=args.quiet,

@@ -67,8 +67,19 @@ def _constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     from ..report.plots import contour_plot, strip_chart, xy_plot
     from .evaluate import CandidateEvaluator
     from .search import grid_search, gradient_search, interruption
-    ev = CandidateEvaluator(tape, spec)
+    from .spec import describe_search
+    try:
+        ev = CandidateEvaluator(tape, spec)      # compiles (or loads) the kernel
+    except KeyboardInterrupt:
+        from .interrupted import write_unstarted_report
+        path = write_unstarted_report(tape, outdir)
+        con.print(f"interrupted (Ctrl-C) before the search started: no candidate scored; report {path}",
+                  highlight=False)
+        return 130
     params = spec.parameters
+    if not quiet:
+        con.print(f"optimize {tape.name}: {describe_search(spec)}", highlight=False)
+        con.file.flush()
     t0 = time.perf_counter()
     grid = None
     pres = None

@@ -160,6 +160,25 @@ class OptimizeSpec:
     passes: list[Pass] = field(default_factory=list)
 
 
+def describe_search(spec: OptimizeSpec) -> str:
+    """One line saying what the search will do (printed before it starts)."""
+    conds = f"{len(spec.conditions)} condition{'s' if len(spec.conditions) != 1 else ''}"
+    if spec.schedules:
+        return f"{len(spec.schedules)} gain schedule(s), look-ahead over {conds}"
+    if spec.passes:
+        return (f"{len(spec.parameters)} parameter(s) in {len(spec.passes)} sequential passes "
+                f"(grid, then gradient search, per group) over {conds}")
+    parts = []
+    if spec.grid:
+        n = 1
+        for p in spec.parameters:
+            n *= p.grid
+        parts.append(f"grid of {n} points × {conds}")
+    if spec.gradient is not None and spec.gradient.max_iter > 0:
+        parts.append(f"gradient search (at most {spec.gradient.max_iter} iterations)")
+    return f"{len(spec.parameters)} parameter(s); " + ", then ".join(parts or ["one evaluation"])
+
+
 def load_spec(tape: RunTape) -> OptimizeSpec:
     """Read and check the tape's ``optimize:`` section against its patch."""
     node = tape.sections.get("optimize")

@@ -120,6 +120,27 @@ def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None)
     return files
 
 
+UNSTARTED = ("interrupted by the operator (Ctrl-C) before the run started (while the machine was "
+             "set up: kernel compiled, setup checks): nothing ran, so there is no trace")
+
+
+def write_unstarted_summary(tape, outdir: str | Path) -> Path:
+    """The summary of a run interrupted before it started: status ``interrupted``, no trace.
+    The files of an earlier run of the tape in ``outdir`` (trace, strip chart) are removed
+    first, so that the summary never stands beside a trace that is not its run's."""
+    outdir = output_directory(outdir)
+    stem = Path(tape.file).stem
+    for suffix in ("_summary.json", "_trace.npz", "_trace.csv", "_strip.png"):
+        old = outdir / f"{stem}{suffix}"
+        check_output_path(old)
+        if old.exists():
+            old.unlink()
+    return write_json(outdir / f"{stem}_summary.json",
+                      {"tape": str(tape.file), "name": tape.name, "status": "interrupted",
+                       "reason": UNSTARTED, "started": False, "steps": 0, "problem_time": 0.0,
+                       "files": {}})
+
+
 def print_run(result: "RunResult", console: Console | None = None, pots: list[dict] | None = None) -> None:
     con = console or make_console()
     if pots:

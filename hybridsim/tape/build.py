@@ -163,11 +163,13 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     # dynamic check: the digital reference at the record times
     dyn = problem.dynamic_check
     dlen = check_length(dyn, length, step * every, problem.file)
-    variables = list(dyn.get("variables", ids_record))
+    given = dyn.get_typed("variables", list, "a list of amplifier ids", None)
+    variables = list(ids_record if given is None else given)
     for v in variables:
-        if v not in sc.signals or sc.signals[v].expr is None:
-            raise InputError(f"dynamic check variable '{v}' is not a represented amplifier of the patch",
-                             file=problem.file, expected="an integrator or amplifier id")
+        if not isinstance(v, str) or v not in sc.signals or sc.signals[v].expr is None:
+            raise InputError(f"dynamic check variable {v!r} is not a represented amplifier of the patch",
+                             file=problem.file, place=dyn.where("variables") if given is not None else None,
+                             expected="an integrator or amplifier id")
     mode = dyn.get("coefficients", "continuous")
     if mode not in ("continuous", "stairstep"):
         raise dyn.error("coefficients", f"coefficients {mode!r}", "continuous or stairstep")

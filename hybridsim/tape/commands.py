@@ -60,7 +60,7 @@ def cmd_build(args: argparse.Namespace) -> int:
             print_build(sc, con)
         raise
     if "optimize" in res.tape:
-        _check_optimize(res.tape_path)
+        _check_optimize(res.tape_path, res.problem, res.files)
     if args.json:
         keys = ("pot_listing", "scaling", "pots", "ics", "params") + (("autopatch",) if res.autopatch else ())
         print(json.dumps({k: res.tape[k] for k in keys}, indent=2, default=str))
@@ -92,9 +92,21 @@ def _check_pace(problem_file: str) -> None:
         pace_settings(SimpleNamespace(sections={"pace": pace}, file=prob.file, time_scale=prob.time_scale))
 
 
-def _check_optimize(tape_path) -> None:
+def _check_optimize(tape_path, problem, files) -> None:
     """The built tape's ``optimize:`` section (copied from the problem) against its patch:
-    an unknown pot or a bad index is refused now, naming the built tape's line."""
+    an unknown pot or a bad index is refused now, naming the problem file's ``optimize:``
+    line (and the built tape's line in the message); the tape just written is removed, so
+    that no tape is left whose optimisation cannot start."""
+    from ..errors import HybridsimError, InputError
     from ..optimize.spec import load_spec
     from .runtape import load_tape
-    load_spec(load_tape(tape_path))
+    try:
+        load_spec(load_tape(tape_path))
+    except HybridsimError as exc:
+        for f in files:
+            if Path(f).suffix in (".yaml", ".csv") and Path(f).parent == Path(tape_path).parent:
+                Path(f).unlink(missing_ok=True)
+        raw = problem.raw
+        raise InputError(f"the 'optimize:' section does not fit the built tape: {exc}", file=problem.file,
+                         place=raw.where("optimize") if raw is not None else None,
+                         expected="an optimize: section valid for the tape built from the problem") from None

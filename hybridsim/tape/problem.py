@@ -263,8 +263,8 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
     run = data.need("run", dict, "a 'run:' section with length and step")
     run.unknown_keys({"length", "step", "method", "interrupt", "record", "record_every", "kernel",
                       "overload"}, "the 'run' section")
-    length = run.number("length", positive=True)
-    run.number("step", positive=True)
+    from .runtape import run_settings     # the tape's own reader: the built tape must read back
+    length = run_settings(run, None, file).length
     time_scale = data.number("time_scale", 1.0, positive=True)
     # coefficients over time
     coefficients: dict[str, TimeTable | Expr] = {}
@@ -346,12 +346,17 @@ def _defines(data: Node, file: str, taken: set[str], functions: dict) -> dict[st
 
 
 def _reference_settings(data: Node) -> dict[str, Any]:
-    """``reference: {method, rtol, atol}``: how scipy integrates the unscaled equations."""
+    return reference_settings(data)
+
+
+def reference_settings(data: Node, key: str = "reference") -> dict[str, Any]:
+    """``reference: {method, rtol, atol}``: how scipy integrates the unscaled equations (also
+    read back from a built tape's ``dynamic_check: digital_simulation:``)."""
     out = dict(REFERENCE_DEFAULTS)
-    node = data.get_typed("reference", dict, "{method: DOP853, rtol: 1e-10, atol: 1e-12}", None)
+    node = data.get_typed(key, dict, "{method: DOP853, rtol: 1e-10, atol: 1e-12}", None)
     if node is None:
         return out
-    node.unknown_keys({"method", "rtol", "atol"}, "'reference'")
+    node.unknown_keys({"method", "rtol", "atol"}, f"'{key}'")
     method = node.get_typed("method", str, "one of " + ", ".join(REFERENCE_METHODS), out["method"])
     if method not in REFERENCE_METHODS:
         raise node.error("method", f"unknown reference method '{method}'", "one of " + ", ".join(REFERENCE_METHODS))

@@ -249,7 +249,13 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
     return tape
 
 
-def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
+def run_settings(node: Node, patch: Patch | None, file: str) -> RunSettings:
+    """The ``run:`` section read and checked (a problem's, before its patch exists, with
+    ``patch=None``: recorded ids must then be names, checked against the patch at build)."""
+    return _run_settings(node, patch, file)
+
+
+def _run_settings(node: Node, patch: Patch | None, file: str) -> RunSettings:
     length = node.number("length", positive=True)
     step = node.number("step", positive=True)
     method = node.get_typed("method", str, "euler, heun or rk4", "rk4")
@@ -274,7 +280,9 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     record = node.get_typed("record", list, "a list of component ids", None)
     if record is not None:
         for i, rid in enumerate(record):
-            if rid not in patch.components:
+            if patch is None and isinstance(rid, str):
+                continue
+            if patch is None or rid not in patch.components:
                 raise InputError(f"cannot record unknown component '{rid}'", file=file,
                                  place=f"line {record.line_of(i)}", expected="a patched component id")
     every = node.integer("record_every", 1, minimum=1, maximum=10**12)
@@ -292,7 +300,7 @@ def _run_settings(node: Node, patch: Patch, file: str) -> RunSettings:
     settings = RunSettings(length=length, step=step, method=method, interrupt=interrupt,
                            record=list(record) if record else None, record_every=every, kernel=kernel,
                            overload_threshold=threshold, overload_policy=policy)
-    n_signals = len(record) if record else max(1, len(patch.integrators))
+    n_signals = len(record) if record else max(1, len(patch.integrators) if patch is not None else 1)
     check_recorder_memory(settings.total_steps // every + 2, n_signals, file,
                           node.where("record_every" if "record_every" in node else "length"))
     return settings
