@@ -357,9 +357,13 @@ def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
     import yaml
     text = (bc.ROOT / "runtapes/optimize_damping.yaml").read_text().replace("../patchboards",
                                                                             str(bc.ROOT / "patchboards"))
-    assert "    grid: 9\n" in text
+    long = {"    grid: 9\n": "    grid: 1000\n", "  length: 40.0\n": "  length: 400.0\n",
+            "  step: 0.01\n": "  step: 0.001\n", "  record_every: 2\n": "  record_every: 200\n"}
+    for a, b in long.items():       # a grid of 1000 runs of 400 000 steps: seconds, in 8 batches
+        assert a in text
+        text = text.replace(a, b)
     tape = tmp_path / "opt.yaml"
-    tape.write_text(text.replace("    grid: 9\n", "    grid: 20000\n"))   # a grid of many batches
+    tape.write_text(text)
     out = tmp_path / "out"
     p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "optimize", str(tape), "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -372,8 +376,8 @@ def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
     report = json.loads((out / "opt_optimize.json").read_text())
     assert report["interrupted"] is True and "grid search" in report["status"]
     grid = report["grid"]
-    assert 1 <= grid["scored"] < 20000                    # stopped after whole batches
-    assert grid["scored"] % -(-20000 // 8) == 0 or grid["scored"] == 20000
+    assert 1 <= grid["scored"] < 1000                     # stopped after whole batches of 125
+    assert grid["scored"] % 125 == 0
     assert len(grid["history"]) == grid["scored"]
     best = min(h["J"] for h in grid["history"])
     assert report["J"] == pytest.approx(best, rel=1e-9)     # the best candidate so far, re-scored

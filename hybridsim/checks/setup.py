@@ -37,7 +37,9 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
     where the JSON report and the dynamic-check strip chart go (None: no files).
     The console is left in mode IC at the tape's ICs, ready for the run.
     """
+    from ..digital.pacing import pace_settings
     from ..report.pot_listing import pot_listing, pot_table
+    pace_settings(tape)     # the tape's pace: (read when it runs) is refused now if it is garbage
     rep = SetupReport(pots=pot_listing(tape, console))
     if report_to is not None:
         report_to.print(pot_table(rep.pots, "pots set"))

@@ -188,6 +188,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     if not isinstance(node, Node):
         raise InputError("'optimize' is not a mapping", file=tape.file, expected="a mapping")
     node.unknown_keys(SECTION_KEYS, "'optimize'")
+    from ..digital.pacing import pace_settings
+    pace_settings(tape)     # the tape's pace: is not used here, but garbage in it is refused
     patch = tape.patch
     params: list[Parameter] = []
     for item in node.get_typed("parameters", list, "a list of parameters", []) or []:

@@ -198,8 +198,8 @@ class Scaling:
 
 def _margin(problem: Problem) -> float:
     m = problem.scaling.get("margin", 1.2)
-    if isinstance(m, bool) or not isinstance(m, (int, float)) or m < 1.0:
-        raise problem.scaling.error("margin", f"margin {m!r}", "a number ≥ 1 (1.2 = 20 % headroom)")
+    if isinstance(m, bool) or not isinstance(m, (int, float)) or not 1.0 <= m <= 100.0:
+        raise problem.scaling.error("margin", f"margin {m!r}", "a number from 1 to 100 (1.2 = 20 % headroom)")
     return float(m)
 
 
