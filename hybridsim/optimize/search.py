@@ -66,20 +66,24 @@ GRID_BATCHES = 8
 
 
 def grid_search(f: BatchObjective, points_per_axis: list[int], *, batches: int = GRID_BATCHES,
-                progress: Callable[[int, int, float], None] | None = None) -> GridResult:
+                progress: Callable[[int, int, float], None] | None = None,
+                begin: Callable[[], None] | None = None) -> GridResult:
     """Every combination of the grid (``n`` evenly spaced values per axis; 1 → the middle),
     scored in up to ``batches`` batches; ``progress(done, total, best J)`` after each.
 
     Ctrl-C (SIGINT) during the grid is held until the batch running is scored (a compiled
     batch cannot stop midway anyway); the grid stops there and the result is marked
     ``interrupted``, with the points not reached left at NaN (at least the first batch is
-    scored once the grid has begun)."""
+    scored once the grid has begun).  ``begin()`` is called once Ctrl-C is held (so that a
+    line it prints marks the point from which a Ctrl-C ends in a result)."""
     from ..report.files import deferred_interrupt
     axes = [np.linspace(0.0, 1.0, n) if n > 1 else np.array([0.5]) for n in points_per_axis]
     pts = np.array(list(itertools.product(*axes)), dtype=float)
     J = np.full(len(pts), np.nan)
     size = max(1, -(-len(pts) // max(1, batches)))
     with deferred_interrupt() as latch:
+        if begin:
+            begin()
         for start in range(0, len(pts), size):
             J[start:start + size] = np.asarray(f(pts[start:start + size]), dtype=float)
             done = min(start + size, len(pts))

@@ -50,9 +50,13 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
                   highlight=False)
         return 130
     params = spec.parameters
-    if not quiet:
-        con.print(f"optimize {tape.name}: {describe_search(spec)}", highlight=False)
-        con.file.flush()
+
+    def announce() -> None:         # one line as the search begins (in the grid: Ctrl-C held)
+        if not quiet:
+            con.print(f"optimize {tape.name}: {describe_search(spec)}", highlight=False)
+            con.file.flush()
+    if spec.passes or not spec.grid:
+        announce()
     t0 = time.perf_counter()
     grid = None
     pres = None
@@ -71,8 +75,9 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
         elif spec.grid:
             n = int(np.prod([p.grid for p in params]))
             task = bar.add_task("grid search", total=n, info="")
-            grid = grid_search(ev, [p.grid for p in params], progress=lambda done, total, j: bar.update(
-                task, completed=done, info=f"J = {j:.6g}"))
+            grid = grid_search(ev, [p.grid for p in params], begin=announce,
+                               progress=lambda done, total, j: bar.update(task, completed=done,
+                                                                          info=f"J = {j:.6g}"))
             u, J = grid.points[grid.best], float(grid.J[grid.best])
         else:
             u = np.full(len(params), 0.5)
