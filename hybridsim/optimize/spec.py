@@ -288,6 +288,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                          "a mapping {max_iter, tol, step}, or false")
     grid = node.get_typed("grid", bool, "true or false", True)
     passes = _passes(node, params)
+    from .index import PerformanceIndex
+    PerformanceIndex.build(index, list(patch.components), tape.file)   # its expressions, checked now
     return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient, passes)
 
 
