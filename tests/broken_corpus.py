@@ -15,7 +15,8 @@ class:
                 check that failed or a run that stopped, with its one-line result;
 ``other error`` exit 2 whose line does not name the file;
 ``traceback``   an exception escaped ``main``;
-``hang``        still running after :data:`CASE_SECONDS`;
+``hang``        still running after :data:`CASE_SECONDS` of CPU time (or six times as long
+                waiting);
 ``exit 0``      a mutant that cannot be valid was accepted (exit 0 or 1).
 """
 from __future__ import annotations
@@ -39,7 +40,11 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 #: The example trees copied into each case's directory (relative paths between them kept).
 TREES = ("runtapes", "patchboards")
+#: A case may use this many seconds of CPU time (the process's, all threads: what the case
+#: costs, whatever else the machine runs); a case that waits without using the CPU (a read
+#: that blocks) is stopped after WALL_FACTOR times as many seconds of wall-clock time.
 CASE_SECONDS = 10
+WALL_FACTOR = 6
 #: The seed studies' example files: their mutants are big problems (a tape build with its
 #: digital simulations, a three-axis optimisation, 30 000-line built tapes), so the test suite
 #: runs one key case in :data:`STUDY_KEY_SAMPLE` of theirs and their whole-file and CSV cases
@@ -568,9 +573,12 @@ def run_case(case: Case, root: Path) -> Outcome:
 
     argv = [a.replace("{root}", str(root)) for a in case.argv]
     err, out = io.StringIO(), io.StringIO()
+    limit = float(os.environ.get("HYBRIDSIM_CORPUS_SECONDS", CASE_SECONDS))
     old = signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(int(os.environ.get("HYBRIDSIM_CORPUS_SECONDS", CASE_SECONDS)))
-    t0 = time.perf_counter()
+    old_prof = signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, limit)          # the case's CPU time (all its threads)
+    signal.alarm(int(limit * WALL_FACTOR))               # a case blocked without using the CPU
+    t0 = time.process_time()
     code: int | None
     detail = ""
     cwd = os.getcwd()
@@ -582,15 +590,17 @@ def run_case(case: Case, root: Path) -> Outcome:
             except SystemExit as exc:  # argparse
                 code = exc.code if isinstance(exc.code, int) else 2
     except _Timeout:
-        return Outcome("hang", None, "", time.perf_counter() - t0)
+        return Outcome("hang", None, "", time.process_time() - t0)
     except BaseException:  # noqa: BLE001 - a traceback is the outcome we look for
         detail = traceback.format_exc()
-        return Outcome("traceback", None, detail.strip().splitlines()[-1], time.perf_counter() - t0, detail)
+        return Outcome("traceback", None, detail.strip().splitlines()[-1], time.process_time() - t0, detail)
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.alarm(0)
         signal.signal(signal.SIGALRM, old)
+        signal.signal(signal.SIGPROF, old_prof)
         os.chdir(cwd)
-    seconds = time.perf_counter() - t0
+    seconds = time.process_time() - t0
     text = err.getvalue()
     lines = [ln for ln in text.splitlines() if ln.strip()]
     errors = [ln for ln in lines if "error:" in ln]
