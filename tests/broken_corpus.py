@@ -286,7 +286,9 @@ def _optional(key: Any) -> bool:
 
 def key_cases(seen: set[str]) -> list[Case]:
     cases: list[Case] = []
-    for rel, argv in example_files().items():
+    # the classic examples first: a key's schema place shared with a study is then a classic
+    # file's case (sampled one in six in the suite, not one in forty)
+    for rel, argv in sorted(example_files().items(), key=lambda item: item[0].startswith(STUDIES)):
         base = _shorten(copy.deepcopy(_plain(ROOT / rel)))
         for path in _walk(base):
             if any(p in INFORMATIONAL for p in path) or (argv[0] != "tape" and path[0] in BUILD_RECORDS):
