@@ -28,7 +28,7 @@ COMMANDS = {
     "trim": "hybridsim.cli.trim",
     "linearize": "hybridsim.cli.linearize",
     "modes": "hybridsim.cli.modes",
-    "bench": "hybridsim.bench",
+    "bench": "hybridsim.cli.bench",
 }
 
 

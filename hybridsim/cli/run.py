@@ -24,7 +24,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "trace (.npz, .csv), a JSON summary and a strip chart.")
     p.add_argument("tape", help="run tape (YAML)")
     p.add_argument("--out", help="output directory (default: the tape's 'output', else ./out/NAME)")
-    p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
+    p.add_argument("--kernel", choices=("auto", "straight", "table", "fast"),
+                   help="override the tape's kernel (fast: folded coefficients and FMA, not bit-identical)")
     p.add_argument("--quiet", action="store_true",
                    help="print nothing but errors (the summary files still say everything)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
