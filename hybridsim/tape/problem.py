@@ -238,7 +238,8 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
         mx = spec.get_typed("max", float, "a positive number", None)
         if mx is not None and not mx > 0:
             raise spec.error("max", f"max of '{sname}' is {mx:g}", "a positive number")
-        states[sname] = State(sname, str(spec.get("unit", "")), spec.get_typed("ic", float, "a number", 0.0),
+        spec.text("label")      # a description: a string, checked though not used
+        states[sname] = State(sname, spec.text("unit"), spec.get_typed("ic", float, "a number", 0.0),
                               mx, snode.line_of(sname))
     taken = set(states) | {"t"} | set(BUILTINS)
     # constants
@@ -270,8 +271,8 @@ def problem_from_mapping(data: Node, file: str, patch: str | None = None) -> Pro
     run = data.need("run", dict, "a 'run:' section with length and step")
     run.unknown_keys({"length", "step", "method", "interrupt", "record", "record_every", "kernel",
                       "overload"}, "the 'run' section")
-    length = run.number("length", positive=True)
-    run.number("step", positive=True)
+    from .runtape import run_settings     # the tape's own reader: the built tape must read back
+    length = run_settings(run, None, file).length
     time_scale = data.number("time_scale", 1.0, positive=True)
     # coefficients over time
     coefficients: dict[str, TimeTable | Expr] = {}
@@ -361,12 +362,17 @@ def _defines(data: Node, file: str, taken: set[str], functions: dict) -> tuple[d
 
 
 def _reference_settings(data: Node) -> dict[str, Any]:
-    """``reference: {method, rtol, atol}``: how scipy integrates the unscaled equations."""
+    return reference_settings(data)
+
+
+def reference_settings(data: Node, key: str = "reference") -> dict[str, Any]:
+    """``reference: {method, rtol, atol}``: how scipy integrates the unscaled equations (also
+    read back from a built tape's ``dynamic_check: digital_simulation:``)."""
     out = dict(REFERENCE_DEFAULTS)
-    node = data.get_typed("reference", dict, "{method: DOP853, rtol: 1e-10, atol: 1e-12}", None)
+    node = data.get_typed(key, dict, "{method: DOP853, rtol: 1e-10, atol: 1e-12}", None)
     if node is None:
         return out
-    node.unknown_keys({"method", "rtol", "atol"}, "'reference'")
+    node.unknown_keys({"method", "rtol", "atol"}, f"'{key}'")
     method = node.get_typed("method", str, "one of " + ", ".join(REFERENCE_METHODS), out["method"])
     if method not in REFERENCE_METHODS:
         raise node.error("method", f"unknown reference method '{method}'", "one of " + ", ".join(REFERENCE_METHODS))
