@@ -275,9 +275,27 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
     _check_pace(problem_path)
     res = build_tape(problem_path, out, time_scale=time_scale, patch=patch, sets=list(set or []))
     if "optimize" in res.tape:
-        from .optimize.spec import load_spec
-        load_spec(load_tape(res.tape_path))
+        _check_optimize(res)
     return res
+
+
+def _check_optimize(res: "BuildResult") -> None:
+    """The built tape's ``optimize:`` section (copied from the problem) against its patch:
+    refused naming the problem file's ``optimize:`` line (the built tape's line is in the
+    message), and the tape just written is removed, so that no tape is left whose
+    optimisation cannot start."""
+    from .errors import HybridsimError
+    from .optimize.spec import load_spec
+    try:
+        load_spec(load_tape(res.tape_path))
+    except HybridsimError as exc:
+        for f in res.files:
+            if Path(f).suffix in (".yaml", ".csv") and Path(f).parent == Path(res.tape_path).parent:
+                Path(f).unlink(missing_ok=True)
+        raw = res.problem.raw
+        raise InputError(f"the 'optimize:' section does not fit the built tape: {exc}", file=res.problem.file,
+                         place=raw.where("optimize") if raw is not None else None,
+                         expected="an optimize: section valid for the tape built from the problem") from None
 
 
 def _check_pace(problem_file: "str | Path") -> None:
@@ -351,7 +369,7 @@ class OptimizeResult:
     ``["J_whole_run"]`` for schedules."""
 
     report: dict
-    tape_path: Path
+    tape_path: Path | None
     files: dict[str, Path] = field(default_factory=dict)
     text: str = ""
 
@@ -441,7 +459,7 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
     report = json.loads(report_path.read_text(encoding="utf-8"))
     files = {k: Path(v) for k, v in report.get("files", {}).items()}
     files["report"] = report_path
-    return OptimizeResult(report=report, tape_path=files["tape"], files=files,
+    return OptimizeResult(report=report, tape_path=files.get("tape"), files=files,   # no tape: Ctrl-C before the search
                           text="" if buf is None else buf.getvalue().strip())
 
 

@@ -184,6 +184,25 @@ class OptimizeSpec:
     passes: list[Pass] = field(default_factory=list)
 
 
+def describe_search(spec: OptimizeSpec) -> str:
+    """One line saying what the search will do (printed before it starts)."""
+    conds = f"{len(spec.conditions)} condition{'s' if len(spec.conditions) != 1 else ''}"
+    if spec.schedules:
+        return f"{len(spec.schedules)} gain schedule(s), look-ahead over {conds}"
+    if spec.passes:
+        return (f"{len(spec.parameters)} parameter(s) in {len(spec.passes)} sequential passes "
+                f"(grid, then gradient search, per group) over {conds}")
+    parts = []
+    if spec.grid:
+        n = 1
+        for p in spec.parameters:
+            n *= p.grid
+        parts.append(f"grid of {n} points × {conds}")
+    if spec.gradient is not None and spec.gradient.max_iter > 0:
+        parts.append(f"gradient search (at most {spec.gradient.max_iter} iterations)")
+    return f"{len(spec.parameters)} parameter(s); " + ", then ".join(parts or ["one evaluation"])
+
+
 def load_spec(tape: RunTape) -> OptimizeSpec:
     """Read and check the tape's ``optimize:`` section against its patch."""
     node = tape.sections.get("optimize")
@@ -193,6 +212,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
     if not isinstance(node, Node):
         raise InputError("'optimize' is not a mapping", file=tape.file, expected="a mapping")
     node.unknown_keys(SECTION_KEYS, "'optimize'")
+    from ..digital.pacing import pace_settings
+    pace_settings(tape)     # the tape's pace: is not used here, but garbage in it is refused
     patch = tape.patch
     params: list[Parameter] = []
     for item in node.get_typed("parameters", list, "a list of parameters", []) or []:
@@ -291,6 +312,8 @@ def load_spec(tape: RunTape) -> OptimizeSpec:
                          "a mapping {max_iter, tol, step}, or false")
     grid = node.get_typed("grid", bool, "true or false", True)
     passes = _passes(node, params)
+    from .index import PerformanceIndex
+    PerformanceIndex.build(index, list(patch.components), tape.file)   # its expressions, checked now
     return OptimizeSpec(params, schedules, index, conditions, update, lookahead, grid, gradient, passes)
 
 
