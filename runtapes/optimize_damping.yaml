@@ -69,18 +69,6 @@ scaling:
   notes:
   - every pot is exactly settable at its resolution (2 of 2)
 pot_tolerance: 0.001
-optimize:
-  parameters:
-  - pot: kc
-    low: 0.05
-    high: 1.0
-    grid: 9
-  index:
-  - integral: x**2
-  gradient:
-    max_iter: 20
-    tol: 1.0e-07
-    step: 0.001
 pot_listing:
 - id: kx
   kind: pot
@@ -142,3 +130,15 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+optimize:
+  parameters:
+  - pot: kc
+    low: 0.05
+    high: 1.0
+    grid: 9
+  index:
+  - integral: x**2
+  gradient:
+    max_iter: 20
+    tol: 1.0e-07
+    step: 0.001

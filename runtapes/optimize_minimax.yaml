@@ -81,28 +81,6 @@ scaling:
   notes:
   - every pot is exactly settable at its resolution (3 of 3)
 pot_tolerance: 0.001
-optimize:
-  parameters:
-  - pot: k1
-    low: 0.0
-    high: 1.0
-    grid: 7
-  - pot: k2
-    low: 0.05
-    high: 1.0
-    grid: 7
-  index:
-  - integral: x**2 + 0.5*v**2 + 2*u**2
-  conditions:
-  - name: soft plant
-    pots:
-      kp: 0.1
-  - name: stiff plant
-    pots:
-      kp: 0.6
-  gradient:
-    max_iter: 25
-    tol: 1.0e-08
 pot_listing:
 - id: kp
   kind: pot
@@ -184,3 +162,25 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+optimize:
+  parameters:
+  - pot: k1
+    low: 0.0
+    high: 1.0
+    grid: 7
+  - pot: k2
+    low: 0.05
+    high: 1.0
+    grid: 7
+  index:
+  - integral: x**2 + 0.5*v**2 + 2*u**2
+  conditions:
+  - name: soft plant
+    pots:
+      kp: 0.1
+  - name: stiff plant
+    pots:
+      kp: 0.6
+  gradient:
+    max_iter: 25
+    tol: 1.0e-08

@@ -1529,23 +1529,6 @@ scaling:
   warnings: []
   notes: []
 pot_tolerance: 0.001
-optimize:
-  schedules:
-  - dac: ud
-    initial: 0.3
-    slope_low: -0.08
-    slope_high: 0.08
-    grid: 5
-    low: 0.0
-    high: 1.0
-  update: 5.0
-  lookahead: 30.0
-  index:
-  - integral: x**2 + 20*ud**2
-  gradient:
-    max_iter: 6
-    tol: 1.0e-06
-    step: 0.01
 pot_listing:
 - id: kx
   kind: dac
@@ -1622,3 +1605,20 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+optimize:
+  schedules:
+  - dac: ud
+    initial: 0.3
+    slope_low: -0.08
+    slope_high: 0.08
+    grid: 5
+    low: 0.0
+    high: 1.0
+  update: 5.0
+  lookahead: 30.0
+  index:
+  - integral: x**2 + 20*ud**2
+  gradient:
+    max_iter: 6
+    tol: 1.0e-06
+    step: 0.01

@@ -116,3 +116,82 @@ def test_tape_build_json_prints_the_json_alone(tmp_path, capsys):
     assert main(["tape", "build", str(root / "runtapes" / "problems" / "damped.yaml"),
                  "-o", str(tmp_path / "d.yaml"), "--json"]) == 0
     assert set(json.loads(capsys.readouterr().out)) >= {"pot_listing", "scaling", "pots"}
+
+
+# ------------------------------------------------------------------ files that stay put
+def _snapshot(directory):
+    return {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in sorted(directory.iterdir()) if p.is_file()}
+
+
+def _changed(before, after):
+    return sorted(n for n in after if n not in before or before[n] != after[n])
+
+
+def test_rebuilding_an_unchanged_problem_touches_no_file(tmp_path):
+    """The tape, its DAC tables (1000 update points: a CSV) and its check reference: a second
+    build finds the same bytes and writes nothing (mtime and bytes); a change of the IC
+    rewrites the tape and the reference, never the DAC tables it does not change."""
+    import shutil
+    src = (PROBLEMS / "mathieu.yaml").read_text(encoding="utf-8")
+    (tmp_path / "p").mkdir()
+    shutil.copy(PROBLEMS / "mathieu_c.csv", tmp_path / "p" / "mathieu_c.csv")
+    text = (src.replace("../../patchboards/", str(PROBLEMS.parent.parent / "patchboards") + "/")
+            .replace("length: 10.0", "length: 1.0").replace("output: ../../out/mathieu_problem\n", ""))
+    problem = tmp_path / "p" / "m.yaml"
+    problem.write_text(text, encoding="utf-8")
+    built = tmp_path / "p" / "built"
+    first = build_tape(problem)
+    assert {f.name for f in first.files} == {"mathieu.yaml", "mathieu_tables.csv", "mathieu_check.csv"}
+    assert sorted(f.name for f in first.changed) == sorted(f.name for f in first.files)
+    before = _snapshot(built)
+    again = build_tape(problem)
+    assert again.changed == []
+    assert _snapshot(built) == before
+    problem.write_text(text.replace("x: {unit: \"-\", ic: 0.5", "x: {unit: \"-\", ic: 0.4"), encoding="utf-8")
+    third = build_tape(problem)
+    after = _snapshot(built)
+    assert _changed(before, after) == ["mathieu.yaml", "mathieu_check.csv"]
+    assert sorted(f.name for f in third.changed) == ["mathieu.yaml", "mathieu_check.csv"]
+
+
+def test_a_one_pot_change_rewrites_the_tape_and_its_reference_only(tmp_path):
+    p = write_osc(tmp_path, w2=1.0)
+    build_tape(p)
+    kx = load_tape(tmp_path / "problem_tape.yaml").pots["kx"]
+    before = _snapshot(tmp_path)
+    p.write_text(p.read_text().replace("tolerance: 0.001", "tolerance: 0.002"))   # no number of the run
+    res = build_tape(p)
+    mid = _snapshot(tmp_path)
+    assert [f.name for f in res.changed] == ["problem_tape.yaml"]
+    assert _changed(before, mid) == ["problem.yaml", "problem_tape.yaml"]
+    write_osc(tmp_path, w2=0.81)                     # the pot kx realises w2
+    res = build_tape(p)
+    assert sorted(f.name for f in res.changed) == ["problem_tape.yaml", "problem_tape_check.csv"]
+    new = load_tape(tmp_path / "problem_tape.yaml").pots
+    assert new["kx"] / kx == pytest.approx(0.81, rel=1e-9)      # the same scaling: the pot moves with w2
+
+
+def test_generated_tables_are_the_same_bytes_under_rounding_noise(tmp_path):
+    """Another machine's last-bit differences (and noise around zero) write the same bytes;
+    a real change (1e-9) rewrites the file."""
+    import numpy as np
+    from hybridsim.report.files import table_csv_text, write_table_csv
+    rng = np.random.default_rng(7)
+    t = np.arange(201) * 0.05
+    x = np.cos(t) * 0.8
+    x[10] = 0.0
+    f = tmp_path / "r.csv"
+    assert write_table_csv(f, ["t", "x"], [t, x]) is True
+    stamp = f.stat().st_mtime_ns, f.read_bytes()
+    noisy = x * (1 + rng.uniform(-4e-16, 4e-16, x.size))
+    noisy[10] = -3e-18
+    assert write_table_csv(f, ["t", "x"], [t + 1e-15, noisy]) is False
+    assert (f.stat().st_mtime_ns, f.read_bytes()) == stamp
+    assert table_csv_text(["t", "x"], [t, x]) == table_csv_text(["t", "x"], [t, noisy])
+    assert table_csv_text(["x"], [np.array([1.2e-17, -3e-18, 0.25])]) == "x\n0\n0\n0.25\n"
+    x2 = x.copy()
+    x2[100] += 1e-9
+    assert write_table_csv(f, ["t", "x"], [t, x2]) is True
+    assert f.read_bytes() != stamp[1]
+    back = np.loadtxt(f, delimiter=",", skiprows=1)
+    assert np.max(np.abs(back[:, 1] - x2)) <= 0.8e-11 * 0.5 + 1e-17   # 12 digits at the column's scale

@@ -173,6 +173,20 @@ def write_text(path: str | Path, text: str) -> Path:
     return write_atomic(path, lambda p: p.write_text(text, encoding="utf-8"))
 
 
+def write_if_changed(path: str | Path, text: str) -> bool:
+    """Write ``text`` whole unless the file already holds exactly these bytes (its mtime then
+    stays put, and a committed generated file leaves the git tree clean).  True if written."""
+    path = Path(path)
+    data = text.encode("utf-8")
+    try:
+        if path.is_file() and not path.is_symlink() and path.read_bytes() == data:
+            return False
+    except OSError:
+        pass
+    write_atomic(path, lambda p: p.write_bytes(data))
+    return True
+
+
 def _json_default(obj: Any) -> Any:
     if isinstance(obj, np.ndarray):
         return obj.tolist()
@@ -249,3 +263,76 @@ def write_csv(path: str | Path, header: list[str], columns: list[np.ndarray]) ->
         for row in zip(*columns):
             w.writerow([repr(float(v)) for v in row])
     return write_text(path, buf.getvalue())
+
+
+#: Significant digits of a generated table (at its column's scale): well below the
+#: accuracy of what is tabulated (the digital simulation's rtol is 1e-10), well above what
+#: the rounding of another machine's floating point can change (1e-16).
+TABLE_DIGITS = 12
+
+
+def column_text(values: np.ndarray, digits: int = TABLE_DIGITS) -> list[str]:
+    """One column of numbers as text, the same on every machine: each value rounded to
+    ``digits`` significant digits *of the column's largest magnitude* (so rounding noise
+    around zero, 1e-17 here and -3e-18 there, is written as 0), then in shortest form."""
+    a = np.asarray(values, dtype=float)
+    finite = a[np.isfinite(a)]
+    big = float(np.max(np.abs(finite))) if finite.size else 0.0
+    if big > 0.0:
+        decimals = digits - 1 - int(math.floor(math.log10(big)))
+        a = np.where(np.isfinite(a), np.round(a, decimals), a)
+    return [f"{float(v) + 0.0:.{digits}g}" for v in a]
+
+
+def table_csv_text(header: list[str], columns: list[np.ndarray], digits: int = TABLE_DIGITS) -> str:
+    """The text of a generated numeric table (see :func:`column_text`)."""
+    cols = [column_text(c, digits) for c in columns]
+    lines = [",".join(header)] + [",".join(row) for row in zip(*cols)]
+    return "\n".join(lines) + "\n"
+
+
+def write_table_csv(path: str | Path, header: list[str], columns: list[np.ndarray], *,
+                    digits: int = TABLE_DIGITS) -> bool:
+    """Write a generated numeric table (DAC tables, a dynamic-check reference) whole, the
+    same bytes on every machine, and only when it changed: a file that already holds the
+    same header and, in every cell, a number within two units of the last digit written
+    (another machine's rounding of the same computation) is left alone.  True if written."""
+    path = Path(path)
+    text = table_csv_text(header, columns, digits)
+    old = _read_table(path)
+    if old is not None and old[0] == list(header) and len(old[1]) == len(columns):
+        same = True
+        for got, want in zip(old[1], columns):
+            want = np.asarray(want, dtype=float)
+            if got.shape != want.shape or not np.array_equal(np.isfinite(got), np.isfinite(want)):
+                same = False
+                break
+            ok = np.isfinite(want)
+            big = float(np.max(np.abs(want[ok]))) if ok.any() else 0.0
+            quantum = 10.0 ** (math.floor(math.log10(big)) - (digits - 1)) if big > 0 else 0.0
+            if np.any(np.abs(got[ok] - want[ok]) > 2 * quantum) or \
+                    not np.array_equal(got[~ok], want[~ok]):
+                same = False
+                break
+        if same:
+            return False
+    return write_if_changed(path, text)
+
+
+def _read_table(path: Path) -> tuple[list[str], list[np.ndarray]] | None:
+    """A numeric CSV (header, columns) as :func:`write_table_csv` writes it, else None."""
+    try:
+        if not path.is_file() or path.is_symlink():
+            return None
+        rows = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+        data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
+    except (OSError, UnicodeDecodeError, ValueError, IndexError):
+        return None
+    if not rows or (len(rows) > 1 and data.ndim != 2):
+        return None
+    header = rows[0]
+    if len(rows) == 1:
+        return header, [np.empty(0) for _ in header]
+    if data.shape[1] != len(header):
+        return None
+    return header, [data[:, j] for j in range(len(header))]

@@ -16,7 +16,7 @@ with these extra sections, read by :mod:`hybridsim.checks`:
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ import yaml
 
 from ..errors import InputError, ScalingError
 from ..yamlio import read_number
-from ..report.files import write_csv, write_text
+from ..report.files import write_if_changed, write_table_csv
 from .problem import Problem, load_problem
 from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
@@ -40,6 +40,7 @@ class BuildResult:
     files: list[Path]
     tape: dict
     autopatch: Any = None          # the generated patch (patch: auto), else None
+    changed: list[Path] = field(default_factory=list)   # the files (re)written: the others held these bytes
 
 
 def _f(x: Any) -> Any:
@@ -100,12 +101,13 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     A problem with ``patch: auto`` (and no ``patch`` given) has its patch generated first."""
     reference = None
     auto = None
+    patch_written = False
     if patch is None and problem.patch_mode == "auto":
         from .autopatch import generate_patch, write_patch
         auto = generate_patch(problem)
         reference = auto.reference
         pb_path = default_patch_path(problem, Path(out) if out else default_tape_path(problem))
-        write_patch(pb_path, auto.text)
+        patch_written = write_patch(pb_path, auto.text)
         problem.patchboard = pb_path
     sc = scale_problem(problem, patch, reference=reference)
     if sc.faults and not allow_faults:
@@ -125,6 +127,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     run.setdefault("record", ids_record)
     run.setdefault("interrupt", interrupt)
     files: list[Path] = []
+    changed: list[Path] = []
     # DAC tables at every update point
     dacs = {}
     dac_settings = [s for s in sc.settings.values() if s.kind == "dac"]
@@ -132,7 +135,9 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     if dac_settings:
         if len(pts) > 400:
             tfile = tape_path.with_name(tape_path.stem + "_tables.csv")
-            write_csv(tfile, ["t"] + [s.id for s in dac_settings], [pts] + [s.table for s in dac_settings])
+            if write_table_csv(tfile, ["t"] + [s.id for s in dac_settings],
+                               [pts] + [s.table for s in dac_settings]):
+                changed.append(tfile)
             files.append(tfile)
             for s in dac_settings:
                 dacs[s.id] = {"csv": tfile.name, "column": s.id, "scale": s.dac_scale}
@@ -182,7 +187,8 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
-    write_csv(rfile, ["t"] + variables, [tref] + ref_cols)
+    if write_table_csv(rfile, ["t"] + variables, [tref] + ref_cols):
+        changed.append(rfile)
     files.append(rfile)
     listing = listing_of(sc)
     tape: dict[str, Any] = {
@@ -229,11 +235,14 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     if edit is not None:
         edit(tape)
     text = header + yaml.safe_dump(_f(tape), sort_keys=False, allow_unicode=True, width=100)
-    write_text(tape_path, text)
+    if write_if_changed(tape_path, text):
+        changed.insert(0, tape_path)
     files.insert(0, tape_path)
     if auto is not None:
         files.append(Path(problem.patchboard))
-    return BuildResult(problem, sc, tape_path, files, tape, auto)
+        if patch_written:
+            changed.append(Path(problem.patchboard))
+    return BuildResult(problem, sc, tape_path, files, tape, auto, changed)
 
 
 def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:

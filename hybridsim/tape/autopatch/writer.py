@@ -8,7 +8,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ...report.files import write_text
+from ...report.files import write_if_changed
 
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
 _RESERVED = {"y", "n", "yes", "no", "true", "false", "on", "off", "null"}
@@ -57,9 +57,4 @@ def patch_text(name: str, header: list[str], components: list[dict[str, Any]]) -
 def write_patch(path: Path, text: str) -> bool:
     """Write ``text`` to ``path`` whole; leave the file alone when it already says that.
     Returns True when the file was (re)written."""
-    path = Path(path)
-    if path.exists() and path.read_text(encoding="utf-8") == text:
-        return False
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_text(path, text)
-    return True
+    return write_if_changed(path, text)

@@ -25075,65 +25075,7 @@ scaling:
     (0.413793 → 0.4138, 1.7e-05 relative), ''kfx'' (0.275862 → 0.2759, 0.00014 relative), ''kfz'' (0.413793
     → 0.4138, 1.7e-05 relative): the coefficients or the given maxima (a = 3, q = 3, b = 3, p = 5, r =
     3, phi = 5, psi = 5, de = 25, da = 20, dr = 20) are not round numbers'
-pace:
-  mode: paced
-  time_scale: 1000
-  realtime: true
 pot_tolerance: 0.02
-optimize:
-  parameters:
-  - pot: kpy
-    low: 0.03
-    high: 0.9
-    grid: 4
-  - pot: kry
-    low: 0.1
-    high: 1.0
-    grid: 4
-  - pot: kpz
-    low: 0.05
-    high: 1.0
-    grid: 4
-  - pot: krz
-    low: 0.1
-    high: 1.0
-    grid: 4
-  - pot: kpx
-    low: 0.05
-    high: 1.0
-    grid: 4
-  - pot: krx
-    low: 0.02
-    high: 0.5
-    grid: 4
-  passes:
-  - name: pitch
-    parameters:
-    - kpy
-    - kry
-  - name: yaw
-    parameters:
-    - kpz
-    - krz
-  - name: roll
-    parameters:
-    - kpx
-    - krx
-  index:
-  - integral: ea**2
-    weight: 9.0
-  - integral: ephi**2
-    weight: 25.0
-  - final: wy
-    weight: 50.0
-  - final: wx
-    weight: 50.0
-  - final: wz
-    weight: 50.0
-  gradient:
-    max_iter: 4
-    tol: 0.0001
-    step: 0.02
 pot_listing:
 - id: dK1
   kind: dac
@@ -26162,3 +26104,61 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+pace:
+  mode: paced
+  time_scale: 1000
+  realtime: true
+optimize:
+  parameters:
+  - pot: kpy
+    low: 0.03
+    high: 0.9
+    grid: 4
+  - pot: kry
+    low: 0.1
+    high: 1.0
+    grid: 4
+  - pot: kpz
+    low: 0.05
+    high: 1.0
+    grid: 4
+  - pot: krz
+    low: 0.1
+    high: 1.0
+    grid: 4
+  - pot: kpx
+    low: 0.05
+    high: 1.0
+    grid: 4
+  - pot: krx
+    low: 0.02
+    high: 0.5
+    grid: 4
+  passes:
+  - name: pitch
+    parameters:
+    - kpy
+    - kry
+  - name: yaw
+    parameters:
+    - kpz
+    - krz
+  - name: roll
+    parameters:
+    - kpx
+    - krx
+  index:
+  - integral: ea**2
+    weight: 9.0
+  - integral: ephi**2
+    weight: 25.0
+  - final: wy
+    weight: 50.0
+  - final: wx
+    weight: 50.0
+  - final: wz
+    weight: 50.0
+  gradient:
+    max_iter: 4
+    tol: 0.0001
+    step: 0.02
