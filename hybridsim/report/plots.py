@@ -184,3 +184,136 @@ def contour_plot(path: str | Path, x: np.ndarray, y: np.ndarray, Z: np.ndarray, 
         ax.set_title(title, fontsize=10, pad=12)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.12), ncol=4, frameon=False)
     return save_figure(fig, path)
+
+
+# ---------------------------------------------------------------------- traces that coincide
+
+#: Two traces closer than this fraction of the panel's extent (in x and in y, at every
+#: sample) are drawn on the same pixels: the later one would hide the earlier.
+SAME_TRACE = 4e-3
+
+
+def _drawn_path(x: np.ndarray, y: np.ndarray, scale: np.ndarray, spacing: float,
+                step: bool) -> np.ndarray:
+    """The points of the line as drawn (a stairstep with ``step``), in units of ``scale``,
+    no two consecutive ones further apart than ``spacing`` (NaN samples are gaps)."""
+    if step and x.size > 1:
+        x = np.repeat(x, 2)[1:]
+        y = np.repeat(y, 2)[:-1]
+    p = np.column_stack([x, y]) / scale
+    good = np.all(np.isfinite(p), axis=1)
+    if p.shape[0] < 2:
+        return p[good]
+    a, b = p[:-1], p[1:]
+    seg = good[:-1] & good[1:]
+    n = np.where(seg, np.ceil(np.hypot(*(b - a).T) / spacing), 0).astype(np.int64)
+    n = np.minimum(n, 10_000)
+    parts = [p[good]]
+    for k in np.flatnonzero(n > 1):
+        f = np.arange(1, n[k])[:, None] / n[k]
+        parts.append(a[k] + f * (b[k] - a[k]))
+    return np.concatenate(parts)
+
+
+def coinciding_traces(series: Mapping[str, tuple[np.ndarray, np.ndarray]], *,
+                      extent: tuple[float, float] | None = None,
+                      tolerance: float = SAME_TRACE, step: bool = False) -> dict[str, tuple[str, bool]]:
+    """The traces that lie on an earlier one's pixels: ``name -> (earlier, exactly)``.
+
+    Coinciding is geometric, as the eye sees it, not sample by sample: every point of one
+    trace lies within ``tolerance`` × the panel's extent of a point of the other (a path run
+    0.14 s earlier along the same curve coincides), along the lines as drawn (``step``: as
+    stairsteps).  ``extent``: the ``(x, y)`` spans shown (default: the spans of all the
+    data); NaN samples are gaps.  ``exactly`` says the two
+    traces are equal sample by sample.  Each trace is matched to the first of its group."""
+    from scipy.spatial import cKDTree
+    data = {}
+    for n, (x, y) in series.items():
+        x, y = np.broadcast_arrays(np.asarray(x, float).ravel(), np.asarray(y, float).ravel())
+        data[n] = (x, y)
+    pts = {n: np.column_stack([x, y])[np.isfinite(x) & np.isfinite(y)] for n, (x, y) in data.items()}
+    if extent is None:
+        every = np.concatenate([p for p in pts.values()] or [np.zeros((0, 2))])
+        extent = (float(np.ptp(every[:, 0])), float(np.ptp(every[:, 1]))) if len(every) else (0.0, 0.0)
+    scale = np.array([max(float(e), 1e-300) for e in extent])
+    grid = tolerance / 4.0
+    cloud = {n: np.unique(np.round(_drawn_path(x, y, scale, grid, step) / grid), axis=0) * grid
+             for n, (x, y) in data.items()}
+    trees: dict[str, object] = {}
+    roots: list[str] = []
+    out: dict[str, tuple[str, bool]] = {}
+    for name in data:
+        c = cloud[name]
+        for root in roots:
+            rx, ry = data[root]
+            if rx.shape == data[name][0].shape and np.array_equal(rx, data[name][0], equal_nan=True) \
+                    and np.array_equal(ry, data[name][1], equal_nan=True):
+                out[name] = (root, True)
+                break
+            r = cloud[root]
+            if not len(c) or not len(r):
+                continue
+            if root not in trees:
+                trees[root] = cKDTree(r)
+            near = trees[root].query(c, distance_upper_bound=tolerance)[0]
+            if np.all(np.isfinite(near)):
+                out[name] = (root, False)
+                break
+            back = cKDTree(c).query(r, distance_upper_bound=tolerance)[0]
+            if np.all(np.isfinite(back)):
+                out[name] = (root, False)
+                break
+        else:
+            roots.append(name)
+    return out
+
+
+def draw_traces(ax, series: Mapping[str, tuple[np.ndarray, np.ndarray]], colours: Mapping[str, str], *,
+                step: bool = False, lw: float = 1.0, extent: tuple[float, float] | None = None,
+                tolerance: float = SAME_TRACE) -> dict[str, tuple[object, str]]:
+    """Draw each trace so that none hides under another (see :func:`coinciding_traces`): the
+    first of a group solid, each later one dashed over it in its own colour, with dash gaps
+    that let the others show; a trace that stays within the tolerance of one point is drawn
+    as a marker.  Returns ``name -> (legend handle, legend label)``; the label of a dashed
+    trace says which trace it lies on (``=`` equal, ``≈`` within the tolerance)."""
+    same = coinciding_traces(series, extent=extent, tolerance=tolerance, step=step)
+    groups: dict[str, list[str]] = {}
+    for name in series:
+        groups.setdefault(same[name][0] if name in same else name, []).append(name)
+    spans = extent
+    if spans is None:
+        allx = np.concatenate([np.asarray(x, float).ravel() for x, _ in series.values()] or [np.zeros(1)])
+        ally = np.concatenate([np.asarray(y, float).ravel() for _, y in series.values()] or [np.zeros(1)])
+        spans = (float(np.nanmax(allx) - np.nanmin(allx)), float(np.nanmax(ally) - np.nanmin(ally)))
+    markers = ("o", "x", "+", "^", "s")
+    out: dict[str, tuple[object, str]] = {}
+    for root, members in groups.items():
+        m = len(members)
+        for k, name in enumerate(members):
+            x, y = (np.asarray(v, float).ravel() for v in series[name])
+            colour = colours.get(name)
+            label = name
+            if k:
+                root_of, exact = same[name]
+                label = f"{name} ({'=' if exact else '≈'} {root_of}: dashed over it)"
+            ok = np.isfinite(x) & np.isfinite(y)
+            if not ok.any():
+                out[name] = (ax.plot([], [], color=colour, lw=lw)[0], f"{name} (not in this panel)")
+                continue
+            x0, y0 = x[ok][0], y[ok][0]
+            point = np.max(np.abs(x[ok] - x0)) <= tolerance * max(spans[0], 1e-300) and \
+                np.max(np.abs(y[ok] - y0)) <= tolerance * max(spans[1], 1e-300)
+            if point:
+                h = ax.plot([x0], [y0], markers[k % len(markers)], color=colour, ms=8 - 1.5 * min(k, 3),
+                            mfc="none" if k == 0 else colour, clip_on=False, zorder=4)[0]
+                if not k:
+                    label = f"{name} (stays at {x0:.3g}, {y0:.3g})"
+            else:
+                # the dashed members share the pattern's period, each in its own slot, and the
+                # solid first trace shows in the last slot
+                style = "-" if k == 0 else ((6.0 * m - 6.0 * (k - 1)) % (6.0 * m), (6.0, 6.0 * (m - 1)))
+                draw = ax.step if step else ax.plot
+                kw = {"where": "post"} if step else {}
+                h = draw(x, y, color=colour, lw=lw if k == 0 else lw + 0.4, ls=style, zorder=2 + k, **kw)[0]
+            out[name] = (h, label)
+    return {name: out[name] for name in series}
