@@ -242,6 +242,57 @@ class _Relay:
         return 0.0
 
 
+class JetController:
+    """Switching logic seen through the valve delay, for one axis or several.
+
+    The logic is evaluated every ``sample_steps`` integration steps - at the state predicted
+    one delay ahead from the commands already in flight when ``compensate`` (exact for a
+    double integrator: ``e1 + tau e2 + sum(a_j dt (tau - t_j))``, ``e2 + sum(a_j dt)``) -
+    and its command takes effect ``delay_steps`` steps later.  ``logic(e1, e2)`` gives the
+    command (a number, or an array for several axes); ``acceleration`` maps the commands in
+    flight (``(delay_steps, ...)``) to the accelerations they give (default: themselves)."""
+
+    def __init__(self, logic, zero, *, delay_steps: int, sample_steps: int, compensate: bool, dt: float,
+                 acceleration=None) -> None:
+        self.logic = logic
+        self.delay_steps = int(delay_steps)
+        self.sample_steps = max(1, int(sample_steps))
+        self.compensate = bool(compensate) and self.delay_steps > 0
+        self.dt = float(dt)
+        self.acceleration = acceleration
+        self.in_flight: deque = deque([zero] * self.delay_steps)
+        self.weights = self.dt * self.dt * (self.delay_steps - np.arange(self.delay_steps) - 0.5)
+        self.command = zero
+
+    def predicted(self, e1, e2):
+        """The state one delay ahead from ``(e1, e2)`` and the commands in flight."""
+        q = np.array(self.in_flight, dtype=float)
+        a = q if self.acceleration is None else self.acceleration(q)
+        return e1 + self.delay_steps * self.dt * e2 + self.weights @ a, e2 + self.dt * a.sum(axis=0)
+
+    def step(self, k: int, e1, e2):
+        """The command that acts over integration step ``k`` (state ``(e1, e2)`` at its start)."""
+        if k % self.sample_steps == 0:
+            self.command = self.logic(*self.predicted(e1, e2)) if self.compensate else self.logic(e1, e2)
+        if self.delay_steps:
+            self.in_flight.append(self.command)
+            return self.in_flight.popleft()
+        return self.command
+
+
+def firings(u: np.ndarray, t: np.ndarray, dt: float, window_start: float) -> tuple[float, int, int, int]:
+    """``(impulse, pulses, late pulses, late signs)`` of the command record ``u`` (sample
+    ``n`` repeats ``n - 1``): ``∫|u| dt``, the firings started, those started at or after
+    ``window_start``, and how many directions these fired in (2: a limit cycle)."""
+    n = u.size - 1
+    impulse = float(np.sum(np.abs(u[:n])) * dt)
+    starts = np.flatnonzero((u[1:n] != 0) & (u[1:n] != u[:n - 1])) + 1
+    if n and u[0] != 0:
+        starts = np.concatenate([[0], starts])
+    late = starts[t[starts] >= window_start]
+    return impulse, int(starts.size), int(late.size), len(set(np.sign(u[late]).tolist()))
+
+
 def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: float = 60.0,
              dt: float = 1e-3, settle_window: float | None = None,
              arrival_tolerance: tuple[float, float] | None = None) -> PhasePlaneRun:
@@ -275,15 +326,13 @@ def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: fl
     a_max = design.levels[-1]
     if arrival_tolerance is None:
         arrival_tolerance = (2 * a_max * dt * dt + 1e-12, 2 * a_max * dt + 1e-12)
-    relay = _Relay(design)
-    in_flight: deque[float] = deque([0.0] * d_steps)
-    weights = dt * dt * (d_steps - np.arange(d_steps) - 0.5)   # effect of queued commands on e1
+    control = JetController(_Relay(design).command, 0.0, delay_steps=d_steps, sample_steps=sample_steps,
+                            compensate=design.compensate, dt=dt)
     t = np.arange(n + 1) * dt
     E1 = np.empty(n + 1)
     E2 = np.empty(n + 1)
     U = np.zeros(n + 1)
     e1, e2 = float(e1_0), float(e2_0)
-    command = 0.0
     arrival = None
     for k in range(n + 1):
         E1[k], E2[k] = e1, e2
@@ -291,32 +340,15 @@ def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: fl
             arrival = k * dt
         if k == n:
             break
-        if k % sample_steps == 0:
-            if design.compensate and d_steps:
-                q = np.fromiter(in_flight, float, d_steps)
-                p1 = e1 + d_steps * dt * e2 + float(weights @ q)
-                p2 = e2 + dt * float(q.sum())
-                command = relay.command(p1, p2)
-            else:
-                command = relay.command(e1, e2)
-        if d_steps:
-            in_flight.append(command)
-            u = in_flight.popleft()
-        else:
-            u = command
+        u = control.step(k, e1, e2)
         U[k] = u
         e1 += e2 * dt + 0.5 * u * dt * dt
         e2 += u * dt
     U[n] = U[n - 1]
-    impulse = float(np.sum(np.abs(U[:n])) * dt)
-    starts = np.flatnonzero((U[1:n] != 0) & (U[1:n] != U[:n - 1])) + 1
-    if n and U[0] != 0:
-        starts = np.concatenate([[0], starts])
     window = t_end / 3.0 if settle_window is None else float(settle_window)
-    late = starts[t[starts] >= t_end - window]
-    late_signs = len(set(np.sign(U[late]).tolist()))
-    return PhasePlaneRun(t=t, e1=E1, e2=E2, u=U, dt=dt, impulse=impulse, pulses=int(starts.size),
-                         settle_window=window, late_pulses=int(late.size), late_signs=late_signs,
+    impulse, pulses, late_pulses, late_signs = firings(U, t, dt, t_end - window)
+    return PhasePlaneRun(t=t, e1=E1, e2=E2, u=U, dt=dt, impulse=impulse, pulses=pulses,
+                         settle_window=window, late_pulses=late_pulses, late_signs=late_signs,
                          arrival_time=arrival, notes=notes)
 
 

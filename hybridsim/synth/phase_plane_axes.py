@@ -14,13 +14,12 @@ the weight unit of the torques over the lever arms.
 """
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import SynthesisError
-from .phase_plane import PhasePlaneDesign, _Relay
+from .phase_plane import JetController, PhasePlaneDesign, _Relay, firings
 
 AXES = ("x", "y", "z")     # roll, pitch, yaw
 
@@ -91,30 +90,20 @@ def simulate_axes(designs: dict[str, PhasePlaneDesign], inertia: np.ndarray, e1_
     sample_steps = max(1, int(round(d0.sample / dt))) if d0.sample > 0 else 1
     notes = [f"delay rounded to {d_steps * dt:g} s ({d_steps} steps)"] if d0.delay and d_steps * dt != d0.delay else []
     relays = [_Relay(d) for d in ds]
-    queue: deque[np.ndarray] = deque([np.zeros(3)] * d_steps)
-    weights = dt * dt * (d_steps - np.arange(d_steps) - 0.5)
+
+    def logic(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+        # each axis's logic commands its level a_i = L_i/I_ii: the torque is a_i·I_ii
+        return np.array([relays[i].command(float(p1[i]), float(p2[i])) * principal[i] for i in range(3)])
+    control = JetController(logic, np.zeros(3), delay_steps=d_steps, sample_steps=sample_steps,
+                            compensate=d0.compensate, dt=dt, acceleration=lambda q: q @ inv.T)
     e1 = np.array([float(e1_0.get(a, 0.0)) for a in AXES])
     e2 = np.array([float(e2_0.get(a, 0.0)) for a in AXES])
     E1, E2, TQ = np.empty((n + 1, 3)), np.empty((n + 1, 3)), np.zeros((n + 1, 3))
-    command = np.zeros(3)
     for k in range(n + 1):
         E1[k], E2[k] = e1, e2
         if k == n:
             break
-        if k % sample_steps == 0:
-            if d0.compensate and d_steps:
-                acc_q = np.array(queue) @ inv.T                     # (d_steps, 3) coupled accelerations
-                p1 = e1 + d_steps * dt * e2 + weights @ acc_q
-                p2 = e2 + dt * acc_q.sum(axis=0)
-            else:
-                p1, p2 = e1, e2
-            # each logic commands its level a_i = L_i/I_ii: the torque is a_i·I_ii
-            command = np.array([relays[i].command(float(p1[i]), float(p2[i])) * principal[i] for i in range(3)])
-        if d_steps:
-            queue.append(command)
-            u = queue.popleft()
-        else:
-            u = command
+        u = control.step(k, e1, e2)
         TQ[k] = u
         acc = inv @ u
         e1 = e1 + e2 * dt + 0.5 * acc * dt * dt
@@ -125,16 +114,11 @@ def simulate_axes(designs: dict[str, PhasePlaneDesign], inertia: np.ndarray, e1_
     axes = {}
     for i, a in enumerate(AXES):
         U = TQ[:, i]
-        impulse = float(np.sum(np.abs(U[:n])) * dt)
-        starts = np.flatnonzero((U[1:n] != 0) & (U[1:n] != U[:n - 1])) + 1
-        if n and U[0] != 0:
-            starts = np.concatenate([[0], starts])
-        late = starts[t[starts] >= t_end - window]
+        impulse, pulses, late_pulses, late_signs = firings(U, t, dt, t_end - window)
         lev = ds[i].levels[-1]
         tol1, tol2 = 2 * lev * dt * dt + 1e-12, 2 * lev * dt + 1e-12
         inside = np.flatnonzero((np.abs(E1[:, i]) <= max(tol1, ds[i].dead_band))
                                 & (np.abs(E2[:, i]) <= max(tol2, ds[i].rate_dead_band + tol2)))
-        axes[a] = AxisRun(E1[:, i], E2[:, i], U, impulse, impulse / (arms[a] * isp), int(starts.size),
-                          int(late.size), len(set(np.sign(U[late]).tolist())),
-                          float(t[inside[0]]) if inside.size else None)
+        axes[a] = AxisRun(E1[:, i], E2[:, i], U, impulse, impulse / (arms[a] * isp), pulses,
+                          late_pulses, late_signs, float(t[inside[0]]) if inside.size else None)
     return AxesRun(t, axes, window, notes)
