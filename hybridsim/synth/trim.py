@@ -2,8 +2,9 @@
 
 The unknowns are states or constants of the problem (controls, attitude
 references); the residuals are the derivatives of the chosen states.  Newton's
-method with a numerical Jacobian (central differences) and a backtracking line
-search on the largest residual; it stops when ``max |residual| <= tolerance``.
+method (:func:`hybridsim.synth.newton.newton`, the solver of the trim histories too)
+with a numerical Jacobian (central differences) and a backtracking line search on the
+largest residual; it stops when ``max |residual| <= tolerance``.
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import HybridsimError
+from .newton import NewtonFailure, newton
 from .operating_point import OperatingPoint
 
 
@@ -62,43 +64,24 @@ def trim(point: OperatingPoint) -> TrimResult:
     typical = np.array([(model.problem.states[n].max or 1.0) if n in model.names else
                         max(1.0, abs(spec.free[n])) for n in names])
 
-    def residual(zv: np.ndarray) -> np.ndarray:
-        x, values = _assign(point, zv)
-        return model.rhs(x, values)[idx]
+    def residual(zv: np.ndarray) -> np.ndarray:      # (k, 1): the one point
+        x, values = _assign(point, zv[:, 0])
+        return model.rhs(x, values)[idx][:, None]
 
-    r = residual(z)
-    history = [float(np.max(np.abs(r)))]
-    it = 0
-    while history[-1] > spec.tolerance and it < spec.max_iter:
-        it += 1
-        J = np.empty((len(idx), len(z)))
-        for j in range(len(z)):
-            h = 1e-6 * max(abs(z[j]), typical[j])
-            zp, zm = z.copy(), z.copy()
-            zp[j] += h
-            zm[j] -= h
-            J[:, j] = (residual(zp) - residual(zm)) / (2 * h)
-        try:
-            step = np.linalg.solve(J, r)
-        except np.linalg.LinAlgError:
-            step = None
-        if step is None or not np.all(np.isfinite(step)) or np.linalg.cond(J) > 1e14:
-            bad = [names[j] for j in range(len(z)) if np.allclose(J[:, j], 0.0)]
-            raise TrimError("the trim Jacobian is singular" +
-                            (f" (no residual depends on {', '.join(bad)})" if bad else ""),
-                            file=point.file, place="trim",
-                            expected="free unknowns that the residual derivatives depend on")
-        lam = 1.0
-        for _ in range(30):
-            z_new = z - lam * step
-            r_new = residual(z_new)
-            if np.all(np.isfinite(r_new)) and np.max(np.abs(r_new)) < history[-1]:
-                break
-            lam *= 0.5
-        else:
-            break
-        z, r = z_new, r_new
-        history.append(float(np.max(np.abs(r))))
+    try:
+        run = newton(residual, z[:, None], typical=typical, max_iter=spec.max_iter, tolerance=spec.tolerance,
+                     line_search=True)
+    except NewtonFailure as exc:
+        if exc.jacobian is None:
+            raise TrimError("the trim residuals are not finite", file=point.file, place="trim",
+                            expected="derivatives that are finite at the first guesses") from None
+        J = exc.jacobian[0]
+        bad = [names[j] for j in range(len(z)) if np.allclose(J[:, j], 0.0)]
+        raise TrimError("the trim Jacobian is singular" +
+                        (f" (no residual depends on {', '.join(bad)})" if bad else ""),
+                        file=point.file, place="trim",
+                        expected="free unknowns that the residual derivatives depend on") from None
+    z, r, it, history = run.z[:, 0], run.r[:, 0], run.iterations, run.history
     x, values = _assign(point, z)
     res = TrimResult(x, values, dict(zip(names, map(float, z))),
                      dict(zip(spec.residuals, map(float, r))), history[-1], it, history,

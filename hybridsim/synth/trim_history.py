@@ -17,7 +17,8 @@ A trim file (YAML)::
     output: {csv: trim.csv, source: "text written into the CSV's comment header"}
 
 The equations are solved simultaneously at every time point by Newton's method
-(Jacobian by central differences, every point at once); a point that does not
+(:func:`hybridsim.synth.newton.newton`, the solver of the one-point trim too: Jacobian by
+central differences, every point at once); a point that does not
 converge, or a singular Jacobian, is an error naming the time.  The result is a
 CSV of ``t`` and the unknowns (with a ``#`` header saying where it came from and
 the largest residual), read by problem files as coefficient tables.
@@ -35,6 +36,7 @@ from ..report.files import write_text
 from ..tape.expressions import Expr, parse
 from ..tape.tables import read_csv_columns
 from ..yamlio import Node, load_yaml
+from .newton import NewtonFailure, newton
 
 TRIM_KEYS = {"kind", "name", "description", "tables", "constants", "unknowns", "equations", "tolerance",
              "max_iter", "output"}
@@ -145,30 +147,16 @@ def solve_trim(p: TrimProblem) -> TrimResult:
     """Newton's method on every table point at once (the equations of one point are independent of
     the others); raises :class:`SynthesisError` naming the first point that fails."""
     names = list(p.unknowns)
-    k, n = len(names), len(p.time)
-    u = np.array([np.full(n, p.unknowns[x]) for x in names], dtype=float)
-    it = 0
-    for it in range(1, p.max_iter + 1):
-        r = _residuals(p, u)
-        J = np.zeros((n, k, k))
-        for j in range(k):
-            h = 1e-6 * np.maximum(1.0, np.abs(u[j]))
-            up, um = u.copy(), u.copy()
-            up[j] += h
-            um[j] -= h
-            J[:, :, j] = ((_residuals(p, up) - _residuals(p, um)) / (2 * h)).T
-        det = np.linalg.det(J)
-        bad = ~np.isfinite(det) | (np.abs(det) < 1e-300)
-        if np.any(bad) or not np.all(np.isfinite(r)):
-            i = int(np.argmax(bad | ~np.all(np.isfinite(r), axis=0)))
-            raise SynthesisError(f"the trim equations are singular or not finite at t = {p.time[i]:g} s",
-                                 file=p.file, place="equations",
-                                 expected="equations that fix every unknown at every point")
-        du = np.linalg.solve(J, -r.T[:, :, None])[:, :, 0].T
-        u = u + du
-        if np.all(np.abs(du) <= 1e-13 * np.maximum(1.0, np.abs(u))):
-            break
-    r = _residuals(p, u)
+    n = len(p.time)
+    u0 = np.array([np.full(n, p.unknowns[x]) for x in names], dtype=float)
+    try:
+        run = newton(lambda u: _residuals(p, u), u0, typical=1.0, max_iter=p.max_iter, step_tolerance=1e-13)
+    except NewtonFailure as exc:
+        i = int(exc.points[0])
+        raise SynthesisError(f"the trim equations are singular or not finite at t = {p.time[i]:g} s",
+                             file=p.file, place="equations",
+                             expected="equations that fix every unknown at every point") from None
+    u, it, r = run.z, run.iterations, run.r
     scales = _scales(p, u)
     rel = np.max(np.abs(r) / scales, axis=0)
     if np.any(rel > p.tolerance):
