@@ -36,6 +36,8 @@ from typing import Any, Callable
 
 import yaml
 
+from conftest import error_lines
+
 ROOT = Path(__file__).resolve().parent.parent
 #: The example trees copied into each case's directory (relative paths between them kept).
 TREES = ("runtapes", "patchboards")
@@ -523,7 +525,7 @@ def run_case(case: Case, root: Path) -> Outcome:
     seconds = time.perf_counter() - t0
     text = err.getvalue()
     lines = [ln for ln in text.splitlines() if ln.strip()]
-    errors = [ln for ln in lines if "error:" in ln]
+    errors = error_lines(text)
     line = errors[-1] if errors else (lines[-1] if lines else "")
     if "Traceback" in text:
         return Outcome("traceback", code, line, seconds, text)

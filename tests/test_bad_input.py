@@ -6,18 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from hybridsim.cli import main
+from conftest import GOOD_PATCH as GOOD, cli_error
 from hybridsim.errors import AlgebraicLoopError, PatchError, PotRangeError
 from hybridsim.machine import load_patchboard
-
-GOOD = """\
-patchboard: t
-components:
-  - {id: x, type: integrator, ic: 0.5, inputs: [nv]}
-  - {id: v, type: integrator, inputs: [k]}
-  - {id: nv, type: inverter, inputs: [v]}
-  - {id: k, type: pot, setting: 0.5, input: x}
-"""
 
 CASES = {
     "unknown type": (GOOD.replace("type: inverter", "type: invertor"), "unknown type 'invertor'", 5,
@@ -46,11 +37,7 @@ def _write(tmp_path: Path, text: str, name: str = "p.yaml") -> Path:
 def test_bad_patchboard_gives_one_clear_error(case, tmp_path, capsys):
     text, message, line, expected = CASES[case]
     f = _write(tmp_path, text)
-    rc = main(["patch", str(f)])
-    err = capsys.readouterr().err
-    assert rc == 2
-    assert "Traceback" not in err
-    flat = " ".join(err.split())
+    flat = cli_error(["patch", str(f)], capsys)
     assert message in flat, flat
     assert expected in flat, flat
     assert f.name in flat
@@ -106,10 +93,7 @@ def test_bad_tape_gives_one_clear_error(case, tmp_path, capsys):
     _write(tmp_path, GOOD)
     text, message = TAPE_CASES[case]
     tape = _write(tmp_path, text, "tape.yaml")
-    rc = main(["run", str(tape), "--out", str(tmp_path / "out")])
-    err = " ".join(capsys.readouterr().err.split())
-    assert rc == 2, err
-    assert "Traceback" not in err
+    err = cli_error(["run", str(tape), "--out", str(tmp_path / "out")], capsys)
     assert message in err, err
     assert "tape.yaml" in err or "p.yaml" in err
 
@@ -135,9 +119,7 @@ def test_bad_dac_tables(tmp_path, capsys, table, message):
     (tmp_path / "t.csv").write_text("t,b\n0,1\n1,2\n")
     (tmp_path / "gap.csv").write_text("t,c\n0,1\n0.5,\n1,2\n")
     tape = _write(tmp_path, TAPE + f"dacs:\n  d: {table}\n", "tape.yaml")
-    rc = main(["run", str(tape), "--out", str(tmp_path / "out")])
-    err = " ".join(capsys.readouterr().err.split())
-    assert rc == 2
+    err = cli_error(["run", str(tape), "--out", str(tmp_path / "out")], capsys)
     assert message in err, err
 
 
@@ -151,9 +133,7 @@ def test_numbers_yaml_leaves_as_strings_are_numbers(tmp_path):
 
 def test_check_of_a_tape_without_checks_says_so(capsys):
     from conftest import RUNTAPES
-    rc = main(["check", str(RUNTAPES / "harmonic.yaml")])
-    err = " ".join(capsys.readouterr().err.split())
-    assert rc == 2
+    err = cli_error(["check", str(RUNTAPES / "harmonic.yaml")], capsys)
     assert "no static-check values" in err and "hybridsim tape build" in err
 
 

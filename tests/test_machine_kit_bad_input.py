@@ -6,16 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from hybridsim.cli import main
-
-GOOD = """\
-patchboard: t
-components:
-  - {id: x, type: integrator, ic: 0.5, inputs: [nv]}
-  - {id: v, type: integrator, inputs: [k]}
-  - {id: nv, type: inverter, inputs: [v]}
-  - {id: k, type: pot, setting: 0.5, input: x}
-"""
+from conftest import GOOD_PATCH as GOOD, cli_error
 
 
 def _fn(extra: str) -> str:
@@ -86,11 +77,7 @@ def test_bad_new_element_gives_one_clear_error(case, tmp_path: Path, capsys):
     text, message, expected = CASES[case]
     f = tmp_path / "p.yaml"
     f.write_text(text, encoding="utf-8")
-    rc = main(["patch", str(f)])
-    err = capsys.readouterr().err
-    flat = " ".join(err.split())
-    assert rc == 2, flat
-    assert "Traceback" not in err
+    flat = cli_error(["patch", str(f)], capsys)
     assert message in flat, flat
     assert expected in flat, flat
     assert "p.yaml" in flat
@@ -107,9 +94,8 @@ def test_bad_function_csv(tmp_path: Path, capsys, csv, message, where):
     (tmp_path / "tab.csv").write_text(csv, encoding="utf-8")
     f = tmp_path / "p.yaml"
     f.write_text(_fn("table: {csv: tab.csv, column: w, time_column: time}"), encoding="utf-8")
-    rc = main(["patch", str(f)])
-    flat = " ".join(capsys.readouterr().err.split())
-    assert rc == 2 and message in flat and "tab.csv" in flat and where in flat, flat
+    flat = cli_error(["patch", str(f)], capsys)
+    assert message in flat and "tab.csv" in flat and where in flat, flat
 
 
 def test_linear_hold_dac_written_by_a_task_is_refused(tmp_path: Path, capsys):
@@ -128,6 +114,5 @@ digital:
     - {program: pd_control, label: law, measure: adc_th, rate: adc_w, kp: 0.1, kd: 0.7, output: djet}
 run: {length: 1.0, step: 0.01, interrupt: 0.1}
 """, encoding="utf-8")
-    rc = main(["run", str(tape), "--out", str(tmp_path / "o"), "--quiet"])
-    flat = " ".join(capsys.readouterr().err.split())
-    assert rc == 2 and "hold: linear but is written by a digital task" in flat and "t.yaml" in flat, flat
+    flat = cli_error(["run", str(tape), "--out", str(tmp_path / "o"), "--quiet"], capsys)
+    assert "hold: linear but is written by a digital task" in flat and "t.yaml" in flat, flat
