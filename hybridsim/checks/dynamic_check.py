@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, TableError
+from ..progress import stage
 from ..yamlio import as_number, read_input_text, read_number
 from ..digital.console import analog_from_tape
 from ..report.terminal import cell
@@ -107,9 +108,12 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
                          expected="a length the DAC tables and the run cover")
     # the length is honoured exactly: run to the interrupt at or after it, compare up to it
     nint = min(run.n_intervals, max(1, int(np.ceil(dlen / interrupt - 1e-9))))
+    stage("dynamic check: setting up the hybrid run")
     con = analog_from_tape(tape, kernel, record=variables, overload_policy="flag")
     ids, table, scale = tape.dac_arrays()
+    stage(f"dynamic check: hybrid run of {nint} interval(s), {dlen:g} s of problem time")
     st = con.run_schedule(nint, run.steps_per_interval, ids, table[:nint], scale)
+    stage("dynamic check: comparing with the digital reference")
     tr = con.trace()
     keep = tr.t <= dlen * (1 + 1e-12) + 1e-12
     rep = DynamicReport(tolerance=tol, t=tr.t[keep], length=dlen)
@@ -128,6 +132,7 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
         rep.hybrid[v] = y
         rep.digital[v] = y_ref
     if plot:
+        stage("dynamic check: drawing the overlay chart")
         from ..report.plots import strip_chart
         rep.plot = strip_chart(plot, t, rep.hybrid, overlay={v: (t, rep.digital[v]) for v in variables},
                                title=overlay_title(rep, tape.name, tape.sections.get("faults_injected")))

@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..progress import stage
 from ..report.files import write_json
 from .dynamic_check import DynamicReport, dynamic_check, dynamic_table
 from .static_check import StaticReport, static_check, static_table
@@ -38,10 +39,12 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
     The console is left in mode IC at the tape's ICs, ready for the run.
     """
     from ..report.pot_listing import pot_listing, pot_table
+    stage("setting the pots")
     rep = SetupReport(pots=pot_listing(tape, console))
     if report_to is not None:
         report_to.print(pot_table(rep.pots, "pots set"))
     if static and tape.sections.get("static_check"):
+        stage("static check")
         rep.static = static_check(tape, console)
         if report_to is not None:
             report_to.print(static_table(rep.static))
@@ -64,5 +67,6 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
                             styled(("dynamic check FAILED:", "bold red"),
                                    " " + ", ".join(rep.dynamic.failed or [rep.dynamic.status])))
     if out_dir:
+        stage("writing the setup report")
         rep.files["setup_json"] = write_json(Path(out_dir) / "setup.json", rep.as_dict())
     return rep

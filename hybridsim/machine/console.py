@@ -367,8 +367,8 @@ class AnalogConsole:
     def evaluate(self) -> dict[str, float]:
         """Evaluate every output at the current state without stepping (static check)."""
         dx = np.zeros(max(self.layout.n_states, 1))
-        self.kernel.module.start(self.x, self.p, self.m, self.v, dx, self.k, self.step, self._w,
-                                 self.kernel.prog)
+        start = self.kernel.module.start if "start" in self.kernel.compile_seconds else self.kernel.start
+        start(self.x, self.p, self.m, self.v, dx, self.k, self.step, self._w, self.kernel.prog)
         self._last_dx = dx
         return self.signals()
 

@@ -23,6 +23,7 @@ from types import ModuleType
 
 import numpy as np
 
+from ..progress import stage
 from .cache import cache_subdir, heal_call, warn
 from .codegen import TABLE_SOURCE, straight_line_source, table_program
 from .layout import Layout
@@ -93,11 +94,17 @@ class Kernel:
 
     def _timed(self, name: str, fn, *args):
         first = name not in self.compile_seconds
+        if first:
+            stage(f"compiling the {self.kind} kernel's {name} ({len(self.patch.components)} components; "
+                  "from the disk cache if this wiring was compiled before)")
         t0 = time.perf_counter()
         out = heal_call(fn, *args) if first else fn(*args)
         if first:
             self.compile_seconds[name] = time.perf_counter() - t0
         return out
+
+    def start(self, *args):
+        return self._timed("start", self.module.start, *args)
 
     def run_steps(self, *args):
         return self._timed("run_steps", self.module.run_steps, *args)

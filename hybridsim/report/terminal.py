@@ -13,11 +13,13 @@ scripts see every cell as written.  Paths in printed text are shown normalised: 
 """
 from __future__ import annotations
 
+import contextlib
 import copy
 import os
 import re
-from pathlib import Path, PurePath
-from typing import Any, Iterable
+import time
+from pathlib import PurePath
+from typing import Any, Callable, Iterable, Iterator
 
 from rich import box
 from rich.console import Console, ConsoleOptions
@@ -112,6 +114,43 @@ def _normalised(obj: Any) -> Any:
         new.plain = normalise_paths(obj.plain)
         return new
     return obj
+
+
+class _StageLine:
+    """What a live status line shows: the title, the stage, its count, the seconds in it
+    (re-read at every refresh, so the clock runs while a kernel compiles)."""
+
+    def __init__(self, title: str) -> None:
+        self.title = title
+        self.text = "starting"
+        self.count = ""
+        self.t0 = time.monotonic()
+
+    def set(self, text: str, done: int | None, total: int | None) -> None:
+        if text != self.text:
+            self.t0 = time.monotonic()
+        self.text = text
+        self.count = f" ({done} of {total})" if total else ""
+
+    def __rich__(self) -> Text:
+        return styled((self.title, "bold"), f": {self.text}{self.count}",
+                      (f"  {time.monotonic() - self.t0:.0f} s", "dim"))
+
+
+@contextlib.contextmanager
+def live_status(title: str, *, quiet: bool = False) -> Iterator[Callable[[str, int | None, int | None], None] | None]:
+    """A spinner on stderr showing the stage the work reports (:func:`hybridsim.progress.stage`)
+    and the seconds spent in it, for work that cannot count its progress (a kernel compile).
+    Nothing with ``quiet`` or when stderr is not a terminal (a log, a pipe, a test); yields
+    the listener (None when off), gone when the block ends."""
+    from ..progress import reporting_stages
+    con = console(stderr=True)
+    if quiet or not con.is_terminal:
+        yield None
+        return
+    line = _StageLine(title)
+    with con.status(line, spinner="dots"), reporting_stages(line.set):
+        yield line.set
 
 
 def styled(*parts: str | tuple[str, str]) -> Text:
