@@ -23,9 +23,9 @@ def test_the_check_reports_its_stages_in_order(tmp_path):
         assert hits, (prefix, seen)
         return hits[0]
     # every new kernel says when it compiles (or loads) each entry point, before it is used
-    order = [at("setting the pots"), at("static check"), at("compiling the straight kernel's start"),
+    order = [at("setting the pots"), at("static check"), at("compiling the kernel: start (straight, 6 components"),
              at("dynamic check: setting up"), at("dynamic check: hybrid run of 100 interval(s), 10 s"),
-             at("compiling the straight kernel's run_schedule"), at("dynamic check: comparing"),
+             at("compiling the kernel: run_schedule"), at("dynamic check: comparing"),
              at("dynamic check: drawing"), at("writing the setup report")]
     assert order == sorted(order)
     n = len(seen)

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import argparse
 import re
+from pathlib import Path
 
-from ..report.terminal import console as make_console, styled
+from ..report.terminal import console as make_console, live_status, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -22,6 +23,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                  "(default: the tape's output directory)")
     p.add_argument("--json", action="store_true", help="print the JSON report instead of tables")
     p.add_argument("--kernel", choices=("auto", "straight", "table"), help="override the tape's kernel")
+    p.add_argument("--quiet", action="store_true", help="no tables and no status line: the verdict only")
     p.set_defaults(func=cmd_check)
 
 
@@ -37,12 +39,15 @@ def cmd_check(args: argparse.Namespace) -> int:
     from . import output_dir
     from ..api import check, load_tape
     con = make_console()
-    tape = load_tape(args.tape)
-    out = output_dir(tape, args.out)
-    if args.fault:   # a faulted check reports beside the good one, never over it
-        out = out / faulted_dir_name(args.fault)
-    rep = check(tape, static=not args.dynamic, dynamic=not args.static, faults=args.fault, out=out,
-                kernel=args.kernel, report_to=None if args.json else con)
+    from ..progress import stage
+    with live_status(f"check {Path(args.tape).name}", quiet=args.quiet):
+        stage("reading the tape")
+        tape = load_tape(args.tape)
+        out = output_dir(tape, args.out)
+        if args.fault:   # a faulted check reports beside the good one, never over it
+            out = out / faulted_dir_name(args.fault)
+        rep = check(tape, static=not args.dynamic, dynamic=not args.static, faults=args.fault, out=out,
+                    kernel=args.kernel, report_to=None if args.json or args.quiet else con)
     if args.json:
         data = rep.as_dict()
         data["faults_injected"] = rep.faults

@@ -15,7 +15,8 @@ from ..tape.runtape import load_tape
 from ..digital.console import DigitalConsole
 from ..digital.report import print_pace
 from . import output_dir
-from ..report.terminal import console, styled, description_column
+from ..progress import stage
+from ..report.terminal import console, description_column, live_status, styled
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -56,28 +57,32 @@ def cmd_run(args: argparse.Namespace) -> int:
         # warnings are in the summary files (the JSON summary, the interrupt log)
         import warnings
         warnings.simplefilter("ignore")
-    tape = load_tape(args.tape, getattr(args, "set", None))
-    digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
-                             time_scale=getattr(args, "time_scale", None),
-                             inject_slow_ms=getattr(args, "inject_slow", None),
-                             slow_every=getattr(args, "slow_every", None),
-                             realtime=getattr(args, "realtime", None))
-    pots = pot_listing(tape, digital.analog)
-    setup = None
-    outdir = output_dir(tape, args.out)
-    paced = digital.pace.paced
-    # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
-    # ICs, dynamic check — only for tapes built by 'hybridsim tape build' (issue 3)
-    if tape.sections.get("static_check") or tape.sections.get("dynamic_check"):
-        from ..checks.setup import setup_machine
-        setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
-        pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
-        if not setup.passed:
-            console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
-                                              f" (report in {outdir}/setup.json)"))
-            return 1
-    # --- end of setup
-    digital.prepare()   # compile/load the kernel before the clock starts
+    with live_status(f"run {Path(args.tape).name}", quiet=args.quiet):   # set-up: compiles, checks
+        stage("reading the tape")
+        tape = load_tape(args.tape, getattr(args, "set", None))
+        digital = DigitalConsole(tape, kernel=args.kernel, mode=getattr(args, "pace_mode", None),
+                                 time_scale=getattr(args, "time_scale", None),
+                                 inject_slow_ms=getattr(args, "inject_slow", None),
+                                 slow_every=getattr(args, "slow_every", None),
+                                 realtime=getattr(args, "realtime", None))
+        pots = pot_listing(tape, digital.analog)
+        setup = None
+        outdir = output_dir(tape, args.out)
+        paced = digital.pace.paced
+        # --- setup as in seed Fig. 5.4-1 (hybridsim.checks.setup): pots listed, static check,
+        # ICs, dynamic check — only for tapes built by 'hybridsim tape build' (issue 3)
+        if tape.sections.get("static_check") or tape.sections.get("dynamic_check"):
+            from ..checks.setup import setup_machine
+            setup = setup_machine(tape, digital.analog, None if args.quiet else con, out_dir=outdir)
+            pots = None   # the setup printed the full pot listing (expression, value, flag, advice)
+            if not setup.passed:
+                console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
+                                                  f" (report in {outdir}/setup.json)"))
+                return 1
+        # --- end of setup
+        stage("preparing the run")
+        digital.prepare()   # compile/load the kernel before the clock starts
+
     if not args.quiet:
         run = tape.run
         interval = run.interrupt or run.length
@@ -106,7 +111,9 @@ def cmd_run(args: argparse.Namespace) -> int:
                                                                          refresh=paced),
                                  notify=notify)
             late.holding = True
-        files = write_run_files(result, outdir, pots=pots, setup=setup, interrupted=late)
+        with live_status(f"run {Path(args.tape).name}", quiet=args.quiet):
+            stage("writing the trace, the summary, the strip chart and the HTML report")
+            files = write_run_files(result, outdir, pots=pots, setup=setup, interrupted=late)
     if not args.quiet:
         print_run(result, con, pots)
         print_pace(result, con)

@@ -95,8 +95,8 @@ class Kernel:
     def _timed(self, name: str, fn, *args):
         first = name not in self.compile_seconds
         if first:
-            stage(f"compiling the {self.kind} kernel's {name} ({len(self.patch.components)} components; "
-                  "from the disk cache if this wiring was compiled before)")
+            stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
+                  "once per wiring, then from the disk cache)")
         t0 = time.perf_counter()
         out = heal_call(fn, *args) if first else fn(*args)
         if first:

@@ -142,14 +142,26 @@ def live_status(title: str, *, quiet: bool = False) -> Iterator[Callable[[str, i
     """A spinner on stderr showing the stage the work reports (:func:`hybridsim.progress.stage`)
     and the seconds spent in it, for work that cannot count its progress (a kernel compile).
     Nothing with ``quiet`` or when stderr is not a terminal (a log, a pipe, a test); yields
-    the listener (None when off), gone when the block ends."""
+    the listener (None when off), gone when the block ends.  What the block prints to a
+    terminal stdout appears above the status line; a redirected stdout is left alone."""
+    import sys
+
+    from rich.live import Live
+    from rich.spinner import Spinner
+
     from ..progress import reporting_stages
     con = console(stderr=True)
     if quiet or not con.is_terminal:
         yield None
         return
     line = _StageLine(title)
-    with con.status(line, spinner="dots"), reporting_stages(line.set):
+    try:
+        stdout_tty = sys.stdout.isatty()
+    except (AttributeError, ValueError):
+        stdout_tty = False
+    live = Live(Spinner("dots", text=line), console=con, transient=True, refresh_per_second=8,
+                redirect_stdout=stdout_tty, redirect_stderr=True)
+    with live, reporting_stages(line.set):
         yield line.set
 
 
