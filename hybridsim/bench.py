@@ -807,13 +807,13 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
                 tapes: list[str] | None = None, reference: bool = True, subprocesses: bool = True,
                 console=None) -> dict:
     """Run every measurement and write ``results.json`` and ``RESULTS.md`` into ``out``."""
-    from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .report.files import write_json, write_text
+    from .report.terminal import console as make_console, description_column
     root = Path(root).resolve()
     out = Path(out) if out else root / "benchmarks"
-    con = console or Console(stderr=True)
+    con = console or make_console(stderr=True)
     if tapes:
         paths = [Path(t).resolve() for t in tapes]
         for t in paths:
@@ -829,7 +829,7 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
         paths.append(ref_path)
     results: dict = {"machine": machine_info(), "quick": quick, "tapes": [], "notes": []}
     t_start = time.perf_counter()
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+    with Progress(description_column(), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                   TimeElapsedColumn(), console=con, transient=False) as bar:
         b = _Bench(root, out, quick, con, bar)
         task = bar.add_task("tapes (numba / C / Python)", total=len(paths))
@@ -1091,9 +1091,9 @@ def add_parser(sub) -> None:
 
 
 def cmd_bench(args) -> int:
-    from rich.console import Console
     from .errors import InputError
-    con = Console(stderr=True)
+    from .report.terminal import console, styled
+    con = console(stderr=True)
     if args.publish and (args.quick or args.out):
         raise InputError("--publish with " + ("--quick" if args.quick else "--out"), file="the command line",
                          place="hybridsim bench", expected="--publish alone: a full run, written into "
@@ -1102,9 +1102,9 @@ def cmd_bench(args) -> int:
     res = run_harness(args.root, out, quick=args.quick, tapes=args.tapes,
                       reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
     for t in res["targets"]:
-        mark = {True: "[green]met[/]", False: "[red]missed[/]", None: "[yellow]not measured[/]"}[t["met"]]
+        mark = {True: ("met", "green"), False: ("missed", "red"), None: ("not measured", "yellow")}[t["met"]]
         v = t["measured"]
-        con.print(f"{mark}  {t['target']}: {v if v is None else round(v, 3)}")
+        con.print(styled(mark, f"  {t['target']}: {v if v is None else round(v, 3)}"))
     con.print(f"wrote {out / 'results.json'} and {out / 'RESULTS.md'}")
     return 0
 

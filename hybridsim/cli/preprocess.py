@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
+from ..report.terminal import console
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +21,7 @@ def cmd_preprocess(args: argparse.Namespace) -> int:
     from rich.table import Table
     from ..tape.preprocess import K_MEANING, preprocess
     vd, K, path = preprocess(args.vehicle, args.out)
-    con = Console()
+    con = console()
     if not args.quiet:
         mid = len(K["t"]) // 2
         tab = Table(title=f"coefficients of {vd.title} ({len(K['t'])} update points, "

@@ -9,6 +9,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+from ..report.terminal import cell, console, description_column
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sweep", help="grid or Monte Carlo sweep over pots, ICs, parameters, DAC scales",
@@ -43,7 +45,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from ..api import default_output_dir, load_tape, sweep
     from ..errors import InputError
-    con = Console()
+    con = console()
     for flag, v in (("--workers", args.workers), ("--chunk", args.chunk), ("--runs", args.runs)):
         if v is not None and not 1 <= v <= 10_000_000:
             raise InputError(f"{flag} {v}", file="the command line", place=flag,
@@ -75,7 +77,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                 f"a Dask LocalCluster of {args.workers or 'all cores as'} workers"
     outdir = Path(args.out) if args.out else default_output_dir(tape)
     # Ctrl-C: the first one cancels what is left and keeps what finished
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+    with Progress(description_column(), BarColumn(),
                   TextColumn("{task.completed}/{task.total} runs"), TimeElapsedColumn(),
                   TimeRemainingColumn(), console=con, transient=True, disable=args.quiet) as bar:
         task = bar.add_task(f"sweep {tape.name} on {how}", total=None)
@@ -100,7 +102,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _print_stats(con: Console, res) -> None:
-    from rich.markup import escape
     from rich.table import Table
     t = Table(title=f"Sweep of {res.tape.name}: results over {int(res.done.sum())} runs", title_justify="left")
     for c in ("result", "min", "mean", "max", "sd"):
@@ -109,5 +110,5 @@ def _print_stats(con: Console, res) -> None:
         x = v[res.done].astype(float)
         if not x.size:
             continue
-        t.add_row(escape(k), f"{x.min():.6g}", f"{x.mean():.6g}", f"{x.max():.6g}", f"{x.std():.3g}")
+        t.add_row(cell(k), f"{x.min():.6g}", f"{x.mean():.6g}", f"{x.max():.6g}", f"{x.std():.3g}")
     con.print(t)

@@ -460,8 +460,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     and compensated; pulses, impulse and propellant per axis."""
     from dataclasses import replace
 
-    from ..report.plots import xy_plot
     from ..synth.inputs import load_phase_plane_axes_problem
+    from ..synth.plots import phase_plane_axes_plot
     from ..synth.phase_plane_axes import AXES, simulate_axes
     con = design_console(args)
     pr = load_phase_plane_axes_problem(args.file)
@@ -493,10 +493,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     out_json = output_file(args, pr.files, "settings", f"{stem}_phaseplane.json")
     out_png = output_file(args, pr.files, "plot", f"{stem}_phaseplane.png")
     write_json(out_json, as_plain(doc))
-    series = {f"{names[a]}, {name}": (np.degrees(r.axes[a].e1), np.degrees(r.axes[a].e2))
-              for name, r in runs.items() for a in AXES}
-    xy_plot(out_png, series, title=f"{pr.title}: three coupled axes (I_xz)",
-            xlabel="attitude error [deg]", ylabel="rate [deg/s]")
+    phase_plane_axes_plot(out_png, {a: pr.designs[a] for a in AXES}, runs, names=names,
+                          title=f"{pr.title}: three coupled axes (I_xz)")
     table = Table(title=f"{pr.title}: three coupled axes, {pr.t_end:g} s")
     for col in ("run", "axis", "pulses", f"pulses in last {next(iter(runs.values())).settle_window:g} s",
                 "limit cycle", "impulse [torque·s]", "propellant", "in dead band at [s]"):
