@@ -132,3 +132,7 @@ def test_tape_build_prints_the_normalised_tape_path(tmp_path, monkeypatch, capsy
     assert main(["tape", "build", "runtapes/problems/damped.yaml", "-o", out_arg, "--quiet"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "run tape written: " + os.path.join("runtapes", "problems", "x", "damped.yaml") + " " in out, out
+    # built again from the same problem: nothing is written, and it says so
+    assert main(["tape", "build", "runtapes/problems/damped.yaml", "-o", out_arg, "--quiet"]) == 0
+    again = " ".join(capsys.readouterr().out.split())
+    assert again == "run tape unchanged: " + os.path.join("runtapes", "problems", "x", "damped.yaml"), again

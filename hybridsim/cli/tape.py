@@ -73,6 +73,10 @@ def cmd_build(args: argparse.Namespace) -> int:
                           f"{d['worst_error_mu']:.2g} MU", highlight=False, markup=False)
         con.print(f"patchboard generated: {Path(res.problem.patchboard).resolve()}  ({res.autopatch.total} components, "
                   f"{res.autopatch.inverters} inverter(s))", highlight=False)
-    con.print(f"run tape written: {res.tape_path}  (+ {', '.join(f.name for f in res.files[1:])})",
-              highlight=False)
+    changed = {Path(f) for f in res.changed}
+    same = [f.name for f in res.files[1:] if Path(f) not in changed]
+    written = [f.name for f in res.files[1:] if Path(f) in changed]
+    con.print(f"run tape {'written' if Path(res.tape_path) in changed else 'unchanged'}: {res.tape_path}"
+              + (f"  (+ {', '.join(written)})" if written else "")
+              + (f"; unchanged, not rewritten: {', '.join(same)}" if same and written else ""), highlight=False)
     return 0
