@@ -21,7 +21,8 @@ from ..synth.inputs import (as_plain, load_gain_problem, load_output_feedback_pr
 from ..synth.output_feedback import OutputFeedbackResult, optimise_output_feedback
 from ..synth.phase_plane import minimum_time, patch_settings, simulate
 from ..synth.weight_grid import absolute_error_criterion, weight_grid
-from ..report.terminal import cell, console, styled
+from ..progress import stage
+from ..report.terminal import cell, console, live_status, styled
 from .design_args import design_console, file_arguments, g, output_file
 
 
@@ -210,11 +211,13 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                            problem.settings, flight_test=ft, progress=lambda: bar.advance(task))
     stem = Path(args.file).stem
     out_json = _grid_target(args, problem.files, stem)
-    if ft is not None:
-        start = ft.fly(problem.K_y0)
-        start_score = start.raw_score
-    else:
-        start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
+    with live_status(f"synth outfb-grid {stem}", quiet=bool(args.quiet)):
+        stage("scoring the start gain" + (" (a nonlinear flight test)" if ft is not None else ""))
+        if ft is not None:
+            start = ft.fly(problem.K_y0)
+            start_score = start.raw_score
+        else:
+            start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
     feasible = [p for p in grid.points if p.feasible and np.isfinite(p.score)]
     best = grid.best if feasible else None
     peak_name = (lambda k: k if isinstance(k, str) else problem.inputs[k])
@@ -264,10 +267,12 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         a0, a1 = problem.grid_axes
         Z = np.array([p.score for p in grid.points], float).reshape(len(a0.values), len(a1.values))
         png = out_json.with_name(f"{stem}_grid_J.png")
-        contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
-                     title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
-                     xlabel=a0.name, ylabel=a1.name,
-                     marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
+        with live_status(f"synth outfb-grid {stem}", quiet=bool(args.quiet)):
+            stage("drawing the contour plot of J* over the weights")
+            contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
+                         title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
+                         xlabel=a0.name, ylabel=a1.name,
+                         marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
         con.print(str(f"wrote {png}"))
         doc["plot"] = str(png)
     if ft is not None and ft.turbulence is not None and args.turbulence:

@@ -22,7 +22,8 @@ import numpy as np
 import yaml
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
-from ..report.terminal import cell, description_column, styled
+from ..progress import stage
+from ..report.terminal import cell, description_column, live_status, styled
 
 
 def _bar(con: Console, quiet: bool) -> Progress:
@@ -77,108 +78,114 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
                                    progress=lambda it, j: bar.update(task, completed=it, info=f"J = {j:.6g}"))
             u, J = gres.u, gres.J
     wall = time.perf_counter() - t0
-    values = ev.values(params, u[None])[0]
-    final = ev.evaluate(u[None])
-    names = [p.label for p in params]
-    # the dialled optimum: what the tape sets (pots at their resolution, DACs at their LSB)
-    dialled = np.array([p.dialled(v) for p, v in zip(params, values)])
-    u_dialled = (dialled - np.array([p.low for p in params])) / np.array([p.high - p.low for p in params])
-    final_dialled = ev.evaluate(u_dialled[None])
-    bounds = {p.label: p.on_bound(v) for p, v in zip(params, values)}
-    # ---- report
-    t = Table(title=f"Optimum of {tape.name}", title_justify="left")
-    for col in ("parameter", "low", "high", "start" if pres else "grid best", "optimum", "dialled",
-                "dial step", "on a bound"):
-        t.add_column(col, justify="left" if col in ("parameter", "on a bound") else "right",
-                     no_wrap=col not in ("parameter", "on a bound"))
-    gvals = ev.values(params, grid_u[None])[0]
-    for p, gv, v, dv in zip(params, gvals, values, dialled):
-        t.add_row(p.label, f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
-                  f"{p.resolution:.3g}" if p.resolution else "–",
-                  {"low": cell(f"low ({p.low:g})", "yellow"), "high": cell(f"high ({p.high:g})", "yellow")}.get(
-                      bounds[p.label], ""))
-    c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
-    c.add_column("condition")
-    c.add_column("J", justify="right")
-    for cond, j in zip(spec.conditions, final.per_condition[0]):
-        c.add_row(cond.name + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
-                  f"{j:.6g}")
-    trace = ev.run_single(spec.conditions[0], values)
-    terms = _terms(ev, trace)
-    report = {
-        "tape": tape.file, "mode": "constants", "parameters": names,
-        "low": [p.low for p in params], "high": [p.high for p in params],
-        "grid": None if grid is None else {
-            "values": [ev.values(params, grid.points)[:, i].tolist() for i in range(len(params))],
-            "J": grid.J.tolist(), "best": ev.values(params, grid.points[grid.best][None])[0].tolist(),
-            "best_J": float(grid.J[grid.best])},
-        "gradient": None if gres is None else {
-            "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
-            "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
-        "optimum": dict(zip(names, values.tolist())), "J": float(final.J[0]),
-        "optimum_dialled": dict(zip(names, dialled.tolist())), "J_dialled": float(final_dialled.J[0]),
-        "dial_step": {p.label: p.resolution for p in params},
-        "on_bound": bounds,
-        "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
-        "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
-        "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
-        "J_terms": terms,
-    }
-    if pres is not None:
-        start_values = ev.values(params, grid_u[None])[0]
-        start_trace = ev.run_single(spec.conditions[0], start_values)
-        report["start"] = {"values": dict(zip(names, start_values.tolist())),
-                           "J": float(ev.evaluate(grid_u[None]).J[0]), "J_terms": _terms(ev, start_trace)}
-        report["passes"] = [{"name": r.name, "parameters": [names[i] for i in r.members],
-                             "J_before": r.J_before, "J_grid": r.J_grid, "J_after": r.J_after, "runs": r.runs,
-                             "values_after": dict(zip(names, ev.values(params, r.u_after[None])[0].tolist()))}
-                            for r in pres.passes]
-    files = {}
-    stem = Path(tape.file).stem
-    if grid is not None and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
-        vals = ev.values(params, grid.points)
-        best = grid.points[grid.best]
-        mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
-        xs = ev.values(params, np.array([[a, 0.5] + [0.5] * (len(params) - 2) for a in grid.axes[0]]))[:, 0]
-        ys = ev.values(params, np.array([[0.5, b] + [0.5] * (len(params) - 2) for b in grid.axes[1]]))[:, 1]
-        Z = grid.J[mask].reshape(len(xs), len(ys))
-        path = None if gres is None else ev.values(params, np.array([h[1] for h in gres.history]))[:, :2]
-        files["contour"] = contour_plot(outdir / f"{stem}_contour.png", xs, ys, Z,
-                                        title=f"J over the grid — {tape.name}", xlabel=names[0],
-                                        ylabel=names[1], path_xy=path,
-                                        marks={"grid minimum": tuple(vals[grid.best, :2]),
-                                               "optimum": tuple(values[:2])})
-    elif grid is not None and len(params) == 1:
-        xs = ev.values(params, grid.points)[:, 0]
-        side = bounds[params[0].label]
-        files["index_plot"] = xy_plot(outdir / f"{stem}_index.png",
-                                      {"J over the grid": (xs, grid.J),
-                                       f"optimum {names[0]} = {values[0]:.6g}, J = {final.J[0]:.6g}"
-                                       + (f" (on its {side} bound)" if side else ""):
-                                       (np.array([values[0]]), np.array([final.J[0]]))},
-                                      title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
-                                      ylabel="J", styles={"J over the grid": "o-"},
-                                      marker_series=True)
-    trace = ev.run_single(spec.conditions[0], values)
-    if trace.t.shape[0] > 1:
-        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
-                                           title=f"{tape.name} — optimum ({spec.conditions[0].name})")
-    overrides: dict[str, dict[str, float]] = {}
-    for p, v in zip(params, dialled):
-        overrides.setdefault(p.id, {})[p.name] = float(v)
-    interrupted = gres is not None and gres.interrupted
-    if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
-        report["interrupted"] = True
-        report["status"] = ("interrupted by the operator (Ctrl-C) in the gradient search: the optimum "
-                            "is the best candidate so far")
-        files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
-    else:
-        ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
-                      [p.label for p in params if p.kind != "pot"])
-        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
-        report["verification"] = ver.as_dict()
-    report["files"] = {k: str(v) for k, v in files.items()}
-    files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+    with live_status(f"optimize {Path(tape.file).name}", quiet=quiet):   # after the bars: no count
+        stage("evaluating the optimum (continuous and as dialled)")
+        values = ev.values(params, u[None])[0]
+        final = ev.evaluate(u[None])
+        names = [p.label for p in params]
+        # the dialled optimum: what the tape sets (pots at their resolution, DACs at their LSB)
+        dialled = np.array([p.dialled(v) for p, v in zip(params, values)])
+        u_dialled = (dialled - np.array([p.low for p in params])) / np.array([p.high - p.low for p in params])
+        final_dialled = ev.evaluate(u_dialled[None])
+        bounds = {p.label: p.on_bound(v) for p, v in zip(params, values)}
+        # ---- report
+        t = Table(title=f"Optimum of {tape.name}", title_justify="left")
+        for col in ("parameter", "low", "high", "start" if pres else "grid best", "optimum", "dialled",
+                    "dial step", "on a bound"):
+            t.add_column(col, justify="left" if col in ("parameter", "on a bound") else "right",
+                         no_wrap=col not in ("parameter", "on a bound"))
+        gvals = ev.values(params, grid_u[None])[0]
+        for p, gv, v, dv in zip(params, gvals, values, dialled):
+            t.add_row(p.label, f"{p.low:g}", f"{p.high:g}", f"{gv:.5g}", f"{v:.8g}", f"{dv:.8g}",
+                      f"{p.resolution:.3g}" if p.resolution else "–",
+                      {"low": cell(f"low ({p.low:g})", "yellow"), "high": cell(f"high ({p.high:g})", "yellow")}.get(
+                          bounds[p.label], ""))
+        c = Table(title="Performance index J per condition (minimax: the worst counts)", title_justify="left")
+        c.add_column("condition")
+        c.add_column("J", justify="right")
+        for cond, j in zip(spec.conditions, final.per_condition[0]):
+            c.add_row(cond.name + (" (worst)" if j == final.J[0] and len(spec.conditions) > 1 else ""),
+                      f"{j:.6g}")
+        trace = ev.run_single(spec.conditions[0], values)
+        terms = _terms(ev, trace)
+        report = {
+            "tape": tape.file, "mode": "constants", "parameters": names,
+            "low": [p.low for p in params], "high": [p.high for p in params],
+            "grid": None if grid is None else {
+                "values": [ev.values(params, grid.points)[:, i].tolist() for i in range(len(params))],
+                "J": grid.J.tolist(), "best": ev.values(params, grid.points[grid.best][None])[0].tolist(),
+                "best_J": float(grid.J[grid.best])},
+            "gradient": None if gres is None else {
+                "iterations": gres.iterations, "evaluations": gres.evaluations, "stop": gres.stop,
+                "history": [{"J": j, "values": ev.values(params, hu[None])[0].tolist()} for j, hu in gres.history]},
+            "optimum": dict(zip(names, values.tolist())), "J": float(final.J[0]),
+            "optimum_dialled": dict(zip(names, dialled.tolist())), "J_dialled": float(final_dialled.J[0]),
+            "dial_step": {p.label: p.resolution for p in params},
+            "on_bound": bounds,
+            "line_search_bracket_dial_steps": None if gres is None else gres.bracket_dial_steps,
+            "J_per_condition": dict(zip([cd.name for cd in spec.conditions], final.per_condition[0].tolist())),
+            "runs": ev.evaluations, "wall_s": wall, "runs_per_s": ev.evaluations / wall if wall > 0 else None,
+            "J_terms": terms,
+        }
+        if pres is not None:
+            start_values = ev.values(params, grid_u[None])[0]
+            start_trace = ev.run_single(spec.conditions[0], start_values)
+            report["start"] = {"values": dict(zip(names, start_values.tolist())),
+                               "J": float(ev.evaluate(grid_u[None]).J[0]), "J_terms": _terms(ev, start_trace)}
+            report["passes"] = [{"name": r.name, "parameters": [names[i] for i in r.members],
+                                 "J_before": r.J_before, "J_grid": r.J_grid, "J_after": r.J_after, "runs": r.runs,
+                                 "values_after": dict(zip(names, ev.values(params, r.u_after[None])[0].tolist()))}
+                                for r in pres.passes]
+        files = {}
+        stem = Path(tape.file).stem
+        if grid is not None and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
+            vals = ev.values(params, grid.points)
+            best = grid.points[grid.best]
+            mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
+            xs = ev.values(params, np.array([[a, 0.5] + [0.5] * (len(params) - 2) for a in grid.axes[0]]))[:, 0]
+            ys = ev.values(params, np.array([[0.5, b] + [0.5] * (len(params) - 2) for b in grid.axes[1]]))[:, 1]
+            Z = grid.J[mask].reshape(len(xs), len(ys))
+            path = None if gres is None else ev.values(params, np.array([h[1] for h in gres.history]))[:, :2]
+            stage("drawing the contour plot of J")
+            files["contour"] = contour_plot(outdir / f"{stem}_contour.png", xs, ys, Z,
+                                            title=f"J over the grid — {tape.name}", xlabel=names[0],
+                                            ylabel=names[1], path_xy=path,
+                                            marks={"grid minimum": tuple(vals[grid.best, :2]),
+                                                   "optimum": tuple(values[:2])})
+        elif grid is not None and len(params) == 1:
+            xs = ev.values(params, grid.points)[:, 0]
+            side = bounds[params[0].label]
+            stage("drawing J over the grid")
+            files["index_plot"] = xy_plot(outdir / f"{stem}_index.png",
+                                          {"J over the grid": (xs, grid.J),
+                                           f"optimum {names[0]} = {values[0]:.6g}, J = {final.J[0]:.6g}"
+                                           + (f" (on its {side} bound)" if side else ""):
+                                           (np.array([values[0]]), np.array([final.J[0]]))},
+                                          title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
+                                          ylabel="J", styles={"J over the grid": "o-"},
+                                          marker_series=True)
+        trace = ev.run_single(spec.conditions[0], values)
+        if trace.t.shape[0] > 1:
+            stage("drawing the optimum's strip chart")
+            files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
+                                               title=f"{tape.name} — optimum ({spec.conditions[0].name})")
+        overrides: dict[str, dict[str, float]] = {}
+        for p, v in zip(params, dialled):
+            overrides.setdefault(p.id, {})[p.name] = float(v)
+        interrupted = gres is not None and gres.interrupted
+        if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
+            report["interrupted"] = True
+            report["status"] = ("interrupted by the operator (Ctrl-C) in the gradient search: the optimum "
+                                "is the best candidate so far")
+            files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
+        else:
+            stage("verifying: the tape rebuilt from its problem at the optimum")
+            ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                          [p.label for p in params if p.kind != "pot"])
+            files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+            report["verification"] = ver.as_dict()
+        report["files"] = {k: str(v) for k, v in files.items()}
+        files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
         con.print(t)
         con.print(c)
@@ -248,77 +255,81 @@ def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
         task = bar.add_task("look-ahead optimisation", total=tape.run.n_intervals, info="")
         res = opt.run(progress=lambda done, total, j: bar.update(task, completed=done, info=f"J(T) = {j:.5g}"))
     wall = time.perf_counter() - t0
-    stem = Path(tape.file).stem
-    # the design the optimiser started from, run whole under every condition, for comparison
-    base_J, base_traces = opt.whole_runs(opt.baseline())
-    index = opt.ev.index
-    units = np.array([s.table_scale if s.units == "coefficient" else 1.0 for s in spec.schedules])
+    with live_status(f"optimize {Path(tape.file).name}", quiet=quiet):   # after the bar: no count
+        stem = Path(tape.file).stem
+        # the design the optimiser started from, run whole under every condition, for comparison
+        stage("the starting design, run whole under every condition")
+        base_J, base_traces = opt.whole_runs(opt.baseline())
+        index = opt.ev.index
+        units = np.array([s.table_scale if s.units == "coefficient" else 1.0 for s in spec.schedules])
 
-    def terms(tr):
-        series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
-        return index.breakdown(tr.t, series)
-    cmp_rows = []
-    for ci, cond in enumerate(spec.conditions):
-        tb, to = terms(base_traces[ci]), terms(res.traces[ci])
-        cmp_rows.append({"condition": cond.name, "J_baseline": base_J[ci], "J_optimum": res.final_J[ci],
-                         "terms": [{"term": a[0], "baseline": a[1], "optimum": b[1]} for a, b in zip(tb, to)]})
-    t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
-    t.add_column("t [s]", justify="right")
-    for n in res.names:
-        t.add_column(n, justify="right")
-    t.add_column("slopes (MU/s)", justify="right")
-    t.add_column("J over look-ahead", justify="right")
-    for i, tb in enumerate(res.times):
-        slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
-        jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
-        t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i] / units], slopes, jv)
-    interrupt = tape.run.interrupt or tape.run.length
-    t_int = np.arange(tape.run.n_intervals + 1) * interrupt
-    files = {}
-    series = {}
-    for j, n in enumerate(res.names):
-        series[f"{n} polygon"] = (res.times, res.values[:, j])
-        series[f"{n} DAC"] = (t_int, np.append(res.dac_values[:, j], res.dac_values[-1, j]))
-    files["schedule_plot"] = xy_plot(outdir / f"{stem}_schedule.png", series,
-                                     title=f"Optimised gain schedules — {tape.name}",
-                                     xlabel="problem time [s]", ylabel="MU",
-                                     styles={k: ("o-" if "polygon" in k else "-") for k in series},
-                                     stairs=[k for k in series if k.endswith(" DAC")])
-    csv_path = outdir / f"{stem}_schedule.csv"
-    files["schedule_csv"] = write_csv(csv_path, ["t"] + res.names,
-                                      [t_int[:-1]] + [res.dac_values[:, j] for j in range(len(res.names))])
-    tr = res.traces[0]
-    if tr.t.shape[0] > 1:
-        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
-                                           title=f"{tape.name} — optimised schedule")
+        def terms(tr):
+            series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
+            return index.breakdown(tr.t, series)
+        cmp_rows = []
         for ci, cond in enumerate(spec.conditions):
-            bt, ot = base_traces[ci], res.traces[ci]
-            slug = "".join(ch if ch.isalnum() else "_" for ch in cond.name.lower())
-            files[f"compare_{slug}"] = strip_chart(
-                outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
-                overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
-                pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
-    dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
-                  {sc.dac: sc.table_scale for sc in spec.schedules})
-    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
-    report = {
-        "tape": tape.file, "mode": "schedules", "gains": res.names,
-        "update_s": spec.update, "lookahead_s": spec.lookahead,
-        "break_points": {"t": res.times.tolist(),
-                         **{n: res.values[:, j].tolist() for j, n in enumerate(res.names)}},
-        "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
-                     "runs": u.evaluations} for u in res.updates],
-        "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
-        "J_baseline": dict(zip([c.name for c in spec.conditions], base_J)),
-        "comparison": cmp_rows,
-        "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
-        "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
-        "runs": opt.ev.evaluations, "wall_s": wall,
-        "verification": ver.as_dict(),
-        "files": {k: str(v) for k, v in files.items()},
-    }
-    files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+            tb, to = terms(base_traces[ci]), terms(res.traces[ci])
+            cmp_rows.append({"condition": cond.name, "J_baseline": base_J[ci], "J_optimum": res.final_J[ci],
+                             "terms": [{"term": a[0], "baseline": a[1], "optimum": b[1]} for a, b in zip(tb, to)]})
+        t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
+        t.add_column("t [s]", justify="right")
+        for n in res.names:
+            t.add_column(n, justify="right")
+        t.add_column("slopes (MU/s)", justify="right")
+        t.add_column("J over look-ahead", justify="right")
+        for i, tb in enumerate(res.times):
+            slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
+            jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
+            t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i] / units], slopes, jv)
+        interrupt = tape.run.interrupt or tape.run.length
+        t_int = np.arange(tape.run.n_intervals + 1) * interrupt
+        files = {}
+        series = {}
+        for j, n in enumerate(res.names):
+            series[f"{n} polygon"] = (res.times, res.values[:, j])
+            series[f"{n} DAC"] = (t_int, np.append(res.dac_values[:, j], res.dac_values[-1, j]))
+        stage("drawing the schedules and the strip charts")
+        files["schedule_plot"] = xy_plot(outdir / f"{stem}_schedule.png", series,
+                                         title=f"Optimised gain schedules — {tape.name}",
+                                         xlabel="problem time [s]", ylabel="MU",
+                                         styles={k: ("o-" if "polygon" in k else "-") for k in series},
+                                         stairs=[k for k in series if k.endswith(" DAC")])
+        csv_path = outdir / f"{stem}_schedule.csv"
+        files["schedule_csv"] = write_csv(csv_path, ["t"] + res.names,
+                                          [t_int[:-1]] + [res.dac_values[:, j] for j in range(len(res.names))])
+        tr = res.traces[0]
+        if tr.t.shape[0] > 1:
+            files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
+                                               title=f"{tape.name} — optimised schedule")
+            for ci, cond in enumerate(spec.conditions):
+                bt, ot = base_traces[ci], res.traces[ci]
+                slug = "".join(ch if ch.isalnum() else "_" for ch in cond.name.lower())
+                files[f"compare_{slug}"] = strip_chart(
+                    outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
+                    overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
+                    pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
+        dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
+        stage("verifying: the tape rebuilt from its problem at the optimum")
+        ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
+                      {sc.dac: sc.table_scale for sc in spec.schedules})
+        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
+        report = {
+            "tape": tape.file, "mode": "schedules", "gains": res.names,
+            "update_s": spec.update, "lookahead_s": spec.lookahead,
+            "break_points": {"t": res.times.tolist(),
+                             **{n: res.values[:, j].tolist() for j, n in enumerate(res.names)}},
+            "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
+                         "runs": u.evaluations} for u in res.updates],
+            "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
+            "J_baseline": dict(zip([c.name for c in spec.conditions], base_J)),
+            "comparison": cmp_rows,
+            "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
+            "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
+            "runs": opt.ev.evaluations, "wall_s": wall,
+            "verification": ver.as_dict(),
+            "files": {k: str(v) for k, v in files.items()},
+        }
+        files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     c = Table(title="Whole-run J: the starting design (baseline) and the optimum, per condition and term",
               title_justify="left")
     for col in ("condition", "term", "baseline", "optimum", "change"):
