@@ -386,9 +386,9 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
     buf = None
     con = report_to
     if con is None:
-        from rich.console import Console as RichConsole
+        from .report.terminal import console
         buf = io.StringIO()
-        con = RichConsole(file=buf, width=120, color_system=None)
+        con = console(file=buf, color_system=None)     # not a terminal: plain, whole tables
     (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
     report_path = outdir / f"{Path(tape.file).stem}_optimize.json"
     report = json.loads(report_path.read_text(encoding="utf-8"))
