@@ -200,13 +200,16 @@ def _drawn_path(x: np.ndarray, y: np.ndarray, scale: np.ndarray, spacing: float,
     if step and x.size > 1:
         x = np.repeat(x, 2)[1:]
         y = np.repeat(y, 2)[:-1]
-    p = np.column_stack([x, y]) / scale
-    good = np.all(np.isfinite(p), axis=1)
-    if p.shape[0] < 2:
-        return p[good]
-    a, b = p[:-1], p[1:]
-    seg = good[:-1] & good[1:]
-    n = np.where(seg, np.ceil(np.hypot(*(b - a).T) / spacing), 0).astype(np.int64)
+    with np.errstate(over="ignore", invalid="ignore"):     # a runaway trace: its overflow is a gap
+        p = np.column_stack([x, y]) / scale
+        good = np.all(np.isfinite(p), axis=1)
+        if p.shape[0] < 2:
+            return p[good]
+        a, b = p[:-1], p[1:]
+        seg = good[:-1] & good[1:]
+        length = np.where(seg, np.hypot(*(b - a).T), 0.0)
+        seg &= np.isfinite(length)
+        n = np.where(seg, np.ceil(np.where(seg, length, 0.0) / spacing), 0).astype(np.int64)
     n = np.minimum(n, 10_000)
     parts = [p[good]]
     for k in np.flatnonzero(n > 1):
