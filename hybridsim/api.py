@@ -30,7 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
     from .checks.setup import SetupReport
-    from .digital.console import RunResult
+    from .digital.console import DigitalConsole, RunResult
     from .digital.pacing import PaceEvent
     from .machine.console import AnalogConsole, MachineState, Trace
     from .tape.build import BuildResult
@@ -115,7 +115,8 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         inject_slow_ms: float | None = None, slow_every: int | None = None,
         progress: Callable[[int, int], None] | None = None,
         notify: "Callable[[PaceEvent], None] | None" = None,
-        report_to: Any = None) -> "RunResult":
+        report_to: Any = None,
+        ready: "Callable[[DigitalConsole], None] | None" = None) -> "RunResult":
     """Run a tape on the digital console, as ``hybridsim run`` does.
 
     Parameters
@@ -126,7 +127,7 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         Fast-time, or wall clock kept at the time scale (default: the tape's ``pace.mode``).
     time_scale : float, optional
         β to keep when paced.
-    kernel : {"auto", "straight", "table"}, optional
+    kernel : {"auto", "straight", "table", "fast"}, optional
         Override of the tape's kernel.
     set : mapping or list of str, optional
         What-if overrides (see :func:`load_tape`).
@@ -147,12 +148,19 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         time-scale drop.
     report_to : rich.console.Console, optional
         Where the setup checks print their listing (default: silent).
+    ready : callable, optional
+        ``ready(digital_console)`` once the kernel is compiled/loaded, just before the clock
+        starts (the command line says there how the run is paced).
 
     Returns
     -------
     RunResult
         ``res.trace["x"]``, ``res.t``, ``res.overloads``, ``res.summary``, ``res.to_pandas()``;
-        ``res.setup`` is the setup report (or ``None``) and ``res.files`` the files written.
+        ``res.setup`` is the setup report (or ``None``), ``res.pots`` the pot listing (when
+        there is no setup report, which holds its own) and ``res.files`` the files written.
+
+    Ctrl-C during the run ends it at an interrupt (``status == "interrupted"``); from the
+    run's end until its files are written it is held back and said in the summary.
     """
     from .digital.console import DigitalConsole
     tape = _tape(tape_or_path, set)
@@ -170,22 +178,41 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
     if checks not in ("auto", True, False):
         raise InputError(f"checks={checks!r}", expected="'auto', True or False")
     if has_checks and checks is not False:
-        from .checks.setup import setup_machine
-        setup = setup_machine(tape, digital.analog, report_to,
-                              out_dir=None if out is None else Path(out))
+        setup = _setup(tape, digital.analog, report_to, out_dir=None if out is None else Path(out))
         if not setup.passed:
             err = CheckFailed("setup checks failed: the run is not started", file=tape.file,
                               expected="a tape whose static and dynamic checks pass "
                                        "('hybridsim check' says where they fail)")
             err.setup = setup
             raise err
-    digital.prepare()
-    result = digital.run(progress=progress, notify=notify)
-    result.setup = setup
-    result.files = {}
-    if out is not None:
-        result.files = write_run_files(result, out, setup=setup)
+    pots = None
+    if setup is None:
+        from .tape.pot_listing import pot_listing
+        pots = pot_listing(tape, digital.analog)
+    digital.prepare()   # compile/load the kernel before the clock starts
+    if ready is not None:
+        ready(digital)
+    from .report.files import deferred_interrupt
+    with deferred_interrupt(holding=False) as late:
+        result = digital.run(progress=progress, notify=notify)
+        late.holding = True
+        result.setup = setup
+        result.pots = pots
+        result.files = {}
+        if out is not None:
+            result.files = write_run_files(result, out, pots=pots, setup=setup, interrupted=late)
     return result
+
+
+def _setup(tape: "RunTape", console: "AnalogConsole", report_to: Any = None, **kw: Any) -> "SetupReport":
+    """The setup of seed Fig. 5.4-1 (:func:`~hybridsim.checks.setup.setup_machine`), its pot
+    listing printed first on ``report_to`` (the listing's rendering is the report layer's)."""
+    from .checks.setup import setup_machine
+    if report_to is not None:
+        from .report.pot_listing import pot_table
+        from .tape.pot_listing import pot_listing
+        report_to.print(pot_table(pot_listing(tape, console), "pots set"))
+    return setup_machine(tape, console, report_to, **kw)
 
 
 def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dict] | None = None,
@@ -215,7 +242,8 @@ def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dic
 
 # ---------------------------------------------------------------------- build, check
 def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
-          time_scale: float | None = None, patch: str | None = None) -> "BuildResult":
+          time_scale: float | None = None, patch: str | None = None,
+          set: "Sequence[str] | None" = None) -> "BuildResult":
     """Build the run tape of a problem file (``hybridsim tape build``).
 
     The problem's ``pace:`` section is checked first and the built tape's ``optimize:``
@@ -231,9 +259,11 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
         beside it).
     time_scale : float, optional
         Override of the problem's β.
-    patch : {"auto", "manual"}, optional
+    patch : {"auto", "manual"} or path, optional
         Generate the annotated patchboard from the equations, or use the problem's
-        (default: what the problem file says).
+        (default: what the problem file says), or use the annotated patchboard at that path.
+    set : list of str, optional
+        ``NAME=VALUE`` overrides of the problem's constants (``tape build --set``).
 
     Returns
     -------
@@ -243,7 +273,7 @@ def build(problem_path: "str | Path", out: "str | Path | None" = None, *,
     """
     from .tape.build import build_tape
     _check_pace(problem_path)
-    res = build_tape(problem_path, out, time_scale=time_scale, patch=patch)
+    res = build_tape(problem_path, out, time_scale=time_scale, patch=patch, sets=list(set or []))
     if "optimize" in res.tape:
         from .optimize.spec import load_spec
         load_spec(load_tape(res.tape_path))
@@ -277,7 +307,7 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         ``pot:ID=K``.
     out : path, optional
         Directory for ``check.json``, ``setup.json`` and the dynamic-check plot (``None``: no files).
-    kernel : {"auto", "straight", "table"}, optional
+    kernel : {"auto", "straight", "table", "fast"}, optional
         Override of the tape's kernel.
     report_to : rich.console.Console, optional
         Where the faults injected and the checks' listing are printed (default: silent).
@@ -288,7 +318,6 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         ``passed``, ``static``, ``dynamic``, ``pots``, ``as_dict()``; ``faults`` lists the
         faults injected.
     """
-    from .checks.setup import setup_machine
     from .checks.static_check import apply_faults
     from .digital.console import analog_from_tape
     tape = _tape(tape)
@@ -303,7 +332,7 @@ def check(tape: "RunTape | str | Path", static: bool = True, dynamic: bool = Tru
         for f in injected:
             report_to.print(styled(("injected:", "yellow"), f" {f}"))
     console = analog_from_tape(tape, kernel=kernel)
-    rep = setup_machine(tape, console, report_to, static=static, dynamic=dynamic,
+    rep = _setup(tape, console, report_to, static=static, dynamic=dynamic,
                         out_dir=None if out is None else Path(out))
     rep.faults = injected
     if out is not None:
@@ -352,7 +381,8 @@ class OptimizeResult:
 
 
 def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, grid: bool = True,
-             gradient: bool = True, report_to: Any = None, quiet: bool = True) -> OptimizeResult:
+             gradient: bool = True, report_to: Any = None, quiet: bool = True,
+             workers: int | None = None, scheduler: str | None = None) -> OptimizeResult:
     """Optimise the tape's ``optimize:`` parameters or gain schedules (``hybridsim optimize``).
 
     Parameters
@@ -368,6 +398,12 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
         buffer, kept as ``text``.
     quiet : bool
         Only the one-line result (no tables, no progress bars).
+    workers, scheduler : optional
+        Score each batch of candidates on Dask distributed, one task per worker's share of
+        the batch, gathered in order (bit-identical with the local run): a LocalCluster of
+        ``workers`` single-threaded processes, or the running cluster at ``scheduler``
+        (``tcp://HOST:8786``).  Constant parameters only (a gain schedule's look-ahead
+        batches start from the state at each update and run here).
 
     Returns
     -------
@@ -389,7 +425,18 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
         from .report.terminal import console
         buf = io.StringIO()
         con = console(file=buf, color_system=None)     # not a terminal: plain, whole tables
-    (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
+    if workers is not None or scheduler is not None:
+        if spec.schedules:
+            raise InputError("gain schedules are optimised in this process (each look-ahead batch starts "
+                             "from the state at its update)", file=tape.file, place="optimize: schedules",
+                             expected="no --workers/--scheduler for a schedule optimisation")
+        if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 4096):
+            raise InputError(f"workers={workers!r}", expected="a whole number of worker processes, 1 to 4096")
+        from .sweeps.cluster import TaskPool
+        with TaskPool(workers, scheduler) as pool:
+            optimise_constants(tape, spec, outdir, con, quiet, pool=pool)
+    else:
+        (optimise_schedules if spec.schedules else optimise_constants)(tape, spec, outdir, con, quiet)
     report_path = outdir / f"{Path(tape.file).stem}_optimize.json"
     report = json.loads(report_path.read_text(encoding="utf-8"))
     files = {k: Path(v) for k, v in report.get("files", {}).items()}

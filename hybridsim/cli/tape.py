@@ -20,11 +20,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     b.add_argument("-o", "--out", help="run tape to write (default: the problem's 'tape', else "
                                        "PROBLEM_tape.yaml next to it)")
     b.add_argument("--time-scale", type=number(positive=True, maximum=1e9), help="override the problem's time scale β")
-    b.add_argument("--patch", choices=("auto", "manual"),
+    b.add_argument("--patch", metavar="auto|manual|PATCHBOARD",
                    help="auto: generate the annotated patchboard from the equations (written to the "
                         "problem's 'patchboard' when it says 'patch: auto', else beside the tape as "
-                        "TAPE_patch.yaml); manual: use the problem's patchboard (default: what the "
-                        "problem file says)")
+                        "TAPE_patch.yaml); manual: use the problem's patchboard; PATCHBOARD: use that "
+                        "annotated patchboard (default: what the problem file says)")
+    b.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
+                   help="build with a constant of the problem set to VALUE (repeatable)")
     b.add_argument("--quiet", action="store_true", help="no tables")
     b.add_argument("--json", action="store_true", help="print the pot listing and scaling as JSON")
     b.set_defaults(func=cmd_build)
@@ -36,9 +38,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     import json
     from ..errors import ScalingError
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-    from ..checks.digital_sim import reporting_progress
+    from ..tape.digital_sim import reporting_progress
     from ..api import build
-    from ..tape.build import print_build
     con = console(stderr=True) if args.json else console()   # --json: stdout holds the JSON alone
     bar = Progress(TextColumn("{task.description}", markup=False), BarColumn(),
                    TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console(stderr=True),
@@ -53,7 +54,7 @@ def cmd_build(args: argparse.Namespace) -> int:
 
     try:
         with bar, reporting_progress(simulated):
-            res = build(args.problem, args.out, time_scale=args.time_scale, patch=args.patch)
+            res = build(args.problem, args.out, time_scale=args.time_scale, patch=args.patch, set=args.sets)
     except ScalingError as exc:
         sc = getattr(exc, "scaling", None)
         if sc is not None and not args.quiet:
@@ -80,3 +81,33 @@ def cmd_build(args: argparse.Namespace) -> int:
               + (f"  (+ {', '.join(written)})" if written else "")
               + (f"; unchanged, not rewritten: {', '.join(same)}" if same and written else ""), highlight=False)
     return 0
+
+
+def print_build(sc, con) -> None:
+    """The scaling table, the scaled equations, the pot listing, faults and warnings."""
+    from rich.table import Table
+
+    from ..report.pot_listing import pot_table
+    from ..report.terminal import styled
+    from ..tape.build import listing_of
+    from ..tape.scaling import scaled_equations
+    tab = Table(title="scaling", title_justify="left")
+    for col in ("signal", "represents", "scale", "from"):
+        tab.add_column(col)
+    for s in sc.problem.states:
+        tab.add_row(f"state {s}", s, f"{sc.maxima[s]:.6g} {sc.problem.states[s].unit}", sc.maxima_from[s])
+    for sid, sig in sc.signals.items():
+        if sig.expr is not None:
+            rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
+            tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
+    con.print(tab)
+    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
+    for line in scaled_equations(sc):
+        con.print("  " + line, highlight=False, markup=False)
+    con.print(pot_table(listing_of(sc)))
+    for f in sc.faults:
+        con.print(styled(("fault:", "bold red"), f" {f}"))
+    for w in sc.warnings:
+        con.print(styled(("warning:", "yellow"), f" {w}"))
+    for n in sc.notes:
+        con.print(f"note: {n}")

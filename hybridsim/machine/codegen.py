@@ -8,8 +8,8 @@ Two kernels serve every patch and give the same trace:
   from ``p``.  Large patches are emitted as chunks of ``chunk`` components
   (separate functions that pass signals through an array) because one huge
   function compiles in time that grows much faster than its length.
-* **table-driven** (:data:`TABLE_SOURCE`): one interpreter, compiled once and
-  cached, that walks an op table built from the patch.  No compile per patch.
+* **table-driven** (:mod:`hybridsim.machine.table`): one program, compiled once and
+  cached, that runs op tables built from the patch.  No compile per patch.
 
 Both are wrapped by the same run loop (:data:`LOOP_SOURCE`: Euler, Heun, RK4,
 overload latching, recording, DAC schedule, batch over runs with ``prange``).
@@ -93,6 +93,22 @@ def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     return new
 
 
+@njit(**_JIT)
+def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, rec_v, cnt,
+                watch, thr, ovl_t, ovl_peak):
+    """Step k's start: every output (start), the lamps, and the recorder unless this is the
+    run's end without its own sample (``last``).  Returns _check's status."""
+    start(x, p, m, v, dx, k, h, w, prog)
+    st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
+    if not last and k % rec_every == 0 and cnt[0] < rec_t.shape[0]:
+        r = cnt[0]
+        rec_t[r] = k * h
+        for j in range(rec_idx.shape[0]):
+            rec_v[r, j] = v[rec_idx[j]]
+        cnt[0] = r + 1
+    return st
+
+
 '''
 
 RUN_STEPS_SOURCE = '''
@@ -105,23 +121,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     k2 = np.zeros(nx)
     k3 = np.zeros(nx)
     xs = np.empty(nx)
-    nrec = rec_t.shape[0]
     for n in range(nsteps + 1):
         k = k0 + n
-        if n == nsteps and not final:
-            start(x, p, m, v, dx, k, h, w, prog)
-            st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-            if st == 2 or (st == 1 and stop_on_overload):
-                return st
-            return 0
-        start(x, p, m, v, dx, k, h, w, prog)
-        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-        if k % rec_every == 0 and cnt[0] < nrec:
-            r = cnt[0]
-            rec_t[r] = k * h
-            for j in range(rec_idx.shape[0]):
-                rec_v[r, j] = v[rec_idx[j]]
-            cnt[0] = r + 1
+        st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
+                         rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak)
         if st == 2 or (st == 1 and stop_on_overload):
             return st
         if n == nsteps:
@@ -240,21 +243,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     ga = np.zeros(max(nl, 1))
     gb = np.zeros(max(nl, 1))
     g = np.zeros(max(nl, 1))
-    nrec = rec_t.shape[0]
     for n in range(nsteps + 1):
         k = k0 + n
-        start(x, p, m, v, dx, k, h, w, prog)
-        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
-        if n == nsteps and not final:
-            if st == 2 or (st == 1 and stop_on_overload):
-                return st
-            return 0
-        if k % rec_every == 0 and cnt[0] < nrec:
-            r = cnt[0]
-            rec_t[r] = k * h
-            for j in range(rec_idx.shape[0]):
-                rec_v[r, j] = v[rec_idx[j]]
-            cnt[0] = r + 1
+        st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
+                         rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak)
         if st == 2 or (st == 1 and stop_on_overload):
             return st
         if n == nsteps:
@@ -428,6 +420,8 @@ class _Emitter:
         self.redecl = False   # assign (not declare) the outputs: a second pass in the same scope
         self.event = False    # a located switching instant: the element ``jev`` switches there
         self.loc = {c.id: j for j, c in enumerate(located(patch))}
+        #: integrator id -> its derivative folded into coefficient x source terms (fold_derivatives)
+        self.folded: dict[str, list] = {}
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -548,7 +542,13 @@ class _Emitter:
         for c in self.patch.integrators:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
-            lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
+            if c.id in self.folded:
+                terms = [(self.xfmt.format(b[1]) if b[0] == "x" else f"s{b[1]}") if b else None
+                         for b, _ in self.folded[c.id]]
+                expr = " + ".join(f"{cf} * {t}" if t else cf for t, (_, cf) in zip(terms, self.folded[c.id]))
+                lines.append(f"{fmt.format(j)} = {expr}{d.end}")
+            else:
+                lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
             for ctl in ("hold", "reset"):
                 if ctl in c.ports:
                     lines += d.if_block(f"{self.ref(c.ports[ctl].source)} > 0.5",
@@ -635,7 +635,58 @@ class _Emitter:
         return lines
 
 
-def _fused_run_steps(patch: Patch, layout: Layout) -> str:
+#: Most terms a folded derivative may have (beyond it the integrator keeps its patch sum).
+MAX_FOLDED_TERMS = 64
+
+
+def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], list[str]]:
+    """The ``fast`` kernel's derivatives: each integrator's input expanded through the linear
+    elements between it and its sources (summers, inverters, pots, stairstep DACs, references,
+    ADCs) into ``Σ coefficient × source``, the sources being integrator states and the outputs
+    of every other element (relays, limiters, multipliers …), or 1 for a constant.
+
+    Returns (integrator id -> [(source, coefficient name)], the lines that compute the
+    coefficients from ``p``).  The coefficients are products of pot, DAC and rate settings and
+    the literal gains, computed where ``p`` is read into locals (at every interrupt), so a pot
+    or DAC stays data: nothing recompiles when it changes.  The rounding differs from the
+    patch's own sums (one product per term instead of pot, gain and −rf in turn)."""
+    comps = patch.components
+
+    def form(cid: str) -> list[tuple[tuple | None, tuple[str, ...]]]:
+        c = comps[cid]
+        o = layout.poff.get(cid, 0)
+        if c.kind == "integrator":
+            return [(("x", layout.state[cid]), ())]
+        if c.kind == "pot" or (c.kind == "dac" and not c.linear_hold and "input" in c.ports):
+            return [(b, (f"p[{o}]",) + fs) for b, fs in form(c.ports["input"].source)]
+        if (c.kind == "dac" and not c.linear_hold) or c.kind == "reference":
+            return [(None, (f"p[{o}]",))]
+        if c.kind == "adc":
+            return form(c.ports["input"].source)
+        if c.kind in ("summer", "inverter"):
+            return [(b, (_fmt(-w.gain),) + fs) for w in c.inputs for b, fs in form(w.source)]
+        return [(("s", layout.signal[cid]), ())]
+
+    folded: dict[str, list] = {}
+    lines: list[str] = []
+    for c in patch.integrators:
+        rf = layout.slot(c.id, "rf")
+        terms = [(b, (f"-p[{rf}]",) + ((_fmt(w.gain),) if w.gain != 1.0 else ()) + fs)
+                 for w in c.inputs for b, fs in form(w.source)]
+        if not terms or len(terms) > MAX_FOLDED_TERMS:
+            continue
+        merged: dict = {}
+        for b, fs in terms:
+            merged.setdefault(b, []).append(" * ".join(f"({f})" if f.startswith("-") else f for f in fs))
+        folded[c.id] = []
+        for b, products in merged.items():
+            name = f"cf{len(lines)}"
+            lines.append(f"{name} = " + " + ".join(products))
+            folded[c.id].append((b, name))
+    return folded, lines
+
+
+def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> str:
     """The run loop with ``start`` and every stage written out in the loop body over scalar
     locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
     ``_run`` does a whole schedule (the DAC rows loaded at each interrupt inside it);
@@ -644,7 +695,12 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`
     + :data:`SCHEDULE_SOURCE`, so the trace is bit-identical; but no calls per step or per
     interval (numba passes every array as seven arguments) and no stores of the stage
-    states, so LLVM keeps them in registers.
+    states, so LLVM keeps them in registers; the sampled elements' memory is kept in locals
+    too, and the outputs are stored to ``v`` only on the steps that read it (recorded, a
+    lamp may light, the interval's end).
+
+    ``rounding="fast"`` (the ``fast`` kernel): the derivatives folded into one coefficient per
+    source (:func:`fold_derivatives`), FMA contraction allowed — not bit-identical.
     """
     comps = [patch.components[cid] for cid in patch.order]
     nx = layout.n_states
@@ -653,21 +709,25 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
 
     timed = needs_time(patch)
 
+    folded, coefficients = fold_derivatives(patch, layout) if rounding == "fast" else ({}, [])
+
     def body(start: bool, xfmt: str, out: str, indent: str, at: str = "") -> list[str]:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
+        e.folded = folded
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
     def store(indent: str) -> list[str]:
         return ([f"{indent}x[{j}] = x{j}" for j in rng]
-                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched])
+                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched] + [f"{indent}#M_STORE#"])
 
     I2, I3, I4, I5 = " " * 8, " " * 12, " " * 16, " " * 20
-    src = ["", "@njit(**_JIT)",
+    # the fast kernel lets LLVM contract a*b + c into fused multiply-adds
+    src = ["", "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
            "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_ramp, dac_table,",
            "         rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, done):"]
-    src += [f"    x{j} = x[{j}]" for j in rng]
+    src += [f"    x{j} = x[{j}]" for j in rng] + ["    #M_LOAD#"]
     # Overload fast path: valid when ``watch`` is the layout's list and every peak is
     # finite at entry; otherwise the generic _check is called every step.
     watched = [int(i) for i in layout.watched()]
@@ -690,18 +750,35 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
             "                load_ramps(p, dac_table, i, dac_slot, dac_scale, dac_q, dac_ramp,",
             "                           (k0 + (i - i0) * spi) * h, spi * h)",
             "        #P_RELOAD#",
+            *("        " + ln for ln in coefficients),
             "        final = i == i_last",
             "        kb = k0 + (i - i0) * spi",
             "        st = 0",
             "        for n in range(spi + 1):",
             "            k = kb + n"]
-    src += body(True, "x{}", "d{}", I3)
+    start_body = body(True, "x{}", "d{}", I3)
+    # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
+    # light), the interval's last step start (v is the console's state after a call).  Valid
+    # when nothing in the evaluation reads v back (it reads its locals).
+    v_store = re.compile(r"^\s*v\[(\d+)\] = s(\d+)$")
+    stores = [ln for ln in start_body if v_store.match(ln)]
+    rest = [ln for ln in start_body if not v_store.match(ln)]
+    deferred = not any(re.search(r"\bv\[", ln) for ln in rest)
+    if deferred:
+        last = {}
+        for ln in stores:            # the last store of each signal (a mode change evaluates again)
+            last[v_store.match(ln).group(1)] = ln.strip()
+        start_body = rest
+    src += start_body
     # The overload lamps on the fast path: while every watched |v| is within its limit
     # lim[i] (the threshold while its lamp is off, 1e300 once lit), _check would only raise
     # the latched peaks, kept here in locals (pk).  Otherwise the peaks are stored and
     # _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
-    src += [f"{I3}if fast and ({quiet}):"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
+    src += [f"{I3}quiet = fast and ({quiet})"]
+    if deferred:
+        src += [f"{I3}if not quiet or krem == 0 or n == spi:"] + [I4 + ln for ln in last.values()]
+    src += [f"{I3}if quiet:"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
             f"{I4}st = 0",
             f"{I3}else:"] + [f"{I4}ovl_peak[{i}] = pk{i}" for i in watched] + [
             f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
@@ -742,6 +819,18 @@ def _fused_run_steps(patch: Patch, layout: Layout) -> str:
     # p only changes at an interrupt (the DAC rows): read each constant slot into a local
     # there, so that the stores to v and m in the loop do not force reloads
     head, loop = src[:4], "\n".join(src[4:])
+    # The sampled elements' memory in locals too, when the loop only indexes m by literals
+    # (a helper given the whole m, e.g. a delay line, keeps it in the array)
+    mslots: list[int] = []
+    if not re.search(r"\bm\b(?!\[\d+\])", loop):
+        mslots = sorted({int(q) for q in re.findall(r"\bm\[(\d+)\]", loop)})
+        loop = re.sub(r"\bm\[(\d+)\]", r"m_\1", loop)
+
+    def memory(mt: re.Match) -> str:   # the #M_LOAD# / #M_STORE# lines: m to locals and back
+        ind, what = mt.group(1), mt.group(2)
+        lines = [f"m_{q} = m[{q}]" if what == "LOAD" else f"m[{q}] = m_{q}" for q in mslots]
+        return "\n".join(ind + ln for ln in lines or ["pass"])
+    loop = re.sub(r"^( *)#M_(LOAD|STORE)#$", memory, loop, flags=re.M)
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
     loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
@@ -776,11 +865,14 @@ def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_sl
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
-                         fused: bool = True) -> str:
+                         fused: bool = True, rounding: str = "exact") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
     Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
-    loop calling ``start``/``stage``; both give the same trace)."""
+    loop calling ``start``/``stage``; both give the same trace).  ``rounding="fast"`` gives the
+    fused loop folded derivatives (:func:`fold_derivatives`) and FMA contraction: faster, and
+    not bit-identical with the other kernels (the generic and chunked loops are the same in
+    both roundings)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
     loop = LOOP_SOURCE
@@ -798,7 +890,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
-            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout)
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
@@ -856,383 +948,3 @@ def locate_functions(patch: Patch, layout: Layout, comps: list[Component]) -> st
     out.append("    return 0")
     out.append(f"\n@njit(**_JIT)\ndef n_located(prog):\n    return {len(located(patch))}\n")
     return "\n".join(out)
-
-
-# ---------------------------------------------------------------------------
-# Table-driven kernel.  prog = (ops, in_src, in_gain, integ); ops rows are [kind, signal,
-# state, poff, moff, in_start, in_count, port0, port1, port2] (a DAC's "state" column is 1 for
-# a linear hold, a located element's its event number; a function's in_start/in_count locate
-# its postfix program: op codes in in_src, constants in in_gain); in_src < 0 encodes an
-# integrator state -(j+1); in_src[0] = 1 when an integrator has reset/load, in_src[1] = the
-# number of located elements; integ rows: [signal, state, poff, in_start, in_count, hold,
-# reset, load, load_value (signals, -1 none), moff].
-KIND_CODES = {name: i for i, name in enumerate([
-    "integrator", "summer", "inverter", "pot", "dac", "adc", "multiplier", "divider", "sqrt",
-    "dfg", "limiter", "deadband", "comparator", "switch", "relay", "track_hold", "delay",
-    "reference", "noise", "function", "abs", "sign", "min", "max", "and", "or", "not",
-    "flipflop", "monostable", "edge"])}
-#: Port order of each kind in the op table.
-PORTS = {"pot": ("input",), "dac": ("input",), "adc": ("input",), "multiplier": ("x", "y"),
-         "divider": ("x", "y"), "sqrt": ("input",), "dfg": ("input",), "limiter": ("input",),
-         "deadband": ("input",), "switch": ("control", "a", "b"), "relay": ("input",),
-         "track_hold": ("input", "control"), "delay": ("input",), "abs": ("input",),
-         "sign": ("input",), "min": ("a", "b"), "max": ("a", "b"), "and": ("a", "b"),
-         "or": ("a", "b"), "not": ("input",), "flipflop": ("set", "reset"),
-         "monostable": ("input",), "edge": ("input",)}
-#: Integrator control ports in the integ table (columns 5…8).
-INTEG_PORTS = ("hold", "reset", "load", "load_value")
-
-TABLE_SOURCE = HEADER + """
-
-@njit(**_JIT)
-def _sum(sig, x, in_src, in_gain, a, n):
-    acc = 0.0
-    for q in range(a, a + n):
-        s = in_src[q]
-        acc += in_gain[q] * (sig[s] if s >= 0 else x[-s - 1])
-    return acc
-
-
-@njit(**_JIT)
-def _feval(fcode, fconst, a, n, t, p, o, st, base):
-    # the postfix program of a function source (timefunc.OPS), as timefunc.infix spells it;
-    # its stack is the element's scratch memory st[base …] (no allocation in the kernel)
-    sp = base
-    for q in range(a, a + n):
-        op = fcode[q]
-        if op == 0:
-            st[sp] = fconst[q]
-            sp += 1
-        elif op == 1:
-            st[sp] = t
-            sp += 1
-        elif op == 2:
-            st[sp - 1] = -st[sp - 1]
-        elif op <= 7:
-            b = st[sp - 1]
-            u = st[sp - 2]
-            sp -= 1
-            if op == 3:
-                st[sp - 1] = u + b
-            elif op == 4:
-                st[sp - 1] = u - b
-            elif op == 5:
-                st[sp - 1] = u * b
-            elif op == 6:
-                st[sp - 1] = u / b
-            else:
-                st[sp - 1] = u ** b
-        elif op == 8:
-            st[sp - 1] = ipow(st[sp - 1], int(fconst[q]))
-        elif op <= 15 or op == 17 or op == 18:
-            u = st[sp - 1]
-            if op == 9:
-                y = math.sin(u)
-            elif op == 10:
-                y = math.cos(u)
-            elif op == 11:
-                y = math.tan(u)
-            elif op == 12:
-                y = math.exp(u)
-            elif op == 13:
-                y = math.log(u)
-            elif op == 14:
-                y = math.sqrt(u)
-            elif op == 15:
-                y = math.atan(u)
-            elif op == 17:
-                y = abs(u)
-            else:
-                y = fsign(u)
-            st[sp - 1] = y
-        elif op == 21:
-            st[sp - 3] = min(max(st[sp - 3], st[sp - 2]), st[sp - 1])
-            sp -= 2
-        elif op == 28:
-            st[sp - 3] = fpulse3(st[sp - 3], st[sp - 2], st[sp - 1])
-            sp -= 2
-        elif op == 29 or op == 30:
-            if op == 29:
-                st[sp - 4] = fpulse(st[sp - 4], st[sp - 3], st[sp - 2], st[sp - 1])
-            else:
-                st[sp - 4] = fpulses(st[sp - 4], st[sp - 3], st[sp - 2], st[sp - 1])
-            sp -= 3
-        elif op == 31:
-            st[sp - 1] = ftable(st[sp - 1], p, o + 1)
-        else:
-            b = st[sp - 1]
-            u = st[sp - 2]
-            sp -= 1
-            if op == 16:
-                y = math.atan2(u, b)
-            elif op == 19:
-                y = min(u, b)
-            elif op == 20:
-                y = max(u, b)
-            elif op == 22:
-                y = 1.0 if u > b else 0.0
-            elif op == 23:
-                y = 1.0 if u >= b else 0.0
-            elif op == 24:
-                y = 1.0 if u < b else 0.0
-            elif op == 25:
-                y = 1.0 if u <= b else 0.0
-            elif op == 26:
-                y = fstep(u, b)
-            else:
-                y = framp(u, b)
-            st[sp - 1] = y
-    return st[base] / p[o]
-
-
-@njit(**_JIT)
-def _pass_new(kind, r, ops, p, m, sig, t, start, in_src, in_gain, u):
-    # the kit's elements (function, abs, sign, min, max, logic), out of the loop of _pass so
-    # that patches without them run the same code as before
-    o = ops[r, 3]
-    mo = ops[r, 4]
-    if kind == 19:
-        y = _feval(in_src, in_gain, ops[r, 5], ops[r, 6], t, p, ops[r, 3], m, ops[r, 4])
-    elif kind == 20:
-        y = abs(u)
-    elif kind == 21:
-        y = fsign(u)
-    elif kind == 22:
-        y = min(u, sig[ops[r, 8]])
-    elif kind == 23:
-        y = max(u, sig[ops[r, 8]])
-    elif kind <= 27:
-        if start:
-            if kind == 24:
-                m[mo] = logic_and(u, sig[ops[r, 8]])
-            elif kind == 25:
-                m[mo] = logic_or(u, sig[ops[r, 8]])
-            elif kind == 26:
-                m[mo] = logic_not(u)
-            else:
-                m[mo] = flipflop_next(u, sig[ops[r, 8]], m[mo])
-        y = m[mo]
-    elif kind == 28:
-        if start:
-            mono_out(m, mo, u, t, p[o])
-        y = m[mo + 4]
-    else:
-        if start:
-            edge_out(m, mo, u, t, p[o])
-        y = m[mo + 3]
-    return y
-
-
-@njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ):
-    for r in range(ops.shape[0]):
-        kind = ops[r, 0]
-        i = ops[r, 1]
-        o = ops[r, 3]
-        mo = ops[r, 4]
-        a = ops[r, 5]
-        na = ops[r, 6]
-        u = sig[ops[r, 7]] if ops[r, 7] >= 0 else 0.0
-        if kind == 0:
-            y = x[ops[r, 2]]
-        elif kind == 1 or kind == 2:
-            y = -_sum(sig, x, in_src, in_gain, a, na)
-        elif kind == 3:
-            y = p[o] * u
-        elif kind == 4:
-            c0 = (p[o] + p[o + 1] * (t - p[o + 2])) if ops[r, 2] == 1 else p[o]
-            y = c0 * u if ops[r, 7] >= 0 else c0
-        elif kind == 5:
-            y = u
-        elif kind == 6:
-            y = u * sig[ops[r, 8]]
-        elif kind == 7:
-            y = u / sig[ops[r, 8]]
-        elif kind == 8:
-            y = math.sqrt(u) if u > 0.0 else 0.0
-        elif kind == 9:
-            y = pwl(u, p, o)
-        elif kind == 10:
-            y = min(max(u, p[o]), p[o + 1])
-        elif kind == 11:
-            y = (u - p[o]) if u > p[o] else ((u + p[o]) if u < -p[o] else 0.0)
-        elif kind == 12:
-            if start:
-                e = _sum(sig, x, in_src, in_gain, a, na)
-                if jev >= 0 and ops[r, 2] == jev:
-                    m[mo] = comparator_event(e, m[mo], p[o], True)
-                else:
-                    m[mo] = comparator_next(e, m[mo], p[o])
-            y = m[mo]
-        elif kind == 13:
-            y = sig[ops[r, 8]] if u > 0.5 else sig[ops[r, 9]]
-        elif kind == 14:
-            if start:
-                if jev >= 0 and ops[r, 2] == jev:
-                    rn = relay_event(u, m[mo], p[o], p[o + 1], p[o + 3], True)
-                else:
-                    rn = relay_next(u, m[mo], p[o], p[o + 1], p[o + 3])
-                if rn != m[mo]:
-                    m[mo + 1] += 1.0
-                    m[mo] = rn
-            y = p[o + 2] * m[mo]
-        elif kind == 15:
-            if start:
-                if sig[ops[r, 8]] > 0.5:
-                    m[mo] = u
-                y = m[mo]
-            else:
-                y = u if sig[ops[r, 8]] > 0.5 else m[mo]
-        elif kind == 16:
-            y = delay_hermite(m, p, o, t) if ops[r, 2] == 1 else delay_at(m, p, o, t)
-        elif kind == 17:
-            y = p[o]
-        elif kind == 18:
-            if start:
-                m[mo] = p[o] * gauss(p[o + 2], noise_index(k, h, p[o + 1]))
-            y = m[mo]
-        else:
-            y = _pass_new(kind, r, ops, p, m, sig, t, start, in_src, in_gain, u)
-        sig[i] = y
-    for r in range(integ.shape[0]):
-        j = integ[r, 1]
-        dx[j] = -p[integ[r, 2] + 1] * _sum(sig, x, in_src, in_gain, integ[r, 3], integ[r, 4])
-        if integ[r, 5] >= 0 and sig[integ[r, 5]] > 0.5:
-            dx[j] = 0.0
-        if integ[r, 6] >= 0 and sig[integ[r, 6]] > 0.5:
-            dx[j] = 0.0
-    return 0
-
-
-@njit(**_JIT)
-def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, ops, in_src, in_gain, integ):
-    _pass(x, p, m, sig, dx, k, h, t, start, jev, ops, in_src, in_gain, integ)
-    if start and in_src[0] != 0:
-        chg = 0.0
-        for r in range(integ.shape[0]):
-            j = integ[r, 1]
-            o = integ[r, 2]
-            if integ[r, 6] >= 0 and sig[integ[r, 6]] > 0.5:
-                if x[j] != p[o]:
-                    x[j] = p[o]
-                    chg = 1.0
-            if integ[r, 7] >= 0:
-                if load_fire(m, integ[r, 9], sig[integ[r, 7]], t) > 0.5:
-                    x[j] = sig[integ[r, 8]]
-                    chg = 1.0
-        if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, -1, ops, in_src, in_gain, integ)
-    if start and writes:
-        for r in range(ops.shape[0]):
-            if ops[r, 0] == 16:
-                if ops[r, 2] == 1:
-                    delay_write2(m, p, ops[r, 3], k, sig[ops[r, 7]], dx[ops[r, 8]])
-                else:
-                    delay_write(m, p, ops[r, 3], k, sig[ops[r, 7]])
-    return 0
-
-
-@njit(**_JIT)
-def start(x, p, m, v, dx, k, h, w, prog):
-    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog[0], prog[1], prog[2], prog[3])
-
-
-@njit(**_JIT)
-def stage(x, p, m, dx, t, w, prog):
-    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, prog[0], prog[1], prog[2], prog[3])
-"""
-TABLE_LOCATE_FUNCTIONS = """
-
-@njit(**_JIT)
-def probe(x, p, m, dx, t, g, w, prog):
-    ops = prog[0]
-    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, ops, prog[1], prog[2], prog[3])
-    for r in range(ops.shape[0]):
-        j = ops[r, 2]
-        o = ops[r, 3]
-        if j >= 0 and ops[r, 0] == 12:
-            g[j] = comparator_margin(_sum(w, x, prog[1], prog[2], ops[r, 5], ops[r, 6]), m[ops[r, 4]], p[o])
-        elif j >= 0 and ops[r, 0] == 14:
-            g[j] = relay_margin(w[ops[r, 7]], m[ops[r, 4]], p[o], p[o + 1], p[o + 3])
-    return 0
-
-
-@njit(**_JIT)
-def event(x, p, m, v, dx, k, h, t, jev, w, prog):
-    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog[0], prog[1], prog[2], prog[3])
-
-
-@njit(**_JIT)
-def n_located(prog):
-    return prog[1][1]
-"""
-#: The table kernel has both run loops; run_steps picks one per call (per interval, not per
-#: step) from the patch's number of located elements, so one module serves every patch.
-TABLE_SOURCE = (TABLE_SOURCE + TABLE_LOCATE_FUNCTIONS + CHECK_SOURCE
-                + RUN_STEPS_SOURCE.replace("def run_steps(", "def _run_steps_plain(")
-                + RUN_STEPS_LOCATE_SOURCE.replace("def run_steps(", "def _run_steps_located(") + """
-@njit(**_JIT)
-def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
-    if prog[1][1] > 0:
-        return _run_steps_located(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx,
-                                  rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
-                                  stop_on_overload)
-    return _run_steps_plain(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-                            rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload)
-
-""" + SCHEDULE_SOURCE)
-
-
-def table_program(patch: Patch, layout: Layout):
-    """The op table the table-driven kernel interprets (see :data:`TABLE_SOURCE`)."""
-    import numpy as np
-
-    from .timefunc import encode
-    ops = np.full((len(patch.order), 10), -1, dtype=np.int64)
-    loc = {c.id: j for j, c in enumerate(located(patch))}
-    # in_src[0]: any integrator reset/load; in_src[1]: number of located elements
-    src: list[int] = [1 if has_modes(patch) else 0, len(loc)]
-    gain: list[float] = [0.0, 0.0]
-
-    def code(cid: str) -> int:
-        if patch.components[cid].kind == "integrator":
-            return -(layout.state[cid] + 1)
-        return layout.signal[cid]
-
-    for r, cid in enumerate(patch.order):
-        c = patch.components[cid]
-        ops[r, 0] = KIND_CODES[c.kind]
-        ops[r, 1] = layout.signal[cid]
-        ops[r, 2] = layout.state.get(cid, 1 if c.linear_hold else loc.get(cid, -1))
-        if c.kind == "delay" and layout.delay_hermite(c):
-            ops[r, 2] = 1   # read by Hermite; port1 column: the input integrator's state
-        ops[r, 3] = layout.poff[cid]
-        ops[r, 4] = layout.moff[cid]
-        ops[r, 5] = len(src)
-        ops[r, 6] = 0
-        if c.kind == "function":
-            codes, consts = encode(compile_function(c))   # op codes and constants side by side
-            ops[r, 5], ops[r, 6] = len(src), len(codes)
-            src += codes.tolist()
-            gain += consts.tolist()
-        elif c.kind != "integrator":
-            for w in c.inputs:
-                src.append(code(w.source))
-                gain.append(w.gain)
-            ops[r, 6] = len(c.inputs)
-        for q, port in enumerate(PORTS.get(c.kind, ())):
-            if port in c.ports:
-                ops[r, 7 + q] = layout.signal[c.ports[port].source]
-        if c.kind == "delay" and layout.delay_hermite(c):
-            ops[r, 8] = layout.state[c.ports["input"].source]
-    integ = np.zeros((len(patch.integrators), 10), dtype=np.int64)
-    for r, c in enumerate(patch.integrators):
-        integ[r] = (layout.signal[c.id], layout.state[c.id], layout.poff[c.id], len(src),
-                    len(c.inputs),
-                    *(layout.signal[c.ports[q].source] if q in c.ports else -1 for q in INTEG_PORTS),
-                    layout.moff[c.id])
-        for w in c.inputs:
-            src.append(code(w.source))
-            gain.append(w.gain)
-    return (ops, np.array(src, dtype=np.int64), np.array(gain), integ)

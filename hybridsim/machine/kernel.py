@@ -7,8 +7,14 @@ and numba caches the compiled machine code beside it, so a second process —
 or the same patch with other pot/DAC values — does not recompile.
 
 Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
-above :data:`CHUNK` components), ``"table"`` (one interpreter for every patch)
-or ``"auto"`` (straight-line up to :data:`TABLE_THRESHOLD` components).
+above :data:`CHUNK` components), ``"table"`` (one compiled program for every patch,
+driven by the patch's op tables: :mod:`hybridsim.machine.table`) or ``"auto"``
+(straight-line up to :data:`TABLE_THRESHOLD` components, table-driven above) — all
+bit-identical — and ``"fast"``: the straight-line kernel with each integrator's input folded
+into one coefficient per source and fused multiply-adds (:func:`codegen.fold_derivatives`),
+which rounds differently (traces agree to rounding, not bit for bit).  Folding is done in
+the fused loop only: a patch with located elements, or one above :data:`CHUNK` components,
+gets the same code under ``fast`` as under ``straight``.
 """
 from __future__ import annotations
 
@@ -25,11 +31,15 @@ import numpy as np
 
 from ..progress import stage
 from .cache import cache_subdir, heal_call, warn
-from .codegen import TABLE_SOURCE, straight_line_source, table_program
+from .codegen import straight_line_source
 from .layout import Layout
 from .patchboard import Patch
+from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 
-#: Above this many components ``auto`` picks the table-driven kernel.
+#: Above this many components ``auto`` picks the table-driven kernel: a new wiring then costs
+#: no compile at all (the table kernel is compiled once for every patch), where the chunked
+#: straight-line kernel of 1 000 components takes about a minute to compile cold, for a step
+#: cost about 2-5 times lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
 #: Straight-line code is emitted in functions of this many components.  A patch just over
 #: the size pays dearly for the split (the 109-element reentry patch: 7.2 µs/step in two
@@ -37,7 +47,7 @@ TABLE_THRESHOLD = 400
 #: stays one function.
 CHUNK = 128
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
-KERNEL_KINDS = ("auto", "straight", "table")
+KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
 
 def cache_dir() -> Path:
@@ -134,11 +144,14 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     layout = Layout(patch)
     kind = choose_kind(patch, kind)
     if kind == "table":
-        module = _load_module(TABLE_SOURCE, "table")
         prog = table_program(patch, layout)
+        module = (_load_module(TABLE_LOCATE_SOURCE, "table_located") if prog[9][1] > 0
+                  else _load_module(TABLE_SOURCE, "table"))
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
-        module = _load_module(straight_line_source(patch, layout, chunk), patch.wiring_key())
+        rounding = "fast" if kind == "fast" else "exact"
+        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
+                              patch.wiring_key())
         prog = _dummy_prog()
     return Kernel(patch=patch, layout=layout, kind=kind, module=module, prog=prog,
                   source_path=module.__file__)

@@ -29,7 +29,6 @@ from ..report.files import write_if_changed, write_table_csv
 from .problem import Problem, load_problem
 from .runtape import default_interrupt
 from .scaling import Scaling, scale_problem, scaled_equations
-from ..report.terminal import styled
 
 
 @dataclass
@@ -76,15 +75,24 @@ def default_patch_path(problem: Problem, tape_path: Path) -> Path:
 
 def build_tape(problem_path: str | Path, out: str | Path | None = None, *,
                time_scale: float | None = None, allow_faults: bool = False,
-               patch: str | None = None) -> BuildResult:
+               patch: str | None = None, sets: list[str] | None = None) -> BuildResult:
     """Build the run tape of a problem.  Raises :class:`ScalingError` (listing attached as
     ``.scaling``) when the wiring cannot realise the equations or a pot is impossible.
 
     ``patch="auto"``: generate the annotated patch from the equations first (as the
-    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`)."""
+    problem's own ``patch: auto`` does) and write it (see :func:`default_patch_path`);
+    ``"manual"``: the problem's patchboard; any other text: the path of an annotated
+    patchboard to use (a hand patch of a problem that is otherwise auto-patched).
+    ``sets``: ``NAME=VALUE`` overrides of the problem's constants."""
+    given = None
     if patch not in (None, "auto", "manual"):
-        raise InputError(f"patch mode {patch!r}", expected="auto or manual")
-    problem = load_problem(problem_path, patch)
+        given = Path(patch)
+        if not given.is_file():
+            raise InputError(f"patchboard '{patch}' not found", file="the command line", place=f"--patch {patch}",
+                             expected="auto, manual or the path of an annotated patchboard")
+    problem = load_problem(problem_path, "auto" if given is not None else patch, sets)
+    if given is not None:
+        problem.patch_mode, problem.patchboard = "manual", given.resolve()
     if time_scale is not None:
         if not time_scale > 0:
             raise InputError(f"time scale {time_scale!r}", expected="a positive number")
@@ -176,7 +184,7 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     mode = dyn.get("coefficients", "continuous")
     if mode not in ("continuous", "stairstep"):
         raise dyn.error("coefficients", f"coefficients {mode!r}", "continuous or stairstep")
-    from ..checks.digital_sim import simulate
+    from .digital_sim import simulate
     if mode == "stairstep" or dlen > sc.reference.length + 1e-12:
         ref = simulate(problem, dlen, hold=interrupt if mode == "stairstep" else None)
     else:
@@ -307,28 +315,3 @@ def listing_of(sc: Scaling) -> list[dict]:
                        lsb_units=s.resolution / abs(s.dac_scale) if s.dac_scale else None)
         rows.append(row)
     return rows
-
-
-def print_build(sc: Scaling, con) -> None:
-    from rich.table import Table
-    tab = Table(title="scaling", title_justify="left")
-    for col in ("signal", "represents", "scale", "from"):
-        tab.add_column(col)
-    for s in sc.problem.states:
-        tab.add_row(f"state {s}", s, f"{sc.maxima[s]:.6g} {sc.problem.states[s].unit}", sc.maxima_from[s])
-    for sid, sig in sc.signals.items():
-        if sig.expr is not None:
-            rate = f" (rate ×{sc.rates[sid]:g})" if sid in sc.rates else ""
-            tab.add_row(sid + rate, sig.expr.text, f"{sig.scale:.6g}", sig.scale_from)
-    con.print(tab)
-    con.print(styled(("scaled equations", "bold"), " (problem time, β = %g):" % sc.beta))
-    for line in scaled_equations(sc):
-        con.print("  " + line, highlight=False, markup=False)
-    from ..report.pot_listing import pot_table
-    con.print(pot_table(listing_of(sc)))
-    for f in sc.faults:
-        con.print(styled(("fault:", "bold red"), f" {f}"))
-    for w in sc.warnings:
-        con.print(styled(("warning:", "yellow"), f" {w}"))
-    for n in sc.notes:
-        con.print(f"note: {n}")
