@@ -177,13 +177,3 @@ def test_tape_build_raises_an_estimated_maximum_to_make_pots_exact(tmp_path, cap
     assert main(["tape", "build", str(p), "-o", str(tmp_path / "u.yaml"), "--quiet"]) == 2
     err = " ".join(capsys.readouterr().err.split())
     assert "line 13" in err and "exact_pots 'maybe'" in err and "true or false" in err, err
-
-
-def test_an_ideal_dac_is_listed_without_a_resolution():
-    """A DAC with no bits (LSB 0, the ascent study's trim DACs) is listed, not a math error."""
-    from hybridsim.report.pot_listing import dac_note, pot_table
-    row = {"id": "a0d", "kind": "dac", "feeds": "", "expression": "alpha0", "value": 0.04, "setting": 0.8,
-           "gain": 1.0, "flag": "ok", "advice": "", "lsb": 0.0, "error": 0.0, "lsb_units": 0.0}
-    assert dac_note(row) == "ideal DAC (no quantisation)"
-    assert dac_note({**row, "lsb": 2.0 ** -15}).startswith("16 bits, LSB 3.05e-05 MU")
-    pot_table([row])

@@ -20,8 +20,6 @@ def dac_note(row: dict) -> str:
     lsb = row.get("lsb")
     if not lsb:      # not worked out: a DAC the scaling flagged (clips, mismatch) before its LSB
         return ""
-    if not lsb > 0:      # a DAC with no bits set: exact values, nothing to say of a resolution
-        return "ideal DAC (no quantisation)"
     bits = row.get("bits") or int(round(1.0 - math.log2(lsb)))
     peak = row.get("peak", row.get("setting"))
     note = f"{int(bits)} bits, LSB {lsb:.3g} MU"
