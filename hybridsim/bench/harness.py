@@ -204,13 +204,13 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
                 tapes: list[str] | None = None, reference: bool = True, subprocesses: bool = True,
                 console=None) -> dict:
     """Run every measurement and write ``results.json`` and ``RESULTS.md`` into ``out``."""
-    from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ..report.files import write_json, write_text
+    from ..report.terminal import console as make_console, description_column
     root = Path(root).resolve()
     out = Path(out) if out else root / "benchmarks"
-    con = console or Console(stderr=True)
+    con = console or make_console(stderr=True)
     if tapes:
         paths = [Path(t).resolve() for t in tapes]
         for t in paths:
@@ -226,7 +226,7 @@ def run_harness(root: str | Path = ".", out: str | Path | None = None, quick: bo
         paths.append(ref_path)
     results: dict = {"machine": machine_info(), "quick": quick, "tapes": [], "notes": []}
     t_start = time.perf_counter()
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+    with Progress(description_column(), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                   TimeElapsedColumn(), console=con, transient=False) as bar:
         b = _Bench(root, out, quick, con, bar)
         task = bar.add_task("tapes (numba / C / Python)", total=len(paths))

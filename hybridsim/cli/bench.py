@@ -26,8 +26,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_bench)
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from rich.console import Console
-    con = Console(stderr=True)
+    from ..report.terminal import console, styled
+    con = console(stderr=True)
     if args.publish and (args.quick or args.out):
         raise InputError("--publish with " + ("--quick" if args.quick else "--out"), file="the command line",
                          place="hybridsim bench", expected="--publish alone: a full run, written into "
@@ -36,8 +36,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     res = run_harness(args.root, out, quick=args.quick, tapes=args.tapes,
                       reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
     for t in res["targets"]:
-        mark = {True: "[green]met[/]", False: "[red]missed[/]", None: "[yellow]not measured[/]"}[t["met"]]
+        mark = {True: ("met", "green"), False: ("missed", "red"), None: ("not measured", "yellow")}[t["met"]]
         v = t["measured"]
-        con.print(f"{mark}  {t['target']}: {v if v is None else round(v, 3)}")
+        con.print(styled(mark, f"  {t['target']}: {v if v is None else round(v, 3)}"))
     con.print(f"wrote {out / 'results.json'} and {out / 'RESULTS.md'}")
     return 0
