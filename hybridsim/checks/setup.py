@@ -40,7 +40,9 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
     chart go (None: no files).  The console is left in mode IC at the tape's ICs, ready for
     the run.
     """
+    from ..digital.pacing import pace_settings
     from ..tape.pot_listing import pot_listing
+    pace_settings(tape)     # the tape's pace: (read when it runs) is refused now if it is garbage
     stage("setting the pots")
     rep = SetupReport(pots=pot_listing(tape, console))
     if static and tape.sections.get("static_check"):

@@ -68,8 +68,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     mode = getattr(args, "pace_mode", None)
     bar: dict = {}
 
+    started: list[bool] = []
+
     def ready(digital) -> None:   # kernel ready, clock not started: say how the run goes
         status.close()
+        started.append(True)
         paced = digital.pace.paced
         if not args.quiet:
             run_ = tape.run
@@ -111,6 +114,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
                                           f" (report in {outdir}/setup.json)"))
         return 1
+    except KeyboardInterrupt:
+        if started:
+            raise
+        from ..report.run_report import write_unstarted_summary
+        path = write_unstarted_summary(tape, outdir)
+        console(stderr=True).print(styled(("interrupted:", "bold red"), " before the run started; "
+                                          f"nothing ran, no trace (summary {path})"))
+        return 130
     finally:
         status.close()
         if "progress" in bar:
