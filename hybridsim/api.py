@@ -440,9 +440,9 @@ def optimize(tape: "RunTape | str | Path", out: "str | Path | None" = None, *, g
     buf = None
     con = report_to
     if con is None:
-        from rich.console import Console as RichConsole
+        from .report.terminal import console
         buf = io.StringIO()
-        con = RichConsole(file=buf, width=120, color_system=None)
+        con = console(file=buf, color_system=None)     # not a terminal: plain, whole tables
     if workers is not None or scheduler is not None:
         if spec.schedules:
             raise InputError("gain schedules are optimised in this process (each look-ahead batch starts "

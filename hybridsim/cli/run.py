@@ -9,7 +9,8 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from ..argtypes import number, whole
 from ..digital.report import print_pace
 from ..report.run_report import print_run
-from ..report.terminal import console, styled, description_column
+from ..progress import stage
+from ..report.terminal import console, description_column, live_status, styled
 from . import output_dir
 
 
@@ -54,7 +55,15 @@ def cmd_run(args: argparse.Namespace) -> int:
         # warnings are in the summary files (the JSON summary, the interrupt log)
         import warnings
         warnings.simplefilter("ignore")
-    tape = load_tape(args.tape, getattr(args, "set", None))
+    import contextlib
+    status = contextlib.ExitStack()    # the set-up's stages (kernel compile, checks) until the run starts
+    status.enter_context(live_status(f"run {Path(args.tape).name}", quiet=args.quiet))
+    stage("reading the tape")
+    try:
+        tape = load_tape(args.tape, getattr(args, "set", None))
+    except BaseException:
+        status.close()
+        raise
     outdir = output_dir(tape, args.out)
     mode = getattr(args, "pace_mode", None)
     bar: dict = {}
@@ -62,6 +71,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     started: list[bool] = []
 
     def ready(digital) -> None:   # kernel ready, clock not started: say how the run goes
+        status.close()
         started.append(True)
         paced = digital.pace.paced
         if not args.quiet:
@@ -113,6 +123,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                                           f"nothing ran, no trace (summary {path})"))
         return 130
     finally:
+        status.close()
         if "progress" in bar:
             bar["progress"].stop()
     files = result.files

@@ -21,7 +21,8 @@ from ..synth.inputs import (as_plain, load_gain_problem, load_output_feedback_pr
 from ..synth.output_feedback import OutputFeedbackResult, optimise_output_feedback
 from ..synth.phase_plane import minimum_time, patch_settings, simulate
 from ..synth.weight_grid import absolute_error_criterion, weight_grid
-from ..report.terminal import cell, console, styled
+from ..progress import stage
+from ..report.terminal import cell, console, live_status, styled
 from .design_args import design_console, file_arguments, g, output_file
 
 
@@ -210,11 +211,13 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
                            problem.settings, flight_test=ft, progress=lambda: bar.advance(task))
     stem = Path(args.file).stem
     out_json = _grid_target(args, problem.files, stem)
-    if ft is not None:
-        start = ft.fly(problem.K_y0)
-        start_score = start.raw_score
-    else:
-        start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
+    with live_status(f"synth outfb-grid {stem}", quiet=bool(args.quiet)):
+        stage("scoring the start gain" + (" (a nonlinear flight test)" if ft is not None else ""))
+        if ft is not None:
+            start = ft.fly(problem.K_y0)
+            start_score = start.raw_score
+        else:
+            start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
     feasible = [p for p in grid.points if p.feasible and np.isfinite(p.score)]
     best = grid.best if feasible else None
     peak_name = (lambda k: k if isinstance(k, str) else problem.inputs[k])
@@ -264,10 +267,12 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
         a0, a1 = problem.grid_axes
         Z = np.array([p.score for p in grid.points], float).reshape(len(a0.values), len(a1.values))
         png = out_json.with_name(f"{stem}_grid_J.png")
-        contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
-                     title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
-                     xlabel=a0.name, ylabel=a1.name,
-                     marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
+        with live_status(f"synth outfb-grid {stem}", quiet=bool(args.quiet)):
+            stage("drawing the contour plot of J* over the weights")
+            contour_plot(png, np.array(a0.values), np.array(a1.values), Z,
+                         title=f"{stem}: J* (Eq. 56) over the weights; rejected points blank",
+                         xlabel=a0.name, ylabel=a1.name,
+                         marks={"grid minimum": (best.weights[a0.name], best.weights[a1.name])})
         con.print(str(f"wrote {png}"))
         doc["plot"] = str(png)
     if ft is not None and ft.turbulence is not None and args.turbulence:
@@ -460,8 +465,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     and compensated; pulses, impulse and propellant per axis."""
     from dataclasses import replace
 
-    from ..report.plots import xy_plot
     from ..synth.inputs import load_phase_plane_axes_problem
+    from ..synth.plots import phase_plane_axes_plot
     from ..synth.phase_plane_axes import AXES, simulate_axes
     con = design_console(args)
     pr = load_phase_plane_axes_problem(args.file)
@@ -493,10 +498,8 @@ def _phaseplane_axes(args: argparse.Namespace) -> int:
     out_json = output_file(args, pr.files, "settings", f"{stem}_phaseplane.json")
     out_png = output_file(args, pr.files, "plot", f"{stem}_phaseplane.png")
     write_json(out_json, as_plain(doc))
-    series = {f"{names[a]}, {name}": (np.degrees(r.axes[a].e1), np.degrees(r.axes[a].e2))
-              for name, r in runs.items() for a in AXES}
-    xy_plot(out_png, series, title=f"{pr.title}: three coupled axes (I_xz)",
-            xlabel="attitude error [deg]", ylabel="rate [deg/s]")
+    phase_plane_axes_plot(out_png, {a: pr.designs[a] for a in AXES}, runs, names=names,
+                          title=f"{pr.title}: three coupled axes (I_xz)")
     table = Table(title=f"{pr.title}: three coupled axes, {pr.t_end:g} s")
     for col in ("run", "axis", "pulses", f"pulses in last {next(iter(runs.values())).settle_window:g} s",
                 "limit cycle", "impulse [torque·s]", "propellant", "in dead band at [s]"):

@@ -29,6 +29,7 @@ from types import ModuleType
 
 import numpy as np
 
+from ..progress import stage
 from .cache import cache_subdir, heal_call, warn_damaged
 from .codegen import straight_line_source
 from .layout import Layout
@@ -103,11 +104,17 @@ class Kernel:
 
     def _timed(self, name: str, fn, *args):
         first = name not in self.compile_seconds
+        if first:
+            stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
+                  "once per wiring, then from the disk cache)")
         t0 = time.perf_counter()
         out = heal_call(fn, *args) if first else fn(*args)
         if first:
             self.compile_seconds[name] = time.perf_counter() - t0
         return out
+
+    def start(self, *args):
+        return self._timed("start", self.module.start, *args)
 
     def run_steps(self, *args):
         return self._timed("run_steps", self.module.run_steps, *args)
