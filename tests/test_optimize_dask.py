@@ -54,20 +54,26 @@ def test_cluster_optimum_and_J_are_the_local_ones_to_the_bit(cluster, tmp_path):
 
 
 def test_ctrl_c_in_the_gradient_search_on_the_cluster_keeps_the_best_so_far(cluster, tmp_path, monkeypatch):
+    from hybridsim.optimize.search import GRID_BATCHES
     from hybridsim.sweeps.cluster import TaskPool
     real = TaskPool.run
     calls = []
 
+    # the 7 x 7 grid is scored in batches (a Ctrl-C there is held until a batch is scored);
+    # after them come the start's gradient and its line search: then Ctrl-C
+    size = -(-49 // GRID_BATCHES)
+    grid_calls = -(-49 // size)
+
     def run(self, fn, shared, items, on_result):
         calls.append(len(items))
-        if len(calls) == 4:   # the grid, the start's gradient, its line search: then Ctrl-C
+        if len(calls) == grid_calls + 2:
             def interrupted(i, r):
                 raise KeyboardInterrupt
             return real(self, fn, shared, items, interrupted)
         return real(self, fn, shared, items, on_result)
     monkeypatch.setattr(TaskPool, "run", run)
     res = hs.optimize(MINIMAX, out=tmp_path, scheduler=cluster)
-    assert res.interrupted and len(calls) > 4   # the pool served the final evaluations after it
+    assert res.interrupted and len(calls) > grid_calls + 2   # the pool served the final evaluations after it
     rep = res.report
     hist = [h["J"] for h in rep["gradient"]["history"]]
     assert rep["gradient"]["stop"].startswith("interrupted")
