@@ -664,7 +664,11 @@ def main(argv: list[str] | None = None) -> int:
     ids = [i for i, c in enumerate(every) if id(c) in chosen and (not a.only or c.target.startswith(tuple(a.only)))
            and not (a.refusals and c.may_pass) and c.name not in done]
     print(f"{len(ids)} cases of {len(every)}", flush=True)
-    with tempfile.TemporaryDirectory() as scratch:
+    # the workers are forked before this process warms up: a process that has run numba's
+    # OpenMP threading layer cannot fork a child that uses it (libgomp aborts the child, and
+    # the pool would wait for its case for ever)
+    ctx = multiprocessing.get_context("fork")
+    with tempfile.TemporaryDirectory() as scratch, ctx.Pool(a.jobs) as pool:
         base = make_base(Path(scratch) / "base")
         warm = Path(scratch) / "warm"
         warm.mkdir()
@@ -677,20 +681,18 @@ def main(argv: list[str] | None = None) -> int:
         counts: collections.Counter = collections.Counter()
         t0 = time.perf_counter()
         out = open(a.jsonl, "w") if a.jsonl else None
-        ctx = multiprocessing.get_context("fork")
-        with ctx.Pool(a.jobs) as pool:
-            for n, (i, o) in enumerate(pool.imap_unordered(
-                    _run_in_worker, [(i, str(base), scratch) for i in ids]), 1):
-                counts[o.cls] += 1
-                c = every[i]
-                if out:
-                    out.write(json.dumps({"case": c.name, "class": o.cls, "code": o.code, "line": o.line,
-                                          "seconds": round(o.seconds, 2)}) + "\n")
-                    out.flush()
-                if o.cls not in ("good", "valid") or o.seconds > CASE_SECONDS / 2:
-                    print(f"{o.cls:12s} {o.seconds:5.1f} s  {c.name}: exit {o.code}: {o.line[:300]}", flush=True)
-                if n % 100 == 0:
-                    print(f"... {n}/{len(ids)} in {time.perf_counter() - t0:.0f} s: {dict(counts)}", flush=True)
+        for n, (i, o) in enumerate(pool.imap_unordered(
+                _run_in_worker, [(i, str(base), scratch) for i in ids]), 1):
+            counts[o.cls] += 1
+            c = every[i]
+            if out:
+                out.write(json.dumps({"case": c.name, "class": o.cls, "code": o.code, "line": o.line,
+                                      "seconds": round(o.seconds, 2)}) + "\n")
+                out.flush()
+            if o.cls not in ("good", "valid") or o.seconds > CASE_SECONDS / 2:
+                print(f"{o.cls:12s} {o.seconds:5.1f} s  {c.name}: exit {o.code}: {o.line[:300]}", flush=True)
+            if n % 100 == 0:
+                print(f"... {n}/{len(ids)} in {time.perf_counter() - t0:.0f} s: {dict(counts)}", flush=True)
         print(f"{len(ids)} cases in {time.perf_counter() - t0:.0f} s: {dict(counts)}")
     return 1 if set(counts) - {"good", "valid"} else 0
 
