@@ -14,6 +14,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -389,6 +390,54 @@ def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
     written = yaml.safe_load((out / "opt_optimised.yaml").read_text())
     assert written["description"].startswith("INTERRUPTED")
     assert written["pots"]["kc"] == pytest.approx(report["optimum_dialled"]["kc"], abs=1e-12)
+
+
+def test_optimize_ctrl_c_in_a_schedule_grid_keeps_the_schedule_so_far(tmp_path):
+    """SIGINT in the grid search of a gain schedule's first update: that update takes the
+    best candidate scored, the gains are held from its end, and the report, the schedule
+    and a tape marked INTERRUPTED are written; exit 130."""
+    import signal as sig
+    import yaml
+    text = (bc.ROOT / "runtapes/optimize_schedule.yaml").read_text()
+    long = {"../patchboards": str(bc.ROOT / "patchboards"),
+            "problem: problems/": f"problem: {bc.ROOT / 'runtapes/problems'}/",
+            "    grid: 5\n": "    grid: 1000\n", "  step: 0.01\n": "  step: 0.0001\n",
+            "  record_every: 5\n": "  record_every: 500\n"}
+    for a, b in long.items():   # 1000 candidates of 300 000 steps for the first update: seconds
+        assert a in text
+        text = text.replace(a, b)
+    tape = tmp_path / "sched.yaml"
+    tape.write_text(text)
+    out = tmp_path / "out"
+    p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "optimize", str(tape), "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, COLUMNS="200"))
+    _lines_until(p, "optimize ")
+    p.send_signal(sig.SIGINT)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 130, err
+    assert "Traceback" not in err
+    report = json.loads((out / "sched_optimize.json").read_text())
+    assert report["interrupted"] is True and "update at t = 0 s" in report["status"]
+    assert report["verification"] is None
+    rows = np.loadtxt(out / "sched_schedule.csv", delimiter=",", skiprows=1)
+    assert rows.shape[0] == 240                           # the whole run's DAC values
+    # the Ctrl-C came in the first update's grid (it ends with the best candidate scored) or,
+    # on a slow machine, just before it (nothing optimised, the gain held from the start)
+    if report["updates"]:
+        assert len(report["updates"]) == 1 and "grid search" in report["status"]
+        (slope,) = report["updates"][0]["slopes"]
+        assert -0.08 <= slope <= 0.08
+        held = rows[20:, 1]                               # from the end of the 5 s update on
+        # the first update's ramp, then held: 0.3 + slope x 5 s (within the gain's limits 0..1)
+        assert held[0] == pytest.approx(min(max(0.3 + slope * 5.0, 0.0), 1.0), abs=1e-12)
+    else:
+        held = rows[:, 1]
+        assert held[0] == pytest.approx(0.3, abs=1e-12)
+    assert np.all(held == held[0])
+    assert all(np.isfinite(v) for v in report["J_whole_run"].values())
+    written = yaml.safe_load((out / "sched_optimised.yaml").read_text())
+    assert written["description"].startswith("INTERRUPTED")
 
 
 def test_run_ctrl_c_before_it_started_says_so(tmp_path):

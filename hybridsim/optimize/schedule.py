@@ -18,7 +18,7 @@ candidate's score is its worst (minimax).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -48,6 +48,9 @@ class ScheduleResult:
     dac_values: np.ndarray         # (n_intervals, gains): what the DACs hold
     final_J: list[float]           # whole-run J under each condition (verification)
     traces: list = field(default_factory=list)
+    #: where a Ctrl-C ended the optimisation ('' if none did): the updates optimised so far
+    #: stand (the one interrupted with the best candidate scored), the gains are held after it
+    interrupted: str = ""
 
 
 class ScheduleOptimizer:
@@ -147,31 +150,43 @@ class ScheduleOptimizer:
             return J.reshape(len(slopes), ncond).max(axis=1)
         return f
 
-    def run(self, progress: Callable[[int, int, float], None] | None = None) -> ScheduleResult:
+    def run(self, progress: Callable[[int, int, float], None] | None = None,
+            latch: Sequence | None = None) -> ScheduleResult:
+        """Optimise update by update.  ``latch``: a held Ctrl-C (a non-empty
+        :class:`~hybridsim.report.files.InterruptLatch`) stops the optimisation at the next
+        update; a Ctrl-C in an update's grid search ends that update with its best candidate."""
         run = self.tape.run
         g = np.array([s.initial for s in self.sched], dtype=float)   # the polygon (offset) now
         guided = np.array([s.guess is not None for s in self.sched])
         times, values, updates = [0.0], [self.gain_at(0.0, g)], []
         dac_values = np.zeros((run.n_intervals, len(self.sched)))
         grad = self.spec.gradient
+        stop = ""
         for v in range(0, run.n_intervals, self.n_upd):
             t0 = v * self.interrupt
-            f = self._objective(v, g)
             before = self.ev.evaluations
-            if self.spec.grid:
-                gr = grid_search(f, [s.grid for s in self.sched])
-                if gr.interrupted:   # a schedule is only whole when every update is optimised
-                    raise KeyboardInterrupt
-                u, J = gr.points[gr.best], float(gr.J[gr.best])
+            if not stop and latch:
+                stop = f"the look-ahead optimisation, before the update at t = {t0:g} s"
+            if stop:      # after a Ctrl-C: the gains are held for the rest of the run
+                u = J = grid_J = None
             else:
-                u = (0.0 - self.lo) / np.where(self.hi > self.lo, self.hi - self.lo, 1.0)
-                u = np.clip(u, 0, 1)
-                J = float(f(u[None])[0])
-            grid_J = J
-            if grad is not None and grad.max_iter > 0:
-                gres = gradient_search(f, u, J, max_iter=grad.max_iter, tol=grad.tol, fd_step=grad.step)
-                u, J = gres.u, gres.J
-            slopes = self.lo + u * (self.hi - self.lo)
+                f = self._objective(v, g)
+                if self.spec.grid:
+                    gr = grid_search(f, [s.grid for s in self.sched])
+                    u, J = gr.points[gr.best], float(gr.J[gr.best])
+                    if gr.interrupted:
+                        stop = f"the grid search of the update at t = {t0:g} s ({gr.scored} of {len(gr.J)} points scored)"
+                else:
+                    u = (0.0 - self.lo) / np.where(self.hi > self.lo, self.hi - self.lo, 1.0)
+                    u = np.clip(u, 0, 1)
+                    J = float(f(u[None])[0])
+                grid_J = J
+                if not stop and grad is not None and grad.max_iter > 0:
+                    gres = gradient_search(f, u, J, max_iter=grad.max_iter, tol=grad.tol, fd_step=grad.step)
+                    u, J = gres.u, gres.J
+                    if gres.interrupted or latch:
+                        stop = f"the gradient search of the update at t = {t0:g} s"
+            slopes = np.zeros(len(self.sched)) if u is None else self.lo + u * (self.hi - self.lo)
             n_adv = min(self.n_upd, run.n_intervals - v)
             poly = self.polygon(g, slopes, t0, v, n_adv)
             dac_values[v:v + n_adv] = poly
@@ -185,9 +200,10 @@ class ScheduleOptimizer:
             g = np.where(guided, g, np.clip(g, self.vlo, self.vhi))
             times.append((v + n_adv) * self.interrupt)
             values.append(self.gain_at(times[-1], g))
-            updates.append(UpdateRecord(t0, slopes, J, grid_J, self.ev.evaluations - before))
+            if u is not None:
+                updates.append(UpdateRecord(t0, slopes, J, grid_J, self.ev.evaluations - before))
             if progress:
-                progress(v + n_adv, run.n_intervals, J)
+                progress(v + n_adv, run.n_intervals, float("nan") if J is None else J)
         final = []
         traces = []
         for c in self.runs:
@@ -196,4 +212,4 @@ class ScheduleOptimizer:
             series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
             final.append(float(self.ev.index.evaluate(tr.t, series)[0]))
         return ScheduleResult(self.sched_ids, np.array(times), np.array(values), updates, dac_values,
-                              final, traces)
+                              final, traces, interrupted=stop)

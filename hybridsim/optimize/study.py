@@ -25,6 +25,16 @@ from rich.table import Table
 from ..report.terminal import cell, description_column, styled
 
 
+def _after_search(con: Console, quiet: bool):
+    """A status line while the plots are drawn and the optimum is rebuilt and checked (a few
+    seconds with nothing else to show); nothing with ``quiet`` or off a terminal."""
+    from contextlib import nullcontext
+    if quiet or not con.is_terminal:
+        return nullcontext()
+    return con.status("drawing the plots, rebuilding and checking the tape at the optimum",
+                      spinner="dots")
+
+
 def _bar(con: Console, quiet: bool) -> Progress:
     return Progress(description_column(), BarColumn(),
                     TextColumn("{task.completed}/{task.total}"), TextColumn("{task.fields[info]}"),
@@ -155,51 +165,53 @@ def optimise_constants(tape, spec, outdir: Path, con: Console, quiet: bool, pool
                              "J_before": r.J_before, "J_grid": r.J_grid, "J_after": r.J_after, "runs": r.runs,
                              "values_after": dict(zip(names, ev.values(params, r.u_after[None])[0].tolist()))}
                             for r in pres.passes]
-    files = {}
-    stem = Path(tape.file).stem
-    where = interruption(grid, gres, pres)
-    if grid is not None and not grid.interrupted and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
-        vals = ev.values(params, grid.points)
-        best = grid.points[grid.best]
-        mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
-        xs = ev.values(params, np.array([[a, 0.5] + [0.5] * (len(params) - 2) for a in grid.axes[0]]))[:, 0]
-        ys = ev.values(params, np.array([[0.5, b] + [0.5] * (len(params) - 2) for b in grid.axes[1]]))[:, 1]
-        Z = grid.J[mask].reshape(len(xs), len(ys))
-        path = None if gres is None else ev.values(params, np.array([h[1] for h in gres.history]))[:, :2]
-        files["contour"] = contour_plot(outdir / f"{stem}_contour.png", xs, ys, Z,
-                                        title=f"J over the grid — {tape.name}", xlabel=names[0],
-                                        ylabel=names[1], path_xy=path,
-                                        marks={"grid minimum": tuple(vals[grid.best, :2]),
-                                               "optimum": tuple(values[:2])})
-    elif grid is not None and len(params) == 1:
-        xs = ev.values(params, grid.points)[:, 0]
-        side = bounds[params[0].label]
-        files["index_plot"] = xy_plot(outdir / f"{stem}_index.png",
-                                      {"J over the grid": (xs, grid.J),
-                                       f"optimum {names[0]} = {values[0]:.6g}, J = {final.J[0]:.6g}"
-                                       + (f" (on its {side} bound)" if side else ""):
-                                       (np.array([values[0]]), np.array([final.J[0]]))},
-                                      title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
-                                      ylabel="J", styles={"J over the grid": "o-"},
-                                      marker_series=True)
-    trace = ev.run_single(spec.conditions[0], values)
-    if trace.t.shape[0] > 1:
-        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
-                                           title=f"{tape.name} — optimum ({spec.conditions[0].name})")
-    overrides: dict[str, dict[str, float]] = {}
-    for p, v in zip(params, dialled):
-        overrides.setdefault(p.id, {})[p.name] = float(v)
-    interrupted = bool(where)
-    if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
-        report["interrupted"] = True
-        report["status"] = (f"interrupted by the operator (Ctrl-C) in {where}: the optimum "
-                            "is the best candidate so far")
-        files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
-    else:
-        ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
-                      [p.label for p in params if p.kind != "pot"])
-        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
-        report["verification"] = ver.as_dict()
+    # after the search: plots, the optimised tape and its rebuild and checks (seconds) — said
+    with _after_search(con, quiet):
+        files = {}
+        stem = Path(tape.file).stem
+        where = interruption(grid, gres, pres)
+        if grid is not None and not grid.interrupted and len(params) >= 2 and params[0].grid > 1 and params[1].grid > 1:
+            vals = ev.values(params, grid.points)
+            best = grid.points[grid.best]
+            mask = np.all(np.isclose(grid.points[:, 2:], best[2:]), axis=1)
+            xs = ev.values(params, np.array([[a, 0.5] + [0.5] * (len(params) - 2) for a in grid.axes[0]]))[:, 0]
+            ys = ev.values(params, np.array([[0.5, b] + [0.5] * (len(params) - 2) for b in grid.axes[1]]))[:, 1]
+            Z = grid.J[mask].reshape(len(xs), len(ys))
+            path = None if gres is None else ev.values(params, np.array([h[1] for h in gres.history]))[:, :2]
+            files["contour"] = contour_plot(outdir / f"{stem}_contour.png", xs, ys, Z,
+                                            title=f"J over the grid — {tape.name}", xlabel=names[0],
+                                            ylabel=names[1], path_xy=path,
+                                            marks={"grid minimum": tuple(vals[grid.best, :2]),
+                                                   "optimum": tuple(values[:2])})
+        elif grid is not None and len(params) == 1:
+            xs = ev.values(params, grid.points)[:, 0]
+            side = bounds[params[0].label]
+            files["index_plot"] = xy_plot(outdir / f"{stem}_index.png",
+                                          {"J over the grid": (xs, grid.J),
+                                           f"optimum {names[0]} = {values[0]:.6g}, J = {final.J[0]:.6g}"
+                                           + (f" (on its {side} bound)" if side else ""):
+                                           (np.array([values[0]]), np.array([final.J[0]]))},
+                                          title=f"J against {names[0]} — {tape.name}", xlabel=names[0],
+                                          ylabel="J", styles={"J over the grid": "o-"},
+                                          marker_series=True)
+        trace = ev.run_single(spec.conditions[0], values)
+        if trace.t.shape[0] > 1:
+            files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", trace.t, trace.as_dict(),
+                                               title=f"{tape.name} — optimum ({spec.conditions[0].name})")
+        overrides: dict[str, dict[str, float]] = {}
+        for p, v in zip(params, dialled):
+            overrides.setdefault(p.id, {})[p.name] = float(v)
+        interrupted = bool(where)
+        if interrupted:   # Ctrl-C in the search: the best candidate so far, marked as such
+            report["interrupted"] = True
+            report["status"] = (f"interrupted by the operator (Ctrl-C) in {where}: the optimum "
+                                "is the best candidate so far")
+            files["tape"] = write_optimised_tape(tape, outdir, overrides, {}, interrupted=True)
+        else:
+            ver = _verify(tape, outdir, {p.id: float(v) for p, v in zip(params, dialled)},
+                          [p.label for p in params if p.kind != "pot"])
+            files["tape"] = ver.tape or write_optimised_tape(tape, outdir, overrides, {})
+            report["verification"] = ver.as_dict()
     report["files"] = {k: str(v) for k, v in files.items()}
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     if not quiet:
@@ -262,15 +274,26 @@ def tape_values(tape, params) -> list[float]:
 # ---------------------------------------------------------------------- schedules
 def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> int:
     """Look-ahead optimisation of the spec's gain schedules; writes the report, plots,
-    the schedule CSV and the optimised tape.  Returns 0."""
+    the schedule CSV and the optimised tape.  Returns 0, or 130 after a Ctrl-C (the
+    schedule so far, marked interrupted)."""
     from ..report.files import write_csv, write_json
     from ..report.plots import strip_chart, xy_plot
     from .schedule import ScheduleOptimizer
+    from ..report.files import deferred_interrupt
     opt = ScheduleOptimizer(tape, spec)
     t0 = time.perf_counter()
-    with _bar(con, quiet) as bar:
-        task = bar.add_task("look-ahead optimisation", total=tape.run.n_intervals, info="")
-        res = opt.run(progress=lambda done, total, j: bar.update(task, completed=done, info=f"J(T) = {j:.5g}"))
+    # from the line below on, a Ctrl-C is held and ends the optimisation at the next update
+    # (within an update's grid: after the batch running), keeping what is done
+    with deferred_interrupt() as latch:
+        if not quiet:
+            con.print(f"optimize {tape.name}: look-ahead optimisation of {len(spec.schedules)} gain "
+                      f"schedule(s), an update every {spec.update:g} s", highlight=False)
+            con.file.flush()
+        with _bar(con, quiet) as bar:
+            task = bar.add_task("look-ahead optimisation", total=tape.run.n_intervals, info="")
+            res = opt.run(progress=lambda done, total, j: bar.update(task, completed=done,
+                                                                     info=f"J(T) = {j:.5g}"),
+                          latch=latch)
     wall = time.perf_counter() - t0
     stem = Path(tape.file).stem
     # the design the optimiser started from, run whole under every condition, for comparison
@@ -323,9 +346,14 @@ def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
                 overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
                 pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
     dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j]) for j, n in enumerate(res.names)},
-                  {sc.dac: sc.table_scale for sc in spec.schedules})
-    files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
+    if res.interrupted:   # Ctrl-C: the schedule so far (gains held after it), not verified
+        ver = None
+        files["tape"] = write_optimised_tape(tape, outdir, {}, dacs, interrupted=True)
+    else:
+        ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j])
+                                             for j, n in enumerate(res.names)},
+                      {sc.dac: sc.table_scale for sc in spec.schedules})
+        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
     report = {
         "tape": tape.file, "mode": "schedules", "gains": res.names,
         "update_s": spec.update, "lookahead_s": spec.lookahead,
@@ -339,9 +367,14 @@ def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
         "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
         "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
         "runs": opt.ev.evaluations, "wall_s": wall,
-        "verification": ver.as_dict(),
+        "verification": None if ver is None else ver.as_dict(),
         "files": {k: str(v) for k, v in files.items()},
     }
+    if res.interrupted:
+        report["interrupted"] = True
+        report["status"] = (f"interrupted by the operator (Ctrl-C) in {res.interrupted}: the updates "
+                            "before it are optimised, that one is the best candidate scored, and the "
+                            "gains are held from its end; not verified")
     files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     c = Table(title="Whole-run J: the starting design (baseline) and the optimum, per condition and term",
               title_justify="left")
@@ -356,12 +389,14 @@ def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
     if not quiet:
         con.print(t)
         con.print(c)
-        con.print(_verification_line(ver), highlight=False)
+        if ver is not None:
+            con.print(_verification_line(ver), highlight=False)
     con.print(f"baseline J = {max(base_J):.6g} (worst condition); optimum J = {max(res.final_J):.6g} "
               f"(worst condition); reduction {max(base_J) - max(res.final_J):.6g}", highlight=False)
-    con.print(f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
+    con.print(("interrupted (Ctrl-C): schedule so far, " if res.interrupted else "") +
+              f"whole-run J = {max(res.final_J):.6g} (worst condition) after {opt.ev.evaluations} fast-time "
               f"runs in {wall:.2f} s; optimised tape {files['tape']}", highlight=False)
-    return 0
+    return 130 if res.interrupted else 0
 
 
 # ---------------------------------------------------------------------- output tape
