@@ -49,3 +49,20 @@ def test_check_without_a_terminal_prints_no_status_line(tmp_path, capsys):
     assert main(["check", str(RUNTAPES / "problems" / "built" / "damped.yaml"), "--out", str(tmp_path)]) == 0
     err = capsys.readouterr().err
     assert "compiling" not in err and "\r" not in err and "\x1b" not in err
+
+
+def test_optimize_says_what_it_does_after_the_search_on_a_terminal_only(tmp_path):
+    """The plots and the rebuild and checks of the optimum take seconds after the bars:
+    a terminal gets a status line for them, a plain (non-terminal) console nothing."""
+    import io
+
+    import hybridsim as hs
+    from hybridsim.report.terminal import console
+    words = "rebuilding and checking the tape at the optimum"
+    shown = io.StringIO()
+    hs.optimize(RUNTAPES / "optimize_damping.yaml", out=tmp_path / "tty",
+                report_to=console(file=shown, force_terminal=True, width=120), quiet=False)
+    assert words in shown.getvalue()
+    plain = io.StringIO()
+    hs.optimize(RUNTAPES / "optimize_damping.yaml", out=tmp_path / "plain", report_to=console(file=plain), quiet=False)
+    assert words not in plain.getvalue() and "\x1b" not in plain.getvalue()
