@@ -350,20 +350,16 @@ def _lines_until(p: subprocess.Popen, prefix: str) -> None:
     raise AssertionError(f"no line starting {prefix!r}; stderr: {p.stderr.read()}")
 
 
-def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
-    """SIGINT once the grid search has begun (the 'optimize …' line is printed just before
-    it): the batch running is finished, the grid stops, and the best grid point so far, its
-    J, the points scored and a tape marked INTERRUPTED are written; exit 130."""
+def _optimize_interrupted(tmp_path: Path, example: str, edits: dict[str, str], name: str) -> Path:
+    """Write ``runtapes/<example>`` with ``edits`` (each must apply) as ``<name>.yaml``, run
+    ``hybridsim optimize`` on it, send SIGINT once its ``optimize …`` line is printed (the
+    search has begun), expect exit 130 without a traceback; returns the output directory."""
     import signal as sig
-    import yaml
-    text = (bc.ROOT / "runtapes/optimize_damping.yaml").read_text().replace("../patchboards",
-                                                                            str(bc.ROOT / "patchboards"))
-    long = {"    grid: 9\n": "    grid: 1000\n", "  length: 40.0\n": "  length: 400.0\n",
-            "  step: 0.01\n": "  step: 0.001\n", "  record_every: 2\n": "  record_every: 200\n"}
-    for a, b in long.items():       # a grid of 1000 runs of 400 000 steps: seconds, in 8 batches
+    text = (bc.ROOT / "runtapes" / example).read_text()
+    for a, b in edits.items():
         assert a in text
         text = text.replace(a, b)
-    tape = tmp_path / "opt.yaml"
+    tape = tmp_path / f"{name}.yaml"
     tape.write_text(text)
     out = tmp_path / "out"
     p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "optimize", str(tape), "--out", str(out)],
@@ -374,6 +370,19 @@ def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
     _, err = p.communicate(timeout=600)
     assert p.returncode == 130, err
     assert "Traceback" not in err
+    return out
+
+
+def test_optimize_ctrl_c_in_the_grid_writes_the_best_so_far(tmp_path):
+    """SIGINT once the grid search has begun (the 'optimize …' line is printed just before
+    it): the batch running is finished, the grid stops, and the best grid point so far, its
+    J, the points scored and a tape marked INTERRUPTED are written; exit 130."""
+    import yaml
+    # a grid of 1000 runs of 400 000 steps: seconds, in 8 batches
+    out = _optimize_interrupted(tmp_path, "optimize_damping.yaml", {
+        "../patchboards": str(bc.ROOT / "patchboards"), "    grid: 9\n": "    grid: 1000\n",
+        "  length: 40.0\n": "  length: 400.0\n", "  step: 0.01\n": "  step: 0.001\n",
+        "  record_every: 2\n": "  record_every: 200\n"}, "opt")
     report = json.loads((out / "opt_optimize.json").read_text())
     assert report["interrupted"] is True and "grid search" in report["status"]
     grid = report["grid"]
@@ -396,27 +405,13 @@ def test_optimize_ctrl_c_in_a_schedule_grid_keeps_the_schedule_so_far(tmp_path):
     """SIGINT in the grid search of a gain schedule's first update: that update takes the
     best candidate scored, the gains are held from its end, and the report, the schedule
     and a tape marked INTERRUPTED are written; exit 130."""
-    import signal as sig
     import yaml
-    text = (bc.ROOT / "runtapes/optimize_schedule.yaml").read_text()
-    long = {"../patchboards": str(bc.ROOT / "patchboards"),
-            "problem: problems/": f"problem: {bc.ROOT / 'runtapes/problems'}/",
-            "    grid: 5\n": "    grid: 1000\n", "  step: 0.01\n": "  step: 0.0001\n",
-            "  record_every: 5\n": "  record_every: 500\n"}
-    for a, b in long.items():   # 1000 candidates of 300 000 steps for the first update: seconds
-        assert a in text
-        text = text.replace(a, b)
-    tape = tmp_path / "sched.yaml"
-    tape.write_text(text)
-    out = tmp_path / "out"
-    p = subprocess.Popen([sys.executable, "-m", "hybridsim.cli", "optimize", str(tape), "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env=dict(os.environ, COLUMNS="200"))
-    _lines_until(p, "optimize ")
-    p.send_signal(sig.SIGINT)
-    _, err = p.communicate(timeout=600)
-    assert p.returncode == 130, err
-    assert "Traceback" not in err
+    # 1000 candidates of 300 000 steps for the first update: seconds
+    out = _optimize_interrupted(tmp_path, "optimize_schedule.yaml", {
+        "../patchboards": str(bc.ROOT / "patchboards"),
+        "problem: problems/": f"problem: {bc.ROOT / 'runtapes/problems'}/",
+        "    grid: 5\n": "    grid: 1000\n", "  step: 0.01\n": "  step: 0.0001\n",
+        "  record_every: 5\n": "  record_every: 500\n"}, "sched")
     report = json.loads((out / "sched_optimize.json").read_text())
     assert report["interrupted"] is True and "update at t = 0 s" in report["status"]
     assert report["verification"] is None

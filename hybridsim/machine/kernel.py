@@ -103,14 +103,13 @@ class Kernel:
     compile_seconds: dict = field(default_factory=dict)
 
     def _timed(self, name: str, fn, *args):
-        first = name not in self.compile_seconds
-        if first:
-            stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
-                  "once per wiring, then from the disk cache)")
+        if name in self.compile_seconds:     # every call after the first: the call alone
+            return fn(*args)
+        stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
+              "once per wiring, then from the disk cache)")
         t0 = time.perf_counter()
-        out = heal_call(fn, *args) if first else fn(*args)
-        if first:
-            self.compile_seconds[name] = time.perf_counter() - t0
+        out = heal_call(fn, *args)
+        self.compile_seconds[name] = time.perf_counter() - t0
         return out
 
     def start(self, *args):

@@ -148,7 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--figures", help="write the Fig. 6.1-1/6.1-2 plots here")
     p.add_argument("--out", default="out/ascent")
     a = p.parse_args(argv)
-    con = Console()
+    from hybridsim.report.terminal import console
+    con = console()     # text as written: no markup or emoji in messages
     from hybridsim.errors import HybridsimError
     try:
         run(Path(a.tape), a.lookahead, Path(a.figures) if a.figures else None, Path(a.out), con)

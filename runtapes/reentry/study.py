@@ -339,7 +339,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--figures", help="write the Fig. 6.2-4 to 6.2-8 plots here")
     p.add_argument("--reuse", action="store_true", help="take the optimisation reports already in --out")
     a = p.parse_args(argv)
-    con = Console()
+    from hybridsim.report.terminal import console
+    con = console()     # text as written: no markup or emoji in messages
     from hybridsim.errors import HybridsimError
     try:
         study(Path(a.out), Path(a.figures) if a.figures else None, a.reuse, con)
