@@ -720,9 +720,10 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
 
     def store(indent: str) -> list[str]:
         return ([f"{indent}x[{j}] = x{j}" for j in rng]
-                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched] + [f"{indent}#M_STORE#"])
+                + [f"{indent}ovl_peak[{i}] = pk{i}" for i in watched]
+                + [f"{indent}cnt[1] = nstep", f"{indent}#M_STORE#"])
 
-    I2, I3, I4, I5 = " " * 8, " " * 12, " " * 16, " " * 20
+    I2, I3, I4, I5, I6 = " " * 8, " " * 12, " " * 16, " " * 20, " " * 24
     # the fast kernel lets LLVM contract a*b + c into fused multiply-adds
     src = ["", "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
            "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_ramp, dac_table,",
@@ -730,7 +731,6 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     src += [f"    x{j} = x[{j}]" for j in rng] + ["    #M_LOAD#"]
     # Overload fast path: valid when ``watch`` is the layout's list and every peak is
     # finite at entry; otherwise the generic _check is called every step.
-    watched = [int(i) for i in layout.watched()]
     reload = [f"pk{i} = ovl_peak[{i}]" for i in watched]  # latched peaks kept in locals
     src += ["    fast = (watch.shape[0] == " + str(len(watched))
             + "".join(f" and watch[{q}] == {i}" for q, i in enumerate(watched)) + ")",
@@ -742,6 +742,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             "    _limits(lim, watch, thr, ovl_t)"]
     src += ["    " + ln for ln in reload]
     src += ["    nrec = rec_t.shape[0]",
+            "    nstep = cnt[1]",          # the step count in a local (stored at every exit)
             "    krem = k0 % rec_every",   # k % rec_every, kept by counting (no division per step)
             "    for i in range(i0, i1):",
             "        if dac_slot.shape[0] > 0:",
@@ -753,10 +754,24 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             *("        " + ln for ln in coefficients),
             "        final = i == i_last",
             "        kb = k0 + (i - i0) * spi",
-            "        st = 0",
-            "        for n in range(spi + 1):",
-            "            k = kb + n"]
-    start_body = body(True, "x{}", "d{}", I3)
+            # Lazy lamps: the interval is first run with only the peaks latched (a NaN sticks);
+            # if at its end every peak is within its limit, every step would have passed the
+            # per-step test, so the lamps, peaks and trace are those of a checked run.  If not
+            # (a lamp lights, a value is not finite), the interval is run again from its start,
+            # checking every step.  Valid when the whole sampled memory is in locals.
+            "        lazy = fast and #LAZY#",
+            "        for attempt in range(2):",
+            *(f"{I3}xr{j} = x{j}" for j in rng),
+            *(f"{I3}pkr{i} = pk{i}" for i in watched),
+            f"{I3}#M_SAVE#",
+            f"{I3}nrec0 = cnt[0]",
+            f"{I3}nstep0 = nstep",
+            f"{I3}krem0 = krem",
+            f"{I3}st = 0",
+            f"{I3}for n in range(spi + 1):",
+            f"{I4}k = kb + n"]
+    J3, J4, J5, J6 = I4, I5, I6, " " * 28          # the step loop's indents
+    start_body = body(True, "x{}", "d{}", J3)
     # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
     # light), the interval's last step start (v is the console's state after a call).  Valid
     # when nothing in the evaluation reads v back (it reads its locals).
@@ -772,47 +787,57 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     src += start_body
     # The overload lamps on the fast path: while every watched |v| is within its limit
     # lim[i] (the threshold while its lamp is off, 1e300 once lit), _check would only raise
-    # the latched peaks, kept here in locals (pk).  Otherwise the peaks are stored and
-    # _check runs on exactly the state it would have seen.
+    # the latched peaks, kept here in locals (pk; a NaN sticks, for the lazy test).  Otherwise
+    # the peaks are stored and _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
-    src += [f"{I3}quiet = fast and ({quiet})"]
+    src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
     if deferred:
-        src += [f"{I3}if not quiet or krem == 0 or n == spi:"] + [I4 + ln for ln in last.values()]
-    src += [f"{I3}if quiet:"] + [f"{I4}pk{i} = max(pk{i}, abs(s{i}))" for i in watched] + [
-            f"{I4}st = 0",
-            f"{I3}else:"] + [f"{I4}ovl_peak[{i}] = pk{i}" for i in watched] + [
-            f"{I4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [I4 + ln for ln in reload] + [
-            f"{I4}_limits(lim, watch, thr, ovl_t)"] + [
-            f"{I3}if n == spi and not final:",
+        src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
+    src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if abs(s{i}) <= pk{i} else abs(s{i})" for i in watched] + [
+            f"{J4}st = 0",
+            f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [
+            f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload] + [
+            f"{J4}_limits(lim, watch, thr, ovl_t)"] + [
+            f"{J3}if n == spi and not final:",
+            f"{J4}break",
+            f"{J3}if krem == 0 and cnt[0] < nrec:",
+            f"{J4}r = cnt[0]",
+            f"{J4}rec_t[r] = k * h",
+            f"{J4}for j in range(rec_idx.shape[0]):",
+            f"{J5}rec_v[r, j] = v[rec_idx[j]]",
+            f"{J4}cnt[0] = r + 1",
+            f"{J3}if st == 2 or (st == 1 and stop_on_overload):",
+            f"{J4}break",
+            f"{J3}if n == spi:",
+            f"{J4}break",
+            f"{J3}if method == 0:"]
+    src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
+    src += [f"{J3}elif method == 1:"]
+    src += [f"{J4}a{j} = x{j} + h * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", J4, "h")
+    src += [f"{J4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
+    src += [f"{J3}else:"]
+    src += [f"{J4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", J4, "0.5 * h")
+    src += [f"{J4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
+    src += body(False, "a{}", "c{}", J4, "0.5 * h")
+    src += [f"{J4}a{j} = x{j} + h * c{j}" for j in rng]
+    src += body(False, "a{}", "e{}", J4, "h")
+    src += [f"{J4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
+    src += [f"{J3}nstep += 1",
+            f"{J3}krem += 1",
+            f"{J3}if krem == rec_every:",
+            f"{J4}krem = 0",
+            f"{I3}if not lazy or ({within}):",
             f"{I4}break",
-            f"{I3}if krem == 0 and cnt[0] < nrec:",
-            f"{I4}r = cnt[0]",
-            f"{I4}rec_t[r] = k * h",
-            f"{I4}for j in range(rec_idx.shape[0]):",
-            f"{I5}rec_v[r, j] = v[rec_idx[j]]",
-            f"{I4}cnt[0] = r + 1",
-            f"{I3}if st == 2 or (st == 1 and stop_on_overload):",
-            f"{I4}break",
-            f"{I3}if n == spi:",
-            f"{I4}break",
-            f"{I3}if method == 0:"]
-    src += [f"{I4}x{j} = x{j} + h * d{j}" for j in rng]
-    src += [f"{I3}elif method == 1:"]
-    src += [f"{I4}a{j} = x{j} + h * d{j}" for j in rng]
-    src += body(False, "a{}", "b{}", I4, "h")
-    src += [f"{I4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
-    src += [f"{I3}else:"]
-    src += [f"{I4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
-    src += body(False, "a{}", "b{}", I4, "0.5 * h")
-    src += [f"{I4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
-    src += body(False, "a{}", "c{}", I4, "0.5 * h")
-    src += [f"{I4}a{j} = x{j} + h * c{j}" for j in rng]
-    src += body(False, "a{}", "e{}", I4, "h")
-    src += [f"{I4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
-    src += [f"{I3}cnt[1] += 1",
-            f"{I3}krem += 1",
-            f"{I3}if krem == rec_every:",
-            f"{I4}krem = 0",
+            f"{I3}lazy = False",     # a lamp lights or a value is not finite: again, checked
+            *(f"{I3}x{j} = xr{j}" for j in rng),
+            *(f"{I3}pk{i} = pkr{i}" for i in watched),
+            f"{I3}#M_RESTORE#",
+            f"{I3}cnt[0] = nrec0",
+            f"{I3}nstep = nstep0",
+            f"{I3}krem = krem0",
             f"{I2}if st == 2 or (st == 1 and stop_on_overload):"] + store(I3) + [
             f"{I3}return st",
             f"{I2}done[0] = i + 1"] + store("    ") + ["    return 0", ""]
@@ -822,15 +847,19 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     # The sampled elements' memory in locals too, when the loop only indexes m by literals
     # (a helper given the whole m, e.g. a delay line, keeps it in the array)
     mslots: list[int] = []
-    if not re.search(r"\bm\b(?!\[\d+\])", loop):
+    localised = not re.search(r"\bm\b(?!\[\d+\])", loop)
+    if localised:
         mslots = sorted({int(q) for q in re.findall(r"\bm\[(\d+)\]", loop)})
         loop = re.sub(r"\bm\[(\d+)\]", r"m_\1", loop)
 
-    def memory(mt: re.Match) -> str:   # the #M_LOAD# / #M_STORE# lines: m to locals and back
+    form = {"LOAD": "m_{0} = m[{0}]", "STORE": "m[{0}] = m_{0}",      # m to locals and back,
+            "SAVE": "mr_{0} = m_{0}", "RESTORE": "m_{0} = mr_{0}"}    # a lazy interval's start
+
+    def memory(mt: re.Match) -> str:   # the #M_…# lines
         ind, what = mt.group(1), mt.group(2)
-        lines = [f"m_{q} = m[{q}]" if what == "LOAD" else f"m[{q}] = m_{q}" for q in mslots]
-        return "\n".join(ind + ln for ln in lines or ["pass"])
-    loop = re.sub(r"^( *)#M_(LOAD|STORE)#$", memory, loop, flags=re.M)
+        return "\n".join(ind + ln for ln in [form[what].format(q) for q in mslots] or ["pass"])
+    loop = loop.replace("#LAZY#", str(localised))
+    loop = re.sub(r"^( *)#M_(LOAD|STORE|SAVE|RESTORE)#$", memory, loop, flags=re.M)
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
     loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
