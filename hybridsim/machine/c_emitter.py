@@ -630,6 +630,8 @@ class CRun:
     values: np.ndarray       # (n_samples, n_recorded)
     x: np.ndarray
     m: np.ndarray
+    ovl_t: np.ndarray        # per signal: the lamp's first time (NaN while off)
+    ovl_peak: np.ndarray     # per signal: the latched peak |value|
 
     @property
     def ns_per_step(self) -> float:
@@ -697,7 +699,8 @@ class CKernel:
                       ovl_t, ovl_peak, int(console.policy != "flag"), done, inside)
         wall = float(inside[0])
         n = int(cnt[0])
-        return CRun(int(st), wall, int(cnt[1]), rec_t[:n].copy(), rec_v[:n, :len(rec_idx)].copy(), x, m)
+        return CRun(int(st), wall, int(cnt[1]), rec_t[:n].copy(), rec_v[:n, :len(rec_idx)].copy(), x, m,
+                    ovl_t, ovl_peak)
 
     def relay_switches(self, run: CRun) -> dict[str, int]:
         return {c.id: int(run.m[self.layout.mslot(c.id, "switches")]) for c in self.patch.of_kind("relay")}

@@ -1,0 +1,75 @@
+"""The straight-line kernel's lazy overload lamps: an interval is first run latching only the
+peaks and is run again, checked step by step, when a lamp lights or a value is not finite in
+it.  The lamps (first time, peak), the stop point and the trace must be those of the kernels
+that check every step: the patch's C without FMA and the table kernel."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import make_patch
+from hybridsim.machine import AnalogConsole, c_emitter
+
+no_cc = pytest.mark.skipif(c_emitter.find_compiler() is None, reason="no C compiler")
+
+#: x' = x², x(0) = 0.5: x = 1/(2 − t) crosses 1 at t = 1 and is infinite at t = 2 (RK4 runs
+#: on past it to inf, then NaN); y = −x is a second lamp at the same step.
+BLOWUP = [{"id": "sq", "type": "multiplier", "x": "x", "y": "x"},
+          {"id": "n", "type": "inverter", "inputs": ["sq"]},
+          {"id": "x", "type": "integrator", "ic": 0.5, "inputs": ["n"]},
+          {"id": "y", "type": "inverter", "inputs": ["x"]}]
+#: x = −0.3 t: the lamp of x at t = 3.34 (h = 0.01), that of the inverter y at the same step.
+RAMP = [{"id": "ref", "type": "reference", "value": 1.0},
+        {"id": "k", "type": "pot", "setting": 0.3, "input": "ref"},
+        {"id": "x", "type": "integrator", "ic": 0.0, "inputs": ["k"]},
+        {"id": "y", "type": "inverter", "inputs": ["x"]}]
+
+
+def _runs(components, step, n_int, spi, policy):
+    patch = make_patch(*components)
+    out = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=step, record=["x", "y"], overload_policy=policy, kernel=kind)
+        st = c.run_schedule(n_int, spi)
+        out[kind] = (st, c)
+    return patch, out
+
+
+def _same(a, b_status, b_values, b_t, b_ovl_t, b_peak, status):
+    assert status == b_status
+    np.testing.assert_array_equal(a.trace().values, b_values)
+    np.testing.assert_array_equal(a.trace().t, b_t)
+    np.testing.assert_array_equal(a.ovl_t, b_ovl_t)       # NaN == NaN here: lamps off alike
+    np.testing.assert_array_equal(a.ovl_peak, b_peak)
+
+
+@no_cc
+def test_lamp_then_non_finite_mid_interval_match_the_checked_kernels():
+    patch, runs = _runs(BLOWUP, 0.03, 10, 25, "flag")
+    st, a = runs["straight"]
+    assert st == 2                                    # the run ends at the non-finite value
+    lamps = {o.id: o for o in a.overloads()}
+    assert lamps["x"].first_time == pytest.approx(1.02)   # first step start with 1/(2 − t) > 1
+    assert lamps["y"].first_time == lamps["x"].first_time
+    assert not np.isfinite(lamps["x"].peak)
+    assert 2.0 < a.time < 3.0                         # past the pole, not at an interval's end
+    assert round(a.time / 0.03) % 25 != 0
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 10, 25)
+    _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
+    st_t, t = runs["table"]
+    _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
+
+
+@no_cc
+@pytest.mark.parametrize("policy", ["flag", "stop"])
+def test_lamp_mid_interval_stops_or_goes_on_like_the_checked_kernels(policy):
+    patch, runs = _runs(RAMP, 0.01, 6, 100, policy)
+    st, a = runs["straight"]
+    assert st == (1 if policy == "stop" else 0)
+    assert a.overloads()[0].first_time == pytest.approx(3.34)
+    assert a.time == pytest.approx(3.34 if policy == "stop" else 6.0)
+    assert a.peaks()["x"] == pytest.approx(0.3 * a.time, abs=1e-9)
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 6, 100)
+    _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
+    st_t, t = runs["table"]
+    _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
