@@ -19,6 +19,8 @@ TARGETS = {
     "c_ratio": ("ns/step within 1.2x of straight-line C (-O3 -march=native), side by side", "<=", 1.2),
     "limit_ratio": ("reference workload within 1.2x of the equations limit (hand-written C, -O3 "
                     "-march=native), side by side", "<=", 1.2),
+    "limit_ratio_nofma": ("the same against the hand-written C without FMA (the bit-exact comparison: "
+                          "the rest of the ratio above is FMA)", "<=", 1.2),
     "limit_ratio_fast": ("the same on the `fast` kernel (folded coefficients, FMA; not bit-identical)",
                          "<=", 1.2),
     "ref_time_scale": ("reference workload tape unpaced >= 15 000x real time", ">=", 15000.0),
@@ -327,6 +329,7 @@ def evaluate_targets(results: dict) -> list[dict]:
     if ref_row:
         measured["c_ratio"] = ref_row.get("ratio_to_c")
         measured["limit_ratio"] = (ref_row.get("equations_limit") or {}).get("eq_c", {}).get("ratio")
+        measured["limit_ratio_nofma"] = (ref_row.get("equations_limit") or {}).get("eq_c_nofma", {}).get("ratio")
         measured["limit_ratio_fast"] = (ref_row.get("equations_limit") or {}).get("fast", {}).get("ratio")
         measured["ref_time_scale"] = ref_row.get("time_scale")
         measured["jit_cold_s"] = (ref_row.get("jit") or {}).get("cold", {}).get("kernel_s")

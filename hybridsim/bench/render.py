@@ -176,10 +176,16 @@ def render_readme_section(results: dict) -> str:
                        "the spec's 48–55 ns/step C figure was measured on a quieter machine of this kind.")
         elif key == "limit_ratio":
             lim = row.get("equations_limit", {}).get("eq_c", {})
+            nofma = row.get("equations_limit", {}).get("eq_c_nofma", {})
+            split = (f"  Of it, FMA: the hand C without FMA runs {nofma['ns_per_step']:.0f} ns/step, "
+                     f"{nofma['ns_per_step'] / lim['ns_per_step']:.2f}× its FMA build; the patch's structure: "
+                     f"ours ÷ the hand C without FMA {nofma['ratio']:.2f}× (the bit-exact comparison)."
+                     if nofma and lim.get("ns_per_step") else "")
             why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {row.get('ns_per_step', 0):.0f} "
                        f"ns/step, the hand-written C {lim.get('ns_per_step', 0):.0f} ns/step).  The patch computes "
-                       "more than the equations (inverting summers, pots, gain-10 inputs, −rf·Σ, an overload "
-                       "lamp on every amplifier every step) and keeps its rounding bit for bit.")
+                       "more than the equations (pots, gain-10 inputs and −rf·Σ as separate products, the "
+                       "peaks of the overload lamps every step) and keeps its rounding bit for bit, so it "
+                       "cannot contract a product and a sum into one FMA." + split)
         elif key == "paced_highest":
             pc = ref.get("paced", {})
             lad = ", ".join(f"{r['time_scale']:,.0f}×: {r['overruns']}" for r in pc.get("ladder", []))
