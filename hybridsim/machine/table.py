@@ -490,6 +490,9 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     nrec = rec_t.shape[0]
     nst = 0 if method == 0 else (1 if method == 1 else 3)
     krem = k0 % rec_every       # k % rec_every, kept by counting (no division per step)
+    nw = watch.shape[0]
+    lim = np.empty(v.shape[0])
+    _limits(lim, watch, thr, ovl_t)
     for n in range(nsteps + 1):
         k = k0 + n
         t = k * h
@@ -500,7 +503,20 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
             _start_rest(x, p, m, v, dx, k, h, t, True, prog)
             for i in range(nx):
                 sl[0, i] = dx[i]
-        st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)
+        # the lamps inline: while each watched |v| is within lim (the threshold while its lamp
+        # is off, 1e300 once lit) only its peak rises, as _check would raise it; at the first
+        # that is not, _check takes over from there (on exactly the state it would have seen)
+        st = 0
+        for j in range(nw):
+            i = watch[j]
+            a = abs(v[i])
+            if a <= lim[i]:
+                if a > ovl_peak[i]:
+                    ovl_peak[i] = a
+            else:
+                st = _check(v, k, h, watch[j:], thr, ovl_t, ovl_peak)
+                _limits(lim, watch, thr, ovl_t)
+                break
         if not (n == nsteps and not final):
             if krem == 0 and cnt[0] < nrec:
                 r = cnt[0]
