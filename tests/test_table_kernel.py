@@ -118,12 +118,15 @@ def test_table_kernel_matches_straight_line_bit_for_bit_on_a_random_patch():
         for method in ("euler", "rk4"):
             c = AnalogConsole(patch, step=0.01, method=method, record=rec, kernel=kind)
             c.run_schedule(4, 60, dacs, rows, np.ones(len(dacs)))
-            traces[(kind, chunk, method)] = (c.trace().values, c.relay_switches())
-    for (kind, chunk, method), (vals, switches) in traces.items():
-        base, base_sw = traces[("straight", None, method)]
+            traces[(kind, chunk, method)] = (c.trace().values, c.relay_switches(),
+                                             c.ovl_t.copy(), c.ovl_peak.copy())
+    for (kind, chunk, method), (vals, switches, ovl_t, peak) in traces.items():
+        base, base_sw, base_t, base_peak = traces[("straight", None, method)]
         assert vals.shape == (241, len(rec))
         np.testing.assert_array_equal(vals, base, err_msg=f"{kind} {chunk} {method}")
         assert switches == base_sw
+        np.testing.assert_array_equal(ovl_t, base_t)      # the same lamps (NaN: off) at the same steps
+        np.testing.assert_array_equal(peak, base_peak)
     # the run exercised the sampled elements: relays switched, the logic changed state
     vals = traces[("table", None, "rk4")][0]
     moved = {patch.components[cid].kind for j, cid in enumerate(rec) if np.ptp(vals[:, j]) > 0}
