@@ -186,6 +186,11 @@ def render_readme_section(results: dict) -> str:
                        "more than the equations (pots, gain-10 inputs and −rf·Σ as separate products, the "
                        "peaks of the overload lamps every step) and keeps its rounding bit for bit, so it "
                        "cannot contract a product and a sum into one FMA." + split)
+        elif key == "limit_ratio_nofma":
+            why.append(f"- **Within 1.2× of the hand-written C without FMA**: {v:.2f}×.  What is left is the "
+                       "patch's own arithmetic, kept bit for bit: each pot, DAC, gain-10 input and −rf a "
+                       "product of its own (about 20 more per evaluation than the equations' 45 on this "
+                       "workload), and the peak of every overload lamp at every step.")
         elif key == "paced_highest":
             pc = ref.get("paced", {})
             lad = ", ".join(f"{r['time_scale']:,.0f}×: {r['overruns']}" for r in pc.get("ladder", []))
