@@ -7,7 +7,7 @@ import numpy as np
 
 from hybridsim.machine import AnalogConsole
 from hybridsim.machine.layout import Layout
-from hybridsim.machine.table import SEG, levels, table_program
+from hybridsim.machine.table import SEG, foldable, levels, table_program
 
 from conftest import make_patch
 
@@ -175,3 +175,27 @@ def test_a_ring_of_any_size_is_three_segments():
         integ = prog[5]
         a = int(integ[integ[:, 0] == layout.signal["v0"]][0, 3])
         assert [int(q) for q in srs[a:a + 3]] == [layout.signal[s] for s in ("x0", "v0", f"x{stages - 1}")]
+
+
+def test_a_pot_read_with_a_gain_other_than_one_is_not_folded():
+    """A stage reads a folded term as one product (gain × setting)·input, exact only while the
+    gain is 1; a pot read with gain 10 keeps its row, and the trace stays the straight-line
+    kernel's bit for bit (the machine's input gains are 1 and 10)."""
+    comps = [{"id": "ref", "type": "reference", "value": 0.7},
+             {"id": "x", "type": "integrator", "ic": 0.3,
+              "inputs": ["a", {"from": "b", "gain": 10}, "c", "ref"]},
+             {"id": "y", "type": "integrator", "ic": -0.2, "inputs": ["a", "d"]},
+             {"id": "a", "type": "pot", "setting": 0.37, "input": "y"},
+             {"id": "b", "type": "pot", "setting": 0.013, "input": "x"},
+             {"id": "c", "type": "pot", "setting": 0.29, "input": "y"},
+             {"id": "d", "type": "pot", "setting": 0.61, "input": "x"},
+             {"id": "s", "type": "summer", "inputs": [{"from": "c", "gain": 10}, "d"]}]
+    patch = make_patch(*comps)
+    assert foldable(patch) == {"a", "d"}
+    runs = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=0.01, method="rk4", record=list(patch.order), kernel=kind)
+        c.operate(500, final=True)
+        runs[kind] = c.trace().values
+    np.testing.assert_array_equal(runs["table"], runs["straight"])
+    assert np.ptp(runs["table"][:, list(patch.order).index("x")]) > 0.1   # the states moved

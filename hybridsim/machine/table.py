@@ -9,7 +9,7 @@ that one pass is a short list of *segments*, each a tight compiled loop of one o
 over its rows (pots, summers of one/two/three/many inputs, multipliers, DACs, limiters …);
 the integrator derivatives are grouped by number of inputs the same way.  In an RK stage a
 pot or multiplying DAC read only by sums has no row at all: each reader computes
-``setting·input`` inside its sum (``pc``/``srs``: the same product, so the same rounding),
+``setting·input`` inside its sum (``gp``/``srs``: the same product, so the same rounding),
 and the loop writes the stage states straight into ``w``.  A patch pays only for what it
 has: the rarer elements (relays, comparators, logic, functions, delays …) share one
 per-row dispatch (``_generic``, a call per segment), delay writes and located elements have
@@ -164,8 +164,10 @@ I1, I2 = " " * 4, " " * 8   # the pass body is indented 4 more: the loop body, a
 
 def _body(folded: bool, **names: str) -> str:
     """PASS_BODY with its names; ``folded``: a stage's pass, over the stage segments (no
-    integrator copies, no folded pots) with every summing term read through ``pc``/``srs``."""
-    term = (r"gain[\1] * (pc[\1] * {sig}[srs[\1]])" if folded else r"gain[\1] * {sig}[src[\1]]").format(**names)
+    integrator copies, no folded pots) with every summing term read through ``gp``/``srs``: one
+    product ``gp·input`` where ``gp`` = gain × folded setting has at most one factor other than
+    1 (:func:`foldable`), so it is ``gain·(setting·input)`` exactly."""
+    term = (r"gp[\1] * {sig}[srs[\1]]" if folded else r"gain[\1] * {sig}[src[\1]]").format(**names)
     seg = "seg_s" if folded else "seg"
     return re.sub(r"TERM\(([^()]+)\)", term, PASS_BODY.format(seg=seg, **names))
 
@@ -478,12 +480,13 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     # the same operations in the same order (so the same trace), no call per stage
     seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg = prog
     rest = meta[0] != 0 or drows.shape[0] > 0
-    # p is constant within a call (DAC rows load between calls): each summing term's folded
-    # pot or DAC setting, 1.0 for a plain term (exact: 1.0·u = u), read once
-    pc = np.ones(src.shape[0])
+    # p is constant within a call (DAC rows load between calls): each summing term's gain times
+    # its folded pot or DAC setting, read once (gain·(setting·u) = (gain·setting)·u exactly,
+    # the gain of a folded term being 1.0), the gain alone for a plain term
+    gp = gain.copy()
     for q in range(src.shape[0]):
         if pk[q] >= 0:
-            pc[q] = p[pk[q]]
+            gp[q] = gain[q] * p[pk[q]]     # exact: a folded term's gain is 1.0 (foldable)
     nx = x.shape[0]
     sl = np.zeros((4, nx))     # slopes: the step start's (k1), then each stage's
     dx = np.zeros(nx)          # k1 again, as a vector, for the reset/load pass and delay writes
@@ -568,21 +571,24 @@ def levels(patch: Patch) -> dict[str, int]:
     return lev
 
 
-#: Elements whose summing inputs a stage reads through ``pc``/``srs`` (a comparator sums only at
+#: Elements whose summing inputs a stage reads through ``gp``/``srs`` (a comparator sums only at
 #: a step start, so it never reads a folded output in a stage).
 SUMMING = ("summer", "inverter", "integrator", "comparator")
 
 
 def foldable(patch: Patch) -> set[str]:
-    """Pots and stairstep multiplying DACs read only as summing inputs: in a stage their
-    ``setting·input`` is computed inside each reader's sum (the same product, so the same
+    """Pots and stairstep multiplying DACs read only as summing inputs of gain 1: in a stage
+    their ``setting·input`` is computed inside each reader's sum (the same product, so the same
     rounding) instead of in a row of its own."""
     ported = {w.source for c in patch.components.values() for w in c.ports.values()}
     summed_by_other = {w.source for c in patch.components.values() if c.kind not in SUMMING
                        for w in c.inputs}
+    # a term of gain other than 1 keeps its pot in a row: gain·(setting·input) is two roundings,
+    # so a stage's term is one product gain × setting (exact) only while one of them is 1
+    scaled = {w.source for c in patch.components.values() for w in c.inputs if w.gain != 1.0}
     return {c.id for c in patch.components.values()
             if (c.kind == "pot" or (c.kind == "dac" and not c.linear_hold and "input" in c.ports))
-            and c.id not in ported and c.id not in summed_by_other}
+            and c.id not in ported and c.id not in summed_by_other and c.id not in scaled}
 
 
 def _seg_op(c, layout: Layout, fold: set[str] = frozenset()) -> str:
