@@ -3,6 +3,8 @@ kernel compile, the static check, the dynamic check's run; nobody is told outsid
 and a terminal-less stderr gets no status line at all."""
 from __future__ import annotations
 
+import pytest
+
 from hybridsim.checks.setup import setup_machine
 from hybridsim.digital.console import analog_from_tape
 from hybridsim.progress import reporting_stages, stage
@@ -51,18 +53,22 @@ def test_check_without_a_terminal_prints_no_status_line(tmp_path, capsys):
     assert "compiling" not in err and "\r" not in err and "\x1b" not in err
 
 
-def test_optimize_says_what_it_does_after_the_search_on_a_terminal_only(tmp_path):
-    """The plots and the rebuild and checks of the optimum take seconds after the bars:
-    a terminal gets a status line for them, a plain (non-terminal) console nothing."""
+@pytest.mark.parametrize("tape, words", [
+    ("optimize_damping.yaml", "rebuilding and checking the tape at the optimum"),
+    ("optimize_schedule.yaml", "running the starting design; drawing the plots, rebuilding"),
+])
+def test_optimize_says_what_it_does_after_the_search_on_a_terminal_only(tmp_path, tape, words):
+    """The plots and the rebuild and checks of the optimum take seconds after the bars (a
+    gain schedule's starting design is run whole first): a terminal gets a status line for
+    them, a plain (non-terminal) console nothing."""
     import io
 
     import hybridsim as hs
     from hybridsim.report.terminal import console
-    words = "rebuilding and checking the tape at the optimum"
     shown = io.StringIO()
-    hs.optimize(RUNTAPES / "optimize_damping.yaml", out=tmp_path / "tty",
+    hs.optimize(RUNTAPES / tape, out=tmp_path / "tty",
                 report_to=console(file=shown, force_terminal=True, width=120), quiet=False)
     assert words in shown.getvalue()
     plain = io.StringIO()
-    hs.optimize(RUNTAPES / "optimize_damping.yaml", out=tmp_path / "plain", report_to=console(file=plain), quiet=False)
+    hs.optimize(RUNTAPES / tape, out=tmp_path / "plain", report_to=console(file=plain), quiet=False)
     assert words not in plain.getvalue() and "\x1b" not in plain.getvalue()

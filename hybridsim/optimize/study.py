@@ -25,14 +25,16 @@ from rich.table import Table
 from ..report.terminal import cell, description_column, styled
 
 
-def _after_search(con: Console, quiet: bool):
+AFTER_SEARCH = "drawing the plots, rebuilding and checking the tape at the optimum"
+
+
+def _after_search(con: Console, quiet: bool, doing: str = AFTER_SEARCH):
     """A status line while the plots are drawn and the optimum is rebuilt and checked (a few
     seconds with nothing else to show); nothing with ``quiet`` or off a terminal."""
     from contextlib import nullcontext
     if quiet or not con.is_terminal:
         return nullcontext()
-    return con.status("drawing the plots, rebuilding and checking the tape at the optimum",
-                      spinner="dots")
+    return con.status(doing, spinner="dots")
 
 
 def _bar(con: Console, quiet: bool) -> Progress:
@@ -295,87 +297,89 @@ def optimise_schedules(tape, spec, outdir: Path, con: Console, quiet: bool) -> i
                                                                      info=f"J(T) = {j:.5g}"),
                           latch=latch)
     wall = time.perf_counter() - t0
-    stem = Path(tape.file).stem
-    # the design the optimiser started from, run whole under every condition, for comparison
-    base_J, base_traces = opt.whole_runs(opt.baseline())
-    index = opt.ev.index
-    units = np.array([s.table_scale if s.units == "coefficient" else 1.0 for s in spec.schedules])
+    # the whole runs of the starting design, the plots and the verification take seconds
+    with _after_search(con, quiet, "running the starting design; " + AFTER_SEARCH):
+        stem = Path(tape.file).stem
+        # the design the optimiser started from, run whole under every condition, for comparison
+        base_J, base_traces = opt.whole_runs(opt.baseline())
+        index = opt.ev.index
+        units = np.array([s.table_scale if s.units == "coefficient" else 1.0 for s in spec.schedules])
 
-    def terms(tr):
-        series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
-        return index.breakdown(tr.t, series)
-    cmp_rows = []
-    for ci, cond in enumerate(spec.conditions):
-        tb, to = terms(base_traces[ci]), terms(res.traces[ci])
-        cmp_rows.append({"condition": cond.name, "J_baseline": base_J[ci], "J_optimum": res.final_J[ci],
-                         "terms": [{"term": a[0], "baseline": a[1], "optimum": b[1]} for a, b in zip(tb, to)]})
-    t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
-    t.add_column("t [s]", justify="right")
-    for n in res.names:
-        t.add_column(n, justify="right")
-    t.add_column("slopes (MU/s)", justify="right")
-    t.add_column("J over look-ahead", justify="right")
-    for i, tb in enumerate(res.times):
-        slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
-        jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
-        t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i] / units], slopes, jv)
-    interrupt = tape.run.interrupt or tape.run.length
-    t_int = np.arange(tape.run.n_intervals + 1) * interrupt
-    files = {}
-    series = {}
-    for j, n in enumerate(res.names):
-        series[f"{n} polygon"] = (res.times, res.values[:, j])
-        series[f"{n} DAC"] = (t_int, np.append(res.dac_values[:, j], res.dac_values[-1, j]))
-    files["schedule_plot"] = xy_plot(outdir / f"{stem}_schedule.png", series,
-                                     title=f"Optimised gain schedules — {tape.name}",
-                                     xlabel="problem time [s]", ylabel="MU",
-                                     styles={k: ("o-" if "polygon" in k else "-") for k in series},
-                                     stairs=[k for k in series if k.endswith(" DAC")])
-    csv_path = outdir / f"{stem}_schedule.csv"
-    files["schedule_csv"] = write_csv(csv_path, ["t"] + res.names,
-                                      [t_int[:-1]] + [res.dac_values[:, j] for j in range(len(res.names))])
-    tr = res.traces[0]
-    if tr.t.shape[0] > 1:
-        files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
-                                           title=f"{tape.name} — optimised schedule")
+        def terms(tr):
+            series = {nm: tr.values[:, j][None, :] for j, nm in enumerate(tr.names)}
+            return index.breakdown(tr.t, series)
+        cmp_rows = []
         for ci, cond in enumerate(spec.conditions):
-            bt, ot = base_traces[ci], res.traces[ci]
-            slug = "".join(ch if ch.isalnum() else "_" for ch in cond.name.lower())
-            files[f"compare_{slug}"] = strip_chart(
-                outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
-                overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
-                pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
-    dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
-    if res.interrupted:   # Ctrl-C: the schedule so far (gains held after it), not verified
-        ver = None
-        files["tape"] = write_optimised_tape(tape, outdir, {}, dacs, interrupted=True)
-    else:
-        ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j])
-                                             for j, n in enumerate(res.names)},
-                      {sc.dac: sc.table_scale for sc in spec.schedules})
-        files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
-    report = {
-        "tape": tape.file, "mode": "schedules", "gains": res.names,
-        "update_s": spec.update, "lookahead_s": spec.lookahead,
-        "break_points": {"t": res.times.tolist(),
-                         **{n: res.values[:, j].tolist() for j, n in enumerate(res.names)}},
-        "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
-                     "runs": u.evaluations} for u in res.updates],
-        "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
-        "J_baseline": dict(zip([c.name for c in spec.conditions], base_J)),
-        "comparison": cmp_rows,
-        "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
-        "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
-        "runs": opt.ev.evaluations, "wall_s": wall,
-        "verification": None if ver is None else ver.as_dict(),
-        "files": {k: str(v) for k, v in files.items()},
-    }
-    if res.interrupted:
-        report["interrupted"] = True
-        report["status"] = (f"interrupted by the operator (Ctrl-C) in {res.interrupted}: the updates "
-                            "before it are optimised, that one is the best candidate scored, and the "
-                            "gains are held from its end; not verified")
-    files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
+            tb, to = terms(base_traces[ci]), terms(res.traces[ci])
+            cmp_rows.append({"condition": cond.name, "J_baseline": base_J[ci], "J_optimum": res.final_J[ci],
+                             "terms": [{"term": a[0], "baseline": a[1], "optimum": b[1]} for a, b in zip(tb, to)]})
+        t = Table(title=f"Gain schedule break points — {tape.name}", title_justify="left")
+        t.add_column("t [s]", justify="right")
+        for n in res.names:
+            t.add_column(n, justify="right")
+        t.add_column("slopes (MU/s)", justify="right")
+        t.add_column("J over look-ahead", justify="right")
+        for i, tb in enumerate(res.times):
+            slopes = "" if i >= len(res.updates) else ", ".join(f"{s:+.4g}" for s in res.updates[i].slopes)
+            jv = "" if i >= len(res.updates) else f"{res.updates[i].J:.5g}"
+            t.add_row(f"{tb:g}", *[f"{v:.4f}" for v in res.values[i] / units], slopes, jv)
+        interrupt = tape.run.interrupt or tape.run.length
+        t_int = np.arange(tape.run.n_intervals + 1) * interrupt
+        files = {}
+        series = {}
+        for j, n in enumerate(res.names):
+            series[f"{n} polygon"] = (res.times, res.values[:, j])
+            series[f"{n} DAC"] = (t_int, np.append(res.dac_values[:, j], res.dac_values[-1, j]))
+        files["schedule_plot"] = xy_plot(outdir / f"{stem}_schedule.png", series,
+                                         title=f"Optimised gain schedules — {tape.name}",
+                                         xlabel="problem time [s]", ylabel="MU",
+                                         styles={k: ("o-" if "polygon" in k else "-") for k in series},
+                                         stairs=[k for k in series if k.endswith(" DAC")])
+        csv_path = outdir / f"{stem}_schedule.csv"
+        files["schedule_csv"] = write_csv(csv_path, ["t"] + res.names,
+                                          [t_int[:-1]] + [res.dac_values[:, j] for j in range(len(res.names))])
+        tr = res.traces[0]
+        if tr.t.shape[0] > 1:
+            files["strip_chart"] = strip_chart(outdir / f"{stem}_optimum_strip.png", tr.t, tr.as_dict(),
+                                               title=f"{tape.name} — optimised schedule")
+            for ci, cond in enumerate(spec.conditions):
+                bt, ot = base_traces[ci], res.traces[ci]
+                slug = "".join(ch if ch.isalnum() else "_" for ch in cond.name.lower())
+                files[f"compare_{slug}"] = strip_chart(
+                    outdir / f"{stem}_compare_{slug}.png", ot.t, ot.as_dict(),
+                    overlay={n: (bt.t, bt.values[:, j]) for j, n in enumerate(bt.names)},
+                    pens=("optimum", "baseline"), title=f"{tape.name} — {cond.name}: optimum vs baseline")
+        dacs = {n: {"csv": csv_path.name, "column": n} for n in res.names}
+        if res.interrupted:   # Ctrl-C: the schedule so far (gains held after it), not verified
+            ver = None
+            files["tape"] = write_optimised_tape(tape, outdir, {}, dacs, interrupted=True)
+        else:
+            ver = _verify(tape, outdir, {}, [], {n: (t_int[:-1], res.dac_values[:, j])
+                                                 for j, n in enumerate(res.names)},
+                          {sc.dac: sc.table_scale for sc in spec.schedules})
+            files["tape"] = ver.tape or write_optimised_tape(tape, outdir, {}, dacs)
+        report = {
+            "tape": tape.file, "mode": "schedules", "gains": res.names,
+            "update_s": spec.update, "lookahead_s": spec.lookahead,
+            "break_points": {"t": res.times.tolist(),
+                             **{n: res.values[:, j].tolist() for j, n in enumerate(res.names)}},
+            "updates": [{"t": u.t, "slopes": u.slopes.tolist(), "J_lookahead": u.J, "J_grid": u.grid_J,
+                         "runs": u.evaluations} for u in res.updates],
+            "J_whole_run": dict(zip([c.name for c in spec.conditions], res.final_J)),
+            "J_baseline": dict(zip([c.name for c in spec.conditions], base_J)),
+            "comparison": cmp_rows,
+            "units_per_mu": {n: 1.0 / u for n, u in zip(res.names, units)},
+            "break_points_units": {n: (res.values[:, j] / units[j]).tolist() for j, n in enumerate(res.names)},
+            "runs": opt.ev.evaluations, "wall_s": wall,
+            "verification": None if ver is None else ver.as_dict(),
+            "files": {k: str(v) for k, v in files.items()},
+        }
+        if res.interrupted:
+            report["interrupted"] = True
+            report["status"] = (f"interrupted by the operator (Ctrl-C) in {res.interrupted}: the updates "
+                                "before it are optimised, that one is the best candidate scored, and the "
+                                "gains are held from its end; not verified")
+        files["report"] = write_json(outdir / f"{stem}_optimize.json", report)
     c = Table(title="Whole-run J: the starting design (baseline) and the optimum, per condition and term",
               title_justify="left")
     for col in ("condition", "term", "baseline", "optimum", "change"):
