@@ -15,12 +15,13 @@ from rich.table import Table
 
 from ..errors import SynthesisError, numerical_failures_as
 from ..report.files import write_json
+from ..synth.flight_test import flights_document, hold_document
 from ..synth.gain_schedule import schedule_document, synthesize_schedule, write_schedule
 from ..synth.inputs import (as_plain, load_gain_problem, load_output_feedback_problem,
                      load_phase_plane_problem)
-from ..synth.output_feedback import OutputFeedbackResult, optimise_output_feedback
-from ..synth.phase_plane import minimum_time, patch_settings, simulate
-from ..synth.weight_grid import absolute_error_criterion, weight_grid
+from ..synth.output_feedback import optimise_output_feedback, result_document
+from ..synth.phase_plane import delay_cases, minimum_time, patch_settings, run_document, simulate
+from ..synth.weight_grid import absolute_error_criterion, grid_document, weight_grid
 from ..progress import stage
 from ..report.terminal import cell, console, live_status, styled
 from .design_args import design_console, file_arguments, g, output_file
@@ -140,22 +141,6 @@ def _gain_table(title: str, K: np.ndarray, inputs: list[str], outputs: list[str]
     return t
 
 
-def _result_doc(result: OutputFeedbackResult, problem) -> dict:
-    A_cl = problem.plant.closed_loop(result.K_y)
-    eig = np.linalg.eigvals(A_cl)
-    return {"K_y": result.K_y, "J": result.J, "gradient_norm": result.gradient_norm,
-            "converged": result.converged, "reason": result.reason,
-            "iterations": result.iterations,
-            "accepted_steps": int(sum(h.accepted for h in result.history if h.kind == "armijo")) - 1,
-            "newton_steps": len(result.newton_steps),
-            "gradient_norm_history": [h.gradient_norm for h in result.history if h.accepted],
-            "closed_loop_eigenvalues": {"real": eig.real, "imag": eig.imag},
-            "Q_y": problem.plant.Q_y, "R": problem.plant.R, "weights": problem.weights_note,
-            "inputs": problem.inputs, "outputs": problem.outputs,
-            "J_history": result.J_history(),
-            "step_history": [h.step for h in result.history[1:]]}
-
-
 @numerical_failures_as(SynthesisError, "the output feedback", "file")
 def cmd_outfb(args: argparse.Namespace) -> int:
     from ..report.plots import xy_plot
@@ -165,7 +150,8 @@ def cmd_outfb(args: argparse.Namespace) -> int:
     stem = Path(args.file).stem
     out_json = output_file(args, problem.files, "result", f"{stem}_outfb.json")
     out_png = output_file(args, problem.files, "plot", f"{stem}_outfb_J.png")
-    write_json(out_json, as_plain(_result_doc(result, problem)))
+    write_json(out_json, as_plain(result_document(result, problem.plant, problem.inputs, problem.outputs,
+                                                  problem.weights_note)))
     J = result.J_history()
     xy_plot(out_png, {"J = trace(P)/n": (np.arange(J.size), J)}, title=f"{stem}: J per accepted step",
             xlabel="accepted step", ylabel="J")
@@ -218,23 +204,10 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
             start_score = start.raw_score
         else:
             start_score = absolute_error_criterion(problem.plant.closed_loop(problem.K_y0), problem.grid_run)
-    feasible = [p for p in grid.points if p.feasible and np.isfinite(p.score)]
-    best = grid.best if feasible else None
+    best = grid.best_feasible
+    doc = grid_document(grid, problem.grid_axes, problem.inputs, start_score, ft)
+    crit = doc["criterion"]
     peak_name = (lambda k: k if isinstance(k, str) else problem.inputs[k])
-    doc = {"axes": [{"name": a.name, "matrix": a.matrix, "index": a.index, "values": a.values}
-                    for a in problem.grid_axes],
-           "scored_by": "nonlinear flight test (digital simulation)" if ft else "linear closed loop",
-           "points": [{"weights": p.weights, "J": p.result.J, "score_eq56": p.score,
-                       "raw_score_eq56": p.flight.raw_score if p.flight is not None else p.score,
-                       "feasible": p.feasible, "violations": p.violations,
-                       "peaks": {peak_name(k): v for k, v in p.peaks.items()},
-                       "converged": p.result.converged, "K_y": p.result.K_y} for p in grid.points],
-           "best": None if best is None else {"weights": best.weights, "score_eq56": best.score,
-                                              "K_y": best.result.K_y,
-                                              "interior": _interior(grid, best)},
-           "start_gain_score_eq56": start_score}
-    crit = "Eq. 25 (∫ Σ Δ² dt)" if ft is not None and ft.criterion == "energy" else "Eq. 56 (∫ Σ|Δ| dt)"
-    doc["criterion"] = crit
     table = Table(title=f"weight grid: each controller scored by {crit}" +
                   (", flown in the nonlinear problem" if ft else ""))
     for name in grid.names:
@@ -289,35 +262,18 @@ def cmd_outfb_grid(args: argparse.Namespace) -> int:
     return 0
 
 
-def _interior(grid, best) -> bool:
-    """True when the best point is not on the edge of any grid axis with more than two values."""
-    for ax_name in grid.names:
-        values = sorted({p.weights[ax_name] for p in grid.points})
-        if len(values) > 2 and best.weights[ax_name] in (values[0], values[-1]):
-            return False
-    return True
-
-
 def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) -> dict:
     """Fly the best controller as it is and with the gains of the outputs ``without`` set to
     zero (seed Fig. 12: integrated pendulum damping on and off); plot both."""
     from ..errors import InputError
+    from ..synth.plots import overlay_chart
     names = [n.strip() for n in without.split(",") if n.strip()]
     bad = [n for n in names if n not in problem.outputs]
     if bad:
         raise InputError(f"--without names '{bad[0]}'", place="--without",
                          expected="outputs of the file: " + ", ".join(problem.outputs))
-    K_off = K_y.copy()
-    for n in names:
-        K_off[:, problem.outputs.index(n)] = 0.0
-    runs = {"as designed": ft.fly(K_y), f"without {', '.join(names)}": ft.fly(K_off)}
-    t = next(iter(runs.values())).t
-    channels = {}
-    for label, r in runs.items():
-        for name, trace in r.traces.items():
-            if name in r.scores or name in [lim.state for lim in ft.limits]:
-                channels.setdefault(name, {})[label] = trace
-    _overlay_chart(png, t, channels)
+    runs = ft.fly_without(K_y, problem.outputs, names)
+    overlay_chart(png, next(iter(runs.values())).t, ft.compared_channels(runs))
     table = Table(title="best controller flown nonlinearly (seed Fig. 12)")
     table.add_column("score expression")
     for label in runs:
@@ -329,13 +285,12 @@ def _fly_comparison(con, ft, K_y: np.ndarray, problem, without: str, png: Path) 
                       *(g(r.peaks[lim.state]) for r in runs.values()))
     con.print(table)
     con.print(str(f"wrote {png}"))
-    return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
-                    "violations": r.violations} for label, r in runs.items()}
+    return flights_document(runs)
 
 
 def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
     """Seed Fig. 13: position hold of the best controller in each turbulence level."""
-    from ..report.plots import pyplot, save_figure
+    from ..synth.plots import position_hold_plot
     res = ft.hold(K_y)
     (nx, _), (ny, _) = ft.turbulence.position
     table = Table(title="position hold in turbulence (seed Fig. 13): load position error")
@@ -346,60 +301,22 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
                       f"{r[ny]['rms']:.3g}", f"{r[ny]['peak']:.3g}",
                       ", ".join(f"{k} {v:.3g}" for k, v in r["peaks"].items()))
     con.print(table)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 6))
-    for level, r in res.items():
-        ax.plot(r[ny]["trace"], r[nx]["trace"], lw=0.7, label=f"{level} (σ {r['sigma']:g} m/s)")
-    ax.set_xlabel(f"east: {ny}")
-    ax.set_ylabel(f"north: {nx}")
-    ax.set_aspect("equal", "datalim")
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title("load position in position hold, turbulence levels", fontsize=9)
-    fig.tight_layout()
-    save_figure(fig, png)
+    position_hold_plot(png, res, (nx, ny))
     con.print(str(f"wrote {png}"))
-    return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
-                    ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
-            for level, r in res.items()}
-
-
-def _overlay_chart(png: Path, t: np.ndarray, channels: dict) -> Path:
-    from ..report.plots import pyplot, save_figure
-    plt = pyplot()
-    fig, axes = plt.subplots(len(channels), 1, figsize=(9, 1.8 * len(channels)), sharex=True,
-                             squeeze=False)
-    for ax, (name, curves) in zip(axes[:, 0], channels.items()):
-        for label, y in curves.items():
-            ax.plot(t, y, lw=1.0, label=label)
-        ax.set_ylabel(name, fontsize=7)
-        ax.grid(True, lw=0.3)
-    axes[0, 0].legend(fontsize=7)
-    axes[-1, 0].set_xlabel("t [s]")
-    fig.tight_layout()
-    return save_figure(fig, png)
+    return hold_document(res, (nx, ny))
 
 
 # ------------------------------------------------------------------ phase plane
 
 @numerical_failures_as(SynthesisError, "the phase-plane design", "file")
 def cmd_phaseplane(args: argparse.Namespace) -> int:
-    from dataclasses import replace
-
     from ..synth.plots import phase_plane_plot
     if _file_kind(args.file) == "phase_plane_axes":
         return _phaseplane_axes(args)
     con = design_console(args)
     problem = load_phase_plane_problem(args.file)
     design = problem.design
-    runs = {}
-    if design.delay > 0:
-        runs["no delay"] = replace(design, delay=0.0, compensate=False)
-        runs[f"delay {design.delay:g} s, uncompensated"] = replace(design, compensate=False)
-        if design.compensate:
-            runs[f"delay {design.delay:g} s, compensated"] = design
-    else:
-        runs["design"] = design
+    runs = {name: ds[""] for name, ds in delay_cases({"": design}).items()}
     results = {name: simulate(d, problem.e1_0, problem.e2_0, problem.t_end, problem.dt)
                for name, d in runs.items()}
     settings = patch_settings(design, problem.error_max, problem.rate_max, problem.dfg_segments)
@@ -409,14 +326,7 @@ def cmd_phaseplane(args: argparse.Namespace) -> int:
     out_png = output_file(args, problem.files, "plot", f"{stem}_phaseplane.png")
     doc = {"title": problem.title, "patch_settings": settings,
            "minimum_time_s": t_min,
-           "runs": {name: {"impulse_rad_s": r.impulse,
-                           "propellant_torque_seconds": (r.impulse * problem.inertia
-                                                         if problem.inertia else None),
-                           "pulses": r.pulses, "late_pulses": r.late_pulses,
-                           "limit_cycle": r.limit_cycle, "arrival_time_s": r.arrival_time,
-                           "final_error_rad": r.final_error[0], "final_rate_rad_s": r.final_error[1],
-                           "notes": r.notes}
-                    for name, r in results.items()}}
+           "runs": {name: run_document(r, problem.inertia) for name, r in results.items()}}
     write_json(out_json, as_plain(doc))
     phase_plane_plot(out_png, design, results, problem.rate_max, title=problem.title)
 
@@ -463,37 +373,18 @@ def _file_kind(path: str) -> str | None:
 def _phaseplane_axes(args: argparse.Namespace) -> int:
     """Three coupled axes (``kind: phase_plane_axes``): no delay, the delay uncompensated
     and compensated; pulses, impulse and propellant per axis."""
-    from dataclasses import replace
-
     from ..synth.inputs import load_phase_plane_axes_problem
     from ..synth.plots import phase_plane_axes_plot
-    from ..synth.phase_plane_axes import AXES, simulate_axes
+    from ..synth.phase_plane_axes import AXES, AXIS_NAMES, axes_run_document, simulate_axes
     con = design_console(args)
     pr = load_phase_plane_axes_problem(args.file)
-    d0 = pr.designs["x"]
-    cases = {}
-    if d0.delay > 0:
-        cases["no delay"] = {a: replace(d, delay=0.0, compensate=False) for a, d in pr.designs.items()}
-        cases[f"delay {d0.delay:g} s, uncompensated"] = {a: replace(d, compensate=False)
-                                                        for a, d in pr.designs.items()}
-        if d0.compensate:
-            cases[f"delay {d0.delay:g} s, compensated"] = dict(pr.designs)
-    else:
-        cases["design"] = dict(pr.designs)
+    cases = delay_cases(pr.designs)
     runs = {name: simulate_axes(ds, pr.inertia, pr.e1_0, arms=pr.arms, isp=pr.isp, t_end=pr.t_end, dt=pr.dt)
             for name, ds in cases.items()}
-    names = {"x": "roll", "y": "pitch", "z": "yaw"}
+    names = AXIS_NAMES
     doc = {"title": pr.title, "inertia": pr.inertia, "isp_s": pr.isp,
            "initial_error_rad": pr.e1_0, "levels_rad_s2": {a: pr.designs[a].levels[0] for a in AXES},
-           "runs": {name: {"propellant_total": r.propellant, "notes": r.notes,
-                           "axes": {names[a]: {"pulses": ax.pulses, "impulse_torque_s": ax.impulse,
-                                               "propellant": ax.propellant, "late_pulses": ax.late_pulses,
-                                               "limit_cycle": ax.limit_cycle,
-                                               "arrival_in_dead_band_s": ax.arrival_time,
-                                               "final_error_rad": float(ax.e1[-1]),
-                                               "final_rate_rad_s": float(ax.e2[-1])}
-                                    for a, ax in r.axes.items()}}
-                    for name, r in runs.items()}}
+           "runs": {name: axes_run_document(r) for name, r in runs.items()}}
     stem = Path(args.file).stem
     out_json = output_file(args, pr.files, "settings", f"{stem}_phaseplane.json")
     out_png = output_file(args, pr.files, "plot", f"{stem}_phaseplane.png")

@@ -187,3 +187,36 @@ class FlightTest:
             traces[name] = np.broadcast_to(np.asarray(expr(env), float), t.shape).copy()
         return FlightResult(total if feasible else float("inf"), total, feasible, peaks, rates,
                             violations, t, traces, scores)
+
+    def fly_without(self, K_y: np.ndarray, outputs: list[str], zeroed: list[str]) -> dict[str, FlightResult]:
+        """Fly ``K_y`` as designed and with the gains of the outputs ``zeroed`` set to zero
+        (seed Fig. 12: integrated pendulum damping on and off); keyed by a label."""
+        K_off = K_y.copy()
+        for n in zeroed:
+            K_off[:, outputs.index(n)] = 0.0
+        return {"as designed": self.fly(K_y), f"without {', '.join(zeroed)}": self.fly(K_off)}
+
+    def compared_channels(self, runs: Mapping[str, FlightResult]) -> dict[str, dict[str, np.ndarray]]:
+        """The scored and limited channels of several flights, per channel then per flight."""
+        limited = [lim.state for lim in self.limits]
+        channels: dict[str, dict[str, np.ndarray]] = {}
+        for label, r in runs.items():
+            for name, trace in r.traces.items():
+                if name in r.scores or name in limited:
+                    channels.setdefault(name, {})[label] = trace
+        return channels
+
+
+def flights_document(runs: Mapping[str, FlightResult]) -> dict:
+    """Scores, peaks, peak rates and limit violations of labelled flights (for the JSON)."""
+    return {label: {"scores": r.scores, "peaks": r.peaks, "peak_rates": r.peak_rates,
+                    "violations": r.violations} for label, r in runs.items()}
+
+
+def hold_document(hold: Mapping[str, dict], position: tuple[str, str]) -> dict:
+    """:meth:`FlightTest.hold`'s result without its traces: σ, RMS and peak of the load
+    position errors (north, east) and the actuator peaks per turbulence level."""
+    nx, ny = position
+    return {level: {"sigma": r["sigma"], nx: {k: r[nx][k] for k in ("rms", "peak")},
+                    ny: {k: r[ny][k] for k in ("rms", "peak")}, "peaks": r["peaks"]}
+            for level, r in hold.items()}

@@ -349,3 +349,21 @@ def lqr_gain(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray) -> np.n
     """State-feedback LQR gain ``R^-1 B' P`` from the algebraic Riccati equation (reference)."""
     P = scipy.linalg.solve_continuous_are(A, B, Q, R)
     return np.linalg.solve(R, B.T @ P)
+
+
+def result_document(result: OutputFeedbackResult, plant: OutputFeedbackPlant, inputs: list[str],
+                    outputs: list[str], weights_note: str) -> dict:
+    """The optimisation's result as the ``synth outfb`` JSON gives it: the gain, J and the
+    descent's history, the closed-loop eigenvalues and the weights it was optimised for."""
+    eig = np.linalg.eigvals(plant.closed_loop(result.K_y))
+    return {"K_y": result.K_y, "J": result.J, "gradient_norm": result.gradient_norm,
+            "converged": result.converged, "reason": result.reason,
+            "iterations": result.iterations,
+            "accepted_steps": int(sum(h.accepted for h in result.history if h.kind == "armijo")) - 1,
+            "newton_steps": len(result.newton_steps),
+            "gradient_norm_history": [h.gradient_norm for h in result.history if h.accepted],
+            "closed_loop_eigenvalues": {"real": eig.real, "imag": eig.imag},
+            "Q_y": plant.Q_y, "R": plant.R, "weights": weights_note,
+            "inputs": inputs, "outputs": outputs,
+            "J_history": result.J_history(),
+            "step_history": [h.step for h in result.history[1:]]}

@@ -46,7 +46,8 @@ over a step) and deterministic.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Mapping, TypeVar
 
 import numpy as np
 
@@ -406,3 +407,33 @@ def patch_settings(design: PhasePlaneDesign, error_max: float, rate_max: float,
                       "in flight: e1 + tau e2 + sum(u_j dt (tau - t_j)), e2 + sum(u_j dt)",
             "lead_pot_e2": design.delay * rate_max / error_max}
     return settings
+
+
+Axis = TypeVar("Axis")
+
+
+def delay_cases(designs: Mapping[Axis, PhasePlaneDesign]) -> dict[str, dict[Axis, PhasePlaneDesign]]:
+    """The runs of the valve-delay study (seed 6.2, App. E) for one design per axis.
+
+    With a delay: no delay, the delay uncompensated, and (when the design compensates)
+    the delay compensated; without one, the design as it is.  The delay of the first
+    axis names the cases (the axes of one vehicle share the valves' delay)."""
+    first = next(iter(designs.values()))
+    if first.delay <= 0:
+        return {"design": dict(designs)}
+    cases = {"no delay": {a: replace(d, delay=0.0, compensate=False) for a, d in designs.items()},
+             f"delay {first.delay:g} s, uncompensated": {a: replace(d, compensate=False)
+                                                         for a, d in designs.items()}}
+    if first.compensate:
+        cases[f"delay {first.delay:g} s, compensated"] = dict(designs)
+    return cases
+
+
+def run_document(r: PhasePlaneRun, inertia: float | None) -> dict:
+    """One run's summary numbers, as the phase-plane JSON gives them."""
+    return {"impulse_rad_s": r.impulse,
+            "propellant_torque_seconds": r.impulse * inertia if inertia else None,
+            "pulses": r.pulses, "late_pulses": r.late_pulses,
+            "limit_cycle": r.limit_cycle, "arrival_time_s": r.arrival_time,
+            "final_error_rad": r.final_error[0], "final_rate_rad_s": r.final_error[1],
+            "notes": r.notes}

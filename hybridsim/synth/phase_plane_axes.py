@@ -22,6 +22,7 @@ from ..errors import SynthesisError
 from .phase_plane import JetController, PhasePlaneDesign, _Relay, firings
 
 AXES = ("x", "y", "z")     # roll, pitch, yaw
+AXIS_NAMES = {"x": "roll", "y": "pitch", "z": "yaw"}
 
 
 def inertia_matrix(ix: float, iy: float, iz: float, ixz: float) -> np.ndarray:
@@ -122,3 +123,15 @@ def simulate_axes(designs: dict[str, PhasePlaneDesign], inertia: np.ndarray, e1_
         axes[a] = AxisRun(E1[:, i], E2[:, i], U, impulse, impulse / (arms[a] * isp), pulses,
                           late_pulses, late_signs, float(t[inside[0]]) if inside.size else None)
     return AxesRun(t, axes, window, notes)
+
+
+def axes_run_document(r: AxesRun) -> dict:
+    """One three-axis run's numbers per axis (named roll, pitch, yaw), as the JSON gives them."""
+    return {"propellant_total": r.propellant, "notes": r.notes,
+            "axes": {AXIS_NAMES[a]: {"pulses": ax.pulses, "impulse_torque_s": ax.impulse,
+                                     "propellant": ax.propellant, "late_pulses": ax.late_pulses,
+                                     "limit_cycle": ax.limit_cycle,
+                                     "arrival_in_dead_band_s": ax.arrival_time,
+                                     "final_error_rad": float(ax.e1[-1]),
+                                     "final_rate_rad_s": float(ax.e2[-1])}
+                     for a, ax in r.axes.items()}}

@@ -205,3 +205,37 @@ def bode_plot(path: str | Path, omega: np.ndarray, curves: Mapping[str, np.ndarr
         ax_a.set_title(title, fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def overlay_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, Mapping[str, np.ndarray]]) -> Path:
+    """One panel per channel, the labelled curves of each overlaid (flights compared)."""
+    plt = pyplot()
+    fig, axes = plt.subplots(len(channels), 1, figsize=(9, 1.8 * len(channels)), sharex=True,
+                             squeeze=False)
+    for ax, (name, curves) in zip(axes[:, 0], channels.items()):
+        for label, y in curves.items():
+            ax.plot(t, y, lw=1.0, label=label)
+        ax.set_ylabel(name, fontsize=7)
+        ax.grid(True, lw=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def position_hold_plot(path: str | Path, hold: Mapping[str, dict], position: tuple[str, str]) -> Path:
+    """Seed Fig. 13: the load's position (east, north) in position hold, one curve per
+    turbulence level."""
+    nx, ny = position
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for level, r in hold.items():
+        ax.plot(r[ny]["trace"], r[nx]["trace"], lw=0.7, label=f"{level} (σ {r['sigma']:g} m/s)")
+    ax.set_xlabel(f"east: {ny}")
+    ax.set_ylabel(f"north: {nx}")
+    ax.set_aspect("equal", "datalim")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("load position in position hold, turbulence levels", fontsize=9)
+    fig.tight_layout()
+    return save_figure(fig, path)

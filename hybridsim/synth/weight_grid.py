@@ -85,6 +85,13 @@ class WeightGridResult:
     def best(self) -> GridPoint:
         return self.points[self.best_index]
 
+    @property
+    def best_feasible(self) -> GridPoint | None:
+        """The best point, or ``None`` when no point stays within the actuator limits."""
+        if not any(p.feasible and np.isfinite(p.score) for p in self.points):
+            return None
+        return self.best
+
 
 def simulate_closed_loop(A_cl: np.ndarray, x0: np.ndarray, t_end: float,
                          dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -161,3 +168,36 @@ def weight_grid(plant: OutputFeedbackPlant, K_y0: np.ndarray, axes: Sequence[Wei
         if progress is not None:
             progress()
     return result
+
+
+def is_interior(grid: WeightGridResult, best: GridPoint) -> bool:
+    """True when the best point is not on the edge of any grid axis with more than two values."""
+    for ax_name in grid.names:
+        values = sorted({p.weights[ax_name] for p in grid.points})
+        if len(values) > 2 and best.weights[ax_name] in (values[0], values[-1]):
+            return False
+    return True
+
+
+def grid_document(grid: WeightGridResult, axes: Sequence[WeightElement], inputs: Sequence[str],
+                  start_score: float, flight_test=None) -> dict:
+    """The weight grid as the ``synth outfb-grid`` JSON gives it: every point's weights, J,
+    score (Eq. 56, or Eq. 25 for a flight test scored by energy), feasibility and peaks, and
+    the best feasible point (``None`` when every point was rejected)."""
+    best = grid.best_feasible
+    peak_name = (lambda k: k if isinstance(k, str) else inputs[k])
+    ft = flight_test
+    return {"axes": [{"name": a.name, "matrix": a.matrix, "index": a.index, "values": a.values}
+                     for a in axes],
+            "scored_by": "nonlinear flight test (digital simulation)" if ft else "linear closed loop",
+            "points": [{"weights": p.weights, "J": p.result.J, "score_eq56": p.score,
+                        "raw_score_eq56": p.flight.raw_score if p.flight is not None else p.score,
+                        "feasible": p.feasible, "violations": p.violations,
+                        "peaks": {peak_name(k): v for k, v in p.peaks.items()},
+                        "converged": p.result.converged, "K_y": p.result.K_y} for p in grid.points],
+            "best": None if best is None else {"weights": best.weights, "score_eq56": best.score,
+                                               "K_y": best.result.K_y,
+                                               "interior": is_interior(grid, best)},
+            "start_gain_score_eq56": start_score,
+            "criterion": ("Eq. 25 (∫ Σ Δ² dt)" if ft is not None and ft.criterion == "energy"
+                          else "Eq. 56 (∫ Σ|Δ| dt)")}
