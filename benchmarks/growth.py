@@ -9,7 +9,8 @@ Generated patches, two families:
   inverter: 6 components a stage), every stage nudged by its neighbour and started from
   its own initial condition (0.5·cos i), so the state stays bounded, every element is live
   and no value decays into the subnormal range (where one multiplication costs ~100 times
-  as much, which would measure the arithmetic unit, not the kernel);
+  as much, which would measure the arithmetic unit, not the kernel; every timed run restarts
+  from the ICs each 50 000 steps for the same reason: the LTV states decay);
 * ``ltv`` — a random sparse linear system (rng 7): n/5 integrators, each fed through
   pots from 3 random others, a self-damping pot and one multiplying DAC.
 
@@ -52,17 +53,23 @@ from hybridsim.machine.console import AnalogConsole
 patch = load_patchboard({pb!r})
 n = len(patch.components)
 steps = int(max(200, min(2_000_000, 0.2 / max(n * 3e-9, 1e-9))))
+CHUNK = 50_000
 cons, rows = {{}}, {{}}
 
 def time_runs(kinds, rounds):
-    # best of `rounds` runs of `steps` steps, the kinds taking turns (the same load for each)
+    # best of `rounds` runs of `steps` steps, the kinds taking turns (the same load for each);
+    # from the ICs again every CHUNK steps (50 s of problem time, untimed reset), so that a
+    # decaying state never reaches the subnormal range
     best = {{k: float("inf") for k in kinds}}
     for _ in range(rounds):
         for k in kinds:
-            cons[k].reset()
-            t1 = time.perf_counter()
-            cons[k].operate(steps)
-            best[k] = min(best[k], time.perf_counter() - t1)
+            wall = 0.0
+            for a in range(0, steps, CHUNK):
+                cons[k].reset()
+                t1 = time.perf_counter()
+                cons[k].operate(min(CHUNK, steps - a))
+                wall += time.perf_counter() - t1
+            best[k] = min(best[k], wall)
     for k in kinds:
         rows[k]["ns_per_step"] = 1e9 * best[k] / steps
         rows[k]["max_state_mu"] = float(np.max(np.abs(cons[k].x))) if cons[k].x.size else 0.0
