@@ -1,7 +1,15 @@
 """The dynamic check (seed 5.4/5.5): the check case run on the hybrid program
 (the analog console, DACs as stairsteps at the interrupts) and compared, variable
 by variable, with the digital simulation of the unscaled equations stored with
-the tape.  Error = largest |hybrid − digital| in % of full scale (1 MU)."""
+the tape.  Error = largest |hybrid − digital| in % of full scale (1 MU).
+
+With ``time_tolerance: τ`` > 0 (problem seconds) the check is a plot match for
+relay/comparator systems (:mod:`hybridsim.checks.tube`): a variable passes when the
+machine stays within the tube — [min, max] of the digital reference over
+[t − τ, t + τ], widened by the value tolerance — and every observed relay and
+comparator switches as often as in the digital simulation, each switching within τ
+of its digital twin.  The pointwise error is reported beside the tube error; τ = 0
+(the default) is the pointwise check, unchanged."""
 from __future__ import annotations
 
 import csv
@@ -16,6 +24,7 @@ from ..progress import stage
 from ..yamlio import as_number, read_input_text, read_number
 from ..digital.console import analog_from_tape
 from ..report.terminal import cell
+from .tube import Switching, switch_times, tube_bounds, tube_error
 
 
 @dataclass
@@ -30,20 +39,37 @@ class DynamicReport:
     status: str = "completed"
     plot: Path | None = None
     length: float | None = None            # problem seconds compared (exactly the tape's length)
+    time_tolerance: float = 0.0            # τ [problem s]: 0 = pointwise, > 0 = tube + switching times
+    tube_errors: dict[str, float] = field(default_factory=dict)   # % FS outside the tube
+    tube_at_time: dict[str, float] = field(default_factory=dict)
+    tube: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)   # MU at t
+    switchings: dict[str, Switching] = field(default_factory=dict)
+
+    @property
+    def deciding(self) -> dict[str, float]:
+        """The error each variable is judged by: the tube error with τ > 0, else the pointwise."""
+        return self.tube_errors if self.time_tolerance > 0 else self.errors
 
     @property
     def passed(self) -> bool:
-        return self.status == "completed" and all(e <= self.tolerance for e in self.errors.values())
+        return (self.status == "completed" and all(e <= self.tolerance for e in self.deciding.values())
+                and all(s.passed for s in self.switchings.values()))
 
     @property
     def failed(self) -> list[str]:
-        return [v for v, e in self.errors.items() if e > self.tolerance]
+        return ([v for v, e in self.deciding.items() if e > self.tolerance]
+                + [f"switching of {k}" for k, s in self.switchings.items() if not s.passed])
 
     def as_dict(self) -> dict:
-        return {"passed": self.passed, "tolerance_percent_fs": self.tolerance, "status": self.status,
-                "length_s": self.length,
-                "max_error_percent_fs": self.errors, "at_time": self.at_time, "failed": self.failed,
-                "overloads": self.overloads, "plot": str(self.plot) if self.plot else None}
+        out = {"passed": self.passed, "tolerance_percent_fs": self.tolerance, "status": self.status,
+               "length_s": self.length, "time_tolerance_s": self.time_tolerance,
+               "max_error_percent_fs": self.errors, "at_time": self.at_time, "failed": self.failed,
+               "overloads": self.overloads, "plot": str(self.plot) if self.plot else None}
+        if self.time_tolerance > 0:
+            out["tube_error_percent_fs"] = self.tube_errors
+            out["tube_at_time"] = self.tube_at_time
+            out["switchings"] = {k: s.as_dict() for k, s in self.switchings.items()}
+        return out
 
 
 def read_reference(path: Path) -> dict[str, np.ndarray]:
@@ -109,17 +135,27 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
         raise InputError(f"dynamic check length {dlen:g} s is outside the run (0 … {run.length:g} s)",
                          file=tape.file, place="dynamic_check.length",
                          expected="a length the DAC tables and the run cover")
+    from ..tape.problem import time_tolerance
+    tau = time_tolerance(sec, dlen, tape.file)
+    observed = reference_switchings(sec, tape, dlen) if tau > 0 else {}
     # the length is honoured exactly: run to the interrupt at or after it, compare up to it
     nint = min(run.n_intervals, max(1, int(np.ceil(dlen / interrupt - 1e-9))))
     stage("dynamic check: setting up the hybrid run")
-    con = analog_from_tape(tape, kernel, record=variables, overload_policy="flag")
+    # the switchings are seen at every step (the recorder reads the machine, never changes it);
+    # the variables are compared at the tape's record samples, the same samples as with τ = 0
+    every = run.record_every
+    con = analog_from_tape(tape, kernel, record=variables + [c for c in observed if c not in variables],
+                           overload_policy="flag", record_every=1 if observed else None)
     ids, table, scale = tape.dac_arrays()
     stage(f"dynamic check: hybrid run of {nint} interval(s), {dlen:g} s of problem time")
     st = con.run_schedule(nint, run.steps_per_interval, ids, table[:nint], scale)
     stage("dynamic check: comparing with the digital reference")
     tr = con.trace()
-    keep = tr.t <= dlen * (1 + 1e-12) + 1e-12
-    rep = DynamicReport(tolerance=tol, t=tr.t[keep], length=dlen)
+    inside = tr.t <= dlen * (1 + 1e-12) + 1e-12
+    keep = inside & (np.round(tr.t / run.step).astype(np.int64) % every == 0) if observed else inside
+    rep = DynamicReport(tolerance=tol, t=tr.t[keep], length=dlen, time_tolerance=tau)
+    for cid, digital in observed.items():
+        rep.switchings[cid] = Switching(cid, switch_times(tr.t[inside], tr[cid][inside]), digital, tau)
     rep.overloads = [o.id for o in con.overloads()]
     if st:
         rep.status = con.stop_reason or "stopped"
@@ -134,12 +170,52 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
         rep.at_time[v] = float(t[j]) if len(err) else 0.0
         rep.hybrid[v] = y
         rep.digital[v] = y_ref
+        if tau > 0:
+            lower, upper = tube_bounds(t, tref, ref[v], tau, 0.0, dlen)
+            terr = tube_error(y, lower, upper)
+            j = int(np.argmax(terr)) if len(terr) else 0
+            rep.tube_errors[v] = float(terr[j] * 100.0) if len(terr) else 0.0
+            rep.tube_at_time[v] = float(t[j]) if len(terr) else 0.0
+            rep.tube[v] = (lower - tol / 100.0, upper + tol / 100.0)
     if plot:
         stage("dynamic check: drawing the overlay chart")
         from ..report.plots import strip_chart
         rep.plot = strip_chart(plot, t, rep.hybrid, overlay={v: (t, rep.digital[v]) for v in variables},
-                               title=overlay_title(rep, tape.name, tape.sections.get("faults_injected")))
+                               title=overlay_title(rep, tape.name, tape.sections.get("faults_injected")),
+                               bands=rep.tube or None,
+                               band_label=f"tube: ±{tau:g} s, ±{tol:g} % FS")
     return rep
+
+
+def reference_switchings(sec, tape, dlen: float) -> dict[str, np.ndarray]:
+    """The digital simulation's switch times of the relays and comparators the tape's check
+    observes (``dynamic_check: switchings:``, written by ``hybridsim tape build`` when the
+    problem gives a ``time_tolerance``), up to the check's length."""
+    sw = sec.get("switchings")
+    if sw is None:
+        raise InputError("the dynamic check has a time_tolerance but no 'switchings'", file=tape.file,
+                         place=sec.where("time_tolerance") if hasattr(sec, "where") else None,
+                         expected="the switch times 'hybridsim tape build' writes with a time_tolerance "
+                                  "(rebuild the tape)")
+    where = sec.where("switchings") if hasattr(sec, "where") else "dynamic_check.switchings"
+    if not isinstance(sw, dict):
+        raise InputError(f"dynamic_check switchings {sw!r}", file=tape.file, place=where,
+                         expected="a mapping of relay/comparator id to its list of switch times")
+    from ..tape.build import SWITCHING_KINDS
+    out: dict[str, np.ndarray] = {}
+    for cid, times in sw.items():
+        place = sw.where(cid) if hasattr(sw, "where") else where
+        if cid not in tape.patch.components or tape.patch[cid].kind not in SWITCHING_KINDS:
+            raise InputError(f"dynamic_check switchings names {cid!r}, not a relay or comparator of the patch",
+                             file=tape.file, place=place, expected="relay and comparator ids (rebuild the tape)")
+        values = [as_number(x) for x in times] if isinstance(times, list) else None
+        if values is None or any(v is None or not math.isfinite(v) or v < 0 for v in values) or \
+                any(b < a for a, b in zip(values, values[1:])):
+            raise InputError(f"dynamic_check switchings of '{cid}' is {times!r}", file=tape.file, place=place,
+                             expected="a list of increasing switch times ≥ 0 [problem s] (rebuild the tape)")
+        arr = np.asarray(values, dtype=float)
+        out[cid] = arr[arr <= dlen * (1 + 1e-12) + 1e-12]
+    return out
 
 
 def overlay_title(rep: DynamicReport, name: str, faults: list[str] | None = None) -> str:
@@ -150,6 +226,11 @@ def overlay_title(rep: DynamicReport, name: str, faults: list[str] | None = None
         head += (f" — worst {rep.errors[worst]:.3g} % FS on {worst} at t = {rep.at_time[worst]:.4g} s "
                  f"(tolerance {rep.tolerance:g} %)")
     lines = [head, "hybrid (solid) vs digital simulation (dashed)"]
+    if rep.time_tolerance > 0 and rep.tube_errors:
+        worst = max(rep.tube_errors, key=rep.tube_errors.get)
+        shift = max((s.largest_shift for s in rep.switchings.values()), default=0.0)
+        lines[1] += (f"; tube ±{rep.time_tolerance:g} s (shaded): worst {rep.tube_errors[worst]:.3g} % FS "
+                     f"outside on {worst}; largest switching shift {shift:.3g} s")
     if faults:
         lines.append("injected fault: " + "; ".join(faults))
     return "\n".join(lines)
@@ -157,11 +238,32 @@ def overlay_title(rep: DynamicReport, name: str, faults: list[str] | None = None
 
 def dynamic_table(rep: DynamicReport, title: str = "dynamic check"):
     from rich.table import Table
-    tab = Table(title=title, title_justify="left")
-    for col in ("variable", "max error % FS", "at t [s]", "tolerance", "result"):
+    tube = rep.time_tolerance > 0
+    tab = Table(title=title + (f" (tube ±{rep.time_tolerance:g} s in time)" if tube else ""),
+                title_justify="left")
+    cols = ["variable", "max error % FS", "at t [s]"]
+    cols += ["tube error % FS", "at t [s]"] if tube else []
+    for col in cols + ["tolerance", "result"]:
         tab.add_column(col)
     for v, e in rep.errors.items():
-        ok = e <= rep.tolerance
-        tab.add_row(v, f"{e:.4f}", f"{rep.at_time[v]:.4g}", f"{rep.tolerance:g}",
-                    cell("pass") if ok else cell("FAIL", "bold red"))
+        ok = rep.deciding[v] <= rep.tolerance
+        row = [v, f"{e:.4f}", f"{rep.at_time[v]:.4g}"]
+        if tube:
+            row += [f"{rep.tube_errors[v]:.4f}", f"{rep.tube_at_time[v]:.4g}"]
+        tab.add_row(*row, f"{rep.tolerance:g}", cell("pass") if ok else cell("FAIL", "bold red"))
+    return tab
+
+
+def switching_table(rep: DynamicReport, title: str = "switching times (machine vs digital simulation)"):
+    """Per observed relay/comparator: switch counts, the largest shift and where, pass/fail."""
+    from rich.table import Table
+    tab = Table(title=title, title_justify="left")
+    for col in ("element", "machine", "digital", "largest shift [s]", "at t [s]", "time tolerance [s]",
+                "result"):
+        tab.add_column(col)
+    for cid, s in rep.switchings.items():
+        at = s.at_time
+        tab.add_row(cid, str(len(s.hybrid)), str(len(s.digital)), f"{s.largest_shift:.4g}",
+                    "-" if at is None else f"{at:.4g}", f"{s.time_tolerance:g}",
+                    cell("pass") if s.passed else cell("FAIL: " + s.why(), "bold red"))
     return tab

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..progress import stage
 from ..report.files import write_json
-from .dynamic_check import DynamicReport, dynamic_check, dynamic_table
+from .dynamic_check import DynamicReport, dynamic_check, dynamic_table, switching_table
 from .static_check import StaticReport, static_check, static_table
 from ..report.terminal import styled
 
@@ -65,6 +65,8 @@ def setup_machine(tape, console, report_to=None, *, static: bool = True, dynamic
             rep.files["dynamic_plot"] = rep.dynamic.plot
         if report_to is not None:
             report_to.print(dynamic_table(rep.dynamic))
+            if rep.dynamic.switchings:
+                report_to.print(switching_table(rep.dynamic))
             report_to.print(styled(("dynamic check passed", "green")) if rep.dynamic.passed else
                             styled(("dynamic check FAILED:", "bold red"),
                                    " " + ", ".join(rep.dynamic.failed or [rep.dynamic.status])))

@@ -64,15 +64,17 @@ from .realtime import RealtimeSection
 
 def analog_from_tape(tape: RunTape, kernel: "str | Kernel | None" = None, *,
                      record: list[str] | None = None,
-                     overload_policy: str | None = None) -> AnalogConsole:
+                     overload_policy: str | None = None,
+                     record_every: int | None = None) -> AnalogConsole:
     """An analog console with the tape's patch, pots, ICs and parameters set, in mode IC.
 
-    ``record`` and ``overload_policy`` replace the tape's for callers that need other
-    signals (a check, the optimiser's index) or must not stop on an overload; ``kernel``
+    ``record``, ``record_every`` and ``overload_policy`` replace the tape's for callers that
+    need other signals or samples (a check, the optimiser's index) or must not stop on an
+    overload (recording reads the machine and never changes it); ``kernel``
     may be an already compiled :class:`~hybridsim.machine.kernel.Kernel` to share."""
     run = tape.run
     console = AnalogConsole(tape.patch, step=run.step, method=run.method, time_scale=tape.time_scale,
-                            record=record or run.record, record_every=run.record_every,
+                            record=record or run.record, record_every=record_every or run.record_every,
                             overload_threshold=run.overload_threshold,
                             overload_policy=overload_policy or run.overload_policy,
                             kernel=kernel or run.kernel)

@@ -43,7 +43,9 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
                 limits: tuple[float, float] | None = (-1.0, 1.0),
                 events: Sequence[tuple[float, str]] = (),
                 engineering: Mapping[str, tuple[float, str]] | None = None,
-                pens: tuple[str, str] = ("hybrid", "digital")) -> Path:
+                pens: tuple[str, str] = ("hybrid", "digital"),
+                bands: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None,
+                band_label: str = "tube") -> Path:
     """One pen per channel, stacked like a strip-chart recorder.
 
     ``overlay`` maps a channel name to ``(t_ref, y_ref)`` drawn dashed on the same
@@ -54,7 +56,8 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     which is which.  ``engineering`` maps a channel to ``(scale, label)``: a right-hand
     axis in engineering units (value = MU × scale), for tapes built from a problem.
     ``pens`` name the pen and the overlay in the legend (optimum over baseline:
-    ``("optimum", "baseline")``).
+    ``("optimum", "baseline")``).  ``bands`` maps a channel to ``(lower, upper)`` at ``t``,
+    shaded behind its pen (the dynamic check's tube in time and value), named ``band_label``.
     """
     plt = pyplot()
     names = list(channels)
@@ -64,6 +67,9 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     used: dict[str, object] = {}
     for ax, name in zip(axes[:, 0], names):
         y = np.asarray(channels[name])
+        if bands and name in bands:
+            lo, hi = bands[name]
+            ax.fill_between(t, lo, hi, color="tab:orange", alpha=0.3, lw=0, label=band_label)
         ax.plot(t, y, lw=1.0, color="tab:blue", label=pens[0] if overlay else None)
         if overlay and name in overlay:
             tr, yr = overlay[name]

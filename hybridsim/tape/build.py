@@ -11,7 +11,9 @@ with these extra sections, read by :mod:`hybridsim.checks`:
 ``static_check``   check ICs (MU), DAC values, tolerance, and for every amplifier the
                    expected output and (integrators) derivative from the equations
 ``dynamic_check``  length, tolerance (% of full scale), variables, and the digital
-                   reference (a CSV next to the tape, in MU at the record times)
+                   reference (a CSV next to the tape, in MU at the record times); with a
+                   ``time_tolerance`` > 0, the reference's switch times of every relay and
+                   comparator (``switchings``)
 """
 from __future__ import annotations
 
@@ -196,6 +198,9 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
     envr = ref.env_at(stairstep_sample_times(tref, interrupt, length) if mode == "stairstep" else tref)
     ref_cols = [np.broadcast_to(np.asarray(sc.signals[v].expr(envr), dtype=float), tref.shape)
                 / sc.signals[v].scale for v in variables]
+    from .problem import time_tolerance
+    tau = time_tolerance(dyn, dlen, problem.file)
+    switchings = reference_switchings(ref, patch, sc, dlen, step) if tau > 0 else None
     rfile = tape_path.with_name(tape_path.stem + "_check.csv")
     if write_table_csv(rfile, ["t"] + variables, [tref] + ref_cols):
         changed.append(rfile)
@@ -239,6 +244,10 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
                                                                       positive=True),
                              "variables": variables, "reference": rfile.name, "coefficients": mode,
                              "digital_simulation": dict(problem.reference)}
+    if "time_tolerance" in dyn:
+        tape["dynamic_check"]["time_tolerance"] = tau
+    if switchings is not None:
+        tape["dynamic_check"]["switchings"] = switchings
     for key in ("pace", "optimize"):     # passed on to the parts that read them
         if problem.raw is not None and key in problem.raw:
             tape[key] = _relocated(_plain(problem.raw[key]), Path(problem.file).resolve().parent, tape_dir)
@@ -253,6 +262,25 @@ def build_problem_tape(problem: Problem, out: str | Path | None = None, *, patch
         if patch_written:
             changed.append(Path(problem.patchboard))
     return BuildResult(problem, sc, tape_path, files, tape, auto, changed)
+
+
+#: Elements whose switching the dynamic check compares in time (``time_tolerance`` > 0).
+SWITCHING_KINDS = ("relay", "comparator")
+
+
+def reference_switchings(ref, patch, sc: Scaling, dlen: float, step: float) -> dict[str, list[float]]:
+    """The switch times, in the digital simulation, of every relay and comparator of the patch
+    that represents an expression of the problem, sampled at the machine's steps over the
+    check (so that both sides of the comparison are quantised alike): what the dynamic check
+    matches the machine's switchings against."""
+    n = int(round(dlen / step))
+    grid = np.arange(n + 1) * step
+    out: dict[str, list[float]] = {}
+    for c in patch.of_kind(*SWITCHING_KINDS):
+        sig = sc.signals.get(c.id)
+        if sig is not None and sig.expr is not None:
+            out[c.id] = [round(float(x), 9) for x in ref.switch_times(sig.expr, grid)]
+    return out
 
 
 def stairstep_sample_times(tref: np.ndarray, interrupt: float, run_length: float) -> np.ndarray:

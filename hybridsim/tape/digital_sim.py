@@ -89,6 +89,32 @@ class Reference:
             out[name] = float(np.max(np.abs(np.broadcast_to(e(env), t.shape))))
         return out
 
+    def switch_times(self, expr, t: np.ndarray) -> np.ndarray:
+        """The times in ``t`` (increasing) at which the piecewise-constant ``expr`` (a relay's
+        or a comparator's output) has changed from the sample before, on this solution.
+
+        Evaluated sample by sample in order, so that a relay with hysteresis keeps its state
+        from one sample to the next as the element does (a memoryless evaluation would decide
+        every sample inside the hysteresis band from off)."""
+        t = np.asarray(t, dtype=float)
+        env = self.env_at(t)
+        names = [n for n in sorted(expr.names) if n in env]
+        cols = {n: np.broadcast_to(np.asarray(env[n], dtype=float), t.shape) for n in names}
+        ctx = Context(phase="decide")
+        values = np.empty(len(t))
+        for i in range(len(t)):
+            values[i] = float(expr({n: cols[n][i] for n in names} | {"t": t[i]}, ctx))
+        return switch_times(t, values)
+
+
+def switch_times(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The times of the samples at which a piecewise-constant output ``y`` (a relay or
+    comparator sampled at ``t``) has changed from the sample before."""
+    y = np.asarray(y, dtype=float)
+    if len(y) < 2:
+        return np.zeros(0)
+    return np.asarray(t, dtype=float)[1:][np.diff(y) != 0.0]
+
 
 #: Who is told how far a digital simulation has got: ``callback(problem_name, t, length)``
 #: after every integration segment.  Set for a block of work with :func:`reporting_progress`

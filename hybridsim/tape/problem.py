@@ -59,8 +59,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import TableError
-from ..yamlio import Node, load_yaml
+from ..errors import InputError, TableError
+from ..yamlio import Node, load_yaml, read_number
 from .expressions import Context, Expr, parse
 from .tables import check_table, float_list, table_from_spec
 
@@ -451,6 +451,22 @@ def reference_settings(data: Node, key: str = "reference") -> dict[str, Any]:
                              f"a tolerance between {lo:g} and {hi:g}")
         out[key] = v
     return out
+
+
+def time_tolerance(node: Any, length: float, file: str | None = None) -> float:
+    """The dynamic check's ``time_tolerance`` τ [problem s]: 0 (the default) compares point by
+    point; τ > 0 compares in a tube of half-width τ in time and checks the switching times
+    (:mod:`hybridsim.checks.tube`).  A finite number, 0 ≤ τ < half the check ``length``
+    (a wider window would span the whole check and compare nothing in time)."""
+    tau = read_number(node, "time_tolerance", 0.0, file=file, nonnegative=True,
+                      what="dynamic_check")
+    if not tau < 0.5 * length:
+        place = node.where("time_tolerance") if hasattr(node, "where") else "dynamic_check.time_tolerance"
+        raise InputError(f"dynamic_check time_tolerance {tau:g} s is not below half the check's length "
+                         f"({length:g} s)", file=getattr(node, "file", None) or file, place=place,
+                         expected=f"a time shift in problem seconds, 0 ≤ τ < {0.5 * length:g} s "
+                                  "(a few valve delays or steps, not the run)")
+    return tau
 
 
 def _check_name(name: Any, node: Node, what: str, taken: set[str] | None = None) -> None:
