@@ -98,4 +98,6 @@ def test_pitch_pass_lowers_J_and_the_optimum_passes_its_checks(tmp_path: Path) -
     # passed its static check and its dynamic check against the digital simulation before that run
     dyn = res.setup.dynamic
     assert res.setup.static.passed and dyn.passed and dyn.length == 50.0
+    # the tape's time tolerance went through the rebuild: the jets' switchings were compared
+    assert dyn.time_tolerance == 0.2 and {"relay_uy", "relay_ux", "relay_uz"} <= set(dyn.switchings)
     assert max(dyn.errors.values()) < 0.5 and set(dyn.errors) >= {"a", "q", "de", "p", "r", "phi", "wy"}

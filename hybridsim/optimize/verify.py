@@ -94,9 +94,15 @@ def verified_tape(tape, out: Path, pots: dict[str, float], schedules: dict[str, 
         yy = np.append(np.asarray(mu, float), mu[-1]) / scale
         problem.coefficients[name] = TimeTable(name, tt, yy, "the optimised schedule")
         ver.coefficients.append(name)
+    # the optimum is checked as the tape is: its value and time tolerances (the problem's, unless
+    # the tape was edited since) go into the rebuilt tape's dynamic check
+    problem.dynamic_check = copy.copy(problem.dynamic_check)
+    tape_dyn = tape.sections.get("dynamic_check")
+    for key in ("tolerance", "time_tolerance"):
+        if isinstance(tape_dyn, dict) and key in tape_dyn:
+            problem.dynamic_check[key] = tape_dyn[key]
     if schedules:
         # the DAC holds each value over its interval: so does the reference
-        problem.dynamic_check = copy.copy(problem.dynamic_check)
         problem.dynamic_check["coefficients"] = "stairstep"
     problem.run = dict(problem.run, interrupt=interrupt)
     out = Path(out)

@@ -270,16 +270,14 @@ SWITCHING_KINDS = ("relay", "comparator")
 
 def reference_switchings(ref, patch, sc: Scaling, dlen: float, step: float) -> dict[str, list[float]]:
     """The switch times, in the digital simulation, of every relay and comparator of the patch
-    that represents an expression of the problem, sampled at the machine's steps over the
-    check (so that both sides of the comparison are quantised alike): what the dynamic check
-    matches the machine's switchings against."""
-    n = int(round(dlen / step))
-    grid = np.arange(n + 1) * step
+    that represents an expression of the problem, over the check, on the machine's step grid
+    (both sides of the comparison quantised alike): what the dynamic check matches the
+    machine's switchings against."""
     out: dict[str, list[float]] = {}
     for c in patch.of_kind(*SWITCHING_KINDS):
         sig = sc.signals.get(c.id)
         if sig is not None and sig.expr is not None:
-            out[c.id] = [round(float(x), 9) for x in ref.switch_times(sig.expr, grid)]
+            out[c.id] = [round(float(x), 9) for x in ref.switch_times(sig.expr, step, dlen)]
     return out
 
 

@@ -53,6 +53,9 @@ class Reference:
     nfev: int = 0
     method: str = "DOP853"
     hold: float | None = None
+    #: the delays' input histories and delay times (the simulation's, for re-evaluation)
+    delay_history: dict = field(default_factory=dict)
+    delay_time: dict = field(default_factory=dict)
 
     def states_at(self, t) -> dict[str, np.ndarray]:
         t = np.atleast_1d(np.asarray(t, dtype=float))
@@ -89,22 +92,30 @@ class Reference:
             out[name] = float(np.max(np.abs(np.broadcast_to(e(env), t.shape))))
         return out
 
-    def switch_times(self, expr, t: np.ndarray) -> np.ndarray:
-        """The times in ``t`` (increasing) at which the piecewise-constant ``expr`` (a relay's
-        or a comparator's output) has changed from the sample before, on this solution.
+    def switch_times(self, expr, step: float, length: float | None = None) -> np.ndarray:
+        """The times at which the piecewise-constant ``expr`` (a relay's or a comparator's
+        output) changes on this solution over [0, ``length``], each moved to the first
+        multiple of ``step`` at or after it (where a machine stepping at ``step`` records
+        the change: both sides of a comparison quantised alike).
 
-        Evaluated sample by sample in order, so that a relay with hysteresis keeps its state
-        from one sample to the next as the element does (a memoryless evaluation would decide
-        every sample inside the hysteresis band from off)."""
-        t = np.asarray(t, dtype=float)
-        env = self.env_at(t)
-        names = [n for n in sorted(expr.names) if n in env]
-        cols = {n: np.broadcast_to(np.asarray(env[n], dtype=float), t.shape) for n in names}
-        ctx = Context(phase="decide")
-        values = np.empty(len(t))
-        for i in range(len(t)):
-            values[i] = float(expr({n: cols[n][i] for n in names} | {"t": t[i]}, ctx))
-        return switch_times(t, values)
+        Such an output can change only where the simulation switched a site (an event), began
+        a segment (a table knot, an update point, a delayed change arriving) or started, and
+        it is constant in between: it is evaluated once just after each of those instants, in
+        order, so that a relay with hysteresis keeps its state from one to the next as the
+        element does (a memoryless evaluation would decide inside the hysteresis band from off)."""
+        length = self.length if length is None else float(length)
+        cand = {0.0} | {float(e[0]) for e in self.events} | {float(seg[0]) for seg in self.segments}
+        tc = np.array(sorted(c for c in cand if 0.0 <= c <= length * (1 + 1e-12)))
+        te = np.minimum(tc + 1e-9 * np.maximum(1.0, tc), length)
+        states = self.states_at(te)
+        ctx = Context(phase="decide", delay_history=self.delay_history, delay_time=self.delay_time)
+        values = np.empty(len(tc))
+        for i, t in enumerate(te):
+            ctx.delay_held.clear()        # delayed values from the whole history, at this t
+            env = self.problem.env(float(t), {s: float(v[i]) for s, v in states.items()}, self.hold, ctx)
+            values[i] = float(expr(env, ctx))
+        changed = switch_times(tc, values)
+        return np.ceil(changed / step - 1e-9) * step
 
 
 def switch_times(t: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -279,6 +290,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
         # at a table knot / update point: coefficients may jump, re-decide every mode there
         if t1 < length:
             decide(t1, y)
+    ref.delay_history, ref.delay_time = ctx.delay_history, ctx.delay_time
     return ref
 
 

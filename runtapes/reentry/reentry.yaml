@@ -175,7 +175,7 @@ static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -
 # machine's pot/DAC/step errors) moves that firing by dE/(dE/dt) = 0.125 s, and a jet pulse
 # K25 = 0.32 deg/s^2 shifted by 0.125 s is an error of 0.04 deg/s = 1.3 % FS in r for the
 # pulse's 0.225 s - a property of the grazing relay, not of the patch (README, reentry study).
-dynamic_check: {length: 50.0, tolerance: 0.5, coefficients: stairstep}   # the DACs deliver stairsteps
+dynamic_check: {length: 50.0, tolerance: 0.5, time_tolerance: 0.2, coefficients: stairstep}   # the DACs deliver stairsteps
 # paced at 1000x: 395 s of problem time in 0.395 s of wall time, a DAC update every 1 ms of wall
 # time; realtime: SCHED_FIFO on one CPU where the system grants it (the run says when it does not)
 pace: {mode: paced, realtime: true}

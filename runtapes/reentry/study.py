@@ -99,7 +99,16 @@ def run_paced(api, tape_path: Path, beta: float, out: Path, set_: dict | None = 
                  "dynamic_worst_percent_fs": max(dyn.errors.values()) if dyn else None,
                  "dynamic_worst": max(dyn.errors, key=dyn.errors.get) if dyn else None,
                  "dynamic_at_s": dyn.at_time[max(dyn.errors, key=dyn.errors.get)] if dyn else None,
-                 "dynamic_length_s": dyn.length if dyn else None}
+                 "dynamic_length_s": dyn.length if dyn else None,
+                 "time_tolerance_s": dyn.time_tolerance if dyn else None}
+        if dyn and dyn.time_tolerance > 0:   # the tube in time and value, and the relays' switchings
+            worst = max(dyn.tube_errors, key=dyn.tube_errors.get)
+            shift = max(dyn.switchings, key=lambda k: dyn.switchings[k].largest_shift)
+            check.update(tube_worst=worst, tube_worst_percent_fs=dyn.tube_errors[worst],
+                         tube_at_s=dyn.tube_at_time[worst], switchings_matched=all(
+                             s.passed for s in dyn.switchings.values()),
+                         largest_shift_element=shift, largest_shift_s=dyn.switchings[shift].largest_shift,
+                         largest_shift_at_s=dyn.switchings[shift].at_time)
     tape = api.load_tape(tape_path, set=set_)
     tape.run.record = list(tape.patch.components)     # every signal: the index and the figures read them
     res = api.run(tape, paced=True, time_scale=beta, out=out, checks=False)
@@ -235,7 +244,12 @@ def _checks(c: dict | None) -> str:
     if c is None:
         return "none on the tape"
     dyn = (f"dynamic {'passed' if c['dynamic'] else 'FAILED'} (worst {c['dynamic_worst']} "
-           f"{c['dynamic_worst_percent_fs']:.2f} % FS at {c['dynamic_at_s']:g} s, 0-{c['dynamic_length_s']:g} s)")
+           f"{c['dynamic_worst_percent_fs']:.2f} % FS at {c['dynamic_at_s']:g} s, 0-{c['dynamic_length_s']:g} s")
+    if c.get("tube_worst") is not None:
+        dyn += (f"; tube ±{c['time_tolerance_s']:g} s: worst {c['tube_worst']} {c['tube_worst_percent_fs']:.2f} % FS, "
+                f"largest switching shift {c['largest_shift_s']:.3f} s ({c['largest_shift_element']} at "
+                f"{c['largest_shift_at_s']:g} s)")
+    dyn += ")"
     return f"static {'passed' if c['static'] else 'FAILED'}, {dyn}"
 
 
