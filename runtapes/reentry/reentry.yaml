@@ -169,12 +169,21 @@ time_scale: 1000
 run: {length: 395.0, step: 0.001, interrupt: 1.0, method: rk4, record_every: 100, kernel: straight}
 scaling: {margin: 1.2, pot_tolerance: 0.02}
 static_check: {ics: {a: 0.5, q: -0.1, b: 0.4, p: -0.1, r: 0.05, phi: 0.2, psi: -0.1, de: 2.0, da: -1.5, dr: 1.0}, tolerance: 0.001}
-# Dynamic check: 0-50 s, every jet fires (pitch, roll and yaw pulses from 38 s on).  The check
-# stops before 53.6 s, where the yaw switching function E_z grazes the dead-band edge
-# (dE_z/dt = 0.0024 MU/s there): a state difference of 3e-4 MU (0.03 % FS, the size of the
-# machine's pot/DAC/step errors) moves that firing by dE/(dE/dt) = 0.125 s, and a jet pulse
-# K25 = 0.32 deg/s^2 shifted by 0.125 s is an error of 0.04 deg/s = 1.3 % FS in r for the
-# pulse's 0.225 s - a property of the grazing relay, not of the patch (README, reentry study).
+# Dynamic check: 0-50 s, every jet fires (pitch, roll and yaw pulses from 38 s on), compared
+# as a plot match (seed 000 5.4) with a time tolerance: the machine must lie in the tube of the
+# digital simulation - its [min, max] over t -/+ 0.2 s, widened by 0.5 % FS - and every jet relay
+# must switch as often as in the digital simulation, each switching within 0.2 s of its twin.
+# Why 0.2 s: the machine's states differ from the digital simulation's by a few 1e-4 MU (pots
+# dialled to 1e-4, 16-bit DACs, the 1 ms RK4 step against DOP853), and a switching function E
+# crossing its dead-band edge at dE/dt moves the firing by dE/(dE/dt).  On a clean crossing
+# (dE/dt 0.1-1 MU/s) that is under 3 ms, the 1 ms step's quantum; where E grazes the edge it is
+# large: the yaw line at 53.6 s (dE_z/dt = 0.0024 MU/s) fires 3e-4/0.0024 = 0.125 s early, and at
+# the optimum the roll line creeps to 0.2993 deg (digital) / 0.3012 deg (machine) against the
+# 0.3 deg edge and fires 0.093 s early - the shifted pulse (K22 = 0.34 deg/s^2) is 0.62 % FS of p
+# pointwise although the plots lie on each other.  0.2 s admits 3e-4 MU at dE/dt down to
+# 0.0015 MU/s; it is of the 0.14 s valve delay's size (a lag the vehicle lives with anyway),
+# 200 steps, a fifth of the 1 s data interval.  A missing or extra firing, a shift beyond
+# 0.2 s, or a value error of 0.5 % FS where the reference is flat still fails.
 dynamic_check: {length: 50.0, tolerance: 0.5, time_tolerance: 0.2, coefficients: stairstep}   # the DACs deliver stairsteps
 # paced at 1000x: 395 s of problem time in 0.395 s of wall time, a DAC update every 1 ms of wall
 # time; realtime: SCHED_FIFO on one CPU where the system grants it (the run says when it does not)
