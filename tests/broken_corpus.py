@@ -238,7 +238,7 @@ BUILD_RECORDS = {"pot_listing", "scaling", "autopatch"}
 #: one of their entries stands for all in the de-duplication of cases.
 ID_MAPS = {"pots", "ics", "params", "dacs", "states", "constants", "equations", "define", "maxima",
            "signals", "rates", "expected", "coefficients", "side_conditions", "effectors", "aero",
-           "aps", "faults", "weights"}
+           "aps", "faults", "weights", "switchings"}
 
 
 def _set(data: Any, path: tuple, value: Any, delete: bool = False) -> Any:

@@ -137,10 +137,10 @@ def test_a_real_error_still_fails_with_the_tube(built):
 
 def test_a_missing_switching_fails_whatever_tau(built):
     """x started 0.04 low reaches d only at 11 s: one switching on the machine, two in the
-    digital simulation - fails even with τ near half the check."""
+    digital simulation - fails even with τ = 2.5 s (the unpaired 7.0 s is not within τ of the end)."""
     tape = load_tape(built[0])
     tape.ics["x"] = (X0 - 0.04) / tape.sections["scaling"]["signals"]["x"]["scale"]
-    tape.sections["dynamic_check"]["time_tolerance"] = 4.9
+    tape.sections["dynamic_check"]["time_tolerance"] = 2.5
     rep = dynamic_check(tape)
     s, = rep.switchings.values()
     assert not rep.passed and not s.count_matches
@@ -242,3 +242,14 @@ def test_bad_time_tolerance_and_switchings_on_the_tape(built, tmp_path, capsys):
         f.write_text(yaml.safe_dump(d, sort_keys=False))
         flat = cli_error(["check", str(f), "--dynamic", "--out", str(tmp_path / f"o{i}")], capsys)
         assert message in flat and f.name in flat and "line" in flat, (message, flat)
+
+
+def test_an_unpaired_switching_at_the_end_of_the_span_is_not_a_mismatch():
+    """A switching within τ of the check's end may have its twin just past the end."""
+    from hybridsim.checks.tube import Switching
+    near = Switching("r", np.array([1.0, 9.95]), np.array([1.02]), 0.1, 10.0)
+    assert near.passed and near.count_matches and near.largest_shift == pytest.approx(0.02)
+    far = Switching("r", np.array([1.0, 9.5]), np.array([1.02]), 0.1, 10.0)
+    assert not far.passed and "2 switchings on the machine, 1 in the digital" in far.why()
+    late = Switching("r", np.array([1.0, 5.0]), np.array([1.0, 5.15]), 0.1, 10.0)
+    assert not late.passed and late.largest_shift == pytest.approx(0.15) and late.at_time == 5.15

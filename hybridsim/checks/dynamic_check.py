@@ -155,7 +155,7 @@ def dynamic_check(tape, kernel=None, plot: str | Path | None = None) -> DynamicR
     keep = inside & (np.round(tr.t / run.step).astype(np.int64) % every == 0) if observed else inside
     rep = DynamicReport(tolerance=tol, t=tr.t[keep], length=dlen, time_tolerance=tau)
     for cid, digital in observed.items():
-        rep.switchings[cid] = Switching(cid, switch_times(tr.t[inside], tr[cid][inside]), digital, tau)
+        rep.switchings[cid] = Switching(cid, switch_times(tr.t[inside], tr[cid][inside]), digital, tau, dlen)
     rep.overloads = [o.id for o in con.overloads()]
     if st:
         rep.status = con.stop_reason or "stopped"

@@ -17,7 +17,8 @@ value.  Here:
   the tube error is the pointwise error, bit for bit;
 - the **switching times** of every relay or comparator the check observes, on the machine
   and in the digital simulation, matched in order: a different number of switchings, or a
-  matched shift beyond τ, fails.  The tube alone would let a missing or an extra pulse
+  matched shift beyond τ, fails (an unpaired switching within τ of the span's end is not
+  counted: its twin may lie just past the end).  The tube alone would let a missing or an extra pulse
   through where the band is wide; the switching comparison does not.
 """
 from __future__ import annotations
@@ -75,16 +76,31 @@ class Switching:
     hybrid: np.ndarray
     digital: np.ndarray
     time_tolerance: float
+    length: float | None = None     # the compared span [0, length]
+
+    def matched(self) -> tuple[np.ndarray, np.ndarray]:
+        """The switchings paired in order.  Where one side has more, the extra ones are
+        dropped when they all lie within τ of the end of the span (their twins may fall just
+        past it); otherwise both lists are returned whole (and the counts differ)."""
+        h, d = self.hybrid, self.digital
+        n = min(len(h), len(d))
+        if self.length is not None and len(h) != len(d):
+            extra = (h if len(h) > n else d)[n:]
+            if np.all(extra > self.length - self.time_tolerance):
+                return h[:n], d[:n]
+        return h, d
 
     @property
     def count_matches(self) -> bool:
-        return len(self.hybrid) == len(self.digital)
+        h, d = self.matched()
+        return len(h) == len(d)
 
     @property
     def shifts(self) -> np.ndarray:
         """Machine minus digital switch time, for the switchings matched in order."""
-        n = min(len(self.hybrid), len(self.digital))
-        return self.hybrid[:n] - self.digital[:n]
+        h, d = self.matched()
+        n = min(len(h), len(d))
+        return h[:n] - d[:n]
 
     @property
     def largest_shift(self) -> float:
@@ -95,7 +111,7 @@ class Switching:
     def at_time(self) -> float | None:
         """The digital switch time of the largest shift (None: no switching)."""
         s = self.shifts
-        return float(self.digital[int(np.argmax(np.abs(s)))]) if len(s) else None
+        return float(self.matched()[1][int(np.argmax(np.abs(s)))]) if len(s) else None
 
     @property
     def passed(self) -> bool:

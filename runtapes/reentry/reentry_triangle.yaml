@@ -20,10 +20,15 @@ description: >-
 coefficients:
   alpha_c: {csv: commands.csv, column: alpha_c_tri, time_column: t}
   phi_c: {csv: commands.csv, column: phi_c_tri, time_column: t}
-# Dynamic check 0-25 s (pitch jets firing on the first ramp from ~15 s): from 27.9 s pitch pulses
-# of the ramp graze the dead-band edge and fire at slightly different times on the machine than
-# in the digital simulation (de 0.60 % FS at 27.9 s, 1.6 % at 33.6 s over 0-50 s) - the grazing
-# relay of reentry.yaml's dynamic-check note, on this command.
-dynamic_check: {length: 25.0, tolerance: 0.5, coefficients: stairstep}
+# Dynamic check 0-30 s with reentry.yaml's time tolerance (0.2 s; the reasoning is there): the
+# pitch jets fire on the first ramp from ~15 s, and from 27.9 s the ramp's pitch pulses graze the
+# dead-band edge and fire a little earlier or later on the machine (pointwise de 0.60 % FS at
+# 27.9 s; in the tube 0.11 %, every switching within 0.021 s).  The check ends at 30 s: from
+# 33 s the slow ramps (0.04 deg/s) hold the pitch switching function at the edge long enough that
+# a pulse's two edges move apart (0.09 s at 35.0 s, 1.9 s at 87 s over 0-395 s), the impulse
+# delivered differs and the states stay apart after it (de 1.5 % FS outside the tube at 33.4 s;
+# over the whole run 2.6 %, and the roll jets switch 154 times on the machine, 152 in the
+# digital simulation) - a real divergence of the grazing relay, not a shift in time.
+dynamic_check: {length: 30.0, tolerance: 0.5, time_tolerance: 0.2, coefficients: stairstep}
 tape: built/reentry_triangle.yaml
 output: ../../out/reentry_triangle
