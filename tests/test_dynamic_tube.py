@@ -253,3 +253,16 @@ def test_an_unpaired_switching_at_the_end_of_the_span_is_not_a_mismatch():
     assert not far.passed and "2 switchings on the machine, 1 in the digital" in far.why()
     late = Switching("r", np.array([1.0, 5.0]), np.array([1.0, 5.15]), 0.1, 10.0)
     assert not late.passed and late.largest_shift == pytest.approx(0.15) and late.at_time == 5.15
+
+
+def test_the_reference_covers_its_last_instant(tmp_path):
+    """The integration loop may stop a hair (≤ 1e-9 relative) short of the length; the sample
+    at the length is the last segment's, not zero (the triangle test's reference once read 0
+    at t = 30 s: 'a' 21.7 % FS at the check's last sample)."""
+    from hybridsim.tape.digital_sim import simulate
+    from hybridsim.tape.problem import load_problem
+    ref = simulate(load_problem(_problem(tmp_path)), 10.0)
+    t0, t1, sol = ref.segments[-1]
+    ref.segments[-1] = (t0, 10.0 - 1e-9 * 10.0, sol)
+    x = ref.states_at(np.array([10.0]))["x"][0]
+    assert x == pytest.approx(X0 + C * 10.0, abs=1e-9) and x != 0.0

@@ -221,16 +221,21 @@ def reference_switchings(sec, tape, dlen: float) -> dict[str, np.ndarray]:
 def overlay_title(rep: DynamicReport, name: str, faults: list[str] | None = None) -> str:
     """The overlay chart's title: PASS/FAIL, the worst error in % FS, the injected faults."""
     head = f"dynamic check {'PASS' if rep.passed else 'FAIL'}: {name}"
-    if rep.errors:
+    tube = rep.time_tolerance > 0 and rep.tube_errors
+    if rep.errors and not tube:
         worst = max(rep.errors, key=rep.errors.get)
         head += (f" — worst {rep.errors[worst]:.3g} % FS on {worst} at t = {rep.at_time[worst]:.4g} s "
                  f"(tolerance {rep.tolerance:g} %)")
-    lines = [head, "hybrid (solid) vs digital simulation (dashed)"]
-    if rep.time_tolerance > 0 and rep.tube_errors:
+    lines = [head]
+    if tube:
         worst = max(rep.tube_errors, key=rep.tube_errors.get)
+        point = max(rep.errors, key=rep.errors.get)
         shift = max((s.largest_shift for s in rep.switchings.values()), default=0.0)
-        lines[1] += (f"; tube ±{rep.time_tolerance:g} s (shaded): worst {rep.tube_errors[worst]:.3g} % FS "
-                     f"outside on {worst}; largest switching shift {shift:.3g} s")
+        lines.append(f"tube ±{rep.time_tolerance:g} s (shaded): worst {rep.tube_errors[worst]:.3g} % FS outside on "
+                     f"{worst} at t = {rep.tube_at_time[worst]:.4g} s (tolerance {rep.tolerance:g} %); "
+                     f"largest switching shift {shift:.3g} s")
+        lines.append(f"pointwise worst {rep.errors[point]:.3g} % FS on {point} at t = {rep.at_time[point]:.4g} s")
+    lines.append("hybrid (solid) vs digital simulation (dashed)")
     if faults:
         lines.append("injected fault: " + "; ".join(faults))
     return "\n".join(lines)

@@ -65,7 +65,10 @@ class Reference:
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
             t_next = t1 if last else self.segments[k + 1][0]
-            mask = (t >= t0) & ((t < t_next) | (last & (t <= t1 + 1e-12)))
+            # the last segment covers the end of the solution: the integration loop stops within
+            # 1e-12·t of it, so its end may fall a hair short of ``length``
+            end = max(t1, self.length) + 1e-9 * max(1.0, self.length)
+            mask = (t >= t0) & ((t < t_next) | (last & (t <= end)))
             if k == 0:
                 mask |= t < t0
             if np.any(mask):
