@@ -26083,7 +26083,7 @@ static_check:
     kfz:
       output: -0.0
 dynamic_check:
-  length: 25.0
+  length: 30.0
   tolerance: 0.5
   variables:
   - a
@@ -26105,6 +26105,20 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+  time_tolerance: 0.2
+  switchings:
+    jy:
+    - 14.0
+    - 14.237
+    - 20.0
+    - 20.233
+    - 24.083
+    - 24.306
+    - 27.529
+    - 27.756
+    - 30.0
+    jx: []
+    jz: []
 pace:
   mode: paced
   realtime: true
