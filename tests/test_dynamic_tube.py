@@ -266,3 +266,10 @@ def test_the_reference_covers_its_last_instant(tmp_path):
     ref.segments[-1] = (t0, 10.0 - 1e-9 * 10.0, sol)
     x = ref.states_at(np.array([10.0]))["x"][0]
     assert x == pytest.approx(X0 + C * 10.0, abs=1e-9) and x != 0.0
+
+
+def test_the_run_report_page_shows_the_tube_and_the_switchings(built, tmp_path):
+    assert main(["run", str(built[0]), "--out", str(tmp_path), "--quiet"]) == 0
+    page, = tmp_path.glob("*_report.html")
+    text = page.read_text(encoding="utf-8")
+    assert 'id="switchings"' in text and "tube error [% FS]" in text and "±0.12 s" in text

@@ -120,9 +120,22 @@ def html_report(summary: Mapping[str, Any], *, pots: list[dict] | None = None,
             checks.append(f"<p>dynamic check: <b>{'passed' if dy.get('passed') else 'FAILED'}</b> over "
                           f"{_fmt(dy.get('length_s'))} s, tolerance {_fmt(dy.get('tolerance_percent_fs'))} % FS</p>")
             errs = dy.get("max_error_percent_fs") or {}
-            checks.append(_table(["variable", "max error [% FS]", "at t [s]"],
-                                 [(v, e, (dy.get("at_time") or {}).get(v)) for v, e in errs.items()],
-                                 "dynamic_check"))
+            tube = dy.get("tube_error_percent_fs")
+            if tube:     # a time tolerance: the tube error decides, the pointwise error beside it
+                checks.append(f"<p>in a tube of ±{_fmt(dy.get('time_tolerance_s'))} s in time</p>")
+                checks.append(_table(["variable", "max error [% FS]", "at t [s]", "tube error [% FS]", "at t [s]"],
+                                     [(v, e, (dy.get("at_time") or {}).get(v), tube.get(v),
+                                       (dy.get("tube_at_time") or {}).get(v)) for v, e in errs.items()],
+                                     "dynamic_check"))
+                sw = dy.get("switchings") or {}
+                checks.append(_table(["element", "machine", "digital", "largest shift [s]", "at t [s]", "result"],
+                                     [(k, x.get("hybrid_count"), x.get("digital_count"), x.get("largest_shift_s"),
+                                       x.get("at_time"), "pass" if x.get("passed") else x.get("why"))
+                                      for k, x in sw.items()], "switchings"))
+            else:
+                checks.append(_table(["variable", "max error [% FS]", "at t [s]"],
+                                     [(v, e, (dy.get("at_time") or {}).get(v)) for v, e in errs.items()],
+                                     "dynamic_check"))
         parts.append(_section("Setup checks", "\n".join(checks) or "<p>none</p>"))
     pace = summary.get("pace") or {}
     if pace.get("mode") == "paced":
