@@ -99,5 +99,6 @@ def test_pitch_pass_lowers_J_and_the_optimum_passes_its_checks(tmp_path: Path) -
     dyn = res.setup.dynamic
     assert res.setup.static.passed and dyn.passed and dyn.length == 50.0
     # the tape's time tolerance went through the rebuild: the jets' switchings were compared
-    assert dyn.time_tolerance == 0.2 and {"relay_uy", "relay_ux", "relay_uz"} <= set(dyn.switchings)
+    assert dyn.time_tolerance == 0.2 and set(dyn.switchings) == {"jy", "jx", "jz"}   # the hand patch's jet relays
+    assert all(s.passed and len(s.digital) > 0 for s in dyn.switchings.values())
     assert max(dyn.errors.values()) < 0.5 and set(dyn.errors) >= {"a", "q", "de", "p", "r", "phi", "wy"}

@@ -136,7 +136,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
         reports = {}
         for beta, tp in ((1000, tape1000), (100, tape100)):
             rdir = out / f"beta{beta}"
-            rpath = rdir / "reentry_optimize.json"
+            rpath = rdir / f"{tp.stem}_optimize.json"
             if not (reuse and rpath.exists()):
                 api.optimize(tp, rdir)
             reports[beta] = json.loads(rpath.read_text(encoding="utf-8"))
