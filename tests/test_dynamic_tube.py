@@ -269,7 +269,7 @@ def test_the_reference_covers_its_last_instant(tmp_path):
 
 
 def test_the_run_report_page_shows_the_tube_and_the_switchings(built, tmp_path):
-    assert main(["run", str(built[0]), "--out", str(tmp_path), "--quiet"]) == 0
+    assert main(["run", str(built[0]), "--unpaced", "--out", str(tmp_path), "--quiet"]) == 0
     page, = tmp_path.glob("*_report.html")
     text = page.read_text(encoding="utf-8")
     assert 'id="switchings"' in text and "tube error [% FS]" in text and "±0.12 s" in text
