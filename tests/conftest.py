@@ -1,16 +1,52 @@
 """Shared test fixtures: paths, small patches built in code, and the check that a command
-refuses bad input the way every command must (one error line, exit 2, no traceback)."""
+refuses bad input the way every command must (one error line, exit 2, no traceback).
+
+The suite keeps out of the user's files: it compiles into its own kernel cache under pytest's
+temporary directory (cold on every run, so CI measures what a fresh machine pays), keeps
+matplotlib's font cache and hypothesis's files there too (and no example database).  The cache is
+chosen in :func:`pytest_configure`, before any test module imports hybridsim (and so numba):
+``hybridsim.machine`` reads ``$HYBRIDSIM_CACHE`` when it is imported, and every subprocess a
+test starts inherits it.  ``HYBRIDSIM_TEST_CACHE=DIR`` names a cache to keep between runs
+instead (a warm cache for quick local runs of a few files).  Nothing in this module imports
+hybridsim at import time.
+"""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
-from hybridsim.machine import AnalogConsole, patch_from_mapping
-
 ROOT = Path(__file__).resolve().parent.parent
 RUNTAPES = ROOT / "runtapes"
 PATCHBOARDS = ROOT / "patchboards"
+
+#: Set by the first pytest process (the xdist controller too) to the suite's kernel cache;
+#: workers and subprocesses inherit it and so share one cache.
+TEST_CACHE_ENV = "HYBRIDSIM_TEST_CACHE"
+
+
+@pytest.hookimpl(trylast=True)      # after pytest's tmp_path setup
+def pytest_configure(config: pytest.Config) -> None:
+    """Point hybridsim's kernel cache, numba's cache and matplotlib's config at the suite's
+    own directory (pytest's base temporary directory, shared by xdist workers)."""
+    base = os.environ.get(TEST_CACHE_ENV)
+    if not base:
+        base = str(config._tmp_path_factory.getbasetemp() / "hybridsim-cache")
+        os.environ[TEST_CACHE_ENV] = base
+    cache = Path(base)
+    cache.mkdir(parents=True, exist_ok=True)
+    os.environ["HYBRIDSIM_CACHE"] = str(cache)
+    os.environ["NUMBA_CACHE_DIR"] = str(cache / "numba")
+    os.environ["MPLCONFIGDIR"] = str(cache / "matplotlib")
+    os.environ["HYPOTHESIS_STORAGE_DIRECTORY"] = str(cache / "hypothesis")
+    import sys
+    numba_config = sys.modules.get("numba.core.config")
+    if numba_config is not None:    # a plugin imported numba first: move its cache too
+        numba_config.CACHE_DIR = str(cache / "numba")
+    from hypothesis import settings
+    settings.register_profile("hybridsim-tests", database=None)
+    settings.load_profile("hybridsim-tests")
 
 
 #: A small valid patchboard (a harmonic oscillator) that the bad-input tests break one key at a time.
@@ -44,10 +80,12 @@ def cli_error(argv: list[str], capsys) -> str:
 
 def make_patch(*components: dict, name: str = "test"):
     """A validated patch from component mappings."""
+    from hybridsim.machine import patch_from_mapping
     return patch_from_mapping({"patchboard": name, "components": list(components)})
 
 
-def console_for(*components: dict, step: float = 0.01, **kw) -> AnalogConsole:
+def console_for(*components: dict, step: float = 0.01, **kw):
+    from hybridsim.machine import AnalogConsole
     return AnalogConsole(make_patch(*components), step=step, **kw)
 
 
