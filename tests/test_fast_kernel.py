@@ -74,13 +74,13 @@ def test_a_pot_change_is_data_to_the_fast_kernel():
     fast = cons["fast"]
     fast.operate(100, final=True)
     first = fast.trace().values.copy()
-    module, n_sigs = fast.kernel.module, len(fast.kernel.module.run_steps.signatures)
+    module, n_sigs = fast.kernel.module, len(fast.kernel.module.run_schedule.signatures)
     for c in cons.values():
         c.set_pot("g", 0.2)
         c.reset()
         c.operate(100, final=True)
     assert fast.kernel.module is module
-    assert len(module.run_steps.signatures) == n_sigs == 1
+    assert len(module.run_schedule.signatures) == n_sigs == 1
     assert not np.array_equal(fast.trace().values, first)
     np.testing.assert_allclose(fast.trace().values, cons["straight"].trace().values, rtol=0, atol=1e-13)
 

@@ -168,18 +168,22 @@ def test_changing_pots_and_dacs_never_recompiles():
     a.reset()
     a.operate(10)
     assert len(disp.signatures) == n_sigs == 1
-    assert len(a.kernel.module.run_steps.signatures) == 1
+    assert len(a.kernel.module.run_schedule.signatures) == 1
 
 
 def test_compiled_kernels_are_cached_across_processes(tmp_path):
     script = textwrap.dedent(f"""
         import json, sys
+        import numpy as np
         from hybridsim.machine import AnalogConsole, load_patchboard
         p = load_patchboard({str(PATCHBOARDS / 'damped.yaml')!r})
         c = AnalogConsole(p, step=0.01)
         c.operate(10)
-        d = c.kernel.module.run_steps
-        print(json.dumps({{"hits": sum(d.stats.cache_hits.values()), "misses": sum(d.stats.cache_misses.values())}}))
+        c.run_batch(np.tile(c.p, (2, 1)), 2, 5)
+        mod = c.kernel.module
+        d = mod.run_schedule
+        print(json.dumps({{"hits": sum(d.stats.cache_hits.values()), "misses": sum(d.stats.cache_misses.values()),
+                          "loops": len(mod._run.signatures), "schedules": len(d.signatures)}}))
     """)
     env = dict(os.environ, HYBRIDSIM_CACHE=str(tmp_path))
     import json
@@ -188,6 +192,8 @@ def test_compiled_kernels_are_cached_across_processes(tmp_path):
     second = json.loads(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
                                        text=True, check=True).stdout.strip().splitlines()[-1])
     assert first["misses"] >= 1 and first["hits"] == 0
+    # stepping, a schedule and a batch share one compiled run loop (no literal-typed variant)
+    assert first["loops"] == 1 and first["schedules"] == 1, first
     assert second["hits"] >= 1 and second["misses"] == 0
     assert list((tmp_path / "kernels").glob("*.py"))
 

@@ -277,7 +277,7 @@ def test_changing_scale_width_and_table_values_never_recompiles():
     patch = _new_kinds_patch(locate=True)
     c = AnalogConsole(patch, step=0.01, record=["f", "mo"])
     c.operate(50)
-    n = len(c.kernel.module.run_steps.signatures)
+    n = len(c.kernel.module.run_schedule.signatures)
     before = c.read("f")
     c.set_param("f", "scale", 4.0)
     c.set_param("mo", "width", 0.1)
@@ -289,7 +289,7 @@ def test_changing_scale_width_and_table_values_never_recompiles():
     c2 = AnalogConsole(patch2, step=0.01)
     c2.operate(5)
     assert c2.kernel.module is c.kernel.module
-    assert len(c.kernel.module.run_steps.signatures) == n == 1
+    assert len(c.kernel.module.run_schedule.signatures) == n == 1
     assert c.read("f") != before
 
 

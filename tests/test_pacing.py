@@ -123,7 +123,7 @@ def test_prepare_resolves_every_compiled_call_of_the_interrupt_loop(tmp_path):
     mod = dc.analog.kernel.module
     dc.prepare()
     dc._warm()
-    for name in ("load_dacs", "run_steps", "start"):
+    for name in ("load_dacs", "run_schedule", "start"):
         assert getattr(mod, name).signatures, name
     # and the warm-up leaves nothing behind: the same trace as a console that never warmed
     assert np.array_equal(dc.run().trace.values, DigitalConsole(tape, mode="unpaced").run().trace.values)

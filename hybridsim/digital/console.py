@@ -341,7 +341,7 @@ class DigitalConsole:
         a = self.analog
         a.warm_up()
         keep = a.snapshot()
-        a.operate(0, False)     # compile/load run_steps outside the timed run
+        a.operate(0, False)     # the stepping entry (run_schedule) resolved outside the timed run
         # one whole interval, thrown away: the stepping code and the recorder are touched
         a.operate(self.tape.run.steps_per_interval, True)
         a.restore(keep)

@@ -363,7 +363,7 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
     nt = dac_tables.shape[0]
     for r in prange(n):
         done = np.zeros(1, dtype=np.int64)
-        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, k0, 0, n_int, n_int - 1, spi, h,
+        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, k0, np.int64(0), n_int, n_int - 1, spi, h,
                                  method, dac_slot, dac_scale, dac_q, dac_ramp, dac_tables[r % nt], rec_idx,
                                  rec_every, REC_T[r], REC_V[r], CNT[r], watch, thr, OVL_T[r],
                                  OVL_PEAK[r], stop_on_overload, done)
@@ -843,7 +843,7 @@ FUSED_WRAPPERS = '''
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     done = np.zeros(1, dtype=np.int64)
-    return _run(x, p, m, v, k0, 0, 1, 0 if final else -1, nsteps, h, method,
+    return _run(x, p, m, v, k0, np.int64(0), np.int64(1), 0 if final else -1, nsteps, h, method,
                 np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64),
                 np.zeros((1, 0)),
                 rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,

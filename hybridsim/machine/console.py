@@ -26,6 +26,9 @@ STATUS_TEXT = {0: "completed", 1: "overload", 2: "non-finite value (overload bey
 
 #: Largest trace the recorder allocates (times and recorded signals, 8 bytes each).
 RECORDER_LIMIT_BYTES = 2 * 1024 ** 3
+#: The DAC arguments of a schedule call that loads no DAC (slots, scale, quantum, ramp, table).
+_NO_DACS = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64),
+            np.zeros((1, 0)))
 
 
 def recorder_bytes(n_records: int, n_signals: int) -> int:
@@ -138,6 +141,7 @@ class AnalogConsole:
         self._rec_t = np.zeros(0)
         self._rec_v = np.zeros((0, len(self._rec_idx)))
         self._cnt = np.zeros(2, dtype=np.int64)
+        self._done = np.zeros(1, dtype=np.int64)     # operate's intervals-done scratch
         self.reset()
 
     # ------------------------------------------------------------------ modes
@@ -273,13 +277,16 @@ class AnalogConsole:
         if self._cnt[0] + nsteps // self.record_every + 2 > self._rec_t.shape[0]:
             self._ensure_capacity(nsteps)
         self._cnt[1] = 0
-        # once compiled, call numba's dispatcher directly: this runs once per interrupt
-        run = (self.kernel.module.run_steps if "run_steps" in self.kernel.compile_seconds
-               else self.kernel.run_steps)
-        st = run(self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, nsteps, final,
-                 self.step, METHODS[self.method], self._rec_idx, self.record_every, self._rec_t,
-                 self._rec_v, self._cnt, self._watch, self.threshold, self.ovl_t, self.ovl_peak,
-                 self.policy != "flag")
+        # One interval of nsteps without DACs through the schedule entry: the kernel's one
+        # stepping entry point, so a wiring compiles its run loop once (run_steps, a second
+        # entry over the same loop, cost as much again cold).  Once compiled, numba's
+        # dispatcher is called directly: this runs once per interrupt.
+        run = (self.kernel.module.run_schedule if "run_schedule" in self.kernel.compile_seconds
+               else self.kernel.run_schedule)
+        st = run(self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, 0, 1,
+                 0 if final else -1, nsteps, self.step, METHODS[self.method], *_NO_DACS,
+                 self._rec_idx, self.record_every, self._rec_t, self._rec_v, self._cnt, self._watch,
+                 self.threshold, self.ovl_t, self.ovl_peak, self.policy != "flag", self._done)
         self.k += int(self._cnt[1])
         if st:
             self.mode = "HOLD"
