@@ -17,16 +17,26 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: str | Path) -> Path:
-    """Write ``fig`` as PNG, whole or not at all, and close it."""
-    plt = pyplot()
+def figure(**kw):
+    """A figure on its own Agg canvas, without pyplot: no figure registry, no backend
+    selection, and pyplot's import (a third of a small ``hybridsim run``'s plotting time)
+    not paid.  The same pixels as ``pyplot.figure(**kw)`` on Agg."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(**kw)
+    FigureCanvasAgg(fig)
+    return fig
 
+
+def save_figure(fig, path: str | Path) -> Path:
+    """Write ``fig`` as PNG, whole or not at all, and close it (a pyplot figure)."""
     def _w(p: Path) -> None:
         fig.savefig(p, format="png", dpi=100)
     try:
         return write_atomic(path, _w)
     finally:
-        plt.close(fig)
+        if getattr(fig.canvas, "manager", None) is not None:   # made by pyplot: unregister it
+            pyplot().close(fig)
 
 
 #: How each kind of event is drawn on a strip chart: (colour, line style, legend text).
@@ -56,11 +66,10 @@ def strip_chart(path: str | Path, t: np.ndarray, channels: Mapping[str, np.ndarr
     ``pens`` name the pen and the overlay in the legend (optimum over baseline:
     ``("optimum", "baseline")``).
     """
-    plt = pyplot()
     names = list(channels)
     n = max(1, len(names))
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(9, min(1.6 * n + 1.4, 30)), squeeze=False,
-                             layout="constrained")
+    fig = figure(figsize=(9, min(1.6 * n + 1.4, 30)), layout="constrained")
+    axes = fig.subplots(n, 1, sharex=True, squeeze=False)
     used: dict[str, object] = {}
     for ax, name in zip(axes[:, 0], names):
         y = np.asarray(channels[name])
