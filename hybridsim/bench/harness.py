@@ -32,7 +32,7 @@ TARGETS = {
     "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
     "warm_run_s": ("warm-cache `hybridsim run` of a small tape <= 1.5 s process time", "<=", 1.5),
 }
-SMALL_TAPE = "harmonic.yaml"
+SMALL_TAPE = "mathieu.yaml"   # the README quick start's tape
 
 def machine_info() -> dict:
     import os
@@ -165,20 +165,26 @@ class _Bench:
                    "wall = time.perf_counter() - t0\n"
                    "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
                    "print(r.returncode, wall, u.ru_utime + u.ru_stime, u.ru_maxrss)\n")
+        def timed(cmd: list[str]) -> tuple[float, float, float]:
+            r = subprocess.run([sys.executable, "-c", wrapper] + cmd, capture_output=True, text=True,
+                               cwd=str(self.root))
+            rc, wall, cpu, rss = r.stdout.split()
+            if int(rc) != 0:
+                raise RuntimeError(f"{' '.join(cmd[2:4])} exited {rc}")
+            return float(wall), float(cpu), int(rss) / 1024.0
+        reps = 2 if self.quick else 4
         with tempfile.TemporaryDirectory(prefix="hybridsim-bench-run-") as outdir:
             cmd = [sys.executable, "-m", "hybridsim.cli", "run", str(path), "--quiet", "--out", outdir]
-            rows = []
-            for i in range(2 if self.quick else 4):   # the first warms the cache
-                r = subprocess.run([sys.executable, "-c", wrapper] + cmd, capture_output=True, text=True,
-                                   cwd=str(self.root))
-                rc, wall, cpu, rss = r.stdout.split()
-                if int(rc) != 0:
-                    return {"error": f"hybridsim run exited {rc}"}
-                rows.append((float(wall), float(cpu), int(rss) / 1024.0))
+            try:
+                rows = [timed(cmd) for _ in range(reps)]     # the first warms the cache
+                # the part of it that is Python importing the command line (before any kernel)
+                imports = [timed([sys.executable, "-c", "import hybridsim.cli.run"]) for _ in range(reps - 1)]
+            except RuntimeError as exc:
+                return {"error": str(exc)}
         warm = rows[1:]
         return {"tape": path.name, "wall_s": _median([w for w, _, _ in warm]),
                 "cpu_s": _median([c for _, c, _ in warm]), "peak_rss_mb": max(m for _, _, m in warm),
-                "first_wall_s": rows[0][0]}
+                "first_wall_s": rows[0][0], "import_wall_s": _median([w for w, _, _ in imports])}
 
 def _met(key: str, value) -> bool | None:
     if value is None or (isinstance(value, float) and value != value):

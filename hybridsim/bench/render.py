@@ -135,7 +135,9 @@ def render_markdown(results: dict) -> str:
     wr = results.get("warm_run")
     if wr and "error" not in wr:
         L += ["", f"Whole `hybridsim run {wr['tape']} --quiet` process with the kernel cache warm: "
-                  f"{wr['wall_s']:.2f} s wall, {wr['cpu_s']:.2f} s CPU, peak RSS {wr['peak_rss_mb']:.0f} MB. "
+                  f"{wr['wall_s']:.2f} s wall, {wr['cpu_s']:.2f} s CPU, peak RSS {wr['peak_rss_mb']:.0f} MB"
+                  + (f" (of which importing the command line {wr['import_wall_s']:.2f} s wall)"
+                     if wr.get("import_wall_s") is not None else "") + ". "
                   f"Harness peak RSS {results['harness_peak_rss_mb']:.0f} MB."]
     ab = results.get("autopatch_build")
     if ab and "error" not in ab:

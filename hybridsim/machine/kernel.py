@@ -92,7 +92,13 @@ def _load_module(source: str, stem: str) -> ModuleType:
 
 @dataclass
 class Kernel:
-    """A compiled patch: its layout, module (start/stage/run loop) and op program."""
+    """A compiled patch: its layout, module (start/stage/run loop) and op program.
+
+    Python steps the machine through one entry, ``run_schedule`` (a plain stretch of steps
+    is one interval without DACs), and ``run_batch`` for many runs: each entry point is
+    compiled with its own copy of the run loop, so a second stepping entry (``run_steps``,
+    still the loop's inner function in the generic kernels) would cost a wiring's cold
+    compile again."""
 
     patch: Patch
     layout: Layout
@@ -114,9 +120,6 @@ class Kernel:
 
     def start(self, *args):
         return self._timed("start", self.module.start, *args)
-
-    def run_steps(self, *args):
-        return self._timed("run_steps", self.module.run_steps, *args)
 
     def run_schedule(self, *args):
         return self._timed("run_schedule", self.module.run_schedule, *args)
