@@ -22,6 +22,9 @@ from hybridsim.tape.runtape import load_tape
 
 from conftest import ROOT
 
+#: One xdist worker runs the whole module: the built ascent tape is built once, not once per worker.
+pytestmark = pytest.mark.xdist_group("ascent")
+
 ASCENT = ROOT / "runtapes" / "ascent"
 
 

@@ -25,6 +25,10 @@ from hybridsim.errors import HybridsimError, InputError
 from hybridsim.report.files import OutputError, write_json, write_text
 from hybridsim.yamlio import load_yaml, parse_yaml
 
+#: One xdist worker runs the whole module: its fixture runs every example once (most of a cold
+#: run's compiles), and would run once per worker.
+pytestmark = pytest.mark.xdist_group("broken_inputs")
+
 CASES = bc.suite_cases()
 OUTCOMES: collections.Counter = collections.Counter()
 

@@ -15,6 +15,9 @@ from hybridsim.errors import InputError
 
 from conftest import RUNTAPES
 
+#: One xdist worker runs the whole module: one LocalCluster serves it (not one per worker).
+pytestmark = pytest.mark.xdist_group("optimize_dask")
+
 distributed = pytest.importorskip("distributed")
 
 MINIMAX = RUNTAPES / "optimize_minimax.yaml"
