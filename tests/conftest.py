@@ -44,6 +44,12 @@ def pytest_configure(config: pytest.Config) -> None:
     numba_config = sys.modules.get("numba.core.config")
     if numba_config is not None:    # a plugin imported numba first: move its cache too
         numba_config.CACHE_DIR = str(cache / "numba")
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        # an xdist worker starts with Ctrl-C ignored, and a subprocess would inherit that: the
+        # Ctrl-C tests need Python's own handling, in the worker and in what it starts
+        import signal
+        if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
     from hypothesis import settings
     settings.register_profile("hybridsim-tests", database=None)
     settings.load_profile("hybridsim-tests")
