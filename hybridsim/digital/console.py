@@ -55,6 +55,8 @@ from ..errors import InputError
 from ..machine.kernel import Kernel
 from ..machine.console import AnalogConsole, Overload, Trace
 from ..machine.support import sample_adcs
+from ..machine.wallclock import (CLK_BUDGET, CLK_DEADLINE, CLK_DONE, CLK_PACED, CLK_RETURN_BY,
+                                 CLK_SPIN, CLK_TIME_SCALE, CLK_WAKE, PACED_OVERRUN, PACED_SLEEP, now)
 from ..tape.runtape import RunTape
 from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
                      sleep_until)
@@ -174,6 +176,10 @@ class RunResult:
 
 Notify = Callable[[PaceEvent], None]
 
+#: The compiled frame loop hands back to Python after this much wall time (at the next
+#: interrupt): how soon Ctrl-C ends a run whose budgets leave no time to sleep.
+FRAME_SLICE_S = 0.02
+
 
 class DigitalConsole:
     """Drives one run tape on an analog console.
@@ -249,6 +255,9 @@ class DigitalConsole:
                                      expected="overlap: false, or tasks that write DACs reading only ADCs, "
                                               "tables and other DAC tasks")
         self._stop_requested = False
+        #: "compiled" (the default: the frame loop in compiled code where no Python task needs
+        #: the interval, :attr:`compiled_frames`) or "python" (always the Python loop)
+        self.frame_loop = "compiled"
 
     # ------------------------------------------------------------------ entry
     def run(self, progress: Callable[[int, int], None] | None = None,
@@ -326,6 +335,16 @@ class DigitalConsole:
         self._warm()
         self.analog.reset()
 
+    @property
+    def compiled_frames(self) -> bool:
+        """Whether a run goes interrupt by interrupt in compiled code (:meth:`AnalogConsole.run_paced`):
+        when no Python task needs the interval — no digital program, only table-driven DACs —
+        the sampling, the next table row, the DAC transfer, the integration, the log and the
+        wait for the deadline all run in one compiled call for many interrupts.  Otherwise (or
+        with ``frame_loop = "python"``) the interrupt loop is Python, one compiled call per
+        interval.  Both give the same trace bit for bit."""
+        return self.frame_loop == "compiled" and not self.program.tasks and not self.pace.overlap
+
     def _warm(self) -> None:
         """Run every path one interrupt touches once, before the clock starts.
 
@@ -345,6 +364,20 @@ class DigitalConsole:
         # one whole interval, thrown away: the stepping code and the recorder are touched
         a.operate(self.tape.run.steps_per_interval, True)
         a.restore(keep)
+        if self.compiled_frames:
+            # the compiled frame loop: one interval unpaced and one paced (spin, clock,
+            # overrun return), on the real schedule, thrown away
+            sched = self._dac_schedule()
+            log = InterruptLog(2)
+            clock = np.zeros(CLK_PACED + 1)
+            done = np.zeros(1, dtype=np.int64)
+            spi = self.tape.run.steps_per_interval
+            for paced in (0.0, 1.0):
+                clock[CLK_DEADLINE], clock[CLK_BUDGET], clock[CLK_PACED] = now(), 1e-9, paced
+                clock[CLK_RETURN_BY] = clock[CLK_DEADLINE] + 1.0
+                a.run_paced(sched, spi, 0, 1, 0, clock, log.buffer, done)
+                a.restore(keep)
+            sleep_until(now(), 0.0, now)
         a.reset()
         a.reserve(self.tape.run.n_intervals * self.tape.run.steps_per_interval)
         slots = self._xfer_slot
@@ -363,6 +396,11 @@ class DigitalConsole:
                 a.p[:] = p
             sleep_until(time.perf_counter(), 0.0)
         self.program.reset()
+
+    def _dac_schedule(self):
+        return self.analog.dac_schedule(list(self.dac_ids), self.dac_table if self._ntab else None,
+                                        self.dac_scale if self._ntab else None,
+                                        self.tape.run.n_intervals)
 
     def _install_sigint(self):
         if threading.current_thread() is not threading.main_thread():
@@ -387,6 +425,8 @@ class DigitalConsole:
         interval = run.interrupt or run.length
         paced = pace.paced
         spin = pace.spin_us * 1e-6
+        compiled = self.compiled_frames
+        clock = now if compiled else time.perf_counter   # the compiled loop's clock, or Python's
         old_handler = self._install_sigint()   # Ctrl-C from here on ends the run at an interrupt
         # real-time scheduling first (on its CPU the warm-up below then warms that core's caches)
         rt = RealtimeSection(priority=pace.realtime_priority) if paced and pace.realtime else None
@@ -407,9 +447,176 @@ class DigitalConsole:
             self._stop_requested = True
         log = InterruptLog(n_int)
         events: list[PaceEvent] = []
-        beta = pace.time_scale
+        st_ = {"beta": pace.time_scale, "hold": 0.0, "last_progress": 0.0}
+        history = [{"t": 0.0, "interrupt": 0, "time_scale": pace.time_scale}]
+        status, reason = "completed", "ran to the end"
+        pool = ThreadPoolExecutor(1, thread_name_prefix="analog") if pace.overlap and not compiled else None
+
+        def on_overrun(j: int, t: float, t_irq: float, t_done: float, cycle: float, deadline: float) -> float:
+            """Interrupt ``j`` overran: HOLD from the missed deadline, tell the operator, drop β;
+            returns the re-anchored deadline (the moment the analog leaves HOLD)."""
+            beta = st_["beta"]
+            budget = interval / beta
+            log.overrun[j] = True
+            missed = deadline + budget
+            hold = max(0.0, t_done - missed)
+            new_beta = pace.dropped(beta, interval, cycle)
+            ev = PaceEvent("overrun", j, t, t_irq - start, budget, cycle, hold, beta, new_beta)
+            ev.text = overrun_text(ev)
+            events.append(ev)
+            if notify:
+                notify(ev)
+            if new_beta < beta:
+                dv = PaceEvent("time_scale_drop", j, t, t_irq - start, interval / new_beta,
+                               cycle, 0.0, beta, new_beta)
+                dv.text = drop_text(dv)
+                events.append(dv)
+                history.append({"t": a.k * a.step, "interrupt": j + 1, "time_scale": new_beta})
+                if notify:
+                    notify(dv)
+                st_["beta"] = new_beta
+            # the analog leaves HOLD now: interrupt j + 1 is due at once
+            t_now = clock()
+            st_["hold"] += max(0.0, t_now - missed)
+            return t_now
+
+        def in_slack(i: int, deadline: float) -> None:
+            """Progress, only where it cannot delay an interrupt."""
+            if progress and (not paced or deadline - clock() > 0.005):
+                t_now = clock()
+                if t_now - st_["last_progress"] > 0.1 or i == n_int:
+                    progress(i, n_int)
+                    st_["last_progress"] = t_now
+
+        loop = self._frames_compiled if compiled else self._frames_python
+        start = clock()
+        i = 0
+        try:
+            status, reason, i, deadline = loop(log, start, stop_after, on_overrun, in_slack,
+                                               st_, pool)
+            if paced and status in ("completed", "stopped"):
+                sleep_until(deadline, spin, clock)     # the last interval ends on the wall clock too
+        except KeyboardInterrupt:
+            i = log.count
+            status = "interrupted"
+            reason = f"interrupted by the operator (Ctrl-C) at t = {a.k * a.step:g} s (interrupt {i})"
+            events.append(PaceEvent("interrupted", i, a.k * a.step, clock() - start, text=reason))
+        finally:
+            wall = clock() - start
+            if rt is not None:
+                rt.__exit__(None, None, None)
+            if gc_was_on:
+                gc.enable()
+            if old_handler is not None:
+                try:
+                    signal.signal(signal.SIGINT, old_handler)
+                except (ValueError, OSError):
+                    pass
+            if pool is not None:
+                pool.shutdown(wait=True)
+        beta = st_["beta"]
+        if progress:
+            progress(log.count, n_int)
+        if status in ("overload", "error"):
+            events.append(PaceEvent("stopped", log.count - 1, a.k * a.step, wall, text=reason))
+        res = self._result(status, reason, wall)
+        res.interrupts = log
+        res.events = events
+        stats = log.stats()
+        res.extra["pace"] = {
+            "mode": pace.mode,
+            "design": "overlap (analog in a worker thread)" if pool is not None else
+                      "compiled frame loop (sample → table row → transfer → integrate → log → wait, "
+                      "many interrupts per compiled call)" if compiled else
+                      "sequential (sample → tasks → transfer → integrate)",
+            "settings": pace.as_dict(),
+            "time_scale_requested": pace.time_scale,
+            "time_scale_final": beta,
+            "achieved_time_scale": res.achieved_time_scale,
+            "budget_first_us": interval / pace.time_scale * 1e6,
+            "overruns": len([e for e in events if e.kind == "overrun"]),
+            "time_scale_drops": len([e for e in events if e.kind == "time_scale_drop"]),
+            "hold_s": st_["hold"],
+            "time_scale_history": history,
+            "realtime": rt.as_dict() if rt is not None else {"requested": False},
+            **stats,
+        }
+        res.extra["events"] = [e.as_dict() for e in events]
+        res.extra["digital"] = {t.label: {"program": getattr(t, "program", type(t).__name__), **t.result()}
+                                for t in self.program.tasks}
+        res.extra["quantisation"] = self.quantisation()
+        for t in self.program.tasks:
+            res.task_arrays.update(t.arrays())
+        return res
+
+    def _stop_reason(self, st: int) -> str:
+        return ((f"overload policy '{self.tape.run.overload_policy}': " if st == 1 else "")
+                + self.analog.stop_reason)
+
+    def _frames_compiled(self, log: InterruptLog, start: float, stop_after: int | None,
+                         on_overrun, in_slack, st_: dict, pool) -> tuple[str, str, int, float]:
+        """The interrupts in compiled code (:meth:`AnalogConsole.run_paced`), many per call.
+
+        The compiled loop hands back on an overrun (handled here, as in the Python loop),
+        before a deadline more than ``spin`` away (slept here: Ctrl-C and progress are
+        seen), and after a slice of wall time (:data:`FRAME_SLICE_S`: Ctrl-C ends the run
+        within that much of an interrupt).  Returns (status, reason, next interrupt, deadline)."""
+        a = self.analog
+        run = self.tape.run
+        pace = self.pace
+        n_int, spi = run.n_intervals, run.steps_per_interval
+        interval = run.interrupt or run.length
+        paced = pace.paced
+        spin = pace.spin_us * 1e-6
+        end = n_int if stop_after is None else min(n_int, stop_after)
+        sched = self._dac_schedule()
+        clk = np.zeros(CLK_PACED + 1)
+        done = np.zeros(1, dtype=np.int64)
+        slice_s = FRAME_SLICE_S if paced else 10 * FRAME_SLICE_S
+        deadline = start
+        i = 0
+        while i < end:
+            if self._stop_requested:
+                raise KeyboardInterrupt
+            clk[CLK_DEADLINE] = deadline
+            clk[CLK_BUDGET] = interval / st_["beta"]
+            clk[CLK_SPIN] = spin
+            clk[CLK_TIME_SCALE] = st_["beta"]
+            clk[CLK_PACED] = 1.0 if paced else 0.0
+            clk[CLK_RETURN_BY] = now() + slice_s
+            st = a.run_paced(sched, spi, i, end, end - 1, clk, log.buffer, done)
+            i = int(done[0])
+            log.count = i
+            deadline = clk[CLK_DEADLINE]
+            if st in (1, 2):
+                return ("overload" if st == 1 else "error"), self._stop_reason(st), i, deadline
+            if st == PACED_OVERRUN:
+                j = i - 1
+                deadline = on_overrun(j, float(log.t[j]), clk[CLK_WAKE], clk[CLK_DONE],
+                                      float(log.cycle[j]), deadline)
+                continue
+            in_slack(i, deadline)
+            if st == PACED_SLEEP:
+                rest = deadline - now() - spin
+                if rest > 0:
+                    time.sleep(rest)
+        if stop_after is not None and stop_after < n_int:
+            return "stopped", f"stopped after {i} interrupts (as asked)", i, deadline
+        return "completed", "ran to the end", i, deadline
+
+    def _frames_python(self, log: InterruptLog, start: float, stop_after: int | None,
+                       on_overrun, in_slack, st_: dict, pool) -> tuple[str, str, int, float]:
+        """The interrupts in Python: sample → tasks → transfer → one compiled call per
+        interval → log.  Returns (status, reason, next interrupt, deadline)."""
+        a = self.analog
+        run = self.tape.run
+        pace = self.pace
+        n_int, spi = run.n_intervals, run.steps_per_interval
+        interval = run.interrupt or run.length
+        paced = pace.paced
+        spin = pace.spin_us * 1e-6
+        beta = st_["beta"]
         budget = interval / beta
-        history = [{"t": 0.0, "interrupt": 0, "time_scale": beta}]
         ids = self.dac_ids
         rows = self.dac_table * self.dac_scale[None, :] if self._ntab else None
         pending = a.p[self._xfer_slot].copy()
@@ -424,13 +631,8 @@ class DigitalConsole:
         unit_tab = unit[:self._ntab]
         q_tab = q[:self._ntab]
         dt = spi * a.step
-        before, after = (self._before, self._after) if pace.overlap else (self.program.tasks, [])
+        before, after = (self._before, self._after) if pool is not None else (self.program.tasks, [])
         adc_ids = self.adc_ids
-        pool = ThreadPoolExecutor(1, thread_name_prefix="analog") if pace.overlap else None
-        status, reason = "completed", "ran to the end"
-        hold_total = 0.0
-        last_progress = 0.0
-        start = time.perf_counter()
         deadline = start
         i = 0
 
@@ -439,146 +641,67 @@ class DigitalConsole:
             st_ = a.operate(n_steps, final)
             return st_, time.perf_counter() - t0
 
-        try:
-            while i < n_int:
-                if self._stop_requested:
-                    raise KeyboardInterrupt
-                if stop_after is not None and i >= stop_after:
-                    status, reason = "stopped", f"stopped after {i} interrupts (as asked)"
-                    break
-                wake = sleep_until(deadline, spin) if paced else time.perf_counter()
-                t_irq = wake
-                t = a.k * a.step
-                # 1. sample the trunks at the interrupt
-                s = self._sample(i)
-                data = {d: float(s[j]) for j, d in enumerate(adc_ids)}
-                # 2. the next row of every table, then the digital program
-                if rows is not None:
-                    r = rows[i]
-                    pending[:self._ntab] = r
-                    row = dict(zip(ids, r.tolist())) if before or after else {}
-                else:
-                    row = {}
-                for task in before:
+        while i < n_int:
+            if self._stop_requested:
+                raise KeyboardInterrupt
+            if stop_after is not None and i >= stop_after:
+                return "stopped", f"stopped after {i} interrupts (as asked)", i, deadline
+            wake = sleep_until(deadline, spin) if paced else time.perf_counter()
+            t_irq = wake
+            t = a.k * a.step
+            # 1. sample the trunks at the interrupt
+            s = self._sample(i)
+            data = {d: float(s[j]) for j, d in enumerate(adc_ids)}
+            # 2. the next row of every table, then the digital program
+            if rows is not None:
+                r = rows[i]
+                pending[:self._ntab] = r
+                row = dict(zip(ids, r.tolist())) if before or after else {}
+            else:
+                row = {}
+            for task in before:
+                for name, val in task(t, data, row).items():
+                    data[name] = val
+                    j = pos.get(name)
+                    if j is not None:
+                        pending[j] = val
+            # 3. transfer every DAC at once, exactly at the interrupt
+            if slots.shape[0]:
+                load_dacs(a.p, pending, slots, unit, q)
+                if ramp.shape[0]:
+                    load_ramps(a.p, rows, i, ramp_slots, unit_tab, q_tab, ramp, a.k * a.step, dt)
+            t_dig = time.perf_counter()
+            # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
+            final = i == n_int - 1 or (stop_after is not None and i == stop_after - 1)
+            if pool is not None:
+                fut = pool.submit(analog_interval, spi, final)
+                for task in after:
                     for name, val in task(t, data, row).items():
                         data[name] = val
-                        j = pos.get(name)
-                        if j is not None:
-                            pending[j] = val
-                # 3. transfer every DAC at once, exactly at the interrupt
-                if slots.shape[0]:
-                    load_dacs(a.p, pending, slots, unit, q)
-                    if ramp.shape[0]:
-                        load_ramps(a.p, rows, i, ramp_slots, unit_tab, q_tab, ramp, a.k * a.step, dt)
-                t_dig = time.perf_counter()
-                # 4. the analog integrates the interval (bookkeeping alongside, with overlap)
-                final = i == n_int - 1 or (stop_after is not None and i == stop_after - 1)
-                if pool is not None:
-                    fut = pool.submit(analog_interval, spi, final)
-                    for task in after:
-                        for name, val in task(t, data, row).items():
-                            data[name] = val
-                    st, t_an = fut.result()
-                else:
-                    st, t_an = analog_interval(spi, final)
-                t_done = time.perf_counter()
-                cycle = t_done - t_irq
-                log.t[i] = t
-                log.lateness[i] = wake - deadline if paced else np.nan
-                log.digital[i] = t_dig - t_irq if pool is None else cycle - t_an
-                log.analog[i] = t_an
-                log.cycle[i] = cycle
-                log.budget[i] = budget
-                log.time_scale[i] = beta
-                log.count = i + 1
-                i += 1
-                if st:
-                    status = "overload" if st == 1 else "error"
-                    reason = (f"overload policy '{run.overload_policy}': " if st == 1 else "") + a.stop_reason
-                    break
-                if paced and cycle > budget:
-                    log.overrun[i - 1] = True
-                    missed = deadline + budget
-                    hold = max(0.0, t_done - missed)
-                    new_beta = pace.dropped(beta, interval, cycle)
-                    ev = PaceEvent("overrun", i - 1, t, t_irq - start, budget, cycle, hold,
-                                   beta, new_beta)
-                    ev.text = overrun_text(ev)
-                    events.append(ev)
-                    if notify:
-                        notify(ev)
-                    if new_beta < beta:
-                        dv = PaceEvent("time_scale_drop", i - 1, t, t_irq - start, interval / new_beta,
-                                       cycle, 0.0, beta, new_beta)
-                        dv.text = drop_text(dv)
-                        events.append(dv)
-                        history.append({"t": a.k * a.step, "interrupt": i, "time_scale": new_beta})
-                        if notify:
-                            notify(dv)
-                        beta = new_beta
-                        budget = interval / beta
-                    # the analog leaves HOLD now: interrupt i is due at once
-                    now = time.perf_counter()
-                    hold_total += max(0.0, now - missed)
-                    deadline = now
-                else:
-                    deadline = deadline + budget if paced else t_done
-                if progress and (not paced or deadline - time.perf_counter() > 0.005):
-                    now = time.perf_counter()
-                    if now - last_progress > 0.1 or i == n_int:
-                        progress(i, n_int)
-                        last_progress = now
-            if paced and status in ("completed", "stopped"):
-                sleep_until(deadline, spin)     # the last interval ends on the wall clock too
-        except KeyboardInterrupt:
-            status = "interrupted"
-            reason = f"interrupted by the operator (Ctrl-C) at t = {a.k * a.step:g} s (interrupt {i})"
-            events.append(PaceEvent("interrupted", i, a.k * a.step, time.perf_counter() - start,
-                                    text=reason))
-        finally:
-            wall = time.perf_counter() - start
-            if rt is not None:
-                rt.__exit__(None, None, None)
-            if gc_was_on:
-                gc.enable()
-            if old_handler is not None:
-                try:
-                    signal.signal(signal.SIGINT, old_handler)
-                except (ValueError, OSError):
-                    pass
-            if pool is not None:
-                pool.shutdown(wait=True)
-        if progress:
-            progress(log.count, n_int)
-        if status in ("overload", "error"):
-            events.append(PaceEvent("stopped", log.count - 1, a.k * a.step, wall, text=reason))
-        res = self._result(status, reason, wall)
-        res.interrupts = log
-        res.events = events
-        stats = log.stats()
-        res.extra["pace"] = {
-            "mode": pace.mode,
-            "design": "overlap (analog in a worker thread)" if pool is not None else
-                      "sequential (sample → tasks → transfer → integrate)",
-            "settings": pace.as_dict(),
-            "time_scale_requested": pace.time_scale,
-            "time_scale_final": beta,
-            "achieved_time_scale": res.achieved_time_scale,
-            "budget_first_us": interval / pace.time_scale * 1e6,
-            "overruns": len([e for e in events if e.kind == "overrun"]),
-            "time_scale_drops": len([e for e in events if e.kind == "time_scale_drop"]),
-            "hold_s": hold_total,
-            "time_scale_history": history,
-            "realtime": rt.as_dict() if rt is not None else {"requested": False},
-            **stats,
-        }
-        res.extra["events"] = [e.as_dict() for e in events]
-        res.extra["digital"] = {t.label: {"program": getattr(t, "program", type(t).__name__), **t.result()}
-                                for t in self.program.tasks}
-        res.extra["quantisation"] = self.quantisation()
-        for t in self.program.tasks:
-            res.task_arrays.update(t.arrays())
-        return res
+                st, t_an = fut.result()
+            else:
+                st, t_an = analog_interval(spi, final)
+            t_done = time.perf_counter()
+            cycle = t_done - t_irq
+            log.t[i] = t
+            log.lateness[i] = wake - deadline if paced else np.nan
+            log.digital[i] = t_dig - t_irq if pool is None else cycle - t_an
+            log.analog[i] = t_an
+            log.cycle[i] = cycle
+            log.budget[i] = budget
+            log.time_scale[i] = beta
+            log.count = i + 1
+            i += 1
+            if st:
+                return ("overload" if st == 1 else "error"), self._stop_reason(st), i, deadline
+            if paced and cycle > budget:
+                deadline = on_overrun(i - 1, t, t_irq, t_done, cycle, deadline)
+                beta = st_["beta"]
+                budget = interval / beta
+            else:
+                deadline = deadline + budget if paced else t_done
+            in_slack(i, deadline)
+        return "completed", "ran to the end", i, deadline
 
     def quantisation(self) -> dict:
         """Bits and LSB of every DAC and ADC (what the run's transfers were rounded to)."""

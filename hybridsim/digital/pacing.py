@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..machine.wallclock import LOG_ROWS
 
 PACE_KEYS = {"mode", "time_scale", "drop_factor", "drop_increment", "min_time_scale", "spin_us",
              "overlap", "realtime", "realtime_priority"}
@@ -144,17 +145,17 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
     return s
 
 
-def sleep_until(deadline: float, spin: float = 1e-3) -> float:
+def sleep_until(deadline: float, spin: float = 1e-3, clock=time.perf_counter) -> float:
     """Hybrid sleep: ``time.sleep`` until ``spin`` s before ``deadline``, then spin.
 
-    Returns the wall time on waking (``perf_counter``)."""
-    now = time.perf_counter()
+    Returns the wall time on waking (read from ``clock``, which ``deadline`` is on)."""
+    now = clock()
     rest = deadline - now - spin
     if rest > 0:
         time.sleep(rest)
-    now = time.perf_counter()
+    now = clock()
     while now < deadline:
-        now = time.perf_counter()
+        now = clock()
     return now
 
 
@@ -204,9 +205,14 @@ class InterruptLog:
     overrun: np.ndarray = field(init=False)
     count: int = 0
 
+    buffer: np.ndarray = field(init=False)     # the rows above, one (7, n) array
+
     def __post_init__(self) -> None:
-        for name in ("t", "lateness", "digital", "analog", "cycle", "budget", "time_scale"):
-            setattr(self, name, np.full(self.n, np.nan))
+        # one block, written with NaN now (its pages touched before the clock starts), in
+        # the row order the compiled frame loop writes (wallclock.LOG_ROWS)
+        self.buffer = np.full((len(LOG_ROWS), max(self.n, 1)), np.nan)
+        for j, name in enumerate(LOG_ROWS):
+            setattr(self, name, self.buffer[j, :self.n])
         self.overrun = np.zeros(self.n, dtype=bool)
 
     def arrays(self) -> dict[str, np.ndarray]:

@@ -28,6 +28,7 @@ import re
 from .layout import Layout
 from .patchboard import Component, Patch
 from .timefunc import compile_function, infix
+from .wallclock import PACED_SOURCE
 
 
 def needs_time(patch: Patch) -> bool:
@@ -369,8 +370,8 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
                                  OVL_PEAK[r], stop_on_overload, done)
 '''
 
-LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE
-LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
+LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
 _i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
 _j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
 LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs
@@ -891,7 +892,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out.append("    return 0")
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
-                    + LOAD_DACS_SOURCE + BATCH_SOURCE)
+                    + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]

@@ -43,6 +43,20 @@ def check_recorder_memory(n_records: int, n_signals: int, file: str | None = Non
                          expected=f"a trace of at most {RECORDER_LIMIT_BYTES / 2**30:g} GiB: a larger "
                                   "'record_every', fewer signals in 'record', or a shorter run")
 
+
+@dataclass
+class DacSchedule:
+    """A table-driven DAC schedule as the kernel loads it: per DAC its register slot, scale,
+    quantisation (2^(bits-1)) and ramp flag (empty when none ramps); the table, a row per
+    interrupt."""
+
+    slots: np.ndarray
+    scale: np.ndarray
+    q: np.ndarray
+    ramp: np.ndarray
+    table: np.ndarray
+
+
 @dataclass
 class MachineState:
     """Everything needed to put the console back exactly where it was."""
@@ -286,6 +300,17 @@ class AnalogConsole:
             self.stop_reason = self._reason(st)
         return int(st)
 
+    def dac_schedule(self, dac_ids: list[str] | None = None, dac_table: np.ndarray | None = None,
+                     dac_scale: np.ndarray | None = None, n_intervals: int = 1) -> "DacSchedule":
+        """The arrays a table-driven schedule loads at every interrupt (made once per run)."""
+        dac_ids = dac_ids or []
+        slots = np.array([self.layout.slot(d, "value") for d in dac_ids], dtype=np.int64)
+        q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids])
+        table = (np.zeros((n_intervals, 0)) if dac_table is None
+                 else np.ascontiguousarray(dac_table, dtype=float))
+        scale = np.ones(len(dac_ids)) if dac_scale is None else np.asarray(dac_scale, dtype=float)
+        return DacSchedule(slots, scale, q, self.dac_ramps(dac_ids), table)
+
     def run_schedule(self, n_intervals: int, steps_per_interval: int, dac_ids: list[str] | None = None,
                      dac_table: np.ndarray | None = None, dac_scale: np.ndarray | None = None,
                      first_interval: int = 0, end_interval: int | None = None) -> int:
@@ -296,26 +321,42 @@ class AnalogConsole:
         (quantised, clipped), exactly at the step boundary, and held for the interval.
         """
         end = n_intervals if end_interval is None else end_interval
-        dac_ids = dac_ids or []
-        slots = np.array([self.layout.slot(d, "value") for d in dac_ids], dtype=np.int64)
-        q = np.array([2.0 ** (self.patch[d].params["bits"] - 1) for d in dac_ids])
-        ramp = self.dac_ramps(dac_ids)
-        table = (np.zeros((n_intervals, 0)) if dac_table is None
-                 else np.ascontiguousarray(dac_table, dtype=float))
-        scale = np.ones(len(dac_ids)) if dac_scale is None else np.asarray(dac_scale, dtype=float)
+        d = self.dac_schedule(dac_ids, dac_table, dac_scale, n_intervals)
         self.mode = "OP"
         self._ensure_capacity((end - first_interval) * steps_per_interval)
         self._cnt[1] = 0
         done = np.zeros(1, dtype=np.int64)
         st = self.kernel.run_schedule(
             self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, first_interval,
-            end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], slots, scale, q,
-            ramp, table,
+            end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], d.slots, d.scale,
+            d.q, d.ramp, d.table,
             self._rec_idx, self.record_every, self._rec_t, self._rec_v, self._cnt, self._watch,
             self.threshold, self.ovl_t, self.ovl_peak, self.policy != "flag", done)
         self.k += int(self._cnt[1])
         self.intervals_done = int(done[0]) if done[0] else first_interval
         if st:
+            self.mode = "HOLD"
+            self.stop_reason = self._reason(st)
+        return int(st)
+
+    def run_paced(self, d: "DacSchedule", steps_per_interval: int, first_interval: int,
+                  end_interval: int, last_interval: int, clock: np.ndarray, log: np.ndarray,
+                  done: np.ndarray) -> int:
+        """Intervals ``first_interval … end_interval-1`` of a table-driven schedule, each
+        started on the wall clock at its deadline, in one compiled call (the frame loop of
+        :data:`hybridsim.machine.wallclock.PACED_SOURCE`: what ``clock``, ``log`` and the
+        return codes 3–5 mean).  The sample at the end of ``last_interval`` is recorded;
+        ``done[0]`` is the next interval.  The recorder must have room (:meth:`reserve`)."""
+        self.mode = "OP"
+        self._cnt[1] = 0
+        st = self.kernel.run_paced(
+            self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, first_interval,
+            end_interval, last_interval, steps_per_interval, self.step, METHODS[self.method], d.slots,
+            d.scale, d.q, d.ramp, d.table, self._rec_idx, self.record_every, self._rec_t,
+            self._rec_v, self._cnt, self._watch, self.threshold, self.ovl_t, self.ovl_peak,
+            self.policy != "flag", done, clock, log)
+        self.k += int(self._cnt[1])
+        if st in (1, 2):
             self.mode = "HOLD"
             self.stop_reason = self._reason(st)
         return int(st)

@@ -57,10 +57,12 @@ def cache_dir() -> Path:
 
 def _support_digest() -> str:
     """A hash of the compiled helpers the kernels call.  numba's cache checks only the cached
-    function's own file, so a change in :mod:`hybridsim.machine.support` must give the
-    generated kernels a new name (and so a fresh compile)."""
-    from . import support
-    return hashlib.sha256(Path(support.__file__).read_bytes()).hexdigest()[:12]
+    function's own file, so a change in :mod:`hybridsim.machine.support` (or in the wall
+    clock of :mod:`hybridsim.machine.wallclock`) must give the generated kernels a new name
+    (and so a fresh compile)."""
+    from . import support, wallclock
+    return hashlib.sha256(Path(support.__file__).read_bytes()
+                          + Path(wallclock.__file__).read_bytes()).hexdigest()[:12]
 
 
 def _load_module(source: str, stem: str) -> ModuleType:
@@ -120,6 +122,9 @@ class Kernel:
 
     def run_schedule(self, *args):
         return self._timed("run_schedule", self.module.run_schedule, *args)
+
+    def run_paced(self, *args):
+        return self._timed("run_paced", self.module.run_paced, *args)
 
     def run_batch(self, *args):
         return self._timed("run_batch", self.module.run_batch, *args)

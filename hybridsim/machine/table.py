@@ -53,6 +53,7 @@ from .codegen import CHECK_SOURCE, HEADER, RUN_STEPS_LOCATE_SOURCE, SCHEDULE_SOU
 from .layout import Layout
 from .patchboard import Patch
 from .timefunc import compile_function, encode
+from .wallclock import PACED_SOURCE
 
 #: Element kind codes of the generic ``ops`` rows.
 KIND_CODES = {name: i for i, name in enumerate([
@@ -537,8 +538,8 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
 
 #: Two modules, each compiled once for every patch: without and with located elements
 #: (the second has the run loop that splits a step at a switching instant).
-TABLE_SOURCE = _COMMON + PLAIN_LOOP_SOURCE + SCHEDULE_SOURCE
-TABLE_LOCATE_SOURCE = _COMMON + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
+TABLE_SOURCE = _COMMON + PLAIN_LOOP_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+TABLE_LOCATE_SOURCE = _COMMON + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
 
 
 def levels(patch: Patch) -> dict[str, int]:
