@@ -1,0 +1,181 @@
+"""The compiled frame loop (a paced run with no Python task: run_paced in the kernel).
+
+Invariants, not timings: the compiled loop gives the same trace, bit for bit, as the
+Python interrupt loop and as the unpaced schedule (stairstep and linear-hold DACs, an
+overload stop, a stop after N interrupts, Ctrl-C); an overrun is exactly a cycle over
+its budget, followed by HOLD, the operator's message, a β drop and a re-anchor; the
+warm-up resolves every compiled call; the compiled clock is Python's clock."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hybridsim.digital import DigitalConsole
+from hybridsim.machine.wallclock import now
+from hybridsim.tape.runtape import load_tape
+
+ROOT = Path(__file__).resolve().parent.parent
+RAMP = ROOT / "runtapes" / "mathieu_ramp.yaml"     # 400 intervals of 50 steps, a linear-hold DAC
+STAIR = ROOT / "runtapes" / "mathieu.yaml"         # the same with a stairstep DAC
+
+
+def tape_copy(tmp_path: Path, src: Path, run_extra: str = "", pace: str = "") -> Path:
+    """``src`` in tmp_path (its patch and table by absolute path), with run/pace keys added."""
+    text = src.read_text(encoding="utf-8")
+    text = text.replace("patchboard: ../", f"patchboard: {ROOT}/")
+    text = text.replace("csv: ", f"csv: {ROOT}/runtapes/")
+    text = text.replace("output: ../out/", f"output: {tmp_path}/out/")
+    if run_extra:
+        text = text.replace("record_every: 10}", f"record_every: 10, {run_extra}}}")
+    if pace:
+        text += f"pace: {pace}\n"
+    p = tmp_path / src.name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+@pytest.mark.parametrize("src", [RAMP, STAIR])
+def test_compiled_frames_match_the_python_loop_and_the_unpaced_schedule(src):
+    tape = load_tape(src)
+    ref = DigitalConsole(tape, mode="unpaced").run()
+    dc = DigitalConsole(tape, mode="paced", time_scale=1000)
+    assert dc.compiled_frames
+    dc.pace.min_time_scale = 1000           # a stall of the machine counts, but drops nothing
+    paced = dc.run()
+    py = DigitalConsole(tape, mode="paced", time_scale=1000)
+    py.pace.min_time_scale = 1000
+    py.frame_loop = "python"
+    assert not py.compiled_frames
+    slow = py.run()
+    assert paced.extra["pace"]["design"].startswith("compiled frame loop")
+    assert slow.extra["pace"]["design"].startswith("sequential")
+    for res in (paced, slow):
+        assert res.status == "completed" and res.steps == ref.steps == 20000
+        assert np.array_equal(res.trace.t, ref.trace.t)
+        assert np.array_equal(res.trace.values, ref.trace.values)
+        assert res.peaks == ref.peaks
+    a, b = paced.interrupts.arrays(), slow.interrupts.arrays()
+    assert paced.interrupts.count == 400
+    assert np.array_equal(a["t"], b["t"]) and np.array_equal(a["t"], np.arange(400) * 50 * 0.001)
+    assert a["budget_s"][0] == pytest.approx(0.05 / 1000)
+    assert np.all(a["cycle_s"] >= a["analog_s"]) and np.all(a["analog_s"] > 0)
+    assert np.all(a["lateness_s"] >= 0)           # never woken before its deadline
+    # an overrun (if the machine stalled) is exactly a cycle over its budget
+    assert np.array_equal(a["overrun"].astype(bool), a["cycle_s"] > a["budget_s"])
+
+
+def test_unpaced_interrupt_by_interrupt_goes_through_the_compiled_loop_too():
+    tape = load_tape(RAMP)
+    ref = DigitalConsole(tape, mode="unpaced").run()
+    res = DigitalConsole(tape, mode="unpaced").run(interrupts=True)
+    assert res.extra["pace"]["design"].startswith("compiled frame loop")
+    assert np.array_equal(res.trace.values, ref.trace.values)
+    log = res.interrupts.arrays()
+    assert res.interrupts.count == 400 and np.all(np.isnan(log["lateness_s"]))
+    assert res.extra["pace"]["overruns"] == 0
+
+
+def test_every_interrupt_over_its_budget_overruns_holds_drops_and_re_anchors():
+    """A budget of 1 ns (β = 1e9 on 0.05 s intervals) is overrun by every cycle: each
+    one is an overrun event with its HOLD, β drops as far as the cycle needs, and the
+    trace is still the unpaced one."""
+    tape = load_tape(STAIR)
+    ref = DigitalConsole(tape, mode="unpaced").run()
+    told = []
+    dc = DigitalConsole(tape, mode="paced", time_scale=1e9)
+    dc.pace.min_time_scale = 1e9            # never drop: every interrupt overruns
+    res = dc.run(notify=told.append)
+    assert np.array_equal(res.trace.values, ref.trace.values)
+    p = res.extra["pace"]
+    assert p["overruns"] == 400 and p["time_scale_drops"] == 0
+    assert [e.interrupt for e in res.events] == list(range(400))
+    assert all(e.kind == "overrun" and e.cycle > e.budget == pytest.approx(5e-11) for e in res.events)
+    assert all(e.hold >= 0 for e in res.events) and p["hold_s"] > 0
+    assert len(told) == 400 and told[0].text.startswith("OVERRUN at interrupt 0 (t = 0 s)")
+    # each overrun re-anchors: interrupt i+1 is due when interrupt i's HOLD ended, so no
+    # interrupt waits for a deadline after an overrun
+    assert np.all(res.interrupts.arrays()["overrun"] == 1)
+
+    dropping = DigitalConsole(tape, mode="paced", time_scale=1e9)
+    dropping.pace.min_time_scale = 1.0
+    res = dropping.run(notify=told.append)
+    assert np.array_equal(res.trace.values, ref.trace.values)
+    first, drop = res.events[0], res.events[1]
+    assert (first.kind, first.interrupt, drop.kind) == ("overrun", 0, "time_scale_drop")
+    # dropped by the factor 2 as far as needed: the first budget that fits the cycle
+    beta = drop.time_scale_to
+    assert 0.05 / beta >= first.cycle > 0.05 / (2 * beta)
+    assert np.log2(1e9 / beta) == int(np.log2(1e9 / beta))
+    log = res.interrupts.arrays()
+    assert log["time_scale"][0] == 1e9 and log["time_scale"][1] == beta
+    h = res.extra["pace"]["time_scale_history"][1]
+    assert (h["t"], h["interrupt"], h["time_scale"]) == (pytest.approx(0.05), 1, beta)
+    assert np.array_equal(log["overrun"].astype(bool), log["cycle_s"] > log["budget_s"])
+
+
+def test_an_overload_stop_and_a_stop_after_end_where_the_schedule_does(tmp_path):
+    tape = load_tape(tape_copy(tmp_path, RAMP, "overload: {threshold: 0.7, policy: stop}"))
+    ref = DigitalConsole(tape, mode="unpaced").run()
+    assert ref.status == "overload" and 0 < ref.steps < 20000
+    res = DigitalConsole(tape, mode="paced", time_scale=1000).run()
+    assert res.status == "overload" and res.steps == ref.steps
+    assert np.array_equal(res.trace.values, ref.trace.values)
+    assert res.overloads == ref.overloads
+    assert res.events[-1].kind == "stopped"
+    assert res.interrupts.count == ref.steps // 50 + 1
+
+    full = load_tape(RAMP)
+    whole = DigitalConsole(full, mode="unpaced").run()
+    part = DigitalConsole(full, mode="paced", time_scale=1000).run(stop_after=7)
+    assert part.status == "stopped" and part.steps == 350 and part.interrupts.count == 7
+    n = part.trace.t.shape[0]
+    assert part.trace.t[-1] == pytest.approx(0.35)          # the sample ending interval 6
+    assert np.array_equal(part.trace.values, whole.trace.values[:n])
+
+
+@pytest.mark.parametrize("time_scale", [2.0, 50.0])
+def test_ctrl_c_ends_a_compiled_paced_run_at_an_interrupt_with_its_trace(time_scale):
+    """At β = 2 the loop sleeps between interrupts (in Python); at β = 50 the 1 ms budget
+    is all spin (in compiled code, handing back every 20 ms): Ctrl-C ends both."""
+    tape = load_tape(RAMP)
+    whole = DigitalConsole(tape, mode="unpaced").run()
+    dc = DigitalConsole(tape, mode="paced", time_scale=time_scale)
+    dc.prepare()
+    timer = threading.Timer(0.25, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        res = dc.run()
+    finally:
+        timer.cancel()
+    assert res.status == "interrupted" and "Ctrl-C" in res.reason
+    n = res.interrupts.count
+    assert 0 < n < 400 and res.steps == 50 * n
+    assert res.events[-1].kind == "interrupted" and res.events[-1].interrupt == n
+    k = res.trace.t.shape[0]
+    assert np.array_equal(res.trace.values, whole.trace.values[:k])
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_warm_up_resolves_the_compiled_frame_loop_and_leaves_nothing_behind():
+    tape = load_tape(RAMP)
+    dc = DigitalConsole(tape, mode="paced", time_scale=1000)
+    dc.prepare()
+    assert dc.analog.kernel.module.run_paced.signatures
+    assert dc.analog.k == 0 and dc.analog.trace().t.shape[0] == 0
+    assert np.array_equal(dc.run().trace.values, DigitalConsole(tape, mode="unpaced").run().trace.values)
+
+
+def test_the_compiled_clock_is_pythons_perf_counter():
+    if time.get_clock_info("perf_counter").implementation != "clock_gettime(CLOCK_MONOTONIC)":
+        pytest.skip("perf_counter is not CLOCK_MONOTONIC here")
+    for _ in range(100):
+        t0 = time.perf_counter()
+        t = now()
+        t1 = time.perf_counter()
+        assert t0 <= t <= t1
