@@ -7,10 +7,13 @@ Definitions (all wall time, best of ``repeats`` runs):
 * ``analog_us_per_interval`` — the tape unpaced through the compiled schedule
   (many intervals per call, DAC rows loaded inside the kernel), per interval:
   the integration alone.
-* ``bare_overhead_us`` — the interrupt-by-interrupt loop (sample, table rows,
-  transfer, one compiled call per interval, the log) without the tape's digital
-  program, minus the above: what handling one interrupt costs.
-* ``program_us`` — what the tape's digital program adds per interrupt.
+* ``bare_overhead_us`` — the interrupt-by-interrupt loop without the tape's digital
+  program, minus the above: what handling one interrupt costs.  Without a program
+  that loop is compiled (:attr:`DigitalConsole.compiled_frames`: sample, table row,
+  transfer, integration and log of many interrupts in one compiled call).
+* ``python_loop_overhead_us`` — the same for the Python interrupt loop (one compiled
+  call per interval), which a tape with a digital program runs.
+* ``program_us`` — what the tape's digital program adds per interrupt to the Python loop.
 * ``overlap_overhead_us`` — the same loop with the analog interval in a worker
   thread (``pace.overlap``), minus the integration alone.
 * ``sustained_time_scale`` — the highest β on a 1-2-5 ladder (from the cycle
@@ -62,7 +65,7 @@ def _best(fn, repeats: int, min_total: float = 0.2, max_repeats: int = 200) -> t
 
 
 def _sustained(tape, limit: float, trials: int, trial_wall: float, min_time_scale: float,
-               realtime: bool) -> tuple[float | None, list[dict], dict]:
+               realtime: bool, kernel: str | None = None) -> tuple[float | None, list[dict], dict]:
     """The highest 1-2-5 β at or below ``limit`` at which ``trials`` paced runs had no overrun."""
     run = tape.run
     n_int, interval = run.n_intervals, run.interrupt or run.length
@@ -73,7 +76,7 @@ def _sustained(tape, limit: float, trials: int, trial_wall: float, min_time_scal
         n_trial = int(min(n_int, max(20, trial_wall * beta / interval)))
         ok = True
         for _ in range(trials):
-            dc = DigitalConsole(tape, mode="paced", time_scale=beta, realtime=realtime)
+            dc = DigitalConsole(tape, kernel, mode="paced", time_scale=beta, realtime=realtime)
             dc.pace.min_time_scale = beta          # count overruns, never drop, in a trial
             dc.prepare()
             res = dc.run(stop_after=n_trial)
@@ -91,8 +94,9 @@ def _sustained(tape, limit: float, trials: int, trial_wall: float, min_time_scal
 
 
 def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, trial_wall: float = 0.5,
-                  min_time_scale: float = 1.0, max_wall: float = 2.0) -> dict:
-    """Per-interrupt overhead (µs) and the highest time scale sustained without overruns."""
+                  min_time_scale: float = 1.0, max_wall: float = 2.0, kernel: str | None = None) -> dict:
+    """Per-interrupt overhead (µs) and the highest time scale sustained without overruns
+    (``kernel``: a kernel kind instead of the tape's)."""
     tape = load_tape(tape_path)
     run = tape.run
     n_int = run.n_intervals
@@ -100,26 +104,32 @@ def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, t
     out: dict = {"tape": str(tape_path), "name": tape.name, "interrupts": n_int, "interval_s": interval,
                  "steps_per_interval": run.steps_per_interval, "tape_time_scale": tape.time_scale}
 
-    bare = DigitalConsole(tape, mode="unpaced")
+    bare = DigitalConsole(tape, kernel, mode="unpaced")
     has_program = bool(bare.program)
     bare.program = DigitalProgram([])
     bare._before, bare._after = [], []
     bare.prepare()
     w_sched, _ = _best(lambda: bare.run(chunk_intervals=n_int), repeats)   # one compiled call
     w_bare, _ = _best(lambda: bare.run(interrupts=True), repeats)
-    full = DigitalConsole(tape, mode="unpaced")
+    bare.frame_loop = "python"
+    bare.prepare()
+    w_py, _ = _best(lambda: bare.run(interrupts=True), repeats)
+    full = DigitalConsole(tape, kernel, mode="unpaced")
     full.prepare()
     w_full, r_full = _best(lambda: full.run(interrupts=True), repeats)
-    over = DigitalConsole(tape, mode="unpaced", overlap=True)
+    over = DigitalConsole(tape, kernel, mode="unpaced", overlap=True)
     over.prepare()
     w_over, _ = _best(lambda: over.run(interrupts=True), repeats)
     per = 1e6 / n_int
+    out["kernel"] = bare.analog.kernel.kind
     out["analog_us_per_interval"] = w_sched * per
     out["bare_overhead_us"] = (w_bare - w_sched) * per
-    out["program_us"] = (w_full - w_bare) * per if has_program else 0.0
+    out["python_loop_overhead_us"] = (w_py - w_sched) * per
+    out["program_us"] = (w_full - w_py) * per if has_program else 0.0
     out["loop_us_per_interrupt"] = w_full * per
     out["overlap_loop_us_per_interrupt"] = w_over * per
-    out["overlap_overhead_us"] = (w_over - w_sched) * per - out["program_us"]
+    out["overlap_overhead_us"] = ((w_over - w_sched) * per - out["program_us"] if has_program
+                                  else (w_over - w_sched) * per)
     out["unpaced_time_scale"] = run.length / w_full
     cyc = r_full.interrupts.stats()["cycle_us"]
     out["unpaced_cycle_us"] = cyc
@@ -128,7 +138,8 @@ def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, t
     limit = interval / (cyc["median"] * 1e-6)
     out["cycle_limit_time_scale"] = limit
     for key, realtime in (("", False), ("_realtime", True)):
-        sustained, tried, granted = _sustained(tape, limit, trials, trial_wall, min_time_scale, realtime)
+        sustained, tried, granted = _sustained(tape, limit, trials, trial_wall, min_time_scale, realtime,
+                                               kernel)
         out["sustained_time_scale" + key] = sustained
         out["budget_us_at_sustained" + key] = interval / sustained * 1e6 if sustained else None
         out["trials" + key] = tried
@@ -137,7 +148,7 @@ def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, t
 
     # one paced run at the tape's own pace (the first max_wall seconds of it at most)
     ps = pace_settings(tape)
-    dc = DigitalConsole(tape, mode="paced", time_scale=ps.time_scale)
+    dc = DigitalConsole(tape, kernel, mode="paced", time_scale=ps.time_scale)
     dc.prepare()
     n_run = int(min(n_int, max(1, max_wall * ps.time_scale / interval)))
     res = dc.run(stop_after=n_run if n_run < n_int else None)
@@ -150,3 +161,66 @@ def measure_paced(tape_path: str | Path, *, repeats: int = 3, trials: int = 2, t
                                   "cycle_us": p.get("cycle_us")}
     out["when"] = time.strftime("%Y-%m-%d %H:%M:%S")
     return out
+
+
+def _stats_us(x) -> dict:
+    import numpy as np
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    if not x.size:
+        return {"p50": None, "p99": None, "max": None}
+    return {"p50": float(np.percentile(x, 50) * 1e6), "p99": float(np.percentile(x, 99) * 1e6),
+            "max": float(x.max() * 1e6)}
+
+
+def measure_at_time_scale(tape_path: str | Path, time_scale: float, *, runs: int = 10,
+                          kernel: str | None = None, realtime: bool = False,
+                          first: int = 10) -> dict:
+    """``runs`` whole paced runs of a tape at ``time_scale`` that count overruns but never
+    drop β (the floor is β): overruns per run, and cycle p50/p99/max of the first ``first``
+    interrupts and of the rest over all runs (µs)."""
+    import numpy as np
+    tape = load_tape(tape_path)
+    overruns, heads, tails, walls, granted, design = [], [], [], [], {}, ""
+    for _ in range(runs):
+        dc = DigitalConsole(tape, kernel, mode="paced", time_scale=time_scale, realtime=realtime)
+        dc.pace.min_time_scale = time_scale
+        dc.prepare()
+        res = dc.run()
+        log = res.interrupts
+        c = log.cycle[:log.count]
+        overruns.append(int(log.overrun[:log.count].sum()))
+        heads.append(c[:first])
+        tails.append(c[first:])
+        walls.append(res.wall_seconds)
+        granted = res.extra["pace"]["realtime"]
+        design = res.extra["pace"]["design"]
+        kind = res.kernel_kind
+    run = tape.run
+    return {"tape": str(tape_path), "time_scale": time_scale, "kernel": kind, "realtime": realtime,
+            "granted": granted, "design": design, "runs": runs,
+            "interval_s": run.interrupt or run.length,
+            "budget_us": (run.interrupt or run.length) / time_scale * 1e6,
+            "interrupts": run.n_intervals, "overruns_per_run": overruns,
+            "clean_runs": sum(1 for n in overruns if n == 0),
+            "wall_s": {"min": min(walls), "max": max(walls)},
+            "expected_wall_s": run.length / time_scale,
+            "first_us": _stats_us(np.concatenate(heads)), "rest_us": _stats_us(np.concatenate(tails)),
+            "first": first}
+
+
+def sustained_time_scale(tape_path: str | Path, *, kernel: str | None = None, realtime: bool = False,
+                         trials: int = 2, start: float | None = None) -> dict:
+    """The highest 1-2-5 time scale (from ``start``, default the cycle-time limit, downwards)
+    at which ``trials`` whole paced runs had no overrun."""
+    tape = load_tape(tape_path)
+    run = tape.run
+    interval = run.interrupt or run.length
+    if start is None:
+        dc = DigitalConsole(tape, kernel, mode="unpaced")
+        dc.prepare()
+        _, res = _best(lambda: dc.run(interrupts=True), 3)
+        start = interval / (res.interrupts.stats()["cycle_us"]["median"] * 1e-6)
+    beta, tried, granted = _sustained(tape, start, trials, math.inf, 1.0, realtime, kernel)
+    return {"tape": str(tape_path), "kernel": kernel, "realtime": realtime, "trials": trials,
+            "sustained_time_scale": beta, "ladder": tried, "granted": granted, "start": start}
