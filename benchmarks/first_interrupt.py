@@ -2,10 +2,11 @@
 
     python benchmarks/first_interrupt.py                       # every paced tape, 20 processes each
     python benchmarks/first_interrupt.py runtapes/paced_mathieu.yaml --processes 5
+    python benchmarks/first_interrupt.py runtapes/reentry_ref.yaml --time-scale 10000 --realtime
 
 Each process is a new ``hybridsim run TAPE --quiet`` (warm kernel cache, as a user's second
 run of the day; the first run of a new tape also compiles, before the clock starts) at the
-tape's own time scale.  From each process's ``*_interrupts.npz`` it takes the overruns and
+tape's own time scale (or ``--time-scale``; ``--kernel``, ``--realtime`` are passed on).  From each process's ``*_interrupts.npz`` it takes the overruns and
 the digital cycle times (sample → tasks → DAC transfer → integrate) of the first 10
 interrupts and of the rest, and reports p50/p99/max of each over all processes.  Writes a
 Markdown section (default ``benchmarks/out/FIRST_INTERRUPT.md``; ``--md`` to publish
@@ -45,9 +46,9 @@ def hybridsim_command() -> list[str]:
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "hybridsim.cli"]
 
 
-def one_process(tape: Path, out: Path) -> dict:
+def one_process(tape: Path, out: Path, extra: list[str]) -> dict:
     """One fresh ``hybridsim run`` of ``tape``; its per-interrupt log."""
-    proc = subprocess.run([*hybridsim_command(), "run", str(tape), "--quiet", "--out", str(out)],
+    proc = subprocess.run([*hybridsim_command(), "run", str(tape), "--quiet", "--out", str(out), *extra],
                           capture_output=True, text=True, timeout=300)
     log = np.load(out / f"{tape.stem}_interrupts.npz")
     return {"exit": proc.returncode, "cycle": log["cycle_s"], "budget": log["budget_s"],
@@ -59,11 +60,11 @@ def stats_us(x: np.ndarray) -> dict:
             "max": float(np.max(x) * 1e6)} if x.size else {"p50": None, "p99": None, "max": None}
 
 
-def measure(tape: Path, processes: int, progress, task) -> dict:
+def measure(tape: Path, processes: int, progress, task, extra: list[str]) -> dict:
     first, rest, overruns, first_overruns, exits = [], [], 0, 0, []
     for _ in range(processes):
         with tempfile.TemporaryDirectory(prefix="hybridsim-first-") as tmp:
-            r = one_process(tape, Path(tmp))
+            r = one_process(tape, Path(tmp), extra)
         exits.append(r["exit"])
         first.append(r["cycle"][:FIRST])
         rest.append(r["cycle"][FIRST:])
@@ -86,7 +87,8 @@ def markdown(rows: list[dict], command: str) -> str:
         f"Measured by `{command}` on {platform.machine()} with {os.cpu_count()} cores, Python "
         f"{platform.python_version()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
         f"load average {load}.  Each process is a new `hybridsim run TAPE --quiet` at the tape's "
-        "own time scale (warm kernel cache); cycle = sample → tasks → DAC transfer → integrate, "
+        "own time scale unless the command says otherwise (warm kernel cache); "
+        "cycle = sample → tasks → DAC transfer → integrate, "
         f"over all processes, for the first {FIRST} interrupts and for the rest.",
         "",
         "| tape | processes | budget | overruns (at interrupt 0) | first 10: p50 / p99 / max | "
@@ -109,16 +111,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--processes", type=int, default=20, help="fresh processes per tape")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "FIRST_INTERRUPT.md"))
     ap.add_argument("--json", help="also write every figure to this JSON file")
+    ap.add_argument("--time-scale", type=float, help="run paced at this time scale (default: the tape's)")
+    ap.add_argument("--kernel", help="kernel kind (default: the tape's)")
+    ap.add_argument("--realtime", action="store_true", help="real-time scheduling of the frame loop")
     args = ap.parse_args(argv)
     if args.processes < 1:
         ap.error("--processes must be at least 1")
+    extra = (["--paced", "--time-scale", f"{args.time_scale:g}"] if args.time_scale else []) \
+        + (["--kernel", args.kernel] if args.kernel else []) + (["--realtime"] if args.realtime else [])
     tapes = [Path(t) for t in args.tapes] or paced_tapes()
     con = Console()
     rows = []
     with Progress(console=con, transient=True) as progress:
         for tape in tapes:
             task = progress.add_task(tape.name, total=args.processes)
-            rows.append(measure(tape, args.processes, progress, task))
+            rows.append(measure(tape, args.processes, progress, task, extra))
     cmd = "python benchmarks/first_interrupt.py" + "".join(
         f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
     md = markdown(rows, cmd.strip())
