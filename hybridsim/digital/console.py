@@ -345,8 +345,9 @@ class DigitalConsole:
         interval.  Both give the same trace bit for bit."""
         return self.frame_loop == "compiled" and not self.program.tasks and not self.pace.overlap
 
-    def _warm(self) -> None:
-        """Run every path one interrupt touches once, before the clock starts.
+    def _warm(self, frames: bool | None = None) -> None:
+        """Run every path one interrupt touches once, before the clock starts (``frames``:
+        the compiled frame loop too; by default when a paced run will use it).
 
         A fresh process pays for its first call of each compiled helper (numba's
         dispatcher resolves the types and loads the cached machine code: 2–8 ms for
@@ -364,7 +365,9 @@ class DigitalConsole:
         # one whole interval, thrown away: the stepping code and the recorder are touched
         a.operate(self.tape.run.steps_per_interval, True)
         a.restore(keep)
-        if self.compiled_frames:
+        if frames is None:
+            frames = self.compiled_frames and self.pace.paced
+        if frames:
             # the compiled frame loop: one interval unpaced and one paced (spin, clock,
             # overrun return), on the real schedule, thrown away
             sched = self._dac_schedule()
@@ -442,7 +445,7 @@ class DigitalConsole:
             gc.collect()
             gc.disable()
         try:
-            self._warm()
+            self._warm(frames=compiled)
         except KeyboardInterrupt:
             self._stop_requested = True
         log = InterruptLog(n_int)
