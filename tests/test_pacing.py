@@ -78,6 +78,17 @@ def test_pace_section_and_overrides(tmp_path):
     assert pace_settings(tape, time_scale=5).min_time_scale == 5   # the floor follows a lower β
 
 
+def test_realtime_tightens_the_sleep_spin_boundary_unless_the_tape_sets_it(tmp_path):
+    plain = load_tape(tape_file(tmp_path, pace="{mode: paced, time_scale: 100}"))
+    assert pace_settings(plain).spin_us == 1000
+    assert pace_settings(plain, realtime=True).spin_us == 300           # --realtime
+    rt = load_tape(tape_file(tmp_path, pace="{mode: paced, realtime: true}", name="rt.yaml"))
+    assert pace_settings(rt).spin_us == 300
+    assert pace_settings(rt, realtime=False).spin_us == 1000
+    own = load_tape(tape_file(tmp_path, pace="{mode: paced, realtime: true, spin_us: 750}", name="own.yaml"))
+    assert pace_settings(own).spin_us == 750
+
+
 @pytest.mark.parametrize("pace, message", [
     ("{mode: fast}", "pace mode 'fast'"),
     ("{time_scale: -3}", "pace time_scale is -3"),

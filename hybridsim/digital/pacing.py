@@ -10,7 +10,10 @@ The tape's ``pace:`` section (all keys optional)::
       min_time_scale: 1      # β is never dropped below this
       spin_us: 1000          # hybrid sleep: sleep until this long before a deadline, then spin
                              # (on this VM a sleep can wake milliseconds late; spinning the
-                             # last millisecond keeps 1 ms budgets)
+                             # last millisecond keeps 1 ms budgets).  With realtime: true the
+                             # default is 300: a SCHED_FIFO sleeper wakes within ~0.1 ms, and a
+                             # loop that never sleeps is throttled by the kernel (50 ms of
+                             # every second, sched_rt_runtime_us) once it has spun 0.95 s
       overlap: false         # run the analog interval in a worker thread while the
                              # bookkeeping tasks (those writing no DAC) run
       realtime: false        # run the frame loop with real-time scheduling where the OS
@@ -44,6 +47,8 @@ import numpy as np
 from ..errors import InputError
 from ..machine.wallclock import LOG_ROWS
 
+#: The sleep/spin boundary of a paced run with real-time scheduling (µs), unless the tape sets one.
+REALTIME_SPIN_US = 300.0
 PACE_KEYS = {"mode", "time_scale", "drop_factor", "drop_increment", "min_time_scale", "spin_us",
              "overlap", "realtime", "realtime_priority"}
 MODES = ("paced", "unpaced")
@@ -140,6 +145,8 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
         s.overlap = overlap
     if realtime is not None:
         s.realtime = realtime
+    if s.realtime and (node is None or "spin_us" not in node):
+        s.spin_us = REALTIME_SPIN_US
     if s.min_time_scale > s.time_scale:
         s.min_time_scale = s.time_scale
     return s
