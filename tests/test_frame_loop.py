@@ -179,3 +179,20 @@ def test_the_compiled_clock_is_pythons_perf_counter():
         t = now()
         t1 = time.perf_counter()
         assert t0 <= t <= t1
+
+
+@pytest.mark.parametrize("src, kernel", [(RAMP, "table"), (ROOT / "runtapes" / "relay_oscillator.yaml", None),
+                                         (ROOT / "runtapes" / "relay_oscillator.yaml", "table")])
+def test_the_table_kernel_and_located_switching_run_the_same_frames(src, kernel):
+    """Every kernel source carries the frame loop: the table-driven kernel (its own
+    program for every patch) and the loop that locates switching instants in a step."""
+    tape = load_tape(src)
+    ref = DigitalConsole(tape, kernel, mode="unpaced").run()
+    dc = DigitalConsole(tape, kernel, mode="paced", time_scale=2000)
+    dc.pace.min_time_scale = 2000
+    assert dc.compiled_frames
+    res = dc.run()
+    assert res.kernel_kind == (kernel or "straight")
+    assert res.status == ref.status == "completed" and res.steps == ref.steps
+    assert np.array_equal(res.trace.values, ref.trace.values)
+    assert res.relay_switches == ref.relay_switches
