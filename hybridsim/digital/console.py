@@ -258,6 +258,7 @@ class DigitalConsole:
         #: "compiled" (the default: the frame loop in compiled code where no Python task needs
         #: the interval, :attr:`compiled_frames`) or "python" (always the Python loop)
         self.frame_loop = "compiled"
+        self._sched = None
 
     # ------------------------------------------------------------------ entry
     def run(self, progress: Callable[[int, int], None] | None = None,
@@ -401,9 +402,13 @@ class DigitalConsole:
         self.program.reset()
 
     def _dac_schedule(self):
-        return self.analog.dac_schedule(list(self.dac_ids), self.dac_table if self._ntab else None,
-                                        self.dac_scale if self._ntab else None,
-                                        self.tape.run.n_intervals)
+        """The tape's DAC tables as the compiled frame loop loads them (made once, in the
+        warm-up: nothing is allocated between the clock's start and the first interrupt)."""
+        if self._sched is None:
+            self._sched = self.analog.dac_schedule(list(self.dac_ids), self.dac_table if self._ntab else None,
+                                                   self.dac_scale if self._ntab else None,
+                                                   self.tape.run.n_intervals)
+        return self._sched
 
     def _install_sigint(self):
         if threading.current_thread() is not threading.main_thread():
@@ -492,6 +497,8 @@ class DigitalConsole:
                     st_["last_progress"] = t_now
 
         loop = self._frames_compiled if compiled else self._frames_python
+        if compiled:
+            self._dac_schedule()
         start = clock()
         i = 0
         try:
