@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import signal
-import threading
 import time
 from pathlib import Path
 
@@ -139,23 +138,28 @@ def test_an_overload_stop_and_a_stop_after_end_where_the_schedule_does(tmp_path)
     assert np.array_equal(part.trace.values, whole.trace.values[:n])
 
 
-@pytest.mark.parametrize("time_scale", [2.0, 50.0])
-def test_ctrl_c_ends_a_compiled_paced_run_at_an_interrupt_with_its_trace(time_scale):
-    """At β = 2 the loop sleeps between interrupts (in Python); at β = 50 the 1 ms budget
-    is all spin (in compiled code, handing back every 20 ms): Ctrl-C ends both."""
+@pytest.mark.parametrize("spin_us", [None, 1e6])
+def test_ctrl_c_ends_a_compiled_paced_run_at_an_interrupt_with_its_trace(spin_us):
+    """At β = 2 each 25 ms budget is mostly slept (in Python); with a spin boundary of 1 s it
+    is all spin (in compiled code, handing back every 20 ms): Ctrl-C ends both.  The key is
+    pressed from the progress callback once 3 interrupts are done (the run is under way
+    however long its warm-up took)."""
     tape = load_tape(RAMP)
     whole = DigitalConsole(tape, mode="unpaced").run()
-    dc = DigitalConsole(tape, mode="paced", time_scale=time_scale)
-    dc.prepare()
-    timer = threading.Timer(0.25, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        res = dc.run()
-    finally:
-        timer.cancel()
-    assert res.status == "interrupted" and "Ctrl-C" in res.reason
+    dc = DigitalConsole(tape, mode="paced", time_scale=2.0)
+    if spin_us:
+        dc.pace.spin_us = spin_us
+    pressed = []
+
+    def progress(done, total):
+        if done >= 3 and not pressed:
+            pressed.append(done)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    res = dc.run(progress=progress)
+    assert pressed and res.status == "interrupted" and "Ctrl-C" in res.reason
     n = res.interrupts.count
-    assert 0 < n < 400 and res.steps == 50 * n
+    assert pressed[0] <= n < 400 and res.steps == 50 * n
     assert res.events[-1].kind == "interrupted" and res.events[-1].interrupt == n
     k = res.trace.t.shape[0]
     assert np.array_equal(res.trace.values, whole.trace.values[:k])

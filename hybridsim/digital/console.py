@@ -176,6 +176,10 @@ class RunResult:
 
 Notify = Callable[[PaceEvent], None]
 
+#: Interrupts of the Python loop run (and thrown away) in the warm-up.
+REHEARSAL_INTERRUPTS = 12
+#: … at most this many integration steps of them.
+REHEARSAL_STEPS = 50_000
 #: The compiled frame loop hands back to Python after this much wall time (at the next
 #: interrupt): how soon Ctrl-C ends a run whose budgets leave no time to sleep.
 FRAME_SLICE_S = 0.02
@@ -400,6 +404,25 @@ class DigitalConsole:
                 a.p[:] = p
             sleep_until(time.perf_counter(), 0.0)
         self.program.reset()
+        if not frames and not self.pace.overlap and all(t.rehearsable for t in self.program.tasks):
+            self._rehearse()
+
+    def _rehearse(self, n: int = REHEARSAL_INTERRUPTS) -> None:
+        """The Python interrupt loop itself, unpaced, for its first ``n`` interrupts, thrown
+        away: CPython specialises a function's bytecode only after it has run a few times,
+        and the loop's first interrupts ran 2–3× slower than the rest without this.  Only
+        when every task is rehearsable (its every effect undone by ``reset()``)."""
+        a = self.analog
+        run = self.tape.run
+        n = min(n, run.n_intervals, max(1, REHEARSAL_STEPS // run.steps_per_interval))
+        keep = a.snapshot()
+        try:
+            self._frames_python(InterruptLog(run.n_intervals), time.perf_counter(), n, None,
+                                lambda i, deadline: None, {"beta": self.pace.time_scale}, None,
+                                paced=False)
+        finally:
+            a.restore(keep)
+            self.program.reset()
 
     def _dac_schedule(self):
         """The tape's DAC tables as the compiled frame loop loads them (made once, in the
@@ -615,15 +638,17 @@ class DigitalConsole:
         return "completed", "ran to the end", i, deadline
 
     def _frames_python(self, log: InterruptLog, start: float, stop_after: int | None,
-                       on_overrun, in_slack, st_: dict, pool) -> tuple[str, str, int, float]:
+                       on_overrun, in_slack, st_: dict, pool,
+                       paced: bool | None = None) -> tuple[str, str, int, float]:
         """The interrupts in Python: sample → tasks → transfer → one compiled call per
-        interval → log.  Returns (status, reason, next interrupt, deadline)."""
+        interval → log (``paced``: instead of the pace mode).  Returns (status, reason,
+        next interrupt, deadline)."""
         a = self.analog
         run = self.tape.run
         pace = self.pace
         n_int, spi = run.n_intervals, run.steps_per_interval
         interval = run.interrupt or run.length
-        paced = pace.paced
+        paced = pace.paced if paced is None else paced
         spin = pace.spin_us * 1e-6
         beta = st_["beta"]
         budget = interval / beta
