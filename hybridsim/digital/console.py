@@ -406,7 +406,8 @@ class DigitalConsole:
                 a.p[:] = p
             sleep_until(time.perf_counter(), 0.0)
         self.program.reset()
-        if not frames and not self.pace.overlap and all(t.rehearsable for t in self.program.tasks):
+        if (not frames and not self.pace.overlap and (self.program.tasks or self.frame_loop == "python")
+                and all(t.rehearsable for t in self.program.tasks)):
             self._rehearse()
 
     def _rehearse(self, n: int = REHEARSAL_INTERRUPTS) -> None:
@@ -419,7 +420,7 @@ class DigitalConsole:
         n = min(n, run.n_intervals, max(1, REHEARSAL_STEPS // run.steps_per_interval))
         keep = a.snapshot()
         try:
-            self._frames_python(InterruptLog(run.n_intervals), time.perf_counter(), n, None,
+            self._frames_python(InterruptLog(n), time.perf_counter(), n, None,
                                 lambda i, deadline: None, {"beta": self.pace.time_scale}, None,
                                 paced=False)
         finally:
