@@ -78,6 +78,17 @@ def test_pace_section_and_overrides(tmp_path):
     assert pace_settings(tape, time_scale=5).min_time_scale == 5   # the floor follows a lower β
 
 
+def test_realtime_tightens_the_sleep_spin_boundary_unless_the_tape_sets_it(tmp_path):
+    plain = load_tape(tape_file(tmp_path, pace="{mode: paced, time_scale: 100}"))
+    assert pace_settings(plain).spin_us == 1000
+    assert pace_settings(plain, realtime=True).spin_us == 300           # --realtime
+    rt = load_tape(tape_file(tmp_path, pace="{mode: paced, realtime: true}", name="rt.yaml"))
+    assert pace_settings(rt).spin_us == 300
+    assert pace_settings(rt, realtime=False).spin_us == 1000
+    own = load_tape(tape_file(tmp_path, pace="{mode: paced, realtime: true, spin_us: 750}", name="own.yaml"))
+    assert pace_settings(own).spin_us == 750
+
+
 @pytest.mark.parametrize("pace, message", [
     ("{mode: fast}", "pace mode 'fast'"),
     ("{time_scale: -3}", "pace time_scale is -3"),
@@ -123,7 +134,7 @@ def test_prepare_resolves_every_compiled_call_of_the_interrupt_loop(tmp_path):
     mod = dc.analog.kernel.module
     dc.prepare()
     dc._warm()
-    for name in ("load_dacs", "run_steps", "start"):
+    for name in ("load_dacs", "run_schedule", "start"):
         assert getattr(mod, name).signatures, name
     # and the warm-up leaves nothing behind: the same trace as a console that never warmed
     assert np.array_equal(dc.run().trace.values, DigitalConsole(tape, mode="unpaced").run().trace.values)

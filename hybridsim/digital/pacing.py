@@ -10,7 +10,10 @@ The tape's ``pace:`` section (all keys optional)::
       min_time_scale: 1      # β is never dropped below this
       spin_us: 1000          # hybrid sleep: sleep until this long before a deadline, then spin
                              # (on this VM a sleep can wake milliseconds late; spinning the
-                             # last millisecond keeps 1 ms budgets)
+                             # last millisecond keeps 1 ms budgets).  With realtime: true the
+                             # default is 300: a SCHED_FIFO sleeper wakes within ~0.1 ms, and a
+                             # loop that never sleeps is throttled by the kernel (50 ms of
+                             # every second, sched_rt_runtime_us) once it has spun 0.95 s
       overlap: false         # run the analog interval in a worker thread while the
                              # bookkeeping tasks (those writing no DAC) run
       realtime: false        # run the frame loop with real-time scheduling where the OS
@@ -42,7 +45,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..machine.wallclock import LOG_ROWS
 
+#: The sleep/spin boundary of a paced run with real-time scheduling (µs), unless the tape sets one.
+REALTIME_SPIN_US = 300.0
 PACE_KEYS = {"mode", "time_scale", "drop_factor", "drop_increment", "min_time_scale", "spin_us",
              "overlap", "realtime", "realtime_priority"}
 MODES = ("paced", "unpaced")
@@ -139,22 +145,24 @@ def pace_settings(tape, mode: str | None = None, time_scale: float | None = None
         s.overlap = overlap
     if realtime is not None:
         s.realtime = realtime
+    if s.realtime and (node is None or "spin_us" not in node):
+        s.spin_us = REALTIME_SPIN_US
     if s.min_time_scale > s.time_scale:
         s.min_time_scale = s.time_scale
     return s
 
 
-def sleep_until(deadline: float, spin: float = 1e-3) -> float:
+def sleep_until(deadline: float, spin: float = 1e-3, clock=time.perf_counter) -> float:
     """Hybrid sleep: ``time.sleep`` until ``spin`` s before ``deadline``, then spin.
 
-    Returns the wall time on waking (``perf_counter``)."""
-    now = time.perf_counter()
+    Returns the wall time on waking (read from ``clock``, which ``deadline`` is on)."""
+    now = clock()
     rest = deadline - now - spin
     if rest > 0:
         time.sleep(rest)
-    now = time.perf_counter()
+    now = clock()
     while now < deadline:
-        now = time.perf_counter()
+        now = clock()
     return now
 
 
@@ -204,9 +212,14 @@ class InterruptLog:
     overrun: np.ndarray = field(init=False)
     count: int = 0
 
+    buffer: np.ndarray = field(init=False)     # the rows above, one (7, n) array
+
     def __post_init__(self) -> None:
-        for name in ("t", "lateness", "digital", "analog", "cycle", "budget", "time_scale"):
-            setattr(self, name, np.full(self.n, np.nan))
+        # one block, written with NaN now (its pages touched before the clock starts), in
+        # the row order the compiled frame loop writes (wallclock.LOG_ROWS)
+        self.buffer = np.full((len(LOG_ROWS), max(self.n, 1)), np.nan)
+        for j, name in enumerate(LOG_ROWS):
+            setattr(self, name, self.buffer[j, :self.n])
         self.overrun = np.zeros(self.n, dtype=bool)
 
     def arrays(self) -> dict[str, np.ndarray]:

@@ -28,6 +28,7 @@ import re
 from .layout import Layout
 from .patchboard import Component, Patch
 from .timefunc import compile_function, infix
+from .wallclock import PACED_SOURCE
 
 
 def needs_time(patch: Patch) -> bool:
@@ -363,14 +364,14 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
     nt = dac_tables.shape[0]
     for r in prange(n):
         done = np.zeros(1, dtype=np.int64)
-        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, k0, 0, n_int, n_int - 1, spi, h,
+        STATUS[r] = run_schedule(X[r], P[r], M[r], V[r], W[r], prog, k0, np.int64(0), n_int, n_int - 1, spi, h,
                                  method, dac_slot, dac_scale, dac_q, dac_ramp, dac_tables[r % nt], rec_idx,
                                  rec_every, REC_T[r], REC_V[r], CNT[r], watch, thr, OVL_T[r],
                                  OVL_PEAK[r], stop_on_overload, done)
 '''
 
-LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE
-LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
+LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
 _i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
 _j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
 LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs
@@ -872,7 +873,7 @@ FUSED_WRAPPERS = '''
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     done = np.zeros(1, dtype=np.int64)
-    return _run(x, p, m, v, k0, 0, 1, 0 if final else -1, nsteps, h, method,
+    return _run(x, p, m, v, k0, np.int64(0), np.int64(1), 0 if final else -1, nsteps, h, method,
                 np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64),
                 np.zeros((1, 0)),
                 rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
@@ -920,7 +921,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out.append("    return 0")
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
-                    + LOAD_DACS_SOURCE + BATCH_SOURCE)
+                    + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
