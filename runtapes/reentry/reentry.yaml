@@ -8,10 +8,13 @@
 # aileron on at 220 s, APS off at 240 s, alternating 1 deg pitch and bank pulses).
 # STAND-IN vehicle data (vehicle.yaml), not the seed's GDC/B-9U booster.
 # Angles in degrees, rates in deg/s (the seed's engineering units, §6.2).
-# The blending logic of the pitch axis (Eq. 4.2-24, Fig. 4.2-7) is selected by the constants
-# 'blend' and 'mixed' below: blend = 0 is the seed's §6.2 strategy (the optimisation's).
+# The blending logic of the three axes (Eq. 4.2-24, Fig. 4.2-7) is selected by the constants
+# 'blend' and 'mixed' below (per axis: blend_e, blend_a, blend_r): blend = 0 is the seed's §6.2
+# strategy (the optimisation's).
 #   hybridsim tape build runtapes/reentry/reentry.yaml     # -> runtapes/reentry/built/reentry.yaml
 #   hybridsim tape build runtapes/reentry/reentry.yaml --set blend=1 --set mixed=1 -o ...   # mixed logic
+#   ... --set blend=1 --set blend_r=0 -o ...      # blending in pitch and roll, yaw as in §6.2
+# A command that drives every surface past its limit: reentry_saturating.yaml.
 # The patch is generated from these equations (patch: auto); the hand-wired patch of the same
 # problem is kept for comparison:
 #   hybridsim tape build runtapes/reentry/reentry.yaml --patch patchboards/reentry/reentry.yaml \
@@ -26,7 +29,7 @@ patch: auto
 patchboard: ../../patchboards/reentry/reentry_auto.yaml
 # signals the optimiser's index reads by name (ea, ephi, wy, wx, wz) at + sign; the blending
 # selectors keep their pots whatever their value, so a change of logic changes data, not wiring
-autopatch: {positive: [ea, ephi, wy, wx, wz], adjustable: [blend, single]}
+autopatch: {positive: [ea, ephi, wy, wx, wz], adjustable: [blend, blend_e, blend_a, blend_r, single_e, single_a, single_r]}
 states:
   a:   {unit: deg,   ic: 0.0, max: 3.0, label: "angle of attack perturbation"}
   q:   {unit: deg/s, ic: 0.0, max: 3.0, label: "pitch rate"}
@@ -77,19 +80,30 @@ constants:
   krz: 2.32
   dbj: 0.3
   hj: 0.06
-  # Blending logic of the pitch axis (Eq. 4.2-24, Fig. 4.2-7), selected by data (pots and DAC
+  # Blending logic of the three axes (Eq. 4.2-24, Fig. 4.2-7), selected by data (pots and DAC
   # tables, the same wiring: a change does not recompile the kernel):
-  #   blend = 0: the §6.2 strategy - elevons always, the pitch jets on their switching line
-  #              (until 240 s); the optimisation's setting
-  #   blend = 1, mixed = 0: single-control-system logic - the elevons while their command is
-  #              within the surface limit; beyond it the jets alone (the elevon command cut off)
-  #   blend = 1, mixed = 1: mixed logic - the elevons always (held at their limit) and the jets
+  #   blend = 0: the §6.2 strategy - the surfaces always (elevons throughout, aileron and
+  #              rudder from 220 s), the jets on their switching lines (until 240 s); the
+  #              optimisation's setting
+  #   blend = 1, mixed = 0: single-control-system logic - a surface while its command is within
+  #              the surface limit; beyond it that axis's jets alone (the surface command cut off)
+  #   blend = 1, mixed = 1: mixed logic - the surface always (held at its limit) and the jets
   #              for the part of the command beyond the limit
-  # The limit detector: |elevon command| > dmax_e, off again below dmax_e - hb (hb chosen).
+  # In roll and yaw the logic acts once the aileron and rudder are on (lat_on, 220 s): before,
+  # the lateral jets are the only control and stay on their switching lines.  The surface cut
+  # of the single logic acts only while the APS is on (aps_on): without jets a saturated
+  # surface stays at its limit.  blend_e, blend_a, blend_r select per axis (pitch, roll, yaw);
+  # by default all follow 'blend'.
+  # The limit detectors: |surface command| > its limit, off again below the limit - hb (hb chosen).
   blend: 0.0
   mixed: 0.0
+  blend_e: "blend"
+  blend_a: "blend"
+  blend_r: "blend"
   hb: 1.0
-  single: "blend*(1 - mixed)"
+  single_e: "blend_e*(1 - mixed)"
+  single_a: "blend_a*(1 - mixed)"
+  single_r: "blend_r*(1 - mixed)"
   # (no delay compensation on this tape: the jets fire through the 0.14 s valve delay as
   # they are; compensation is studied with 'synth phaseplane', phaseplane_10deg.yaml)
 coefficients:
@@ -135,14 +149,20 @@ define:
   ey:   {expr: "kry*q - kpy*ea", max: 10.0}
   ex:   {expr: "krx*p - kpx*ephi", max: 10.0}
   ez:   {expr: "kpz*psi + krz*r", max: 10.0}
-  # elevon command (Eq. 4.2-4), not yet limited, and the limit detector of the blending logic
+  # surface commands, not yet limited: elevon (Eq. 4.2-4), aileron and rudder (Eqs. 4.2-5,
+  # 4.2-6, here with the opposite sign: the aileron command is -dan, the rudder's -dnr), and
+  # the limit detectors of the blending logic (1 while the command is beyond the limit)
   dec:  "K_alpha*ea - K_q*q"
   sat:  "relay(dec, dmax_e, hb, 1)**2"
-  # relay inputs: the switching lines gated by the APS schedule, the pitch line also by the
-  # blending logic (blend = 0: on throughout, as in §6.2); at the lines' own full scale
-  uy:   {expr: "-aps_on*ey*(1 - blend + blend*sat)", max: 10.0}
-  ux:   {expr: "-aps_on*ex", max: 10.0}
-  uz:   {expr: "-aps_on*ez", max: 10.0}
+  dan:  "KBA*b + KPA*p - KPHA*(phi_c - phi)"
+  sata: "relay(dan, dmax_a, hb, 1)**2"
+  dnr:  "KRR*r"
+  satr: "relay(dnr, dmax_r, hb, 1)**2"
+  # relay inputs: the switching lines gated by the APS schedule and by the blending logic
+  # (blend = 0: on throughout, as in §6.2); at the lines' own full scale
+  uy:   {expr: "-aps_on*ey*(1 - blend_e + blend_e*sat)", max: 10.0}
+  ux:   {expr: "-aps_on*ex*(1 - blend_a*lat_on + blend_a*lat_on*sata)", max: 10.0}
+  uz:   {expr: "-aps_on*ez*(1 - blend_r*lat_on + blend_r*lat_on*satr)", max: 10.0}
   # jet commands (-1, 0, +1) through the 0.14 s valve delay
   jy:   "delay(relay(uy, dbj, hj, 1), 0.14)"
   jx:   "delay(relay(ux, dbj, hj, 1), 0.14)"
@@ -155,11 +175,11 @@ equations:
   r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*jx + K25*jz"
   phi: "p"
   psi: "r"
-  # the elevon command limited at dmax_e and, in single-control-system logic, cut off while
-  # it exceeds the limit (the jets then act alone)
-  de:  "limit((limit(dec, -dmax_e, dmax_e)*(1 - single*sat) - de)/tau_e, -rate_e, rate_e)"
-  da:  "limit((-limit(KBA*b + KPA*p - KPHA*(phi_c - phi), -dmax_a, dmax_a) - da)/tau_a, -rate_a, rate_a)"
-  dr:  "limit((-limit(KRR*r, -dmax_r, dmax_r) - dr)/tau_r, -rate_r, rate_r)"
+  # the surface commands limited and, in single-control-system logic, cut off while they
+  # exceed the limit and the APS is on (the jets then act alone)
+  de:  "limit((limit(dec, -dmax_e, dmax_e)*(1 - single_e*aps_on*sat) - de)/tau_e, -rate_e, rate_e)"
+  da:  "limit((-limit(dan, -dmax_a, dmax_a)*(1 - single_a*aps_on*sata) - da)/tau_a, -rate_a, rate_a)"
+  dr:  "limit((-limit(dnr, -dmax_r, dmax_r)*(1 - single_r*aps_on*satr) - dr)/tau_r, -rate_r, rate_r)"
   # propellant: |jet| = jet*jet for a three-level jet command (0 or +-1)
   wy:  "wfy*jy*jy"
   wx:  "wfx*jx*jx"
