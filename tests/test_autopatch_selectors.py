@@ -94,86 +94,81 @@ def test_positive_keeps_a_state_at_plus_sign(tmp_path):
     assert inv1 == inv0 + 1
 
 
-SELECTOR = """\
-problem: 1
-name: pitch axis, aero/APS blending
-patch: auto
-patchboard: blend_patch.yaml
-autopatch: {{adjustable: [blend, single], positive: [w]}}
-states:
-  th: {{unit: deg, ic: -5.0, max: 10.0}}
-  q:  {{unit: deg/s, ic: 0.0, max: 5.0}}
-  de: {{unit: deg, ic: 0.0, max: 20.0}}
-  w:  {{unit: s, ic: 0.0, max: 50.0}}
-constants:
-  Ke: 0.05      # deg/s^2 per deg of elevon (Ke*dmax = 0.5 deg/s^2 of surface)
-  Kj: 0.3       # deg/s^2 of the jets (K6 of the reentry stand-in)
-  dmax: 10.0
-  tau: 0.1
-  rate: 20.0
-  Kth: 4.0
-  Kq: 6.0
-  kp: 1.0
-  kr: 2.0
-  db: 0.3
-  hj: 0.06
-  hb: 1.0
-  blend: 1.0
-  mixed: {mixed}
-  single: "blend*(1 - mixed)"
-define:
-  dec: "-Kth*th - Kq*q"
-  sat: "relay(dec, dmax, hb, 1)**2"
-  u:   {{expr: "-(kp*th + kr*q)*(1 - blend + blend*sat)", max: 50.0}}
-  jet: "relay(u, db, hj, 1)"
-equations:
-  th: "q"
-  q:  "Ke*de + Kj*jet"
-  de: "limit((limit(dec, -dmax, dmax)*(1 - single*sat) - de)/tau, -rate, rate)"
-  w:  "jet*jet"
-time_scale: 1
-run: {{length: 30.0, step: 0.001, interrupt: 0.1, method: rk4, record_every: 10}}
-static_check: {{ics: {{th: 2.0, q: -0.5, de: 3.0}}, tolerance: 0.001}}
-dynamic_check: {{length: 30.0, tolerance: 1.0}}
-tape: blend.yaml
-"""
+# three rigid axes, each with a surface (limited command, first-order actuator, rate limit) and
+# jets on a switching line, blended as reentry.yaml does (Eq. 4.2-24): pitch (e), roll (a), yaw
+# (r); per-axis selectors blend_e/_a/_r following 'blend', single_* = blend_* (1 - mixed)
+AXIS = {"e": dict(x="th", v="q", ic=-5.0, Ke=0.05, Kj=0.3, dmax=10.0, Kx=4.0, Kv=6.0, kr=2.0),
+        "a": dict(x="ph", v="p", ic=6.0, Ke=0.08, Kj=0.34, dmax=8.0, Kx=3.0, Kv=5.0, kr=1.8),
+        "r": dict(x="ps", v="r", ic=-4.0, Ke=0.04, Kj=0.32, dmax=12.0, Kx=5.0, Kv=7.0, kr=2.2)}
 
 
-def test_blending_selector_changes_data_not_wiring_and_mixed_saves_propellant_on_the_console(tmp_path):
-    """Eq. 4.2-24 / Fig. 4.2-7 on the analog console: a 5 deg error whose elevon command
-    (20 deg) exceeds the 10 deg limit.  Single-control-system logic: the jets alone while the
-    command is beyond the limit; mixed: the surface at its limit and the jets.  The selector
-    is the constant 'mixed' (tape build --set mixed=1): pots and DAC tables change, the patch
-    and its kernel do not."""
+def selector_problem(mixed: float) -> str:
+    st, co, de, eq = [], [], [], []
+    for k, a in AXIS.items():
+        x, v = a["x"], a["v"]
+        st += [f"  {x}: {{unit: deg, ic: {a['ic']}, max: 10.0}}", f"  {v}: {{unit: deg/s, ic: 0.0, max: 5.0}}",
+               f"  d{k}: {{unit: deg, ic: 0.0, max: 20.0}}", f"  w{k}: {{unit: s, ic: 0.0, max: 50.0}}"]
+        co += [f"  Ke{k}: {a['Ke']}", f"  Kj{k}: {a['Kj']}", f"  dmax{k}: {a['dmax']}", f"  Kx{k}: {a['Kx']}",
+               f"  Kv{k}: {a['Kv']}", f"  kr{k}: {a['kr']}", f"  blend_{k}: \"blend\"",
+               f"  single_{k}: \"blend_{k}*(1 - mixed)\""]
+        de += [f"  c{k}: \"-Kx{k}*{x} - Kv{k}*{v}\"", f"  sat{k}: \"relay(c{k}, dmax{k}, hb, 1)**2\"",
+               f"  u{k}: {{expr: \"-(kp*{x} + kr{k}*{v})*(1 - blend_{k} + blend_{k}*sat{k})\", max: 50.0}}",
+               f"  jet{k}: \"relay(u{k}, db, hj, 1)\""]
+        eq += [f"  {x}: \"{v}\"", f"  {v}: \"Ke{k}*d{k} + Kj{k}*jet{k}\"",
+               f"  d{k}: \"limit((limit(c{k}, -dmax{k}, dmax{k})*(1 - single_{k}*sat{k}) - d{k})/tau, -rate, rate)\"",
+               f"  w{k}: \"jet{k}*jet{k}\""]
+    adj = ", ".join(["blend"] + [f"blend_{k}" for k in AXIS] + [f"single_{k}" for k in AXIS])
+    return "\n".join([
+        "problem: 1", "name: three axes, aero/APS blending", "patch: auto", "patchboard: blend_patch.yaml",
+        f"autopatch: {{adjustable: [{adj}], positive: [we, wa, wr]}}", "states:", *st, "constants:",
+        "  tau: 0.1", "  rate: 20.0", "  kp: 1.0", "  db: 0.3", "  hj: 0.06", "  hb: 1.0", "  blend: 1.0",
+        f"  mixed: {mixed}", *co, "define:", *de, "equations:", *eq, "time_scale: 1",
+        "run: {length: 30.0, step: 0.001, interrupt: 0.1, method: rk4, record_every: 10}",
+        "static_check: {ics: {th: 2.0, q: -0.5, de: 3.0, ph: -1.0, p: 0.4, da: -2.0, ps: 1.5, r: 0.3, dr: 2.5}, "
+        "tolerance: 0.001}",
+        "dynamic_check: {length: 30.0, tolerance: 1.0}", "tape: blend.yaml", ""])
+
+
+def test_blending_selectors_change_data_not_wiring_and_mixed_saves_propellant_per_axis(tmp_path):
+    """Eq. 4.2-24 / Fig. 4.2-7 on the analog console, three axes: per axis an error whose
+    surface command (Kx * error: 20, 18, 20 deg) exceeds the surface limit (10, 8, 12 deg) 1.7
+    to 2.25 times.  Single-control-system logic: the jets alone while the command is beyond the
+    limit; mixed: the surface at its limit and the jets.  The selectors are constants (tape
+    build --set mixed=1, blend=0, blend_r=0): pots and DAC tables change, the patch and its
+    kernel do not."""
     f = tmp_path / "blend.yaml"
-    f.write_text(SELECTOR.format(mixed=0.0))
+    f.write_text(selector_problem(0.0))
     runs, patches, keys = {}, {}, {}
-    for mode, sets in (("single", []), ("mixed", ["mixed=1"])):
-        res = build_tape(f, tmp_path / f"{mode}.yaml", sets=sets)
+    for mode, sets in (("single", []), ("mixed", ["mixed=1"]), ("off", ["blend=0"]),
+                       ("yaw off", ["blend_r=0"])):
+        res = build_tape(f, tmp_path / f"{mode.replace(' ', '_')}.yaml", sets=sets)
         patches[mode] = (tmp_path / "blend_patch.yaml").read_text()
         keys[mode] = load_patchboard(tmp_path / "blend_patch.yaml").wiring_key()
-        tape = load_tape(res.tape_path)
-        runs[mode] = (tape, api.run(tape, unpaced=True, checks=True))   # static + dynamic check first
-        assert runs[mode][1].setup.passed
-    assert patches["single"] == patches["mixed"] and keys["single"] == keys["mixed"]
-    # the selector is data: the pot that cuts the surface off is set in single logic, 0 in mixed
+        if mode in ("single", "mixed"):
+            tape = load_tape(res.tape_path)
+            runs[mode] = (tape, api.run(tape, unpaced=True, checks=True))   # static + dynamic check first
+            assert runs[mode][1].setup.passed
+    assert len(set(patches.values())) == 1 and len(set(keys.values())) == 1
+    # the selectors are data: the pots that cut the surfaces off are set in single logic, 0 in mixed
     single_tape, mixed_tape = runs["single"][0], runs["mixed"][0]
-    (cut,) = [c.id for c in single_tape.patch.of_kind("pot") if "single" in str(c.notes.get("realises"))]
-    assert single_tape.pots[cut] > 0.05 and mixed_tape.pots[cut] == 0.0
+    for k in AXIS:
+        (cut,) = [c.id for c in single_tape.patch.of_kind("pot") if f"single_{k}" in str(c.notes.get("realises"))]
+        assert single_tape.pots[cut] > 0.05 and mixed_tape.pots[cut] == 0.0, k
+    # the console against the digital simulation of the same logic (independent code)
+    f2 = tmp_path / "blend_m.yaml"
+    f2.write_text(selector_problem(1.0))
+    ref = {mode: simulate(load_problem(g)).states_at([30.0]) for mode, g in (("single", f), ("mixed", f2))}
     W = {}
     for mode, (tape, run) in runs.items():
-        th = run.trace["th"] * float(tape.sections["scaling"]["signals"]["th"]["scale"])
-        W[mode] = float(run.trace["w"][-1]) * 50.0          # jet-on seconds (w scale 50 s per MU)
-        assert abs(th[-1]) < 0.1                             # both logics bring the error in
-    # the console against the digital simulation of the same logic (independent code)
-    ref_single = simulate(load_problem(f)).states_at([30.0])["w"][0]
-    f2 = tmp_path / "blend_m.yaml"
-    f2.write_text(SELECTOR.format(mixed=1.0))
-    ref_mixed = simulate(load_problem(f2)).states_at([30.0])["w"][0]
-    assert W["single"] == pytest.approx(ref_single, rel=0.02)
-    assert W["mixed"] == pytest.approx(ref_mixed, rel=0.02)
-    # seed §7.2: the mixed logic uses less propellant (the surface keeps working at its limit)
-    assert W["single"] > 1.0 and W["mixed"] < 0.8 * W["single"], W
+        sig = tape.sections["scaling"]["signals"]
+        for k, a in AXIS.items():
+            x = run.trace[a["x"]] * float(sig[a["x"]]["scale"])
+            W[mode, k] = float(run.trace[f"w{k}"][-1]) * float(sig[f"w{k}"]["scale"])   # jet-on seconds
+            assert abs(x[-1]) < 0.1, (mode, k, x[-1])            # both logics bring the error in
+            assert W[mode, k] == pytest.approx(ref[mode][f"w{k}"][0], rel=0.02), (mode, k)
+    # seed §7.2: the mixed logic uses less propellant in every axis (the surface keeps working)
+    for k in AXIS:
+        assert W["single", k] > 1.0 and W["mixed", k] < 0.8 * W["single", k], W
 
 
 @pytest.mark.parametrize("args, words", [

@@ -29,7 +29,8 @@ patch: auto
 patchboard: ../../patchboards/reentry/reentry_auto.yaml
 # signals the optimiser's index reads by name (ea, ephi, wy, wx, wz) at + sign; the blending
 # selectors keep their pots whatever their value, so a change of logic changes data, not wiring
-autopatch: {positive: [ea, ephi, wy, wx, wz], adjustable: [blend, blend_e, blend_a, blend_r, single_e, single_a, single_r]}
+# and the surface rates dedot, drdot (the hydraulic-weight term J_hyd reads them);
+autopatch: {positive: [ea, ephi, wy, wx, wz, dedot, drdot], adjustable: [blend, blend_e, blend_a, blend_r, single_e, single_a, single_r]}
 states:
   a:   {unit: deg,   ic: 0.0, max: 3.0, label: "angle of attack perturbation"}
   q:   {unit: deg/s, ic: 0.0, max: 3.0, label: "pitch rate"}
@@ -163,6 +164,14 @@ define:
   uy:   {expr: "-aps_on*ey*(1 - blend_e + blend_e*sat)", max: 10.0}
   ux:   {expr: "-aps_on*ex*(1 - blend_a*lat_on + blend_a*lat_on*sata)", max: 10.0}
   uz:   {expr: "-aps_on*ez*(1 - blend_r*lat_on + blend_r*lat_on*satr)", max: 10.0}
+  # surface rates [deg/s] (Eqs. 4.2-7 to 4.2-9: first-order actuators, rate-limited), named at
+  # the full scales the patch gives them so that J_hyd (seed 4.4.3-4.4.4; runtapes/reentry/
+  # study.py) reads them on this tape; the elevon command limited at dmax_e and, in
+  # single-control-system logic, cut off while it exceeds the limit and the APS is on (the jets
+  # then act alone); the same for aileron and rudder
+  dedot: {expr: "limit((limit(dec, -dmax_e, dmax_e)*(1 - single_e*aps_on*sat) - de)/tau_e, -rate_e, rate_e)", max: 25.0}
+  dadot: "limit((-limit(dan, -dmax_a, dmax_a)*(1 - single_a*aps_on*sata) - da)/tau_a, -rate_a, rate_a)"
+  drdot: {expr: "limit((-limit(dnr, -dmax_r, dmax_r)*(1 - single_r*aps_on*satr) - dr)/tau_r, -rate_r, rate_r)", max: 50.0}
   # jet commands (-1, 0, +1) through the 0.14 s valve delay
   jy:   "delay(relay(uy, dbj, hj, 1), 0.14)"
   jx:   "delay(relay(ux, dbj, hj, 1), 0.14)"
@@ -175,11 +184,10 @@ equations:
   r:   "K17*b + K18*p + K19*r + K20*da + K21*dr + K23*jx + K25*jz"
   phi: "p"
   psi: "r"
-  # the surface commands limited and, in single-control-system logic, cut off while they
-  # exceed the limit and the APS is on (the jets then act alone)
-  de:  "limit((limit(dec, -dmax_e, dmax_e)*(1 - single_e*aps_on*sat) - de)/tau_e, -rate_e, rate_e)"
-  da:  "limit((-limit(dan, -dmax_a, dmax_a)*(1 - single_a*aps_on*sata) - da)/tau_a, -rate_a, rate_a)"
-  dr:  "limit((-limit(dnr, -dmax_r, dmax_r)*(1 - single_r*aps_on*satr) - dr)/tau_r, -rate_r, rate_r)"
+  # the surfaces: their rates (define above)
+  de:  "dedot"
+  da:  "dadot"
+  dr:  "drdot"
   # propellant: |jet| = jet*jet for a three-level jet command (0 or +-1)
   wy:  "wfy*jy*jy"
   wx:  "wfx*jx*jx"

@@ -13,6 +13,16 @@ Writes ``table.md`` (the table the README quotes) and ``study.json`` to ``--out`
 ``out/reentry_study``), the optimiser's reports under ``OUT/beta1000`` and ``OUT/beta100``, and
 ``fig_6_2_4_moments.png`` … ``fig_6_2_8_triangle.png`` to ``--figures`` when given.
 ``--reuse`` takes the optimisation reports already in ``--out`` (figures and tables only).
+
+``--saturating`` instead runs the blending study (Eq. 4.2-24, Fig. 4.2-7, §7.2): the saturating
+commands of ``reentry_saturating.yaml`` with the single-control-system and with the mixed logic
+(the two built tapes, one patch), checked and paced at 1000×; writes ``saturating.md`` and
+``saturating.json`` to ``--out`` and ``fig_blending_saturating.png`` to ``--figures``::
+
+    hybridsim tape build runtapes/reentry/reentry_saturating.yaml
+    hybridsim tape build runtapes/reentry/reentry_saturating.yaml --set mixed=1 \
+        -o runtapes/reentry/built/reentry_saturating_mixed.yaml
+    python runtapes/reentry/study.py --saturating --figures runtapes/reentry/figures
 """
 from __future__ import annotations
 
@@ -30,9 +40,30 @@ HAND_PATCH = HERE.parents[1] / "patchboards" / "reentry" / "reentry.yaml"
 sys.path.insert(0, str(HERE))
 
 
-def hydraulic_terms(b: float = 395.0 / 4413.0):
+# the surface signals J_hyd reads, by tape: the automatic patch's named rates (the defines
+# dedot, drdot of reentry.yaml), else the hand patch's rate limiters
+SURFACE_SIGNALS = {"elevon_rate": ("dedot", "lde"), "rudder_rate": ("drdot", "ldr"),
+                   "elevon": ("de",), "rudder": ("dr",)}
+
+
+def surface_signals(tape) -> dict[str, str]:
+    """``{quantity: "scale*id"}``, the surface rates and deflections of a built tape in deg/s and
+    deg (its scaling's full scales); a tape without them is an error that names what is missing."""
+    sc = scales(tape)
+    out = {}
+    for quantity, ids in SURFACE_SIGNALS.items():
+        found = [i for i in ids if i in tape.patch.components and i in sc]
+        if not found:
+            from hybridsim.errors import InputError
+            raise InputError(f"{tape.file}: no {quantity.replace('_', ' ')} signal (one of {', '.join(ids)})",
+                             expected="a reentry tape whose patch names its surface rates")
+        out[quantity] = f"{sc[found[0]]:.12g}*{found[0]}"
+    return out
+
+
+def hydraulic_terms(tape, b: float = 395.0 / 4413.0):
     """J_hyd of seed 4.4.3-4.4.4 over 340..395 s, in seconds (weight b, as propellant): elevon rate,
-    elevon deflection and rudder rate of the hand patch (200*lde, 25*de, 200*ldr in deg/s, deg),
+    elevon deflection and rudder rate of a built reentry tape (``surface_signals``: deg/s, deg),
     dW/dx = c0 + c1*Hm (Eqs. 4.4-15 to 4.4-17: c0 as printed; c1 exponents of the elevon terms
     chosen, 1e-5, the OCR drops them; 2.5e-4 as printed), Hm = hinge moment per degree from
     hinge_moments.csv (make_hinge_moments.py) times |deflection|, design 0."""
@@ -43,13 +74,23 @@ def hydraulic_terms(b: float = 395.0 / 4413.0):
     node.file, node.line, node.key_lines = str(HERE / "hinge_moments.csv"), 1, {}
     cols = read_csv_columns(HERE / "hinge_moments.csv", node, "csv")
     He, Hr = (cols["t"], cols["Hm_e_per_deg"]), (cols["t"], cols["Hm_r_per_deg"])
+    s = surface_signals(tape)
     w = (340.0, 395.0)
-    return [IndexTerm("hydraulic", "200*lde", b, window=w, tables={"He": He}, design=0.0,
-                      sensitivity=(100.0, 7.8e-5), hinge_moment="He*abs(25*de)"),
-            IndexTerm("hydraulic", "25*de", b, window=w, tables={"He": He}, design=0.0,
-                      sensitivity=(-10.0, 1.7e-5), hinge_moment="He*abs(25*de)"),
-            IndexTerm("hydraulic", "200*ldr", b, window=w, tables={"Hr": Hr}, design=0.0,
-                      sensitivity=(20.0, 2.5e-4), hinge_moment="Hr*abs(20*dr)")]
+    return [IndexTerm("hydraulic", s["elevon_rate"], b, window=w, tables={"He": He}, design=0.0,
+                      sensitivity=(100.0, 7.8e-5), hinge_moment=f"He*abs({s['elevon']})"),
+            IndexTerm("hydraulic", s["elevon"], b, window=w, tables={"He": He}, design=0.0,
+                      sensitivity=(-10.0, 1.7e-5), hinge_moment=f"He*abs({s['elevon']})"),
+            IndexTerm("hydraulic", s["rudder_rate"], b, window=w, tables={"Hr": Hr}, design=0.0,
+                      sensitivity=(20.0, 2.5e-4), hinge_moment=f"Hr*abs({s['rudder']})")]
+
+
+def j_hyd(tape, trace) -> dict[str, float]:
+    """J_hyd and its three parts [s] on one run's trace of ``tape`` (every signal recorded)."""
+    from hybridsim.optimize.index import PerformanceIndex
+    idx = PerformanceIndex.build(hydraulic_terms(tape), list(tape.patch.components), tape.file)
+    d = {k: np.asarray(x)[None] for k, x in trace.as_dict().items()}
+    parts = [v for _, v in idx.breakdown(trace.t, d)]
+    return {"J_hyd": float(sum(parts)), "elevon_rate": parts[0], "elevon": parts[1], "rudder_rate": parts[2]}
 # the jets of vehicle.yaml: thrust [N] x lever arm [m] per firing axis
 JET_MOMENT = {"pitch": 3000.0 * 25.0, "roll": 2000.0 * 6.0, "yaw": 3000.0 * 25.0}
 JETS = {"pitch": "jyd", "roll": "jxd", "yaw": "jzd"}
@@ -150,9 +191,7 @@ def study(out: Path, figures: Path | None, reuse: bool, con: Console) -> dict:
                     t2 = api.load_tape(tp)
                     idx2 = PerformanceIndex.build(load_spec(t2).index, list(t2.patch.components), t2.file)
                     case = components(idx2, res.trace)
-                hyd = PerformanceIndex.build(hydraulic_terms(), list(base.patch.components), base.file)
-                d = res.trace.as_dict()
-                case["J_hyd"] = float(hyd.evaluate(res.trace.t, {k: np.asarray(x)[None] for k, x in d.items()})[0])
+                case["J_hyd"] = j_hyd(base, res.trace)["J_hyd"]
                 case.update(propellant_N=propellant(res.trace, tsc), peaks=peaks(res.trace, tsc),
                             overruns=len(res.overruns), wall_s=res.wall_seconds,
                             achieved_time_scale=res.achieved_time_scale,
@@ -333,17 +372,151 @@ def _figures(fig_dir: Path, traces: dict, sc: dict, tsc: dict, doc: dict) -> Non
     save_figure(fig, fig_dir / "fig_6_2_8_triangle.png")
 
 
+# ---------------------------------------------------------------- the blending study (saturating commands)
+SATURATING = {"single": HERE / "built" / "reentry_saturating.yaml",
+              "mixed": HERE / "built" / "reentry_saturating_mixed.yaml"}
+# per axis: (attitude error signal [command - attitude], propellant integrator, jet, surface);
+# the yaw error psi_c - psi is worked out from psi and the command table (attitude_error)
+AXES = {"pitch": ("ea", "wy", "jy", "de"), "roll": ("ephi", "wx", "jx", "da"), "yaw": ("psi", "wz", "jz", "dr")}
+
+
+def attitude_error(axis: str, t: np.ndarray, d: dict, sc: dict) -> np.ndarray:
+    """Command minus attitude [deg] of one axis on a saturating run: the error signals of the
+    patch for pitch and roll; for yaw psi_c (commands.csv psi_c_sat, the table the tape's
+    DAC steps through every 1 s) minus psi."""
+    e = AXES[axis][0]
+    if axis != "yaw":
+        return np.asarray(d[e]) * sc[e]
+    from hybridsim.synth.inputs import read_table_csv
+    cols = read_table_csv(HERE / "commands.csv")
+    psi_c = cols["psi_c_sat"][np.clip(np.searchsorted(cols["t"], t + 1e-9, side="right") - 1, 0, None)]
+    return psi_c - np.asarray(d[e]) * sc[e]
+
+
+def blending_case(tape, trace) -> dict:
+    """Per axis of one saturating run: propellant [N], jet-on time [s], peak and rms attitude
+    error [deg], largest surface deflection [deg]; and J with its components (the tape's index)."""
+    from hybridsim.optimize.index import PerformanceIndex
+    from hybridsim.optimize.spec import load_spec
+    sc = scales(tape)
+    d = trace.as_dict()
+    t = np.asarray(trace.t)
+    out: dict = {"axes": {}}
+    for axis, (e, w, j, srf) in AXES.items():
+        err = attitude_error(axis, t, d, sc)
+        jet = np.abs(np.asarray(d[j]) * sc[j])
+        out["axes"][axis] = {"propellant_N": float(np.asarray(d[w])[-1] * sc[w]),
+                             "jet_on_s": float(np.trapezoid(jet, t)),
+                             "peak_error_deg": float(np.max(np.abs(err))),
+                             "rms_error_deg": float(np.sqrt(np.trapezoid(err ** 2, t) / (t[-1] - t[0]))),
+                             "peak_surface_deg": float(np.max(np.abs(np.asarray(d[srf]) * sc[srf])))}
+    index = PerformanceIndex.build(load_spec(tape).index, list(tape.patch.components), tape.file)
+    out.update(components(index, trace))
+    return out
+
+
+def saturating_study(out: Path, figures: Path | None, con: Console) -> dict:
+    """Single-control-system against mixed logic on the saturating commands (seed §7.2: mixed
+    operation uses less propellant): the two built tapes checked and paced at 1000x."""
+    import hybridsim.api as api
+    for logic, p in SATURATING.items():
+        if not p.exists():
+            extra = "" if logic == "single" else " --set mixed=1 -o runtapes/reentry/built/" + p.name
+            raise SystemExit(f"{p} is missing: hybridsim tape build runtapes/reentry/reentry_saturating.yaml{extra}")
+    out.mkdir(parents=True, exist_ok=True)
+    doc: dict = {"cases": {}}
+    traces, tapes = {}, {}
+    with Progress(console=con, transient=True) as bar:
+        task = bar.add_task("blending study", total=len(SATURATING))
+        for logic, p in SATURATING.items():
+            res, chk = run_paced(api, p, 1000, out / f"run_saturating_{logic}")
+            tape = api.load_tape(p)
+            case = blending_case(tape, res.trace)
+            case.update(setup_checks=chk, overruns=len(res.overruns), wall_s=res.wall_seconds,
+                        achieved_time_scale=res.achieved_time_scale, tape=str(p))
+            doc["cases"][logic] = case
+            traces[logic], tapes[logic] = res.trace, tape
+            bar.advance(task)
+    table = _saturating_table(doc)
+    from hybridsim.report.files import write_json, write_text
+    write_text(out / "saturating.md", table)
+    write_json(out / "saturating.json", doc)
+    con.print(table, markup=False, highlight=False)
+    if figures is not None:
+        figures.mkdir(parents=True, exist_ok=True)
+        _saturating_figure(figures / "fig_blending_saturating.png", traces, tapes, doc)
+        con.print(f"figure written to {figures / 'fig_blending_saturating.png'}")
+    return doc
+
+
+def _saturating_table(doc: dict) -> str:
+    c = doc["cases"]
+    lines = ["| axis | logic | propellant [N] | jet-on time [s] | peak / rms attitude error [°] | largest deflection [°] |",
+             "|---|---|--:|--:|---|--:|"]
+    for axis in AXES:
+        for logic in ("single", "mixed"):
+            a = c[logic]["axes"][axis]
+            lines.append(f"| {axis} | {logic} | {a['propellant_N']:.1f} | {a['jet_on_s']:.2f} | "
+                         f"{a['peak_error_deg']:.2f} / {a['rms_error_deg']:.3f} | {a['peak_surface_deg']:.1f} |")
+        s, m = c["single"]["axes"][axis]["propellant_N"], c["mixed"]["axes"][axis]["propellant_N"]
+        lines.append(f"| {axis} | mixed / single | {m / s:.3f} | | | |" if s > 0 else f"| {axis} | mixed / single | - | | | |")
+    lines.append("")
+    lines.append("| logic | total propellant [N] | J | J_error: α + φ | J_fuel | overruns | setup checks |")
+    lines.append("|---|--:|--:|---|--:|--:|---|")
+    for logic in ("single", "mixed"):
+        x = c[logic]
+        tot = sum(a["propellant_N"] for a in x["axes"].values())
+        lines.append(f"| {logic} | {tot:.1f} | {x['J']:.2f} | {x['J_error_alpha']:.2f} + {x['J_error_phi']:.2f} = "
+                     f"{x['J_error']:.2f} | {x['J_fuel']:.2f} | {x['overruns']} | {_checks(x['setup_checks'])} |")
+    return "\n".join(lines) + "\n"
+
+
+def _saturating_figure(path: Path, traces: dict, tapes: dict, doc: dict) -> None:
+    """Per axis, single against mixed: the attitude error and the propellant used."""
+    from hybridsim.report.plots import pyplot, save_figure
+    plt = pyplot()
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5), sharex="col")
+    style = {"single": dict(color="tab:red", lw=0.8, ls="--"), "mixed": dict(color="tab:blue", lw=0.8)}
+    windows = {"pitch": (0, 260), "roll": (215, 260), "yaw": (215, 260)}
+    for row, (axis, (e, w, _, _)) in enumerate(AXES.items()):
+        for logic, tr in traces.items():
+            sc, d = scales(tapes[logic]), tr.as_dict()
+            a = doc["cases"][logic]["axes"][axis]
+            axes[row, 0].plot(tr.t, attitude_error(axis, np.asarray(tr.t), d, sc), label=f"{logic} (rms {a['rms_error_deg']:.2f}°)", **style[logic])
+            axes[row, 1].plot(tr.t, np.asarray(d[w]) * sc[w], label=f"{logic} ({a['propellant_N']:.1f} N)", **style[logic])
+        axes[row, 0].set_ylabel(f"{axis} error (command − attitude) [°]", fontsize=8)
+        axes[row, 1].set_ylabel(f"{axis} propellant [N]", fontsize=8)
+        for ax in axes[row]:
+            ax.set_xlim(*windows[axis] if row == 0 else (215, 260))
+            ax.grid(True, lw=0.3)
+            ax.tick_params(labelsize=7)
+            ax.legend(fontsize=7, loc="upper left")
+    axes[0, 0].set_xlim(*windows["pitch"])
+    for ax in axes[-1]:
+        ax.set_xlabel("time after separation [s]")
+    fig.suptitle("Blending logic on saturating commands (stand-in): single-control-system (surface, or jets alone "
+                 "beyond the limit) vs mixed (surface at its limit + jets)\npitch ±20° at 20 s and 225 s, bank 30° at "
+                 "221 s, yaw rate 3°/s at 232 s; aileron/rudder on at 220 s, APS off at 240 s", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="out/reentry_study")
     p.add_argument("--figures", help="write the Fig. 6.2-4 to 6.2-8 plots here")
     p.add_argument("--reuse", action="store_true", help="take the optimisation reports already in --out")
+    p.add_argument("--saturating", action="store_true",
+                   help="the blending study instead: single vs mixed logic on reentry_saturating.yaml's commands")
     a = p.parse_args(argv)
     from hybridsim.report.terminal import console
     con = console()     # text as written: no markup or emoji in messages
     from hybridsim.errors import HybridsimError
     try:
-        study(Path(a.out), Path(a.figures) if a.figures else None, a.reuse, con)
+        if a.saturating:
+            saturating_study(Path(a.out), Path(a.figures) if a.figures else None, con)
+        else:
+            study(Path(a.out), Path(a.figures) if a.figures else None, a.reuse, con)
     except HybridsimError as e:
         con.print(f"error: {e}", highlight=False)
         return 2

@@ -268,17 +268,19 @@ class Allocator:
 
     def sign_of(self, c: Coef) -> int:
         """The sign of a constant coefficient; a coefficient that is 0 because an adjustable
-        constant is 0 takes the sign it has with those constants at 1 (so turning it up
-        changes a setting, never the wiring)."""
+        constant is 0 takes the sign it has with those constants at 1, and one that is 0 because
+        they are 1 (``1 - blend``) the sign it has with them all at 0 (so turning a selector
+        either way changes a setting, never the wiring)."""
         v = self.graph.value(c)
         if v == 0.0 and self.adjustable(c):
             p = self.problem
             env = dict(p.time_env(0.0))
-            for name in self.opts.adjustable:
-                if env.get(name) == 0.0:
-                    env[name] = 1.0
             e = parse(c.text, known=p.known_names(), tables=p.functions, what="coefficient")
-            v = float(e(env))
+            for lift in ({name: 1.0 for name in self.opts.adjustable if env.get(name) == 0.0},
+                         {name: 0.0 for name in self.opts.adjustable}):
+                v = float(e({**env, **lift}))
+                if v != 0.0:
+                    break
         return 1 if v >= 0 else -1
 
     def magnitude(self, c: Coef) -> Coef:

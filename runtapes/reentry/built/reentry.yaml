@@ -13,7 +13,7 @@ pots:
   K23: 0.0034394933
   K25: 0.2157206667
   k_psi_negr: 0.6
-  k_dr_neglim_s14: 0.25
+  k_dr_negdrdot: 0.25
   wfy: 0.41379312
   wfx: 0.27586208
   wfz: 0.41379312
@@ -24,7 +24,7 @@ pots:
   krx: 0.1095
   kpx: 0.5
   k_s12_neglim_dec: 0.8
-  k_s14_dr: 0.4
+  k_s15_dr: 0.4
 ics:
   a: 0.0
   negq: -0.0
@@ -28651,7 +28651,7 @@ dacs:
     - -0.0
     - -0.0
     scale: 0.08
-  c_s13_m_ta_lim_dan:
+  c_s14_m_ta_lim_dan:
     time:
     - 0.0
     - 1.0
@@ -29445,7 +29445,7 @@ dacs:
     - 0.0
     - 0.0
     scale: 0.1
-  c_s14_m_tr_lim_s10:
+  c_s15_m_tr_lim_s10:
     time:
     - 0.0
     - 1.0
@@ -30545,36 +30545,51 @@ scaling:
         dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)
       scale: 25.0
       from: given
-    s13:
+    dedot:
+      represents: dedot
+      scale: 25.0
+      from: given
+    negdedot:
+      represents: -(dedot)
+      scale: 25.0
+      from: as 'dedot'
+    s14:
       represents: -1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
         dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da
       scale: 20.0
       from: given
-    negs13:
+    negs14:
       represents: -(-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
         dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da)
       scale: 20.0
-      from: as 's13'
-    neglim_s13:
-      represents: -limit(-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a,
-        dmax_a)*relay(dan, dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da, -rate_a, rate_a)
+      from: as 's14'
+    negdadot:
+      represents: -dadot
       scale: 20.0
       from: given
-    s14:
+    s15:
       represents: -1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r,
         dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr
       scale: 50.0
       from: given
-    negs14:
+    negs15:
       represents: -(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r,
         dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr)
       scale: 50.0
-      from: as 's14'
-    neglim_s14:
+      from: as 's15'
+    neglim_s15:
       represents: -limit(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r,
         dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr, -rate_r, rate_r)
       scale: 50.0
       from: given
+    drdot:
+      represents: drdot
+      scale: 50.0
+      from: given
+    negdrdot:
+      represents: -(drdot)
+      scale: 50.0
+      from: as 'drdot'
   rates:
     a: 100.0
     negq: 1000.0
@@ -30600,12 +30615,9 @@ scaling:
     + 10·c_negr_dr(t)·[dr]/20 + 0.0034·[jx]/2 + 0.2157·[jz]/2)      negr
   - d[phi]/5/dt = -(100/1000)·(10·[-p]/5)      phi
   - d[psi]/5/dt = -(100/1000)·(10·0.6000·[-r]/3)      psi
-  - d[de]/25/dt = -(100/1000)·(10·[-limit(1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec,
-    -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)]/25)      de
-  - d[da]/20/dt = -(100/1000)·(10·[-limit(-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan,
-    -dmax_a, dmax_a)*relay(dan, dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da, -rate_a, rate_a)]/20)      da
-  - d[dr]/20/dt = -(1000/1000)·(10·0.2500·[-limit(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r,
-    -dmax_r, dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr, -rate_r, rate_r)]/50)      dr
+  - d[de]/25/dt = -(100/1000)·(10·[-(dedot)]/25)      de
+  - d[da]/20/dt = -(100/1000)·(10·[-dadot]/20)      da
+  - d[dr]/20/dt = -(1000/1000)·(10·0.2500·[-(drdot)]/50)      dr
   - d[wy]/1000/dt = -(10/1000)·(10·0.4138·[-(jy*jy)]/4)      wy
   - d[wx]/1000/dt = -(10/1000)·(10·0.2759·[-(jx*jx)]/4)      wx
   - d[wz]/1000/dt = -(10/1000)·(10·0.4138·[-(jz*jz)]/4)      wz
@@ -30631,20 +30643,26 @@ scaling:
     dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de)]/25 = -([1/tau_e*limit(dec, -dmax_e, dmax_e)
     - single_e*aps_on/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb,
     1) - 1/tau_e*de]/25)      negs12'
+  - '[dedot]/25 = -([-limit(1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec, -dmax_e,
+    dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)]/25)      dedot'
+  - '[-(dedot)]/25 = -([dedot]/25)      negdedot'
   - '[-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
-    dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da]/20 = -([limit(dan, -dmax_a, dmax_a)]/2 + c_s13_m_ta_lim_dan(t)·[sata*limit(dan,
-    -dmax_a, dmax_a)]/2 + 10·[da]/20)      s13'
+    dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da]/20 = -([limit(dan, -dmax_a, dmax_a)]/2 + c_s14_m_ta_lim_dan(t)·[sata*limit(dan,
+    -dmax_a, dmax_a)]/2 + 10·[da]/20)      s14'
   - '[-(-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
     dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da)]/20 = -([-1/tau_a*limit(dan, -dmax_a, dmax_a)
     + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan, dmax_a, hb, 1)*relay(dan, dmax_a, hb,
-    1) - 1/tau_a*da]/20)      negs13'
+    1) - 1/tau_a*da]/20)      negs14'
   - '[-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r, dmax_r)*relay(KRR*r,
     dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr]/50 = -([limit(KRR*r, -dmax_r, dmax_r)]/5
-    + c_s14_m_tr_lim_s10(t)·[satr*limit(KRR*r, -dmax_r, dmax_r)]/5 + 10·0.4000·[dr]/20)      s14'
+    + c_s15_m_tr_lim_s10(t)·[satr*limit(KRR*r, -dmax_r, dmax_r)]/5 + 10·0.4000·[dr]/20)      s15'
   - '[-(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r, dmax_r)*relay(KRR*r,
     dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr)]/50 = -([-1/tau_r*limit(KRR*r, -dmax_r, dmax_r)
     + single_r*aps_on/tau_r*limit(KRR*r, -dmax_r, dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r,
-    hb, 1) - 1/tau_r*dr]/50)      negs14'
+    hb, 1) - 1/tau_r*dr]/50)      negs15'
+  - '[drdot]/50 = -([-limit(-1/tau_r*limit(KRR*r, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(KRR*r,
+    -dmax_r, dmax_r)*relay(KRR*r, dmax_r, hb, 1)*relay(KRR*r, dmax_r, hb, 1) - 1/tau_r*dr, -rate_r, rate_r)]/50)      drdot'
+  - '[-(drdot)]/50 = -([drdot]/50)      negdrdot'
   warnings:
   - 'DAC ''c_b_phi'': poorly scaled (largest value 0.0274 MU below 0.05)'
   - 'pot ''K24'': poorly scaled (setting below 0.05)'
@@ -30653,8 +30671,8 @@ scaling:
   - 'DAC ''c_ux_m_ta_ex'': poorly scaled (largest value 0.0000 MU below 0.05)'
   - 'DAC ''c_uz_m_tr_ez'': poorly scaled (largest value 0.0000 MU below 0.05)'
   - 'DAC ''c_s12_negm_t_lim_dec'': poorly scaled (largest value 0.0000 MU below 0.05)'
-  - 'DAC ''c_s13_m_ta_lim_dan'': poorly scaled (largest value 0.0000 MU below 0.05)'
-  - 'DAC ''c_s14_m_tr_lim_s10'': poorly scaled (largest value 0.0000 MU below 0.05)'
+  - 'DAC ''c_s14_m_ta_lim_dan'': poorly scaled (largest value 0.0000 MU below 0.05)'
+  - 'DAC ''c_s15_m_tr_lim_s10'': poorly scaled (largest value 0.0000 MU below 0.05)'
   notes:
   - '10 of 18 pots exactly settable with round scale factors; cannot for ''K6'' (0.203177 → 0.2032, 0.00011
     relative), ''K22'' (0.137236 → 0.1372, 0.00026 relative), ''K24'' (0.0128981 → 0.0129, 0.00015 relative),
@@ -30664,12 +30682,12 @@ scaling:
     3, phi = 5, psi = 5, de = 25, da = 20, dr = 20, wy = 1000, wx = 1000, wz = 1000) are not round numbers'
 autopatch:
   patchboard: ../../../patchboards/reentry/reentry_auto.yaml
-  components: 118
-  inverters: 7
+  components: 122
+  inverters: 9
   counts:
     integrator: 13
-    summer: 14
-    inverter: 7
+    summer: 16
+    inverter: 9
     multiplier: 12
     limiter: 6
     relay: 6
@@ -31011,7 +31029,7 @@ pot_listing:
   dialled: 0.6
   error: 0.0
   resolution: 0.0001
-- id: k_dr_neglim_s14
+- id: k_dr_negdrdot
   kind: pot
   feeds: dr
   expression: '1'
@@ -31346,9 +31364,9 @@ pot_listing:
   lsb: 3.0517578125e-05
   error: .inf
   lsb_units: 0.000381469726562
-- id: c_s13_m_ta_lim_dan
+- id: c_s14_m_ta_lim_dan
   kind: dac
-  feeds: s13
+  feeds: s14
   expression: single_a*aps_on/tau_a
   value: 0.0
   setting: 0.0
@@ -31358,9 +31376,9 @@ pot_listing:
   lsb: 3.0517578125e-05
   error: .inf
   lsb_units: 0.00030517578125
-- id: c_s14_m_tr_lim_s10
+- id: c_s15_m_tr_lim_s10
   kind: dac
-  feeds: s14
+  feeds: s15
   expression: single_r*aps_on/tau_r
   value: 0.0
   setting: 0.0
@@ -31370,9 +31388,9 @@ pot_listing:
   lsb: 3.0517578125e-05
   error: .inf
   lsb_units: 0.00030517578125
-- id: k_s14_dr
+- id: k_s15_dr
   kind: pot
-  feeds: s14
+  feeds: s15
   expression: 1/tau_r
   value: 10.0
   setting: 0.4
@@ -31450,8 +31468,8 @@ static_check:
     c_uz_ez: 1.0
     c_uz_m_tr_ez: -0.0
     c_s12_negm_t_lim_dec: -0.0
-    c_s13_m_ta_lim_dan: 0.0
-    c_s14_m_tr_lim_s10: 0.0
+    c_s14_m_ta_lim_dan: 0.0
+    c_s15_m_tr_lim_s10: 0.0
   expected:
     a:
       output: 0.166666666667
@@ -31578,17 +31596,25 @@ static_check:
       output: 1.86486040414
     neglim_s12:
       output: 0.8
-    s13:
-      output: 0.75
-    negs13:
-      output: -0.75
-    neglim_s13:
-      output: -0.75
+    dedot:
+      output: -0.8
+    negdedot:
+      output: 0.8
     s14:
-      output: -0.2
+      output: 0.75
     negs14:
+      output: -0.75
+    negdadot:
+      output: -0.75
+    s15:
+      output: -0.2
+    negs15:
       output: 0.2
-    neglim_s14:
+    neglim_s15:
+      output: 0.2
+    drdot:
+      output: -0.2
+    negdrdot:
       output: 0.2
     c_a_a:
       output: 0.0003677279463
@@ -31642,7 +31668,7 @@ static_check:
       output: 0.0
     k_psi_negr:
       output: -0.01
-    k_dr_neglim_s14:
+    k_dr_negdrdot:
       output: 0.05
     wfy:
       output: -0.0
@@ -31696,11 +31722,11 @@ static_check:
       output: 0.106486040414
     c_s12_negm_t_lim_dec:
       output: -0.0
-    c_s13_m_ta_lim_dan:
+    c_s14_m_ta_lim_dan:
       output: 0.0
-    c_s14_m_tr_lim_s10:
+    c_s15_m_tr_lim_s10:
       output: -0.0
-    k_s14_dr:
+    k_s15_dr:
       output: 0.02
 dynamic_check:
   length: 50.0
