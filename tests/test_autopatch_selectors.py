@@ -253,3 +253,25 @@ def test_dac_note_of_a_flagged_dac_without_an_lsb():
     # rather than failing on log2(0)
     assert dac_note({"lsb": 0.0, "peak": 1.2}) == ""
     assert "16 bits" in dac_note({"lsb": 2.0 ** -15, "bits": 16, "peak": 0.5, "error": 6e-5})
+
+
+def test_a_term_zero_at_the_scalings_sample_points_is_identified_at_more_of_them(tmp_path):
+    """The scaling program identifies each summing input's coefficient (sign and size) by least
+    squares at 64 random states.  A term through a limit detector - a relay that only fires
+    within 0.5 % of full scale - can be zero at all 64; its sign was then guessed, and for a DAC
+    the guess could be wrong (the reentry saturating tape's aileron cut came out adding to the
+    command instead of cancelling it).  Such a term is looked for at 4096 points: the console
+    then agrees with the digital simulation from an IC on the relay's live side."""
+    (tmp_path / "gate.csv").write_text("t,gate\n0,1\n10,1\n")
+    extra = "coefficients: {gate: {csv: gate.csv, column: gate, time_column: t}}"
+    p = write_problem(tmp_path, vdot="-w2*x - c*v + gate*relay(x, 0.995, 0.001, 1)*x", extra=extra, x0=0.999)
+    res = build_tape(p, tmp_path / "t.yaml")
+    rep = _check(res.tape_path, tmp_path)
+    assert rep.static.passed, rep.static.failed_ids
+    assert rep.dynamic.passed and max(rep.dynamic.errors.values()) < 0.1, rep.dynamic.errors
+    # the term is live: without it the first swing differs (the relay adds +x for the time |x| > 0.994)
+    ref = simulate(load_problem(p)).states_at([0.3])["v"][0]
+    (tmp_path / "plain").mkdir()
+    (tmp_path / "plain" / "gate.csv").write_text("t,gate\n0,1\n10,1\n")
+    p2 = write_problem(tmp_path / "plain", vdot="-w2*x - c*v", extra=extra, x0=0.999)
+    assert abs(simulate(load_problem(p2)).states_at([0.3])["v"][0] - ref) > 1e-3

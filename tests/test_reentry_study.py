@@ -335,6 +335,7 @@ def test_auto_patched_tape_passes_its_checks_and_agrees_with_the_hand_patch():
     runs = {}
     for name in ("reentry.yaml", "reentry_hand.yaml"):
         tape = load_tape(built / name)
+        tape.run.record = list(tape.patch.components)     # J_hyd reads the surface rates
         res = api.run(tape, unpaced=True, checks=True)
         assert res.setup.static.passed and res.setup.dynamic.passed, name
         runs[name] = (tape, res)
@@ -349,3 +350,53 @@ def test_auto_patched_tape_passes_its_checks_and_agrees_with_the_hand_patch():
     assert max(worst.values()) < 0.2, worst
     for w in ("wy", "wx", "wz"):
         assert a[w][-1] > 10.0 and abs(a[w][-1] - h[w][-1]) <= 1e-6 * h[w][-1], (w, a[w][-1], h[w][-1])
+    # J_hyd (seed 4.4.3-4.4.4, 340-395 s) on the automatic patch's named surface rates (dedot,
+    # drdot) against the hand patch's rate limiters (lde, ldr): two patches, one quantity
+    study = _study_script()
+    assert study.surface_signals(ta)["elevon_rate"].endswith("*dedot")
+    assert study.surface_signals(th)["elevon_rate"].endswith("*lde")
+    ja, jh = study.j_hyd(ta, ra.trace), study.j_hyd(th, rh.trace)
+    assert ja["J_hyd"] > 50.0
+    # measured: 108.292 against 108.310 s (1.7e-4: the peak elevon rate over 340-395 s, a
+    # derivative of states that agree to ~1e-4 of full scale); stated tolerance 5e-4 of J_hyd,
+    # for the whole and for each part (the rudder's 0.0092 s differs by 6e-6 s)
+    for k in ("J_hyd", "elevon_rate", "elevon", "rudder_rate"):
+        assert abs(ja[k] - jh[k]) <= 5e-4 * jh["J_hyd"], (k, ja, jh)
+
+
+def _study_script():
+    """runtapes/reentry/study.py as a module (its J_hyd and blending-study helpers)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("reentry_study_script", STUDY / "study.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_saturating_commands_mixed_blending_saves_propellant_in_every_axis():
+    """Seed 7.2 on the study's own tape (reentry_saturating.yaml: pitch 20 deg, bank 30 deg and
+    yaw-rate 3 deg/s commands, each surface command 1.4-2x its limit): built with the single and
+    with the mixed logic, the same patch; on the console (after static and dynamic checks)
+    the mixed logic uses less propellant in each axis, and each axis's propellant is within 2 %
+    of the digital simulation of the same logic (stairstep coefficients, as the DACs)."""
+    from hybridsim import api
+    from hybridsim.tape.problem import load_problem
+    from hybridsim.tape.runtape import load_tape
+    W, ref, keys = {}, {}, {}
+    for logic, name, sets in (("single", "reentry_saturating.yaml", []),
+                              ("mixed", "reentry_saturating_mixed.yaml", ["mixed=1"])):
+        tape = load_tape(STUDY / "built" / name)
+        keys[logic] = (tape.raw.get("patchboard"), tape.patch.wiring_key())
+        res = api.run(tape, unpaced=True, checks=True)
+        assert res.setup.static.passed and res.setup.dynamic.passed, logic
+        sc = tape.sections["scaling"]["signals"]
+        W[logic] = {w: float(res.trace[w][-1]) * float(sc[w]["scale"]) for w in ("wy", "wx", "wz")}
+        # the APS is off from 240 s: the propellant is final by then
+        prob = load_problem(STUDY / "reentry_saturating.yaml", sets=sets)
+        ref[logic] = {w: float(v[0]) for w, v in simulate(prob, 241.0, hold=1.0).states_at([241.0]).items()
+                      if w in W[logic]}
+        for w in W[logic]:
+            assert W[logic][w] == pytest.approx(ref[logic][w], rel=0.02), (logic, w, W[logic][w], ref[logic][w])
+    assert keys["single"] == keys["mixed"]
+    for w in ("wy", "wx", "wz"):
+        assert W["single"][w] > 5.0 and W["mixed"][w] < 0.8 * W["single"][w], (w, W)

@@ -174,3 +174,23 @@ def test_check_refuses_a_hand_edited_length_beyond_the_run(tmp_path, capsys):
     assert main(["check", str(tape), "--dynamic", "--out", str(tmp_path / "o")]) == 2
     err = " ".join(capsys.readouterr().err.split())
     assert "dynamic check length 60 s is outside the run (0 … 6 s)" in err and "Traceback" not in err, err
+
+
+def test_a_sample_in_the_hair_after_an_event_is_the_segment_end_not_an_extrapolation():
+    """A segment ends a hair before its event and the next starts a hair after it; a sample
+    in between (a DAC update time exactly on the event) takes the state at the segment's end.
+    The solver's polynomial past its last step is not used: a last step that is itself a hair
+    made it -1.8e5 deg in the reentry study's saturating tape (the elevon at t = 20 s)."""
+    from types import SimpleNamespace
+    from hybridsim.tape.digital_sim import Reference
+
+    def wild(t):        # continuous up to t1 = 1 - 1e-9, anything beyond
+        t = np.asarray(t, dtype=float)
+        return np.atleast_2d(np.where(t <= 1.0 - 1e-9, t, 1e9))
+
+    def after(t):
+        return np.atleast_2d(np.asarray(t, dtype=float) + 10.0)
+    ref = Reference(problem=SimpleNamespace(states={"x": None}), length=2.0,
+                    segments=[(0.0, 1.0 - 1e-9, wild), (1.0 + 1e-9, 2.0, after)])
+    x = ref.states_at([0.5, 1.0 - 1e-9, 1.0, 1.5, 2.0])["x"]
+    assert np.array_equal(x, [0.5, 1.0 - 1e-9, 1.0 - 1e-9, 11.5, 12.0])

@@ -58,7 +58,10 @@ class Reference:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         out = np.zeros((len(self.problem.states), len(t)))
         # a segment covers [its start, the next segment's start): the hair δ stepped past an
-        # event (see simulate) belongs to the segment before it, so no sample falls in a gap
+        # event (see simulate) belongs to the segment before it, so no sample falls in a gap;
+        # a sample in the hair takes the state at the segment's end (the states are continuous
+        # across it), never the solver's polynomial extrapolated past its last step - that step
+        # may be a hair itself, its polynomial anything a hair beyond it
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
             t_next = t1 if last else self.segments[k + 1][0]
@@ -66,7 +69,7 @@ class Reference:
             if k == 0:
                 mask |= t < t0
             if np.any(mask):
-                out[:, mask] = sol(t[mask])
+                out[:, mask] = sol(np.minimum(t[mask], t1))
         return {s: out[i] for i, s in enumerate(self.problem.states)}
 
     def env_at(self, t) -> dict:

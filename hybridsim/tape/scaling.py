@@ -431,6 +431,19 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
             and not np.any(np.broadcast_to(np.asarray(tenv[n], dtype=float), tpts.shape))}
     env = problem.env(tpts, spts, override=idle)
     rhs = problem.rhs(env)
+    # a term that is zero at all 64 points (a limit detector's relay that only fires near a
+    # surface limit) is looked for again at many more points before its sign is guessed
+    wide: list = []
+
+    def wide_sample():
+        if not wide:
+            rng2 = np.random.default_rng(54321)
+            n2 = 4096
+            t2 = rng2.uniform(0.0, length, n2)
+            s2 = {s: rng2.uniform(-1.0, 1.0, n2) * maxima[s] for s in problem.states}
+            e2 = problem.env(t2, s2, override={n: np.ones(n2) for n in idle})
+            wide.extend([t2, e2, problem.rhs(e2)])
+        return wide
     for cid in patch.order:
         c = patch[cid]
         sig = sc.signals[cid]
@@ -452,25 +465,34 @@ def _scale(problem: Problem, patch: Patch, reference=None) -> Scaling:
                                    file=pfile, place=patch.place(srcid),
                                    expected="represents: \"<expression>\" on it")
             terms.append(Term(cid, i + 1, w.gain, via, srcid, realises.get(via) if via else None))
-        if c.kind == "integrator":
-            coeffs, _ = linear_coefficients(sig.expr, problem.state_names, problem.time_env(0.0))
-            target = sum(cf * rhs[s] for s, cf in coeffs.items() if cf != 0.0)
-        else:
-            target = sig.expr(env)
-        target = np.broadcast_to(np.asarray(target, dtype=float), tpts.shape)
-        cols = []
-        for tm in terms:
-            r = 1.0 if tm.realises is None else tm.realises(env)
-            cols.append(np.broadcast_to(np.asarray(r * sc.signals[tm.source].expr(env), dtype=float),
-                                        tpts.shape))
-        A = np.column_stack(cols)
+        def columns(pts, env, rhs):
+            if c.kind == "integrator":
+                coeffs, _ = linear_coefficients(sig.expr, problem.state_names, problem.time_env(0.0))
+                target = sum(cf * rhs[s] for s, cf in coeffs.items() if cf != 0.0)
+            else:
+                target = sig.expr(env)
+            target = np.broadcast_to(np.asarray(target, dtype=float), pts.shape)
+            cols = []
+            for tm in terms:
+                r = 1.0 if tm.realises is None else tm.realises(env)
+                cols.append(np.broadcast_to(np.asarray(r * sc.signals[tm.source].expr(env), dtype=float),
+                                            pts.shape))
+            return target, np.column_stack(cols)
+        target, A = columns(tpts, env, rhs)
         # a term whose signal is identically zero over the check points (an input that is 0,
         # a gust switched off) cannot be told from the others: it is not counted for the rank
         live = np.any(A != 0.0, axis=0)
+        fit_env = env
+        if not np.all(live):
+            t2, e2, r2 = wide_sample()
+            target2, A2 = columns(t2, e2, r2)
+            live2 = np.any(A2 != 0.0, axis=0)
+            if live2.sum() > live.sum():
+                target, A, live, fit_env = target2, A2, live2, e2
         # a dead term keeps the coefficient its wiring gives: unit size, the sign an inverting
         # amplifier needs for a positive setting (it cannot be checked, only accepted)
         a = np.array([-1.0 if tm.realises is None else
-                      -float(np.sign(np.atleast_1d(tm.realises(env))[0]) or 1.0) for tm in terms])
+                      -float(np.sign(np.atleast_1d(tm.realises(fit_env))[0]) or 1.0) for tm in terms])
         if np.any(live):
             a[live] = np.linalg.lstsq(A[:, live], target, rcond=None)[0]
         resid = float(np.linalg.norm(A @ a - target))

@@ -24,10 +24,10 @@ components:
   - {id: uy, type: summer, inputs: [c_uy_ey, c_uy_m_t_ey], represents: uy, scale: 40.0}
   - {id: ephi, type: summer, inputs: [c_ephi_ref, k_ephi_phi], represents: ephi, scale: 35.0}
   - {id: ex, type: summer, inputs: [krx, kpx], represents: ex, scale: 40.0}
-  - {id: dan, type: summer, inputs: [c_dan_b, c_dan_negp, {from: c_dan_ref, gain: 10}, c_dan_phi], represents: dan, scale: 25.0}
+  - {id: dan, type: summer, inputs: [c_dan_b, c_dan_negp, c_dan_ref, c_dan_phi], represents: dan, scale: 50.0}
   - {id: ux, type: summer, inputs: [c_ux_ex, c_ux_m_ta_ex], represents: ux, scale: 40.0}
   - {id: ez, type: summer, inputs: [kpz, c_ez_ref, krz], represents: ez, scale: 40.0}
-  - {id: dnr, type: summer, inputs: [{from: c_dnr_negr, gain: 10}, {from: c_dnr_ref, gain: 10}], represents: dnr, scale: 25.0}
+  - {id: dnr, type: summer, inputs: [c_dnr_negr, c_dnr_ref], represents: dnr, scale: 50.0}
   - {id: uz, type: summer, inputs: [c_uz_ez, c_uz_m_tr_ez], represents: uz, scale: 40.0}
   - {id: s12, type: summer, inputs: [{from: k_s12_neglim_dec, gain: 10}, {from: c_s12_negm_t_lim_dec, gain: 10}, de], represents: "1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de", scale: 250.0}
   - {id: dedot, type: summer, inputs: [{from: neglim_s12, gain: 10}], represents: dedot, scale: 25.0}
@@ -52,24 +52,24 @@ components:
   - {id: satr, type: multiplier, x: relay_dnr, y: relay_dnr, represents: satr, scale: 1.0}
   - {id: m_tr_ez, type: multiplier, x: satr, y: ez, represents: "satr*ez", scale: 40.0}
   - {id: negm_t_lim_dec, type: multiplier, x: sat, y: neglim_dec, represents: "-(sat*limit(dec, -dmax_e, dmax_e))", scale: 50.0}
-  - {id: m_ta_lim_dan, type: multiplier, x: sata, y: lim_dan, represents: "sata*limit(dan, -dmax_a, dmax_a)", scale: 25.0}
-  - {id: m_tr_lim_dnr, type: multiplier, x: satr, y: lim_dnr, represents: "satr*limit(dnr, -dmax_r, dmax_r)", scale: 25.0}
+  - {id: m_ta_lim_dan, type: multiplier, x: sata, y: lim_dan, represents: "sata*limit(dan, -dmax_a, dmax_a)", scale: 50.0}
+  - {id: m_tr_lim_dnr, type: multiplier, x: satr, y: lim_dnr, represents: "satr*limit(dnr, -dmax_r, dmax_r)", scale: 50.0}
   - {id: negm_jy_jy, type: multiplier, x: jy, y: negjy, represents: "-(jy*jy)", scale: 4.0}
   - {id: negm_jx_jx, type: multiplier, x: jx, y: negjx, represents: "-(jx*jx)", scale: 4.0}
   - {id: negm_jz_jz, type: multiplier, x: jz, y: negjz, represents: "-(jz*jz)", scale: 4.0}
   # limiters
   - {id: neglim_dec, type: limiter, input: negdec, low: -0.4, high: 0.4, represents: "-limit(dec, -dmax_e, dmax_e)", scale: 50.0}
   - {id: neglim_s12, type: limiter, input: negs12, low: -0.08, high: 0.08, represents: "-limit(1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)", scale: 250.0}
-  - {id: lim_dan, type: limiter, input: dan, low: -0.6, high: 0.6, represents: "limit(dan, -dmax_a, dmax_a)", scale: 25.0}
+  - {id: lim_dan, type: limiter, input: dan, low: -0.3, high: 0.3, represents: "limit(dan, -dmax_a, dmax_a)", scale: 50.0}
   - {id: negdadot, type: limiter, input: negs14, low: -0.1, high: 0.1, represents: "-dadot", scale: 200.0}
-  - {id: lim_dnr, type: limiter, input: dnr, low: -0.6, high: 0.6, represents: "limit(dnr, -dmax_r, dmax_r)", scale: 25.0}
+  - {id: lim_dnr, type: limiter, input: dnr, low: -0.3, high: 0.3, represents: "limit(dnr, -dmax_r, dmax_r)", scale: 50.0}
   - {id: neglim_s15, type: limiter, input: negs15, low: -0.1, high: 0.1, represents: "-limit(-1/tau_r*limit(dnr, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr, dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr, -rate_r, rate_r)", scale: 200.0}
   # relays
   - {id: relay_dec, type: relay, input: negdec, deadband: 0.4, hysteresis: 0.02, magnitude: -1.0, levels: 3, represents: "relay(dec, dmax_e, hb, 1)", scale: 1.0}
   - {id: relay_uy, type: relay, input: uy, deadband: 0.0075, hysteresis: 0.0015, magnitude: 0.5, levels: 3, represents: "relay(uy, dbj, hj, 1)", scale: 2.0}
-  - {id: relay_dan, type: relay, input: dan, deadband: 0.6, hysteresis: 0.04, magnitude: 1.0, levels: 3, represents: "relay(dan, dmax_a, hb, 1)", scale: 1.0}
+  - {id: relay_dan, type: relay, input: dan, deadband: 0.3, hysteresis: 0.02, magnitude: 1.0, levels: 3, represents: "relay(dan, dmax_a, hb, 1)", scale: 1.0}
   - {id: relay_ux, type: relay, input: ux, deadband: 0.0075, hysteresis: 0.0015, magnitude: 0.5, levels: 3, represents: "relay(ux, dbj, hj, 1)", scale: 2.0}
-  - {id: relay_dnr, type: relay, input: dnr, deadband: 0.6, hysteresis: 0.04, magnitude: 1.0, levels: 3, represents: "relay(dnr, dmax_r, hb, 1)", scale: 1.0}
+  - {id: relay_dnr, type: relay, input: dnr, deadband: 0.3, hysteresis: 0.02, magnitude: 1.0, levels: 3, represents: "relay(dnr, dmax_r, hb, 1)", scale: 1.0}
   - {id: relay_uz, type: relay, input: uz, deadband: 0.0075, hysteresis: 0.0015, magnitude: 0.5, levels: 3, represents: "relay(uz, dbj, hj, 1)", scale: 2.0}
   # transport delays
   - {id: jy, type: delay, input: relay_uy, time: 0.14, represents: jy, scale: 2.0}

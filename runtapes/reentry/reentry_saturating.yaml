@@ -52,7 +52,11 @@ define:
   ey:   {expr: "kry*q - kpy*ea", max: 40.0}
   ex:   {expr: "krx*p - kpx*ephi", max: 40.0}
   ez:   {expr: "kpz*(psi - psi_c) + krz*(r - r_c)", max: 40.0}
-  dnr:  "KRR*(r - r_c)"
+  # the surface commands at full scales that hold them past their limits whatever the logic (the
+  # patch then does not depend on the selectors: single and mixed give the same bytes)
+  dec:  {expr: "K_alpha*ea - K_q*q", max: 50.0}
+  dan:  {expr: "KBA*b + KPA*p - KPHA*(phi_c - phi)", max: 50.0}
+  dnr:  {expr: "KRR*(r - r_c)", max: 50.0}
   uy:   {expr: "-aps_on*ey*(1 - blend_e + blend_e*sat)", max: 40.0}
   ux:   {expr: "-aps_on*ex*(1 - blend_a*lat_on + blend_a*lat_on*sata)", max: 40.0}
   uz:   {expr: "-aps_on*ez*(1 - blend_r*lat_on + blend_r*lat_on*satr)", max: 40.0}

@@ -30,7 +30,7 @@ pots:
   krz: 0.174
   k_s12_neglim_dec: 0.2
   k_s14_lim_dan: 0.25
-  k_s15_lim_dnr: 0.125
+  k_s15_lim_dnr: 0.25
   k_drdot_neglim_s15: 0.4
 ics:
   a: 0.0
@@ -25481,7 +25481,7 @@ dacs:
     - -0.0
     - -0.0
     - -0.0
-    scale: 1.0
+    scale: -1.0
   c_ez_ref:
     time:
     - 0.0
@@ -27069,7 +27069,7 @@ dacs:
     - -1.9185002784
     - -1.90891225124
     - -1.89937934922
-    scale: 0.012
+    scale: 0.06
   c_dnr_ref:
     time:
     - 0.0
@@ -27863,7 +27863,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: -0.004
+    scale: -0.02
   c_uz_ez:
     time:
     - 0.0
@@ -31039,7 +31039,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: 0.025
+    scale: -0.025
   c_s15_m_tr_lim_dnr:
     time:
     - 0.0
@@ -31833,7 +31833,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: -0.0125
+    scale: -0.025
 run:
   length: 395.0
   step: 0.001
@@ -32095,11 +32095,11 @@ scaling:
       from: given
     dnr:
       represents: dnr
-      scale: 25.0
+      scale: 50.0
       from: given
     lim_dnr:
       represents: limit(dnr, -dmax_r, dmax_r)
-      scale: 25.0
+      scale: 50.0
       from: given
     relay_dnr:
       represents: relay(dnr, dmax_r, hb, 1)
@@ -32115,7 +32115,7 @@ scaling:
       from: given
     m_tr_lim_dnr:
       represents: satr*limit(dnr, -dmax_r, dmax_r)
-      scale: 25.0
+      scale: 50.0
       from: given
     uz:
       represents: uz
@@ -32230,7 +32230,7 @@ scaling:
   - '[dan]/50 = -(c_dan_b(t)·[b]/5 + c_dan_negp(t)·[-p]/6 + c_dan_ref(t)·[1]/1 + c_dan_phi(t)·[phi]/25)      dan'
   - '[ux]/40 = -(c_ux_ex(t)·[ex]/40 + c_ux_m_ta_ex(t)·[sata*ex]/40)      ux'
   - '[ez]/40 = -(0.3750·[-(psi)]/15 + c_ez_ref(t)·[1]/1 + 0.1740·[-r]/3)      ez'
-  - '[dnr]/25 = -(10·c_dnr_negr(t)·[-r]/3 + 10·c_dnr_ref(t)·[1]/1)      dnr'
+  - '[dnr]/50 = -(c_dnr_negr(t)·[-r]/3 + c_dnr_ref(t)·[1]/1)      dnr'
   - '[uz]/40 = -(c_uz_ez(t)·[ez]/40 + c_uz_m_tr_ez(t)·[satr*ez]/40)      uz'
   - '[1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec,
     dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de]/250 = -(10·0.2000·[-limit(dec, -dmax_e, dmax_e)]/50
@@ -32250,8 +32250,8 @@ scaling:
     + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan, dmax_a, hb, 1)*relay(dan, dmax_a, hb,
     1) - 1/tau_a*da]/200)      negs14'
   - '[-1/tau_r*limit(dnr, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr,
-    dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr]/200 = -(10·0.1250·[limit(dnr, -dmax_r, dmax_r)]/25
-    + 10·c_s15_m_tr_lim_dnr(t)·[satr*limit(dnr, -dmax_r, dmax_r)]/25 + [dr]/20)      s15'
+    dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr]/200 = -(10·0.2500·[limit(dnr, -dmax_r, dmax_r)]/50
+    + 10·c_s15_m_tr_lim_dnr(t)·[satr*limit(dnr, -dmax_r, dmax_r)]/50 + [dr]/20)      s15'
   - '[-(-1/tau_r*limit(dnr, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr,
     dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr)]/200 = -([-1/tau_r*limit(dnr, -dmax_r, dmax_r)
     + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr, dmax_r, hb, 1)*relay(dnr, dmax_r, hb,
@@ -32964,25 +32964,25 @@ pot_listing:
   feeds: dnr
   expression: KRR
   value: 12.3542225785
-  setting: 0.148250670942
-  gain: 10.0
+  setting: 0.741253354709
+  gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000205851197375
-  lsb_units: 0.00254313151042
+  error: 4.1170239475e-05
+  lsb_units: 0.000508626302083
 - id: c_dnr_ref
   kind: dac
   feeds: dnr
   expression: -KRR*r_c
   value: 29.5977370608
-  setting: 0.118390948243
-  gain: 10.0
+  setting: 0.591954741215
+  gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000257769521892
-  lsb_units: 0.00762939453125
+  error: 5.15539043785e-05
+  lsb_units: 0.00152587890625
 - id: c_uz_ez
   kind: dac
   feeds: uz
@@ -33062,12 +33062,12 @@ pot_listing:
   feeds: s15
   expression: 1/tau_r
   value: 10.0
-  setting: 0.125
+  setting: 0.25
   gain: 10.0
   flag: ok
   advice: ''
-  requested: 0.125
-  dialled: 0.125
+  requested: 0.25
+  dialled: 0.25
   error: 0.0
   resolution: 0.0001
 - id: c_s15_m_tr_lim_dnr
@@ -33075,13 +33075,13 @@ pot_listing:
   feeds: s15
   expression: single_r*aps_on/tau_r
   value: 10.0
-  setting: 0.125
+  setting: 0.25
   gain: 10.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000244140625
-  lsb_units: 0.00244140625
+  error: 0.0001220703125
+  lsb_units: 0.001220703125
 - id: k_drdot_neglim_s15
   kind: pot
   feeds: drdot
@@ -33157,15 +33157,15 @@ static_check:
     c_dan_ref: 0.0
     c_dan_phi: -0.0
     c_ux_ex: 1.0
-    c_ux_m_ta_ex: -0.0
+    c_ux_m_ta_ex: 0.0
     c_ez_ref: 0.0
     c_dnr_negr: -0.0
     c_dnr_ref: -0.0
     c_uz_ez: 1.0
     c_uz_m_tr_ez: 0.0
     c_s12_negm_t_lim_dec: -0.2
-    c_s14_m_ta_lim_dan: 0.25
-    c_s15_m_tr_lim_dnr: -0.125
+    c_s14_m_ta_lim_dan: -0.25
+    c_s15_m_tr_lim_dnr: -0.25
   expected:
     a:
       output: 0.0333333333333
@@ -33411,7 +33411,7 @@ static_check:
     c_ux_ex:
       output: -0.000475
     c_ux_m_ta_ex:
-      output: 0.0
+      output: -0.0
     kpz:
       output: 0.0025
     c_ez_ref:
@@ -33433,7 +33433,7 @@ static_check:
     k_s14_lim_dan:
       output: 0.0
     c_s14_m_ta_lim_dan:
-      output: 0.0
+      output: -0.0
     k_s15_lim_dnr:
       output: -0.0
     c_s15_m_tr_lim_dnr:

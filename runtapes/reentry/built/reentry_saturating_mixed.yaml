@@ -29,8 +29,8 @@ pots:
   kpz: 0.375
   krz: 0.174
   k_s12_neglim_dec: 0.2
-  k_s14_lim_dan: 0.125
-  k_s15_lim_dnr: 0.125
+  k_s14_lim_dan: 0.25
+  k_s15_lim_dnr: 0.25
   k_drdot_neglim_s15: 0.4
 ics:
   a: 0.0
@@ -21511,7 +21511,7 @@ dacs:
     - -0.574277653171
     - -0.5682787134
     - -0.562311139165
-    scale: -0.2
+    scale: -0.1
   c_dan_negp:
     time:
     - 0.0
@@ -22305,7 +22305,7 @@ dacs:
     - -0.298417580458
     - -0.30122317301
     - -0.304065023235
-    scale: 0.24
+    scale: 0.12
   c_dan_ref:
     time:
     - 0.0
@@ -23099,7 +23099,7 @@ dacs:
     - -0.0
     - -0.0
     - -0.0
-    scale: -0.004
+    scale: -0.02
   c_dan_phi:
     time:
     - 0.0
@@ -23893,7 +23893,7 @@ dacs:
     - 0.00436015299519
     - 0.0041723582545
     - 0.00398386243936
-    scale: -1.0
+    scale: -0.5
   c_ux_ex:
     time:
     - 0.0
@@ -25481,7 +25481,7 @@ dacs:
     - -0.0
     - -0.0
     - -0.0
-    scale: 1.0
+    scale: -1.0
   c_ez_ref:
     time:
     - 0.0
@@ -27069,7 +27069,7 @@ dacs:
     - -1.9185002784
     - -1.90891225124
     - -1.89937934922
-    scale: 0.012
+    scale: 0.06
   c_dnr_ref:
     time:
     - 0.0
@@ -27863,7 +27863,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: -0.004
+    scale: -0.02
   c_uz_ez:
     time:
     - 0.0
@@ -31039,7 +31039,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: 0.0125
+    scale: 0.025
   c_s15_m_tr_lim_dnr:
     time:
     - 0.0
@@ -31833,7 +31833,7 @@ dacs:
     - 0.0
     - 0.0
     - 0.0
-    scale: 0.0125
+    scale: 0.025
 run:
   length: 395.0
   step: 0.001
@@ -32059,11 +32059,11 @@ scaling:
       from: given
     dan:
       represents: dan
-      scale: 25.0
+      scale: 50.0
       from: given
     lim_dan:
       represents: limit(dan, -dmax_a, dmax_a)
-      scale: 25.0
+      scale: 50.0
       from: given
     relay_dan:
       represents: relay(dan, dmax_a, hb, 1)
@@ -32079,7 +32079,7 @@ scaling:
       from: given
     m_ta_lim_dan:
       represents: sata*limit(dan, -dmax_a, dmax_a)
-      scale: 25.0
+      scale: 50.0
       from: given
     ux:
       represents: ux
@@ -32095,11 +32095,11 @@ scaling:
       from: given
     dnr:
       represents: dnr
-      scale: 25.0
+      scale: 50.0
       from: given
     lim_dnr:
       represents: limit(dnr, -dmax_r, dmax_r)
-      scale: 25.0
+      scale: 50.0
       from: given
     relay_dnr:
       represents: relay(dnr, dmax_r, hb, 1)
@@ -32115,7 +32115,7 @@ scaling:
       from: given
     m_tr_lim_dnr:
       represents: satr*limit(dnr, -dmax_r, dmax_r)
-      scale: 25.0
+      scale: 50.0
       from: given
     uz:
       represents: uz
@@ -32227,10 +32227,10 @@ scaling:
   - '[uy]/40 = -(c_uy_ey(t)·[ey]/40 + c_uy_m_t_ey(t)·[sat*ey]/40)      uy'
   - '[ephi]/35 = -(c_ephi_ref(t)·[1]/1 + 0.7143·[phi]/25)      ephi'
   - '[ex]/40 = -(0.3285·[-p]/6 + 0.8750·[ephi]/35)      ex'
-  - '[dan]/25 = -(c_dan_b(t)·[b]/5 + c_dan_negp(t)·[-p]/6 + 10·c_dan_ref(t)·[1]/1 + c_dan_phi(t)·[phi]/25)      dan'
+  - '[dan]/50 = -(c_dan_b(t)·[b]/5 + c_dan_negp(t)·[-p]/6 + c_dan_ref(t)·[1]/1 + c_dan_phi(t)·[phi]/25)      dan'
   - '[ux]/40 = -(c_ux_ex(t)·[ex]/40 + c_ux_m_ta_ex(t)·[sata*ex]/40)      ux'
   - '[ez]/40 = -(0.3750·[-(psi)]/15 + c_ez_ref(t)·[1]/1 + 0.1740·[-r]/3)      ez'
-  - '[dnr]/25 = -(10·c_dnr_negr(t)·[-r]/3 + 10·c_dnr_ref(t)·[1]/1)      dnr'
+  - '[dnr]/50 = -(c_dnr_negr(t)·[-r]/3 + c_dnr_ref(t)·[1]/1)      dnr'
   - '[uz]/40 = -(c_uz_ez(t)·[ez]/40 + c_uz_m_tr_ez(t)·[satr*ez]/40)      uz'
   - '[1/tau_e*limit(dec, -dmax_e, dmax_e) - single_e*aps_on/tau_e*limit(dec, -dmax_e, dmax_e)*relay(dec,
     dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de]/250 = -(10·0.2000·[-limit(dec, -dmax_e, dmax_e)]/50
@@ -32243,15 +32243,15 @@ scaling:
     -dmax_e, dmax_e)*relay(dec, dmax_e, hb, 1)*relay(dec, dmax_e, hb, 1) - 1/tau_e*de, -rate_e, rate_e)]/250)      dedot'
   - '[-(dedot)]/25 = -([dedot]/25)      negdedot'
   - '[-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
-    dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da]/200 = -(10·0.1250·[limit(dan, -dmax_a, dmax_a)]/25
-    + 10·c_s14_m_ta_lim_dan(t)·[sata*limit(dan, -dmax_a, dmax_a)]/25 + [da]/20)      s14'
+    dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da]/200 = -(10·0.2500·[limit(dan, -dmax_a, dmax_a)]/50
+    + 10·c_s14_m_ta_lim_dan(t)·[sata*limit(dan, -dmax_a, dmax_a)]/50 + [da]/20)      s14'
   - '[-(-1/tau_a*limit(dan, -dmax_a, dmax_a) + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan,
     dmax_a, hb, 1)*relay(dan, dmax_a, hb, 1) - 1/tau_a*da)]/200 = -([-1/tau_a*limit(dan, -dmax_a, dmax_a)
     + single_a*aps_on/tau_a*limit(dan, -dmax_a, dmax_a)*relay(dan, dmax_a, hb, 1)*relay(dan, dmax_a, hb,
     1) - 1/tau_a*da]/200)      negs14'
   - '[-1/tau_r*limit(dnr, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr,
-    dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr]/200 = -(10·0.1250·[limit(dnr, -dmax_r, dmax_r)]/25
-    + 10·c_s15_m_tr_lim_dnr(t)·[satr*limit(dnr, -dmax_r, dmax_r)]/25 + [dr]/20)      s15'
+    dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr]/200 = -(10·0.2500·[limit(dnr, -dmax_r, dmax_r)]/50
+    + 10·c_s15_m_tr_lim_dnr(t)·[satr*limit(dnr, -dmax_r, dmax_r)]/50 + [dr]/20)      s15'
   - '[-(-1/tau_r*limit(dnr, -dmax_r, dmax_r) + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr,
     dmax_r, hb, 1)*relay(dnr, dmax_r, hb, 1) - 1/tau_r*dr)]/200 = -([-1/tau_r*limit(dnr, -dmax_r, dmax_r)
     + single_r*aps_on/tau_r*limit(dnr, -dmax_r, dmax_r)*relay(dnr, dmax_r, hb, 1)*relay(dnr, dmax_r, hb,
@@ -32857,49 +32857,49 @@ pot_listing:
   feeds: dan
   expression: KBA
   value: 1.79342862317
-  setting: 0.358685724635
+  setting: 0.179342862317
   gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 8.50816634982e-05
-  lsb_units: 0.000152587890625
+  error: 0.000170163326996
+  lsb_units: 0.00030517578125
 - id: c_dan_negp
   kind: dac
   feeds: dan
   expression: KPA
   value: 3.55055541666
-  setting: 0.852133299999
+  setting: 0.426066649999
   gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 3.58131505071e-05
-  lsb_units: 0.000127156575521
+  error: 7.16263010143e-05
+  lsb_units: 0.000254313151042
 - id: c_dan_ref
   kind: dac
   feeds: dan
   expression: -KPHA*phi_c
   value: 25.9289308388
-  setting: 0.103715723355
-  gain: 10.0
+  setting: 0.518578616775
+  gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000294242542382
-  lsb_units: 0.00762939453125
+  error: 5.88485084765e-05
+  lsb_units: 0.00152587890625
 - id: c_dan_phi
   kind: dac
   feeds: dan
   expression: KPHA
   value: 0.899503302056
-  setting: 0.899503302056
+  setting: 0.449751651028
   gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 3.39271440752e-05
-  lsb_units: 3.0517578125e-05
+  error: 6.78542881505e-05
+  lsb_units: 6.103515625e-05
 - id: c_ux_ex
   kind: dac
   feeds: ux
@@ -32967,25 +32967,25 @@ pot_listing:
   feeds: dnr
   expression: KRR
   value: 12.3542225785
-  setting: 0.148250670942
-  gain: 10.0
+  setting: 0.741253354709
+  gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000205851197375
-  lsb_units: 0.00254313151042
+  error: 4.1170239475e-05
+  lsb_units: 0.000508626302083
 - id: c_dnr_ref
   kind: dac
   feeds: dnr
   expression: -KRR*r_c
   value: 29.5977370608
-  setting: 0.118390948243
-  gain: 10.0
+  setting: 0.591954741215
+  gain: 1.0
   flag: ok
   advice: ''
   lsb: 3.0517578125e-05
-  error: 0.000257769521892
-  lsb_units: 0.00762939453125
+  error: 5.15539043785e-05
+  lsb_units: 0.00152587890625
 - id: c_uz_ez
   kind: dac
   feeds: uz
@@ -33040,12 +33040,12 @@ pot_listing:
   feeds: s14
   expression: 1/tau_a
   value: 10.0
-  setting: 0.125
+  setting: 0.25
   gain: 10.0
   flag: ok
   advice: ''
-  requested: 0.125
-  dialled: 0.125
+  requested: 0.25
+  dialled: 0.25
   error: 0.0
   resolution: 0.0001
 - id: c_s14_m_ta_lim_dan
@@ -33059,18 +33059,18 @@ pot_listing:
   advice: poorly scaled (largest value 0.0000 MU below 0.05)
   lsb: 3.0517578125e-05
   error: .inf
-  lsb_units: 0.00244140625
+  lsb_units: 0.001220703125
 - id: k_s15_lim_dnr
   kind: pot
   feeds: s15
   expression: 1/tau_r
   value: 10.0
-  setting: 0.125
+  setting: 0.25
   gain: 10.0
   flag: ok
   advice: ''
-  requested: 0.125
-  dialled: 0.125
+  requested: 0.25
+  dialled: 0.25
   error: 0.0
   resolution: 0.0001
 - id: c_s15_m_tr_lim_dnr
@@ -33084,7 +33084,7 @@ pot_listing:
   advice: poorly scaled (largest value 0.0000 MU below 0.05)
   lsb: 3.0517578125e-05
   error: .inf
-  lsb_units: 0.00244140625
+  lsb_units: 0.001220703125
 - id: k_drdot_neglim_s15
   kind: pot
   feeds: drdot
@@ -33160,7 +33160,7 @@ static_check:
     c_dan_ref: 0.0
     c_dan_phi: -0.0
     c_ux_ex: 1.0
-    c_ux_m_ta_ex: -0.0
+    c_ux_m_ta_ex: 0.0
     c_ez_ref: 0.0
     c_dnr_negr: -0.0
     c_dnr_ref: -0.0
@@ -33414,7 +33414,7 @@ static_check:
     c_ux_ex:
       output: -0.000475
     c_ux_m_ta_ex:
-      output: 0.0
+      output: -0.0
     kpz:
       output: 0.0025
     c_ez_ref:
