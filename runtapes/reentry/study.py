@@ -378,6 +378,9 @@ SATURATING = {"single": HERE / "built" / "reentry_saturating.yaml",
 # per axis: (attitude error signal [command - attitude], propellant integrator, jet, surface);
 # the yaw error psi_c - psi is worked out from psi and the command table (attitude_error)
 AXES = {"pitch": ("ea", "wy", "jy", "de"), "roll": ("ephi", "wx", "jx", "da"), "yaw": ("psi", "wz", "jz", "dr")}
+# where each axis's saturating commands act while the APS is on (commands.csv *_sat, APS off at
+# 240 s): the attitude errors are measured there
+WINDOWS = {"pitch": ((20.0, 40.0), (225.0, 240.0)), "roll": ((221.0, 240.0),), "yaw": ((232.0, 240.0),)}
 
 
 def attitude_error(axis: str, t: np.ndarray, d: dict, sc: dict) -> np.ndarray:
@@ -394,8 +397,9 @@ def attitude_error(axis: str, t: np.ndarray, d: dict, sc: dict) -> np.ndarray:
 
 
 def blending_case(tape, trace) -> dict:
-    """Per axis of one saturating run: propellant [N], jet-on time [s], peak and rms attitude
-    error [deg], largest surface deflection [deg]; and J with its components (the tape's index)."""
+    """Per axis of one saturating run: propellant [N], jet-on time [s], the rms attitude error
+    over the axis's command windows (WINDOWS) and the error at 240 s (the APS goes off) [deg],
+    the largest surface deflection [deg]; and J with its components (the tape's index)."""
     from hybridsim.optimize.index import PerformanceIndex
     from hybridsim.optimize.spec import load_spec
     sc = scales(tape)
@@ -405,10 +409,12 @@ def blending_case(tape, trace) -> dict:
     for axis, (e, w, j, srf) in AXES.items():
         err = attitude_error(axis, t, d, sc)
         jet = np.abs(np.asarray(d[j]) * sc[j])
+        sq = sum(float(np.trapezoid(err[(t >= a) & (t <= b)] ** 2, t[(t >= a) & (t <= b)])) for a, b in WINDOWS[axis])
+        span = sum(b - a for a, b in WINDOWS[axis])
         out["axes"][axis] = {"propellant_N": float(np.asarray(d[w])[-1] * sc[w]),
                              "jet_on_s": float(np.trapezoid(jet, t)),
-                             "peak_error_deg": float(np.max(np.abs(err))),
-                             "rms_error_deg": float(np.sqrt(np.trapezoid(err ** 2, t) / (t[-1] - t[0]))),
+                             "rms_error_deg": float(np.sqrt(sq / span)),
+                             "error_240_deg": float(np.interp(240.0, t, err)),
                              "peak_surface_deg": float(np.max(np.abs(np.asarray(d[srf]) * sc[srf])))}
     index = PerformanceIndex.build(load_spec(tape).index, list(tape.patch.components), tape.file)
     out.update(components(index, trace))
@@ -451,15 +457,15 @@ def saturating_study(out: Path, figures: Path | None, con: Console) -> dict:
 
 def _saturating_table(doc: dict) -> str:
     c = doc["cases"]
-    lines = ["| axis | logic | propellant [N] | jet-on time [s] | peak / rms attitude error [°] | largest deflection [°] |",
-             "|---|---|--:|--:|---|--:|"]
+    lines = ["| axis | logic | propellant [N] | jet-on time [s] | rms error in the command windows [°] | "
+             "error at 240 s [°] | largest deflection [°] |", "|---|---|--:|--:|--:|--:|--:|"]
     for axis in AXES:
         for logic in ("single", "mixed"):
             a = c[logic]["axes"][axis]
             lines.append(f"| {axis} | {logic} | {a['propellant_N']:.1f} | {a['jet_on_s']:.2f} | "
-                         f"{a['peak_error_deg']:.2f} / {a['rms_error_deg']:.3f} | {a['peak_surface_deg']:.1f} |")
+                         f"{a['rms_error_deg']:.2f} | {a['error_240_deg']:.2f} | {a['peak_surface_deg']:.1f} |")
         s, m = c["single"]["axes"][axis]["propellant_N"], c["mixed"]["axes"][axis]["propellant_N"]
-        lines.append(f"| {axis} | mixed / single | {m / s:.3f} | | | |" if s > 0 else f"| {axis} | mixed / single | - | | | |")
+        lines.append(f"| {axis} | mixed / single | {m / s:.3f} | | | | |" if s > 0 else f"| {axis} | mixed / single | - | | | | |")
     lines.append("")
     lines.append("| logic | total propellant [N] | J | J_error: α + φ | J_fuel | overruns | setup checks |")
     lines.append("|---|--:|--:|---|--:|--:|---|")
@@ -475,23 +481,22 @@ def _saturating_figure(path: Path, traces: dict, tapes: dict, doc: dict) -> None
     """Per axis, single against mixed: the attitude error and the propellant used."""
     from hybridsim.report.plots import pyplot, save_figure
     plt = pyplot()
-    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5), sharex="col")
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5))
     style = {"single": dict(color="tab:red", lw=0.8, ls="--"), "mixed": dict(color="tab:blue", lw=0.8)}
-    windows = {"pitch": (0, 260), "roll": (215, 260), "yaw": (215, 260)}
+    windows = {"pitch": (0, 260), "roll": (215, 250), "yaw": (215, 250)}
     for row, (axis, (e, w, _, _)) in enumerate(AXES.items()):
         for logic, tr in traces.items():
             sc, d = scales(tapes[logic]), tr.as_dict()
             a = doc["cases"][logic]["axes"][axis]
-            axes[row, 0].plot(tr.t, attitude_error(axis, np.asarray(tr.t), d, sc), label=f"{logic} (rms {a['rms_error_deg']:.2f}°)", **style[logic])
+            axes[row, 0].plot(tr.t, attitude_error(axis, np.asarray(tr.t), d, sc), label=f"{logic} (rms {a['rms_error_deg']:.2f}° in the command windows)", **style[logic])
             axes[row, 1].plot(tr.t, np.asarray(d[w]) * sc[w], label=f"{logic} ({a['propellant_N']:.1f} N)", **style[logic])
         axes[row, 0].set_ylabel(f"{axis} error (command − attitude) [°]", fontsize=8)
         axes[row, 1].set_ylabel(f"{axis} propellant [N]", fontsize=8)
         for ax in axes[row]:
-            ax.set_xlim(*windows[axis] if row == 0 else (215, 260))
+            ax.set_xlim(*windows[axis])
             ax.grid(True, lw=0.3)
             ax.tick_params(labelsize=7)
             ax.legend(fontsize=7, loc="upper left")
-    axes[0, 0].set_xlim(*windows["pitch"])
     for ax in axes[-1]:
         ax.set_xlabel("time after separation [s]")
     fig.suptitle("Blending logic on saturating commands (stand-in): single-control-system (surface, or jets alone "
