@@ -23,6 +23,14 @@ commands of ``reentry_saturating.yaml`` with the single-control-system and with 
     hybridsim tape build runtapes/reentry/reentry_saturating.yaml --set mixed=1 \
         -o runtapes/reentry/built/reentry_saturating_mixed.yaml
     python runtapes/reentry/study.py --saturating --figures runtapes/reentry/figures
+
+``--hydraulic TAPE ...`` instead scores J_hyd (the hydraulic-weight term of §4.4.3–4.4.4 over
+340–395 s, weight b as propellant) and its three parts on one unpaced run of each built tape -
+the auto-patched main tape (its named surface rates dedot, drdot) or the hand patch's - and
+writes ``hydraulic.json`` to ``--out``::
+
+    python runtapes/reentry/study.py --hydraulic runtapes/reentry/built/reentry.yaml \
+        runtapes/reentry/built/reentry_hand.yaml
 """
 from __future__ import annotations
 
@@ -506,11 +514,35 @@ def _saturating_figure(path: Path, traces: dict, tapes: dict, doc: dict) -> None
     save_figure(fig, path)
 
 
+def hydraulic_study(tapes: list[Path], out: Path, con: Console) -> dict:
+    """J_hyd and its parts [s] on one unpaced run of each tape (every signal recorded)."""
+    import hybridsim.api as api
+    doc = {}
+    for p in tapes:
+        tape = api.load_tape(p)
+        tape.run.record = list(tape.patch.components)
+        res = api.run(tape, unpaced=True, checks=False)
+        doc[str(p)] = {**j_hyd(tape, res.trace), "signals": surface_signals(tape)}
+    lines = ["| tape | J_hyd [s] | elevon rate | elevon deflection | rudder rate | signals (deg/s, deg) |",
+             "|---|--:|--:|--:|--:|---|"]
+    for p, x in doc.items():
+        sig = ", ".join(x["signals"][k] for k in ("elevon_rate", "elevon", "rudder_rate"))
+        lines.append(f"| {Path(p).name} | {x['J_hyd']:.3f} | {x['elevon_rate']:.3f} | {x['elevon']:.4f} | "
+                     f"{x['rudder_rate']:.5f} | {sig} |")
+    from hybridsim.report.files import write_json
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "hydraulic.json", doc)
+    con.print("\n".join(lines), markup=False, highlight=False)
+    return doc
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="out/reentry_study")
     p.add_argument("--figures", help="write the Fig. 6.2-4 to 6.2-8 plots here")
     p.add_argument("--reuse", action="store_true", help="take the optimisation reports already in --out")
+    p.add_argument("--hydraulic", nargs="+", metavar="TAPE",
+                   help="score J_hyd (seed 4.4.3-4.4.4) on one run of each built tape instead")
     p.add_argument("--saturating", action="store_true",
                    help="the blending study instead: single vs mixed logic on reentry_saturating.yaml's commands")
     a = p.parse_args(argv)
@@ -518,7 +550,9 @@ def main(argv: list[str] | None = None) -> int:
     con = console()     # text as written: no markup or emoji in messages
     from hybridsim.errors import HybridsimError
     try:
-        if a.saturating:
+        if a.hydraulic:
+            hydraulic_study([Path(x) for x in a.hydraulic], Path(a.out), con)
+        elif a.saturating:
             saturating_study(Path(a.out), Path(a.figures) if a.figures else None, con)
         else:
             study(Path(a.out), Path(a.figures) if a.figures else None, a.reuse, con)
