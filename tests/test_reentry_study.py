@@ -400,3 +400,13 @@ def test_saturating_commands_mixed_blending_saves_propellant_in_every_axis():
     assert keys["single"] == keys["mixed"]
     for w in ("wy", "wx", "wz"):
         assert W["single"][w] > 5.0 and W["mixed"][w] < 0.8 * W["single"][w], (w, W)
+
+
+def test_j_hyd_on_a_tape_without_surface_rates_is_one_clear_error():
+    from types import SimpleNamespace
+    study = _study_script()
+    tape = SimpleNamespace(file="t.yaml", sections={"scaling": {"signals": {"de": {"scale": 25.0}}}},
+                           patch=SimpleNamespace(components={"de": None}))
+    with pytest.raises(InputError) as exc:
+        study.hydraulic_terms(tape)
+    assert "t.yaml" in str(exc.value) and "elevon rate" in str(exc.value) and "dedot, lde" in str(exc.value)
