@@ -391,10 +391,11 @@ def test_saturating_commands_mixed_blending_saves_propellant_in_every_axis():
         assert res.setup.static.passed and res.setup.dynamic.passed, logic
         sc = tape.sections["scaling"]["signals"]
         W[logic] = {w: float(res.trace[w][-1]) * float(sc[w]["scale"]) for w in ("wy", "wx", "wz")}
-        # the APS is off from 240 s: the propellant is final by then
+        # the APS is off from 240 s: the propellant is final by then.  rtol 1e-7 against a 2 %
+        # tolerance (the problem's 1e-10 gives the same propellant to 7 digits, at 1.6x the time)
         prob = load_problem(STUDY / "reentry_saturating.yaml", sets=sets)
-        ref[logic] = {w: float(v[0]) for w, v in simulate(prob, 241.0, hold=1.0).states_at([241.0]).items()
-                      if w in W[logic]}
+        sim = simulate(prob, 241.0, hold=1.0, rtol=1e-7, atol=1e-9)
+        ref[logic] = {w: float(v[0]) for w, v in sim.states_at([241.0]).items() if w in W[logic]}
         for w in W[logic]:
             assert W[logic][w] == pytest.approx(ref[logic][w], rel=0.02), (logic, w, W[logic][w], ref[logic][w])
     assert keys["single"] == keys["mixed"]
