@@ -53,6 +53,9 @@ class Reference:
     nfev: int = 0
     method: str = "DOP853"
     hold: float | None = None
+    #: the delays' input histories and delay times (the simulation's, for re-evaluation)
+    delay_history: dict = field(default_factory=dict)
+    delay_time: dict = field(default_factory=dict)
 
     def states_at(self, t) -> dict[str, np.ndarray]:
         t = np.atleast_1d(np.asarray(t, dtype=float))
@@ -65,7 +68,10 @@ class Reference:
         for k, (t0, t1, sol) in enumerate(self.segments):
             last = k == len(self.segments) - 1
             t_next = t1 if last else self.segments[k + 1][0]
-            mask = (t >= t0) & ((t < t_next) | (last & (t <= t1 + 1e-12)))
+            # the last segment covers the end of the solution: the integration loop stops within
+            # 1e-12·t of it, so its end may fall a hair short of ``length``
+            end = max(t1, self.length) + 1e-9 * max(1.0, self.length)
+            mask = (t >= t0) & ((t < t_next) | (last & (t <= end)))
             if k == 0:
                 mask |= t < t0
             if np.any(mask):
@@ -91,6 +97,40 @@ class Reference:
         for name, e in (exprs or {}).items():
             out[name] = float(np.max(np.abs(np.broadcast_to(e(env), t.shape))))
         return out
+
+    def switch_times(self, expr, step: float, length: float | None = None) -> np.ndarray:
+        """The times at which the piecewise-constant ``expr`` (a relay's or a comparator's
+        output) changes on this solution over [0, ``length``], each moved to the first
+        multiple of ``step`` at or after it (where a machine stepping at ``step`` records
+        the change: both sides of a comparison quantised alike).
+
+        Such an output can change only where the simulation switched a site (an event), began
+        a segment (a table knot, an update point, a delayed change arriving) or started, and
+        it is constant in between: it is evaluated once just after each of those instants, in
+        order, so that a relay with hysteresis keeps its state from one to the next as the
+        element does (a memoryless evaluation would decide inside the hysteresis band from off)."""
+        length = self.length if length is None else float(length)
+        cand = {0.0} | {float(e[0]) for e in self.events} | {float(seg[0]) for seg in self.segments}
+        tc = np.array(sorted(c for c in cand if 0.0 <= c <= length * (1 + 1e-12)))
+        te = np.minimum(tc + 1e-9 * np.maximum(1.0, tc), length)
+        states = self.states_at(te)
+        ctx = Context(phase="decide", delay_history=self.delay_history, delay_time=self.delay_time)
+        values = np.empty(len(tc))
+        for i, t in enumerate(te):
+            ctx.delay_held.clear()        # delayed values from the whole history, at this t
+            env = self.problem.env(float(t), {s: float(v[i]) for s, v in states.items()}, self.hold, ctx)
+            values[i] = float(expr(env, ctx))
+        changed = switch_times(tc, values)
+        return np.ceil(changed / step - 1e-9) * step
+
+
+def switch_times(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The times of the samples at which a piecewise-constant output ``y`` (a relay or
+    comparator sampled at ``t``) has changed from the sample before."""
+    y = np.asarray(y, dtype=float)
+    if len(y) < 2:
+        return np.zeros(0)
+    return np.asarray(t, dtype=float)[1:][np.diff(y) != 0.0]
 
 
 #: Who is told how far a digital simulation has got: ``callback(problem_name, t, length)``
@@ -256,6 +296,7 @@ def simulate(problem: Problem, length: float | None = None, *, ics: dict[str, fl
         # at a table knot / update point: coefficients may jump, re-decide every mode there
         if t1 < length:
             decide(t1, y)
+    ref.delay_history, ref.delay_time = ctx.delay_history, ctx.delay_time
     return ref
 
 

@@ -33463,6 +33463,18 @@ dynamic_check:
     method: DOP853
     rtol: 1.0e-10
     atol: 1.0e-12
+  time_tolerance: 0.2
+  switchings:
+    relay_dec:
+    - 20.0
+    - 21.171
+    relay_uy:
+    - 20.0
+    - 21.171
+    relay_dan: []
+    relay_ux: []
+    relay_dnr: []
+    relay_uz: []
 pace:
   mode: paced
   realtime: true
