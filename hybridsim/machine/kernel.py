@@ -57,10 +57,12 @@ def cache_dir() -> Path:
 
 def _support_digest() -> str:
     """A hash of the compiled helpers the kernels call.  numba's cache checks only the cached
-    function's own file, so a change in :mod:`hybridsim.machine.support` must give the
-    generated kernels a new name (and so a fresh compile)."""
-    from . import support
-    return hashlib.sha256(Path(support.__file__).read_bytes()).hexdigest()[:12]
+    function's own file, so a change in :mod:`hybridsim.machine.support` (or in the wall
+    clock of :mod:`hybridsim.machine.wallclock`) must give the generated kernels a new name
+    (and so a fresh compile)."""
+    from . import support, wallclock
+    return hashlib.sha256(Path(support.__file__).read_bytes()
+                          + Path(wallclock.__file__).read_bytes()).hexdigest()[:12]
 
 
 def _load_module(source: str, stem: str) -> ModuleType:
@@ -92,7 +94,13 @@ def _load_module(source: str, stem: str) -> ModuleType:
 
 @dataclass
 class Kernel:
-    """A compiled patch: its layout, module (start/stage/run loop) and op program."""
+    """A compiled patch: its layout, module (start/stage/run loop) and op program.
+
+    Python steps the machine through one entry, ``run_schedule`` (a plain stretch of steps
+    is one interval without DACs), and ``run_batch`` for many runs: each entry point is
+    compiled with its own copy of the run loop, so a second stepping entry (``run_steps``,
+    still the loop's inner function in the generic kernels) would cost a wiring's cold
+    compile again."""
 
     patch: Patch
     layout: Layout
@@ -115,11 +123,11 @@ class Kernel:
     def start(self, *args):
         return self._timed("start", self.module.start, *args)
 
-    def run_steps(self, *args):
-        return self._timed("run_steps", self.module.run_steps, *args)
-
     def run_schedule(self, *args):
         return self._timed("run_schedule", self.module.run_schedule, *args)
+
+    def run_paced(self, *args):
+        return self._timed("run_paced", self.module.run_paced, *args)
 
     def run_batch(self, *args):
         return self._timed("run_batch", self.module.run_batch, *args)
