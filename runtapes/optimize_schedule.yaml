@@ -1563,9 +1563,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 static_check:
   tolerance: 0.001
   ics:

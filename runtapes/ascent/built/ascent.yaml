@@ -8499,9 +8499,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 - id: dg0d
   kind: dac
   feeds: ''
@@ -8511,9 +8511,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 - id: fz1n
   kind: dac
   feeds: ''
@@ -8523,9 +8523,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 - id: my1n
   kind: dac
   feeds: ''
@@ -8535,9 +8535,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 - id: fx1
   kind: dac
   feeds: ''
@@ -8547,9 +8547,9 @@ pot_listing:
   gain: 1.0
   flag: ok
   advice: ''
-  lsb: 0.0
-  error: 0.0
-  lsb_units: 0.0
+  lsb: null
+  error: null
+  lsb_units: null
 static_check:
   tolerance: 0.001
   ics:
