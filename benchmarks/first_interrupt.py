@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 from rich.console import Console  # noqa: E402
 from rich.progress import Progress  # noqa: E402
 
-from hybridsim.report.files import write_json, write_text  # noqa: E402
+from hybridsim.bench.render import publish_section, reproduce_command  # noqa: E402
 
 FIRST = 10
 
@@ -126,13 +126,9 @@ def main(argv: list[str] | None = None) -> int:
         for tape in tapes:
             task = progress.add_task(tape.name, total=args.processes)
             rows.append(measure(tape, args.processes, progress, task, extra))
-    cmd = "python benchmarks/first_interrupt.py" + "".join(
-        f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
-    md = markdown(rows, cmd.strip())
+    md = markdown(rows, reproduce_command("benchmarks/first_interrupt.py", argv))
     con.print(md, highlight=False, markup=False)
-    write_text(Path(args.md), md)
-    if args.json:
-        write_json(args.json, {"rows": rows})
+    publish_section(md, args.md, args.json, {"rows": rows})
     return 0
 
 

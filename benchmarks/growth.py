@@ -199,7 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     from rich.console import Console
     from rich.progress import Progress
 
-    from hybridsim.report.files import write_json, write_text
+    from hybridsim.bench.render import publish_section, reproduce_command
     con = Console(stderr=True)
     rows = []
     kinds = sorted(args.kinds, key=lambda k: k != "table")     # the table kernel first in each process
@@ -218,12 +218,9 @@ def main(argv: list[str] | None = None) -> int:
             bar.update(task, description=f"{f} {s}: {', '.join(kinds)}")
             rows += measure(f, s, kinds, args.compile_limit, cache)
             bar.advance(task)
-    cmd = "python benchmarks/growth.py" + "".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
-    md = markdown(rows, cmd.strip())
+    md = markdown(rows, reproduce_command("benchmarks/growth.py", argv))
     print(md)
-    write_text(args.md, md)
-    if args.json:
-        write_json(args.json, {"rows": rows})
+    publish_section(md, args.md, args.json, {"rows": rows})
     return 0
 
 

@@ -34,7 +34,7 @@ from rich.table import Table  # noqa: E402
 from hybridsim.digital.measure import (measure_at_time_scale, measure_paced,  # noqa: E402
                                        sustained_time_scale)
 from hybridsim.errors import HybridsimError  # noqa: E402
-from hybridsim.report.files import write_json, write_text  # noqa: E402
+from hybridsim.bench.render import publish_section, reproduce_command  # noqa: E402
 
 
 def default_tapes() -> list[Path]:
@@ -197,11 +197,8 @@ def main(argv: list[str] | None = None) -> int:
                           f"{args.reference_time_scale:,.0f}×: {at['clean_runs']} of {at['runs']} runs clean, "
                           f"overruns {at['overruns_per_run']}, cycle first 10 {fmt_us(at['first_us'])}, "
                           f"rest {fmt_us(at['rest_us'])}", highlight=False)
-    cmd = "python benchmarks/paced.py" + ("".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:])))
-    md = Path(args.md)
-    write_text(md, markdown(rows, skipped, cmd.strip(), ref, ref_load))
-    if args.json:
-        write_json(args.json, {"rows": rows, "skipped": skipped, "reference": ref})
+    md = publish_section(markdown(rows, skipped, reproduce_command("benchmarks/paced.py", argv), ref, ref_load),
+                         args.md, args.json, {"rows": rows, "skipped": skipped, "reference": ref})
     con.print(f"wrote {md}" + (f" and {args.json}" if args.json else ""), highlight=False)
     return 0
 

@@ -32,7 +32,7 @@ from rich.console import Console  # noqa: E402
 
 from hybridsim.digital.realtime import RealtimeSection  # noqa: E402
 from hybridsim.machine.wallclock import wall_clock  # noqa: E402
-from hybridsim.report.files import write_json, write_text  # noqa: E402
+from hybridsim.bench.render import publish_section, reproduce_command  # noqa: E402
 
 MIN_GAP_S = 20e-6
 THRESHOLDS_US = (20, 50, 100, 200, 500, 1000)
@@ -103,13 +103,10 @@ def main(argv: list[str] | None = None) -> int:
     if not 0 < args.seconds <= 60:
         ap.error("--seconds must be above 0 and at most 60")
     rows = [measure(args.seconds, rt) for rt in (False, True)]
-    cmd = "python benchmarks/stalls.py" + "".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
-    md = markdown(rows, cmd)
+    md = markdown(rows, reproduce_command("benchmarks/stalls.py", argv))
     con = Console()
     con.print(md, highlight=False, markup=False)
-    write_text(Path(args.md), md)
-    if args.json:
-        write_json(args.json, {"rows": rows})
+    publish_section(md, args.md, args.json, {"rows": rows})
     return 0
 
 

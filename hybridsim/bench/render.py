@@ -2,6 +2,8 @@
 ``results.json`` is the results mapping itself."""
 from __future__ import annotations
 
+from pathlib import Path
+
 from .workload import REFERENCE_TAPE
 
 def _f(v, fmt="{:,.0f}") -> str:
@@ -240,3 +242,22 @@ def render_readme_section(results: dict) -> str:
         *(["Where a target is missed:", ""] + why + [""] if why else []),
         *[ln for ln in ref_lines if not (ln.startswith("- RK4") or ln.startswith("- Euler"))], "",
         "Every example tape, unpaced:", "", tapes, ""])
+
+
+def reproduce_command(script: str, argv: list[str] | None = None) -> str:
+    """The command line that reproduces a benchmark script's run, for its published section
+    (``argv`` as given to the script's ``main``, else ``sys.argv[1:]``)."""
+    import sys
+    args = argv if argv is not None else sys.argv[1:]
+    return f"python {script}" + "".join(f" {a}" for a in args)
+
+
+def publish_section(md: str, md_path: str | Path, json_path: str | Path | None = None,
+                    doc: dict | None = None) -> Path:
+    """Write a benchmark script's Markdown section whole and, when ``json_path`` is given,
+    every figure as JSON beside it; returns the Markdown file."""
+    from ..report.files import write_json, write_text
+    path = write_text(Path(md_path), md)
+    if json_path:
+        write_json(json_path, doc or {})
+    return path
