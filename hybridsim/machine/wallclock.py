@@ -60,7 +60,9 @@ PACED_OVERRUN, PACED_SLEEP, PACED_RETURN = 3, 4, 5
 
 PACED_SOURCE = '''
 
-from hybridsim.machine.wallclock import wall_clock
+from hybridsim.machine.wallclock import (wall_clock, CLK_DEADLINE, CLK_BUDGET, CLK_SPIN, CLK_RETURN_BY,
+                                         CLK_TIME_SCALE, CLK_WAKE, CLK_DONE, CLK_PACED, PACED_OVERRUN,
+                                         PACED_SLEEP, PACED_RETURN)
 
 
 @njit(**_JIT)
@@ -78,12 +80,12 @@ def run_paced(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot,
     (rows t, lateness, digital, analog, cycle, budget, time scale) gets column i.  A cycle
     over the budget returns 3 after its interval; the kernel's status 1/2 is returned as
     is; 0 when interval i1-1 is done.  done[0]: the next interval; clock[0]: its deadline."""
-    deadline = clock[0]
-    budget = clock[1]
-    spin = clock[2]
-    until = clock[3]
-    beta = clock[4]
-    paced = clock[7] != 0.0
+    deadline = clock[CLK_DEADLINE]
+    budget = clock[CLK_BUDGET]
+    spin = clock[CLK_SPIN]
+    until = clock[CLK_RETURN_BY]
+    beta = clock[CLK_TIME_SCALE]
+    paced = clock[CLK_PACED] != 0.0
     no_slot = np.zeros(0, dtype=np.int64)
     no_val = np.zeros(0)
     no_row = np.zeros((1, 0))
@@ -93,11 +95,11 @@ def run_paced(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot,
     for i in range(i0, i1):
         now = wall_clock()
         if paced and now < deadline - spin:
-            clock[0] = deadline
-            return 4
+            clock[CLK_DEADLINE] = deadline
+            return PACED_SLEEP
         if i > i0 and now >= until:
-            clock[0] = deadline
-            return 5
+            clock[CLK_DEADLINE] = deadline
+            return PACED_RETURN
         if paced:
             while now < deadline:
                 now = wall_clock()
@@ -122,14 +124,14 @@ def run_paced(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot,
         log[5, i] = budget
         log[6, i] = beta
         done[0] = i + 1
-        clock[5] = wake
-        clock[6] = t_done
+        clock[CLK_WAKE] = wake
+        clock[CLK_DONE] = t_done
         if st != 0:
             return st
         if paced and t_done - wake > budget:
-            clock[0] = deadline
-            return 3
+            clock[CLK_DEADLINE] = deadline
+            return PACED_OVERRUN
         deadline = deadline + budget if paced else t_done
-    clock[0] = deadline
+    clock[CLK_DEADLINE] = deadline
     return 0
 '''
