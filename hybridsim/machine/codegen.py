@@ -423,6 +423,10 @@ class _Emitter:
         self.loc = {c.id: j for j, c in enumerate(located(patch))}
         #: integrator id -> its derivative folded into coefficient x source terms (fold_derivatives)
         self.folded: dict[str, list] = {}
+        #: the delay lines written out in the code (:meth:`delay_read`) over the ring buffers
+        #: named ``ring`` (the fused loop: the fixed slots of ``m`` can then be locals)
+        self.inline_delays = False
+        self.ring = "m"
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -523,7 +527,10 @@ class _Emitter:
             else:
                 lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
-            lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}(m, p, {o}, t)")]
+            if self.inline_delays and not self.L.delay_hermite(c):
+                lines = self.delay_read(s, o)
+            else:
+                lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}({self.ring}, p, {o}, t)")]
         elif kind == "reference":
             lines = [out(f"p[{o}]")]
         elif kind == "noise":
@@ -533,6 +540,54 @@ class _Emitter:
         else:  # pragma: no cover - every type in COMPONENT_TYPES is handled above
             raise AssertionError(kind)
         self.local.add(c.id)
+        return lines
+
+    def delay_read(self, s: str, o: int) -> list[str]:
+        """A Lagrange delay's output ``s`` written out (Python only): the same operations, in
+        the same order, as :func:`~hybridsim.machine.support.delay_at` when its stencil has
+        its four points (every step but the first few after the delay's start, which call
+        it), with the loops unrolled, so that the divisions by the literal differences ±1, ±2
+        are the exact negations and halvings LLVM makes of them, and the ring indices wrap
+        without a modulo each."""
+        m = self.ring
+        w = []
+        for j in range(4):
+            e = "1.0"
+            for q in range(4):
+                if q != j:
+                    e = f"(({e} * ({s}x - {float(q)!r})) / {float(j - q)!r})"
+            w.append(e)
+        idx = [f"{s}b + {s}j0"]
+        lines = [f"{s}r = t / p[{o + 4}]",                             # support.delay_place
+                 f"{s}p = {s}r - p[{o}]",
+                 f"if {s}p < -1e-9:",
+                 f"    {s} = p[{o + 1}]",
+                 "else:",
+                 f"    {s}k = int(math.ceil({s}r - 1e-6)) - 1",
+                 f"    {s}i = int(math.floor({s}p + 1e-9))",
+                 f"    if {s}i < 0:",
+                 f"        {s}i = 0",
+                 f"    {s}l = {s}i - 1",
+                 f"    if {s}l > {s}k - 3:",
+                 f"        {s}l = {s}k - 3",
+                 f"    if {s}l < 0:",
+                 f"        {s}l = 0",
+                 f"    if {s}k - {s}l >= 3:",                           # four points
+                 f"        {s}n = int(p[{o + 2}])",
+                 f"        {s}b = int(p[{o + 3}])",
+                 f"        {s}x = {s}p - {s}l",
+                 f"        {s}j0 = {s}l % {s}n"]
+        for j in (1, 2, 3):
+            lines += [f"        {s}j{j} = {s}j{j - 1} + 1",
+                      f"        if {s}j{j} == {s}n:",
+                      f"            {s}j{j} = 0"]
+            idx.append(f"{s}b + {s}j{j}")
+        y = "0.0"
+        for j in range(4):
+            y = f"({y} + {w[j]} * {m}[{idx[j]}])"
+        lines += [f"        {s} = {y}",
+                  "    else:",
+                  f"        {s} = delay_at({m}, p, {o}, t)"]
         return lines
 
     def derivatives(self, out: str) -> list[str]:
@@ -630,7 +685,9 @@ class _Emitter:
             o = self.L.poff[c.id]
             if self.L.delay_hermite(c):
                 du = fmt.format(self.L.state[src])
-                lines.append(f"delay_write2(m, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
+                lines.append(f"delay_write2({self.ring}, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
+            elif self.inline_delays:
+                lines.append(f"{self.ring}[int(p[{o + 3}]) + k % int(p[{o + 2}])] = {self.ref(src)}")
             else:
                 lines.append(f"delay_write(m, p, {o}, k, {self.ref(src)}){self.d.end}")
         return lines
@@ -716,6 +773,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
         e.folded = folded
+        e.inline_delays, e.ring = True, "mb"
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
@@ -856,9 +914,18 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     form = {"LOAD": "m_{0} = m[{0}]", "STORE": "m[{0}] = m_{0}",      # m to locals and back,
             "SAVE": "mr_{0} = m_{0}", "RESTORE": "m_{0} = mr_{0}"}    # a lazy interval's start
 
+    # The delay lines' ring buffers (after the fixed slots) stay in the array, saved at a lazy
+    # interval's start and restored with the locals when it is run again
+    nf = layout.n_fixed_mem
+    ring = {"SAVE": [f"mring[:] = mb[{nf}:]"], "RESTORE": [f"mb[{nf}:] = mring"]} \
+        if localised and patch.of_kind("delay") else {}
+
     def memory(mt: re.Match) -> str:   # the #M_…# lines
         ind, what = mt.group(1), mt.group(2)
-        return "\n".join(ind + ln for ln in [form[what].format(q) for q in mslots] or ["pass"])
+        lines = [form[what].format(q) for q in mslots] + ring.get(what, [])
+        return "\n".join(ind + ln for ln in lines or ["pass"])
+    loop = loop.replace("    #M_LOAD#", "    mb = m\n" + (f"    mring = np.empty(m.shape[0] - {nf})\n" if ring else "")
+                        + "    #M_LOAD#", 1)
     loop = loop.replace("#LAZY#", str(localised))
     loop = re.sub(r"^( *)#M_(LOAD|STORE|SAVE|RESTORE)#$", memory, loop, flags=re.M)
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
