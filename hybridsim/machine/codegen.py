@@ -528,7 +528,7 @@ class _Emitter:
                 lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
             if self.inline_delays and not self.L.delay_hermite(c):
-                lines = self.delay_read(s, o)
+                lines = self.delay_read(s, o, start)
             else:
                 lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}({self.ring}, p, {o}, t)")]
         elif kind == "reference":
@@ -542,13 +542,16 @@ class _Emitter:
         self.local.add(c.id)
         return lines
 
-    def delay_read(self, s: str, o: int) -> list[str]:
+    def delay_read(self, s: str, o: int, start: bool) -> list[str]:
         """A Lagrange delay's output ``s`` written out (Python only): the same operations, in
         the same order, as :func:`~hybridsim.machine.support.delay_at` when its stencil has
         its four points (every step but the first few after the delay's start, which call
         it), with the loops unrolled, so that the divisions by the literal differences ±1, ±2
-        are the exact negations and halvings LLVM makes of them, and the ring indices wrap
-        without a modulo each."""
+        are the exact negations and halvings LLVM makes of them.
+
+        The ring index of step ``k`` (``{s}w = k mod buflen``, where :meth:`delay_writes`
+        stores) is found at the step start without an integer division (a quotient from the
+        reciprocal, corrected), and the stencil's indices from it."""
         m = self.ring
         w = []
         for j in range(4):
@@ -557,26 +560,35 @@ class _Emitter:
                 if q != j:
                     e = f"(({e} * ({s}x - {float(q)!r})) / {float(j - q)!r})"
             w.append(e)
+        lines = []
+        if start:
+            lines += [f"{s}n = int(p[{o + 2}])",
+                      f"{s}b = int(p[{o + 3}])",
+                      f"{s}w = k - int(k * (1.0 / {s}n)) * {s}n",
+                      f"while {s}w < 0:",
+                      f"    {s}w += {s}n",
+                      f"while {s}w >= {s}n:",
+                      f"    {s}w -= {s}n"]
+        lines += [f"{s}r = t / p[{o + 4}]",                             # support.delay_place
+                  f"{s}p = {s}r - p[{o}]",
+                  f"if {s}p < -1e-9:",
+                  f"    {s} = p[{o + 1}]",
+                  "else:",
+                  f"    {s}k = int(math.ceil({s}r - 1e-6)) - 1",
+                  f"    {s}i = int(math.floor({s}p + 1e-9))",
+                  f"    if {s}i < 0:",
+                  f"        {s}i = 0",
+                  f"    {s}l = {s}i - 1",
+                  f"    if {s}l > {s}k - 3:",
+                  f"        {s}l = {s}k - 3",
+                  f"    if {s}l < 0:",
+                  f"        {s}l = 0",
+                  f"    {s}j0 = {s}w - (k - {s}l)",      # ≡ l (mod buflen): it, where in 0 … buflen-1
+                  f"    if {s}j0 < 0:",
+                  f"        {s}j0 += {s}n",
+                  f"    if {s}k - {s}l >= 3 and {s}j0 >= 0 and {s}j0 < {s}n:",  # four points
+                  f"        {s}x = {s}p - {s}l"]
         idx = [f"{s}b + {s}j0"]
-        lines = [f"{s}r = t / p[{o + 4}]",                             # support.delay_place
-                 f"{s}p = {s}r - p[{o}]",
-                 f"if {s}p < -1e-9:",
-                 f"    {s} = p[{o + 1}]",
-                 "else:",
-                 f"    {s}k = int(math.ceil({s}r - 1e-6)) - 1",
-                 f"    {s}i = int(math.floor({s}p + 1e-9))",
-                 f"    if {s}i < 0:",
-                 f"        {s}i = 0",
-                 f"    {s}l = {s}i - 1",
-                 f"    if {s}l > {s}k - 3:",
-                 f"        {s}l = {s}k - 3",
-                 f"    if {s}l < 0:",
-                 f"        {s}l = 0",
-                 f"    if {s}k - {s}l >= 3:",                           # four points
-                 f"        {s}n = int(p[{o + 2}])",
-                 f"        {s}b = int(p[{o + 3}])",
-                 f"        {s}x = {s}p - {s}l",
-                 f"        {s}j0 = {s}l % {s}n"]
         for j in (1, 2, 3):
             lines += [f"        {s}j{j} = {s}j{j - 1} + 1",
                       f"        if {s}j{j} == {s}n:",
@@ -686,8 +698,9 @@ class _Emitter:
             if self.L.delay_hermite(c):
                 du = fmt.format(self.L.state[src])
                 lines.append(f"delay_write2({self.ring}, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
-            elif self.inline_delays:
-                lines.append(f"{self.ring}[int(p[{o + 3}]) + k % int(p[{o + 2}])] = {self.ref(src)}")
+            elif self.inline_delays:       # the ring index from delay_read
+                s = f"s{self.L.signal[c.id]}"
+                lines.append(f"{self.ring}[{s}b + {s}w] = {self.ref(src)}")
             else:
                 lines.append(f"delay_write(m, p, {o}, k, {self.ref(src)}){self.d.end}")
         return lines
