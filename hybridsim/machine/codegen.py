@@ -427,6 +427,9 @@ class _Emitter:
         #: named ``ring`` (the fused loop: the fixed slots of ``m`` can then be locals)
         self.inline_delays = False
         self.ring = "m"
+        self.delay_keep: str | None = None
+        self.lead_delay = next((cid for cid in patch.order if patch.components[cid].kind == "delay"
+                                and not layout.delay_hermite(patch.components[cid])), None)
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -551,15 +554,17 @@ class _Emitter:
 
         The ring index of step ``k`` (``{s}w = k mod buflen``, where :meth:`delay_writes`
         stores) is found at the step start without an integer division (a quotient from the
-        reciprocal, corrected), and the stencil's indices from it."""
+        reciprocal, corrected), and the stencil's indices from it.  A delay whose geometry
+        (length in steps, buffer length, step: data) equals that of the patch's first delay,
+        as the valve delays of three axes do, takes that one's stencil place and weights: the
+        same operations on the same numbers.  ``delay_keep``: "save" keeps the output (a
+        stage at ``k·h + h/2``), "load" takes it again (RK4's second stage at that time:
+        same time, same samples)."""
+        if self.delay_keep == "load":
+            return [f"{s} = {s}h"]
         m = self.ring
-        w = []
-        for j in range(4):
-            e = "1.0"
-            for q in range(4):
-                if q != j:
-                    e = f"(({e} * ({s}x - {float(q)!r})) / {float(j - q)!r})"
-            w.append(e)
+        lead = self.patch.components[self.lead_delay]
+        ls, lo = f"s{self.L.signal[lead.id]}", self.L.poff[lead.id]
         lines = []
         if start:
             lines += [f"{s}n = int(p[{o + 2}])",
@@ -569,37 +574,60 @@ class _Emitter:
                       f"    {s}w += {s}n",
                       f"while {s}w >= {s}n:",
                       f"    {s}w -= {s}n"]
-        lines += [f"{s}r = t / p[{o + 4}]",                             # support.delay_place
-                  f"{s}p = {s}r - p[{o}]",
-                  f"if {s}p < -1e-9:",
-                  f"    {s} = p[{o + 1}]",
-                  "else:",
-                  f"    {s}k = int(math.ceil({s}r - 1e-6)) - 1",
-                  f"    {s}i = int(math.floor({s}p + 1e-9))",
-                  f"    if {s}i < 0:",
-                  f"        {s}i = 0",
-                  f"    {s}l = {s}i - 1",
-                  f"    if {s}l > {s}k - 3:",
-                  f"        {s}l = {s}k - 3",
-                  f"    if {s}l < 0:",
-                  f"        {s}l = 0",
-                  f"    {s}j0 = {s}w - (k - {s}l)",      # ≡ l (mod buflen): it, where in 0 … buflen-1
-                  f"    if {s}j0 < 0:",
-                  f"        {s}j0 += {s}n",
-                  f"    if {s}k - {s}l >= 3 and {s}j0 >= 0 and {s}j0 < {s}n:",  # four points
-                  f"        {s}x = {s}p - {s}l"]
-        idx = [f"{s}b + {s}j0"]
-        for j in (1, 2, 3):
-            lines += [f"        {s}j{j} = {s}j{j - 1} + 1",
-                      f"        if {s}j{j} == {s}n:",
-                      f"            {s}j{j} = 0"]
-            idx.append(f"{s}b + {s}j{j}")
-        y = "0.0"
+
+        def ring_sum(g: str) -> str:   # Σ q_j · sample j, the weights and indices of delay g
+            y = "0.0"
+            for j in range(4):
+                y = f"({y} + {g}q{j} * {m}[{s}b + {g}j{j}])"
+            return y
+        full = [f"{s}r = t / p[{o + 4}]",                             # support.delay_place
+                f"{s}p = {s}r - p[{o}]",
+                f"{s}f = False",
+                f"if {s}p < -1e-9:",
+                f"    {s} = p[{o + 1}]",
+                "else:",
+                f"    {s}k = int(math.ceil({s}r - 1e-6)) - 1",
+                f"    {s}i = int(math.floor({s}p + 1e-9))",
+                f"    if {s}i < 0:",
+                f"        {s}i = 0",
+                f"    {s}l = {s}i - 1",
+                f"    if {s}l > {s}k - 3:",
+                f"        {s}l = {s}k - 3",
+                f"    if {s}l < 0:",
+                f"        {s}l = 0",
+                f"    {s}j0 = {s}w - (k - {s}l)",      # ≡ l (mod buflen): it, where in 0 … buflen-1
+                f"    if {s}j0 < 0:",
+                f"        {s}j0 += {s}n",
+                f"    if {s}k - {s}l >= 3 and {s}j0 >= 0 and {s}j0 < {s}n:",  # four points
+                f"        {s}f = True",
+                f"        {s}x = {s}p - {s}l"]
         for j in range(4):
-            y = f"({y} + {w[j]} * {m}[{idx[j]}])"
-        lines += [f"        {s} = {y}",
-                  "    else:",
-                  f"        {s} = delay_at({m}, p, {o}, t)"]
+            e = "1.0"
+            for q in range(4):
+                if q != j:
+                    e = f"(({e} * ({s}x - {float(q)!r})) / {float(j - q)!r})"
+            full.append(f"        {s}q{j} = {e}")
+        for j in (1, 2, 3):
+            full += [f"        {s}j{j} = {s}j{j - 1} + 1",
+                     f"        if {s}j{j} == {s}n:",
+                     f"            {s}j{j} = 0"]
+        full += [f"        {s} = {ring_sum(s)}",
+                 "    else:",
+                 f"        {s} = delay_at({m}, p, {o}, t)"]
+        if s == ls:
+            lines += full
+        else:
+            same = " and ".join(f"p[{o + q}] == p[{lo + q}]" for q in (0, 2, 4))
+            lines += [f"if {same}:",
+                      f"    if {ls}p < -1e-9:",
+                      f"        {s} = p[{o + 1}]",
+                      f"    elif {ls}f:",
+                      f"        {s} = {ring_sum(ls)}",
+                      "    else:",
+                      f"        {s} = delay_at({m}, p, {o}, t)",
+                      "else:"] + ["    " + ln for ln in full]
+        if self.delay_keep == "save":
+            lines.append(f"{s}h = {s}")
         return lines
 
     def derivatives(self, out: str) -> list[str]:
@@ -782,11 +810,12 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
 
     folded, coefficients = fold_derivatives(patch, layout) if rounding == "fast" else ({}, [])
 
-    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "") -> list[str]:
+    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
+             keep: str | None = None) -> list[str]:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
         e.folded = folded
-        e.inline_delays, e.ring = True, "mb"
+        e.inline_delays, e.ring, e.delay_keep = True, "mb", keep
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
@@ -890,9 +919,9 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     src += [f"{J4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
     src += [f"{J3}else:"]
     src += [f"{J4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
-    src += body(False, "a{}", "b{}", J4, "0.5 * h")
+    src += body(False, "a{}", "b{}", J4, "0.5 * h", "save")
     src += [f"{J4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
-    src += body(False, "a{}", "c{}", J4, "0.5 * h")
+    src += body(False, "a{}", "c{}", J4, "0.5 * h", "load")
     src += [f"{J4}a{j} = x{j} + h * c{j}" for j in rng]
     src += body(False, "a{}", "e{}", J4, "h")
     src += [f"{J4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
