@@ -424,7 +424,8 @@ class _Emitter:
         #: integrator id -> its derivative folded into coefficient x source terms (fold_derivatives)
         self.folded: dict[str, list] = {}
         #: the delay lines written out in the code (:meth:`delay_read`) over the ring buffers
-        #: named ``ring`` (the fused loop: the fixed slots of ``m`` can then be locals)
+        #: named ``ring``, and the edge-timed logic (monostable, edge, integrator load) too:
+        #: the fused loop, where the fixed slots of ``m`` can then be locals
         self.inline_delays = False
         self.ring = "m"
         self.delay_keep: str | None = None
@@ -484,10 +485,28 @@ class _Emitter:
             lines = [st(f"m[{mo}] = flipflop_next({port['set']}, {port['reset']}, m[{mo}])")] if start else []
             lines.append(out(f"m[{mo}]"))
         elif kind == "monostable":
-            lines = [st(f"mono_out(m, {mo}, {port['input']}, t, p[{o}])")] if start else []
+            if not start:
+                lines = []
+            elif self.inline_delays:       # support.mono_out written out: its slots literal
+                u = port["input"]
+                lines = self.edge_sample(mo, u) + [f"if {u} > 0.5 and m[{mo}] <= 0.5:",
+                                                   f"    m[{mo + 3}] = t",
+                                                   f"m[{mo + 4}] = 1.0 if t - m[{mo + 3}] < p[{o}] else 0.0"]
+            else:
+                lines = [st(f"mono_out(m, {mo}, {port['input']}, t, p[{o}])")]
             lines.append(out(f"m[{mo + 4}]"))
         elif kind == "edge":
-            lines = [st(f"edge_out(m, {mo}, {port['input']}, t, p[{o}])")] if start else []
+            if not start:
+                lines = []
+            elif self.inline_delays:       # support.edge_out written out
+                u = port["input"]
+                lines = self.edge_sample(mo, u) + [
+                    f"if p[{o}] > 0.5:",
+                    f"    m[{mo + 3}] = 1.0 if ({u} > 0.5 and m[{mo}] <= 0.5) else 0.0",
+                    "else:",
+                    f"    m[{mo + 3}] = 1.0 if ({u} <= 0.5 and m[{mo}] > 0.5) else 0.0"]
+            else:
+                lines = [st(f"edge_out(m, {mo}, {port['input']}, t, p[{o}])")]
             lines.append(out(f"m[{mo + 3}]"))
         elif kind == "adc":
             lines = [out(port["input"])]
@@ -544,6 +563,12 @@ class _Emitter:
             raise AssertionError(kind)
         self.local.add(c.id)
         return lines
+
+    def edge_sample(self, mo: int, u: str) -> list[str]:
+        """:func:`~hybridsim.machine.support.edge_sample` written out (Python only; the fused
+        loop): the slots are literals, so they can be locals."""
+        return [f"if t > m[{mo + 2}]:", f"    m[{mo}] = m[{mo + 1}]", f"    m[{mo + 2}] = t",
+                f"m[{mo + 1}] = {u}"]
 
     def delay_read(self, s: str, o: int, start: bool) -> list[str]:
         """A Lagrange delay's output ``s`` written out (Python only): the same operations, in
@@ -702,9 +727,13 @@ class _Emitter:
                                                [f"{xj} = p[{o}]{d.end}", f"_chg = 1.0{d.end}"]))
             if "load" in c.ports:
                 mo = self.L.moff[c.id]
-                fire = f"load_fire(m, {mo}, {self.ref(c.ports['load'].source)}, t) > 0.5"
-                lines += d.if_block(fire, [f"{xj} = {self.ref(c.ports['load_value'].source)}{d.end}",
-                                           f"_chg = 1.0{d.end}"])
+                u = self.ref(c.ports["load"].source)
+                act = [f"{xj} = {self.ref(c.ports['load_value'].source)}{d.end}", f"_chg = 1.0{d.end}"]
+                if self.inline_delays:     # support.load_fire written out
+                    lines += self.edge_sample(mo, u) + d.if_block(
+                        f"{u} > 0.5 and m[{mo}] <= 0.5 and m[{mo + 3}] != t", [f"m[{mo + 3}] = t"] + act)
+                else:
+                    lines += d.if_block(f"load_fire(m, {mo}, {u}, t) > 0.5", act)
         again: list[str] = []
         self.redecl = True
         for c in comps:

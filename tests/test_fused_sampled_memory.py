@@ -1,8 +1,9 @@
-"""The fused straight-line kernel's delay lines: Lagrange delays are written out in the loop
-(delays of one geometry sharing the first one's stencil, RK4's two half-step stages reading
-once), their ring buffers kept apart from the sampled memory so that the lazy overload lamps
-run on patches with delays (the rings saved at an interval's start, restored when the
-interval is run again, checked).
+"""The fused straight-line kernel's sampled memory: Lagrange delays are written out in the
+loop (delays of one geometry sharing the first one's stencil, RK4's two half-step stages
+reading once), their ring buffers kept apart from the fixed slots, and the edge-timed logic
+(monostable, edge, integrator load) written out over literal slots, so that the fixed slots
+are locals and the lazy overload lamps run on patches with delays and monostables (the rings
+saved at an interval's start, restored when the interval is run again, checked).
 
 Every trace, lamp (first time, peak) and stop point must be bit for bit those of the kernels
 that share none of that code and check every step: the table kernel and the patch's C
@@ -128,3 +129,38 @@ def test_lamp_reached_through_a_delay_mid_interval_as_the_checked_kernels(policy
     assert c.time == pytest.approx(0.41 if policy == "stop" else 1.0)
     assert c.peaks()["g"] == pytest.approx(3.0 * (c.time - 0.07), abs=1e-12)
     _same_as_checked(st, c, _checked_runs(patch, "rk4", 4, 25, policy))
+
+
+#: nx = 0.3 t; the comparator fires at the first step start with 0.3 t > 0.2 (t = 0.67), the
+#: monostable holds 1 for 0.3 s, y = −10 ∫ mo: |y| passes 1 about 0.1 s after the firing.
+MONO = [{"id": "r", "type": "reference", "value": 1.0},
+        {"id": "k", "type": "pot", "setting": 0.3, "input": "r"},
+        {"id": "x", "type": "integrator", "ic": 0.0, "inputs": ["k"]},
+        {"id": "nx", "type": "inverter", "inputs": ["x"]},
+        {"id": "r2", "type": "reference", "value": -0.2},
+        {"id": "cmp", "type": "comparator", "inputs": ["nx", "r2"]},
+        {"id": "mo", "type": "monostable", "input": "cmp", "width": 0.3},
+        {"id": "ed", "type": "edge", "input": "mo", "rising": 0},
+        {"id": "y", "type": "integrator", "rate": 10, "ic": 0.0, "inputs": ["mo"], "load": "ed",
+         "load_value": "r2"}]
+
+
+@pytest.mark.parametrize("policy", ["flag", "stop"])
+def test_lamp_after_a_monostable_fires_mid_interval_as_the_checked_kernels(policy):
+    patch = make_patch(*MONO)
+    src = straight_line_source(patch, Layout(patch))
+    run = src[src.index("def _run("):]
+    assert "lazy = fast and True" in run and "mono_out(" not in run and "load_fire(" not in run
+    st, c = _straight(patch, "rk4", 6, 25, policy)
+    lamps = {o.id: o for o in c.overloads()}
+    assert set(lamps) == {"y"}
+    assert 0.76 <= lamps["y"].first_time <= 0.79          # 0.1 s after the firing at 0.67
+    tr = c.trace()
+    assert tr["mo"].max() == 1.0
+    if policy == "flag":
+        # the pulse ends 0.3 s after the firing (to a step: 0.97 − 0.67 rounds below 0.3); its
+        # falling edge loads y with r2 = -0.2
+        on = tr.t[tr["mo"] > 0.5]
+        assert on[0] == pytest.approx(0.67) and 0.96 - 1e-9 <= on[-1] <= 0.97 + 1e-9
+        assert tr["y"][-1] == -0.2
+    _same_as_checked(st, c, _checked_runs(patch, "rk4", 6, 25, policy))
