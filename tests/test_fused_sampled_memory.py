@@ -26,8 +26,9 @@ H = 0.01
 def _delays_patch(t3: float = 0.07, lamp_gain: float = 10.0):
     """x = −0.3 t (a ramp), nx = −x; three Lagrange delays of nx (a and b: one geometry,
     c: ``t3``), a Hermite delay of x, an oscillator y/z driven through all four.  The lamp
-    ``g = −lamp_gain·c`` is reached only through the delay c: with the default settings
-    |g| = 3 (t − 0.07) first exceeds 1 at t = 0.4033…, i.e. at the step start t = 0.41."""
+    ``g = −lamp_gain·c`` (a pot and an input gain of 10) is reached only through the delay c:
+    with the default settings |g| = 3 (t − 0.07) first exceeds 1 at t = 0.4033…, i.e. at the
+    step start t = 0.41.  ``t3`` and ``lamp_gain`` are data: one kernel for every variant."""
     return make_patch(
         {"id": "r", "type": "reference", "value": 1.0},
         {"id": "k", "type": "pot", "setting": 0.3, "input": "r"},
@@ -41,7 +42,8 @@ def _delays_patch(t3: float = 0.07, lamp_gain: float = 10.0):
         {"id": "ny", "type": "inverter", "inputs": ["y"]},
         {"id": "kz", "type": "pot", "setting": 0.5, "input": "b"},
         {"id": "z", "type": "integrator", "ic": 0.0, "inputs": ["ny", "kz", "c"]},
-        {"id": "g", "type": "inverter", "inputs": [{"from": "c", "gain": lamp_gain}]})
+        {"id": "kg", "type": "pot", "setting": lamp_gain / 10.0, "input": "c"},
+        {"id": "g", "type": "inverter", "inputs": [{"from": "kg", "gain": 10}]})
 
 
 def _checked_runs(patch, method, n_int, spi, policy="flag"):
