@@ -582,7 +582,8 @@ class _Emitter:
         reciprocal, corrected), and the stencil's indices from it.  A delay whose geometry
         (length in steps, buffer length, step: data) equals that of the patch's first delay,
         as the valve delays of three axes do, takes that one's stencil place and weights: the
-        same operations on the same numbers.  ``delay_keep``: "save" keeps the output (a
+        same operations on the same numbers; a delay of another geometry calls the helper
+        (writing each one out would triple the kernel's cold compile time).  ``delay_keep``: "save" keeps the output (a
         stage at ``k·h + h/2``), "load" takes it again (RK4's second stage at that time:
         same time, same samples)."""
         if self.delay_keep == "load":
@@ -650,7 +651,8 @@ class _Emitter:
                       f"        {s} = {ring_sum(ls)}",
                       "    else:",
                       f"        {s} = delay_at({m}, p, {o}, t)",
-                      "else:"] + ["    " + ln for ln in full]
+                      "else:",                  # another geometry: the helper (code size)
+                      f"    {s} = delay_at({m}, p, {o}, t)"]
         if self.delay_keep == "save":
             lines.append(f"{s}h = {s}")
         return lines
