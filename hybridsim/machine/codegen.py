@@ -60,13 +60,15 @@ from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, 
                                        relay_event, hermite_state)
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
+# helpers only compiled code calls: no Python entry wrapper to build, optimise and cache
+_INNER = dict(_JIT, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 '''
 
 # ---------------------------------------------------------------------------
 # The run loop, shared by both kernels.  Status: 0 done, 1 overload (policy
 # hold/stop), 2 non-finite value.  cnt[0] = records written, cnt[1] = steps done.
 CHECK_SOURCE = '''
-@njit(**_JIT)
+@njit(**_INNER)
 def _limits(lim, watch, thr, ovl_t):
     """Per watched amplifier, the |v| up to which _check only raises its peak: the threshold
     while its lamp is off, 1e300 (finite) once it is lit."""
@@ -75,7 +77,7 @@ def _limits(lim, watch, thr, ovl_t):
         lim[i] = thr if ovl_t[i] != ovl_t[i] else 1e300
 
 
-@njit(**_JIT)
+@njit(**_INNER)
 def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     new = 0
     for j in range(watch.shape[0]):
@@ -94,7 +96,7 @@ def _check(v, k, h, watch, thr, ovl_t, ovl_peak):
     return new
 
 
-@njit(**_JIT)
+@njit(**_INNER)
 def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, rec_v, cnt,
                 watch, thr, ovl_t, ovl_peak):
     """Step k's start: every output (start), the lamps, and the recorder unless this is the
@@ -690,8 +692,9 @@ def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], lis
 def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> str:
     """The run loop with ``start`` and every stage written out in the loop body over scalar
     locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
-    ``_run`` does a whole schedule (the DAC rows loaded at each interrupt inside it);
-    ``run_steps`` and ``run_schedule`` are thin wrappers with the generic signatures.
+    it is ``run_schedule`` itself (the generic signature; a whole schedule, the DAC rows
+    loaded at each interrupt inside it), not a function under a wrapper: the wrapper's
+    optimisation would inline and optimise the whole body a second time.
 
     Same expressions, in the same order, as ``start``/``stage`` + :data:`RUN_STEPS_SOURCE`
     + :data:`SCHEDULE_SOURCE`, so the trace is bit-identical; but no calls per step or per
@@ -726,9 +729,14 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
 
     I2, I3, I4, I5, I6 = " " * 8, " " * 12, " " * 16, " " * 20, " " * 24
     # the fast kernel lets LLVM contract a*b + c into fused multiply-adds
-    src = ["", "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
-           "def _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q, dac_ramp, dac_table,",
-           "         rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, done):"]
+    # the loop is the schedule entry itself: a wrapper over it would be a second function
+    # whose optimisation inlines and optimises the whole body again (cold compile)
+    src = ["# run_schedule: intervals i0 … i1-1 of spi steps, DAC row i loaded at interrupt i, "
+           "the sample at the end of interval i_last recorded; done[0] = intervals completed",
+           "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
+           "def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q,",
+           "                 dac_ramp, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,",
+           "                 stop_on_overload, done):"]
     src += [f"    x{j} = x[{j}]" for j in rng] + ["    #M_LOAD#"]
     # Overload fast path: valid when ``watch`` is the layout's list and every peak is
     # finite at entry; otherwise the generic _check is called every step.
@@ -844,7 +852,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             f"{I2}done[0] = i + 1"] + store("    ") + ["    return 0", ""]
     # p only changes at an interrupt (the DAC rows): read each constant slot into a local
     # there, so that the stores to v and m in the loop do not force reloads
-    head, loop = src[:4], "\n".join(src[4:])
+    head, loop = src[:5], "\n".join(src[5:])
     # The sampled elements' memory in locals too, when the loop only indexes m by literals
     # (a helper given the whole m, e.g. a delay line, keeps it in the array)
     mslots: list[int] = []
@@ -864,34 +872,9 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     slots = sorted({int(q) for q in re.findall(r"\bp\[(\d+)\]", loop)})
     loop = re.sub(r"\bp\[(\d+)\]", r"p_\1", loop)
     loop = loop.replace("        #P_RELOAD#", "\n".join(f"        p_{q} = p[{q}]" for q in slots) or "        pass")
-    return "\n".join(head + [loop]) + FUSED_WRAPPERS
+    return "\n".join(head + [loop]) + "\n"
 
 
-#: The generic entry points over the fused ``_run`` (same signatures as the generic loop).
-FUSED_WRAPPERS = '''
-@njit(**_JIT)
-def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
-              rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
-    done = np.zeros(1, dtype=np.int64)
-    return _run(x, p, m, v, k0, np.int64(0), np.int64(1), 0 if final else -1, nsteps, h, method,
-                np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64),
-                np.zeros((1, 0)),
-                rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
-                stop_on_overload, done)
-
-
-@njit(**_JIT)
-def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale,
-                 dac_q, dac_ramp, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t,
-                 ovl_peak, stop_on_overload, done):
-    """Intervals i0 … i1-1 of spi steps each; DAC row i loaded at interrupt i; the sample at
-    the end of interval i_last (the run's last) is recorded.
-
-    done[0] is set to the number of intervals completed."""
-    return _run(x, p, m, v, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q,
-                dac_ramp, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,
-                stop_on_overload, done)
-'''
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
@@ -932,7 +915,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
         for g, group in enumerate(groups):
             e = _Emitter(patch, layout)
             e.array = arr
-            out.append(f"\n@njit(**_JIT)\ndef _{mode}_{g}(x, p, m, {arr}, k, h, t):")
+            out.append(f"\n@njit(**_INNER)\ndef _{mode}_{g}(x, p, m, {arr}, k, h, t):")
             for c in group:
                 for line in e.component(c, is_start):
                     out.append("    " + line)
