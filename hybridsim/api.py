@@ -33,6 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .digital.console import DigitalConsole, RunResult
     from .digital.pacing import PaceEvent
     from .machine.console import AnalogConsole, MachineState, Trace
+    from .report.chart_process import ChartProcess
     from .tape.build import BuildResult
     from .tape.runtape import RunTape
 
@@ -116,7 +117,8 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         progress: Callable[[int, int], None] | None = None,
         notify: "Callable[[PaceEvent], None] | None" = None,
         report_to: Any = None,
-        ready: "Callable[[DigitalConsole], None] | None" = None) -> "RunResult":
+        ready: "Callable[[DigitalConsole], None] | None" = None,
+        charts: "ChartProcess | None" = None) -> "RunResult":
     """Run a tape on the digital console, as ``hybridsim run`` does.
 
     Parameters
@@ -151,6 +153,11 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
     ready : callable, optional
         ``ready(digital_console)`` once the kernel is compiled/loaded, just before the clock
         starts (the command line says there how the run is paced).
+    charts : ChartProcess, optional
+        With ``out``: the helper process that draws the strip chart
+        (:class:`~hybridsim.report.chart_process.ChartProcess`, started before the tape is
+        read so that it imports matplotlib while this process sets up the machine; the same
+        file; drawn here if the helper fails).  The caller closes it.
 
     Returns
     -------
@@ -200,7 +207,8 @@ def run(tape_or_path: "RunTape | str | Path", *, unpaced: bool | None = None, pa
         result.pots = pots
         result.files = {}
         if out is not None:
-            result.files = write_run_files(result, out, pots=pots, setup=setup, interrupted=late)
+            result.files = write_run_files(result, out, pots=pots, setup=setup, interrupted=late,
+                                           charts=charts)
     return result
 
 
@@ -216,17 +224,19 @@ def _setup(tape: "RunTape", console: "AnalogConsole", report_to: Any = None, **k
 
 
 def write_run_files(result: "RunResult", outdir: "str | Path", *, pots: list[dict] | None = None,
-                    setup: "SetupReport | None" = None, interrupted=None) -> dict[str, Path]:
+                    setup: "SetupReport | None" = None, interrupted=None,
+                    charts: "ChartProcess | None" = None) -> dict[str, Path]:
     """Every file of a run into ``outdir``: pacing files, trace, summary, strip chart, HTML
     report (the files ``hybridsim run`` leaves).  Returns them by kind.  ``interrupted``: the
-    held-back Ctrl-C of :func:`hybridsim.report.files.deferred_interrupt`, said in the summary."""
+    held-back Ctrl-C of :func:`hybridsim.report.files.deferred_interrupt`, said in the summary.
+    ``charts``: a :class:`~hybridsim.report.chart_process.ChartProcess` to draw the strip chart."""
     from .digital.report import write_pace_outputs
     from .report.html_report import write_html_report
     from .report.run_report import write_run_outputs
     outdir = Path(outdir)
     pace_files = write_pace_outputs(result, outdir)
     result.extra["pace_files"] = {k: str(v) for k, v in pace_files.items()}
-    files = write_run_outputs(result, outdir, interrupted=interrupted)
+    files = write_run_outputs(result, outdir, interrupted=interrupted, charts=charts)
     files.update(pace_files)
     summary = json.loads(Path(files["summary"]).read_text(encoding="utf-8"))
     images = {label: files[key] for key, label in (("strip_chart", "strip chart of the run"),

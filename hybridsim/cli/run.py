@@ -2,13 +2,12 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..argtypes import number, whole
-from ..digital.report import print_pace
-from ..report.run_report import print_run
 from ..progress import stage
 from ..report.terminal import console, description_column, live_status, styled
 from . import output_dir
@@ -46,6 +45,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from ..report.chart_process import ChartProcess
+    # first, before numba and the tape: the strip chart's helper imports matplotlib meanwhile
+    with ChartProcess.start() or contextlib.nullcontext() as charts:
+        return _run(args, charts)
+
+
+def _run(args: argparse.Namespace, charts) -> int:
     from ..api import load_tape, run
     from ..errors import CheckFailed
     as_json = getattr(args, "json", False)
@@ -55,7 +61,6 @@ def cmd_run(args: argparse.Namespace) -> int:
         # warnings are in the summary files (the JSON summary, the interrupt log)
         import warnings
         warnings.simplefilter("ignore")
-    import contextlib
     status = contextlib.ExitStack()    # the set-up's stages (kernel compile, checks) until the run starts
     status.enter_context(live_status(f"run {Path(args.tape).name}", quiet=args.quiet))
     stage("reading the tape")
@@ -109,7 +114,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                      realtime=getattr(args, "realtime", None),
                      inject_slow_ms=getattr(args, "inject_slow", None),
                      slow_every=getattr(args, "slow_every", None), progress=progress, notify=notify,
-                     report_to=None if args.quiet else con, ready=ready)
+                     report_to=None if args.quiet else con, ready=ready, charts=charts)
     except CheckFailed:
         console(stderr=True).print(styled(("setup checks failed: the run is not started", "bold red"),
                                           f" (report in {outdir}/setup.json)"))
@@ -128,6 +133,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             bar["progress"].stop()
     files = result.files
     if not args.quiet:
+        from ..digital.report import print_pace
+        from ..report.run_report import print_run
         print_run(result, con, result.pots)
         print_pace(result, con)
     line = (f"{result.status}: {result.reason}; files in {outdir}/ "

@@ -17,6 +17,7 @@ from .terminal import console as make_console
 
 if TYPE_CHECKING:
     from ..digital.console import RunResult
+    from .chart_process import ChartProcess
 
 
 def overload_table(result: "RunResult") -> Table:
@@ -79,13 +80,15 @@ def engineering_units(tape) -> dict[str, tuple[float, str]]:
     return out
 
 
-def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None) -> dict[str, Path]:
+def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None,
+                      charts: "ChartProcess | None" = None) -> dict[str, Path]:
     """Trace (.npz, .csv), summary JSON and strip chart into ``outdir``; returns the paths.
 
     The old summary goes first and the new one last, so a trace is never left beside a
     summary of another run (a process killed in between leaves a trace and no summary).
     ``interrupted``: a latch of :func:`~hybridsim.report.files.deferred_interrupt`; a Ctrl-C
-    that came after the run (while its files were written) is said in the summary."""
+    that came after the run (while its files were written) is said in the summary.
+    ``charts``: the helper process that draws the strip chart (:mod:`.chart_process`)."""
     outdir = output_directory(outdir)
     tr = result.trace
     stem = Path(result.tape.file).stem
@@ -100,7 +103,8 @@ def write_run_outputs(result: "RunResult", outdir: str | Path, interrupted=None)
                                [tr.t] + [tr.values[:, j] for j in range(len(tr.names))]),
     }
     if tr.t.shape[0] > 1:
-        files["strip_chart"] = strip_chart(
+        draw = charts.strip_chart if charts is not None else strip_chart
+        files["strip_chart"] = draw(
             outdir / f"{stem}_strip.png", tr.t, tr.as_dict(),
             title=f"{result.tape.name} — {result.status}",
             engineering=engineering_units(result.tape),
