@@ -186,6 +186,7 @@ def test_compiled_kernels_are_cached_across_processes(tmp_path):
                           "schedules": len(d.signatures)}}))
     """)
     env = dict(os.environ, HYBRIDSIM_CACHE=str(tmp_path))
+    env.pop("NUMBA_CACHE_DIR", None)     # numba's cache under tmp_path too (read below)
     import json
     first = json.loads(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
                                       text=True, check=True).stdout.strip().splitlines()[-1])
@@ -196,6 +197,13 @@ def test_compiled_kernels_are_cached_across_processes(tmp_path):
     assert first["schedules"] == 1, first
     assert second["hits"] >= 1 and second["misses"] == 0
     assert list((tmp_path / "kernels").glob("*.py"))
+    # what the disk cache holds of the kernel: the run loop is the schedule entry itself (no
+    # inner _run compiled beside it), and unpaced stepping and batches neither compile nor
+    # load the paced frame loop
+    compiled = {f.name.split(".")[1].rsplit("-", 1)[0]
+                for f in (tmp_path / "numba").rglob("hybridsim_kernel_*.nbi")}
+    assert {"run_schedule", "run_batch"} <= compiled, compiled
+    assert not compiled & {"_run", "run_steps", "run_paced"}, compiled
 
 
 def test_batch_from_a_snapshot_continues_the_run():
