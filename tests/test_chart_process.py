@@ -72,6 +72,15 @@ def test_close_ends_a_helper_that_was_never_given_a_chart():
     charts = ChartProcess.spawn()
     charts.close()              # at once: killed, not waited for while it imports matplotlib
     assert charts._proc.returncode is not None
+    assert charts.wait_ready() is False
+
+
+def test_a_paced_run_waits_for_the_helpers_import_before_its_clock_starts(tmp_path):
+    with ChartProcess.spawn() as charts:
+        assert charts.wait_ready() is True and charts.wait_ready() is True   # said once, kept
+        assert charts._proc.poll() is None       # idle, waiting for a chart
+        t, ch = _trace()
+        assert charts.strip_chart(tmp_path / "c.png", t, ch).is_file() and charts.drawn == 1
 
 
 def test_no_helper_once_this_process_has_matplotlib():

@@ -77,8 +77,10 @@ def _run(args: argparse.Namespace, charts) -> int:
 
     def ready(digital) -> None:   # kernel ready, clock not started: say how the run goes
         status.close()
-        started.append(True)
         paced = digital.pace.paced
+        if paced and charts is not None:
+            charts.wait_ready()   # its matplotlib import done: nothing runs beside the interrupts
+        started.append(True)
         if not args.quiet:
             run_ = tape.run
             interval = run_.interrupt or run_.length

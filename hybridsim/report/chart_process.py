@@ -27,6 +27,8 @@ from typing import Any, BinaryIO
 
 #: What the helper runs: ``python -c CHILD``.
 CHILD = "from hybridsim.report.chart_process import serve; serve()"
+#: The byte the helper writes once matplotlib is imported.
+READY = b"R"
 
 
 class ChartProcess:
@@ -35,6 +37,7 @@ class ChartProcess:
 
     def __init__(self, proc: subprocess.Popen) -> None:
         self._proc = proc
+        self._ready = False
         self.drawn = 0      # charts the helper drew (the others fell back to this process)
 
     @classmethod
@@ -69,9 +72,19 @@ class ChartProcess:
         from .plots import strip_chart
         return strip_chart(path, t, channels, **kw)
 
+    def wait_ready(self) -> bool:
+        """Block until the helper has imported matplotlib (False: it died).  A paced run
+        calls this before its clock starts, so that no import runs beside its interrupts."""
+        if not self._ready:
+            try:
+                self._ready = self._proc.stdout.read(1) == READY
+            except (OSError, ValueError):
+                return False
+        return self._ready
+
     def _ask(self, job: dict) -> dict | None:
         proc = self._proc
-        if proc.poll() is not None:
+        if not self.wait_ready() or proc.poll() is not None:
             return None
         try:
             pickle.dump(job, proc.stdin, protocol=pickle.HIGHEST_PROTOCOL)
@@ -102,9 +115,9 @@ class ChartProcess:
 
 
 def serve(inp: BinaryIO | None = None, out: BinaryIO | None = None) -> None:
-    """The helper's loop: import matplotlib, then draw every job read from ``inp`` (stdin)
-    and answer each on ``out`` (stdout) — ``{"ok": True, "warnings": [...]}`` or
-    ``{"ok": False, "error": ...}`` — until end of file."""
+    """The helper's loop: import matplotlib, say :data:`READY`, then draw every job read
+    from ``inp`` (stdin) and answer each on ``out`` (stdout) — ``{"ok": True, "warnings":
+    [...]}`` or ``{"ok": False, "error": ...}`` — until end of file."""
     import signal
     try:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -114,6 +127,8 @@ def serve(inp: BinaryIO | None = None, out: BinaryIO | None = None) -> None:
     out = out if out is not None else sys.stdout.buffer
     from .plots import figure, strip_chart
     figure().clear()      # matplotlib imported (and its figure machinery set up) before any job
+    out.write(READY)
+    out.flush()
     while True:
         try:
             job = pickle.load(inp)
