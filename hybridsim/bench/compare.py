@@ -135,7 +135,10 @@ def scipy_reference(n_intervals: int, rtol: float = 1e-6, atol: float = 1e-9):
 
 def interpreted_kernel(patch, layout):
     """The patch's generated kernel source executed by the Python interpreter (no JIT):
-    the 'plain Python loop' baseline for every tape.  Returns its ``run_steps``."""
+    the 'plain Python loop' baseline for every tape.  Returns ``run_steps(x, p, m, v, w,
+    prog, k0, nsteps, final, h, method, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr,
+    ovl_t, ovl_peak, stop_on_overload)``: one interval without DACs of the kernel's
+    ``run_schedule``, the entry every kernel has."""
     from ..machine import codegen, support
     src = codegen.straight_line_source(patch, layout, None)
     body = src.split("_JIT = dict(", 1)[1].split("\n", 1)[1]
@@ -151,7 +154,16 @@ def interpreted_kernel(patch, layout):
         if hasattr(fn, "py_func"):
             ns[name] = fn.py_func
     exec(compile(body, f"<interpreted {patch.name}>", "exec"), ns)
-    return ns["run_steps"]
+    run_schedule = ns["run_schedule"]
+    no_slot, no_val, no_row = np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((1, 0))
+
+    def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+                  rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
+        return run_schedule(x, p, m, v, w, prog, k0, 0, 1, 0 if final else -1, nsteps, h, method,
+                            no_slot, no_val, no_val, no_slot, no_row, rec_idx, rec_every, rec_t,
+                            rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload,
+                            np.zeros(1, dtype=np.int64))
+    return run_steps
 
 # ---------------------------------------------------------------- one tape
 
