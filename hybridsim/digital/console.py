@@ -56,7 +56,8 @@ from ..machine.kernel import Kernel
 from ..machine.console import AnalogConsole, Overload, Trace
 from ..machine.support import sample_adcs
 from ..machine.wallclock import (CLK_BUDGET, CLK_DEADLINE, CLK_DONE, CLK_PACED, CLK_RETURN_BY,
-                                 CLK_SPIN, CLK_TIME_SCALE, CLK_WAKE, PACED_OVERRUN, PACED_SLEEP, now)
+                                 CLK_SPIN, CLK_TIME_SCALE, CLK_WAKE, LOG_ROWS, PACED_OVERRUN,
+                                 PACED_SLEEP, now)
 from ..tape.runtape import RunTape
 from .pacing import (InterruptLog, PaceEvent, PaceSettings, drop_text, overrun_text, pace_settings,
                      sleep_until)
@@ -177,6 +178,18 @@ class RunResult:
 
 
 Notify = Callable[[PaceEvent], None]
+
+
+@dataclass(frozen=True)
+class FrameTiming:
+    """What every interrupt loop reads of the tape and the pace settings (made once per run
+    by :meth:`DigitalConsole.frame_timing`)."""
+
+    n_int: int          # interrupts (update intervals) of the run
+    spi: int            # integration steps per interval
+    interval: float     # problem seconds per interval
+    paced: bool         # the wall clock kept at β (False: as fast as the machine allows)
+    spin: float         # the sleep/spin boundary before a deadline, wall seconds
 
 #: With real-time scheduling, the frame loop spins this long before its clock starts.
 REALTIME_SETTLE_S = 0.005
@@ -339,10 +352,20 @@ class DigitalConsole:
         return sample_adcs(v, self._adc_idx, self._adc_q, np.empty(len(self._adc_idx)))
 
     def prepare(self) -> None:
-        """Compile (or load from the cache) everything a run calls, so that a run that
-        follows starts at once (nothing compiles inside a paced loop)."""
-        self._warm()
-        self.analog.reset()
+        """Compile (or load from the cache) every compiled entry a run calls
+        (:meth:`_resolve`), so that a run that follows starts at once: nothing compiles
+        inside a paced loop.  The rest of the warm-up — each path of an interrupt run once,
+        buffers touched — is the run's own (:meth:`_warm`, right before its clock starts,
+        on the CPU and with the scheduling it runs with), done once."""
+        self._resolve()
+
+    def frame_timing(self, paced: bool | None = None) -> FrameTiming:
+        """The loops' settings from the tape and the pace (``paced``: instead of the pace mode)."""
+        run = self.tape.run
+        return FrameTiming(n_int=run.n_intervals, spi=run.steps_per_interval,
+                           interval=run.interrupt or run.length,
+                           paced=self.pace.paced if paced is None else paced,
+                           spin=self.pace.spin_us * 1e-6)
 
     @property
     def compiled_frames(self) -> bool:
@@ -353,6 +376,27 @@ class DigitalConsole:
         with ``frame_loop = "python"``) the interrupt loop is Python, one compiled call per
         interval.  Both give the same trace bit for bit."""
         return self.frame_loop == "compiled" and not self.program.tasks and not self.pace.overlap
+
+    def _resolve(self) -> None:
+        """Each compiled entry a run calls, called once without stepping (numba's dispatcher
+        resolves the types and compiles or loads the machine code; in a fresh process that
+        is milliseconds per entry): the schedule entry, the frame loop (an empty range of
+        intervals), the DAC transfer (on a copy of the registers), the trunk sampling and
+        the wall clock.  The console is left as it was."""
+        a = self.analog
+        a.warm_up()
+        if self.compiled_frames:
+            clock = np.zeros(CLK_PACED + 1)
+            keep = a.snapshot()
+            a.run_paced(self._dac_schedule(), self.tape.run.steps_per_interval, 0, 0, -1, clock,
+                        np.zeros((len(LOG_ROWS), 1)), np.zeros(1, dtype=np.int64))
+            a.restore(keep)
+        slots = self._xfer_slot
+        if slots.shape[0]:
+            a.kernel.module.load_dacs(a.p.copy(), a.p[slots].copy(), slots, np.ones(slots.shape[0]),
+                                      self._xfer_q)
+        self._sample(0)
+        now()
 
     def _warm(self, frames: bool | None = None) -> None:
         """Run every path one interrupt touches once, before the clock starts (``frames``:
@@ -368,9 +412,8 @@ class DigitalConsole:
         ``rehearsable`` are called (and reset afterwards), so traces and task results
         are the same with or without it."""
         a = self.analog
-        a.warm_up()
+        self._resolve()
         keep = a.snapshot()
-        a.operate(0, False)     # the stepping entry (run_schedule) resolved outside the timed run
         # one whole interval, thrown away: the stepping code and the recorder are touched
         a.operate(self.tape.run.steps_per_interval, True)
         a.restore(keep)
@@ -422,9 +465,9 @@ class DigitalConsole:
         n = min(n, run.n_intervals, max(1, REHEARSAL_STEPS // run.steps_per_interval))
         keep = a.snapshot()
         try:
-            self._frames_python(InterruptLog(n), time.perf_counter(), n, None,
-                                lambda i, deadline: None, {"beta": self.pace.time_scale}, None,
-                                paced=False)
+            self._frames_python(self.frame_timing(paced=False), InterruptLog(n), time.perf_counter(),
+                                n, None, lambda i, deadline: None, {"beta": self.pace.time_scale},
+                                None)
         finally:
             a.restore(keep)
             self.program.reset()
@@ -454,13 +497,9 @@ class DigitalConsole:
 
     def _run_interrupts(self, progress, notify: Notify | None, stop_after: int | None = None) -> RunResult:
         a = self.analog
-        tape = self.tape
-        run = tape.run
         pace = self.pace
-        n_int, spi = run.n_intervals, run.steps_per_interval
-        interval = run.interrupt or run.length
-        paced = pace.paced
-        spin = pace.spin_us * 1e-6
+        ft = self.frame_timing()
+        n_int, interval, paced = ft.n_int, ft.interval, ft.paced
         compiled = self.compiled_frames
         clock = now if compiled else time.perf_counter   # the compiled loop's clock, or Python's
         old_handler = self._install_sigint()   # Ctrl-C from here on ends the run at an interrupt
@@ -538,10 +577,10 @@ class DigitalConsole:
         start = clock()
         i = 0
         try:
-            status, reason, i, deadline = loop(log, start, stop_after, on_overrun, in_slack,
+            status, reason, i, deadline = loop(ft, log, start, stop_after, on_overrun, in_slack,
                                                st_, pool)
             if paced and status in ("completed", "stopped"):
-                sleep_until(deadline, spin, clock)     # the last interval ends on the wall clock too
+                sleep_until(deadline, ft.spin, clock)     # the last interval ends on the wall clock too
         except KeyboardInterrupt:
             i = log.count
             status = "interrupted"
@@ -599,7 +638,7 @@ class DigitalConsole:
         return ((f"overload policy '{self.tape.run.overload_policy}': " if st == 1 else "")
                 + self.analog.stop_reason)
 
-    def _frames_compiled(self, log: InterruptLog, start: float, stop_after: int | None,
+    def _frames_compiled(self, ft: FrameTiming, log: InterruptLog, start: float, stop_after: int | None,
                          on_overrun, in_slack, st_: dict, pool) -> tuple[str, str, int, float]:
         """The interrupts in compiled code (:meth:`AnalogConsole.run_paced`), many per call.
 
@@ -608,12 +647,7 @@ class DigitalConsole:
         seen), and after a slice of wall time (:data:`FRAME_SLICE_S`: Ctrl-C ends the run
         within that much of an interrupt).  Returns (status, reason, next interrupt, deadline)."""
         a = self.analog
-        run = self.tape.run
-        pace = self.pace
-        n_int, spi = run.n_intervals, run.steps_per_interval
-        interval = run.interrupt or run.length
-        paced = pace.paced
-        spin = pace.spin_us * 1e-6
+        n_int, spi, interval, paced, spin = ft.n_int, ft.spi, ft.interval, ft.paced, ft.spin
         end = n_int if stop_after is None else min(n_int, stop_after)
         sched = self._dac_schedule()
         clk = np.zeros(CLK_PACED + 1)
@@ -650,19 +684,12 @@ class DigitalConsole:
             return "stopped", f"stopped after {i} interrupts (as asked)", i, deadline
         return "completed", "ran to the end", i, deadline
 
-    def _frames_python(self, log: InterruptLog, start: float, stop_after: int | None,
-                       on_overrun, in_slack, st_: dict, pool,
-                       paced: bool | None = None) -> tuple[str, str, int, float]:
+    def _frames_python(self, ft: FrameTiming, log: InterruptLog, start: float, stop_after: int | None,
+                       on_overrun, in_slack, st_: dict, pool) -> tuple[str, str, int, float]:
         """The interrupts in Python: sample → tasks → transfer → one compiled call per
-        interval → log (``paced``: instead of the pace mode).  Returns (status, reason,
-        next interrupt, deadline)."""
+        interval → log.  Returns (status, reason, next interrupt, deadline)."""
         a = self.analog
-        run = self.tape.run
-        pace = self.pace
-        n_int, spi = run.n_intervals, run.steps_per_interval
-        interval = run.interrupt or run.length
-        paced = pace.paced if paced is None else paced
-        spin = pace.spin_us * 1e-6
+        n_int, spi, interval, paced, spin = ft.n_int, ft.spi, ft.interval, ft.paced, ft.spin
         beta = st_["beta"]
         budget = interval / beta
         ids = self.dac_ids
