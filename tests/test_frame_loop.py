@@ -175,6 +175,59 @@ def test_warm_up_resolves_the_compiled_frame_loop_and_leaves_nothing_behind():
     assert np.array_equal(dc.run().trace.values, DigitalConsole(tape, mode="unpaced").run().trace.values)
 
 
+def test_prepare_resolves_every_compiled_entry_without_stepping(monkeypatch):
+    """prepare() only compiles/loads: each entry a paced run calls has its signature, and
+    nothing was integrated, recorded or rehearsed (that is the run's own warm-up, once)."""
+    from hybridsim.machine.console import AnalogConsole
+    tape = load_tape(RAMP)
+    dc = DigitalConsole(tape, mode="paced", time_scale=1000)
+    a = dc.analog
+    x0, p0 = a.x.copy(), a.p.copy()
+    stepped = []
+    monkeypatch.setattr(AnalogConsole, "operate", lambda self, *args: stepped.append(args))
+    rehearsed = []
+    monkeypatch.setattr(DigitalConsole, "_rehearse", lambda self, *args: rehearsed.append(args))
+    dc.prepare()
+    mod = a.kernel.module
+    for name in ("run_schedule", "run_paced", "load_dacs"):
+        assert getattr(mod, name).signatures, name
+    assert stepped == [] and rehearsed == []
+    assert a.k == 0 and a.trace().t.shape[0] == 0
+    assert np.array_equal(a.x, x0) and np.array_equal(a.p, p0)
+
+
+@pytest.mark.parametrize("src, pace", [(RAMP, "{mode: paced, time_scale: 1000}"),
+                                       (ROOT / "runtapes" / "paced_mathieu.yaml", None)])
+def test_a_run_warms_up_once(tmp_path, monkeypatch, src, pace):
+    """hybridsim run (api.run: prepare, then the run) does the full warm-up once — in the
+    run, after its real-time entry — for the compiled frame loop and the Python loop; the
+    trace is still the unpaced one bit for bit."""
+    from hybridsim import api
+    path = tape_copy(tmp_path, src, pace=pace or "")
+    calls = []
+    warm = DigitalConsole._warm
+
+    def counted(self, *args, **kw):
+        calls.append(self)
+        return warm(self, *args, **kw)
+    monkeypatch.setattr(DigitalConsole, "_warm", counted)
+    res = api.run(path, paced=True, time_scale=1000)
+    assert len(calls) == 1
+    assert res.status == "completed" and res.extra["pace"]["mode"] == "paced"
+    ref = api.run(path, unpaced=True)
+    assert np.array_equal(res.trace.values, ref.trace.values)
+
+
+def test_frame_timing_is_the_tapes_intervals_and_the_pace():
+    tape = load_tape(RAMP)                 # 20 s in intervals of 0.05 s, steps of 1 ms
+    ft = DigitalConsole(tape, mode="paced", time_scale=1000).frame_timing()
+    assert (ft.n_int, ft.spi, ft.interval, ft.paced) == (400, 50, 0.05, True)
+    assert ft.spin == pytest.approx(1000e-6)               # the default spin_us: 1000
+    assert DigitalConsole(tape, mode="paced", realtime=True).frame_timing().spin == pytest.approx(300e-6)
+    assert DigitalConsole(tape, mode="paced").frame_timing(paced=False).paced is False
+    assert DigitalConsole(tape, mode="unpaced").frame_timing().paced is False
+
+
 def test_the_compiled_clock_is_pythons_perf_counter():
     if time.get_clock_info("perf_counter").implementation != "clock_gettime(CLOCK_MONOTONIC)":
         pytest.skip("perf_counter is not CLOCK_MONOTONIC here")
