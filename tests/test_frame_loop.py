@@ -253,3 +253,35 @@ def test_the_table_kernel_and_located_switching_run_the_same_frames(src, kernel)
     assert res.status == ref.status == "completed" and res.steps == ref.steps
     assert np.array_equal(res.trace.values, ref.trace.values)
     assert res.relay_switches == ref.relay_switches
+
+
+def test_interval_times_split_the_intervals_after_an_overrun():
+    """Unpaced: no overrun, so no interval follows one.  Paced with a budget no interval can
+    meet (β = 10⁹: 50 ns for 50 RK4 steps), every interrupt overruns (β never drops) and
+    every interval but the first follows an overrun."""
+    from hybridsim.digital.measure import interval_times
+    unp, = interval_times(STAIR, "unpaced", time_scale=1000, runs=1)
+    assert (unp["interrupts"], unp["overruns"], unp["n_after"], unp["after_overrun_us"]) == (400, 0, 0, None)
+    assert 0 < unp["analog_us"] <= unp["cycle_us"]
+    hot, = interval_times(STAIR, "paced", time_scale=1e9, runs=1)
+    assert (hot["interrupts"], hot["overruns"], hot["n_after"]) == (400, 400, 399)
+    assert hot["after_overrun_us"] > 0 and hot["other_us"] > 0
+    with pytest.raises(ValueError):
+        interval_times(STAIR, "fast", time_scale=1000)
+
+
+def test_paced_gap_benchmark_writes_its_section(tmp_path):
+    import json
+    import subprocess
+    import sys
+    md, js = tmp_path / "gap.md", tmp_path / "gap.json"
+    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "paced_gap.py"), str(STAIR), "--time-scale",
+                    "1000", "--runs", "1", "--processes", "1", "--md", str(md), "--json", str(js)],
+                   check=True, capture_output=True, text=True)
+    doc = json.loads(js.read_text())
+    for key in ("in_process", "processes"):
+        assert doc[key]["unpaced"]["runs"] == doc[key]["paced"]["runs"] == 1
+        assert doc[key]["unpaced"]["overruns_per_run"] == 0
+    assert doc["paired_ratio"]["pairs"] == 1
+    text = md.read_text()
+    assert "paced_gap.py" in text and "in one process, in turns" in text and "alternating processes" in text

@@ -224,3 +224,38 @@ def sustained_time_scale(tape_path: str | Path, *, kernel: str | None = None, re
     beta, tried, granted = _sustained(tape, start, trials, math.inf, 1.0, realtime, kernel)
     return {"tape": str(tape_path), "kernel": kernel, "realtime": realtime, "trials": trials,
             "sustained_time_scale": beta, "ladder": tried, "granted": granted, "start": start}
+
+
+def interval_times(tape_path: str | Path, mode: str, *, time_scale: float, runs: int = 3,
+                   kernel: str | None = None, realtime: bool = False) -> list[dict]:
+    """``runs`` whole runs of a tape interrupt by interrupt, each on a fresh console, ``mode``
+    ``"paced"`` (at ``time_scale``, overruns counted, β never dropped) or ``"unpaced"``:
+    per run the median integration time of an interval (``analog_us``) and cycle
+    (``cycle_us``), the overruns, and the median integration of the intervals that follow
+    an overrun (``after_overrun_us``, their count ``n_after``: the console handled the
+    overrun in Python just before) and of the others (``other_us``).  What
+    ``benchmarks/paced_gap.py`` compares, paced against unpaced."""
+    import os
+
+    import numpy as np
+    if mode not in ("paced", "unpaced"):
+        raise ValueError(f"mode {mode!r}: paced or unpaced")
+    tape = load_tape(tape_path)
+    out = []
+    for _ in range(runs):
+        dc = DigitalConsole(tape, kernel, mode=mode, time_scale=time_scale, realtime=realtime)
+        dc.pace.min_time_scale = dc.pace.time_scale
+        dc.prepare()
+        res = dc.run(interrupts=True)
+        log = res.interrupts
+        n = log.count
+        an, ov = log.analog[:n], log.overrun[:n]
+        after = np.r_[False, ov[:-1]]
+        out.append({"mode": mode, "kernel": res.kernel_kind, "interrupts": n,
+                    "analog_us": float(np.median(an) * 1e6),
+                    "cycle_us": float(np.median(log.cycle[:n]) * 1e6),
+                    "overruns": int(ov.sum()), "n_after": int(after.sum()),
+                    "after_overrun_us": float(np.median(an[after]) * 1e6) if after.any() else None,
+                    "other_us": float(np.median(an[~after]) * 1e6),
+                    "load": os.getloadavg()[0]})
+    return out
