@@ -191,6 +191,7 @@ class FrameTiming:
     paced: bool         # the wall clock kept at β (False: as fast as the machine allows)
     spin: float         # the sleep/spin boundary before a deadline, wall seconds
 
+
 #: With real-time scheduling, the frame loop spins this long before its clock starts.
 REALTIME_SETTLE_S = 0.005
 #: Interrupts of the Python loop run (and thrown away) in the warm-up.
