@@ -69,6 +69,9 @@ PORTS = {"pot": ("input",), "dac": ("input",), "adc": ("input",), "multiplier": 
          "sign": ("input",), "min": ("a", "b"), "max": ("a", "b"), "and": ("a", "b"),
          "or": ("a", "b"), "not": ("input",), "flipflop": ("set", "reset"),
          "monostable": ("input",), "edge": ("input",)}
+#: The index type of the hot-path tables (``hot``, ``src``, ``srs``, ``isig``, ``ihot``): unsigned,
+#: so that numba reads ``v[i]`` without the negative-index wraparound test, and half the bytes.
+IDX = np.uint32
 #: Integrator control ports in the integ table (columns 5…8).
 INTEG_PORTS = ("hold", "reset", "load", "load_value")
 #: Segment operations, in the order they run within a level.  ``generic``: the per-row
@@ -107,8 +110,8 @@ PASS_BODY = """\
 {i}            for r in range(r0, r1):
 {i}                a = hot[r, 1]
 {i}                acc = TERM(a)
-{i}                for q in range(a + 1, a + hot[r, 2]):
-{i}                    acc += TERM(q)
+{i}                for qs in range(a + 1, a + hot[r, 2]):
+{i}                    acc += TERM(qs)
 {i}                {sig}[hot[r, 0]] = -acc
 {i}        elif op == 7:    # multiplying DAC (stairstep)
 {i}            for r in range(r0, r1):
@@ -134,23 +137,23 @@ PASS_BODY = """\
 {i}        r1 = iseg[s, 2]
 {i}        if nt == 1:
 {i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * TERM(a)
+{i}                a = ihot[r, 0]
+{i}                {dx}ihot[r, 1]] = {ik} * TERM(a)
 {i}        elif nt == 2:
 {i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * (TERM(a) + TERM(a + 1))
+{i}                a = ihot[r, 0]
+{i}                {dx}ihot[r, 1]] = {ik} * (TERM(a) + TERM(a + 1))
 {i}        elif nt == 3:
 {i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
+{i}                a = ihot[r, 0]
+{i}                {dx}ihot[r, 1]] = {ik} * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
 {i}        else:
 {i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
+{i}                a = ihot[r, 0]
 {i}                acc = TERM(a)
-{i}                for q in range(a + 1, a + nt):
-{i}                    acc += TERM(q)
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * acc
+{i}                for qs in range(a + 1, a + nt):
+{i}                    acc += TERM(qs)
+{i}                {dx}ihot[r, 1]] = {ik} * acc
 {i}    for q in range(ictl.shape[0]):
 {i}        r = ictl[q]
 {i}        if integ[r, 5] >= 0 and {sig}[integ[r, 5]] > 0.5:
@@ -173,15 +176,20 @@ def _body(folded: bool, **names: str) -> str:
     return re.sub(r"TERM\(([^()]+)\)", term, PASS_BODY.format(seg=seg, **names))
 
 
-def _pass_at(indent: str, x: str, sig: str, dx: str, k: str, h: str, t: str, start: str,
-             folded: bool = False) -> str:
-    """The pass body over the loop's own arrays (textual: no call, no array refcounts);
-    ``dx`` opens the subscript of a derivative (``"dx["``, ``"sl[q, "``)."""
-    return _body(folded, i=indent, x=x, sig=sig, dx=dx, k=k, h=h, t=t, start=start, jev="-1")
+def _pass_at(indent: str, x: str, sig: str, dx: str, t: str, start: str, folded: bool = False) -> str:
+    """The pass body over the run loop's own arrays (textual: no call, no array refcounts);
+    ``dx`` opens the subscript of a derivative (``"sl[0, "``), ``start`` names the loop's
+    ``yes``/``no``.  The generic call's flags are the loop's non-literal ``yes``/``no``/``k``/
+    ``kz``/``nev`` (a literal argument would compile ``_generic`` once per literal value), the
+    integrator coefficients its ``ik`` (−rate, read from ``p`` once a call)."""
+    stage = start == "no"
+    return _body(folded, i=indent, x=x, sig=sig, dx=dx, k="kz" if stage else "k",
+                 h="0.0" if stage else "h", t=t, start=start, jev="nev", ik="ik[r]")
 
 
 def _pass_src(dx: str) -> str:
-    return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev")
+    return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev",
+                 ik="(-p[ihot[r, 2]])")
 
 
 _COMMON = HEADER + """
@@ -393,7 +401,7 @@ def _generic(r0, r1, hot, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
 
 
 @njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg):
+def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg, ihot):
 """ + _pass_src("dx[") + """    return 0
 
 
@@ -401,7 +409,7 @@ def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ
 def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
     # a step start after its pass: integrator reset/load (and a second pass when a state
     # changed), the delay lines' writes
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
     if meta[0] != 0:
         chg = 0.0
         for r in range(integ.shape[0]):
@@ -416,7 +424,8 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
                     x[j] = sig[integ[r, 8]]
                     chg = 1.0
         if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+            _pass(x, p, m, sig, dx, k, h, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain, integ,
+                  ictl, iseg, ihot)
     if writes:
         for q in range(drows.shape[0]):
             r = drows[q]
@@ -429,8 +438,8 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
 
 @njit(**_JIT)
 def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg, ihot)
     if start and (meta[0] != 0 or (writes and drows.shape[0] > 0)):
         _start_rest(x, p, m, sig, dx, k, h, t, writes, prog)
     return 0
@@ -438,20 +447,22 @@ def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, prog):
 
 @njit(**_JIT)
 def start(x, p, m, v, dx, k, h, w, prog):
-    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog)
+    return _eval(x, p, m, v, dx, k, h, k * h, np.bool_(True), np.int64(-1), np.bool_(True), prog)
 
 
 @njit(**_JIT)
 def stage(x, p, m, dx, t, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    return _pass(x, p, m, w, dx, np.int64(0), 0.0, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain,
+                 integ, ictl, iseg, ihot)
 
 
 # the same, inlined into the plain run loop (no call per stage)
 @njit(**_JIT)
 def probe(x, p, m, dx, t, g, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    _pass(x, p, m, w, dx, np.int64(0), 0.0, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain, integ,
+          ictl, iseg, ihot)
     for j in range(lrows.shape[0]):
         r = lrows[j]
         o = ops[r, 3]
@@ -464,7 +475,7 @@ def probe(x, p, m, dx, t, g, w, prog):
 
 @njit(**_JIT)
 def event(x, p, m, v, dx, k, h, t, jev, w, prog):
-    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog)
+    return _eval(x, p, m, v, dx, k, h, t, np.bool_(True), jev, np.bool_(False), prog)
 
 
 @njit(**_JIT)
@@ -479,7 +490,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     # codegen.RUN_STEPS_SOURCE with the start and the stages written out over the pass body:
     # the same operations in the same order (so the same trace), no call per stage
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg = prog
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg, ihot = prog
     rest = meta[0] != 0 or drows.shape[0] > 0
     # p is constant within a call (DAC rows load between calls): each summing term's gain times
     # its folded pot or DAC setting, read once (gain·(setting·u) = (gain·setting)·u exactly,
@@ -488,6 +499,14 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     for q in range(src.shape[0]):
         if pk[q] >= 0:
             gp[q] = gain[q] * p[pk[q]]     # exact: a folded term's gain is 1.0 (foldable)
+    ik = np.empty(ihot.shape[0])    # each integrator's coefficient −rate, read once (negation: exact)
+    for r in range(ihot.shape[0]):
+        ik[r] = -p[ihot[r, 2]]
+    # the generic call's arguments, not literals (one compile of _generic for every call site)
+    yes = np.bool_(True)
+    no = np.bool_(False)
+    kz = np.int64(0)
+    nev = np.int64(-1)
     nx = x.shape[0]
     sl = np.zeros((4, nx))     # slopes: the step start's (k1), then each stage's
     dx = np.zeros(nx)          # k1 again, as a vector, for the reset/load pass and delay writes
@@ -501,10 +520,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
         k = k0 + n
         t = k * h
         q = 0
-""" + _pass_at(I1, "x", "v", "sl[0, ", "k", "h", "t", "True") + """        if rest:
+""" + _pass_at(I1, "x", "v", "sl[0, ", "t", "yes") + """        if rest:
             for i in range(nx):
                 dx[i] = sl[0, i]
-            _start_rest(x, p, m, v, dx, k, h, t, True, prog)
+            _start_rest(x, p, m, v, dx, k, h, t, yes, prog)
             for i in range(nx):
                 sl[0, i] = dx[i]
         # the lamps inline: while each watched |v| is within lim (the threshold while its lamp
@@ -538,7 +557,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
             for i in range(isig.shape[0]):   # the integrator outputs, straight into w (x may
                 w[isig[i]] = x[i] + c * sl[q, i]   # have a dummy state when there is none)
             qq = q + 1
-""" + _pass_at(I2, "x", "w", "sl[qq, ", "0", "0.0", "ts", "False", folded=True) + """        if method == 0:
+""" + _pass_at(I2, "x", "w", "sl[qq, ", "ts", "no", folded=True) + """        if method == 0:
             for i in range(nx):
                 x[i] = x[i] + h * sl[0, i]
         elif method == 1:
@@ -717,7 +736,9 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
                     srs[a + q] = layout.signal[f.ports["input"].source]
                     pk[a + q] = layout.poff[f.id]
     isig = np.array([layout.signal[c.id] for c in sorted(patch.integrators, key=lambda c: layout.state[c.id])],
-                    dtype=np.int64)
-    return (segs, hot, ops, np.array(src, dtype=np.int64), np.array(gain, dtype=float), integ, ictl,
-            lrows, np.array(drows, dtype=np.int64), meta, seg_s, srs, pk, isig,
-            np.array(iseg, dtype=np.int64).reshape(-1, 3))
+                    dtype=IDX)
+    # the hot path's indices unsigned (an index of a signed type is tested for < 0 on every read)
+    ihot = np.column_stack([integ[:, 3], integ[:, 1], integ[:, 2] + 1]).astype(IDX).reshape(-1, 3)
+    return (segs, np.where(hot < 0, 0, hot)[:, :3].astype(IDX), ops, np.array(src, dtype=IDX),
+            np.array(gain, dtype=float), integ, ictl, lrows, np.array(drows, dtype=np.int64), meta, seg_s,
+            srs.astype(IDX), pk, isig, np.array(iseg, dtype=np.int64).reshape(-1, 3), ihot)
