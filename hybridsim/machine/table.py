@@ -88,47 +88,47 @@ PASS_BODY = """\
 {i}        r0 = {seg}[s, 1]
 {i}        r1 = {seg}[s, 2]
 {i}        if op == 2 or op == 12:      # pot (folded into its readers in a stage)
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 1:    # integrator output
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {x}[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {x}[hot[3 * ro + 1]]
 {i}        elif op == 3:    # inverter, or a summer of one input
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(TERM(a))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -(TERM(a))
 {i}        elif op == 4:    # summer of two inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -(TERM(a) + TERM(a + 1))
 {i}        elif op == 5:    # summer of three inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -((TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -((TERM(a) + TERM(a + 1))
 {i}                                   + TERM(a + 2))
 {i}        elif op == 6:    # summer of more inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
 {i}                acc = TERM(a)
-{i}                for qs in range(a + 1, a + hot[r, 2]):
+{i}                for qs in range(a + 1, a + hot[3 * ro + 2]):
 {i}                    acc += TERM(qs)
-{i}                {sig}[hot[r, 0]] = -acc
+{i}                {sig}[hot[3 * ro]] = -acc
 {i}        elif op == 7:    # multiplying DAC (stairstep)
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 8:    # DAC without input, reference
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]]
 {i}        elif op == 9:    # multiplier
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {sig}[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {sig}[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 10:   # ADC trunk
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {sig}[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {sig}[hot[3 * ro + 1]]
 {i}        elif op == 11:   # limiter
-{i}            for r in range(r0, r1):
-{i}                o = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = min(max({sig}[hot[r, 2]], p[o]), p[o + 1])
+{i}            for ro in range(r0, r1):
+{i}                o = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = min(max({sig}[hot[3 * ro + 2]], p[o]), p[o + 1])
 {i}        else:            # generic
 {i}            _generic(r0, r1, hot, ops, {x}, p, m, {sig}, {k}, {h}, {t}, {start}, {jev}, src, gain)
 {i}    for s in range(iseg.shape[0]):     # the integrators' derivatives, by number of inputs
@@ -136,24 +136,24 @@ PASS_BODY = """\
 {i}        r0 = iseg[s, 1]
 {i}        r1 = iseg[s, 2]
 {i}        if nt == 1:
-{i}            for r in range(r0, r1):
-{i}                a = ihot[r, 0]
-{i}                {dx}ihot[r, 1]] = {ik} * TERM(a)
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * TERM(a)
 {i}        elif nt == 2:
-{i}            for r in range(r0, r1):
-{i}                a = ihot[r, 0]
-{i}                {dx}ihot[r, 1]] = {ik} * (TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * (TERM(a) + TERM(a + 1))
 {i}        elif nt == 3:
-{i}            for r in range(r0, r1):
-{i}                a = ihot[r, 0]
-{i}                {dx}ihot[r, 1]] = {ik} * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
 {i}        else:
-{i}            for r in range(r0, r1):
-{i}                a = ihot[r, 0]
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
 {i}                acc = TERM(a)
 {i}                for qs in range(a + 1, a + nt):
 {i}                    acc += TERM(qs)
-{i}                {dx}ihot[r, 1]] = {ik} * acc
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * acc
 {i}    for q in range(ictl.shape[0]):
 {i}        r = ictl[q]
 {i}        if integ[r, 5] >= 0 and {sig}[integ[r, 5]] > 0.5:
@@ -184,12 +184,12 @@ def _pass_at(indent: str, x: str, sig: str, dx: str, t: str, start: str, folded:
     integrator coefficients its ``ik`` (−rate, read from ``p`` once a call)."""
     stage = start == "no"
     return _body(folded, i=indent, x=x, sig=sig, dx=dx, k="kz" if stage else "k",
-                 h="0.0" if stage else "h", t=t, start=start, jev="nev", ik="ik[r]")
+                 h="0.0" if stage else "h", t=t, start=start, jev="nev", ik="ik[ro]")
 
 
 def _pass_src(dx: str) -> str:
     return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev",
-                 ik="(-p[ihot[r, 2]])")
+                 ik="(-p[ihot[3 * ro + 2]])")
 
 
 _COMMON = HEADER + """
@@ -396,7 +396,7 @@ def _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
 @njit(**_JIT)
 def _generic(r0, r1, hot, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
     for r in range(r0, r1):
-        sig[hot[r, 0]] = _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain)
+        sig[hot[3 * r]] = _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain)
     return 0
 
 
@@ -499,9 +499,9 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     for q in range(src.shape[0]):
         if pk[q] >= 0:
             gp[q] = gain[q] * p[pk[q]]     # exact: a folded term's gain is 1.0 (foldable)
-    ik = np.empty(ihot.shape[0])    # each integrator's coefficient −rate, read once (negation: exact)
-    for r in range(ihot.shape[0]):
-        ik[r] = -p[ihot[r, 2]]
+    ik = np.empty(integ.shape[0])    # each integrator's coefficient −rate, read once (negation: exact)
+    for r in range(integ.shape[0]):
+        ik[r] = -p[ihot[3 * r + 2]]
     # the generic call's arguments, not literals (one compile of _generic for every call site)
     yes = np.bool_(True)
     no = np.bool_(False)
@@ -738,7 +738,8 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
     isig = np.array([layout.signal[c.id] for c in sorted(patch.integrators, key=lambda c: layout.state[c.id])],
                     dtype=IDX)
     # the hot path's indices unsigned (an index of a signed type is tested for < 0 on every read)
-    ihot = np.column_stack([integ[:, 3], integ[:, 1], integ[:, 2] + 1]).astype(IDX).reshape(-1, 3)
-    return (segs, np.where(hot < 0, 0, hot)[:, :3].astype(IDX), ops, np.array(src, dtype=IDX),
-            np.array(gain, dtype=float), integ, ictl, lrows, np.array(drows, dtype=np.int64), meta, seg_s,
-            srs.astype(IDX), pk, isig, np.array(iseg, dtype=np.int64).reshape(-1, 3), ihot)
+    ihot = np.column_stack([integ[:, 3], integ[:, 1], integ[:, 2] + 1]).astype(IDX).ravel()
+    return (segs.astype(IDX), np.where(hot < 0, 0, hot)[:, :3].astype(IDX).ravel(), ops,
+            np.array(src, dtype=IDX), np.array(gain, dtype=float), integ, ictl, lrows,
+            np.array(drows, dtype=np.int64), meta, seg_s.astype(IDX), srs.astype(IDX), pk, isig,
+            np.array(iseg, dtype=IDX).reshape(-1, 3), ihot)
