@@ -4,8 +4,9 @@ bit; and its op program groups a patch into few segments."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from hybridsim.machine import AnalogConsole
+from hybridsim.machine import AnalogConsole, c_emitter
 from hybridsim.machine.layout import Layout
 from hybridsim.machine.table import SEG, foldable, levels, table_program
 
@@ -199,3 +200,83 @@ def test_a_pot_read_with_a_gain_other_than_one_is_not_folded():
         runs[kind] = c.trace().values
     np.testing.assert_array_equal(runs["table"], runs["straight"])
     assert np.ptp(runs["table"][:, list(patch.order).index("x")]) > 0.1   # the states moved
+
+
+#: Every row operation of the table kernel in one patch (folded and unfolded pots, a folded and
+#: a row DAC, a constant DAC, the reference, summers of 1/2/3/5 inputs, a multiplier, an ADC, a
+#: limiter, a generic element, integrators of 1/2/3/5 inputs), driven by the ramp
+#: x = −0.3·t (a constant input: exact in every method up to rounding), so that the lamps of
+#: x and its inverter y light at the first step start with 0.3·t > 1 (t = 3.34 at h = 0.01).
+MIX = [{"id": "ref", "type": "reference", "value": 1.0},
+       {"id": "k", "type": "pot", "setting": 0.3, "input": "ref"},
+       {"id": "x", "type": "integrator", "ic": 0.0, "inputs": ["k"]},
+       {"id": "y", "type": "inverter", "inputs": ["x"]},
+       {"id": "kg", "type": "pot", "setting": 0.05, "input": "x"},
+       {"id": "s2", "type": "summer", "inputs": [{"from": "kg", "gain": 10}, "y"]},
+       {"id": "s3", "type": "summer", "inputs": ["x", "y", "ref"]},
+       {"id": "s5", "type": "summer", "inputs": ["x", "y", "ref", "s2", "s3"]},
+       {"id": "d", "type": "dac", "value": 0.4, "input": "x"},
+       {"id": "df", "type": "dac", "value": -0.3, "input": "y"},
+       {"id": "dc", "type": "dac", "value": 0.2},
+       {"id": "mul", "type": "multiplier", "x": "d", "y": "y"},
+       {"id": "a", "type": "adc", "input": "s3"},
+       {"id": "lim", "type": "limiter", "input": "s5", "low": -0.4, "high": 0.3},
+       {"id": "ab", "type": "abs", "input": "mul"},
+       {"id": "kf", "type": "pot", "setting": 0.2, "input": "s2"},
+       {"id": "i2", "type": "integrator", "ic": 0.1, "inputs": ["lim", "df"]},
+       {"id": "i3", "type": "integrator", "ic": -0.2, "inputs": ["mul", "a", "dc"]},
+       {"id": "i5", "type": "integrator", "ic": 0.0, "inputs": ["kf", "s3", "ab", "i2", "i3"]}]
+
+
+def test_every_row_operation_gives_the_straight_line_trace_and_lamps():
+    patch = make_patch(*MIX)
+    prog = table_program(patch, Layout(patch))
+    assert {int(s) for s in prog[0][:, 0]} == set(SEG.values())   # one patch, every operation
+    assert [int(n) for n in prog[14][:, 0]] == [1, 2, 3, 5]      # integrators by inputs
+    assert foldable(patch) == {"k", "df", "kf"}
+    rec = list(patch.order)
+    for method in ("euler", "heun", "rk4"):
+        runs = {}
+        for kind in ("straight", "table"):
+            c = AnalogConsole(patch, step=0.01, method=method, record=rec, kernel=kind)
+            c.run_schedule(5, 100)
+            runs[kind] = c
+        a, t = runs["straight"], runs["table"]
+        np.testing.assert_array_equal(t.trace().values, a.trace().values, err_msg=method)
+        np.testing.assert_array_equal(t.ovl_t, a.ovl_t)
+        np.testing.assert_array_equal(t.ovl_peak, a.ovl_peak)
+        if c_emitter.find_compiler() is not None:   # and the patch's C without FMA, bit for bit
+            r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 5, 100)
+            np.testing.assert_array_equal(t.trace().values, r.values, err_msg=method)
+            np.testing.assert_array_equal(t.ovl_t, r.ovl_t)
+            np.testing.assert_array_equal(t.ovl_peak, r.ovl_peak)
+        lamps = {o.id: o.first_time for o in t.overloads()}
+        assert lamps["x"] == pytest.approx(3.34) and lamps["y"] == lamps["x"]
+        assert t.peaks()["x"] == pytest.approx(1.5, abs=1e-9)     # 0.3 · 5 s
+        moved = np.ptp(t.trace().values, axis=0)
+        assert all(moved[rec.index(i)] > 0.01 for i in ("i2", "i3", "i5", "mul", "lim")), method
+
+
+def test_pot_and_dac_settings_are_data_in_the_table_kernel():
+    """A new pot setting or DAC value (folded or in a row) between runs: no recompile, and the
+    trace is the straight-line kernel's with the same change."""
+    patch = make_patch(*MIX)
+    runs = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=0.01, method="rk4", record=["i5", "i2", "i3"], kernel=kind)
+        c.operate(100)
+        module, sigs = c.kernel.module, len(c.kernel.module.run_schedule.signatures)
+        c.set_pot("k", 0.1)
+        c.set_pot("kf", 0.7)
+        c.set_dac("df", 0.5)
+        c.set_dac("d", -0.6)
+        c.operate(200, final=True)
+        assert c.kernel.module is module and len(module.run_schedule.signatures) == sigs
+        runs[kind] = c.trace().values
+    np.testing.assert_array_equal(runs["table"], runs["straight"])
+    # the change took: x's slope after step 100 is 0.1, so x(3 s) = −(0.3 + 0.1·2)
+    x = AnalogConsole(patch, step=0.01, method="rk4", record=["x"], kernel="table")
+    x.operate(100)
+    x.set_pot("k", 0.1)
+    x.operate(200, final=True)
+    assert x.trace().values[-1, 0] == pytest.approx(-0.5, abs=1e-12)
