@@ -16,7 +16,12 @@ per-row dispatch (``_generic``, a call per segment), delay writes and located el
 their own row lists, integrator modes run only when an integrator has a ``reset`` or
 ``load`` port.  The pass is written out (as text, :data:`PASS_BODY`) in the run loop, at
 the step start and at the stage, so that no call — and, in numba, no array reference
-counting — happens per stage.
+counting — happens per stage.  What a row reads is laid out for that loop: the hot tables
+(``hot``, ``ihot``, ``src``, ``srs``, ``isig``, the segment bounds) hold unsigned 32-bit
+indices (:data:`IDX`; numba tests every signed index for < 0 and, a 2-D row, multiplies by
+its stride), ``hot``/``ihot`` flat with three entries a row, and the integrator
+coefficients (−rate) and the folded settings are read from ``p`` once a call (``ik``, ``gp``).
+No call site passes ``_generic`` a literal (numba would compile it once per literal value).
 
 Every element computes the same expression, with the same floating-point operations in the
 same order, as in the straight-line kernel (:mod:`hybridsim.machine.codegen`), so both give
@@ -25,12 +30,13 @@ topological order gives the same values, because an element reads only its input
 writes only its own output and memory.
 
 ``prog`` = ``(seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig,
-iseg)``:
+iseg, ihot)``:
 
 * ``seg`` rows ``[op, r0, r1]``: rows ``r0 … r1-1`` run operation ``op`` (:data:`SEG`);
   ``seg_s``: the same without integrator copies and folded rows (a stage's);
-* ``hot`` rows ``[out, a, b, c]``: a row's output signal and up to three operands (signal
-  indices, parameter offsets or a span of ``src``/``gain``), per operation;
+* ``hot``, three entries a row ``[out, a, b]``: a row's output signal and up to two operands
+  (signal indices, a parameter offset, or the start and length of a span of ``src``/``gain``),
+  per operation;
 * ``ops`` rows (the generic form, for the per-row dispatch): ``[kind, signal, state, poff,
   moff, in_start, in_count, port0, port1, port2]`` (a DAC's ``state`` column is 1 for a
   linear hold, a located element's its event number; a function's ``in_start``/``in_count``
@@ -39,7 +45,8 @@ iseg)``:
   a stage's source of each term and the p slot of its folded pot or DAC (−1: none);
 * ``integ`` rows ``[signal, state, poff, in_start, in_count, hold, reset, load, load_value,
   moff]`` (signals, −1 none), in ``iseg`` segments ``[number of inputs, r0, r1]``; ``ictl``:
-  the rows of ``integ`` with ``hold`` or ``reset``; ``isig``: each state's signal;
+  the rows of ``integ`` with ``hold`` or ``reset``; ``isig``: each state's signal; ``ihot``,
+  three entries an ``integ`` row: its span start, its state and the p slot of its rate;
 * ``lrows``: the ``ops`` rows of the located elements, by event number; ``drows``: the ``ops``
   rows of the delays; ``meta`` = ``[any integrator reset/load, number located]``.
 """
