@@ -280,3 +280,23 @@ def test_pot_and_dac_settings_are_data_in_the_table_kernel():
     x.set_pot("k", 0.1)
     x.operate(200, final=True)
     assert x.trace().values[-1, 0] == pytest.approx(-0.5, abs=1e-12)
+
+
+def test_no_call_of_a_shared_pass_function_passes_an_int_or_bool_literal():
+    """numba compiles a function once per literal argument value (``k=0``, ``start=True``, …):
+    the table kernel's passes and its generic dispatch must be called with typed values
+    (``np.int64(0)``, ``np.bool_(True)`` or variables), so that each compiles once."""
+    import ast
+
+    from hybridsim.machine.table import TABLE_LOCATE_SOURCE, TABLE_SOURCE
+    shared = {"_generic", "_pass", "_eval", "_start_rest", "_elem"}
+    calls = 0
+    for source in (TABLE_SOURCE, TABLE_LOCATE_SOURCE):
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) in shared:
+                calls += 1
+                for arg in node.args:
+                    lit = arg.operand if isinstance(arg, ast.UnaryOp) else arg
+                    assert not (isinstance(lit, ast.Constant) and isinstance(lit.value, (bool, int))), \
+                        f"{node.func.id}(…, {ast.unparse(arg)}, …)"
+    assert calls >= 10      # the run loop's two passes, start, stage, probe, event, _start_rest …
