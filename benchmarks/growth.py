@@ -21,8 +21,9 @@ straight-line kernel — generated from this patch's wiring, so never seen befor
 compiled cold (only the shared helpers of ``support.py`` are cached after the first row).
 *Kernel compile* = the kernel's own numba compile (``Kernel.compile_seconds``: for a table
 row, loading the cached kernel); *set-up* = the whole console set-up (code generation or the
-op table included); *ns/step* = the best of 5 runs of enough RK4 steps for ≈0.2 s, the two
-kernels taking turns in the same process (the same load for both), and
+op table included); *ns/step* = the best of 5 (``--rounds``) runs of enough RK4 steps for
+≈0.2 s, the two kernels taking turns in the same process (the same load for both; the ratio of
+the medians beside that of the best), and
 *ns/step/component*.  A process still compiling after ``--compile-limit`` seconds is
 stopped: its rows say so (the table row of that patch is timed before the straight-line
 compile starts, so it survives).  Writes a Markdown section (default
@@ -57,10 +58,10 @@ CHUNK = 50_000
 cons, rows = {{}}, {{}}
 
 def time_runs(kinds, rounds):
-    # best of `rounds` runs of `steps` steps, the kinds taking turns (the same load for each);
-    # from the ICs again every CHUNK steps (50 s of problem time, untimed reset), so that a
-    # decaying state never reaches the subnormal range
-    best = {{k: float("inf") for k in kinds}}
+    # `rounds` runs of `steps` steps, the kinds taking turns (the same load for each): the best
+    # and the median; from the ICs again every CHUNK steps (50 s of problem time, untimed
+    # reset), so that a decaying state never reaches the subnormal range
+    walls = {{k: [] for k in kinds}}
     for _ in range(rounds):
         for k in kinds:
             wall = 0.0
@@ -69,9 +70,11 @@ def time_runs(kinds, rounds):
                 t1 = time.perf_counter()
                 cons[k].operate(min(CHUNK, steps - a))
                 wall += time.perf_counter() - t1
-            best[k] = min(best[k], wall)
+            walls[k].append(wall)
     for k in kinds:
-        rows[k]["ns_per_step"] = 1e9 * best[k] / steps
+        rows[k]["ns_per_step"] = 1e9 * min(walls[k]) / steps
+        rows[k]["ns_per_step_median"] = 1e9 * float(np.median(walls[k])) / steps
+        rows[k]["rounds"] = rounds
         rows[k]["max_state_mu"] = float(np.max(np.abs(cons[k].x))) if cons[k].x.size else 0.0
         print(json.dumps(rows[k]), flush=True)
 
@@ -86,7 +89,7 @@ for kind in {kinds!r}:      # the table kernel first: timed alone too, in case t
     if len(cons) == 1:
         time_runs([kind], 3)
 if len(cons) > 1:
-    time_runs(list(cons), 5)
+    time_runs(list(cons), {rounds})
 """
 
 
@@ -127,7 +130,7 @@ def ltv_patch(n_components: int, seed: int = 7) -> str:
 FAMILIES = {"ring": ring_patch, "ltv": ltv_patch}
 
 
-def measure(family: str, size: int, kinds: list[str], limit: float, cache: str) -> list[dict]:
+def measure(family: str, size: int, kinds: list[str], limit: float, cache: str, rounds: int = 5) -> list[dict]:
     """The rows of one patch, measured in one fresh process with kernel cache ``cache``."""
     with tempfile.TemporaryDirectory(prefix="hybridsim-growth-") as tmp:
         pb = Path(tmp) / f"{family}_{size}.yaml"
@@ -136,7 +139,7 @@ def measure(family: str, size: int, kinds: list[str], limit: float, cache: str) 
         t0 = time.perf_counter()
         status = "measured"
         try:
-            r = subprocess.run([sys.executable, "-c", WORKER.format(root=str(ROOT), pb=str(pb), kinds=kinds)],
+            r = subprocess.run([sys.executable, "-c", WORKER.format(root=str(ROOT), pb=str(pb), kinds=kinds, rounds=rounds)],
                                capture_output=True, text=True, timeout=limit, env=env)
             out, err = r.stdout, r.stderr
             if r.returncode != 0:
@@ -161,14 +164,15 @@ def measure(family: str, size: int, kinds: list[str], limit: float, cache: str) 
     return rows
 
 
-def markdown(rows: list[dict], command: str) -> str:
+def markdown(rows: list[dict], command: str, rounds: int = 5) -> str:
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     L = ["## Growth: step cost and compile time against patch size", "",
          f"Measured by `{command}` on {platform.machine()} with {os.cpu_count()} cores, Python "
          f"{platform.python_version()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
          f"{load} at the end (a shared VM on which other jobs ran: absolute times are inflated and "
          "noisy, ratios within one run are what to read).  One fresh process per patch, both kernels timed "
-         "in turns in it (RK4, best of 5); the straight-line kernel compiled cold for the patch, the table "
+         f"in turns in it (RK4, {rounds} rounds: the best, in brackets the ratio of the medians); the "
+         "straight-line kernel compiled cold for the patch, the table "
          "kernel loaded from the cache after its one compile (the *table kernel* row).", "",
          "| family | components | kernel | kernel compile [s] | set-up [s] | ns/step | ns/step/component | table ÷ straight |",
          "|---|--:|---|--:|--:|--:|--:|--:|"]
@@ -178,11 +182,21 @@ def markdown(rows: list[dict], command: str) -> str:
             L.append(f"| {r['family']} | ~{r['size']} | {r['kind']} | {r['status']} | | | | |")
             continue
         other = by.get((r["family"], r["size"], "straight"))
-        ratio = (f"{r['ns_per_step'] / other['ns_per_step']:.1f}×" if r["kind"] == "table" and other
-                 and other.get("status") == "measured" else "")
+        ratio = ""
+        if r["kind"] == "table" and other and other.get("status") == "measured":
+            ratio = f"{r['ns_per_step'] / other['ns_per_step']:.1f}×"
+            if "ns_per_step_median" in r and "ns_per_step_median" in other:
+                ratio += f" ({r['ns_per_step_median'] / other['ns_per_step_median']:.1f}×)"
         L.append(f"| {r['family']} | {r['components']} | {r['kind']} | {r['compile_s']:.2f} | {r['setup_s']:.2f} | "
                  f"{r['ns_per_step']:,.0f} | {r['ns_per_step_per_component']:.2f} | {ratio} |")
     return "\n".join(L) + "\n"
+
+
+def _positive(text: str) -> int:
+    n = int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
+    return n
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -193,6 +207,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--compile-limit", type=float, default=900.0, help="seconds before a measurement is stopped")
     ap.add_argument("--cache", help="a kernel cache to use as it is (the table kernel already compiled "
                                     "there: no 'table kernel' row); default: a new, empty one")
+    ap.add_argument("--rounds", type=_positive, default=5, help="timed runs of each kernel, in turns (the best "
+                                                              "and the median are reported)")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "GROWTH.md"))
     ap.add_argument("--json")
     args = ap.parse_args(argv)
@@ -216,9 +232,9 @@ def main(argv: list[str] | None = None) -> int:
             bar.advance(task)
         for f, s in jobs:
             bar.update(task, description=f"{f} {s}: {', '.join(kinds)}")
-            rows += measure(f, s, kinds, args.compile_limit, cache)
+            rows += measure(f, s, kinds, args.compile_limit, cache, args.rounds)
             bar.advance(task)
-    md = markdown(rows, reproduce_command("benchmarks/growth.py", argv))
+    md = markdown(rows, reproduce_command("benchmarks/growth.py", argv), args.rounds)
     print(md)
     publish_section(md, args.md, args.json, {"rows": rows})
     return 0
