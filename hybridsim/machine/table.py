@@ -16,7 +16,12 @@ per-row dispatch (``_generic``, a call per segment), delay writes and located el
 their own row lists, integrator modes run only when an integrator has a ``reset`` or
 ``load`` port.  The pass is written out (as text, :data:`PASS_BODY`) in the run loop, at
 the step start and at the stage, so that no call — and, in numba, no array reference
-counting — happens per stage.
+counting — happens per stage.  What a row reads is laid out for that loop: the hot tables
+(``hot``, ``ihot``, ``src``, ``srs``, ``isig``, the segment bounds) hold unsigned 32-bit
+indices (:data:`IDX`; numba tests every signed index for < 0 and, a 2-D row, multiplies by
+its stride), ``hot``/``ihot`` flat with three entries a row, and the integrator
+coefficients (−rate) and the folded settings are read from ``p`` once a call (``ik``, ``gp``).
+No call site passes ``_generic`` a literal (numba would compile it once per literal value).
 
 Every element computes the same expression, with the same floating-point operations in the
 same order, as in the straight-line kernel (:mod:`hybridsim.machine.codegen`), so both give
@@ -25,12 +30,13 @@ topological order gives the same values, because an element reads only its input
 writes only its own output and memory.
 
 ``prog`` = ``(seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig,
-iseg)``:
+iseg, ihot)``:
 
 * ``seg`` rows ``[op, r0, r1]``: rows ``r0 … r1-1`` run operation ``op`` (:data:`SEG`);
   ``seg_s``: the same without integrator copies and folded rows (a stage's);
-* ``hot`` rows ``[out, a, b, c]``: a row's output signal and up to three operands (signal
-  indices, parameter offsets or a span of ``src``/``gain``), per operation;
+* ``hot``, three entries a row ``[out, a, b]``: a row's output signal and up to two operands
+  (signal indices, a parameter offset, or the start and length of a span of ``src``/``gain``),
+  per operation;
 * ``ops`` rows (the generic form, for the per-row dispatch): ``[kind, signal, state, poff,
   moff, in_start, in_count, port0, port1, port2]`` (a DAC's ``state`` column is 1 for a
   linear hold, a located element's its event number; a function's ``in_start``/``in_count``
@@ -39,7 +45,8 @@ iseg)``:
   a stage's source of each term and the p slot of its folded pot or DAC (−1: none);
 * ``integ`` rows ``[signal, state, poff, in_start, in_count, hold, reset, load, load_value,
   moff]`` (signals, −1 none), in ``iseg`` segments ``[number of inputs, r0, r1]``; ``ictl``:
-  the rows of ``integ`` with ``hold`` or ``reset``; ``isig``: each state's signal;
+  the rows of ``integ`` with ``hold`` or ``reset``; ``isig``: each state's signal; ``ihot``,
+  three entries an ``integ`` row: its span start, its state and the p slot of its rate;
 * ``lrows``: the ``ops`` rows of the located elements, by event number; ``drows``: the ``ops``
   rows of the delays; ``meta`` = ``[any integrator reset/load, number located]``.
 """
@@ -69,6 +76,9 @@ PORTS = {"pot": ("input",), "dac": ("input",), "adc": ("input",), "multiplier": 
          "sign": ("input",), "min": ("a", "b"), "max": ("a", "b"), "and": ("a", "b"),
          "or": ("a", "b"), "not": ("input",), "flipflop": ("set", "reset"),
          "monostable": ("input",), "edge": ("input",)}
+#: The index type of the hot-path tables (``hot``, ``src``, ``srs``, ``isig``, ``ihot``): unsigned,
+#: so that numba reads ``v[i]`` without the negative-index wraparound test, and half the bytes.
+IDX = np.uint32
 #: Integrator control ports in the integ table (columns 5…8).
 INTEG_PORTS = ("hold", "reset", "load", "load_value")
 #: Segment operations, in the order they run within a level.  ``generic``: the per-row
@@ -85,47 +95,47 @@ PASS_BODY = """\
 {i}        r0 = {seg}[s, 1]
 {i}        r1 = {seg}[s, 2]
 {i}        if op == 2 or op == 12:      # pot (folded into its readers in a stage)
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 1:    # integrator output
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {x}[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {x}[hot[3 * ro + 1]]
 {i}        elif op == 3:    # inverter, or a summer of one input
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(TERM(a))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -(TERM(a))
 {i}        elif op == 4:    # summer of two inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -(TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -(TERM(a) + TERM(a + 1))
 {i}        elif op == 5:    # summer of three inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = -((TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = -((TERM(a) + TERM(a + 1))
 {i}                                   + TERM(a + 2))
 {i}        elif op == 6:    # summer of more inputs
-{i}            for r in range(r0, r1):
-{i}                a = hot[r, 1]
+{i}            for ro in range(r0, r1):
+{i}                a = hot[3 * ro + 1]
 {i}                acc = TERM(a)
-{i}                for q in range(a + 1, a + hot[r, 2]):
-{i}                    acc += TERM(q)
-{i}                {sig}[hot[r, 0]] = -acc
+{i}                for qs in range(a + 1, a + hot[3 * ro + 2]):
+{i}                    acc += TERM(qs)
+{i}                {sig}[hot[3 * ro]] = -acc
 {i}        elif op == 7:    # multiplying DAC (stairstep)
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 8:    # DAC without input, reference
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = p[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = p[hot[3 * ro + 1]]
 {i}        elif op == 9:    # multiplier
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {sig}[hot[r, 1]] * {sig}[hot[r, 2]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {sig}[hot[3 * ro + 1]] * {sig}[hot[3 * ro + 2]]
 {i}        elif op == 10:   # ADC trunk
-{i}            for r in range(r0, r1):
-{i}                {sig}[hot[r, 0]] = {sig}[hot[r, 1]]
+{i}            for ro in range(r0, r1):
+{i}                {sig}[hot[3 * ro]] = {sig}[hot[3 * ro + 1]]
 {i}        elif op == 11:   # limiter
-{i}            for r in range(r0, r1):
-{i}                o = hot[r, 1]
-{i}                {sig}[hot[r, 0]] = min(max({sig}[hot[r, 2]], p[o]), p[o + 1])
+{i}            for ro in range(r0, r1):
+{i}                o = hot[3 * ro + 1]
+{i}                {sig}[hot[3 * ro]] = min(max({sig}[hot[3 * ro + 2]], p[o]), p[o + 1])
 {i}        else:            # generic
 {i}            _generic(r0, r1, hot, ops, {x}, p, m, {sig}, {k}, {h}, {t}, {start}, {jev}, src, gain)
 {i}    for s in range(iseg.shape[0]):     # the integrators' derivatives, by number of inputs
@@ -133,24 +143,24 @@ PASS_BODY = """\
 {i}        r0 = iseg[s, 1]
 {i}        r1 = iseg[s, 2]
 {i}        if nt == 1:
-{i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * TERM(a)
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * TERM(a)
 {i}        elif nt == 2:
-{i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * (TERM(a) + TERM(a + 1))
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * (TERM(a) + TERM(a + 1))
 {i}        elif nt == 3:
-{i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * ((TERM(a) + TERM(a + 1)) + TERM(a + 2))
 {i}        else:
-{i}            for r in range(r0, r1):
-{i}                a = integ[r, 3]
+{i}            for ro in range(r0, r1):
+{i}                a = ihot[3 * ro]
 {i}                acc = TERM(a)
-{i}                for q in range(a + 1, a + nt):
-{i}                    acc += TERM(q)
-{i}                {dx}integ[r, 1]] = -p[integ[r, 2] + 1] * acc
+{i}                for qs in range(a + 1, a + nt):
+{i}                    acc += TERM(qs)
+{i}                {dx}ihot[3 * ro + 1]] = {ik} * acc
 {i}    for q in range(ictl.shape[0]):
 {i}        r = ictl[q]
 {i}        if integ[r, 5] >= 0 and {sig}[integ[r, 5]] > 0.5:
@@ -173,15 +183,20 @@ def _body(folded: bool, **names: str) -> str:
     return re.sub(r"TERM\(([^()]+)\)", term, PASS_BODY.format(seg=seg, **names))
 
 
-def _pass_at(indent: str, x: str, sig: str, dx: str, k: str, h: str, t: str, start: str,
-             folded: bool = False) -> str:
-    """The pass body over the loop's own arrays (textual: no call, no array refcounts);
-    ``dx`` opens the subscript of a derivative (``"dx["``, ``"sl[q, "``)."""
-    return _body(folded, i=indent, x=x, sig=sig, dx=dx, k=k, h=h, t=t, start=start, jev="-1")
+def _pass_at(indent: str, x: str, sig: str, dx: str, t: str, start: str, folded: bool = False) -> str:
+    """The pass body over the run loop's own arrays (textual: no call, no array refcounts);
+    ``dx`` opens the subscript of a derivative (``"sl[0, "``), ``start`` names the loop's
+    ``yes``/``no``.  The generic call's flags are the loop's non-literal ``yes``/``no``/``k``/
+    ``kz``/``nev`` (a literal argument would compile ``_generic`` once per literal value), the
+    integrator coefficients its ``ik`` (−rate, read from ``p`` once a call)."""
+    stage = start == "no"
+    return _body(folded, i=indent, x=x, sig=sig, dx=dx, k="kz" if stage else "k",
+                 h="0.0" if stage else "h", t=t, start=start, jev="nev", ik="ik[ro]")
 
 
 def _pass_src(dx: str) -> str:
-    return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev")
+    return _body(False, i="", x="x", sig="sig", dx=dx, k="k", h="h", t="t", start="start", jev="jev",
+                 ik="(-p[ihot[3 * ro + 2]])")
 
 
 _COMMON = HEADER + """
@@ -388,12 +403,12 @@ def _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
 @njit(**_JIT)
 def _generic(r0, r1, hot, ops, x, p, m, sig, k, h, t, start, jev, src, gain):
     for r in range(r0, r1):
-        sig[hot[r, 0]] = _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain)
+        sig[hot[3 * r]] = _elem(r, ops, x, p, m, sig, k, h, t, start, jev, src, gain)
     return 0
 
 
 @njit(**_JIT)
-def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg):
+def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg, ihot):
 """ + _pass_src("dx[") + """    return 0
 
 
@@ -401,7 +416,7 @@ def _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ
 def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
     # a step start after its pass: integrator reset/load (and a second pass when a state
     # changed), the delay lines' writes
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
     if meta[0] != 0:
         chg = 0.0
         for r in range(integ.shape[0]):
@@ -416,7 +431,8 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
                     x[j] = sig[integ[r, 8]]
                     chg = 1.0
         if chg > 0.5:
-            _pass(x, p, m, sig, dx, k, h, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+            _pass(x, p, m, sig, dx, k, h, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain, integ,
+                  ictl, iseg, ihot)
     if writes:
         for q in range(drows.shape[0]):
             r = drows[q]
@@ -429,8 +445,8 @@ def _start_rest(x, p, m, sig, dx, k, h, t, writes, prog):
 
 @njit(**_JIT)
 def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    _pass(x, p, m, sig, dx, k, h, t, start, jev, seg, hot, ops, src, gain, integ, ictl, iseg, ihot)
     if start and (meta[0] != 0 or (writes and drows.shape[0] > 0)):
         _start_rest(x, p, m, sig, dx, k, h, t, writes, prog)
     return 0
@@ -438,20 +454,22 @@ def _eval(x, p, m, sig, dx, k, h, t, start, jev, writes, prog):
 
 @njit(**_JIT)
 def start(x, p, m, v, dx, k, h, w, prog):
-    return _eval(x, p, m, v, dx, k, h, k * h, True, -1, True, prog)
+    return _eval(x, p, m, v, dx, k, h, k * h, np.bool_(True), np.int64(-1), np.bool_(True), prog)
 
 
 @njit(**_JIT)
 def stage(x, p, m, dx, t, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    return _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    return _pass(x, p, m, w, dx, np.int64(0), 0.0, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain,
+                 integ, ictl, iseg, ihot)
 
 
 # the same, inlined into the plain run loop (no call per stage)
 @njit(**_JIT)
 def probe(x, p, m, dx, t, g, w, prog):
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg = prog
-    _pass(x, p, m, w, dx, 0, 0.0, t, False, -1, seg, hot, ops, src, gain, integ, ictl, iseg)
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, _s, _r, _k, _i, iseg, ihot = prog
+    _pass(x, p, m, w, dx, np.int64(0), 0.0, t, np.bool_(False), np.int64(-1), seg, hot, ops, src, gain, integ,
+          ictl, iseg, ihot)
     for j in range(lrows.shape[0]):
         r = lrows[j]
         o = ops[r, 3]
@@ -464,7 +482,7 @@ def probe(x, p, m, dx, t, g, w, prog):
 
 @njit(**_JIT)
 def event(x, p, m, v, dx, k, h, t, jev, w, prog):
-    return _eval(x, p, m, v, dx, k, h, t, True, jev, False, prog)
+    return _eval(x, p, m, v, dx, k, h, t, np.bool_(True), jev, np.bool_(False), prog)
 
 
 @njit(**_JIT)
@@ -479,7 +497,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     # codegen.RUN_STEPS_SOURCE with the start and the stages written out over the pass body:
     # the same operations in the same order (so the same trace), no call per stage
-    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg = prog
+    seg, hot, ops, src, gain, integ, ictl, lrows, drows, meta, seg_s, srs, pk, isig, iseg, ihot = prog
     rest = meta[0] != 0 or drows.shape[0] > 0
     # p is constant within a call (DAC rows load between calls): each summing term's gain times
     # its folded pot or DAC setting, read once (gain·(setting·u) = (gain·setting)·u exactly,
@@ -488,6 +506,14 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
     for q in range(src.shape[0]):
         if pk[q] >= 0:
             gp[q] = gain[q] * p[pk[q]]     # exact: a folded term's gain is 1.0 (foldable)
+    ik = np.empty(integ.shape[0])    # each integrator's coefficient −rate, read once (negation: exact)
+    for r in range(integ.shape[0]):
+        ik[r] = -p[ihot[3 * r + 2]]
+    # the generic call's arguments, not literals (one compile of _generic for every call site)
+    yes = np.bool_(True)
+    no = np.bool_(False)
+    kz = np.int64(0)
+    nev = np.int64(-1)
     nx = x.shape[0]
     sl = np.zeros((4, nx))     # slopes: the step start's (k1), then each stage's
     dx = np.zeros(nx)          # k1 again, as a vector, for the reset/load pass and delay writes
@@ -501,10 +527,10 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
         k = k0 + n
         t = k * h
         q = 0
-""" + _pass_at(I1, "x", "v", "sl[0, ", "k", "h", "t", "True") + """        if rest:
+""" + _pass_at(I1, "x", "v", "sl[0, ", "t", "yes") + """        if rest:
             for i in range(nx):
                 dx[i] = sl[0, i]
-            _start_rest(x, p, m, v, dx, k, h, t, True, prog)
+            _start_rest(x, p, m, v, dx, k, h, t, yes, prog)
             for i in range(nx):
                 sl[0, i] = dx[i]
         # the lamps inline: while each watched |v| is within lim (the threshold while its lamp
@@ -538,7 +564,7 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
             for i in range(isig.shape[0]):   # the integrator outputs, straight into w (x may
                 w[isig[i]] = x[i] + c * sl[q, i]   # have a dummy state when there is none)
             qq = q + 1
-""" + _pass_at(I2, "x", "w", "sl[qq, ", "0", "0.0", "ts", "False", folded=True) + """        if method == 0:
+""" + _pass_at(I2, "x", "w", "sl[qq, ", "ts", "no", folded=True) + """        if method == 0:
             for i in range(nx):
                 x[i] = x[i] + h * sl[0, i]
         elif method == 1:
@@ -717,7 +743,10 @@ def table_program(patch: Patch, layout: Layout) -> tuple:
                     srs[a + q] = layout.signal[f.ports["input"].source]
                     pk[a + q] = layout.poff[f.id]
     isig = np.array([layout.signal[c.id] for c in sorted(patch.integrators, key=lambda c: layout.state[c.id])],
-                    dtype=np.int64)
-    return (segs, hot, ops, np.array(src, dtype=np.int64), np.array(gain, dtype=float), integ, ictl,
-            lrows, np.array(drows, dtype=np.int64), meta, seg_s, srs, pk, isig,
-            np.array(iseg, dtype=np.int64).reshape(-1, 3))
+                    dtype=IDX)
+    # the hot path's indices unsigned (an index of a signed type is tested for < 0 on every read)
+    ihot = np.column_stack([integ[:, 3], integ[:, 1], integ[:, 2] + 1]).astype(IDX).ravel()
+    return (segs.astype(IDX), np.where(hot < 0, 0, hot)[:, :3].astype(IDX).ravel(), ops,
+            np.array(src, dtype=IDX), np.array(gain, dtype=float), integ, ictl, lrows,
+            np.array(drows, dtype=np.int64), meta, seg_s.astype(IDX), srs.astype(IDX), pk, isig,
+            np.array(iseg, dtype=IDX).reshape(-1, 3), ihot)
