@@ -79,7 +79,7 @@ def _same_as_checked(st, c, checked):
 def test_the_fused_loop_writes_the_delays_out_and_runs_lazy_lamps():
     patch = _delays_patch()
     src = straight_line_source(patch, Layout(patch))
-    run = src[src.index("def _run("):]
+    run = src[src.index("def run_schedule("):]   # the fused loop
     assert "lazy = fast and True" in run           # the sampled memory in locals, rings saved
     assert "mring[:] = mb[" in run and "= mring" in run
     # the Lagrange delays' reads are written out (delay_at only where the stencil is short),
@@ -151,7 +151,7 @@ MONO = [{"id": "r", "type": "reference", "value": 1.0},
 def test_lamp_after_a_monostable_fires_mid_interval_as_the_checked_kernels(policy):
     patch = make_patch(*MONO)
     src = straight_line_source(patch, Layout(patch))
-    run = src[src.index("def _run("):]
+    run = src[src.index("def run_schedule("):]   # the fused loop
     assert "lazy = fast and True" in run and "mono_out(" not in run and "load_fire(" not in run
     st, c = _straight(patch, "rk4", 6, 25, policy)
     lamps = {o.id: o for o in c.overloads()}
