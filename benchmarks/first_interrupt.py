@@ -50,7 +50,11 @@ def one_process(tape: Path, out: Path, extra: list[str]) -> dict:
     """One fresh ``hybridsim run`` of ``tape``; its per-interrupt log."""
     proc = subprocess.run([*hybridsim_command(), "run", str(tape), "--quiet", "--out", str(out), *extra],
                           capture_output=True, text=True, timeout=300)
-    log = np.load(out / f"{tape.stem}_interrupts.npz")
+    log_file = out / f"{tape.stem}_interrupts.npz"
+    if not log_file.exists():      # the run failed before it paced: say why, once
+        raise SystemExit(f"{tape}: hybridsim run exited {proc.returncode} without an interrupt log\n"
+                         + (proc.stderr.strip() or proc.stdout.strip()))
+    log = np.load(log_file)
     return {"exit": proc.returncode, "cycle": log["cycle_s"], "budget": log["budget_s"],
             "overrun": log["overrun"].astype(bool)}
 
@@ -120,6 +124,9 @@ def main(argv: list[str] | None = None) -> int:
     extra = (["--paced", "--time-scale", f"{args.time_scale:g}"] if args.time_scale else []) \
         + (["--kernel", args.kernel] if args.kernel else []) + (["--realtime"] if args.realtime else [])
     tapes = [Path(t) for t in args.tapes] or paced_tapes()
+    missing = [str(t) for t in tapes if not t.is_file()]
+    if missing:
+        ap.error(f"run tape not found: {', '.join(missing)}")
     con = Console()
     rows = []
     with Progress(console=con, transient=True) as progress:

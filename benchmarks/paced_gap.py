@@ -110,6 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.runs < 1 or args.processes < 0 or not args.time_scale > 0:
         ap.error("--runs must be at least 1, --processes at least 0, --time-scale positive")
+    if not Path(args.tape).is_file():
+        ap.error(f"run tape not found: {args.tape}")
     if args.worker:
         return _worker(args)
     con = Console()

@@ -7,8 +7,11 @@ its budget, followed by HOLD, the operator's message, a β drop and a re-anchor;
 warm-up resolves every compiled call; the compiled clock is Python's clock."""
 from __future__ import annotations
 
+import json
 import os
 import signal
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -271,9 +274,6 @@ def test_interval_times_split_the_intervals_after_an_overrun():
 
 
 def test_paced_gap_benchmark_writes_its_section(tmp_path):
-    import json
-    import subprocess
-    import sys
     md, js = tmp_path / "gap.md", tmp_path / "gap.json"
     subprocess.run([sys.executable, str(ROOT / "benchmarks" / "paced_gap.py"), str(STAIR), "--time-scale",
                     "1000", "--runs", "1", "--processes", "1", "--md", str(md), "--json", str(js)],
@@ -285,3 +285,15 @@ def test_paced_gap_benchmark_writes_its_section(tmp_path):
     assert doc["paired_ratio"]["pairs"] == 1
     text = md.read_text()
     assert "paced_gap.py" in text and "in one process, in turns" in text and "alternating processes" in text
+
+
+@pytest.mark.parametrize("script", ["paced_gap.py", "first_interrupt.py"])
+def test_paced_benchmarks_reject_a_missing_tape_with_one_error(tmp_path, script):
+    """A tape that is not there: one line naming it, exit 2, no traceback (nothing is run)."""
+    missing = tmp_path / "no_such_tape.yaml"
+    r = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), str(missing),
+                        "--md", str(tmp_path / "out.md")], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "run tape not found" in r.stderr and str(missing) in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "out.md").exists()
