@@ -46,6 +46,10 @@ TABLE_THRESHOLD = 400
 #: functions against 2.3 µs/step in one, same machine and load), so a patch of up to 128
 #: stays one function.
 CHUNK = 128
+#: Patches of at least this many components get the fused loop's stage evaluation written
+#: once, in a loop over the stages (:func:`codegen._fused_run_steps`, ``stages="loop"``);
+#: smaller ones get every stage written out (``"unrolled"``).  Both give the same trace.
+STAGE_LOOP_FROM = 0
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
@@ -157,7 +161,9 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
         rounding = "fast" if kind == "fast" else "exact"
-        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
+        stages = "loop" if len(patch.components) >= STAGE_LOOP_FROM else "unrolled"
+        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding,
+                                                   stages=stages),
                               patch.wiring_key())
         prog = _dummy_prog()
     return Kernel(patch=patch, layout=layout, kind=kind, module=module, prog=prog,
