@@ -59,9 +59,14 @@ from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, 
                                        comparator_margin, comparator_event, relay_margin,
                                        relay_event, hermite_state)
 
+from hybridsim.machine.pipeline import KernelCompiler
+
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
+# the generated functions' own pipeline: numba's, less the passes this source never needs
+_LEAN = dict(_JIT, pipeline_class=KernelCompiler)
 # helpers only compiled code calls: no Python entry wrapper to build, optimise and cache
 _INNER = dict(_JIT, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+_INNER_LEAN = dict(_INNER, pipeline_class=KernelCompiler)
 '''
 
 # ---------------------------------------------------------------------------
@@ -666,12 +671,13 @@ class _Emitter:
             lines.append(f"{s}h = {s}")
         return lines
 
-    def derivatives(self, out: str) -> list[str]:
-        """Integrator inputs: ``out`` is an array name, or a format like ``"d{}"`` for locals."""
+    def derivatives(self, out: str, integrators: list[Component] | None = None) -> list[str]:
+        """Integrator inputs: ``out`` is an array name, or a format like ``"d{}"`` for locals;
+        ``integrators``: those of a chunk (default every one)."""
         fmt = out if "{}" in out else out + "[{}]"
         d = self.d
         lines = []
-        for c in self.patch.integrators:
+        for c in self.patch.integrators if integrators is None else integrators:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
             if c.id in self.folded:
@@ -872,7 +878,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     # whose optimisation inlines and optimises the whole body again (cold compile)
     src = ["# run_schedule: intervals i0 … i1-1 of spi steps, DAC row i loaded at interrupt i, "
            "the sample at the end of interval i_last recorded; done[0] = intervals completed",
-           "@njit(**_JIT)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_JIT)',
+           "@njit(**_LEAN)" if rounding == "exact" else '@njit(fastmath={"contract"}, **_LEAN)',
            "def run_schedule(x, p, m, v, w, prog, k0, i0, i1, i_last, spi, h, method, dac_slot, dac_scale, dac_q,",
            "                 dac_ramp, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,",
            "                 stop_on_overload, done):"]
@@ -1073,47 +1079,67 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             e = _Emitter(patch, layout)
             is_start = mode == "start"
             if is_start:
-                out.append("\n@njit(**_JIT)\ndef start(x, p, m, v, dx, k, h, w, prog):")
+                out.append("\n@njit(**_LEAN)\ndef start(x, p, m, v, dx, k, h, w, prog):")
             else:
-                out.append("\n@njit(**_JIT)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
+                out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding, stages)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
-    # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
+    # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage).
+    # A chunk whose step-start and stage lines are the same (no sampled element) is one
+    # function for both, called with v or w; the derivatives are chunks of integrators, one
+    # function for both: each piece of code is compiled once (numba's front end costs about
+    # the same per operation whatever the function, so compile time is the code's length)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
     timed = needs_time(patch)
+    names: dict[str, list[str]] = {"start": [], "stage": []}
+    for g, group in enumerate(groups):
+        body = {}
+        for mode in ("start", "stage"):
+            e = _Emitter(patch, layout)
+            e.array = "a"
+            lines = []
+            for c in group:
+                lines += ["    " + ln for ln in e.component(c, mode == "start")]
+                lines.append(f"    a[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
+            body[mode] = lines
+        shared = body["start"] == body["stage"]
+        for mode in ("start",) if shared else ("start", "stage"):
+            name = f"_eval_{g}" if shared else f"_{mode}_{g}"
+            out.append(f"\n@njit(**_INNER_LEAN)\ndef {name}(x, p, m, a, k, h, t):")
+            out += body[mode] + ["    return 0"]
+        for mode in ("start", "stage"):
+            names[mode].append(f"_eval_{g}" if shared else f"_{mode}_{g}")
+    ints = patch.integrators
+    dgroups = [ints[i:i + chunk] for i in range(0, len(ints), chunk)]
+    for g, group in enumerate(dgroups):
+        e = _Emitter(patch, layout)
+        e.array = "a"
+        out.append(f"\n@njit(**_INNER_LEAN)\ndef _deriv_{g}(x, p, a, dx):")
+        out += ["    " + ln for ln in e.derivatives("dx", group)] + ["    return 0"]
+    derivs = [f"    _deriv_{g}(x, p, {{arr}}, dx)" for g in range(len(dgroups))]
     for mode in ("start", "stage"):
         is_start = mode == "start"
         arr = "v" if is_start else "w"
-        for g, group in enumerate(groups):
-            e = _Emitter(patch, layout)
-            e.array = arr
-            out.append(f"\n@njit(**_INNER)\ndef _{mode}_{g}(x, p, m, {arr}, k, h, t):")
-            for c in group:
-                for line in e.component(c, is_start):
-                    out.append("    " + line)
-                out.append(f"    {arr}[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
-            out.append("    return 0")
         e = _Emitter(patch, layout)
         e.array = arr
         if is_start:
-            out.append("\n@njit(**_JIT)\ndef start(x, p, m, v, dx, k, h, w, prog):")
+            out.append("\n@njit(**_LEAN)\ndef start(x, p, m, v, dx, k, h, w, prog):")
             out.append("    t = k * h" if timed else "    t = 0.0")
         else:
-            out.append("\n@njit(**_JIT)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
-        for g in range(len(groups)):
-            out.append(f"    _{mode}_{g}(x, p, m, {arr}, k, h, t)")
-        for line in e.derivatives("dx"):
-            out.append("    " + line)
+            out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
+        for name in names[mode]:
+            out.append(f"    {name}(x, p, m, {arr}, k, h, t)")
+        out += [ln.format(arr=arr) for ln in derivs]
         if is_start and has_modes(patch):
             # reset/load, then every output again at the new state (the stage chunks, into v)
             lines = e.modes([], "dx")
             cut = lines.index("if _chg > 0.5:")
-            lines = lines[:cut + 1] + [f"    _stage_{g}(x, p, m, v, k, h, t)" for g in range(len(groups))] \
-                + ["    " + ln for ln in e.derivatives("dx")]
+            lines = lines[:cut + 1] + [f"    {name}(x, p, m, v, k, h, t)" for name in names["stage"]] \
+                + ["    " + ln.format(arr="v").lstrip() for ln in derivs]
             out += ["    " + ln for ln in lines]
         if is_start:
             for line in e.delay_writes():
@@ -1127,12 +1153,12 @@ def locate_functions(patch: Patch, layout: Layout, comps: list[Component]) -> st
     (a step-start evaluation at a located instant ``t``, element ``jev`` switching) and
     ``n_located``, for :data:`RUN_STEPS_LOCATE_SOURCE`."""
     e = _Emitter(patch, layout)
-    out = ["\n@njit(**_JIT)\ndef probe(x, p, m, dx, t, g, w, prog):\n    k = 0\n    h = 0.0"]
+    out = ["\n@njit(**_LEAN)\ndef probe(x, p, m, dx, t, g, w, prog):\n    k = 0\n    h = 0.0"]
     out += ["    " + ln for ln in e.evaluation(comps, False) + e.margins()]
     out.append("    return 0")
     e = _Emitter(patch, layout)
     e.event = True
-    out.append("\n@njit(**_JIT)\ndef event(x, p, m, v, dx, k, h, t, jev, w, prog):")
+    out.append("\n@njit(**_LEAN)\ndef event(x, p, m, v, dx, k, h, t, jev, w, prog):")
     out += ["    " + ln for ln in e.evaluation(comps, True, time=False)]
     out.append("    return 0")
     out.append(f"\n@njit(**_JIT)\ndef n_located(prog):\n    return {len(located(patch))}\n")

@@ -62,11 +62,13 @@ def cache_dir() -> Path:
 def _support_digest() -> str:
     """A hash of the compiled helpers the kernels call.  numba's cache checks only the cached
     function's own file, so a change in :mod:`hybridsim.machine.support` (or in the wall
-    clock of :mod:`hybridsim.machine.wallclock`) must give the generated kernels a new name
+    clock of :mod:`hybridsim.machine.wallclock`, or in the compiler pipeline of
+    :mod:`hybridsim.machine.pipeline`) must give the generated kernels a new name
     (and so a fresh compile)."""
-    from . import support, wallclock
+    from . import pipeline, support, wallclock
     return hashlib.sha256(Path(support.__file__).read_bytes()
-                          + Path(wallclock.__file__).read_bytes()).hexdigest()[:12]
+                          + Path(wallclock.__file__).read_bytes()
+                          + Path(pipeline.__file__).read_bytes()).hexdigest()[:12]
 
 
 def _load_module(source: str, stem: str) -> ModuleType:
