@@ -1,0 +1,177 @@
+"""The fused loop's stage loop and the lean compiler pipeline change no bit of any trace.
+
+The fused straight-line loop writes its stage evaluation once, in a loop over RK4's three
+(Heun's one) stages (``stages="loop"``), where it used to write every stage out
+(``"unrolled"``, still available: ``kernel.STAGE_LOOP_FROM`` chooses by size); every
+generated function is compiled by :class:`hybridsim.machine.pipeline.KernelCompiler` (no SSA
+reconstruction); the chunked kernel shares one function per chunk between step start and
+stage.  Each must give traces, lamps (first time, peak), stop points, sampled memory and
+final state equal bit for bit to the other writing, to the table kernel and to the patch's
+C without FMA, for every method and every component kind; a difference of one ulp fails."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import make_patch
+from hybridsim.machine import AnalogConsole, c_emitter
+from hybridsim.machine import kernel as kernel_mod
+from hybridsim.machine.codegen import straight_line_source
+from hybridsim.machine.layout import Layout
+
+H = 0.01
+
+#: Every element kind the fused loop writes (no located one: those take the generic loop):
+#: an oscillator x/v driven by a relay with hysteresis, through limiter, deadband, switch,
+#: track-and-hold, Lagrange and Hermite delays, multiplier, divider, square root, dfg, noise,
+#: functions of time, logic (comparators, and/or/not, flip-flop, monostable, edges) and an
+#: integrator with hold, reset and load ports; small gains keep it bounded, so every element
+#: is live for the whole run.
+ALL_KINDS = [
+    {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
+    {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},
+    {"id": "nv", "type": "inverter", "inputs": ["v"]},
+    {"id": "rl", "type": "relay", "input": "x", "deadband": 0.2, "hysteresis": 0.05, "magnitude": 0.5},
+    {"id": "kr", "type": "pot", "setting": 0.01, "input": "rl"},
+    {"id": "lim", "type": "limiter", "input": "v", "low": -0.3, "high": 0.3},
+    {"id": "db", "type": "deadband", "input": "lim", "width": 0.1},
+    {"id": "cmp", "type": "comparator", "inputs": ["x"], "hysteresis": 0.1},
+    {"id": "sw", "type": "switch", "control": "cmp", "a": "db", "b": "lim"},
+    {"id": "th", "type": "track_hold", "input": "x", "control": "cmp"},
+    {"id": "dl", "type": "delay", "input": "x", "time": 0.05},
+    {"id": "dl2", "type": "delay", "input": "nv", "time": 0.05, "initial": 0.1},
+    {"id": "dl3", "type": "delay", "input": "x", "time": 0.07},
+    {"id": "dh", "type": "delay", "input": "v", "time": 0.03},
+    {"id": "m", "type": "multiplier", "x": "x", "y": "dl"},
+    {"id": "r", "type": "reference", "value": 0.5},
+    {"id": "ab", "type": "abs", "input": "x"},
+    {"id": "sg", "type": "sign", "input": "v"},
+    {"id": "mn", "type": "min", "a": "x", "b": "dl2"},
+    {"id": "mx", "type": "max", "a": "v", "b": "dl3"},
+    {"id": "sa", "type": "summer", "inputs": ["ab", "r"]},
+    {"id": "dv", "type": "divider", "x": "x", "y": "sa"},
+    {"id": "sq", "type": "sqrt", "input": "x"},
+    {"id": "f", "type": "dfg", "input": "x", "x": [-1, 0, 1], "y": [-0.5, 0.1, 0.9]},
+    {"id": "n", "type": "noise", "amplitude": 0.05, "interval": 0.02, "seed": 3},
+    {"id": "ft", "type": "function", "scale": 2, "expr": "sin(3*t)"},
+    {"id": "ad", "type": "adc", "input": "ft"},
+    {"id": "c2", "type": "comparator", "inputs": ["v"]},
+    {"id": "an", "type": "and", "a": "cmp", "b": "c2"},
+    {"id": "orr", "type": "or", "a": "cmp", "b": "c2"},
+    {"id": "nt", "type": "not", "input": "an"},
+    {"id": "ff", "type": "flipflop", "set": "an", "reset": "nt"},
+    {"id": "mo", "type": "monostable", "input": "orr", "width": 0.15},
+    {"id": "ed", "type": "edge", "input": "mo", "rising": 0},
+    {"id": "er", "type": "edge", "input": "ff"},
+    {"id": "s", "type": "summer", "inputs": ["sw", "th", "m", "f", "n", "dv", "sq", "mn", "mx", "sg", "ad",
+                                            "dh", "ff"]},
+    {"id": "d", "type": "dac", "input": "s", "value": 0.5, "bits": 12},
+    {"id": "hx", "type": "integrator", "inputs": ["th"], "hold": "cmp"},
+    {"id": "y", "type": "integrator", "ic": 0.2, "inputs": ["mo", "d"], "load": "ed", "load_value": "r",
+     "reset": "er"}]
+
+#: A value that goes infinite: q = 1/db(u), db a deadband of half-width 0.05 (exactly 0.0
+#: inside it), u = 0.1 − 0.25 t: from t = 0.2 on q = +inf, first at a stage state (RK4's
+#: half step) or a step start; the slopes are infinite there (x + 0·k would be NaN where
+#: x + h·k is ±inf), and the run stops at the step start that sees it
+BLOWUP = [
+    {"id": "r", "type": "reference", "value": 1.0},
+    {"id": "k", "type": "pot", "setting": 0.25, "input": "r"},
+    {"id": "u", "type": "integrator", "ic": 0.1, "inputs": ["k"]},
+    {"id": "db", "type": "deadband", "input": "u", "width": 0.05},
+    {"id": "q", "type": "divider", "x": "r", "y": "db"},
+    {"id": "kq", "type": "pot", "setting": 0.001, "input": "q"},
+    {"id": "z", "type": "integrator", "inputs": ["kq"]},
+    {"id": "w", "type": "integrator", "inputs": ["z", "u"]}]
+
+
+def _run(patch, method, n_int, spi, kind="straight", stage_loop_from=0, chunk=None,
+         monkeypatch=None):
+    if monkeypatch is not None:
+        monkeypatch.setattr(kernel_mod, "STAGE_LOOP_FROM", stage_loop_from)
+        monkeypatch.setattr(kernel_mod, "CHUNK", chunk or 10_000)
+    c = AnalogConsole(patch, step=H, method=method, record=list(patch.order), kernel=kind)
+    st = c.run_schedule(n_int, spi)
+    tr = c.trace()
+    return (st, tr.values, tr.t, c.ovl_t.copy(), c.ovl_peak.copy(), c.x.copy(), c.m.copy(),
+            c.relay_switches())
+
+
+def _c_twin(patch, method, n_int, spi):
+    a = AnalogConsole(patch, step=H, method=method, record=list(patch.order))
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, n_int, spi)
+    return r.status, r.values, r.t, r.ovl_t, r.ovl_peak
+
+
+def _same(a, b, what):
+    assert a[0] == b[0], what
+    for i, name in enumerate(("values", "t", "ovl_t", "ovl_peak"), start=1):
+        np.testing.assert_array_equal(a[i], b[i], err_msg=f"{what}: {name}")   # NaN == NaN
+
+
+def test_the_loop_writes_one_stage_evaluation_and_the_unrolled_writing_four():
+    patch = make_patch(*ALL_KINDS)
+    lay = Layout(patch)
+    loop = straight_line_source(patch, lay)
+    unrolled = straight_line_source(patch, lay, stages="unrolled")
+    run_l, run_u = (s[s.index("def run_schedule("):] for s in (loop, unrolled))
+    assert "for stg in range(1 if method == 1 else 3):" in run_l
+    assert "for stg in" not in run_u
+    # the relay's output line (its held state) once per evaluation: the step start (twice: a
+    # mode change evaluates again), then one stage evaluation, or Heun's and RK4's three
+    rl = "s%d = p_" % lay.signal["rl"]
+    assert run_l.count(rl) == 3 and run_u.count(rl) == 6
+    assert len(run_l) < 0.9 * len(run_u)
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "rk4"])
+def test_every_kind_the_stage_loop_is_bit_identical_to_the_unrolled_table_and_c(method, monkeypatch):
+    patch = make_patch(*ALL_KINDS)
+    n_int, spi = 12, 25
+    loop = _run(patch, method, n_int, spi, stage_loop_from=0, monkeypatch=monkeypatch)
+    unrolled = _run(patch, method, n_int, spi, stage_loop_from=10**9, monkeypatch=monkeypatch)
+    table = _run(patch, method, n_int, spi, kind="table")
+    # the run exercised the sampled elements (not a trivially constant trace)
+    tr = dict(zip(patch.order, loop[1].T))
+    assert loop[0] == 0 and sum(loop[7].values()) > 0          # the relay switched
+    assert 0.0 < tr["mo"].mean() < 1.0 and 0.0 < tr["cmp"].mean() < 1.0
+    assert np.ptp(tr["th"]) > 0.1 and np.ptp(tr["y"]) > 0.0
+    for name, other in (("unrolled", unrolled), ("table", table)):
+        _same(loop, other, name)
+        np.testing.assert_array_equal(loop[5], other[5], err_msg=f"{name}: final state")
+        assert loop[7] == other[7], name
+    # the sampled memory as the other writing leaves it (the table kernel keeps some slots
+    # of its own)
+    np.testing.assert_array_equal(loop[6], unrolled[6], err_msg="unrolled: sampled memory")
+    if c_emitter.find_compiler():
+        _same(loop, _c_twin(patch, method, n_int, spi), "C without FMA")
+
+
+@pytest.mark.parametrize("method", ["heun", "rk4"])
+def test_a_stage_that_goes_infinite_stops_where_the_unrolled_and_table_kernels_stop(method, monkeypatch):
+    patch = make_patch(*BLOWUP)
+    loop = _run(patch, method, 10, 5, stage_loop_from=0, monkeypatch=monkeypatch)
+    unrolled = _run(patch, method, 10, 5, stage_loop_from=10**9, monkeypatch=monkeypatch)
+    table = _run(patch, method, 10, 5, kind="table")
+    assert loop[0] == 2                                  # a non-finite value stops the run
+    # |u| ≤ 0.05 from t = 0.2: the run stops within a step of it
+    assert 0.19 - 1e-12 <= loop[2][-1] <= 0.21 + 1e-12
+    for name, other in (("unrolled", unrolled), ("table", table)):
+        _same(loop, other, name)
+        np.testing.assert_array_equal(loop[5], other[5], err_msg=f"{name}: final state")
+
+
+@pytest.mark.parametrize("method", ["euler", "rk4"])
+def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkeypatch):
+    # chunks of 5: linear chunks are one function for both modes, the others two; the
+    # derivatives chunks of integrators (4 integrators: one chunk, and with chunk 2, two)
+    patch = make_patch(*ALL_KINDS)
+    src = straight_line_source(patch, Layout(patch), chunk=5)
+    assert "def _start_0(" in src and "def _stage_0(" in src and "def _eval_2(" in src
+    assert "def _start_2(" not in src and "_eval_2(x, p, m, w, k, h, t)" in src
+    assert "def _deriv_0(" in src
+    base = _run(patch, method, 6, 25, stage_loop_from=0, monkeypatch=monkeypatch)
+    for chunk in (5, 2):
+        got = _run(patch, method, 6, 25, chunk=chunk, monkeypatch=monkeypatch)
+        _same(base, got, f"chunks of {chunk}")
+        np.testing.assert_array_equal(base[6], got[6], err_msg=f"chunks of {chunk}: memory")
