@@ -163,13 +163,13 @@ def test_a_stage_that_goes_infinite_stops_where_the_unrolled_and_table_kernels_s
 
 @pytest.mark.parametrize("method", ["euler", "rk4"])
 def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkeypatch):
-    # chunks of 5: linear chunks are one function for both modes, the others two; the
-    # derivatives chunks of integrators (4 integrators: one chunk, and with chunk 2, two)
+    # chunks of 5: linear chunks are one function for both modes, the others two; each
+    # integrator's derivative in the chunk of its last source
     patch = make_patch(*ALL_KINDS)
     src = straight_line_source(patch, Layout(patch), chunk=5)
     assert "def _start_0(" in src and "def _stage_0(" in src and "def _eval_2(" in src
-    assert "def _start_2(" not in src and "_eval_2(x, p, m, w, k, h, t)" in src
-    assert "def _deriv_0(" in src
+    assert "def _start_2(" not in src and "_eval_2(x, p, m, w, dx, k, h, t)" in src
+    assert "def _deriv_" not in src and src.count("dx[") >= 4   # the derivatives in the chunks
     base = _run(patch, method, 6, 25, stage_loop_from=0, monkeypatch=monkeypatch)
     for chunk in (5, 2):
         got = _run(patch, method, 6, 25, chunk=chunk, monkeypatch=monkeypatch)

@@ -1088,13 +1088,19 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding, stages)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
-    # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage).
-    # A chunk whose step-start and stage lines are the same (no sampled element) is one
-    # function for both, called with v or w; the derivatives are chunks of integrators, one
-    # function for both: each piece of code is compiled once (numba's front end costs about
-    # the same per operation whatever the function, so compile time is the code's length)
+    # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
+    # and the derivatives of the integrators whose last source it computes (reading that
+    # chunk's outputs from its locals).  A chunk whose step-start and stage lines are the same
+    # (no sampled element) is one function for both, called with v or w: each piece of code
+    # is compiled once (numba's front end costs about the same per operation whatever the
+    # function, so compile time is the code's length)
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
     timed = needs_time(patch)
+    pos = {cid: n for n, cid in enumerate(patch.order)}
+    owned: list[list[Component]] = [[] for _ in groups]
+    for c in patch.integrators:
+        srcs = [w.source for w in c.inputs] + [c.ports[q].source for q in ("hold", "reset") if q in c.ports]
+        owned[max((pos[cid] for cid in srcs), default=0) // chunk].append(c)
     names: dict[str, list[str]] = {"start": [], "stage": []}
     for g, group in enumerate(groups):
         body = {}
@@ -1105,22 +1111,14 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             for c in group:
                 lines += ["    " + ln for ln in e.component(c, mode == "start")]
                 lines.append(f"    a[{layout.signal[c.id]}] = s{layout.signal[c.id]}")
-            body[mode] = lines
+            body[mode] = lines + ["    " + ln for ln in e.derivatives("dx", owned[g])]
         shared = body["start"] == body["stage"]
         for mode in ("start",) if shared else ("start", "stage"):
             name = f"_eval_{g}" if shared else f"_{mode}_{g}"
-            out.append(f"\n@njit(**_INNER_LEAN)\ndef {name}(x, p, m, a, k, h, t):")
+            out.append(f"\n@njit(**_INNER_LEAN)\ndef {name}(x, p, m, a, dx, k, h, t):")
             out += body[mode] + ["    return 0"]
         for mode in ("start", "stage"):
             names[mode].append(f"_eval_{g}" if shared else f"_{mode}_{g}")
-    ints = patch.integrators
-    dgroups = [ints[i:i + chunk] for i in range(0, len(ints), chunk)]
-    for g, group in enumerate(dgroups):
-        e = _Emitter(patch, layout)
-        e.array = "a"
-        out.append(f"\n@njit(**_INNER_LEAN)\ndef _deriv_{g}(x, p, a, dx):")
-        out += ["    " + ln for ln in e.derivatives("dx", group)] + ["    return 0"]
-    derivs = [f"    _deriv_{g}(x, p, {{arr}}, dx)" for g in range(len(dgroups))]
     for mode in ("start", "stage"):
         is_start = mode == "start"
         arr = "v" if is_start else "w"
@@ -1132,14 +1130,13 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
         else:
             out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
         for name in names[mode]:
-            out.append(f"    {name}(x, p, m, {arr}, k, h, t)")
-        out += [ln.format(arr=arr) for ln in derivs]
+            out.append(f"    {name}(x, p, m, {arr}, dx, k, h, t)")
         if is_start and has_modes(patch):
-            # reset/load, then every output again at the new state (the stage chunks, into v)
+            # reset/load, then every output and derivative again at the new state (the stage
+            # chunks, into v)
             lines = e.modes([], "dx")
             cut = lines.index("if _chg > 0.5:")
-            lines = lines[:cut + 1] + [f"    {name}(x, p, m, v, k, h, t)" for name in names["stage"]] \
-                + ["    " + ln.format(arr="v").lstrip() for ln in derivs]
+            lines = lines[:cut + 1] + [f"    {name}(x, p, m, v, dx, k, h, t)" for name in names["stage"]]
             out += ["    " + ln for ln in lines]
         if is_start:
             for line in e.delay_writes():
