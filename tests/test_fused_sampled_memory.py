@@ -83,11 +83,11 @@ def test_the_fused_loop_writes_the_delays_out_and_runs_lazy_lamps():
     assert "lazy = fast and True" in run           # the sampled memory in locals, rings saved
     assert "mring[:] = mb[" in run and "= mring" in run
     # the Lagrange delays' reads are written out (delay_at only where the stencil is short),
-    # the Hermite delay keeps its helper: at the step start and in the one stage evaluation
-    # of the stage loop (every stage of the unrolled writing)
-    assert run.count("delay_hermite(mb, p,") == 2
-    unrolled = straight_line_source(patch, Layout(patch), stages="unrolled")
-    assert unrolled[unrolled.index("def run_schedule("):].count("delay_hermite(mb, p,") == 5
+    # the Hermite delay keeps its helper: at the step start and in every stage (in the one
+    # stage evaluation of the stage loop)
+    assert run.count("delay_hermite(mb, p,") == 5
+    looped = straight_line_source(patch, Layout(patch), stages="loop")
+    assert looped[looped.index("def run_schedule("):].count("delay_hermite(mb, p,") == 2
     sa = "s%d" % Layout(patch).signal["a"]
     assert f"{sa}q0 = " in run
 

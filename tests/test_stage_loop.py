@@ -1,8 +1,8 @@
 """The fused loop's stage loop and the lean compiler pipeline change no bit of any trace.
 
-The fused straight-line loop writes its stage evaluation once, in a loop over RK4's three
-(Heun's one) stages (``stages="loop"``), where it used to write every stage out
-(``"unrolled"``, still available: ``kernel.STAGE_LOOP_FROM`` chooses by size); every
+The fused straight-line loop can write its stage evaluation once, in a loop over RK4's three
+(Heun's one) stages (``stages="loop"``), where it writes every stage out
+(``"unrolled"``, the default: ``kernel.STAGE_LOOP_FROM`` chooses by size); every
 generated function is compiled by :class:`hybridsim.machine.pipeline.KernelCompiler` (no SSA
 reconstruction); the chunked kernel shares one function per chunk between step start and
 stage.  Each must give traces, lamps (first time, peak), stop points, sampled memory and
@@ -112,8 +112,8 @@ def _same(a, b, what):
 def test_the_loop_writes_one_stage_evaluation_and_the_unrolled_writing_four():
     patch = make_patch(*ALL_KINDS)
     lay = Layout(patch)
-    loop = straight_line_source(patch, lay)
-    unrolled = straight_line_source(patch, lay, stages="unrolled")
+    loop = straight_line_source(patch, lay, stages="loop")
+    unrolled = straight_line_source(patch, lay)
     run_l, run_u = (s[s.index("def run_schedule("):] for s in (loop, unrolled))
     assert "for stg in range(1 if method == 1 else 3):" in run_l
     assert "for stg in" not in run_u

@@ -832,7 +832,7 @@ def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], lis
 
 
 def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
-                     stages: str = "loop") -> str:
+                     stages: str = "unrolled") -> str:
     """The run loop with ``start`` and every stage written out in the loop body over scalar
     locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
     it is ``run_schedule`` itself (the generic signature; a whole schedule, the DAC rows
@@ -1060,7 +1060,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
-                         fused: bool = True, rounding: str = "exact", stages: str = "loop") -> str:
+                         fused: bool = True, rounding: str = "exact", stages: str = "unrolled") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
     Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
@@ -1128,7 +1128,8 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out.append("\n@njit(**_LEAN)\ndef start(x, p, m, v, dx, k, h, w, prog):")
             out.append("    t = k * h" if timed else "    t = 0.0")
         else:
-            out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = 0\n    h = 0.0")
+            # k an int64, not the literal 0: the chunks shared with the step start compile once
+            out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = np.int64(0)\n    h = 0.0")
         for name in names[mode]:
             out.append(f"    {name}(x, p, m, {arr}, dx, k, h, t)")
         if is_start and has_modes(patch):

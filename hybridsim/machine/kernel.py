@@ -48,8 +48,11 @@ TABLE_THRESHOLD = 400
 CHUNK = 128
 #: Patches of at least this many components get the fused loop's stage evaluation written
 #: once, in a loop over the stages (:func:`codegen._fused_run_steps`, ``stages="loop"``);
-#: smaller ones get every stage written out (``"unrolled"``).  Both give the same trace.
-STAGE_LOOP_FROM = 0
+#: the others (``None``: every patch) get every stage written out (``"unrolled"``).  Both
+#: give the same trace.  Measured (README, "Compile time of the straight-line kernel"): with
+#: the lean pipeline the loop compiles no faster (the front end's cost was the SSA
+#: reconstruction, not the length) and steps 10-12 % slower, so no patch takes it.
+STAGE_LOOP_FROM: int | None = None
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
@@ -163,7 +166,8 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
         rounding = "fast" if kind == "fast" else "exact"
-        stages = "loop" if len(patch.components) >= STAGE_LOOP_FROM else "unrolled"
+        stages = ("loop" if STAGE_LOOP_FROM is not None and len(patch.components) >= STAGE_LOOP_FROM
+                  else "unrolled")
         module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding,
                                                    stages=stages),
                               patch.wiring_key())
