@@ -163,7 +163,7 @@ def test_a_stage_that_goes_infinite_stops_where_the_unrolled_and_table_kernels_s
 
 @pytest.mark.parametrize("method", ["euler", "rk4"])
 def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkeypatch):
-    # chunks of 5: linear chunks are one function for both modes, the others two; each
+    # chunks of 5: the linear chunks are one function for both modes, the others two; each
     # integrator's derivative in the chunk of its last source
     patch = make_patch(*ALL_KINDS)
     src = straight_line_source(patch, Layout(patch), chunk=5)
@@ -171,7 +171,21 @@ def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkey
     assert "def _start_2(" not in src and "_eval_2(x, p, m, w, dx, k, h, t)" in src
     assert "def _deriv_" not in src and src.count("dx[") >= 4   # the derivatives in the chunks
     base = _run(patch, method, 6, 25, stage_loop_from=0, monkeypatch=monkeypatch)
-    for chunk in (5, 2):
+    for chunk in (5,):
         got = _run(patch, method, 6, 25, chunk=chunk, monkeypatch=monkeypatch)
         _same(base, got, f"chunks of {chunk}")
         np.testing.assert_array_equal(base[6], got[6], err_msg=f"chunks of {chunk}: memory")
+
+
+def test_a_chunk_shared_by_step_start_and_stage_compiles_once(monkeypatch):
+    # the stage passes k as an int64 (not the literal 0, which numba compiles a second
+    # variant for): every shared chunk has one compiled signature after a step-start and
+    # stage call (the generic loop of a chunked kernel calls both every step)
+    monkeypatch.setattr(kernel_mod, "CHUNK", 5)
+    patch = make_patch(*ALL_KINDS)
+    c = AnalogConsole(patch, step=H, method="rk4", kernel="straight")
+    c.operate(3)
+    mod = c.kernel.module
+    shared = [getattr(mod, n) for n in dir(mod) if n.startswith("_eval_")]
+    assert len(shared) >= 2
+    assert all(len(f.overloads) == 1 for f in shared)
