@@ -6,8 +6,12 @@ Two kernels serve every patch and give the same trace:
   line of Python over local scalars, compiled by numba.  Wiring and input gains
   are literals; every number that can change (pots, DACs, ICs, limits…) is read
   from ``p``.  Large patches are emitted as chunks of ``chunk`` components
-  (separate functions that pass signals through an array) because one huge
-  function compiles in time that grows much faster than its length.
+  (separate functions that pass signals through an array, each also computing the
+  derivatives of the integrators whose last source it holds; one function for step
+  start and stage where the two are the same) because one huge function compiles in
+  time that grows much faster than its length.  Every generated function is compiled
+  by :class:`~hybridsim.machine.pipeline.KernelCompiler`, numba's pipeline without the
+  SSA reconstruction that grew with (reassigned locals) × (statements).
 * **table-driven** (:mod:`hybridsim.machine.table`): one program, compiled once and
   cached, that runs op tables built from the patch.  No compile per patch.
 
