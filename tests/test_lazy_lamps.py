@@ -73,3 +73,27 @@ def test_lamp_mid_interval_stops_or_goes_on_like_the_checked_kernels(policy):
     _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
     st_t, t = runs["table"]
     _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
+
+
+#: u = −0.5 + 0.3 t crosses the dead band |u| < 0.05 over t ∈ (1.5, 1.83): there the dead
+#: band's output is exactly 0 and the divider's 0/0 is NaN for a few dozen steps, finite (1)
+#: before and after.  The divider feeds nothing, so no state goes non-finite: only the lamp
+#: can see it.
+TRANSIENT_NAN = [{"id": "ref", "type": "reference", "value": 1.0},
+                 {"id": "k", "type": "pot", "setting": 0.3, "input": "ref"},
+                 {"id": "x", "type": "integrator", "ic": 0.5, "inputs": ["k"]},
+                 {"id": "y", "type": "inverter", "inputs": ["x"]},
+                 {"id": "db", "type": "deadband", "width": 0.05, "input": "y"},
+                 {"id": "q", "type": "divider", "x": "db", "y": "db"}]
+
+
+@no_cc
+def test_a_transient_non_finite_value_inside_an_interval_is_not_lost():
+    patch, runs = _runs(TRANSIENT_NAN, 0.01, 4, 100, "flag")
+    st, a = runs["straight"]
+    assert st == 2                                    # the checked kernels stop at the NaN
+    assert 1.5 <= a.time <= 1.52                      # the first step inside the dead band
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 4, 100)
+    _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
+    st_t, t = runs["table"]
+    _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)

@@ -933,7 +933,9 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
     if deferred:
         src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
-    src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if abs(s{i}) <= pk{i} else abs(s{i})" for i in watched] + [
+    # (pk != pk: a NaN once latched is kept, or the next finite value would hide it)
+    src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
+                                 for i in watched] + [
             f"{J4}st = 0",
             f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [
             f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload] + [
