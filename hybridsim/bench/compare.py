@@ -245,6 +245,7 @@ def time_tape(b, path: Path, n_intervals: int | None = None) -> dict:
         res["c_compile_s"] = cks["c"].compile_seconds
     if limits:
         res["equations_limit"] = _limit_figures(times, c_runs, a, steps, fast)
+        res["equations_limit"]["paired"] = _paired_limit(b, a, fast, limits, n_int, spi, ids, table, scale)
     # the same generated code, interpreted
     res.update(_interpreted(b, a, tape, min(steps, 2000 if b.quick else 20000)))
     if res.get("python_ns_per_step"):
@@ -267,6 +268,33 @@ def _equations_limits(b, cc) -> dict:
     out["eq_numba"] = limit.equations_rk4
     limit.equations_rk4(1)   # compiled (or loaded) before the clock
     return out
+
+
+def _paired_limit(b, a, fast, limits: dict, n_int: int, spi: int, ids, table, scale) -> dict:
+    """Ours ÷ the hand-written C in short alternating rounds (:mod:`.paired`): the exact kernel
+    against the C with and without FMA, the ``fast`` kernel against the C with FMA; each
+    kernel timed around its compiled call, the C inside C."""
+    from .paired import paired_rounds
+
+    def kernel_runner(con):
+        def run(i0: int, i1: int) -> float:
+            if i0 == 0:
+                con.reset()
+            con.run_schedule(n_int, spi, ids, table, scale, first_interval=i0, end_interval=i1)
+            return con.last_call_seconds
+        return run
+    runners = {"exact": kernel_runner(a)}
+    if fast is not None:
+        runners["fast"] = kernel_runner(fast)
+    for name in ("eq_c", "eq_c_nofma"):
+        if name in limits:
+            runners[name] = limits[name].__self__.segments(n_int, spi).run
+    pairs = [(x, y) for x, y in (("exact", "eq_c"), ("exact", "eq_c_nofma"), ("fast", "eq_c"))
+             if x in runners and y in runners]
+    if not pairs:
+        return {}
+    return paired_rounds(runners, pairs, n_int, spi, round_intervals=min(10, n_int),
+                         passes=2 if b.quick else 6)
 
 
 def _limit_figures(times: dict, runs: dict, a, steps: int, fast=None) -> dict:

@@ -18,7 +18,7 @@ from .workload import REFERENCE_TAPE, batch_factors, reference_pot_settings
 TARGETS = {
     "c_ratio": ("ns/step within 1.2x of straight-line C (-O3 -march=native), side by side", "<=", 1.2),
     "limit_ratio": ("reference workload within 1.2x of the equations limit (hand-written C, -O3 "
-                    "-march=native), side by side", "<=", 1.2),
+                    "-march=native), median of paired short rounds", "<=", 1.2),
     "limit_ratio_nofma": ("the same against the hand-written C without FMA (the bit-exact comparison: "
                           "the rest of the ratio above is FMA)", "<=", 1.2),
     "limit_ratio_fast": ("the same on the `fast` kernel (folded coefficients, FMA; not bit-identical)",
@@ -334,9 +334,13 @@ def evaluate_targets(results: dict) -> list[dict]:
     measured: dict = {}
     if ref_row:
         measured["c_ratio"] = ref_row.get("ratio_to_c")
-        measured["limit_ratio"] = (ref_row.get("equations_limit") or {}).get("eq_c", {}).get("ratio")
-        measured["limit_ratio_nofma"] = (ref_row.get("equations_limit") or {}).get("eq_c_nofma", {}).get("ratio")
-        measured["limit_ratio_fast"] = (ref_row.get("equations_limit") or {}).get("fast", {}).get("ratio")
+        lim = ref_row.get("equations_limit") or {}
+        paired = (lim.get("paired") or {}).get("ratios", {})
+        # the paired short rounds (one VM speed state per pair) where measured, else whole runs
+        for key, pair, whole in (("limit_ratio", "exact/eq_c", lim.get("eq_c", {})),
+                                 ("limit_ratio_nofma", "exact/eq_c_nofma", lim.get("eq_c_nofma", {})),
+                                 ("limit_ratio_fast", "fast/eq_c", lim.get("fast", {}))):
+            measured[key] = paired.get(pair, {}).get("median", whole.get("ratio"))
         measured["ref_time_scale"] = ref_row.get("time_scale")
         measured["jit_cold_s"] = (ref_row.get("jit") or {}).get("cold", {}).get("kernel_s")
     measured["scipy_speedup"] = ref.get("scipy", {}).get("speedup")

@@ -59,14 +59,15 @@ static inline __attribute__((always_inline)) void deriv(const double *x, const d
     d[9] = c[33] * x[1] + c[34] * x[3];
 }
 
-/* n_int intervals of spi steps from x (in MU, updated); samples[(i+1)*10 + j] = x_j at the
-   end of interval i; sw[r] switch counts; par = k[3], d[3], hy[3], ga, gq, lim (MU). */
+/* n_int intervals of spi steps from x (in MU, updated) and the relays' states s (updated);
+   samples[(i+1)*10 + j] = x_j at the end of interval i; sw[r] switch counts (added to);
+   par = k[3], d[3], hy[3], ga, gq, lim (MU). */
 int eq_rk4(const double *table, const double *scale, long n_int, long spi, double h,
-           const double *par, double *x_io, double *samples, long *sw, double *wall) {
+           const double *par, double *x_io, double *s_io, double *samples, long *sw, double *wall) {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     double c[43], x[10], k1[10], k2[10], k3[10], k4[10], xs[10];
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    double s0 = s_io[0], s1 = s_io[1], s2 = s_io[2];
     long n0 = 0, n1 = 0, n2 = 0;
     const double kp = par[0], kr = par[1], ky = par[2], dp = par[3], dr = par[4], dy = par[5];
     const double hp = par[6], hr = par[7], hy = par[8], ga = par[9], gq = par[10], lim = par[11];
@@ -94,6 +95,7 @@ int eq_rk4(const double *table, const double *scale, long n_int, long spi, doubl
         for (int j = 0; j < 10; j++) samples[(i + 1) * 10 + j] = x[j];
     }
     for (int j = 0; j < 10; j++) x_io[j] = x[j];
+    s_io[0] = s0; s_io[1] = s1; s_io[2] = s2;
     sw[0] += n0; sw[1] += n1; sw[2] += n2;
     clock_gettime(CLOCK_MONOTONIC, &t1);
     wall[0] = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
@@ -253,15 +255,49 @@ class EquationsC:
         F = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
         I64 = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
         fn = self.lib.eq_rk4
-        fn.argtypes = [F, F, ctypes.c_long, ctypes.c_long, ctypes.c_double, F, F, F, I64, F]
+        fn.argtypes = [F, F, ctypes.c_long, ctypes.c_long, ctypes.c_double, F, F, F, F, I64, F]
         fn.restype = ctypes.c_int
         self._fn = fn
 
     def run(self, n_intervals: int, spi: int = 1000, h: float = 1e-3) -> LimitRun:
         """``n_intervals`` intervals, timed inside C (no ctypes call overhead)."""
-        table, scale, par, x = _inputs(n_intervals)
-        samples = np.zeros((n_intervals + 1, 10))
-        sw = np.zeros(3, dtype=np.int64)
-        wall = np.zeros(1)
-        self._fn(table, scale, n_intervals, spi, h, par, x, samples, sw, wall)
-        return LimitRun(samples, tuple(int(v) for v in sw), float(wall[0]), n_intervals * spi)
+        seg = self.segments(n_intervals, spi, h)
+        wall = seg.run(0, n_intervals)
+        return LimitRun(seg.samples, seg.switches, wall, n_intervals * spi)
+
+    def segments(self, n_intervals: int, spi: int = 1000, h: float = 1e-3) -> "LimitSegments":
+        """A run of ``n_intervals`` to be integrated in stretches (:class:`LimitSegments`)."""
+        return LimitSegments(self._fn, n_intervals, spi, h)
+
+
+class LimitSegments:
+    """One run of the hand-written C, integrated stretch by stretch (intervals ``i0 … i1-1``,
+    the states and relay memories carried from one stretch to the next): what the harness
+    times in short rounds alternating with the patch kernel.  :meth:`run` from interval 0
+    starts the run again from its initial state."""
+
+    def __init__(self, fn, n_intervals: int, spi: int, h: float) -> None:
+        self._fn = fn
+        self.table, self.scale, self.par, self._x0 = _inputs(n_intervals)
+        self.spi, self.h = spi, h
+        self.samples = np.zeros((n_intervals + 1, 10))
+        self._sw = np.zeros(3, dtype=np.int64)
+        self._wall = np.zeros(1)
+        self.x = self._x0.copy()
+        self.s = np.zeros(3)
+
+    def run(self, i0: int, i1: int) -> float:
+        """Intervals ``i0 … i1-1`` (from the initial state when ``i0 == 0``); the seconds the
+        C loop took, timed inside C."""
+        if i0 == 0:
+            self.x[:] = self._x0
+            self.s[:] = 0.0
+            self._sw[:] = 0
+        out = self.samples[i0:i1 + 1]     # row 0 of the stretch is its start state
+        self._fn(self.table[i0:i1], self.scale, i1 - i0, self.spi, self.h, self.par, self.x, self.s,
+                 out, self._sw, self._wall)
+        return float(self._wall[0])
+
+    @property
+    def switches(self) -> tuple[int, int, int]:
+        return tuple(int(v) for v in self._sw)

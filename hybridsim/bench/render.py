@@ -41,6 +41,37 @@ def limit_line(row: dict, lim: dict) -> str:
             + ("" if bit is None else f"; hand C without FMA bit-identical to hand numba: {'yes' if bit else 'no'}"))
 
 
+#: how the paired rounds' runners are named on the page
+_RUNNER = {"exact": "the exact kernel", "fast": "the `fast` kernel", "eq_c": "hand C",
+           "eq_c_nofma": "hand C without FMA"}
+
+
+def paired_line(paired: dict) -> str:
+    """The equations-limit ratios of the short alternating rounds (:mod:`.paired`): median and
+    p25–p75 of the paired ratios, the hand C's ns/step (the VM's speed state shows in it) and
+    the split into the two states when two were seen."""
+    parts, states = [], []
+    for key, r in paired["ratios"].items():
+        a, b = key.split("/")
+        parts.append(f"{_RUNNER.get(a, a)} ÷ {_RUNNER.get(b, b)} **{r['median']:.2f}** "
+                     f"(p25–p75 {r['p25']:.2f}–{r['p75']:.2f})")
+        st = r.get("states")
+        if st:
+            f, w = st["faster"], st["slower"]
+            states.append(f"{_RUNNER.get(a, a)} ÷ {_RUNNER.get(b, b)} {f['ratio']:.2f} in the faster "
+                          f"({f['pairs']} pairs, {_RUNNER.get(b, b)} {f['baseline_ns_per_step']:.1f} ns/step), "
+                          f"{w['ratio']:.2f} in the slower ({w['pairs']} pairs, {w['baseline_ns_per_step']:.1f} ns/step)")
+    ns = paired["ns_per_step"]
+    first = next(iter(paired["ratios"].values()))
+    state = ("two VM speed states seen: " + "; ".join(states) if states else
+             "one VM speed state seen (no second level of the hand C's ns/step holding 15 % of the pairs "
+             "or more)")
+    return (f"- equations limit in short alternating rounds ({paired['round_intervals']} intervals each, "
+            f"the runners in turns on each stretch, {paired['passes']} passes, {first['pairs']} pairs; "
+            "`hybridsim/bench/paired.py`): " + "; ".join(parts) + ".  ns/step medians: "
+            + ", ".join(f"{_RUNNER.get(k, k)} {v:.1f}" for k, v in ns.items()) + f".  {state}")
+
+
 def render_markdown(results: dict) -> str:
     m = results["machine"]
     L = ["# hybridsim benchmark results", "",
@@ -92,6 +123,8 @@ def render_markdown(results: dict) -> str:
         lim = row.get("equations_limit")
         if lim:
             L.append(limit_line(row, lim))
+            if lim.get("paired"):
+                L.append(paired_line(lim["paired"]))
         sc = ref.get("scipy")
         if sc:
             L.append(f"- scipy `solve_ivp` ({sc['method']}), {sc['intervals']} intervals: {sc['wall_s']:.2f} s "

@@ -156,6 +156,9 @@ class AnalogConsole:
         self._rec_v = np.zeros((0, len(self._rec_idx)))
         self._cnt = np.zeros(2, dtype=np.int64)
         self._done = np.zeros(1, dtype=np.int64)     # operate's intervals-done scratch
+        #: wall seconds of the last :meth:`run_schedule`'s compiled call alone (what a benchmark
+        #: compares with a C loop timed inside C)
+        self.last_call_seconds = 0.0
         self.reset()
 
     # ------------------------------------------------------------------ modes
@@ -333,12 +336,14 @@ class AnalogConsole:
         self._ensure_capacity((end - first_interval) * steps_per_interval)
         self._cnt[1] = 0
         done = np.zeros(1, dtype=np.int64)
+        t0 = time.perf_counter()
         st = self.kernel.run_schedule(
             self.x, self.p, self.m, self.v, self._w, self.kernel.prog, self.k, first_interval,
             end, n_intervals - 1, steps_per_interval, self.step, METHODS[self.method], d.slots, d.scale,
             d.q, d.ramp, d.table,
             self._rec_idx, self.record_every, self._rec_t, self._rec_v, self._cnt, self._watch,
             self.threshold, self.ovl_t, self.ovl_peak, self.policy != "flag", done)
+        self.last_call_seconds = time.perf_counter() - t0
         self.k += int(self._cnt[1])
         self.intervals_done = int(done[0]) if done[0] else first_interval
         if st:
