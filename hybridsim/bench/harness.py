@@ -29,6 +29,8 @@ TARGETS = {
     "paced_highest": ("highest sustained paced time scale >= 10 000x", ">=", 10000.0),
     "paced_highest_realtime": ("highest sustained paced time scale >= 10 000x, real-time scheduling",
                                ">=", 10000.0),
+    "paced_highest_fast": ("the same on the `fast` kernel", ">=", 10000.0),
+    "paced_highest_fast_realtime": ("the same on the `fast` kernel, real-time scheduling", ">=", 10000.0),
     "interrupt_overhead_us": ("per-interrupt overhead < 20 us", "<", 20.0),
     "batch_scaling": ("batch scales >= 1.7x on 2 cores", ">=", 1.7),
     "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
@@ -350,6 +352,8 @@ def evaluate_targets(results: dict) -> list[dict]:
         measured["paced_highest"] = paced.get("highest_clean_time_scale")
         measured["paced_highest_realtime"] = paced.get("highest_clean_time_scale_realtime")
         measured["interrupt_overhead_us"] = paced.get("overhead_us")
+        measured["paced_highest_fast"] = (paced.get("fast") or {}).get("highest_clean_time_scale")
+        measured["paced_highest_fast_realtime"] = (paced.get("fast") or {}).get("highest_clean_time_scale_realtime")
     measured["batch_scaling"] = ref.get("batch", {}).get("speedup")
     measured["warm_run_s"] = results.get("warm_run", {}).get("wall_s")
     rows = []

@@ -11,6 +11,7 @@ def paced(b, path: Path, n_int: int | None) -> dict:
         mp = measure_paced(path, repeats=3, trials=1, trial_wall=0.1, max_wall=0.3)
     else:
         mp = measure_paced(path, repeats=7, trials=2)
+    fast = fast_ladder(path, b.quick)
     run1000 = mp.get("tape_time_scale_run", {})
     return {"status": "measured", "source": "hybridsim.digital.measure.measure_paced",
             "tape": mp.get("name"), "interval_s": mp.get("interval_s"),
@@ -29,7 +30,24 @@ def paced(b, path: Path, n_int: int | None) -> dict:
                         "cycle_median_us": None, "cycle_max_us": t.get("cycle_max_us"),
                         "budget_us": 1e6 * (mp.get("interval_s") or 1.0) / t["time_scale"]}
                        for t in mp.get("trials", [])],
+            "fast": fast,
             "raw": mp}
+
+
+def fast_ladder(path: Path, quick: bool) -> dict:
+    """The same sustained ladder (trials as :func:`measure_paced` runs them) on the ``fast``
+    kernel, without and with real-time scheduling."""
+    from ..digital.measure import sustained_time_scale
+    out: dict = {"kernel": "fast"}
+    for key, rt in (("", False), ("_realtime", True)):
+        s = sustained_time_scale(path, kernel="fast", realtime=rt, trials=1 if quick else 2,
+                                 trial_wall=0.1 if quick else 0.5)
+        out["highest_clean_time_scale" + key] = s["sustained_time_scale"]
+        out["ladder" + key] = s["ladder"]
+        out["start" + key] = s["start"]
+        if rt:
+            out["realtime"] = s["granted"]
+    return out
 
 def _overruns_at(path: Path, beta: float) -> list[int]:
     from ..digital.console import DigitalConsole

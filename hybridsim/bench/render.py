@@ -157,6 +157,14 @@ def render_markdown(results: dict) -> str:
                      f"(granted: {', '.join((pc.get('realtime') or {}).get('granted', [])) or 'nothing'})")
             L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
                      f"{pc.get('overruns_at_1000')})")
+            fk = pc.get("fast")
+            if fk:
+                lad = "; ".join(f"{t['time_scale']:,.0f}×: {t['overruns']}" for t in fk.get("ladder", []))
+                lad_rt = "; ".join(f"{t['time_scale']:,.0f}×: {t['overruns']}" for t in fk.get("ladder_realtime", []))
+                L.append(f"- paced on the `fast` kernel (the same ladder): highest time scale with zero overruns "
+                         f"**{_f(fk.get('highest_clean_time_scale'))}×** (overruns per trial {lad or '–'}), with "
+                         f"real-time scheduling **{_f(fk.get('highest_clean_time_scale_realtime'))}×** "
+                         f"({lad_rt or '–'})")
             L += ["", "| paced time scale | budget µs | cycle median µs | cycle max µs | overruns per run |",
                   "|--:|--:|--:|--:|---|"]
             for row in pc["ladder"]:

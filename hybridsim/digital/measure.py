@@ -210,9 +210,11 @@ def measure_at_time_scale(tape_path: str | Path, time_scale: float, *, runs: int
 
 
 def sustained_time_scale(tape_path: str | Path, *, kernel: str | None = None, realtime: bool = False,
-                         trials: int = 2, start: float | None = None) -> dict:
+                         trials: int = 2, start: float | None = None,
+                         trial_wall: float = math.inf) -> dict:
     """The highest 1-2-5 time scale (from ``start``, default the cycle-time limit, downwards)
-    at which ``trials`` whole paced runs had no overrun."""
+    at which ``trials`` paced runs had no overrun: whole runs, or their first ``trial_wall``
+    seconds (at least 20 interrupts), as :func:`measure_paced` tries them."""
     tape = load_tape(tape_path)
     run = tape.run
     interval = run.interrupt or run.length
@@ -221,7 +223,7 @@ def sustained_time_scale(tape_path: str | Path, *, kernel: str | None = None, re
         dc.prepare()
         _, res = _best(lambda: dc.run(interrupts=True), 3)
         start = interval / (res.interrupts.stats()["cycle_us"]["median"] * 1e-6)
-    beta, tried, granted = _sustained(tape, start, trials, math.inf, 1.0, realtime, kernel)
+    beta, tried, granted = _sustained(tape, start, trials, trial_wall, 1.0, realtime, kernel)
     return {"tape": str(tape_path), "kernel": kernel, "realtime": realtime, "trials": trials,
             "sustained_time_scale": beta, "ladder": tried, "granted": granted, "start": start}
 
@@ -259,3 +261,50 @@ def interval_times(tape_path: str | Path, mode: str, *, time_scale: float, runs:
                     "other_us": float(np.median(an[~after]) * 1e6),
                     "load": os.getloadavg()[0]})
     return out
+
+
+#: A time scale counts as sustainable on a machine when a run expects at most this many
+#: overrun events (a clean run in about 90 % of runs).
+CLEAN_EVENTS = 0.1
+
+
+def stall_overrun_events(gap_lengths_us, seconds: float, cycle_us: float, budget_us: float,
+                         interrupts: int) -> float:
+    """Expected overrun events of a paced run of ``interrupts`` interrupts, each cycle taking
+    ``cycle_us`` of its ``budget_us``, on a machine whose core was taken away for the gaps
+    ``gap_lengths_us`` in ``seconds`` of spinning (``benchmarks/stalls.py``), the gaps falling
+    at random times (Poisson).
+
+    A gap of length ``g`` makes the interrupt overrun when it falls inside the cycle and
+    ``g > spare = budget - cycle``, or when it begins ``w`` before the deadline (in the wait)
+    and ``g > spare + w``: so each gap longer than the spare has a window of
+    ``cycle + min(g - spare, budget - cycle)`` per interrupt.  An event may be more than one
+    overrun (a gap longer than the budget delays the next interrupts too); a run is clean
+    with probability ``exp(-events)``."""
+    import numpy as np
+    g = np.asarray(gap_lengths_us, dtype=float)
+    spare = budget_us - cycle_us
+    if spare <= 0:
+        return math.inf
+    g = g[g > spare]
+    window = cycle_us + np.minimum(g - spare, spare)
+    return float(interrupts * window.sum() * 1e-6 / seconds)
+
+
+def stall_ceiling(gap_lengths_us, seconds: float, cycle_us: float, interrupts: int,
+                  interval_s: float = 1.0, top: float = 1e6) -> dict:
+    """The highest 1-2-5 time scale (from ``top`` down) at which a run of ``interrupts``
+    interrupts of ``cycle_us`` each expects at most :data:`CLEAN_EVENTS` overrun events on the
+    measured stalls (:func:`stall_overrun_events`): the ceiling any kernel of that cycle could
+    sustain on the machine.  Returns ``{"time_scale", "ladder": [{time_scale, budget_us,
+    events, p_clean}]}``."""
+    beta = _ladder_below(min(top, interval_s / (cycle_us * 1e-6)))
+    ladder, best = [], None
+    while beta >= 1.0 and best is None:
+        budget = interval_s / beta * 1e6
+        ev = stall_overrun_events(gap_lengths_us, seconds, cycle_us, budget, interrupts)
+        ladder.append({"time_scale": beta, "budget_us": budget, "events": ev, "p_clean": math.exp(-ev)})
+        if ev <= CLEAN_EVENTS:
+            best = beta
+        beta = _next_down(beta)
+    return {"time_scale": best, "cycle_us": cycle_us, "interrupts": interrupts, "ladder": ladder}
