@@ -87,13 +87,24 @@ def test_a_pot_change_is_data_to_the_fast_kernel():
 
 def test_folded_derivatives_of_the_reference_patch():
     """43 DAC coefficients, each one product -rf x gain x DAC; pitch row: 4 states, a relay,
-    the limiter and the constant reference."""
+    the limiter and the constant reference.  The relays' and the limiter's input summers
+    folded too: two state terms each (theta and 10 x k_pitch x q: -1 and -10 k_pitch)."""
     tape = load_tape(RUNTAPES / "reentry_ref.yaml")
-    folded, lines = fold_derivatives(tape.patch, Layout(tape.patch))
-    assert len(lines) == 43
+    L = Layout(tape.patch)
+    folded, lines = fold_derivatives(tape.patch, L)
+    assert len(lines) == 43 + 4 * 2
     q = folded["q"]
     assert [b[0] if b else None for b, _ in q] == ["x", "x", "x", "x", "s", "s", None]
-    assert all(ln.count("*") in (1, 2) for ln in lines)
+    assert all(ln.count("*") in (1, 2) for ln in lines[:43])
+    assert set(folded) == {c.id for c in tape.patch.integrators} | {"e_pitch", "e_roll", "e_yaw", "flap_cmd"}
+    pitch = dict(zip([b for b, _ in folded["e_pitch"]], [cf for _, cf in folded["e_pitch"]]))
+    assert set(pitch) == {("x", L.state["theta"]), ("x", L.state["q"])}
+    k = L.poff["k_pitch"]
+    assert f"{pitch[('x', L.state['theta'])]} = (-1.0)" in lines
+    assert f"{pitch[('x', L.state['q'])]} = (-10.0) * p[{k}]" in lines
+    # a summer of more folded terms than inputs keeps its own sum (none here is wider)
+    assert all(len(folded[c]) <= len(tape.patch.components[c].inputs)
+               for c in ("e_pitch", "e_roll", "e_yaw", "flap_cmd"))
 
 
 def test_fast_kernel_from_the_command_line(tmp_path, capsys):

@@ -423,7 +423,8 @@ class _Emitter:
         self.redecl = False   # assign (not declare) the outputs: a second pass in the same scope
         self.event = False    # a located switching instant: the element ``jev`` switches there
         self.loc = {c.id: j for j, c in enumerate(located(patch))}
-        #: integrator id -> its derivative folded into coefficient x source terms (fold_derivatives)
+        #: integrator or summer id -> its input (an integrator's derivative) folded into
+        #: coefficient x source terms (fold_derivatives; the fast kernel)
         self.folded: dict[str, list] = {}
         #: the delay lines written out in the code (:meth:`delay_read`) over the ring buffers
         #: named ``ring``, and the edge-timed logic (monostable, edge, integrator load) too:
@@ -463,7 +464,7 @@ class _Emitter:
         if kind == "integrator":
             lines = [out(self.xfmt.format(self.L.state[c.id]))]
         elif kind in ("summer", "inverter"):
-            lines = [out(f"-{self.sum_of(c)}")]
+            lines = [out(self.folded_sum(c.id) if c.id in self.folded else f"-{self.sum_of(c)}")]
         elif kind == "pot":
             lines = [out(f"p[{o}] * {port['input']}")]
         elif kind == "dac":
@@ -659,6 +660,12 @@ class _Emitter:
             lines.append(f"{s}h = {s}")
         return lines
 
+    def folded_sum(self, cid: str) -> str:
+        """``Σ coefficient × source`` of a folded integrator input or summer (:attr:`folded`)."""
+        terms = [(self.xfmt.format(b[1]) if b[0] == "x" else f"s{b[1]}") if b else None
+                 for b, _ in self.folded[cid]]
+        return " + ".join(f"{cf} * {t}" if t else cf for t, (_, cf) in zip(terms, self.folded[cid]))
+
     def derivatives(self, out: str) -> list[str]:
         """Integrator inputs: ``out`` is an array name, or a format like ``"d{}"`` for locals."""
         fmt = out if "{}" in out else out + "[{}]"
@@ -668,10 +675,7 @@ class _Emitter:
             j = self.L.state[c.id]
             rf = self.L.slot(c.id, "rf")
             if c.id in self.folded:
-                terms = [(self.xfmt.format(b[1]) if b[0] == "x" else f"s{b[1]}") if b else None
-                         for b, _ in self.folded[c.id]]
-                expr = " + ".join(f"{cf} * {t}" if t else cf for t, (_, cf) in zip(terms, self.folded[c.id]))
-                lines.append(f"{fmt.format(j)} = {expr}{d.end}")
+                lines.append(f"{fmt.format(j)} = {self.folded_sum(c.id)}{d.end}")
             else:
                 lines.append(f"{fmt.format(j)} = -p[{rf}] * {self.sum_of(c)}{d.end}")
             for ctl in ("hold", "reset"):
@@ -775,9 +779,11 @@ def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], lis
     """The ``fast`` kernel's derivatives: each integrator's input expanded through the linear
     elements between it and its sources (summers, inverters, pots, stairstep DACs, references,
     ADCs) into ``Σ coefficient × source``, the sources being integrator states and the outputs
-    of every other element (relays, limiters, multipliers …), or 1 for a constant.
+    of every other element (relays, limiters, multipliers …), or 1 for a constant; and each
+    summer's or inverter's output the same way where that takes no more terms than it has
+    inputs (a relay's or limiter's input summer over pots of states: one multiply-add a term).
 
-    Returns (integrator id -> [(source, coefficient name)], the lines that compute the
+    Returns (integrator or summer id -> [(source, coefficient name)], the lines that compute the
     coefficients from ``p``).  The coefficients are products of pot, DAC and rate settings and
     the literal gains, computed where ``p`` is read into locals (at every interrupt), so a pot
     or DAC stays data: nothing recompiles when it changes.  The rounding differs from the
@@ -801,20 +807,31 @@ def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], lis
 
     folded: dict[str, list] = {}
     lines: list[str] = []
-    for c in patch.integrators:
-        rf = layout.slot(c.id, "rf")
-        terms = [(b, (f"-p[{rf}]",) + ((_fmt(w.gain),) if w.gain != 1.0 else ()) + fs)
-                 for w in c.inputs for b, fs in form(w.source)]
+
+    def fold(cid: str, terms: list, most: int) -> None:
         if not terms or len(terms) > MAX_FOLDED_TERMS:
-            continue
+            return
         merged: dict = {}
         for b, fs in terms:
             merged.setdefault(b, []).append(" * ".join(f"({f})" if f.startswith("-") else f for f in fs))
-        folded[c.id] = []
+        if len(merged) > most:
+            return
+        folded[cid] = []
         for b, products in merged.items():
             name = f"cf{len(lines)}"
             lines.append(f"{name} = " + " + ".join(products))
-            folded[c.id].append((b, name))
+            folded[cid].append((b, name))
+
+    for c in patch.integrators:
+        rf = layout.slot(c.id, "rf")
+        fold(c.id, [(b, (f"-p[{rf}]",) + ((_fmt(w.gain),) if w.gain != 1.0 else ()) + fs)
+                    for w in c.inputs for b, fs in form(w.source)], MAX_FOLDED_TERMS)
+    # A summer's or inverter's own output (what a relay, a limiter or a lamp reads) folded
+    # too where that is no more terms than its inputs: each term one multiply-add instead of
+    # its pot's product, its gain's and the sum's
+    for cid in patch.order:
+        if comps[cid].kind in ("summer", "inverter"):
+            fold(cid, form(cid), len(comps[cid].inputs))
     return folded, lines
 
 
