@@ -91,3 +91,11 @@ def test_harness_times_the_limit_beside_the_patch(tmp_path):
     assert lim["fast"]["same_switches"] and 0 < lim["fast"]["max_abs_diff_to_exact_mu"] < 1e-12
     line = render.limit_line(row, lim)
     assert "ours ÷ the patch's C" in line and f"{lim['eq_c']['ratio']:.2f}" in line
+    # the paired short rounds: every runner on the same stretches, the three ratios
+    pr = lim["paired"]
+    assert set(pr["ratios"]) == {"exact/eq_c", "exact/eq_c_nofma", "fast/eq_c"}
+    assert all(r["pairs"] == pr["passes"] * pr["stretches"] and r["median"] > 0 for r in pr["ratios"].values())
+    assert "short alternating rounds" in render.paired_line(pr)
+    targets = {t["key"]: t["measured"] for t in harness.evaluate_targets({"tapes": [row]})}
+    assert targets["limit_ratio"] == pr["ratios"]["exact/eq_c"]["median"]
+    assert targets["limit_ratio_fast"] == pr["ratios"]["fast/eq_c"]["median"]

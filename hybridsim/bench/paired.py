@@ -8,7 +8,8 @@ can mix the states.  Here every runner integrates the same run in short stretche
 stretch (their order rotated from stretch to stretch), so the two sides of a ratio are a few
 milliseconds apart and almost always in one state.  Reported per (runner, baseline): the
 median of the paired ratios with p25/p75, and the pairs split by the baseline's ns/step into
-the two states when two are seen (:func:`split_states`).
+the two states when two are seen (:func:`split_states`; pairs whose ratio lies far outside the
+rest, one side taken off the core by another process, left out of the split).
 """
 from __future__ import annotations
 
@@ -85,10 +86,15 @@ def paired_rounds(runners: dict[str, Callable[[int, int], float]], pairs: list[t
         r = ns[a] / ns[b]
         row = _stats(r)
         row["baseline_ns_per_step"] = float(np.median(ns[b]))
-        slow = split_states(ns[b])
+        # a pair whose ratio is far outside the rest (Tukey's fences, 3 IQR) had one side taken
+        # off the core: not a speed state, which moves both sides
+        q1, q3 = np.percentile(r, [25, 75])
+        calm = (r >= q1 - 3 * (q3 - q1)) & (r <= q3 + 3 * (q3 - q1))
+        row["disturbed_pairs"] = int((~calm).sum())
+        slow = split_states(ns[b][calm])
         row["states"] = None if slow is None else {
-            label: {"pairs": int(sel.sum()), "baseline_ns_per_step": float(np.median(ns[b][sel])),
-                    "ratio": float(np.median(r[sel]))}
+            label: {"pairs": int(sel.sum()), "baseline_ns_per_step": float(np.median(ns[b][calm][sel])),
+                    "ratio": float(np.median(r[calm][sel]))}
             for label, sel in (("faster", ~slow), ("slower", slow))}
         out["ratios"][f"{a}/{b}"] = row
     return out
