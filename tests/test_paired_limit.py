@@ -126,3 +126,16 @@ def test_stalls_script_writes_the_ceiling(tmp_path):
     import json
     doc = json.loads((tmp_path / "s.json").read_text())
     assert [c["cycle_us"] for c in doc["ceilings"]] == [47.0, 47.0]
+
+
+def test_the_sustained_ladder_runs_on_the_fast_kernel_too():
+    """The harness's paced ladder on the ``fast`` kernel, ordinary and real-time: the highest
+    clean time scale is the ladder's last step, every step above it overran."""
+    from hybridsim.bench.paced import fast_ladder
+    out = fast_ladder(ROOT / "runtapes" / "paced_mathieu.yaml", quick=True)
+    assert out["kernel"] == "fast" and out["realtime"]["requested"] is True
+    for key in ("", "_realtime"):
+        lad, best = out["ladder" + key], out["highest_clean_time_scale" + key]
+        assert lad and all(t["overruns"] > 0 for t in lad[:-1])
+        assert (best == lad[-1]["time_scale"] and lad[-1]["overruns"] == 0) or best is None
+        assert lad[0]["time_scale"] <= out["start" + key]
