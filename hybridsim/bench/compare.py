@@ -293,7 +293,8 @@ def _paired_limit(b, a, fast, limits: dict, n_int: int, spi: int, ids, table, sc
              if x in runners and y in runners]
     if not pairs:
         return {}
-    return paired_rounds(runners, pairs, n_int, spi, round_intervals=min(10, n_int),
+    # stretches of 10 intervals (a short run: a tenth of it, so that there are pairs enough)
+    return paired_rounds(runners, pairs, n_int, spi, round_intervals=min(10, max(1, n_int // 10)),
                          passes=2 if b.quick else 6)
 
 

@@ -29,8 +29,9 @@ TARGETS = {
     "paced_highest": ("highest sustained paced time scale >= 10 000x", ">=", 10000.0),
     "paced_highest_realtime": ("highest sustained paced time scale >= 10 000x, real-time scheduling",
                                ">=", 10000.0),
-    "paced_highest_fast": ("the same on the `fast` kernel", ">=", 10000.0),
-    "paced_highest_fast_realtime": ("the same on the `fast` kernel, real-time scheduling", ">=", 10000.0),
+    "paced_highest_fast": ("highest sustained paced time scale >= 10 000x on the `fast` kernel", ">=", 10000.0),
+    "paced_highest_fast_realtime": ("highest sustained paced time scale >= 10 000x on the `fast` kernel, "
+                                    "real-time scheduling", ">=", 10000.0),
     "interrupt_overhead_us": ("per-interrupt overhead < 20 us", "<", 20.0),
     "batch_scaling": ("batch scales >= 1.7x on 2 cores", ">=", 1.7),
     "jit_cold_s": ("JIT compile of one tape's kernel cold <= 5 s", "<=", 5.0),
