@@ -220,13 +220,22 @@ def render_readme_section(results: dict) -> str:
                        f"machine ({1e9 / row.get('c_ns_per_step', 1) / 1000:,.0f}×), so the kernel is at the C limit here; "
                        "the spec's 48–55 ns/step C figure was measured on a quieter machine of this kind.")
         elif key == "limit_ratio":
-            lim = row.get("equations_limit", {}).get("eq_c", {})
-            nofma = row.get("equations_limit", {}).get("eq_c_nofma", {})
+            el = row.get("equations_limit", {})
+            lim, nofma = dict(el.get("eq_c", {})), dict(el.get("eq_c_nofma", {}))
+            ours_ns = row.get("ns_per_step", 0)
+            pr = el.get("paired") or {}
+            if pr.get("ratios"):      # the paired rounds' figures, which the target takes
+                ns = pr["ns_per_step"]
+                ours_ns = ns.get("exact", ours_ns)
+                lim["ns_per_step"] = ns.get("eq_c", lim.get("ns_per_step"))
+                if nofma:
+                    nofma["ns_per_step"] = ns.get("eq_c_nofma", nofma.get("ns_per_step"))
+                    nofma["ratio"] = pr["ratios"].get("exact/eq_c_nofma", {}).get("median", nofma.get("ratio"))
             split = (f"  Of it, FMA: the hand C without FMA runs {nofma['ns_per_step']:.0f} ns/step, "
                      f"{nofma['ns_per_step'] / lim['ns_per_step']:.2f}× its FMA build; the patch's structure: "
                      f"ours ÷ the hand C without FMA {nofma['ratio']:.2f}× (the bit-exact comparison)."
                      if nofma and lim.get("ns_per_step") else "")
-            why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {row.get('ns_per_step', 0):.0f} "
+            why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {ours_ns:.0f} "
                        f"ns/step, the hand-written C {lim.get('ns_per_step', 0):.0f} ns/step).  The patch computes "
                        "more than the equations (pots, gain-10 inputs and −rf·Σ as separate products, the "
                        "peaks of the overload lamps every step) and keeps its rounding bit for bit, so it "
