@@ -15,8 +15,8 @@ removes the other processes, not the host.  From the gaps, the ceiling: for each
 on the exact one, in the VM's two speed states), the highest 1-2-5 time scale at which a
 run of ``--interrupts`` interrupts expects at most 0.1 overrun events
 (:func:`hybridsim.digital.measure.stall_ceiling`): what any kernel of that cycle could
-sustain here.  Writes a Markdown section (default ``benchmarks/out/STALLS.md``) and, with
-``--json``, every gap.
+sustain here.  Writes a Markdown section (default ``benchmarks/out/STALLS.md``), a plot of
+the gaps per second longer than x (beside it, ``.png``) and, with ``--json``, every gap.
 """
 from __future__ import annotations
 
@@ -98,6 +98,23 @@ def measure_repeated(seconds: float, realtime: bool, repeats: int) -> dict:
             "gap_lengths_us": lengths}
 
 
+def plot_gaps(rows: list[dict], path: Path, cycles_us: list[float]) -> Path:
+    """Gaps per second longer than x against x, ordinary and real-time (the stall floor's
+    tail; a paced cycle's spare is where its curve is read)."""
+    from hybridsim.report.plots import xy_plot
+    series = {}
+    for r in rows:
+        g = np.sort(np.array(r["gap_lengths_us"]))
+        label = "real-time" if r["realtime"] else "ordinary"
+        keep = g <= 1000.0                  # the budgets that matter: 1000x and above
+        if keep.any():
+            series[label] = (g[keep], (g.size - np.arange(g.size))[keep] / r["seconds"])
+    spares = ", ".join(f"{100 - c:.0f}" for c in cycles_us if c < 100)
+    return xy_plot(path, series, step=True, xlabel="gap longer than (µs)", ylabel="gaps per second",
+                   title=f"The stall floor; at 10 000x the spare of cycles {', '.join(f'{c:g}' for c in cycles_us)} µs "
+                         f"is {spares} µs")
+
+
 def ceilings(rows: list[dict], cycles_us: list[float], interrupts: int) -> list[dict]:
     """:func:`stall_ceiling` of every cycle on every scheduling's pooled gaps."""
     return [{"realtime": r["realtime"], **stall_ceiling(r["gap_lengths_us"], r["seconds"], c, interrupts)}
@@ -147,6 +164,7 @@ def main(argv: list[str] | None = None) -> int:
                          "throttle takes the core for 50 ms, which a paced run of 40 ms never meets)")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "STALLS.md"))
     ap.add_argument("--json", help="also write every gap to this JSON file")
+    ap.add_argument("--png", help="the gaps' plot (default: beside --md, .png)")
     ap.add_argument("--repeats", type=int, default=3, help="spins per scheduling, gaps pooled (default 3)")
     ap.add_argument("--cycle-us", type=float, nargs="+", default=[47.0, 67.0, 98.0],
                     help="cycles (µs) to give the ceiling of (default: the reference workload's interval "
@@ -168,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     con.print(md, highlight=False, markup=False)
     publish_section(md, args.md, args.json, {"rows": rows, "ceilings": ceil,
                                              "load_average": list(os.getloadavg())})
+    png = plot_gaps(rows, Path(args.png) if args.png else Path(args.md).with_suffix(".png"), args.cycle_us)
+    con.print(f"wrote {args.md} and {png}")
     return 0
 
 

@@ -126,6 +126,7 @@ def test_stalls_script_writes_the_ceiling(tmp_path):
     import json
     doc = json.loads((tmp_path / "s.json").read_text())
     assert [c["cycle_us"] for c in doc["ceilings"]] == [47.0, 47.0]
+    assert (tmp_path / "s.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_the_sustained_ladder_runs_on_the_fast_kernel_too():
