@@ -41,6 +41,37 @@ def limit_line(row: dict, lim: dict) -> str:
             + ("" if bit is None else f"; hand C without FMA bit-identical to hand numba: {'yes' if bit else 'no'}"))
 
 
+#: how the paired rounds' runners are named on the page
+_RUNNER = {"exact": "the exact kernel", "fast": "the `fast` kernel", "eq_c": "hand C",
+           "eq_c_nofma": "hand C without FMA"}
+
+
+def paired_line(paired: dict) -> str:
+    """The equations-limit ratios of the short alternating rounds (:mod:`.paired`): median and
+    p25–p75 of the paired ratios, the hand C's ns/step (the VM's speed state shows in it) and
+    the split into the two states when two were seen."""
+    parts, states = [], []
+    for key, r in paired["ratios"].items():
+        a, b = key.split("/")
+        parts.append(f"{_RUNNER.get(a, a)} ÷ {_RUNNER.get(b, b)} **{r['median']:.2f}** "
+                     f"(p25–p75 {r['p25']:.2f}–{r['p75']:.2f})")
+        st = r.get("states")
+        if st:
+            f, w = st["faster"], st["slower"]
+            states.append(f"{_RUNNER.get(a, a)} ÷ {_RUNNER.get(b, b)} {f['ratio']:.2f} in the faster "
+                          f"({f['pairs']} pairs, {_RUNNER.get(b, b)} {f['baseline_ns_per_step']:.1f} ns/step), "
+                          f"{w['ratio']:.2f} in the slower ({w['pairs']} pairs, {w['baseline_ns_per_step']:.1f} ns/step)")
+    ns = paired["ns_per_step"]
+    first = next(iter(paired["ratios"].values()))
+    state = ("two VM speed states seen: " + "; ".join(states) if states else
+             "one VM speed state seen (no second level of the hand C's ns/step holding 15 % of the pairs "
+             "or more)")
+    return (f"- equations limit in short alternating rounds ({paired['round_intervals']} intervals each, "
+            f"the runners in turns on each stretch, {paired['passes']} passes, {first['pairs']} pairs; "
+            "`hybridsim/bench/paired.py`): " + "; ".join(parts) + ".  ns/step medians: "
+            + ", ".join(f"{_RUNNER.get(k, k)} {v:.1f}" for k, v in ns.items()) + f".  {state}")
+
+
 def render_markdown(results: dict) -> str:
     m = results["machine"]
     L = ["# hybridsim benchmark results", "",
@@ -92,6 +123,8 @@ def render_markdown(results: dict) -> str:
         lim = row.get("equations_limit")
         if lim:
             L.append(limit_line(row, lim))
+            if lim.get("paired"):
+                L.append(paired_line(lim["paired"]))
         sc = ref.get("scipy")
         if sc:
             L.append(f"- scipy `solve_ivp` ({sc['method']}), {sc['intervals']} intervals: {sc['wall_s']:.2f} s "
@@ -124,6 +157,14 @@ def render_markdown(results: dict) -> str:
                      f"(granted: {', '.join((pc.get('realtime') or {}).get('granted', [])) or 'nothing'})")
             L.append(f"  (measured by {pc.get('source')}; overruns of a full paced run at 1000×: "
                      f"{pc.get('overruns_at_1000')})")
+            fk = pc.get("fast")
+            if fk:
+                lad = "; ".join(f"{t['time_scale']:,.0f}×: {t['overruns']}" for t in fk.get("ladder", []))
+                lad_rt = "; ".join(f"{t['time_scale']:,.0f}×: {t['overruns']}" for t in fk.get("ladder_realtime", []))
+                L.append(f"- paced on the `fast` kernel (the same ladder): highest time scale with zero overruns "
+                         f"**{_f(fk.get('highest_clean_time_scale'))}×** (overruns per trial {lad or '–'}), with "
+                         f"real-time scheduling **{_f(fk.get('highest_clean_time_scale_realtime'))}×** "
+                         f"({lad_rt or '–'})")
             L += ["", "| paced time scale | budget µs | cycle median µs | cycle max µs | overruns per run |",
                   "|--:|--:|--:|--:|---|"]
             for row in pc["ladder"]:
@@ -179,13 +220,22 @@ def render_readme_section(results: dict) -> str:
                        f"machine ({1e9 / row.get('c_ns_per_step', 1) / 1000:,.0f}×), so the kernel is at the C limit here; "
                        "the spec's 48–55 ns/step C figure was measured on a quieter machine of this kind.")
         elif key == "limit_ratio":
-            lim = row.get("equations_limit", {}).get("eq_c", {})
-            nofma = row.get("equations_limit", {}).get("eq_c_nofma", {})
+            el = row.get("equations_limit", {})
+            lim, nofma = dict(el.get("eq_c", {})), dict(el.get("eq_c_nofma", {}))
+            ours_ns = row.get("ns_per_step", 0)
+            pr = el.get("paired") or {}
+            if pr.get("ratios"):      # the paired rounds' figures, which the target takes
+                ns = pr["ns_per_step"]
+                ours_ns = ns.get("exact", ours_ns)
+                lim["ns_per_step"] = ns.get("eq_c", lim.get("ns_per_step"))
+                if nofma:
+                    nofma["ns_per_step"] = ns.get("eq_c_nofma", nofma.get("ns_per_step"))
+                    nofma["ratio"] = pr["ratios"].get("exact/eq_c_nofma", {}).get("median", nofma.get("ratio"))
             split = (f"  Of it, FMA: the hand C without FMA runs {nofma['ns_per_step']:.0f} ns/step, "
                      f"{nofma['ns_per_step'] / lim['ns_per_step']:.2f}× its FMA build; the patch's structure: "
                      f"ours ÷ the hand C without FMA {nofma['ratio']:.2f}× (the bit-exact comparison)."
                      if nofma and lim.get("ns_per_step") else "")
-            why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {row.get('ns_per_step', 0):.0f} "
+            why.append(f"- **Within 1.2× of the equations limit**: {v:.2f}× (ours {ours_ns:.0f} "
                        f"ns/step, the hand-written C {lim.get('ns_per_step', 0):.0f} ns/step).  The patch computes "
                        "more than the equations (pots, gain-10 inputs and −rf·Σ as separate products, the "
                        "peaks of the overload lamps every step) and keeps its rounding bit for bit, so it "
