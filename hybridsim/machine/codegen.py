@@ -605,7 +605,7 @@ class _Emitter:
             self.delay_keep = None
             lines = self.delay_read(s, o, start)
             self.delay_keep = "loop"
-            return ([f"if stg == 1:", f"    {s} = {s}h", "else:"] + ["    " + ln for ln in lines]
+            return (["if stg == 1:", f"    {s} = {s}h", "else:"] + ["    " + ln for ln in lines]
                     + [f"{s}h = {s}"])
         m = self.ring
         lead = self.patch.components[self.lead_delay]
