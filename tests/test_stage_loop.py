@@ -177,11 +177,14 @@ def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkey
         np.testing.assert_array_equal(base[6], got[6], err_msg=f"chunks of {chunk}: memory")
 
 
-def test_a_chunk_shared_by_step_start_and_stage_compiles_once(monkeypatch):
+def test_a_chunk_shared_by_step_start_and_stage_compiles_once(monkeypatch, tmp_path):
     # the stage passes k as an int64 (not the literal 0, which numba compiles a second
     # variant for): every shared chunk has one compiled signature after a step-start and
-    # stage call (the generic loop of a chunked kernel calls both every step)
-    monkeypatch.setattr(kernel_mod, "CHUNK", 5)
+    # stage call (the generic loop of a chunked kernel calls both every step).  Compiled
+    # here, cold (a kernel loaded from the cache has its callees inside it, no signatures):
+    # an empty kernel cache, and chunks of 6, which no other test compiles
+    monkeypatch.setenv("HYBRIDSIM_CACHE", str(tmp_path))
+    monkeypatch.setattr(kernel_mod, "CHUNK", 6)
     patch = make_patch(*ALL_KINDS)
     c = AnalogConsole(patch, step=H, method="rk4", kernel="straight")
     c.operate(3)

@@ -63,10 +63,10 @@ from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, 
                                        comparator_margin, comparator_event, relay_margin,
                                        relay_event, hermite_state)
 
-from hybridsim.machine.pipeline import KernelCompiler
-
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 # the generated functions' own pipeline: numba's, less the passes this source never needs
+# (imported after _JIT: what follows that line is also run by the interpreter, bench.compare)
+from hybridsim.machine.pipeline import KernelCompiler  # noqa: E402
 _LEAN = dict(_JIT, pipeline_class=KernelCompiler)
 # helpers only compiled code calls: no Python entry wrapper to build, optimise and cache
 _INNER = dict(_JIT, no_cpython_wrapper=True, no_cfunc_wrapper=True)
