@@ -164,8 +164,11 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
 
 #: The run loop of a patch with ``locate: true`` elements (same signature as run_steps):
 #: a step whose end finds a located element past its switching point is split there.
-RUN_STEPS_LOCATE_SOURCE = '''
-MAX_EVENTS = 16   # located switchings per step; more are left to the next step start
+#: Located switchings per step (the generic loop's and the fused loop's); more are left to
+#: the next step start.
+MAX_EVENTS = 16
+RUN_STEPS_LOCATE_SOURCE = f'''
+MAX_EVENTS = {MAX_EVENTS}
 
 
 @njit(**_JIT)
@@ -844,12 +847,16 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
 
     folded, coefficients = fold_derivatives(patch, layout) if rounding == "fast" else ({}, [])
 
-    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
-             keep: str | None = None) -> list[str]:
+    def emitter(xfmt: str, keep: str | None = None) -> _Emitter:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
         e.folded = folded
         e.inline_delays, e.ring, e.delay_keep = True, "mb", keep
+        return e
+
+    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
+             keep: str | None = None) -> list[str]:
+        e = emitter(xfmt, keep)
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
@@ -949,8 +956,9 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             f"{J3}if st == 2 or (st == 1 and stop_on_overload):",
             f"{J4}break",
             f"{J3}if n == spi:",
-            f"{J4}break",
-            f"{J3}if method == 0:"]
+            f"{J4}break"]
+    advance = len(src)    # the step's advance from here (split at located switchings below)
+    src += [f"{J3}if method == 0:"]
     src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
     src += [f"{J3}elif method == 1:"]
     src += [f"{J4}a{j} = x{j} + h * d{j}" for j in rng]
@@ -964,6 +972,8 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     src += [f"{J4}a{j} = x{j} + h * c{j}" for j in rng]
     src += body(False, "a{}", "e{}", J4, "h")
     src += [f"{J4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    if located(patch):
+        src[advance:] = _located_advance(patch, layout, emitter, J3)
     within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
     src += [f"{J3}nstep += 1",
             f"{J3}krem += 1",
@@ -1016,6 +1026,127 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
 
 
 
+def _located_advance(patch: Patch, layout: Layout, emitter, ind: str) -> list[str]:
+    """The fused loop's step from the step start's (``x{j}``, ``d{j}``) for a patch with
+    located elements: :data:`RUN_STEPS_LOCATE_SOURCE`'s ``_advance`` / ``probe`` / ``_locate``
+    / ``event`` written out over scalar locals, the same operations in the same order (so the
+    trace is bit-identical with the generic located loop), without its calls per stage.
+
+    One copy of the advance serves the trial step to ``t1`` and the partial step to a located
+    switching (``part``), so each evaluation is written out once: the trial's end state
+    ``y{j}`` and its slopes ``f{j}``, the located elements' margins ``gb{q}`` there and
+    ``ga{q}`` at the step's start ``(x{j}, ta)``; the Illinois search for each crossing over
+    the Hermite dense output (states ``a{j}``, margins ``gl{q}``); at the switching the
+    step-start evaluation with element ``jev`` switching, into ``(x{j}, d{j})``."""
+    comps = [patch.components[cid] for cid in patch.order]
+    timed = needs_time(patch)
+    nx, nl = layout.n_states, len(located(patch))
+    rng, locs = range(nx), range(nl)
+    i1, i2, i3, i4, i5 = (ind + " " * (4 * q) for q in range(1, 6))
+    v_store = re.compile(r"^\s*v\[\d+\] = s\d+$")
+
+    def at(tex: str, indent: str) -> list[str]:
+        return [f"{indent}t = {tex}"] if timed else []
+
+    def stage(xfmt: str, out: str, tex: str, indent: str) -> list[str]:
+        return at(tex, indent) + [indent + ln for ln in emitter(xfmt).evaluation(comps, False, out)]
+
+    def probe(xfmt: str, out: str, tex: str, g: str, indent: str) -> list[str]:
+        e = emitter(xfmt)
+        lines = e.evaluation(comps, False, out) + [re.sub(r"\bg\[(\d+)\]", rf"{g}\1", ln)
+                                                   for ln in e.margins()]
+        return at(tex, indent) + [indent + ln for ln in lines]
+
+    def pick(g: str) -> str:          # g{jl}
+        expr = f"{g}{nl - 1}"
+        for q in reversed(range(nl - 1)):
+            expr = f"({g}{q} if jl == {q} else {expr})"
+        return expr
+
+    e = emitter("x{}")
+    e.event = True
+    event = [ln for ln in e.evaluation(comps, True, "d{}", time=False) if not v_store.match(ln)]
+    out = [f"{ind}ta = k * h",
+           f"{ind}t1 = ta + h",
+           f"{ind}hs = t1 - ta",
+           f"{ind}part = False",
+           f"{ind}nev = 0",
+           f"{ind}th = hs",
+           f"{ind}jev = -1",
+           f"{ind}while True:",
+           f"{i1}if method == 0:"]
+    out += [f"{i2}y{j} = x{j} + hs * d{j}" for j in rng]
+    out += [f"{i1}elif method == 1:"]
+    out += [f"{i2}a{j} = x{j} + hs * d{j}" for j in rng]
+    out += stage("a{}", "b{}", "ta + hs", i2)
+    out += [f"{i2}y{j} = x{j} + (hs * 0.5) * (d{j} + b{j})" for j in rng]
+    out += [f"{i1}else:"]
+    out += [f"{i2}a{j} = x{j} + (hs * 0.5) * d{j}" for j in rng]
+    out += stage("a{}", "b{}", "ta + 0.5 * hs", i2)
+    out += [f"{i2}a{j} = x{j} + (hs * 0.5) * b{j}" for j in rng]
+    out += stage("a{}", "c{}", "ta + 0.5 * hs", i2)
+    out += [f"{i2}a{j} = x{j} + hs * c{j}" for j in rng]
+    out += stage("a{}", "e{}", "ta + hs", i2)
+    out += [f"{i2}y{j} = x{j} + (hs / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    # the partial step reached the switching: the event there, then a trial step to t1 again
+    out += [f"{i1}if part:", f"{i2}ta = ta + th"] + [f"{i2}x{j} = y{j}" for j in rng]
+    out += at("ta", i2) + [i2 + ln for ln in event]
+    out += [f"{i2}part = False", f"{i2}nev += 1", f"{i2}hs = t1 - ta", f"{i2}continue",
+            f"{i1}if nev == {MAX_EVENTS}:", f"{i2}break"]
+    out += probe("y{}", "f{}", "t1", "gb", i1)
+    out += [f"{i1}if not (" + " or ".join(f"gb{q} > 0.0" for q in locs) + "):", f"{i2}break"]
+    out += probe("x{}", "u{}", "ta", "ga", i1)
+    out += [f"{i1}th = hs",
+            f"{i1}jev = -1",
+            f"{i1}for jl in range({nl}):",
+            f"{i2}gbj = {pick('gb')}",
+            f"{i2}if gbj > 0.0:",
+            f"{i3}gaj = {pick('ga')}",
+            f"{i3}tj = 0.0",
+            f"{i3}if not (gaj > 0.0):",   # _locate: Illinois on the margin along the dense output
+            f"{i4}lo_a = 0.0",
+            f"{i4}lo_fa = gaj",
+            f"{i4}lo_b = hs",
+            f"{i4}lo_fb = gbj",
+            f"{i4}lo_side = 0",
+            f"{i4}for lo_it in range(60):",
+            f"{i5}if lo_b - lo_a <= 1e-15 * (abs(ta) + hs):",
+            f"{i5}    break",
+            f"{i5}lo_c = lo_b - lo_fb * (lo_b - lo_a) / (lo_fb - lo_fa)",
+            f"{i5}if not (lo_c > lo_a and lo_c < lo_b):",
+            f"{i5}    lo_c = 0.5 * (lo_a + lo_b)",
+            f"{i5}lo_s = lo_c / hs",                     # support.hermite_state
+            f"{i5}lo_q = 1.0 - lo_s",
+            f"{i5}lo_h00 = (1.0 + 2.0 * lo_s) * (lo_q * lo_q)",
+            f"{i5}lo_h10 = (lo_s * (lo_q * lo_q)) * hs",
+            f"{i5}lo_h01 = (lo_s * lo_s) * (3.0 - 2.0 * lo_s)",
+            f"{i5}lo_h11 = ((lo_s * lo_s) * (lo_s - 1.0)) * hs"]
+    out += [f"{i5}a{j} = ((lo_h00 * x{j} + lo_h10 * d{j}) + lo_h01 * y{j}) + lo_h11 * f{j}" for j in rng]
+    out += probe("a{}", "u{}", "ta + lo_c", "gl", i5)
+    out += [f"{i5}lo_fc = {pick('gl')}",
+            f"{i5}if lo_fc > 0.0:",
+            f"{i5}    lo_b = lo_c",
+            f"{i5}    lo_fb = lo_fc",
+            f"{i5}    if lo_side == 1:",
+            f"{i5}        lo_fa *= 0.5",
+            f"{i5}    lo_side = 1",
+            f"{i5}else:",
+            f"{i5}    lo_a = lo_c",
+            f"{i5}    lo_fa = lo_fc",
+            f"{i5}    if lo_side == -1:",
+            f"{i5}        lo_fb *= 0.5",
+            f"{i5}    lo_side = -1",
+            f"{i4}tj = lo_b",
+            f"{i3}if jev < 0 or tj < th:",
+            f"{i4}th = tj",
+            f"{i4}jev = jl",
+            f"{i1}if th >= hs:",
+            f"{i2}break",
+            f"{i1}hs = th",
+            f"{i1}part = True"]
+    return out + [f"{ind}x{j} = y{j}" for j in rng]
+
+
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
                          fused: bool = True, rounding: str = "exact") -> str:
@@ -1031,7 +1162,8 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
     loop = LOOP_SOURCE
     if located(patch):
         out.append(locate_functions(patch, layout, comps))
-        loop, fused = LOCATE_LOOP_SOURCE, False
+        loop = LOCATE_LOOP_SOURCE
+        rounding = "exact"     # the fused loop's located step is written without folding
     if chunk is None or len(comps) <= chunk:
         for mode in ("start", "stage"):
             e = _Emitter(patch, layout)
