@@ -1152,19 +1152,23 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
                          fused: bool = True, rounding: str = "exact") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
-    Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
-    loop calling ``start``/``stage``; both give the same trace).  ``rounding="fast"`` gives the
+    Unchunked, the run loop is :func:`_fused_run_steps`, with located elements too (their
+    step split at the switchings written out: :func:`_located_advance`); ``fused=False`` keeps
+    the generic loop calling ``start``/``stage`` (and ``probe``/``event``); both give the same
+    trace.  ``rounding="fast"`` gives the
     fused loop folded derivatives (:func:`fold_derivatives`) and FMA contraction: faster, and
     not bit-identical with the other kernels (the generic and chunked loops are the same in
     both roundings)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
     loop = LOOP_SOURCE
+    whole = chunk is None or len(comps) <= chunk
     if located(patch):
-        out.append(locate_functions(patch, layout, comps))
-        loop = LOCATE_LOOP_SOURCE
         rounding = "exact"     # the fused loop's located step is written without folding
-    if chunk is None or len(comps) <= chunk:
+        if not (whole and fused and layout.n_states > 0):   # the generic located loop's helpers
+            out.append(locate_functions(patch, layout, comps))
+            loop = LOCATE_LOOP_SOURCE
+    if whole:
         for mode in ("start", "stage"):
             e = _Emitter(patch, layout)
             is_start = mode == "start"
