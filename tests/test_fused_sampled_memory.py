@@ -83,10 +83,13 @@ def test_the_fused_loop_writes_the_delays_out_and_runs_lazy_lamps():
     assert "lazy = fast and True" in run           # the sampled memory in locals, rings saved
     assert "mring[:] = mb[" in run and "= mring" in run
     # the Lagrange delays' reads are written out (delay_at only where the stencil is short),
-    # the Hermite delay keeps its helper
-    assert run.count("delay_hermite(mb, p,") >= 4
+    # the Hermite delay's too (its helper only where the samples are not within a ring of k),
+    # and its samples' stores
     sa = "s%d" % Layout(patch).signal["a"]
     assert f"{sa}q0 = " in run
+    sh = "s%d" % Layout(patch).signal["dh"]
+    assert run.count(f"{sh}g = {sh}p - {sh}i") >= 4 and f"mb[{sh}b + {sh}n + {sh}w] = " in run
+    assert "delay_write2(" not in run
 
 
 @pytest.mark.parametrize("method", ["euler", "heun", "rk4"])

@@ -554,8 +554,9 @@ class _Emitter:
             else:
                 lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
-            if self.inline_delays and not self.L.delay_hermite(c):
-                lines = self.delay_read(s, o, start)
+            if self.inline_delays:
+                lines = (self.hermite_read(s, o, start) if self.L.delay_hermite(c)
+                         else self.delay_read(s, o, start))
             else:
                 lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}({self.ring}, p, {o}, t)")]
         elif kind == "reference":
@@ -574,6 +575,64 @@ class _Emitter:
         loop): the slots are literals, so they can be locals."""
         return [f"if t > m[{mo + 2}]:", f"    m[{mo}] = m[{mo + 1}]", f"    m[{mo + 2}] = t",
                 f"m[{mo + 1}] = {u}"]
+
+    @staticmethod
+    def ring_index(s: str, o: int) -> list[str]:
+        """At a step start, a written-out delay's ring: its length ``{s}n``, base ``{s}b`` and
+        the slot of step k, ``{s}w = k mod {s}n``, without an integer division (a quotient from
+        the reciprocal, corrected)."""
+        return [f"{s}n = int(p[{o + 2}])",
+                f"{s}b = int(p[{o + 3}])",
+                f"{s}w = k - int(k * (1.0 / {s}n)) * {s}n",
+                f"while {s}w < 0:",
+                f"    {s}w += {s}n",
+                f"while {s}w >= {s}n:",
+                f"    {s}w -= {s}n"]
+
+    def hermite_read(self, s: str, o: int, start: bool) -> list[str]:
+        """A Hermite delay's output ``s`` written out (Python only; the fused loop): the same
+        operations, in the same order, as :func:`~hybridsim.machine.support.delay_hermite`
+        (with :func:`~hybridsim.machine.support.delay_place`), the ring slots of samples i0 and
+        i0 + 1 found from step k's slot (:meth:`ring_index`) instead of two integer divisions,
+        and no call (a call passes the ring and ``p`` with a reference count each).  Where
+        i0 is not within a ring's length of k the helper is called.  ``delay_keep`` as for
+        :meth:`delay_read`."""
+        if self.delay_keep == "load":
+            return [f"{s} = {s}h"]
+        m = self.ring
+        lines = self.ring_index(s, o) if start else []
+        herm = (f"(((((1.0 + 2.0 * {s}g) * ({s}q * {s}q)) * {m}[{s}b + {s}j0]"
+                f" + (({s}g * ({s}q * {s}q)) * p[{o + 4}]) * {m}[{s}b + {s}n + {s}j0])"
+                f" + (({s}g * {s}g) * (3.0 - 2.0 * {s}g)) * {m}[{s}b + {s}j1])"
+                f" + ((({s}g * {s}g) * ({s}g - 1.0)) * p[{o + 4}]) * {m}[{s}b + {s}n + {s}j1])")
+        lines += [f"{s}r = t / p[{o + 4}]",                           # support.delay_place
+                  f"{s}p = {s}r - p[{o}]",
+                  f"{s}k = int(math.ceil({s}r - 1e-6)) - 1",
+                  f"{s}i = int(math.floor({s}p + 1e-9))",
+                  f"if {s}i < 0:",
+                  f"    {s}i = 0",
+                  f"if {s}p < -1e-9:",
+                  f"    {s} = p[{o + 1}]",
+                  "else:",
+                  f"    if {s}i >= {s}k:",
+                  f"        {s}i = {s}k - 1",
+                  f"    if {s}i < 0:",
+                  f"        {s} = {m}[{s}b]",
+                  f"    elif k - {s}i >= 0 and k - {s}i < {s}n:",   # i0 mod n from k's slot
+                  f"        {s}j0 = {s}w - (k - {s}i)",
+                  f"        if {s}j0 < 0:",
+                  f"            {s}j0 += {s}n",
+                  f"        {s}j1 = {s}j0 + 1",
+                  f"        if {s}j1 == {s}n:",
+                  f"            {s}j1 = 0",
+                  f"        {s}g = {s}p - {s}i",
+                  f"        {s}q = 1.0 - {s}g",
+                  f"        {s} = {herm}",
+                  "    else:",
+                  f"        {s} = delay_hermite({m}, p, {o}, t)"]
+        if self.delay_keep == "save":
+            lines.append(f"{s}h = {s}")
+        return lines
 
     def delay_read(self, s: str, o: int, start: bool) -> list[str]:
         """A Lagrange delay's output ``s`` written out (Python only): the same operations, in
@@ -596,15 +655,7 @@ class _Emitter:
         m = self.ring
         lead = self.patch.components[self.lead_delay]
         ls, lo = f"s{self.L.signal[lead.id]}", self.L.poff[lead.id]
-        lines = []
-        if start:
-            lines += [f"{s}n = int(p[{o + 2}])",
-                      f"{s}b = int(p[{o + 3}])",
-                      f"{s}w = k - int(k * (1.0 / {s}n)) * {s}n",
-                      f"while {s}w < 0:",
-                      f"    {s}w += {s}n",
-                      f"while {s}w >= {s}n:",
-                      f"    {s}w -= {s}n"]
+        lines = self.ring_index(s, o) if start else []
 
         def ring_sum(g: str) -> str:   # Σ q_j · sample j, the weights and indices of delay g
             y = "0.0"
@@ -759,7 +810,11 @@ class _Emitter:
         for c in self.patch.of_kind("delay"):
             src = c.ports["input"].source
             o = self.L.poff[c.id]
-            if self.L.delay_hermite(c):
+            if self.L.delay_hermite(c) and self.inline_delays:   # the ring index from hermite_read
+                s = f"s{self.L.signal[c.id]}"
+                lines += [f"{self.ring}[{s}b + {s}w] = {self.ref(src)}",
+                          f"{self.ring}[{s}b + {s}n + {s}w] = {fmt.format(self.L.state[src])}"]
+            elif self.L.delay_hermite(c):
                 du = fmt.format(self.L.state[src])
                 lines.append(f"delay_write2({self.ring}, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
             elif self.inline_delays:       # the ring index from delay_read
