@@ -52,7 +52,7 @@ HEADER = '''\
 import math
 import numpy as np
 from numba import njit, prange
-from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, noise_index,
+from hybridsim.machine.support import (borrowed, pwl, relay_next, comparator_next, gauss, noise_index,
                                        delay_at, delay_write, delay_write2, delay_hermite, fsign, ipow, fstep, framp, fpulse3,
                                        fpulse, fpulses, ftable, logic_and, logic_or, logic_not,
                                        flipflop_next, edge_out, mono_out, load_fire,
@@ -114,16 +114,46 @@ def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, 
 
 '''
 
+#: The generic loops' arrays as views without a reference count (support.borrowed): each call
+#: of start/stage/probe/_step_start would otherwise count every array argument in and out (two
+#: atomic operations each: a third of the chunked kernel's step).  The views live no longer
+#: than the call of run_steps that holds the arrays; the scratch rows are views of ``own``,
+#: an argument of the inner loop.
+BORROW = '''    x, p, m, v, w, rec_idx, rec_t, rec_v, cnt, watch, ovl_t, ovl_peak = (
+        borrowed(x), borrowed(p), borrowed(m), borrowed(v), borrowed(w), borrowed(rec_idx),
+        borrowed(rec_t), borrowed(rec_v), borrowed(cnt), borrowed(watch), borrowed(ovl_t),
+        borrowed(ovl_peak))
+    prog = borrow_prog(prog)
+'''
+
+#: ``borrow_prog`` of the straight-line kernels: their op program is four placeholder arrays
+#: (the table kernel's, which it defines itself, is its own).
+BORROW_PROG_SOURCE = '''
+@njit(**_INNER)
+def borrow_prog(prog):
+    return (borrowed(prog[0]), borrowed(prog[1]), borrowed(prog[2]), borrowed(prog[3]))
+
+'''
+
 RUN_STEPS_SOURCE = '''
 @njit(**_JIT)
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     nx = x.shape[0]
-    dx = np.zeros(nx)
-    k1 = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    xs = np.empty(nx)
+    own = np.zeros((5, nx))
+''' + BORROW + '''    return _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every, rec_t,
+                      rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own)
+
+
+@njit(**_INNER)
+def _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own):
+    nx = x.shape[0]
+    dx = borrowed(own[0])     # the scratch (own, alive for this call) without counts too
+    k1 = borrowed(own[1])
+    k2 = borrowed(own[2])
+    k3 = borrowed(own[3])
+    xs = borrowed(own[4])
     for n in range(nsteps + 1):
         k = k0 + n
         st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
@@ -236,19 +266,20 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     nx = x.shape[0]
     nl = n_located(prog)
-    dx = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    k4 = np.zeros(nx)
-    xs = np.empty(nx)
-    ds = np.empty(nx)
-    xa = np.empty(nx)
-    da = np.empty(nx)
-    xb = np.empty(nx)
-    db = np.empty(nx)
-    ga = np.zeros(max(nl, 1))
-    gb = np.zeros(max(nl, 1))
-    g = np.zeros(max(nl, 1))
+    own = np.zeros((10, nx))
+    ownl = np.zeros((3, max(nl, 1)))
+''' + BORROW + '''    return _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every, rec_t,
+                      rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own, ownl)
+
+
+@njit(**_INNER)
+def _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own, ownl):
+    nx = x.shape[0]
+    nl = n_located(prog)
+    dx, k2, k3, k4, xs = borrowed(own[0]), borrowed(own[1]), borrowed(own[2]), borrowed(own[3]), borrowed(own[4])
+    ds, xa, da, xb, db = borrowed(own[5]), borrowed(own[6]), borrowed(own[7]), borrowed(own[8]), borrowed(own[9])
+    ga, gb, g = borrowed(ownl[0]), borrowed(ownl[1]), borrowed(ownl[2])
     for n in range(nsteps + 1):
         k = k0 + n
         st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
@@ -375,8 +406,9 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
                                  OVL_PEAK[r], stop_on_overload, done)
 '''
 
-LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
-LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOOP_SOURCE = CHECK_SOURCE + BORROW_PROG_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOCATE_LOOP_SOURCE = (CHECK_SOURCE + BORROW_PROG_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
+                      + PACED_SOURCE)
 _i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
 _j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
 LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs

@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import carray, njit, types
+from numba.extending import intrinsic, overload
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -452,3 +453,30 @@ def hermite_state(xa, da, xb, db, hh, th, out):
     h11 = ((s * s) * (s - 1.0)) * hh
     for i in range(xa.shape[0]):
         out[i] = ((h00 * xa[i] + h10 * da[i]) + h01 * xb[i]) + h11 * db[i]
+
+
+@intrinsic
+def _data(typingctx, arr):
+    """The data pointer of a C-contiguous array."""
+    if not isinstance(arr, types.Array) or arr.layout != "C":
+        return None
+
+    def codegen(context, builder, signature, args):
+        return context.make_array(signature.args[0])(context, builder, args[0]).data
+    return types.CPointer(arr.dtype)(arr), codegen
+
+
+def borrowed(a):
+    """In compiled code, a view of the C-contiguous array ``a`` that carries no reference count
+    (no meminfo): passed to a function that is not inlined, it costs none of the two atomic
+    operations per array argument that a counted array costs at every call.  Valid while
+    ``a`` is alive: only within the call that holds ``a``, never stored or returned.  In
+    Python, ``a`` itself."""
+    return a
+
+
+@overload(borrowed)
+def _borrowed(a):
+    if isinstance(a, types.Array) and a.layout == "C":
+        return lambda a: carray(_data(a), a.shape)
+    return lambda a: a

@@ -488,6 +488,12 @@ def event(x, p, m, v, dx, k, h, t, jev, w, prog):
 @njit(**_JIT)
 def n_located(prog):
     return prog[9][1]
+
+
+@njit(**_INNER)
+def borrow_prog(prog):
+    # the op program as it is (codegen's generic located loop borrows the other arrays)
+    return prog
 """ + CHECK_SOURCE
 
 #: The plain run loop (a patch without located elements).
