@@ -124,3 +124,21 @@ def test_bouncing_ball_bit_identical_and_impacts_at_the_closed_form(method):
     exact = _impacts_closed_form(4)
     assert len(got) == 4
     assert np.max(np.abs(np.array(got) - exact) / exact) <= 1e-8
+
+
+def test_a_borrowed_view_is_the_array_itself_without_a_count():
+    """The generic loops (chunked kernels, and the table kernel's located loop run above)
+    pass support.borrowed views: they must alias the array (writes land in it)."""
+    from numba import njit
+
+    from hybridsim.machine.support import borrowed
+
+    @njit
+    def write_through(a):
+        b = borrowed(a)
+        b[1] = 5.0
+        return b.shape[0]
+
+    a = np.zeros(3)
+    assert borrowed(a) is a                      # in Python: the array itself
+    assert write_through(a) == 3 and a[1] == 5.0
