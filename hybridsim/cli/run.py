@@ -5,11 +5,7 @@ import argparse
 import contextlib
 from pathlib import Path
 
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
 from ..argtypes import number, whole
-from ..progress import stage
-from ..report.terminal import console, description_column, live_status, styled
 from . import output_dir
 
 
@@ -46,14 +42,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from ..report.chart_process import ChartProcess
-    # first, before numba and the tape: the strip chart's helper imports matplotlib meanwhile
+    # first, before rich, numba and the tape: the strip chart's helper imports matplotlib
+    # meanwhile (its import and drawing are the longest path of a warm run)
     with ChartProcess.start() or contextlib.nullcontext() as charts:
         return _run(args, charts)
 
 
 def _run(args: argparse.Namespace, charts) -> int:
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
     from ..api import load_tape, run
     from ..errors import CheckFailed
+    from ..progress import stage
+    from ..report.terminal import console, description_column, live_status, styled
     as_json = getattr(args, "json", False)
     con = console(stderr=True) if as_json else console()
     if args.quiet:

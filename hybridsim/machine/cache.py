@@ -13,12 +13,17 @@ A truncated, emptied or garbage entry — a generated source, a numba index (``.
 data file (``.nbc``) — is found when it is loaded, removed, and rebuilt (:func:`heal_call`),
 with one warning line on stderr per run however many entries were damaged
 (:func:`warn_damaged`); never a traceback, never the same failure next run.
+
+A warm load skips numba's registry refresh (:func:`load_without_refresh`): in a fresh process
+that refresh is most of what loading a cached kernel costs.
 """
 from __future__ import annotations
 
+import functools
 import os
 import sys
 from pathlib import Path
+from types import ModuleType
 from typing import Any, Callable
 
 from ..errors import HybridsimError
@@ -124,3 +129,34 @@ def heal_call(fn: Callable, *args: Any, what: str = "kernel") -> Any:
                     pass
             warn_damaged(damaged[0], f"{type(exc).__name__} loading the {what}")
     return fn(*args)
+
+
+def _load_cached(cache: Any, sig: Any, target_context: Any) -> Any:
+    """numba's ``Cache.load_overload`` without its ``target_context.refresh()``; the
+    runtime (NRT) that compiled code allocates through is initialised, as the refresh would."""
+    from numba.core.runtime import nrt
+    nrt.rtsys.initialize(target_context)
+    return cache._load_overload(sig, target_context)
+
+
+def load_without_refresh(module: ModuleType) -> int:
+    """Let every cached numba function in ``module``'s namespace load its machine code from
+    the disk cache without refreshing numba's registries first; returns how many.
+
+    numba refreshes the target context before every cache load, and the first refresh in a
+    process imports and installs every lowering registry numba has — arrays, typed
+    containers, random, datetime, linear algebra (and with it ``scipy.linalg``): 0.3–0.5 s
+    of CPU, a third of a warm ``hybridsim run``, of which a load needs nothing: linking
+    cached object code needs only the runtime.  A cache miss compiles as before (numba's
+    compiler refreshes the contexts itself), and a damaged entry fails inside numba's cache
+    files as before (:func:`heal_call` finds it).  Applied to the generated kernels and the
+    compiled helpers they use (:func:`hybridsim.machine.kernel.compile_kernel`)."""
+    n = 0
+    for obj in list(vars(module).values()):
+        cache = getattr(obj, "_cache", None)
+        own = getattr(cache, "__dict__", None)
+        if own is None or "load_overload" in own or not callable(getattr(cache, "_load_overload", None)):
+            continue        # not a cached dispatcher (numba's NullCache), or done already
+        cache.load_overload = functools.partial(_load_cached, cache)
+        n += 1
+    return n

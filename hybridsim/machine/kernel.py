@@ -30,7 +30,7 @@ from types import ModuleType
 import numpy as np
 
 from ..progress import stage
-from .cache import cache_subdir, heal_call, warn_damaged
+from .cache import cache_subdir, heal_call, load_without_refresh, warn_damaged
 from .codegen import straight_line_source
 from .layout import Layout
 from .patchboard import Patch
@@ -89,6 +89,9 @@ def _load_module(source: str, stem: str) -> ModuleType:
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     spec.loader.exec_module(module)
+    from . import support, wallclock
+    for m in (module, support, wallclock):   # warm loads skip numba's registry refresh
+        load_without_refresh(m)
     return module
 
 
