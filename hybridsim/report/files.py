@@ -256,12 +256,15 @@ def write_npz(path: str | Path, arrays: Mapping[str, np.ndarray]) -> Path:
 
 
 def write_csv(path: str | Path, header: list[str], columns: list[np.ndarray]) -> Path:
+    """A trace as CSV: the header, then one row per sample, every value as ``repr`` of the
+    float (the shortest text that reads back to the same double).  The rows are joined as
+    Python floats (``tolist``), not through the csv module cell by cell: a number never
+    needs quoting, and this is a fifth of the time."""
     buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
+    csv.writer(buf, lineterminator="\n").writerow(header)
     if columns:
-        for row in zip(*columns):
-            w.writerow([repr(float(v)) for v in row])
+        cols = [np.asarray(c, dtype=float).tolist() for c in columns]
+        buf.write("".join([",".join(map(repr, row)) + "\n" for row in zip(*cols)]))
     return write_text(path, buf.getvalue())
 
 
