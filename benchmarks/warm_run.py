@@ -99,13 +99,14 @@ def _child(log: str, argv: list[str]) -> int:
         return wrapped
 
     def patch(mod) -> None:
+        # the helper marks before it writes: once the parent has its chart it kills the helper
         n = mod.__name__
         if n == "hybridsim.report.chart_process":
             mod.CHILD = (f"import sys, time\nL = {log!r}\n"
                          "def mark(n):\n    open(L, 'a').write(f'{n} {time.time():.6f}\\n')\n"
                          "mark('h_start')\nout = sys.stdout.buffer\nnames = iter(('h_ready', 'h_drawn'))\n"
-                         "class Out:\n    def write(self, b):\n        r = out.write(b)\n        out.flush()\n"
-                         "        mark(next(names, 'h_more'))\n        return r\n"
+                         "class Out:\n    def write(self, b):\n        mark(next(names, 'h_more'))\n"
+                         "        return out.write(b)\n"
                          "    def flush(self):\n        out.flush()\n"
                          "from hybridsim.report.chart_process import serve\nserve(out=Out())\n")
             spawn = mod.ChartProcess.spawn.__func__
@@ -268,7 +269,7 @@ def render(res: dict, command: str) -> str:
             continue
         L.append(f"| {label} | {at[k]:.3f} s | {at[k] - prev:.3f} s |")
         prev = at[k]
-    if at.get("h_ready") is not None and at.get("trace") is not None:
+    if all(at.get(k) is not None for k in ("trace", "chart", "h_ready", "h_drawn")):
         waited = max(0.0, at["h_ready"] - at["trace"])
         L += ["", f"The parent asks for the chart at {at['trace']:.2f} s; the helper has matplotlib at "
                   f"{at['h_ready']:.2f} s and the chart drawn at {at['h_drawn']:.2f} s: the parent waits "
@@ -289,9 +290,9 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(args_in)
     tape = Path(args.tape)
     if not tape.is_file():
-        raise SystemExit(f"error: {tape}: no such run tape")
+        ap.error(f"run tape not found: {tape}")
     if args.processes < 1 or args.cold < 0:
-        raise SystemExit("error: --processes must be at least 1 and --cold at least 0")
+        ap.error("--processes must be at least 1 and --cold at least 0")
     from hybridsim.bench.render import publish_section, reproduce_command
     res = measure(tape, args.processes, args.cold)
     md = render(res, reproduce_command("benchmarks/warm_run.py", args_in))

@@ -182,3 +182,36 @@ def test_the_trace_csv_reads_back_every_double_exactly(tmp_path):
     # no temporary left beside it, and an empty trace is its header alone
     assert sorted(p.name for p in tmp_path.iterdir()) == ["trace.csv"]
     assert write_csv(tmp_path / "empty.csv", ["t"], []).read_text() == "t\n"
+
+
+def test_the_warm_run_benchmark_marks_every_step_in_order(tmp_path):
+    """benchmarks/warm_run.py on one process of each kind: the whole processes measured, and
+    one process's marks in the order a run reaches them, the helper's chart written before
+    the parent's wait for it ends (both marks on the wall clock of one machine)."""
+    root = RUNTAPES.parent
+    md, js = tmp_path / "WARM.md", tmp_path / "warm.json"
+    r = subprocess.run([sys.executable, str(root / "benchmarks" / "warm_run.py"), str(RUNTAPES / "harmonic.yaml"),
+                        "--processes", "1", "--md", str(md), "--json", str(js)], capture_output=True, text=True,
+                       timeout=900)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(js.read_text())
+    for mode in ("default", "quiet"):
+        w = doc["whole"][mode]
+        assert w["wall_s"] > 0 and w["cpu_s"] > 0 and w["peak_rss_mb"] > 10
+    at = doc["marks_s"]
+    order = ["script", "helper_spawned", "imports", "tape", "setup", "kernel", "run", "trace", "chart",
+             "files", "main", "end"]
+    assert all(at[a] <= at[b] for a, b in zip(order, order[1:])), at
+    assert at["helper_spawned"] <= at["h_start"] <= at["h_ready"] <= at["h_drawn"] <= at["chart"], at
+    text = md.read_text()
+    assert "harmonic.yaml --quiet" in text and "helper: matplotlib imported" in text
+
+
+def test_the_warm_run_benchmark_refuses_a_missing_tape_with_one_error(tmp_path):
+    missing = tmp_path / "no_such_tape.yaml"
+    r = subprocess.run([sys.executable, str(RUNTAPES.parent / "benchmarks" / "warm_run.py"), str(missing),
+                        "--md", str(tmp_path / "out.md")], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "run tape not found" in r.stderr and str(missing) in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "out.md").exists()
