@@ -103,9 +103,9 @@ def exit_soon() -> None:
     """Spare the interpreter's shutdown its search for garbage: every object is moved to the
     permanent generation (:func:`gc.freeze`), which the collections at exit do not walk.
 
-    Those collections walked numba's and LLVM's object graphs for 0.3–0.6 s of every warm
-    ``hybridsim run`` (measured: half as long as the run's own set-up), after its files were
-    written, to free memory the operating system frees with the process anyway.  Objects are
+    Those collections walked numba's and LLVM's object graphs (and ran the finalizers of what
+    they found) for 0.3–0.6 s of every warm ``hybridsim run``, after its files were written,
+    to free memory the operating system frees with the process anyway.  Objects are
     still released by their reference counts (files closed, buffers flushed) and exit
     handlers still run; only cyclic garbage is left to the end of the process."""
     import gc
