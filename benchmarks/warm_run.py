@@ -154,6 +154,16 @@ def _child(log: str, argv: list[str]) -> int:
     return rc
 
 
+def run_env(tmp: str | Path) -> dict[str, str]:
+    """The measured processes' environment: as after an install, Python's bytecode cache
+    written and used (an environment that sets PYTHONDONTWRITEBYTECODE has every process
+    compile hybridsim's modules, ~0.1 s CPU, which an installed user does not pay); kept
+    under ``tmp`` (PYTHONPYCACHEPREFIX), not beside the package's sources."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
+    return env
+
+
 def _timed(cmd: list[str], env: dict | None = None) -> tuple[float, float, float, int]:
     """(wall s, CPU s of the process and its children, peak RSS MB, exit code) of one process,
     measured from a wrapper process of its own (its children's rusage is theirs alone)."""
@@ -169,12 +179,12 @@ def _timed(cmd: list[str], env: dict | None = None) -> tuple[float, float, float
     return float(wall), float(cpu), int(rss) / 1024.0, int(rc)
 
 
-def _parts(tape: Path, out: Path) -> dict[str, float]:
+def _parts(tape: Path, out: Path, env: dict[str, str]) -> dict[str, float]:
     """One instrumented fresh --quiet process: each mark in seconds since its start."""
     log = out / "marks.txt"
     r = subprocess.run([sys.executable, str(Path(__file__).resolve()), CHILD_ARG, str(log), "run",
                         str(tape), "--quiet", "--out", str(out / "run")], capture_output=True, text=True,
-                       cwd=str(ROOT), timeout=900)
+                       cwd=str(ROOT), timeout=900, env=env)
     end = time.time()
     if r.returncode != 0:
         raise SystemExit(f"{tape}: hybridsim run exited {r.returncode}\n{r.stderr.strip()}")
@@ -201,23 +211,24 @@ def measure(tape: Path, processes: int, cold: int) -> dict:
     with tempfile.TemporaryDirectory(prefix="hybridsim-warm-") as tmp, Progress(transient=True) as bar:
         task = bar.add_task(f"warm runs of {tape.name}", total=processes * 3 + cold + 1)
         base = [*hybridsim_command(), "run", str(tape), "--out", f"{tmp}/out"]
-        _timed(base + ["--quiet"])          # the kernel cache warm, the font cache built
+        renv = run_env(tmp)
+        _timed(base + ["--quiet"], env=renv)   # the kernel and bytecode caches warm, the font cache built
         bar.advance(task)
         for i in range(processes):
             order = list(modes) if i % 2 == 0 else list(reversed(list(modes)))
             for m in order:
-                wall, cpu, rss, rc = _timed(base + modes[m])
+                wall, cpu, rss, rc = _timed(base + modes[m], env=renv)
                 if rc != 0:
                     raise SystemExit(f"{tape}: hybridsim run {' '.join(modes[m])} exited {rc}")
                 whole[m].append((wall, cpu, rss))
                 bar.advance(task)
             d = Path(tmp) / f"parts{i}"
             d.mkdir()
-            parts.append(_parts(tape, d))
+            parts.append(_parts(tape, d, renv))
             bar.advance(task)
         for _ in range(cold):
             with tempfile.TemporaryDirectory(prefix="hybridsim-cold-") as cache:
-                env = dict(os.environ, HYBRIDSIM_CACHE=cache)
+                env = dict(renv, HYBRIDSIM_CACHE=cache)
                 env.pop("NUMBA_CACHE_DIR", None)
                 wall, cpu, rss, rc = _timed(base + ["--quiet"], env=env)
                 if rc != 0:
@@ -229,7 +240,7 @@ def measure(tape: Path, processes: int, cold: int) -> dict:
     return {
         "tape": str(tape.resolve().relative_to(ROOT)) if tape.resolve().is_relative_to(ROOT) else str(tape),
         "processes": processes, "load_before": list(load0), "load_after": list(os.getloadavg()),
-        "bytecode_cached": not os.environ.get("PYTHONDONTWRITEBYTECODE"),
+        "bytecode_cached": True,
         "whole": {m: {"wall_s": _median([w for w, _, _ in v]), "cpu_s": _median([c for _, c, _ in v]),
                       "peak_rss_mb": max(r for _, _, r in v), "walls": [w for w, _, _ in v]}
                   for m, v in whole.items()},

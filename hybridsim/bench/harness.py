@@ -172,13 +172,18 @@ class _Bench:
                    "print(r.returncode, wall, u.ru_utime + u.ru_stime, u.ru_maxrss)\n")
         def timed(cmd: list[str]) -> tuple[float, float, float]:
             r = subprocess.run([sys.executable, "-c", wrapper] + cmd, capture_output=True, text=True,
-                               cwd=str(self.root))
+                               cwd=str(self.root), env=env)
             rc, wall, cpu, rss = r.stdout.split()
             if int(rc) != 0:
                 raise RuntimeError(f"{' '.join(cmd[2:4])} exited {rc}")
             return float(wall), float(cpu), int(rss) / 1024.0
         reps = 2 if self.quick else 4
         with tempfile.TemporaryDirectory(prefix="hybridsim-bench-run-") as outdir:
+            # as after an install: Python's bytecode cache written (under outdir, not beside
+            # the sources) and used; PYTHONDONTWRITEBYTECODE would have every process compile
+            # hybridsim's modules
+            env = {k: v for k, v in __import__("os").environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+            env["PYTHONPYCACHEPREFIX"] = str(Path(outdir) / "pycache")
             cmd = [sys.executable, "-m", "hybridsim.cli", "run", str(path), "--quiet", "--out", outdir]
             try:
                 rows = [timed(cmd) for _ in range(reps)]     # the first warms the cache
@@ -187,7 +192,7 @@ class _Bench:
             except RuntimeError as exc:
                 return {"error": str(exc)}
         warm = rows[1:]
-        return {"tape": path.name, "wall_s": _median([w for w, _, _ in warm]),
+        return {"tape": path.name, "bytecode_cached": True, "wall_s": _median([w for w, _, _ in warm]),
                 "cpu_s": _median([c for _, c, _ in warm]), "peak_rss_mb": max(m for _, _, m in warm),
                 "first_wall_s": rows[0][0], "import_wall_s": _median([w for w, _, _ in imports])}
 

@@ -177,7 +177,9 @@ def render_markdown(results: dict) -> str:
                 L.append(f"- {k[:-6]}: error {v}")
     wr = results.get("warm_run")
     if wr and "error" not in wr:
-        L += ["", f"Whole `hybridsim run {wr['tape']} --quiet` process with the kernel cache warm: "
+        L += ["", f"Whole `hybridsim run {wr['tape']} --quiet` process with the kernel cache warm"
+                  + (" and Python's bytecode cache written (as after an install)" if wr.get("bytecode_cached") else "")
+                  + ": "
                   f"{wr['wall_s']:.2f} s wall, {wr['cpu_s']:.2f} s CPU, peak RSS {wr['peak_rss_mb']:.0f} MB"
                   + (f" (of which importing the command line {wr['import_wall_s']:.2f} s wall)"
                      if wr.get("import_wall_s") is not None else "") + ". "
