@@ -56,7 +56,7 @@ HEADER = '''\
 import math
 import numpy as np
 from numba import njit, prange
-from hybridsim.machine.support import (pwl, relay_next, comparator_next, gauss, noise_index,
+from hybridsim.machine.support import (borrowed, pwl, relay_next, comparator_next, gauss, noise_index,
                                        delay_at, delay_write, delay_write2, delay_hermite, fsign, ipow, fstep, framp, fpulse3,
                                        fpulse, fpulses, ftable, logic_and, logic_or, logic_not,
                                        flipflop_next, edge_out, mono_out, load_fire,
@@ -123,16 +123,46 @@ def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, 
 
 '''
 
+#: The generic loops' arrays as views without a reference count (support.borrowed): each call
+#: of start/stage/probe/_step_start would otherwise count every array argument in and out (two
+#: atomic operations each: a third of the chunked kernel's step).  The views live no longer
+#: than the call of run_steps that holds the arrays; the scratch rows are views of ``own``,
+#: an argument of the inner loop.
+BORROW = '''    x, p, m, v, w, rec_idx, rec_t, rec_v, cnt, watch, ovl_t, ovl_peak = (
+        borrowed(x), borrowed(p), borrowed(m), borrowed(v), borrowed(w), borrowed(rec_idx),
+        borrowed(rec_t), borrowed(rec_v), borrowed(cnt), borrowed(watch), borrowed(ovl_t),
+        borrowed(ovl_peak))
+    prog = borrow_prog(prog)
+'''
+
+#: ``borrow_prog`` of the straight-line kernels: their op program is four placeholder arrays
+#: (the table kernel's, which it defines itself, is its own).
+BORROW_PROG_SOURCE = '''
+@njit(**_INNER)
+def borrow_prog(prog):
+    return (borrowed(prog[0]), borrowed(prog[1]), borrowed(prog[2]), borrowed(prog[3]))
+
+'''
+
 RUN_STEPS_SOURCE = '''
 @njit(**_JIT)
 def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     nx = x.shape[0]
-    dx = np.zeros(nx)
-    k1 = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    xs = np.empty(nx)
+    own = np.zeros((5, nx))
+''' + BORROW + '''    return _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every, rec_t,
+                      rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own)
+
+
+@njit(**_INNER)
+def _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own):
+    nx = x.shape[0]
+    dx = borrowed(own[0])     # the scratch (own, alive for this call) without counts too
+    k1 = borrowed(own[1])
+    k2 = borrowed(own[2])
+    k3 = borrowed(own[3])
+    xs = borrowed(own[4])
     for n in range(nsteps + 1):
         k = k0 + n
         st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
@@ -173,8 +203,11 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
 
 #: The run loop of a patch with ``locate: true`` elements (same signature as run_steps):
 #: a step whose end finds a located element past its switching point is split there.
-RUN_STEPS_LOCATE_SOURCE = '''
-MAX_EVENTS = 16   # located switchings per step; more are left to the next step start
+#: Located switchings per step (the generic loop's and the fused loop's); more are left to
+#: the next step start.
+MAX_EVENTS = 16
+RUN_STEPS_LOCATE_SOURCE = f'''
+MAX_EVENTS = {MAX_EVENTS}
 
 
 @njit(**_JIT)
@@ -242,19 +275,20 @@ def run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_ev
               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload):
     nx = x.shape[0]
     nl = n_located(prog)
-    dx = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    k4 = np.zeros(nx)
-    xs = np.empty(nx)
-    ds = np.empty(nx)
-    xa = np.empty(nx)
-    da = np.empty(nx)
-    xb = np.empty(nx)
-    db = np.empty(nx)
-    ga = np.zeros(max(nl, 1))
-    gb = np.zeros(max(nl, 1))
-    g = np.zeros(max(nl, 1))
+    own = np.zeros((10, nx))
+    ownl = np.zeros((3, max(nl, 1)))
+''' + BORROW + '''    return _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every, rec_t,
+                      rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own, ownl)
+
+
+@njit(**_INNER)
+def _run_steps(x, p, m, v, w, prog, k0, nsteps, final, h, method, rec_idx, rec_every,
+               rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak, stop_on_overload, own, ownl):
+    nx = x.shape[0]
+    nl = n_located(prog)
+    dx, k2, k3, k4, xs = borrowed(own[0]), borrowed(own[1]), borrowed(own[2]), borrowed(own[3]), borrowed(own[4])
+    ds, xa, da, xb, db = borrowed(own[5]), borrowed(own[6]), borrowed(own[7]), borrowed(own[8]), borrowed(own[9])
+    ga, gb, g = borrowed(ownl[0]), borrowed(ownl[1]), borrowed(ownl[2])
     for n in range(nsteps + 1):
         k = k0 + n
         st = _step_start(x, p, m, v, dx, k, h, w, prog, n == nsteps and not final, rec_idx,
@@ -381,8 +415,9 @@ def run_batch(X, P, M, V, W, prog, k0, n_int, spi, h, method, dac_slot, dac_scal
                                  OVL_PEAK[r], stop_on_overload, done)
 '''
 
-LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
-LOCATE_LOOP_SOURCE = CHECK_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOOP_SOURCE = CHECK_SOURCE + BORROW_PROG_SOURCE + RUN_STEPS_SOURCE + SCHEDULE_SOURCE + PACED_SOURCE
+LOCATE_LOOP_SOURCE = (CHECK_SOURCE + BORROW_PROG_SOURCE + RUN_STEPS_LOCATE_SOURCE + SCHEDULE_SOURCE
+                      + PACED_SOURCE)
 _i = SCHEDULE_SOURCE.index("@njit(**_JIT)\ndef run_schedule(")
 _j = SCHEDULE_SOURCE.index("@njit(cache=True, nogil=True, error_model=\"numpy\", parallel=True)\ndef run_batch(")
 LOAD_DACS_SOURCE = SCHEDULE_SOURCE[:_i]   # load_dacs
@@ -561,8 +596,9 @@ class _Emitter:
             else:
                 lines = [out(d.ternary(f"{ctl} > 0.5", u, f"m[{mo}]"))]
         elif kind == "delay":
-            if self.inline_delays and not self.L.delay_hermite(c):
-                lines = self.delay_read(s, o, start)
+            if self.inline_delays:
+                lines = (self.hermite_read(s, o, start) if self.L.delay_hermite(c)
+                         else self.delay_read(s, o, start))
             else:
                 lines = [out(f"delay_{'hermite' if self.L.delay_hermite(c) else 'at'}({self.ring}, p, {o}, t)")]
         elif kind == "reference":
@@ -581,6 +617,64 @@ class _Emitter:
         loop): the slots are literals, so they can be locals."""
         return [f"if t > m[{mo + 2}]:", f"    m[{mo}] = m[{mo + 1}]", f"    m[{mo + 2}] = t",
                 f"m[{mo + 1}] = {u}"]
+
+    @staticmethod
+    def ring_index(s: str, o: int) -> list[str]:
+        """At a step start, a written-out delay's ring: its length ``{s}n``, base ``{s}b`` and
+        the slot of step k, ``{s}w = k mod {s}n``, without an integer division (a quotient from
+        the reciprocal, corrected)."""
+        return [f"{s}n = int(p[{o + 2}])",
+                f"{s}b = int(p[{o + 3}])",
+                f"{s}w = k - int(k * (1.0 / {s}n)) * {s}n",
+                f"while {s}w < 0:",
+                f"    {s}w += {s}n",
+                f"while {s}w >= {s}n:",
+                f"    {s}w -= {s}n"]
+
+    def hermite_read(self, s: str, o: int, start: bool) -> list[str]:
+        """A Hermite delay's output ``s`` written out (Python only; the fused loop): the same
+        operations, in the same order, as :func:`~hybridsim.machine.support.delay_hermite`
+        (with :func:`~hybridsim.machine.support.delay_place`), the ring slots of samples i0 and
+        i0 + 1 found from step k's slot (:meth:`ring_index`) instead of two integer divisions,
+        and no call (a call passes the ring and ``p`` with a reference count each).  Where
+        i0 is not within a ring's length of k the helper is called.  ``delay_keep`` as for
+        :meth:`delay_read`."""
+        if self.delay_keep == "load":
+            return [f"{s} = {s}h"]
+        m = self.ring
+        lines = self.ring_index(s, o) if start else []
+        herm = (f"(((((1.0 + 2.0 * {s}g) * ({s}q * {s}q)) * {m}[{s}b + {s}j0]"
+                f" + (({s}g * ({s}q * {s}q)) * p[{o + 4}]) * {m}[{s}b + {s}n + {s}j0])"
+                f" + (({s}g * {s}g) * (3.0 - 2.0 * {s}g)) * {m}[{s}b + {s}j1])"
+                f" + ((({s}g * {s}g) * ({s}g - 1.0)) * p[{o + 4}]) * {m}[{s}b + {s}n + {s}j1])")
+        lines += [f"{s}r = t / p[{o + 4}]",                           # support.delay_place
+                  f"{s}p = {s}r - p[{o}]",
+                  f"{s}k = int(math.ceil({s}r - 1e-6)) - 1",
+                  f"{s}i = int(math.floor({s}p + 1e-9))",
+                  f"if {s}i < 0:",
+                  f"    {s}i = 0",
+                  f"if {s}p < -1e-9:",
+                  f"    {s} = p[{o + 1}]",
+                  "else:",
+                  f"    if {s}i >= {s}k:",
+                  f"        {s}i = {s}k - 1",
+                  f"    if {s}i < 0:",
+                  f"        {s} = {m}[{s}b]",
+                  f"    elif k - {s}i >= 0 and k - {s}i < {s}n:",   # i0 mod n from k's slot
+                  f"        {s}j0 = {s}w - (k - {s}i)",
+                  f"        if {s}j0 < 0:",
+                  f"            {s}j0 += {s}n",
+                  f"        {s}j1 = {s}j0 + 1",
+                  f"        if {s}j1 == {s}n:",
+                  f"            {s}j1 = 0",
+                  f"        {s}g = {s}p - {s}i",
+                  f"        {s}q = 1.0 - {s}g",
+                  f"        {s} = {herm}",
+                  "    else:",
+                  f"        {s} = delay_hermite({m}, p, {o}, t)"]
+        if self.delay_keep == "save":
+            lines.append(f"{s}h = {s}")
+        return lines
 
     def delay_read(self, s: str, o: int, start: bool) -> list[str]:
         """A Lagrange delay's output ``s`` written out (Python only): the same operations, in
@@ -610,15 +704,7 @@ class _Emitter:
         m = self.ring
         lead = self.patch.components[self.lead_delay]
         ls, lo = f"s{self.L.signal[lead.id]}", self.L.poff[lead.id]
-        lines = []
-        if start:
-            lines += [f"{s}n = int(p[{o + 2}])",
-                      f"{s}b = int(p[{o + 3}])",
-                      f"{s}w = k - int(k * (1.0 / {s}n)) * {s}n",
-                      f"while {s}w < 0:",
-                      f"    {s}w += {s}n",
-                      f"while {s}w >= {s}n:",
-                      f"    {s}w -= {s}n"]
+        lines = self.ring_index(s, o) if start else []
 
         def ring_sum(g: str) -> str:   # Σ q_j · sample j, the weights and indices of delay g
             y = "0.0"
@@ -777,7 +863,11 @@ class _Emitter:
         for c in self.patch.of_kind("delay"):
             src = c.ports["input"].source
             o = self.L.poff[c.id]
-            if self.L.delay_hermite(c):
+            if self.L.delay_hermite(c) and self.inline_delays:   # the ring index from hermite_read
+                s = f"s{self.L.signal[c.id]}"
+                lines += [f"{self.ring}[{s}b + {s}w] = {self.ref(src)}",
+                          f"{self.ring}[{s}b + {s}n + {s}w] = {fmt.format(self.L.state[src])}"]
+            elif self.L.delay_hermite(c):
                 du = fmt.format(self.L.state[src])
                 lines.append(f"delay_write2({self.ring}, p, {o}, k, {self.ref(src)}, {du}){self.d.end}")
             elif self.inline_delays:       # the ring index from delay_read
@@ -879,12 +969,16 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
 
     folded, coefficients = fold_derivatives(patch, layout) if rounding == "fast" else ({}, [])
 
-    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
-             keep: str | None = None) -> list[str]:
+    def emitter(xfmt: str, keep: str | None = None) -> _Emitter:
         e = _Emitter(patch, layout)
         e.xfmt = xfmt
         e.folded = folded
         e.inline_delays, e.ring, e.delay_keep = True, "mb", keep
+        return e
+
+    def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
+             keep: str | None = None) -> list[str]:
+        e = emitter(xfmt, keep)
         head = [f"t = k * h + {at}"] if (timed and at) else []  # a stage's time, as the loop passes it
         return [indent + ln for ln in head + e.evaluation(comps, start, out)]
 
@@ -990,8 +1084,9 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
             f"{J3}if st == 2 or (st == 1 and stop_on_overload):",
             f"{J4}break",
             f"{J3}if n == spi:",
-            f"{J4}break",
-            f"{J3}if method == 0:"]
+            f"{J4}break"]
+    advance = len(src)    # the step's advance from here (split at located switchings below)
+    src += [f"{J3}if method == 0:"]
     src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
     if stages == "unrolled":
         src += [f"{J3}elif method == 1:"]
@@ -1029,6 +1124,8 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
         src += [f"{J4}else:"]
     J = J4 if stages == "unrolled" else J5
     src += [f"{J}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    if located(patch):
+        src[advance:] = _located_advance(patch, layout, emitter, J3)
     within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
     src += [f"{J3}nstep += 1",
             f"{J3}krem += 1",
@@ -1081,23 +1178,149 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
 
 
 
+def _located_advance(patch: Patch, layout: Layout, emitter, ind: str) -> list[str]:
+    """The fused loop's step from the step start's (``x{j}``, ``d{j}``) for a patch with
+    located elements: :data:`RUN_STEPS_LOCATE_SOURCE`'s ``_advance`` / ``probe`` / ``_locate``
+    / ``event`` written out over scalar locals, the same operations in the same order (so the
+    trace is bit-identical with the generic located loop), without its calls per stage.
+
+    One copy of the advance serves the trial step to ``t1`` and the partial step to a located
+    switching (``part``), so each evaluation is written out once: the trial's end state
+    ``y{j}`` and its slopes ``f{j}``, the located elements' margins ``gb{q}`` there and
+    ``ga{q}`` at the step's start ``(x{j}, ta)``; the Illinois search for each crossing over
+    the Hermite dense output (states ``a{j}``, margins ``gl{q}``); at the switching the
+    step-start evaluation with element ``jev`` switching, into ``(x{j}, d{j})``."""
+    comps = [patch.components[cid] for cid in patch.order]
+    timed = needs_time(patch)
+    nx, nl = layout.n_states, len(located(patch))
+    rng, locs = range(nx), range(nl)
+    i1, i2, i3, i4, i5 = (ind + " " * (4 * q) for q in range(1, 6))
+    v_store = re.compile(r"^\s*v\[\d+\] = s\d+$")
+
+    def at(tex: str, indent: str) -> list[str]:
+        return [f"{indent}t = {tex}"] if timed else []
+
+    def stage(xfmt: str, out: str, tex: str, indent: str) -> list[str]:
+        return at(tex, indent) + [indent + ln for ln in emitter(xfmt).evaluation(comps, False, out)]
+
+    def probe(xfmt: str, out: str, tex: str, g: str, indent: str) -> list[str]:
+        e = emitter(xfmt)
+        lines = e.evaluation(comps, False, out) + [re.sub(r"\bg\[(\d+)\]", rf"{g}\1", ln)
+                                                   for ln in e.margins()]
+        return at(tex, indent) + [indent + ln for ln in lines]
+
+    def pick(g: str) -> str:          # g{jl}
+        expr = f"{g}{nl - 1}"
+        for q in reversed(range(nl - 1)):
+            expr = f"({g}{q} if jl == {q} else {expr})"
+        return expr
+
+    e = emitter("x{}")
+    e.event = True
+    event = [ln for ln in e.evaluation(comps, True, "d{}", time=False) if not v_store.match(ln)]
+    out = [f"{ind}ta = k * h",
+           f"{ind}t1 = ta + h",
+           f"{ind}hs = t1 - ta",
+           f"{ind}part = False",
+           f"{ind}nev = 0",
+           f"{ind}th = hs",
+           f"{ind}jev = -1",
+           f"{ind}while True:",
+           f"{i1}if method == 0:"]
+    out += [f"{i2}y{j} = x{j} + hs * d{j}" for j in rng]
+    out += [f"{i1}elif method == 1:"]
+    out += [f"{i2}a{j} = x{j} + hs * d{j}" for j in rng]
+    out += stage("a{}", "b{}", "ta + hs", i2)
+    out += [f"{i2}y{j} = x{j} + (hs * 0.5) * (d{j} + b{j})" for j in rng]
+    out += [f"{i1}else:"]
+    out += [f"{i2}a{j} = x{j} + (hs * 0.5) * d{j}" for j in rng]
+    out += stage("a{}", "b{}", "ta + 0.5 * hs", i2)
+    out += [f"{i2}a{j} = x{j} + (hs * 0.5) * b{j}" for j in rng]
+    out += stage("a{}", "c{}", "ta + 0.5 * hs", i2)
+    out += [f"{i2}a{j} = x{j} + hs * c{j}" for j in rng]
+    out += stage("a{}", "e{}", "ta + hs", i2)
+    out += [f"{i2}y{j} = x{j} + (hs / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    # the partial step reached the switching: the event there, then a trial step to t1 again
+    out += [f"{i1}if part:", f"{i2}ta = ta + th"] + [f"{i2}x{j} = y{j}" for j in rng]
+    out += at("ta", i2) + [i2 + ln for ln in event]
+    out += [f"{i2}part = False", f"{i2}nev += 1", f"{i2}hs = t1 - ta", f"{i2}continue",
+            f"{i1}if nev == {MAX_EVENTS}:", f"{i2}break"]
+    out += probe("y{}", "f{}", "t1", "gb", i1)
+    out += [f"{i1}if not (" + " or ".join(f"gb{q} > 0.0" for q in locs) + "):", f"{i2}break"]
+    out += probe("x{}", "u{}", "ta", "ga", i1)
+    out += [f"{i1}th = hs",
+            f"{i1}jev = -1",
+            f"{i1}for jl in range({nl}):",
+            f"{i2}gbj = {pick('gb')}",
+            f"{i2}if gbj > 0.0:",
+            f"{i3}gaj = {pick('ga')}",
+            f"{i3}tj = 0.0",
+            f"{i3}if not (gaj > 0.0):",   # _locate: Illinois on the margin along the dense output
+            f"{i4}lo_a = 0.0",
+            f"{i4}lo_fa = gaj",
+            f"{i4}lo_b = hs",
+            f"{i4}lo_fb = gbj",
+            f"{i4}lo_side = 0",
+            f"{i4}for lo_it in range(60):",
+            f"{i5}if lo_b - lo_a <= 1e-15 * (abs(ta) + hs):",
+            f"{i5}    break",
+            f"{i5}lo_c = lo_b - lo_fb * (lo_b - lo_a) / (lo_fb - lo_fa)",
+            f"{i5}if not (lo_c > lo_a and lo_c < lo_b):",
+            f"{i5}    lo_c = 0.5 * (lo_a + lo_b)",
+            f"{i5}lo_s = lo_c / hs",                     # support.hermite_state
+            f"{i5}lo_q = 1.0 - lo_s",
+            f"{i5}lo_h00 = (1.0 + 2.0 * lo_s) * (lo_q * lo_q)",
+            f"{i5}lo_h10 = (lo_s * (lo_q * lo_q)) * hs",
+            f"{i5}lo_h01 = (lo_s * lo_s) * (3.0 - 2.0 * lo_s)",
+            f"{i5}lo_h11 = ((lo_s * lo_s) * (lo_s - 1.0)) * hs"]
+    out += [f"{i5}a{j} = ((lo_h00 * x{j} + lo_h10 * d{j}) + lo_h01 * y{j}) + lo_h11 * f{j}" for j in rng]
+    out += probe("a{}", "u{}", "ta + lo_c", "gl", i5)
+    out += [f"{i5}lo_fc = {pick('gl')}",
+            f"{i5}if lo_fc > 0.0:",
+            f"{i5}    lo_b = lo_c",
+            f"{i5}    lo_fb = lo_fc",
+            f"{i5}    if lo_side == 1:",
+            f"{i5}        lo_fa *= 0.5",
+            f"{i5}    lo_side = 1",
+            f"{i5}else:",
+            f"{i5}    lo_a = lo_c",
+            f"{i5}    lo_fa = lo_fc",
+            f"{i5}    if lo_side == -1:",
+            f"{i5}        lo_fb *= 0.5",
+            f"{i5}    lo_side = -1",
+            f"{i4}tj = lo_b",
+            f"{i3}if jev < 0 or tj < th:",
+            f"{i4}th = tj",
+            f"{i4}jev = jl",
+            f"{i1}if th >= hs:",
+            f"{i2}break",
+            f"{i1}hs = th",
+            f"{i1}part = True"]
+    return out + [f"{ind}x{j} = y{j}" for j in rng]
+
+
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
                          fused: bool = True, rounding: str = "exact", stages: str = "unrolled") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
-    Unchunked, the run loop is :func:`_fused_run_steps` (``fused=False`` keeps the generic
-    loop calling ``start``/``stage``; both give the same trace).  ``rounding="fast"`` gives the
+    Unchunked, the run loop is :func:`_fused_run_steps`, with located elements too (their
+    step split at the switchings written out: :func:`_located_advance`); ``fused=False`` keeps
+    the generic loop calling ``start``/``stage`` (and ``probe``/``event``); both give the same
+    trace.  ``rounding="fast"`` gives the
     fused loop folded derivatives (:func:`fold_derivatives`) and FMA contraction: faster, and
     not bit-identical with the other kernels (the generic and chunked loops are the same in
     both roundings)."""
     comps = [patch.components[cid] for cid in patch.order]
     out = [HEADER]
     loop = LOOP_SOURCE
+    whole = chunk is None or len(comps) <= chunk
     if located(patch):
-        out.append(locate_functions(patch, layout, comps))
-        loop, fused = LOCATE_LOOP_SOURCE, False
-    if chunk is None or len(comps) <= chunk:
+        rounding = "exact"     # the fused loop's located step is written without folding
+        if not (whole and fused and layout.n_states > 0):   # the generic located loop's helpers
+            out.append(locate_functions(patch, layout, comps))
+            loop = LOCATE_LOOP_SOURCE
+    if whole:
         for mode in ("start", "stage"):
             e = _Emitter(patch, layout)
             is_start = mode == "start"
