@@ -97,3 +97,18 @@ def test_a_transient_non_finite_value_inside_an_interval_is_not_lost():
     _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
     st_t, t = runs["table"]
     _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
+
+
+@no_cc
+def test_a_function_of_time_that_is_nan_at_one_step_stops_the_run_like_the_checked_kernels():
+    """sin(t − 1.5)/(t − 1.5) is 0/0 at the step start t = 150 · 0.01 = 1.5 exactly (and only
+    there), in the middle of the second interval; it feeds nothing."""
+    comps = RAMP + [{"id": "f", "type": "function", "expr": "sin(t - 1.5) / (t - 1.5)"}]
+    patch, runs = _runs(comps, 0.01, 4, 100, "flag")
+    st, a = runs["straight"]
+    assert st == 2
+    assert a.time == 1.5
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 4, 100)
+    _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
+    st_t, t = runs["table"]
+    _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)

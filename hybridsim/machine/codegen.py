@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import re
 
+from .components import NAN_FROM_FINITE
 from .layout import Layout
 from .patchboard import Component, Patch
 from .timefunc import compile_function, infix
@@ -964,6 +965,11 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     nx = layout.n_states
     rng = range(nx)
     watched = [int(i) for i in layout.watched()]
+    # the watched outputs that can turn NaN from finite inputs, for one step: their latched
+    # peak keeps a NaN (every other NaN comes from an inf or a NaN already latched upstream,
+    # or stays in a state), which the lazy test must see
+    sticky = {int(layout.signal[cid]) for cid in patch.order
+              if patch.components[cid].type.name in NAN_FROM_FINITE}
 
     timed = needs_time(patch)
 
@@ -1060,7 +1066,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     src += start_body
     # The overload lamps on the fast path: while every watched |v| is within its limit
     # lim[i] (the threshold while its lamp is off, 1e300 once lit), _check would only raise
-    # the latched peaks, kept here in locals (pk; a NaN sticks, for the lazy test).  Otherwise
+    # the latched peaks, kept here in locals (pk; a NaN at an output in NAN_FROM_FINITE sticks, for the lazy test).  Otherwise
     # the peaks are stored and _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
     src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
@@ -1068,6 +1074,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
         src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
     # (pk != pk: a NaN once latched is kept, or the next finite value would hide it)
     src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
+                                 if i in sticky else f"{J4}pk{i} = pk{i} if abs(s{i}) <= pk{i} else abs(s{i})"
                                  for i in watched] + [
             f"{J4}st = 0",
             f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [

@@ -191,6 +191,10 @@ COMPONENT_TYPES: dict[str, ComponentType] = {t.name: t for t in [
 
 #: Types whose output is a logic level (0/1) rather than an analog voltage.
 LOGIC_TYPES = frozenset({"comparator", "and", "or", "not", "flipflop", "monostable", "edge"})
+#: Types whose output can be NaN while every input is finite: the divider (0/0) and a function
+#: of time (an expression such as sin(t)/t at t = 0).  Every other type gives a non-finite
+#: output only from a non-finite input, or overflows to ±inf, which a latched peak keeps.
+NAN_FROM_FINITE = frozenset({"divider", "function"})
 #: Types that may carry ``locate: true`` (the step is split at their switching instant).
 LOCATABLE = frozenset({"comparator", "relay"})
 #: Integrator ports that take logic signals.
