@@ -84,6 +84,25 @@ def cli_error(argv: list[str], capsys) -> str:
     return flat
 
 
+#: An oscillator x/v driven by a relay with hysteresis through a pot, with a limiter, dead band,
+#: comparator-driven switch and track-and-hold, a delay and a multiplier on it: the core of
+#: the every-kind patches that compare kernels (tests/test_kernels.py, tests/test_stage_loop.py).
+RELAY_OSCILLATOR_CORE = (
+    {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
+    {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},
+    {"id": "nv", "type": "inverter", "inputs": ["v"]},
+    {"id": "rl", "type": "relay", "input": "x", "deadband": 0.2, "hysteresis": 0.05, "magnitude": 0.5},
+    {"id": "kr", "type": "pot", "setting": 0.01, "input": "rl"},
+    {"id": "lim", "type": "limiter", "input": "v", "low": -0.3, "high": 0.3},
+    {"id": "db", "type": "deadband", "input": "lim", "width": 0.1},
+    {"id": "cmp", "type": "comparator", "inputs": ["x"], "hysteresis": 0.1},
+    {"id": "sw", "type": "switch", "control": "cmp", "a": "db", "b": "lim"},
+    {"id": "th", "type": "track_hold", "input": "x", "control": "cmp"},
+    {"id": "dl", "type": "delay", "input": "x", "time": 0.05},
+    {"id": "m", "type": "multiplier", "x": "x", "y": "dl"},
+)
+
+
 def make_patch(*components: dict, name: str = "test"):
     """A validated patch from component mappings."""
     from hybridsim.machine import patch_from_mapping

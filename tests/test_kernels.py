@@ -15,7 +15,7 @@ from hybridsim.machine import AnalogConsole, load_patchboard
 from hybridsim.machine import kernel as kernel_mod
 from hybridsim.tape import load_tape
 
-from conftest import PATCHBOARDS, RUNTAPES, make_patch
+from conftest import PATCHBOARDS, RELAY_OSCILLATOR_CORE, RUNTAPES, make_patch
 from reference_eval import ReferenceMachine
 
 EXAMPLES = ["harmonic", "damped", "vanderpol", "lorenz", "bouncing_ball"]
@@ -56,18 +56,7 @@ def test_dac_schedule_matches_reference_stairstep():
 def _patch_for_kinds(noise: bool = True):
     """A patch using every memoryless and sampled element, to compare kernels on."""
     comps = [
-        {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
-        {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},
-        {"id": "nv", "type": "inverter", "inputs": ["v"]},
-        {"id": "rl", "type": "relay", "input": "x", "deadband": 0.2, "hysteresis": 0.05, "magnitude": 0.5},
-        {"id": "kr", "type": "pot", "setting": 0.01, "input": "rl"},
-        {"id": "lim", "type": "limiter", "input": "v", "low": -0.3, "high": 0.3},
-        {"id": "db", "type": "deadband", "input": "lim", "width": 0.1},
-        {"id": "cmp", "type": "comparator", "inputs": ["x"], "hysteresis": 0.1},
-        {"id": "sw", "type": "switch", "control": "cmp", "a": "db", "b": "lim"},
-        {"id": "th", "type": "track_hold", "input": "x", "control": "cmp"},
-        {"id": "dl", "type": "delay", "input": "x", "time": 0.05},
-        {"id": "m", "type": "multiplier", "x": "x", "y": "dl"},
+        *(dict(c) for c in RELAY_OSCILLATOR_CORE),
         {"id": "f", "type": "dfg", "input": "x", "x": [-1, 0, 1], "y": [-0.5, 0.1, 0.9]},
         {"id": "n", "type": "noise", "amplitude": 0.05, "interval": 0.02, "seed": 3},
         {"id": "s", "type": "summer", "inputs": ["sw", "th", "m", "f", "n"]},

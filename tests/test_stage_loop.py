@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import make_patch
+from conftest import RELAY_OSCILLATOR_CORE, make_patch
 from hybridsim.machine import AnalogConsole, c_emitter
 from hybridsim.machine import kernel as kernel_mod
 from hybridsim.machine.codegen import straight_line_source
@@ -28,21 +28,10 @@ H = 0.01
 #: integrator with hold, reset and load ports; small gains keep it bounded, so every element
 #: is live for the whole run.
 ALL_KINDS = [
-    {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
-    {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},
-    {"id": "nv", "type": "inverter", "inputs": ["v"]},
-    {"id": "rl", "type": "relay", "input": "x", "deadband": 0.2, "hysteresis": 0.05, "magnitude": 0.5},
-    {"id": "kr", "type": "pot", "setting": 0.01, "input": "rl"},
-    {"id": "lim", "type": "limiter", "input": "v", "low": -0.3, "high": 0.3},
-    {"id": "db", "type": "deadband", "input": "lim", "width": 0.1},
-    {"id": "cmp", "type": "comparator", "inputs": ["x"], "hysteresis": 0.1},
-    {"id": "sw", "type": "switch", "control": "cmp", "a": "db", "b": "lim"},
-    {"id": "th", "type": "track_hold", "input": "x", "control": "cmp"},
-    {"id": "dl", "type": "delay", "input": "x", "time": 0.05},
+    *(dict(c) for c in RELAY_OSCILLATOR_CORE),
     {"id": "dl2", "type": "delay", "input": "nv", "time": 0.05, "initial": 0.1},
     {"id": "dl3", "type": "delay", "input": "x", "time": 0.07},
     {"id": "dh", "type": "delay", "input": "v", "time": 0.03},
-    {"id": "m", "type": "multiplier", "x": "x", "y": "dl"},
     {"id": "r", "type": "reference", "value": 0.5},
     {"id": "ab", "type": "abs", "input": "x"},
     {"id": "sg", "type": "sign", "input": "v"},
