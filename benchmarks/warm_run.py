@@ -154,29 +154,11 @@ def _child(log: str, argv: list[str]) -> int:
     return rc
 
 
-def run_env(tmp: str | Path) -> dict[str, str]:
-    """The measured processes' environment: as after an install, Python's bytecode cache
-    written and used (an environment that sets PYTHONDONTWRITEBYTECODE has every process
-    compile hybridsim's modules, ~0.1 s CPU, which an installed user does not pay); kept
-    under ``tmp`` (PYTHONPYCACHEPREFIX), not beside the package's sources."""
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
-    return env
-
-
 def _timed(cmd: list[str], env: dict | None = None) -> tuple[float, float, float, int]:
-    """(wall s, CPU s of the process and its children, peak RSS MB, exit code) of one process,
-    measured from a wrapper process of its own (its children's rusage is theirs alone)."""
-    wrapper = ("import resource, subprocess, sys, time\n"
-               "t0 = time.perf_counter(); r = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, "
-               "stderr=subprocess.DEVNULL)\n"
-               "wall = time.perf_counter() - t0\n"
-               "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
-               "print(r.returncode, wall, u.ru_utime + u.ru_stime, u.ru_maxrss)\n")
-    r = subprocess.run([sys.executable, "-c", wrapper, *cmd], capture_output=True, text=True, env=env,
-                       cwd=str(ROOT), timeout=900)
-    rc, wall, cpu, rss = r.stdout.split()
-    return float(wall), float(cpu), int(rss) / 1024.0, int(rc)
+    """(wall s, CPU s of the process and its children, peak RSS MB, exit code) of one process."""
+    from hybridsim.bench.process import time_process   # not at the top: the child imports this file
+    rc, wall, cpu, rss = time_process(cmd, ROOT, env)
+    return wall, cpu, rss, rc
 
 
 def _parts(tape: Path, out: Path, env: dict[str, str]) -> dict[str, float]:
@@ -211,7 +193,8 @@ def measure(tape: Path, processes: int, cold: int) -> dict:
     with tempfile.TemporaryDirectory(prefix="hybridsim-warm-") as tmp, Progress(transient=True) as bar:
         task = bar.add_task(f"warm runs of {tape.name}", total=processes * 3 + cold + 1)
         base = [*hybridsim_command(), "run", str(tape), "--out", f"{tmp}/out"]
-        renv = run_env(tmp)
+        from hybridsim.bench.process import installed_env
+        renv = installed_env(tmp)
         _timed(base + ["--quiet"], env=renv)   # the kernel and bytecode caches warm, the font cache built
         bar.advance(task)
         for i in range(processes):

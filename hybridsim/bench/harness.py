@@ -162,28 +162,18 @@ class _Bench:
 
     def warm_run(self, path: Path) -> dict:
         """Process time of a whole ``hybridsim run TAPE`` with the kernel cache warm."""
-        import subprocess
         import sys
         import tempfile
-        wrapper = ("import resource, subprocess, sys, time\n"
-                   "t0 = time.perf_counter(); r = subprocess.run(sys.argv[1:], capture_output=True)\n"
-                   "wall = time.perf_counter() - t0\n"
-                   "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
-                   "print(r.returncode, wall, u.ru_utime + u.ru_stime, u.ru_maxrss)\n")
+        from .process import installed_env, time_process
+
         def timed(cmd: list[str]) -> tuple[float, float, float]:
-            r = subprocess.run([sys.executable, "-c", wrapper] + cmd, capture_output=True, text=True,
-                               cwd=str(self.root), env=env)
-            rc, wall, cpu, rss = r.stdout.split()
-            if int(rc) != 0:
+            rc, wall, cpu, rss = time_process(cmd, self.root, env)
+            if rc != 0:
                 raise RuntimeError(f"{' '.join(cmd[2:4])} exited {rc}")
-            return float(wall), float(cpu), int(rss) / 1024.0
+            return wall, cpu, rss
         reps = 2 if self.quick else 4
         with tempfile.TemporaryDirectory(prefix="hybridsim-bench-run-") as outdir:
-            # as after an install: Python's bytecode cache written (under outdir, not beside
-            # the sources) and used; PYTHONDONTWRITEBYTECODE would have every process compile
-            # hybridsim's modules
-            env = {k: v for k, v in __import__("os").environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-            env["PYTHONPYCACHEPREFIX"] = str(Path(outdir) / "pycache")
+            env = installed_env(outdir)
             cmd = [sys.executable, "-m", "hybridsim.cli", "run", str(path), "--quiet", "--out", outdir]
             try:
                 rows = [timed(cmd) for _ in range(reps)]     # the first warms the cache
