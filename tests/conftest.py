@@ -86,7 +86,7 @@ def cli_error(argv: list[str], capsys) -> str:
 
 #: An oscillator x/v driven by a relay with hysteresis through a pot, with a limiter, dead band,
 #: comparator-driven switch and track-and-hold, a delay and a multiplier on it: the core of
-#: the every-kind patches that compare kernels (tests/test_kernels.py, tests/test_stage_loop.py).
+#: the every-kind patches that compare kernels (tests/test_kernels.py, tests/test_lean_pipeline.py).
 RELAY_OSCILLATOR_CORE = (
     {"id": "v", "type": "integrator", "inputs": ["x", {"from": "kr", "gain": 10}]},
     {"id": "x", "type": "integrator", "ic": 0.9, "inputs": ["nv"]},

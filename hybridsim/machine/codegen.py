@@ -692,16 +692,9 @@ class _Emitter:
         same operations on the same numbers; a delay of another geometry calls the helper
         (writing each one out would triple the kernel's cold compile time).  ``delay_keep``: "save" keeps the output (a
         stage at ``k·h + h/2``), "load" takes it again (RK4's second stage at that time:
-        same time, same samples); "loop": in the stage loop (:func:`_fused_run_steps`), the
-        pass ``stg == 1`` takes the output kept by pass 0 (RK4's two half-step stages)."""
+        same time, same samples)."""
         if self.delay_keep == "load":
             return [f"{s} = {s}h"]
-        if self.delay_keep == "loop":   # the stage loop: its second pass (RK4's) reads again
-            self.delay_keep = None
-            lines = self.delay_read(s, o, start)
-            self.delay_keep = "loop"
-            return (["if stg == 1:", f"    {s} = {s}h", "else:"] + ["    " + ln for ln in lines]
-                    + [f"{s}h = {s}"])
         m = self.ring
         lead = self.patch.components[self.lead_delay]
         ls, lo = f"s{self.L.signal[lead.id]}", self.L.poff[lead.id]
@@ -943,8 +936,7 @@ def fold_derivatives(patch: Patch, layout: Layout) -> tuple[dict[str, list], lis
     return folded, lines
 
 
-def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
-                     stages: str = "unrolled") -> str:
+def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> str:
     """The run loop with ``start`` and every stage written out in the loop body over scalar
     locals (states ``x{j}``, stage states ``a{j}``, slopes ``d{j}``/``b{j}``/``c{j}``/``e{j}``):
     it is ``run_schedule`` itself (the generic signature; a whole schedule, the DAC rows
@@ -1004,10 +996,6 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
            "                 dac_ramp, dac_table, rec_idx, rec_every, rec_t, rec_v, cnt, watch, thr, ovl_t, ovl_peak,",
            "                 stop_on_overload, done):"]
     src += [f"    x{j} = x[{j}]" for j in rng] + ["    #M_LOAD#"]
-    if stages == "loop":   # the stage loop's slopes and kept delay outputs: defined on every path
-        src += [f"    {v}{j} = 0.0" for v in "bceq" for j in rng] + ["    ts = 0.0"]
-        src += [f"    s{layout.signal[c.id]}h = 0.0" for c in patch.of_kind("delay")
-                if not layout.delay_hermite(c)]
     # Overload fast path: valid when ``watch`` is the layout's list and every peak is
     # finite at entry; otherwise the generic _check is called every step.
     reload = [f"pk{i} = ovl_peak[{i}]" for i in watched]  # latched peaks kept in locals
@@ -1049,7 +1037,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
             f"{I3}st = 0",
             f"{I3}for n in range(spi + 1):",
             f"{I4}k = kb + n"]
-    J3, J4, J5, J6 = I4, I5, I6, " " * 28          # the step loop's indents
+    J3, J4, J5 = I4, I5, I6          # the step loop's indents
     start_body = body(True, "x{}", "d{}", J3)
     # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
     # light), the interval's last step start (v is the console's state after a call).  Valid
@@ -1095,42 +1083,18 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     advance = len(src)    # the step's advance from here (split at located switchings below)
     src += [f"{J3}if method == 0:"]
     src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
-    if stages == "unrolled":
-        src += [f"{J3}elif method == 1:"]
-        src += [f"{J4}a{j} = x{j} + h * d{j}" for j in rng]
-        src += body(False, "a{}", "b{}", J4, "h")
-        src += [f"{J4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
-        src += [f"{J3}else:"]
-        src += [f"{J4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
-        src += body(False, "a{}", "b{}", J4, "0.5 * h", "save")
-        src += [f"{J4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
-        src += body(False, "a{}", "c{}", J4, "0.5 * h", "load")
-        src += [f"{J4}a{j} = x{j} + h * c{j}" for j in rng]
-        src += body(False, "a{}", "e{}", J4, "h")
-    else:
-        # One stage evaluation in a loop of 1 (Heun) or 3 (RK4) passes: pass stg takes its
-        # stage state and time — the same expressions as the unrolled stages, each stage's
-        # increment written out on its own (no x + 0·k, which is not x for an infinite k) —
-        # and its slopes q are kept as b, c, e
-        src += [f"{J3}else:",
-                f"{J4}for stg in range(1 if method == 1 else 3):",
-                f"{J5}if method == 1:"]
-        src += [f"{J6}a{j} = x{j} + h * d{j}" for j in rng] + [f"{J6}ts = h"]
-        src += [f"{J5}elif stg == 0:"]
-        src += [f"{J6}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng] + [f"{J6}ts = 0.5 * h"]
-        src += [f"{J5}elif stg == 1:"]
-        src += [f"{J6}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
-        src += [f"{J5}else:"]
-        src += [f"{J6}a{j} = x{j} + h * c{j}" for j in rng] + [f"{J6}ts = h"]
-        src += body(False, "a{}", "q{}", J5, "ts", "loop")
-        src += [f"{J5}if stg == 0:"] + [f"{J6}b{j} = q{j}" for j in rng]
-        src += [f"{J5}elif stg == 1:"] + [f"{J6}c{j} = q{j}" for j in rng]
-        src += [f"{J5}else:"] + [f"{J6}e{j} = q{j}" for j in rng]
-        src += [f"{J4}if method == 1:"]
-        src += [f"{J5}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
-        src += [f"{J4}else:"]
-    J = J4 if stages == "unrolled" else J5
-    src += [f"{J}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
+    src += [f"{J3}elif method == 1:"]
+    src += [f"{J4}a{j} = x{j} + h * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", J4, "h")
+    src += [f"{J4}x{j} = x{j} + (h * 0.5) * (d{j} + b{j})" for j in rng]
+    src += [f"{J3}else:"]
+    src += [f"{J4}a{j} = x{j} + (h * 0.5) * d{j}" for j in rng]
+    src += body(False, "a{}", "b{}", J4, "0.5 * h", "save")
+    src += [f"{J4}a{j} = x{j} + (h * 0.5) * b{j}" for j in rng]
+    src += body(False, "a{}", "c{}", J4, "0.5 * h", "load")
+    src += [f"{J4}a{j} = x{j} + h * c{j}" for j in rng]
+    src += body(False, "a{}", "e{}", J4, "h")
+    src += [f"{J4}x{j} = x{j} + (h / 6.0) * (((d{j} + 2.0 * b{j}) + 2.0 * c{j}) + e{j})" for j in rng]
     if located(patch):
         src[advance:] = _located_advance(patch, layout, emitter, J3)
     within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
@@ -1308,7 +1272,7 @@ def _located_advance(patch: Patch, layout: Layout, emitter, ind: str) -> list[st
 
 
 def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
-                         fused: bool = True, rounding: str = "exact", stages: str = "unrolled") -> str:
+                         fused: bool = True, rounding: str = "exact") -> str:
     """Numba source for ``patch``: ``start``/``stage`` (optionally chunked) and the run loop.
 
     Unchunked, the run loop is :func:`_fused_run_steps`, with located elements too (their
@@ -1338,7 +1302,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
-            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding, stages)
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)

@@ -46,13 +46,6 @@ TABLE_THRESHOLD = 400
 #: functions against 2.3 µs/step in one, same machine and load), so a patch of up to 128
 #: stays one function.
 CHUNK = 128
-#: Patches of at least this many components get the fused loop's stage evaluation written
-#: once, in a loop over the stages (:func:`codegen._fused_run_steps`, ``stages="loop"``);
-#: the others (``None``: every patch) get every stage written out (``"unrolled"``).  Both
-#: give the same trace.  Measured (README, "Compile time of the straight-line kernel"): with
-#: the lean pipeline the loop compiles no faster (the front end's cost was the SSA
-#: reconstruction, not the length) and steps 10-12 % slower, so no patch takes it.
-STAGE_LOOP_FROM: int | None = None
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
@@ -169,10 +162,7 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     else:
         chunk = CHUNK if len(patch.components) > CHUNK else None
         rounding = "fast" if kind == "fast" else "exact"
-        stages = ("loop" if STAGE_LOOP_FROM is not None and len(patch.components) >= STAGE_LOOP_FROM
-                  else "unrolled")
-        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding,
-                                                   stages=stages),
+        module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
                               patch.wiring_key())
         prog = _dummy_prog()
     return Kernel(patch=patch, layout=layout, kind=kind, module=module, prog=prog,

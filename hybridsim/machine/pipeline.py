@@ -13,7 +13,7 @@ and so the machine code's floating-point operations, are the same.
 :class:`KernelCompiler` keeps only what that source needs: bytecode to IR, its clean-up, type
 inference (each builtin call's signature resolved once: :class:`MemoTypeInference`), the
 legality checks and the lowering — the same lowering as the default pipeline,
-so traces are bit for bit those of a kernel compiled with it (``tests/test_stage_loop.py``).
+so traces are bit for bit those of a kernel compiled with it (``tests/test_lean_pipeline.py``).
 It is used with ``@njit(pipeline_class=KernelCompiler)`` by the generated modules only.
 """
 from __future__ import annotations

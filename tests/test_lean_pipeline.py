@@ -1,13 +1,12 @@
-"""The fused loop's stage loop and the lean compiler pipeline change no bit of any trace.
+"""The lean compiler pipeline and the shared chunks change no bit of any trace.
 
-The fused straight-line loop can write its stage evaluation once, in a loop over RK4's three
-(Heun's one) stages (``stages="loop"``), where it writes every stage out
-(``"unrolled"``, the default: ``kernel.STAGE_LOOP_FROM`` chooses by size); every
-generated function is compiled by :class:`hybridsim.machine.pipeline.KernelCompiler` (no SSA
-reconstruction); the chunked kernel shares one function per chunk between step start and
-stage.  Each must give traces, lamps (first time, peak), stop points, sampled memory and
-final state equal bit for bit to the other writing, to the table kernel and to the patch's
-C without FMA, for every method and every component kind; a difference of one ulp fails."""
+Every generated function is compiled by :class:`hybridsim.machine.pipeline.KernelCompiler`
+(numba's nopython pipeline without SSA reconstruction and the passes the generated source
+never needs); the chunked kernel shares one function per chunk between step start and stage.
+The fused loop (lean pipeline) must give traces, lamps (first time, peak), stop points,
+sampled memory and final state equal bit for bit to the table kernel (numba's own pipeline),
+to the chunked kernel and to the patch's C without FMA, for every method and every
+component kind; a difference of one ulp fails."""
 from __future__ import annotations
 
 import numpy as np
@@ -21,7 +20,7 @@ from hybridsim.machine.layout import Layout
 
 H = 0.01
 
-#: Every element kind the fused loop writes (no located one: those take the generic loop):
+#: Every element kind the fused loop writes (no located one: tests/test_fused_located.py has those):
 #: an oscillator x/v driven by a relay with hysteresis, through limiter, deadband, switch,
 #: track-and-hold, Lagrange and Hermite delays, multiplier, divider, square root, dfg, noise,
 #: functions of time, logic (comparators, and/or/not, flip-flop, monostable, edges) and an
@@ -74,10 +73,8 @@ BLOWUP = [
     {"id": "w", "type": "integrator", "inputs": ["z", "u"]}]
 
 
-def _run(patch, method, n_int, spi, kind="straight", stage_loop_from=0, chunk=None,
-         monkeypatch=None):
+def _run(patch, method, n_int, spi, kind="straight", chunk=None, monkeypatch=None):
     if monkeypatch is not None:
-        monkeypatch.setattr(kernel_mod, "STAGE_LOOP_FROM", stage_loop_from)
         monkeypatch.setattr(kernel_mod, "CHUNK", chunk or 10_000)
     c = AnalogConsole(patch, step=H, method=method, record=list(patch.order), kernel=kind)
     st = c.run_schedule(n_int, spi)
@@ -98,56 +95,34 @@ def _same(a, b, what):
         np.testing.assert_array_equal(a[i], b[i], err_msg=f"{what}: {name}")   # NaN == NaN
 
 
-def test_the_loop_writes_one_stage_evaluation_and_the_unrolled_writing_four():
-    patch = make_patch(*ALL_KINDS)
-    lay = Layout(patch)
-    loop = straight_line_source(patch, lay, stages="loop")
-    unrolled = straight_line_source(patch, lay)
-    run_l, run_u = (s[s.index("def run_schedule("):] for s in (loop, unrolled))
-    assert "for stg in range(1 if method == 1 else 3):" in run_l
-    assert "for stg in" not in run_u
-    # the relay's output line (its held state) once per evaluation: the step start (twice: a
-    # mode change evaluates again), then one stage evaluation, or Heun's and RK4's three
-    rl = "s%d = p_" % lay.signal["rl"]
-    assert run_l.count(rl) == 3 and run_u.count(rl) == 6
-    assert len(run_l) < 0.9 * len(run_u)
-
-
 @pytest.mark.parametrize("method", ["euler", "heun", "rk4"])
-def test_every_kind_the_stage_loop_is_bit_identical_to_the_unrolled_table_and_c(method, monkeypatch):
+def test_every_kind_the_fused_loop_is_bit_identical_to_the_table_kernel_and_c(method, monkeypatch):
     patch = make_patch(*ALL_KINDS)
     n_int, spi = 12, 25
-    loop = _run(patch, method, n_int, spi, stage_loop_from=0, monkeypatch=monkeypatch)
-    unrolled = _run(patch, method, n_int, spi, stage_loop_from=10**9, monkeypatch=monkeypatch)
+    fused = _run(patch, method, n_int, spi, monkeypatch=monkeypatch)
     table = _run(patch, method, n_int, spi, kind="table")
     # the run exercised the sampled elements (not a trivially constant trace)
-    tr = dict(zip(patch.order, loop[1].T))
-    assert loop[0] == 0 and sum(loop[7].values()) > 0          # the relay switched
+    tr = dict(zip(patch.order, fused[1].T))
+    assert fused[0] == 0 and sum(fused[7].values()) > 0          # the relay switched
     assert 0.0 < tr["mo"].mean() < 1.0 and 0.0 < tr["cmp"].mean() < 1.0
     assert np.ptp(tr["th"]) > 0.1 and np.ptp(tr["y"]) > 0.0
-    for name, other in (("unrolled", unrolled), ("table", table)):
-        _same(loop, other, name)
-        np.testing.assert_array_equal(loop[5], other[5], err_msg=f"{name}: final state")
-        assert loop[7] == other[7], name
-    # the sampled memory as the other writing leaves it (the table kernel keeps some slots
-    # of its own)
-    np.testing.assert_array_equal(loop[6], unrolled[6], err_msg="unrolled: sampled memory")
+    _same(fused, table, "table")
+    np.testing.assert_array_equal(fused[5], table[5], err_msg="table: final state")
+    assert fused[7] == table[7], "table"
     if c_emitter.find_compiler():
-        _same(loop, _c_twin(patch, method, n_int, spi), "C without FMA")
+        _same(fused, _c_twin(patch, method, n_int, spi), "C without FMA")
 
 
 @pytest.mark.parametrize("method", ["heun", "rk4"])
-def test_a_stage_that_goes_infinite_stops_where_the_unrolled_and_table_kernels_stop(method, monkeypatch):
+def test_a_stage_that_goes_infinite_stops_where_the_table_kernel_stops(method, monkeypatch):
     patch = make_patch(*BLOWUP)
-    loop = _run(patch, method, 10, 5, stage_loop_from=0, monkeypatch=monkeypatch)
-    unrolled = _run(patch, method, 10, 5, stage_loop_from=10**9, monkeypatch=monkeypatch)
+    fused = _run(patch, method, 10, 5, monkeypatch=monkeypatch)
     table = _run(patch, method, 10, 5, kind="table")
-    assert loop[0] == 2                                  # a non-finite value stops the run
+    assert fused[0] == 2                                  # a non-finite value stops the run
     # |u| ≤ 0.05 from t = 0.2: the run stops within a step of it
-    assert 0.19 - 1e-12 <= loop[2][-1] <= 0.21 + 1e-12
-    for name, other in (("unrolled", unrolled), ("table", table)):
-        _same(loop, other, name)
-        np.testing.assert_array_equal(loop[5], other[5], err_msg=f"{name}: final state")
+    assert 0.19 - 1e-12 <= fused[2][-1] <= 0.21 + 1e-12
+    _same(fused, table, "table")
+    np.testing.assert_array_equal(fused[5], table[5], err_msg="table: final state")
 
 
 @pytest.mark.parametrize("method", ["euler", "rk4"])
@@ -159,7 +134,7 @@ def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkey
     assert "def _start_0(" in src and "def _stage_0(" in src and "def _eval_2(" in src
     assert "def _start_2(" not in src and "_eval_2(x, p, m, w, dx, k, h, t)" in src
     assert "def _deriv_" not in src and src.count("dx[") >= 4   # the derivatives in the chunks
-    base = _run(patch, method, 6, 25, stage_loop_from=0, monkeypatch=monkeypatch)
+    base = _run(patch, method, 6, 25, monkeypatch=monkeypatch)
     for chunk in (5,):
         got = _run(patch, method, 6, 25, chunk=chunk, monkeypatch=monkeypatch)
         _same(base, got, f"chunks of {chunk}")
