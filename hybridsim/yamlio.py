@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import stat
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -224,7 +225,10 @@ def as_number(value: Any) -> float | None:
     if isinstance(value, bool):
         return None
     if isinstance(value, (int, float)):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:     # an int beyond the floats (a Python caller's 10**400)
+            return math.inf if value > 0 else -math.inf
     if isinstance(value, str):
         try:
             return float(value.strip())
@@ -352,6 +356,21 @@ def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> Node:
     return result
 
 
+def _construct_int(loader: _LineLoader, node: yaml.ScalarNode) -> int:
+    """A YAML integer, refused at its line when no float holds it (``10**400`` written out:
+    every reader takes numbers as floats) or when Python will not convert it (more than 4300
+    digits), instead of an ``OverflowError`` or ``ValueError`` deep in a reader."""
+    try:
+        value = SafeConstructor.construct_yaml_int(loader, node)
+    except ValueError:
+        value = None
+    if value is None or abs(value) > sys.float_info.max:
+        raise loader._fail(f"an integer too large to be a number ({len(node.value):,} characters)",
+                           node.start_mark,
+                           f"a number of magnitude at most {sys.float_info.max:.3g}")
+    return value
+
+
 def _construct_sequence(loader: _LineLoader, node: yaml.SequenceNode) -> Seq:
     result = Seq(loader.construct_object(child, deep=True) for child in node.value)
     result.file = loader.hybridsim_file
@@ -363,6 +382,7 @@ def _construct_sequence(loader: _LineLoader, node: yaml.SequenceNode) -> Seq:
 for _loader in {_LineLoader, _FastLineLoader}:
     _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
     _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+    _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 
 
 def parse_yaml(text: str, file: str | None = None) -> Any:

@@ -33,6 +33,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     li.set_defaults(func=cmd_linearize)
 
 
+def _largest(M: np.ndarray) -> str:
+    """The largest magnitude in a block of the model; "-" for an empty block (a model without
+    inputs, outputs or a partition group's states)."""
+    return g(float(np.max(np.abs(M)))) if M.size else "-"
+
+
 def cmd_linearize(args: argparse.Namespace) -> int:
     con = design_console(args)
     sets = parse_assignments(args.set)
@@ -49,11 +55,11 @@ def cmd_linearize(args: argparse.Namespace) -> int:
     for gi in groups:
         for gj in groups:
             M = lin.block("A", gi, gj)
-            t.add_row(str(f"A[{gi} <- {gj}]"), f"{M.shape[0]} x {M.shape[1]}", g(float(np.max(np.abs(M)))))
+            t.add_row(str(f"A[{gi} <- {gj}]"), f"{M.shape[0]} x {M.shape[1]}", _largest(M))
         Bg = lin.block("B", gi)
-        t.add_row(str(f"B[{gi}]"), f"{Bg.shape[0]} x {Bg.shape[1]}", g(float(np.max(np.abs(Bg)))))
-    t.add_row("C", f"{lin.C.shape[0]} x {lin.C.shape[1]}", g(float(np.max(np.abs(lin.C)))))
-    t.add_row("D", f"{lin.D.shape[0]} x {lin.D.shape[1]}", g(float(np.max(np.abs(lin.D)))))
+        t.add_row(str(f"B[{gi}]"), f"{Bg.shape[0]} x {Bg.shape[1]}", _largest(Bg))
+    t.add_row("C", f"{lin.C.shape[0]} x {lin.C.shape[1]}", _largest(lin.C))
+    t.add_row("D", f"{lin.D.shape[0]} x {lin.D.shape[1]}", _largest(lin.D))
     con.print(t)
     ss = lin.state_space()
     con.print(str(f"trim residual {res.max_residual:.3e}; Jacobian check (Richardson vs central "

@@ -309,6 +309,7 @@ def _turbulence_hold(con, ft, K_y: np.ndarray, png: Path) -> dict:
 # ------------------------------------------------------------------ phase plane
 
 @numerical_failures_as(SynthesisError, "the phase-plane design", "file")
+@numerical_failures_as(SynthesisError, "the phase-plane design", "file")
 def cmd_phaseplane(args: argparse.Namespace) -> int:
     from ..synth.plots import phase_plane_plot
     if _file_kind(args.file) == "phase_plane_axes":

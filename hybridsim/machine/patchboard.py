@@ -252,7 +252,7 @@ def _component(item: Node, file: str | None, line: int) -> Component:
                              expected=f"{prm.name}: a number ({prm.doc})")
         else:
             v = float(prm.default)
-        _check_param(comp, prm.name, v, file, _line(item, prm.name, line))
+        check_param(comp, prm.name, v, file, _line(item, prm.name, line))
         comp.params[prm.name] = v
     for tp in ctype.table_params:
         v = item.get(tp)
@@ -401,8 +401,15 @@ def _function_table(comp: Component, item: Node, file: str | None, line: int):
     return ts, vs
 
 
-def _check_param(comp: Component, name: str, v: float, file: str | None, where: str) -> None:
+def check_param(comp: Component, name: str, v: float, file: str | None, where: str,
+                params: dict[str, float] | None = None) -> None:
+    """The machine's rules for parameter ``name`` = ``v`` of ``comp`` (a pot within 0..1, a rate
+    the integrator has, a delay longer than 0, the parameter's own range …), one
+    :class:`PatchError` naming ``file`` and ``where`` otherwise.  ``params``: the component's
+    other parameters as they will be (a run tape's ``params:`` that sets a limiter's ``low``
+    and ``high`` together), else the patch's."""
     ctype = comp.type
+    params = comp.params if params is None else params
     prm = next(p for p in ctype.params if p.name == name)
     if comp.kind == "pot" and name == "setting" and not (0.0 <= v <= 1.0):
         hint = ("; a pot above 1 is impossible: put gain 10 on the amplifier input it feeds and "
@@ -414,8 +421,11 @@ def _check_param(comp: Component, name: str, v: float, file: str | None, where: 
                          place=where, expected="one of " + ", ".join(f"{r:g}" for r in RATE_SETTINGS))
     if comp.kind == "relay" and name == "levels" and v not in (2.0, 3.0):
         raise PatchError(f"relay '{comp.id}' levels {v:g}", file=file, place=where, expected="2 or 3")
-    if comp.kind == "limiter" and name == "high" and v < comp.params.get("low", -1.0):
+    if comp.kind == "limiter" and name == "high" and v < params.get("low", -1.0):
         raise PatchError(f"limiter '{comp.id}' high {v:g} is below low", file=file, place=where,
+                         expected="low ≤ high")
+    if comp.kind == "limiter" and name == "low" and v > params.get("high", math.inf):
+        raise PatchError(f"limiter '{comp.id}' low {v:g} is above high", file=file, place=where,
                          expected="low ≤ high")
     if comp.kind in ("flipflop", "edge") and name in ("ic", "rising") and v not in (0.0, 1.0):
         raise PatchError(f"{comp.kind} '{comp.id}' {name} {v:g}", file=file, place=where, expected="0 or 1")

@@ -45,6 +45,7 @@ over a step) and deterministic.
 """
 from __future__ import annotations
 
+
 from collections import deque
 from dataclasses import dataclass, field, replace
 from typing import Mapping, TypeVar
@@ -294,6 +295,20 @@ def firings(u: np.ndarray, t: np.ndarray, dt: float, window_start: float) -> tup
     return impulse, int(starts.size), int(late.size), len(set(np.sign(u[late]).tolist()))
 
 
+#: Largest error [rad] or rate [rad/s] a run may reach: the switching curve squares the rate,
+#: and the impulse, the plots and the JSON need finite numbers (beyond this: absurd inputs).
+LARGEST_STATE = 1e150
+
+
+def runaway_run(k: int, dt: float) -> SynthesisError:
+    """The refusal of a run whose error or rate is beyond :data:`LARGEST_STATE` or not finite
+    at step ``k`` (absurd jet torques, inertias or initial errors: 1e308 N m), instead of a run
+    of infinities, a plot that cannot be drawn or a minute spent on one."""
+    return SynthesisError(f"the phase-plane run's error or rate exceeds {LARGEST_STATE:g} at t = "
+                          f"{k * dt:g} s", expected="jet torques, inertias, initial errors and rates "
+                                                    "of a plausible size")
+
+
 def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: float = 60.0,
              dt: float = 1e-3, settle_window: float | None = None,
              arrival_tolerance: tuple[float, float] | None = None) -> PhasePlaneRun:
@@ -337,6 +352,8 @@ def simulate(design: PhasePlaneDesign, e1_0: float, e2_0: float = 0.0, t_end: fl
     arrival = None
     for k in range(n + 1):
         E1[k], E2[k] = e1, e2
+        if not (abs(e1) < LARGEST_STATE and abs(e2) < LARGEST_STATE):
+            raise runaway_run(k, dt)
         if arrival is None and abs(e1) <= arrival_tolerance[0] and abs(e2) <= arrival_tolerance[1]:
             arrival = k * dt
         if k == n:

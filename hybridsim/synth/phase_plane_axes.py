@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SynthesisError
-from .phase_plane import JetController, PhasePlaneDesign, _Relay, firings
+from .phase_plane import JetController, PhasePlaneDesign, _Relay, firings, LARGEST_STATE, runaway_run
 
 AXES = ("x", "y", "z")     # roll, pitch, yaw
 AXIS_NAMES = {"x": "roll", "y": "pitch", "z": "yaw"}
@@ -102,6 +102,8 @@ def simulate_axes(designs: dict[str, PhasePlaneDesign], inertia: np.ndarray, e1_
     E1, E2, TQ = np.empty((n + 1, 3)), np.empty((n + 1, 3)), np.zeros((n + 1, 3))
     for k in range(n + 1):
         E1[k], E2[k] = e1, e2
+        if not (np.abs(e1).max() < LARGEST_STATE and np.abs(e2).max() < LARGEST_STATE):
+            raise runaway_run(k, dt)
         if k == n:
             break
         u = control.step(k, e1, e2)

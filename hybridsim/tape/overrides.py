@@ -22,10 +22,8 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable
 
-import yaml
-
 from ..errors import InputError
-from ..yamlio import Node, as_number
+from ..yamlio import Node, as_number, parse_yaml
 
 #: First word of a dotted key → the tape section it addresses.
 SECTIONS = {"ic": "ics", "ics": "ics", "pot": "pots", "pots": "pots", "run": "run", "pace": "pace",
@@ -33,6 +31,19 @@ SECTIONS = {"ic": "ics", "ics": "ics", "pot": "pots", "pots": "pots", "run": "ru
 TOP_LEVEL = {"time_scale", "name", "output"}
 SYNTAX = ("POT=VALUE, pot.ID=VALUE, ic.ID=VALUE, ID.PARAM=VALUE, run.KEY=VALUE, pace.KEY=VALUE "
           "or time_scale=VALUE")
+
+
+def set_value(raw: str, text: str) -> Any:
+    """The value of ``--set KEY=RAW`` read as YAML by the files' own reader (its limits: an
+    integer no float holds, nesting beyond 100 levels, a value of 100 000 characters are an
+    error naming the ``--set``); text that is not YAML (``a: b: c``) is that text."""
+    try:
+        return parse_yaml(raw, "the command line")
+    except InputError as exc:
+        if exc.message.startswith("not valid YAML"):
+            return raw.strip()
+        exc.place = f"--set {text}"
+        raise
 
 
 def parse_set(text: str) -> tuple[list[str], Any]:
@@ -43,10 +54,7 @@ def parse_set(text: str) -> tuple[list[str], Any]:
     if not sep or not raw.strip() or not all(p.strip() for p in parts):
         raise InputError(f"--set {text!r} is not an override", file="the command line",
                          place=f"--set {text}", expected=SYNTAX)
-    try:
-        value = yaml.safe_load(raw)
-    except yaml.YAMLError:
-        value = raw.strip()
+    value = set_value(raw, text)
     num = as_number(value)
     if num is not None and not isinstance(value, (bool, int)):   # 1 stays a whole number
         value = num
@@ -105,10 +113,7 @@ def apply_constant_sets(data: Node, sets: Iterable[str]) -> list[str]:
             names = ", ".join(consts) if isinstance(consts, dict) else "none"
             raise InputError(f"--set {text!r}: '{key}' is not a constant of the problem", file="the command line",
                              place=f"--set {text}", expected=f"one of its constants ({names})")
-        try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError:
-            value = raw.strip()
+        value = set_value(raw, text)
         num = as_number(value)
         if num is None or isinstance(value, bool) or not math.isfinite(num):
             raise InputError(f"--set {text!r}: {raw.strip()!r} is not a finite number", file="the command line",

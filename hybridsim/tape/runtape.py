@@ -43,7 +43,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..machine.console import check_recorder_memory
-from ..machine.patchboard import Patch, load_patchboard
+from ..machine.patchboard import Patch, check_param, load_patchboard
 from ..yamlio import Node, load_yaml
 from .tables import table_from_spec, resample
 
@@ -239,6 +239,9 @@ def tape_from_mapping(data: Node, file: str) -> RunTape:
                 raise vals.error(pname, f"{comp.kind} '{cid}' has no parameter '{pname}'",
                                  ", ".join(comp.params) or "no parameters")
             out[pname] = vals.get_typed(pname, float, "a number")
+        merged = {**comp.params, **out}
+        for pname, pv in out.items():      # the patchboard's rules: a rate the machine has, …
+            check_param(comp, pname, pv, file, vals.where(pname), merged)
         tape.params[cid] = out
     tape.dacs = _dac_tables(data, tape, base)
     if "output" in data:
