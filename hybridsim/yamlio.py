@@ -107,9 +107,12 @@ class Node(dict):
         return self.key_lines.get(key, self.line)
 
     def where(self, key: str | None = None) -> str:
+        option = getattr(self, "option", None)
+        if option is not None:    # a mapping made from a command-line option (sweep --vary)
+            return option
         src = getattr(self, "set_by", {}).get(key) if key is not None else None
-        if src is not None:       # a what-if from the command line (hybridsim.tape.overrides)
-            return f"--set {src}"
+        if src is not None:       # an option that set this key (--set kx=4, sweep --runs 50)
+            return src
         inherited = getattr(self, "inherited", {}).get(key) if key is not None else None
         if inherited is not None:  # an entry taken over from an extended file (tape.problem)
             return inherited

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from rich.table import Table
 
+from ..argtypes import number
 from ..errors import InputError
 from ..report.files import write_json
 from ..synth.inputs import as_plain
@@ -26,7 +27,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     li.add_argument("--check-step", metavar="INPUT=AMPLITUDE",
                     help="fly a step of AMPLITUDE on INPUT nonlinearly (digital simulation) and "
                          "compare with the linear model")
-    li.add_argument("--check-length", type=float, default=10.0, help="length of that run [s]")
+    li.add_argument("--check-length", type=number(positive=True, maximum=1e5, unit=" s"), default=10.0,
+                    help="length of that run [s]")
     li.add_argument("--bode", metavar="INPUT:OUTPUT", help="plot the frequency response INPUT -> OUTPUT")
     li.add_argument("--bode-vs", action="append", metavar="NAME=VALUE",
                     help="a second curve with this constant set (e.g. m_L=1 for 'load off')")
@@ -69,7 +71,10 @@ def cmd_linearize(args: argparse.Namespace) -> int:
                  "files": [str(f) for f in files]}
     if args.check_step:
         (inp, amp), = parse_assignments([args.check_step], "--check-step").items()
-        chk = step_response_check(point, res, lin, inp, amp, args.check_length)
+        try:
+            chk = step_response_check(point, res, lin, inp, amp, args.check_length)
+        except InputError as exc:
+            raise exc.located(args.file, f"--check-step {args.check_step}") from None
         plot = outdir / f"{stem}_check_{inp}.png"
         from ..report.plots import xy_plot
         s = chk["worst_state"]
@@ -93,7 +98,10 @@ def cmd_linearize(args: argparse.Namespace) -> int:
         if not sep:
             raise InputError(f"--bode '{args.bode}'", place="--bode", expected="INPUT:OUTPUT")
         omega = np.logspace(-1, 1.3, 400)
-        curves = {"as given": lin.frequency_response(inp, outp, omega)}
+        try:
+            curves = {"as given": lin.frequency_response(inp, outp, omega)}
+        except InputError as exc:
+            raise exc.located(args.file, f"--bode {args.bode}") from None
         for item in args.bode_vs or []:
             extra = parse_assignments([item], "--bode-vs")
             p2 = load_operating_point(args.file, {**sets, **extra})

@@ -53,15 +53,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     tape = load_tape(args.tape, args.set)
     section = None
     if args.vary or any(v is not None for v in (args.mode, args.runs, args.seed, args.chunk)) or args.trace:
-        section = dict(tape.sections.get("sweep") or {})
-        if args.vary:
-            from ..sweeps.spec import vary_flags
-            section["vary"] = vary_flags(args.vary)
-        for key in ("mode", "runs", "seed", "chunk"):
-            if getattr(args, key) is not None:
-                section[key] = getattr(args, key)
+        from ..sweeps.spec import section_with_flags
+        flags = {key: (getattr(args, key), f"--{key} {getattr(args, key)}")
+                 for key in ("mode", "runs", "seed", "chunk") if getattr(args, key) is not None}
         if args.trace:
-            section["traces"] = list(dict.fromkeys(list(section.get("traces") or []) + args.trace))
+            own = tape.sections.get("sweep")
+            own = own.get("traces") if isinstance(own, dict) else None
+            own = own if isinstance(own, list) else []
+            flags["traces"] = (list(dict.fromkeys(list(own) + args.trace)),
+                               " ".join(f"--trace {t}" for t in args.trace))
+        section = section_with_flags(tape, args.vary, flags)
         if "vary" not in section:
             raise InputError("the tape has no 'sweep:' section and no --vary was given", file=tape.file,
                              place="top level", expected="a 'sweep:' section, or --vary KEY=LOW:HIGH")

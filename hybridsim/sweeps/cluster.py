@@ -13,7 +13,7 @@ import os
 import time
 from typing import Any, Callable, Sequence
 
-from ..errors import MissingDependency
+from ..errors import InputError, MissingDependency
 
 
 class TaskPool:
@@ -40,7 +40,12 @@ class TaskPool:
         self._shared: dict[int, tuple[Any, Any]] = {}
         self._tasks = 0
         if scheduler:
-            self.client = Client(scheduler, timeout=30)
+            try:
+                self.client = Client(scheduler, timeout=30)
+            except (ValueError, TypeError, OSError) as exc:   # no such address, no scheduler there
+                raise InputError(f"cannot use the Dask scheduler {scheduler!r}: {exc}", file="the command line",
+                                 place="--scheduler", expected="the address of a running Dask scheduler, "
+                                                               "tcp://HOST:8786") from None
         else:
             import logging
             # worker logs off (a task's error still reaches here, raised by its result)

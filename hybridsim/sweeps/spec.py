@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..tape.runtape import RunTape
-from ..yamlio import Node, as_number
+from ..yamlio import Node, Seq, as_number
 
 KINDS = ("pot", "ic", "param", "dac")
 MODES = ("grid", "monte_carlo")
@@ -279,5 +279,30 @@ def vary_flags(flags: list[str]) -> list[dict]:
             raise InputError(f"--vary {text!r}: '{raw}' is not a range, list or distribution",
                              file="the command line", place=f"--vary {text}",
                              expected="LOW:HIGH[:N], V1,V2,… or N(MEAN,SD)") from None
-        out.append(ax)
+        node = Node(ax)
+        node.file, node.line, node.key_lines = "the command line", 0, {}
+        node.option = f"--vary {text}"    # an error about this axis names the flag
+        out.append(node)
     return out
+
+
+def section_with_flags(tape: RunTape, vary: list[str], flags: dict[str, tuple[Any, str]]) -> Node:
+    """The tape's ``sweep:`` section with what the command line gives in place of its own:
+    ``vary`` (``--vary`` texts: they replace the tape's axes) and ``flags`` (key → (value, the
+    flag as typed), e.g. ``"runs": (50, "--runs 50")``).  An error about a key from the
+    command line names its flag, one about the tape's own keys their line."""
+    base = tape.sections.get("sweep")
+    node = Node(base if isinstance(base, dict) else {})
+    node.file = tape.file
+    node.line = getattr(base, "line", 1) or 1
+    node.key_lines = dict(getattr(base, "key_lines", {}))
+    node.set_by = dict(getattr(base, "set_by", {}))
+    if vary:
+        axes = Seq(vary_flags(vary))
+        axes.file, axes.line, axes.item_lines = "the command line", 0, []
+        node["vary"] = axes
+        node.set_by["vary"] = " ".join(f"--vary {v}" for v in vary)
+    for key, (value, text) in flags.items():
+        node[key] = value
+        node.set_by[key] = text
+    return node

@@ -79,6 +79,9 @@ class LinearModel:
 
     def frequency_response(self, inp: str, out: str, omega: np.ndarray) -> np.ndarray:
         """``G(jω)`` from input ``inp`` to output ``out`` (an output, else a state)."""
+        if inp not in self.inputs:
+            raise InputError(f"'{inp}' is not an input of the linear model",
+                             expected="one of " + (", ".join(self.inputs) or "none (the model has no inputs)"))
         b = self.B[:, self.inputs.index(inp)]
         if out in self.outputs:
             c, d = self.C[self.outputs.index(out)], self.D[self.outputs.index(out), self.inputs.index(inp)]
@@ -249,6 +252,9 @@ def step_response_check(point: OperatingPoint, trimmed: TrimResult, lin: LinearM
         if effect < 1e-6 * scale[model.index(s)]:
             continue
         per_state[s] = float(np.max(np.abs(dev - X[:, i])) / effect)
+    if not per_state:
+        raise InputError(f"a step of {amplitude:g} on '{inp}' moves no state measurably in {length:g} s",
+                         expected="a larger amplitude, or a longer --check-length")
     worst = max(per_state, key=per_state.get)
     return {"input": inp, "amplitude": amplitude, "length": length, "per_state": per_state,
             "worst_state": worst, "worst": per_state[worst], "t": t,

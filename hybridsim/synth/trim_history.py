@@ -132,7 +132,7 @@ def load_trim_problem(path: str | Path) -> TrimProblem:
         onode.unknown_keys({"csv", "source"}, "'output'")
         out = base / onode.need("csv", str, "a CSV file path")
         source = str(onode.get("source", ""))
-    return TrimProblem(file, str(doc.get("name") or path.stem), time, cols, constants, unknowns, equations,
+    return TrimProblem(file, doc.text("name", path.stem) or path.stem, time, cols, constants, unknowns, equations,
                        tol, max_iter, out, source)
 
 

@@ -89,10 +89,10 @@ def apply_overrides(data: Node, sets: Iterable[str]) -> list[str]:
                 child = Node()
                 child.file, child.line, child.key_lines = node.file, node.line_of(part), {}
                 node[part] = child
-                node.set_by = {**getattr(node, "set_by", {}), part: text}
+                node.set_by = {**getattr(node, "set_by", {}), part: f"--set {text}"}
             node = child
         node[path[-1]] = value
-        node.set_by = {**getattr(node, "set_by", {}), path[-1]: text}
+        node.set_by = {**getattr(node, "set_by", {}), path[-1]: f"--set {text}"}
         done.append(text)
     return done
 
@@ -119,6 +119,6 @@ def apply_constant_sets(data: Node, sets: Iterable[str]) -> list[str]:
             raise InputError(f"--set {text!r}: {raw.strip()!r} is not a finite number", file="the command line",
                              place=f"--set {text}", expected="a finite number")
         consts[key] = float(num)
-        consts.set_by = {**getattr(consts, "set_by", {}), key: text}
+        consts.set_by = {**getattr(consts, "set_by", {}), key: f"--set {text}"}
         done.append(text)
     return done

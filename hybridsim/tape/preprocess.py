@@ -127,6 +127,7 @@ def _value(node: Node, key: str, what: str, positive: bool = True) -> tuple[floa
     if isinstance(spec, dict):
         spec.unknown_keys({"value", "unit", "source"}, f"'{key}'")
         src = spec.need("source", str, "where the number came from (a seed section, or 'chosen')")
+        spec.text("unit")        # a name (kg, m^2): a list or mapping there is an error
         return _finite(spec, "value", what, positive), src
     raise node.error(key, f"'{key}' is {spec!r}", "{value: number, unit: text, source: text}")
 
