@@ -1,0 +1,232 @@
+"""Bad input found by mutating the example inputs the README names from the command line
+(sweep specs, operating points, phase-plane and trim files, --set / --vary / --check-step /
+--bode / --scheduler values): each was a traceback, a run of infinities or an error naming
+the wrong place, and is now one error naming the file or option, the place and what was
+expected, exit 2."""
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import ROOT, RUNTAPES, cli_error
+from hybridsim.errors import InputError
+from hybridsim.yamlio import parse_yaml
+
+BIG = "9" * 400           # an integer no float holds
+HUGE = "9" * 5000         # beyond Python's 4300-digit conversion limit
+
+
+def _copy(tmp_path, rel: str, replace: dict[str, str] | None = None, name: str | None = None):
+    """``runtapes/<rel>`` copied into tmp_path with ``replace`` applied (each must apply) and
+    the relative paths to the examples made absolute."""
+    text = (RUNTAPES / rel).read_text(encoding="utf-8")
+    for a, b in (replace or {}).items():
+        assert a in text, a
+        text = text.replace(a, b)
+    text = text.replace("../patchboards", str(ROOT / "patchboards"))
+    f = tmp_path / (name or rel.replace("/", "_"))
+    f.write_text(text, encoding="utf-8")
+    return f
+
+
+# ------------------------------------------------------------------ integers no float holds
+@pytest.mark.parametrize("digits", [BIG, HUGE, "-" + BIG, "0x" + "f" * 5000])
+def test_yaml_integer_beyond_the_floats_is_refused_at_its_line(digits):
+    with pytest.raises(InputError) as e:
+        parse_yaml(f"a: 1\nb: {digits}\n", "f.yaml")
+    msg = str(e.value)
+    assert msg.startswith("f.yaml, line 2: an integer too large to be a number")
+    assert f"{len(digits):,} characters" in msg and "1.8e+308" in msg
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(n=st.one_of(st.integers(), st.integers(min_value=10 ** 300, max_value=10 ** 330),
+                   st.integers(min_value=-10 ** 330, max_value=-10 ** 300)))
+def test_yaml_integers_are_exact_or_refused(n):
+    """Every integer a float holds is read exactly; every other is an error at its line."""
+    text = f"x: {n}\n"
+    if abs(n) <= sys.float_info.max:
+        assert parse_yaml(text, "f.yaml")["x"] == n
+    else:
+        with pytest.raises(InputError, match=r"f\.yaml, line 1: an integer too large"):
+            parse_yaml(text, "f.yaml")
+
+
+def test_tape_with_an_integer_beyond_the_floats(tmp_path, capsys):
+    tape = _copy(tmp_path, "damped.yaml", {"length: 30.0": f"length: {BIG}"})
+    err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{tape.name}, line 7: an integer too large to be a number (400 characters)" in err
+
+
+@pytest.mark.parametrize("value", [BIG, HUGE, "[" * 300])
+def test_set_values_meet_the_files_limits(tmp_path, capsys, value):
+    tape = _copy(tmp_path, "damped.yaml")
+    err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o"), "--set", f"kx={value}"],
+                    capsys)
+    assert "the command line, --set kx=" in err
+    assert ("integer too large" in err) if value[0] == "9" else ("nesting deeper than 100" in err)
+
+
+def test_tape_build_set_of_an_integer_beyond_the_floats(tmp_path, capsys):
+    err = cli_error(["tape", "build", str(RUNTAPES / "problems/damped.yaml"), "--quiet",
+                     "-o", str(tmp_path / "t.yaml"), "--set", f"omega={HUGE}"], capsys)
+    assert "--set omega=" in err and "integer too large" in err
+    assert not (tmp_path / "t.yaml").exists()
+
+
+# ------------------------------------------------------------------ a tape's params: section
+@pytest.mark.parametrize("tape,override,message", [
+    ("delay_equation.yaml", "xd.time=0", "delay 'xd' time must be positive (expected time > 0)"),
+    ("delay_equation.yaml", "xd.time=-1", "delay 'xd' time must be positive"),
+    ("delay_equation.yaml", "x.rate=3", "integrator 'x' rate 3 is not a machine setting "
+                                        "(expected one of 1, 10, 100, 1000)"),
+    ("delay_equation.yaml", "x.rate=0", "integrator 'x' rate 0 is not a machine setting"),
+    ("bouncing_ball.yaml", "pen.low=2", "limiter 'pen' low 2 is above high (expected low ≤ high)"),
+    ("bouncing_ball.yaml", "pen.high=-1", "limiter 'pen' high -1 is below low"),
+])
+def test_tape_params_meet_the_patchboards_rules(tmp_path, capsys, tape, override, message):
+    """A parameter the patchboard refuses (a delay of 0 s, a rate the integrator has not) was
+    accepted from the tape's params: section and --set ID.PARAM, and run."""
+    f = _copy(tmp_path, tape)
+    err = cli_error(["run", str(f), "--quiet", "--out", str(tmp_path / "o"), "--set", override], capsys)
+    assert f"{f.name}, --set {override}: {message}" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_tape_params_section_names_its_line(tmp_path, capsys):
+    f = _copy(tmp_path, "delay_equation.yaml")
+    f.write_text(f.read_text() + "params:\n  x:\n    rate: 5\n")
+    line = f.read_text().splitlines().index("    rate: 5") + 1
+    err = cli_error(["run", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}, line {line}: integrator 'x' rate 5 is not a machine setting" in err
+
+
+# ------------------------------------------------------------------ sweeps: the flag is named
+@pytest.mark.parametrize("flags,place,message", [
+    (["--vary", "kx=nan"], "the command line, --vary kx=nan", "values = [nan]"),
+    (["--vary", "kx=0:inf"], "the command line, --vary kx=0:inf", "high = inf"),
+    (["--vary", "kx=1:0"], "the command line, --vary kx=1:0", "low 1.0 and high 0.0"),
+    (["--vary", "nosuch=0:1"], "the command line, --vary nosuch=0:1", "no pot 'nosuch' on this patch"),
+])
+def test_sweep_vary_errors_name_the_flag(tmp_path, capsys, flags, place, message):
+    """They named the tape at 'line None'."""
+    tape = _copy(tmp_path, "damped.yaml")
+    err = cli_error(["sweep", str(tape), "--local", "--quiet", "--out", str(tmp_path / "o"), *flags], capsys)
+    assert f"{place}: sweep axis" in err or f"{place}: no pot" in err, err
+    assert message in err and "line None" not in err
+
+
+@pytest.mark.parametrize("flags,place", [(["--seed", "-1"], "--seed -1"),
+                                         (["--trace", "nosuch"], "--trace nosuch")])
+def test_sweep_flags_errors_name_the_flag(tmp_path, capsys, flags, place):
+    spec = tmp_path / "sweep_damped.yaml"
+    spec.write_text((ROOT / "examples/sweep_damped.yaml").read_text()
+                    .replace("../patchboards", str(ROOT / "patchboards")))
+    err = cli_error(["sweep", str(spec), "--local", "--quiet", "--out", str(tmp_path / "o"), *flags], capsys)
+    assert f"sweep_damped.yaml, {place}: " in err and "line None" not in err
+
+
+@pytest.mark.parametrize("command", ["sweep", "optimize"])
+def test_unusable_scheduler_address(tmp_path, capsys, command):
+    tape = _copy(tmp_path, "damped.yaml" if command == "sweep" else "optimize_damping.yaml")
+    argv = [command, str(tape), "--quiet", "--out", str(tmp_path / "o"), "--scheduler", "bogus"]
+    if command == "sweep":
+        argv += ["--vary", "kx=0:1"]
+    err = cli_error(argv, capsys)
+    assert "--scheduler: cannot use the Dask scheduler 'bogus'" in err and "tcp://HOST:8786" in err
+
+
+# ------------------------------------------------------------------ design tools
+@pytest.mark.parametrize("rel,replace", [
+    ("reentry/phaseplane_5deg.yaml", {"z: 75000.0}": "z: 1.0e+308}"}),
+    ("reentry/phaseplane_5deg.yaml", {"initial: {x: 0.08727": "initial: {x: 1.0e+308"}),
+    ("synth/pitch_jets_phaseplane.yaml", {"[70500.0]": "[1.0e+308]"}),
+    ("synth/pitch_jets_phaseplane.yaml", {"rate: 0.0}": "rate: 1.0e+200}"}),
+])
+def test_phase_plane_run_that_runs_away_is_refused(tmp_path, capsys, rel, replace):
+    """A torque or initial error of 1e308 gave a matplotlib traceback, an impulse of inf
+    (exit 0) or 10 s of CPU; the run stops at the step its error or rate passes 1e150."""
+    f = _copy(tmp_path, rel, replace)
+    err = cli_error(["synth", "phaseplane", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}: the phase-plane run's error or rate exceeds 1e+150 at t = " in err
+    t = float(err.split("at t = ")[1].split(" s")[0])
+    # the initial error is beyond the bound at once; a 1e308 torque after its first step
+    assert t == (0.0 if "initial" in str(replace) or "rate:" in str(replace) else 0.01)
+    assert not list(tmp_path.glob("o/*"))
+
+
+def test_trim_history_name_must_be_text(tmp_path, capsys):
+    (tmp_path / "trajectory.csv").write_text((RUNTAPES / "ascent/trajectory.csv").read_text())
+    f = _copy(tmp_path, "ascent/trim.yaml", {"name: mated ascent trim along the zero-lift trajectory "
+                                             "(seed 000 Fig. 3.3-3)": "name: [a, b]"})
+    err = cli_error(["synth", "trim-history", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}, line 2: 'name' is ['a', 'b'] (expected a string)" in err
+
+
+def _hover(tmp_path, drop: str | None = None):
+    """The sling-load hover point (its problem beside it), optionally without linearize.<drop>."""
+    import yaml
+    d = tmp_path / "sl"
+    d.mkdir()
+    for name in ("hover.yaml", "sling_load.yaml"):
+        (d / name).write_text((RUNTAPES / "sling_load" / name).read_text())
+    if drop:
+        doc = yaml.safe_load((d / "hover.yaml").read_text())
+        del doc["linearize"][drop]
+        (d / "hover.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+    return d / "hover.yaml"
+
+
+def test_linearize_without_inputs(tmp_path, capsys):
+    """A point without linearize.inputs (modes needs none) was a traceback in the block table;
+    its A is the A of the model with inputs, and B is 21 x 0."""
+    from hybridsim.cli import main
+    from hybridsim.synth.linearize import load_linear_model, trim_and_linearize
+    from hybridsim.synth.operating_point import load_operating_point
+    f = _hover(tmp_path, drop="inputs")
+    assert main(["linearize", str(f), "--out", str(tmp_path / "o")]) == 0
+    out = capsys.readouterr().out
+    assert "13 x 0" in out and "8 x 0" in out          # B[helicopter] and D, shown empty
+    lin = load_linear_model(tmp_path / "o" / "hover_linear.json")
+    assert lin.B.shape == (21, 0) and lin.inputs == []
+    _, full = trim_and_linearize(load_operating_point(RUNTAPES / "sling_load/hover.yaml"))
+    assert full.B.shape == (21, 4)
+    np.testing.assert_allclose(lin.A, full.A, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("flags,place,message", [
+    (["--check-step", "db=0"], "--check-step db=0", "a step of 0 on 'db' moves no state measurably in 10 s"),
+    (["--bode", "nosuch:dydot_H"], "--bode nosuch:dydot_H",
+     "'nosuch' is not an input of the linear model (expected one of dc, db, da, dp)"),
+    (["--bode", ":"], "--bode :", "'' is not an input of the linear model"),
+])
+def test_linearize_options_that_cannot_be_served(tmp_path, capsys, flags, place, message):
+    f = _hover(tmp_path)
+    err = cli_error(["linearize", str(f), "--quiet", "--out", str(tmp_path / "o"), *flags], capsys)
+    assert f"hover.yaml, {place}: {message}" in err
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-1", "0", "1e9"])
+def test_linearize_check_length_is_a_plausible_time(tmp_path, capsys, value):
+    """NaN or inf gave 'step check nan %' (exit 0), 0 a traceback."""
+    from hybridsim.cli import main
+    with pytest.raises(SystemExit) as e:
+        main(["linearize", str(RUNTAPES / "sling_load/hover.yaml"), "--out", str(tmp_path / "o"),
+              "--check-step", "db=0.01", "--check-length", value])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --check-length" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_set_is_named_once(tmp_path, capsys):
+    """The place text of a --set moved from the reader into the override: it is named once."""
+    tape = _copy(tmp_path, "damped.yaml")
+    err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o"), "--set", "kx=1.5"], capsys)
+    assert f"{tape.name}, --set kx=1.5: " in err and err.count("--set") == 1
+    assert "outside 0..1" in err
