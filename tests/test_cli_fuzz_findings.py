@@ -230,3 +230,39 @@ def test_a_set_is_named_once(tmp_path, capsys):
     err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o"), "--set", "kx=1.5"], capsys)
     assert f"{tape.name}, --set kx=1.5: " in err and err.count("--set") == 1
     assert "outside 0..1" in err
+
+
+@pytest.mark.parametrize("vary,message", [
+    ("xd.time=0,-1", "sweep axis 'xd.time': delay 'xd' time must be positive (expected time > 0)"),
+    ("xd.time=0:1", "sweep axis 'xd.time': delay 'xd' time must be positive"),
+    ("x.rate=0,-5", "sweep axis 'x.rate': integrator rate 0 (expected a rate > 0)"),
+    ("x.rate=N(-1,0.1)", "sweep axis 'x.rate': integrator rate -1 (expected a rate > 0)"),
+])
+def test_sweep_parameter_axes_meet_the_patchboards_rules(tmp_path, capsys, vary, message):
+    """A delay of 0 s or -1 s and a rate of 0 were swept (100 runs, exit 0)."""
+    tape = _copy(tmp_path, "delay_equation.yaml")
+    err = cli_error(["sweep", str(tape), "--local", "--quiet", "--out", str(tmp_path / "o"), "--vary", vary],
+                    capsys)
+    assert f"the command line, --vary {vary}: {message}" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_sweep_parameter_axis_in_the_file_names_its_line(tmp_path, capsys):
+    tape = _copy(tmp_path, "delay_equation.yaml")
+    text = tape.read_text() + "sweep:\n  mode: grid\n  vary:\n    - {param: xd.time, values: [0.5, -0.5]}\n"
+    tape.write_text(text)
+    line = text.splitlines().index("    - {param: xd.time, values: [0.5, -0.5]}") + 1
+    err = cli_error(["sweep", str(tape), "--local", "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{tape.name}, line {line}: sweep axis 'xd.time': delay 'xd' time must be positive" in err
+
+
+@pytest.mark.parametrize("fault,message", [
+    ("gain:v:1=1e308", "gain 1e+308 on the wire into 'v' is not on the machine"),
+    ("wire:v:1=nosuch", "component 'v' is fed from unknown source 'nosuch'"),
+])
+def test_a_fault_that_cannot_be_wired_names_the_fault(tmp_path, capsys, fault, message):
+    """It named the scaled patchboard at 'line 0' (a place that does not exist)."""
+    err = cli_error(["check", str(RUNTAPES / "problems/built/damped.yaml"), "--quiet",
+                     "--out", str(tmp_path / "o"), "--fault", fault], capsys)
+    assert f"the command line, --fault {fault}: the faulted patch cannot be wired: {message}" in err
+    assert "line 0" not in err

@@ -237,7 +237,11 @@ def apply_faults(tape, specs: list[str]) -> list[str]:
                 raise InputError(f"fault '{spec}': a port has no gain", place="--fault")
         done.append(f"{kind} fault on '{cid}' input {n}" + (f" = {value}" if value else ""))
     if changed_patch:
-        tape.patch = patch_from_mapping(_plain(data), tape.patch.file)
+        try:
+            tape.patch = patch_from_mapping(_plain(data), tape.patch.file)
+        except InputError as exc:   # the patch was wired before the faults: name them, not 'line 0'
+            raise InputError(f"the faulted patch cannot be wired: {exc.message}", file="the command line",
+                             place="--fault " + ", --fault ".join(specs), expected=exc.expected) from None
     tape.sections["faults_injected"] = list(tape.sections.get("faults_injected", [])) + done
     return done
 

@@ -171,7 +171,28 @@ def _axis(item: Any, parent: Node, i: int, tape: RunTape) -> Axis:
         raise item.error(None, f"{what}: a normal distribution needs mean and sd", "mean: M, sd: S")
     if kind == "pot" and ranged and not (0.0 <= ax.low and ax.high <= 1.0):
         raise item.error(None, f"{what}: a pot range {ax.low:g}…{ax.high:g} outside 0…1", "0 ≤ low ≤ high ≤ 1")
+    if kind == "param":
+        _check_param_axis(item, ax, patch[cid], what)
     return ax
+
+
+def _check_param_axis(item: Node, ax: Axis, comp, what: str) -> None:
+    """A parameter axis's values (or its range's ends, or a normal distribution's mean) meet
+    the patchboard's rules for the parameter (a delay time > 0, a limiter's low ≤ high …); an
+    integrator's rate may take any value > 0 (a sweep of the rate's tolerance, 0.9…1.1)."""
+    from ..machine.patchboard import check_param
+    key = "values" if ax.values is not None else "mean" if ax.mean is not None else "low"
+    ends = ax.values if ax.values is not None else [ax.mean] if ax.mean is not None else [ax.low, ax.high]
+    for v in ends:
+        if comp.kind == "integrator" and ax.name == "rate":
+            if not v > 0:
+                raise item.error(key, f"{what}: integrator rate {v:g}", "a rate > 0")
+            continue
+        try:
+            check_param(comp, ax.name, v, item.file, item.where(key))
+        except InputError as exc:
+            exc.message = f"{what}: {exc.message}"
+            raise
 
 
 def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
