@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..tape.runtape import RunTape
-from ..yamlio import Node, as_number
+from ..yamlio import Node, Seq, as_number
 
 KINDS = ("pot", "ic", "param", "dac")
 MODES = ("grid", "monte_carlo")
@@ -171,7 +171,28 @@ def _axis(item: Any, parent: Node, i: int, tape: RunTape) -> Axis:
         raise item.error(None, f"{what}: a normal distribution needs mean and sd", "mean: M, sd: S")
     if kind == "pot" and ranged and not (0.0 <= ax.low and ax.high <= 1.0):
         raise item.error(None, f"{what}: a pot range {ax.low:g}…{ax.high:g} outside 0…1", "0 ≤ low ≤ high ≤ 1")
+    if kind == "param":
+        _check_param_axis(item, ax, patch[cid], what)
     return ax
+
+
+def _check_param_axis(item: Node, ax: Axis, comp, what: str) -> None:
+    """A parameter axis's values (or its range's ends, or a normal distribution's mean) meet
+    the patchboard's rules for the parameter (a delay time > 0, a limiter's low ≤ high …); an
+    integrator's rate may take any value > 0 (a sweep of the rate's tolerance, 0.9…1.1)."""
+    from ..machine.patchboard import check_param
+    key = "values" if ax.values is not None else "mean" if ax.mean is not None else "low"
+    ends = ax.values if ax.values is not None else [ax.mean] if ax.mean is not None else [ax.low, ax.high]
+    for v in ends:
+        if comp.kind == "integrator" and ax.name == "rate":
+            if not v > 0:
+                raise item.error(key, f"{what}: integrator rate {v:g}", "a rate > 0")
+            continue
+        try:
+            check_param(comp, ax.name, v, item.file, item.where(key))
+        except InputError as exc:
+            exc.message = f"{what}: {exc.message}"
+            raise
 
 
 def load_sweep_spec(tape: RunTape, section: Any = None) -> SweepSpec:
@@ -279,5 +300,30 @@ def vary_flags(flags: list[str]) -> list[dict]:
             raise InputError(f"--vary {text!r}: '{raw}' is not a range, list or distribution",
                              file="the command line", place=f"--vary {text}",
                              expected="LOW:HIGH[:N], V1,V2,… or N(MEAN,SD)") from None
-        out.append(ax)
+        node = Node(ax)
+        node.file, node.line, node.key_lines = "the command line", 0, {}
+        node.option = f"--vary {text}"    # an error about this axis names the flag
+        out.append(node)
     return out
+
+
+def section_with_flags(tape: RunTape, vary: list[str], flags: dict[str, tuple[Any, str]]) -> Node:
+    """The tape's ``sweep:`` section with what the command line gives in place of its own:
+    ``vary`` (``--vary`` texts: they replace the tape's axes) and ``flags`` (key → (value, the
+    flag as typed), e.g. ``"runs": (50, "--runs 50")``).  An error about a key from the
+    command line names its flag, one about the tape's own keys their line."""
+    base = tape.sections.get("sweep")
+    node = Node(base if isinstance(base, dict) else {})
+    node.file = tape.file
+    node.line = getattr(base, "line", 1) or 1
+    node.key_lines = dict(getattr(base, "key_lines", {}))
+    node.set_by = dict(getattr(base, "set_by", {}))
+    if vary:
+        axes = Seq(vary_flags(vary))
+        axes.file, axes.line, axes.item_lines = "the command line", 0, []
+        node["vary"] = axes
+        node.set_by["vary"] = " ".join(f"--vary {v}" for v in vary)
+    for key, (value, text) in flags.items():
+        node[key] = value
+        node.set_by[key] = text
+    return node
