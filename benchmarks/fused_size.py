@@ -50,6 +50,7 @@ def make_console(spec: str, chunk: int):
     from hybridsim.machine.console import AnalogConsole
     from hybridsim.machine.patchboard import load_patchboard
     kmod.CHUNK = chunk
+    kmod.FUSED_UP_TO = chunk          # the fused loop exactly up to CHUNK components
     src, _, located = spec.partition("+")
     if src.endswith(".yaml"):
         from hybridsim.digital.console import analog_from_tape

@@ -76,6 +76,7 @@ def test_straight_chunked_and_table_kernels_give_identical_traces(method, monkey
     for kind, chunk in (("straight", None), ("table", None), ("straight", 4)):
         if chunk:
             monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
+            monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
         c = AnalogConsole(patch, step=0.005, method=method, record=rec, kernel=kind)
         c.operate(800, final=True)
         traces[(kind, chunk)] = (c.trace().values, c.relay_switches())

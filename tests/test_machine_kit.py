@@ -82,6 +82,7 @@ def test_kernels_and_c_twin_are_bit_identical_on_the_new_elements(locate, monkey
     for kind, chunk in (("straight", None), ("table", None)) + ((("straight", 12),) if not locate else ()):
         if chunk:
             monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
+            monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
         c = AnalogConsole(patch, step=0.01, record=rec, kernel=kind)
         c.run_schedule(5, 90, ["d"], table, np.ones(1))
         traces[(kind, chunk)] = c.trace().values

@@ -6,15 +6,16 @@ default ``~/.cache/hybridsim/kernels``) under a name made from the wiring hash,
 and numba caches the compiled machine code beside it, so a second process —
 or the same patch with other pot/DAC values — does not recompile.
 
-Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
-above :data:`CHUNK` components), ``"table"`` (one compiled program for every patch,
+Kernel choice (``kind``): ``"straight"`` (generated straight-line code: one function, the
+fused loop, up to :data:`CHUNK` components, or :data:`FUSED_UP_TO` without located elements;
+chunks of :data:`CHUNK` above: :func:`fused_loop`), ``"table"`` (one compiled program for every patch,
 driven by the patch's op tables: :mod:`hybridsim.machine.table`) or ``"auto"``
 (straight-line up to :data:`TABLE_THRESHOLD` components, table-driven above) — all
 bit-identical — and ``"fast"``: the straight-line kernel with each integrator's input folded
 into one coefficient per source and fused multiply-adds (:func:`codegen.fold_derivatives`),
 which rounds differently (traces agree to rounding, not bit for bit).  Folding is done in
-the fused loop only: a patch with located elements, or one above :data:`CHUNK` components,
-gets the same code under ``fast`` as under ``straight``.
+the fused loop's plain step only: a patch with located elements, or a chunked one, gets the
+same code under ``fast`` as under ``straight``.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ import numpy as np
 
 from ..progress import stage
 from .cache import cache_subdir, heal_call, load_without_refresh, warn_damaged
-from .codegen import straight_line_source
+from .codegen import located, straight_line_source
 from .layout import Layout
 from .patchboard import Patch
 from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
@@ -41,11 +42,20 @@ from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 #: straight-line kernel of 1 000 components takes about a minute to compile cold, for a step
 #: cost about 2-5 times lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
-#: Straight-line code is emitted in functions of this many components.  A patch just over
-#: the size pays dearly for the split (the 109-element reentry patch: 7.2 µs/step in two
-#: functions against 2.3 µs/step in one, same machine and load), so a patch of up to 128
-#: stays one function.
+#: Straight-line code above the fused loop's size (:func:`fused_loop`) is emitted in functions
+#: of this many components, stepped by the generic loop (one call per chunk and stage).  A
+#: patch of up to 128 components is one function: the fused loop.
 CHUNK = 128
+#: A patch without located elements gets the fused loop up to this many components (above
+#: :data:`CHUNK`).  Measured (README, "Which patches get the fused loop";
+#: ``benchmarks/fused_size.py``, cold compile CPU s and ns/step, fused against chunks of 128):
+#: the saturating reentry tapes (130 components) 14 s against 9 s, 190 against 970 ns/step
+#: (their C: 350) — the fused compile of the 122-component study tape; ring 198: 15 s against
+#: 4 s, 1.9× faster; ring 396: 42 s against 7 s, 1.2× faster; the sling load (225) compiles 4×
+#: longer fused and steps no faster (its function generators' calls dominate).  A located patch
+#: writes its step out twice more (trial, partial step, event): 27 s against 17 s cold at 130
+#: components, so located patches keep the fused loop up to :data:`CHUNK` only.
+FUSED_UP_TO = 160
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
@@ -151,6 +161,15 @@ def choose_kind(patch: Patch, kind: str = "auto") -> str:
     return kind
 
 
+def fused_loop(patch: Patch) -> bool:
+    """Whether the straight-line kernel of ``patch`` is one function (the fused loop) rather
+    than chunks of :data:`CHUNK` components: up to :data:`CHUNK` components, or up to
+    :data:`FUSED_UP_TO` without located elements (a cold compile about that of the
+    122-component study tape, for a step 2-5 times faster than the chunks')."""
+    n = len(patch.components)
+    return n <= CHUNK or (n <= FUSED_UP_TO and not located(patch))
+
+
 def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     """The kernel for ``patch`` (generated and imported once per wiring; numba caches on disk)."""
     layout = Layout(patch)
@@ -160,7 +179,7 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
         module = (_load_module(TABLE_LOCATE_SOURCE, "table_located") if prog[9][1] > 0
                   else _load_module(TABLE_SOURCE, "table"))
     else:
-        chunk = CHUNK if len(patch.components) > CHUNK else None
+        chunk = None if fused_loop(patch) else CHUNK
         rounding = "fast" if kind == "fast" else "exact"
         module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
                               patch.wiring_key())
