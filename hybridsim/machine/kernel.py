@@ -48,13 +48,14 @@ TABLE_THRESHOLD = 400
 CHUNK = 128
 #: A patch without located elements gets the fused loop up to this many components (above
 #: :data:`CHUNK`).  Measured (README, "Which patches get the fused loop";
-#: ``benchmarks/fused_size.py``, cold compile CPU s and ns/step, fused against chunks of 128):
-#: the saturating reentry tapes (130 components) 14 s against 9 s, 190 against 970 ns/step
-#: (their C: 350) — the fused compile of the 122-component study tape; ring 198: 15 s against
-#: 4 s, 1.9× faster; ring 396: 42 s against 7 s, 1.2× faster; the sling load (225) compiles 4×
-#: longer fused and steps no faster (its function generators' calls dominate).  A located patch
-#: writes its step out twice more (trial, partial step, event): 27 s against 17 s cold at 130
-#: components, so located patches keep the fused loop up to :data:`CHUNK` only.
+#: ``benchmarks/FUSED_SIZE.md``: cold compile in CPU seconds and CPU ns/step on the loaded
+#: VM, chunked against fused): the saturating reentry tapes (130 components) 9.5 against
+#: 13.6 s, 911 against 187 ns/step (4.9× faster; their C 375 on the quiet machine); ring 150 5.3 / 10.2 s, 1.9×
+#: faster; ring 198 5.6 / 13.7 s, 2.1×; the sling load (225) 8.1 / 22.1 s and 0.83× (its
+#: function generators' calls dominate the step); ring 396 7 / 42 s, 1.2×.  A located patch's
+#: fused step (trial step, search, partial step, event written out) compiles longest:
+#: 14.4 / 22.4 s at 130 components (4.1× faster), so it keeps the fused loop up to
+#: :data:`CHUNK` only.
 FUSED_UP_TO = 160
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
