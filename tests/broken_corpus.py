@@ -41,7 +41,7 @@ from conftest import error_lines
 
 ROOT = Path(__file__).resolve().parent.parent
 #: The example trees copied into each case's directory (relative paths between them kept).
-TREES = ("runtapes", "patchboards")
+TREES = ("runtapes", "patchboards", "examples")
 #: A case may use this many seconds of CPU time (the process's, all threads: what the case
 #: costs, whatever else the machine runs); a case that waits without using the CPU (a read
 #: that blocks) is stopped after WALL_FACTOR times as many seconds of wall-clock time.
@@ -56,7 +56,10 @@ STUDIES = ("runtapes/ascent/", "runtapes/reentry/", "runtapes/sling_load/", "pat
            "runtapes/problems/reentry_ref")
 #: Runs in the corpus are cut to this many interrupts (the corpus is about input, not work).
 MAX_INTERRUPTS = 8
-SYNTH_TOOLS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane"}
+SYNTH_TOOLS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane",
+               "phase_plane_axes": "phaseplane", "trim": "trim-history"}
+#: Runs of a sweep in the corpus (the example's 500 are work, not input).
+SWEEP_RUNS = 20
 EXPRESSION_KEYS = {"equations", "define", "integral", "expression", "index", "minimax", "terminal"}
 ATTACKS = {
     "import": "__import__('os').system('true')",
@@ -114,11 +117,20 @@ def _command_for(rel: str, data: Any) -> list[str] | None:
         return ["patch", f]
     if not isinstance(data, dict):
         return None
-    if rel.startswith("runtapes/synth/"):
-        tool = SYNTH_TOOLS.get(data.get("kind"))
-        return ["synth", tool, f, "--quiet", "--out", "{root}/out_synth"] if tool else None
+    kind = data.get("kind")
+    if kind in SYNTH_TOOLS:
+        return ["synth", SYNTH_TOOLS[kind], f, "--quiet", "--out", "{root}/out_synth"]
+    if kind == "operating_point":       # trim, linearize and modes read it; linearize trims too
+        return ["linearize", f, "--quiet", "--out", "{root}/out_lin"]
+    if kind == "vehicle_data":
+        return ["preprocess", f, "--quiet", "-o", "{root}/out_pre/coefficients.csv"]
+    # a problem that 'extends' another takes over its run, which the corpus cuts short: its
+    # dynamic check and its scales from the whole run no longer fit, so every mutant would be
+    # refused for that; such files are left out
     if "problem" in data and "equations" in data:
         return ["tape", "build", f, "--quiet", "-o", "{root}/out_built/tape.yaml"]
+    if "runtape" in data and "sweep" in data:
+        return ["sweep", f, "--local", "--quiet", "--out", "{root}/out_sweep"]
     if "runtape" in data:
         if "optimize" in data:
             return ["optimize", f, "--quiet", "--out", "{root}/out_opt"]
@@ -175,6 +187,9 @@ def _shorten(data: Any) -> Any:
         for p in opt.get(group) or []:
             if isinstance(p, dict) and isinstance(p.get("grid"), int):
                 p["grid"] = min(p["grid"], 3)
+    sweep = data.get("sweep")
+    if isinstance(sweep, dict) and isinstance(sweep.get("runs"), int):
+        sweep["runs"] = min(sweep["runs"], SWEEP_RUNS)
     grad = opt.get("gradient")
     if isinstance(grad, dict) and isinstance(grad.get("max_iter"), int):
         grad["max_iter"] = min(grad["max_iter"], 2)
@@ -286,11 +301,17 @@ def _optional(key: Any) -> bool:
     return True
 
 
+def _classic_first(item: tuple[str, list[str]]) -> tuple[bool, bool]:
+    """The classic run tapes and patches first, then the other examples (a sweep spec), then
+    the seed studies' files: a schema place they share is the first one's case."""
+    return item[0].startswith(STUDIES), item[0].startswith("examples/")
+
+
 def key_cases(seen: set[str]) -> list[Case]:
     cases: list[Case] = []
     # the classic examples first: a key's schema place shared with a study is then a classic
     # file's case (sampled one in six in the suite, not one in forty)
-    for rel, argv in sorted(example_files().items(), key=lambda item: item[0].startswith(STUDIES)):
+    for rel, argv in sorted(example_files().items(), key=_classic_first):
         base = _shorten(copy.deepcopy(_plain(ROOT / rel)))
         for path in _walk(base):
             if any(p in INFORMATIONAL for p in path) or (argv[0] != "tape" and path[0] in BUILD_RECORDS):
@@ -363,7 +384,7 @@ def file_cases() -> list[Case]:
     cases: list[Case] = []
     heavy_done: set[str] = set()
     # the heavier variants once per command, on a classic example (the studies' files last)
-    for rel, argv in sorted(example_files().items(), key=lambda item: item[0].startswith(STUDIES)):
+    for rel, argv in sorted(example_files().items(), key=_classic_first):
         command = " ".join(argv[:2]) if argv[0] == "synth" else argv[0]
         text = (ROOT / rel).read_text(encoding="utf-8")
         raw = text.encode("utf-8")

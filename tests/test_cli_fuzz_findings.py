@@ -266,3 +266,53 @@ def test_a_fault_that_cannot_be_wired_names_the_fault(tmp_path, capsys, fault, m
                      "--out", str(tmp_path / "o"), "--fault", fault], capsys)
     assert f"the command line, --fault {fault}: the faulted patch cannot be wired: {message}" in err
     assert "line 0" not in err
+
+
+# ------------------------------------------------------------------ Ctrl-C while numba compiles
+def test_ctrl_c_while_a_kernel_compiles_waits_for_the_call():
+    """A SIGINT inside numba's compiler left the kernel half registered: a cold 'hybridsim
+    sweep' interrupted 6-8 s in crashed (SIGSEGV), hung or raised 'RuntimeError: no compiled
+    object yet for <Library run_batch>'.  A kernel's first call (compile or cache load) now holds
+    the press and delivers it when the call returns: the call completes, then the
+    KeyboardInterrupt comes."""
+    import os
+    import signal
+    import time
+    from types import SimpleNamespace
+
+    from hybridsim.machine.kernel import Kernel
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    done = []
+
+    def compiling(x):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)          # the handler would run here, inside the 'compiler'
+        done.append(x)
+        return 2 * x
+
+    stub = SimpleNamespace(compile_seconds={}, kind="straight", patch=SimpleNamespace(components={}))
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            Kernel._timed(stub, "run_batch", compiling, 21)
+            time.sleep(0.05)
+        assert done == [21]
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        # later calls are not held (the hot path is the call alone)
+        stub.compile_seconds["run_batch"] = 1.0
+        with pytest.raises(KeyboardInterrupt):
+            Kernel._timed(stub, "run_batch", compiling, 1)
+        assert done == [21]
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def test_interrupt_held_without_a_press_changes_nothing():
+    import signal
+    from hybridsim.machine.cache import interrupt_held
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with interrupt_held():
+            x = sum(range(10))
+        assert x == 45 and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, old)

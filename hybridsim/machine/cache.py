@@ -19,6 +19,7 @@ that refresh is most of what loading a cached kernel costs.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import sys
@@ -110,6 +111,32 @@ def warn_damaged(path: Path, why: str) -> None:
     if len(_damaged_seen) == 1:
         warn(f"the compiled-code cache held damaged entries (first: {path}, {why}); "
              f"each is removed and compiled again")
+
+
+@contextlib.contextmanager
+def interrupt_held():
+    """Hold Ctrl-C (SIGINT) back while numba compiles or loads a kernel, and deliver it to
+    the handler in place as soon as the block ends.  A ``KeyboardInterrupt`` raised inside
+    numba's compiler leaves the kernel half registered: the next call raised
+    ``RuntimeError: no compiled object yet``, or the process crashed or hung.  A compiled
+    call cannot stop midway anyway, so the press is only moved to the call's end."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pressed: list[int] = []
+    try:
+        old = signal.signal(signal.SIGINT, lambda signum, frame: pressed.append(signum))
+    except (ValueError, OSError):
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+        if pressed:
+            signal.raise_signal(signal.SIGINT)
 
 
 def heal_call(fn: Callable, *args: Any, what: str = "kernel") -> Any:

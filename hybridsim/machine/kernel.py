@@ -30,7 +30,7 @@ from types import ModuleType
 import numpy as np
 
 from ..progress import stage
-from .cache import cache_subdir, heal_call, load_without_refresh, warn_damaged
+from .cache import cache_subdir, heal_call, interrupt_held, load_without_refresh, warn_damaged
 from .codegen import straight_line_source
 from .layout import Layout
 from .patchboard import Patch
@@ -128,7 +128,8 @@ class Kernel:
         stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
               "once per wiring, then from the disk cache)")
         t0 = time.perf_counter()
-        out = heal_call(fn, *args)
+        with interrupt_held():     # a Ctrl-C inside numba's compiler would leave it half done
+            out = heal_call(fn, *args)
         self.compile_seconds[name] = time.perf_counter() - t0
         return out
 
