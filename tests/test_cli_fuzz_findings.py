@@ -316,3 +316,29 @@ def test_interrupt_held_without_a_press_changes_nothing():
         assert x == 45 and signal.getsignal(signal.SIGINT) is signal.default_int_handler
     finally:
         signal.signal(signal.SIGINT, old)
+
+
+def test_bench_with_an_unusable_out_says_so_before_it_starts(tmp_path, capsys):
+    """It ran the whole benchmark, then ended in a NotADirectoryError traceback."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    err = cli_error(["bench", "--quick", "--out", str(blocker / "o"), "--tapes", str(RUNTAPES / "damped.yaml"),
+                     "--no-reference", "--no-subprocess"], capsys)
+    assert f"{blocker / 'o'}: cannot make the output directory: Not a directory" in err
+
+
+@pytest.mark.parametrize("rel,line,says", [
+    ("sling_load/hover.yaml", 7, "this is an operating point (operating_point), not a run tape "
+                                 "(expected a run tape ('hybridsim trim|linearize|modes"),
+    ("reentry/vehicle.yaml", 8, "this is vehicle data (vehicle_data), not a run tape "
+                                "(expected a run tape ('hybridsim preprocess"),
+    # a trim file has equations too: it was called a problem file for 'tape build'
+    ("ascent/trim.yaml", 1, "this is an input of the design tools (trim), not a run tape "
+                            "(expected a run tape ('hybridsim synth trim-history"),
+    ("reentry/phaseplane_5deg.yaml", 9, "this is an input of the design tools (phase_plane_axes), not a "
+                                        "run tape (expected a run tape ('hybridsim synth phaseplane"),
+])
+def test_run_of_a_design_input_says_which_command_reads_it(tmp_path, capsys, rel, line, says):
+    f = RUNTAPES / rel
+    err = cli_error(["run", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f}, line {line}: {says}" in err

@@ -33,6 +33,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
                          place="hybridsim bench", expected="--publish alone: a full run, written into "
                                                            "benchmarks/")
     out = Path(args.out) if args.out else Path(args.root) / "benchmarks" / ("" if args.publish else "out")
+    from ..report.files import output_directory
+    output_directory(out)     # an unusable --out is said now, not after the whole benchmark
     res = run_harness(args.root, out, quick=args.quick, tapes=args.tapes,
                       reference=not args.no_reference, subprocesses=not args.no_subprocess, console=con)
     for t in res["targets"]:

@@ -173,21 +173,32 @@ OTHER_FILE_KINDS = (
     ("components", "a patchboard", "'hybridsim patch {file}' lists it; a run tape names it as its "
                                    "'patchboard:'"),
 )
-SYNTH_KINDS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane"}
+SYNTH_KINDS = {"gain_synthesis": "gains", "output_feedback": "outfb", "phase_plane": "phaseplane",
+               "phase_plane_axes": "phaseplane", "trim": "trim-history"}
+#: The other design inputs (kind → the commands that read them).
+OTHER_KINDS = {"operating_point": ("an operating point", "'hybridsim trim|linearize|modes {file}' read it"),
+               "vehicle_data": ("vehicle data", "'hybridsim preprocess {file}' reads it")}
 
 
 def _not_a_run_tape(data: Node, file: str) -> None:
     """One clear error when ``data`` is another kind of project file, saying which command
-    reads it (instead of "unknown section 'states'")."""
-    for key, what, fix in OTHER_FILE_KINDS:
-        if key in data and "runtape" not in data:
-            raise data.error(key, f"this is {what}, not a run tape",
-                             "a run tape (" + fix.format(file=file) + ")")
+    reads it (instead of "unknown section 'states'").  A design input's ``kind:`` is asked
+    first (a trim file has equations too, and is no problem file)."""
+    if "runtape" in data:
+        return
     kind = data.get("kind")
-    if isinstance(kind, str) and kind in SYNTH_KINDS and "runtape" not in data:
+    if isinstance(kind, str) and kind in SYNTH_KINDS:
         tool = SYNTH_KINDS[kind]
         raise data.error("kind", f"this is an input of the design tools ({kind}), not a run tape",
                          f"a run tape ('hybridsim synth {tool} {file}' reads this one)")
+    if isinstance(kind, str) and kind in OTHER_KINDS:
+        what, fix = OTHER_KINDS[kind]
+        raise data.error("kind", f"this is {what} ({kind}), not a run tape",
+                         "a run tape (" + fix.format(file=file) + ")")
+    for key, what, fix in OTHER_FILE_KINDS:
+        if key in data:
+            raise data.error(key, f"this is {what}, not a run tape",
+                             "a run tape (" + fix.format(file=file) + ")")
 
 
 def tape_from_mapping(data: Node, file: str) -> RunTape:
