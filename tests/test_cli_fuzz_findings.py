@@ -342,3 +342,38 @@ def test_run_of_a_design_input_says_which_command_reads_it(tmp_path, capsys, rel
     f = RUNTAPES / rel
     err = cli_error(["run", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
     assert f"{f}, line {line}: {says}" in err
+
+
+SET_KEYS = ["kx", "pot.kc", "ic.x", "x.rate", "run.step", "run.length", "run.interrupt", "run.method",
+            "run.record", "run.record_every", "pace.time_scale", "pace.mode", "time_scale", "name", "output"]
+
+
+@settings(max_examples=120, deadline=None, derandomize=True)
+@given(key=st.sampled_from(SET_KEYS),
+       value=st.one_of(st.text(max_size=30), st.integers().map(str), st.floats().map(repr),
+                       st.sampled_from([BIG, "-" + BIG, "[" * 120, "{a: [1, {b: 2}]}", "&a [*a]", "!!binary AA==",
+                                        "1e400", "-0.0", "0x10", "1_000", "~", "[]", "{}", "ü"])))
+def test_set_values_give_a_tape_or_one_clear_error(key, value):
+    """Any --set value of any key: the tape loads, or one HybridsimError names the file and the
+    --set (never another exception)."""
+    from hybridsim.errors import HybridsimError
+    from hybridsim.tape.runtape import load_tape
+    try:
+        tape = load_tape(RUNTAPES / "damped.yaml", [f"{key}={value}"])
+    except HybridsimError as exc:
+        text = str(exc)
+        assert "damped.yaml" in text or "the command line" in text, text
+        assert f"--set {key}=" in text or "--set" not in text, text
+    else:
+        assert tape.run.n_intervals >= 1
+
+
+@pytest.mark.parametrize("interrupt", ["30000000", "60"])
+def test_an_interrupt_longer_than_the_run(tmp_path, capsys, interrupt):
+    """30 s in update intervals of 3e7 s passed the whole-number test (zero interrupts: a run
+    of nothing); 60 s was blamed on the length's line."""
+    tape = _copy(tmp_path, "damped.yaml")
+    err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o"), "--set", f"run.interrupt={interrupt}"],
+                    capsys)
+    assert f"{tape.name}, --set run.interrupt={interrupt}: interrupt {float(interrupt):g} s is longer than " \
+           "the run (30 s)" in err

@@ -288,6 +288,9 @@ def _run_settings(node: Node, patch: Patch | None, file: str) -> RunSettings:
             raise node.error(what, f"{what} {value:g} s is not a whole number of steps of {step:g} s",
                              "a multiple of the step (interrupt points fall on step boundaries)")
     nint = length / interrupt
+    if round(nint) < 1:     # 30 s in intervals of 3e7 s passed the whole-number test below
+        raise node.error("interrupt", f"interrupt {interrupt:g} s is longer than the run ({length:g} s)",
+                         "an update interval of at most the run's length")
     if abs(nint - round(nint)) > 1e-6 * max(1.0, nint):
         raise node.error("length", f"length {length:g} s is not a whole number of update intervals "
                          f"of {interrupt:g} s", "a multiple of 'interrupt'")
