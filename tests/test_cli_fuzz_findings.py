@@ -377,3 +377,29 @@ def test_an_interrupt_longer_than_the_run(tmp_path, capsys, interrupt):
                     capsys)
     assert f"{tape.name}, --set run.interrupt={interrupt}: interrupt {float(interrupt):g} s is longer than " \
            "the run (30 s)" in err
+
+
+@settings(max_examples=120, deadline=None, derandomize=True)
+@given(key=st.sampled_from(["kx", "pot.kc", "ic.x", "x.rate", "v.ic", "dac.d", "nosuch", "ic."]),
+       value=st.one_of(st.text(max_size=25),
+                       st.tuples(st.floats(), st.floats()).map(lambda t: f"{t[0]!r}:{t[1]!r}"),
+                       st.tuples(st.floats(), st.floats(), st.integers()).map(lambda t: f"{t[0]!r}:{t[1]!r}:{t[2]}"),
+                       st.tuples(st.floats(), st.floats()).map(lambda t: f"N({t[0]!r},{t[1]!r})"),
+                       st.lists(st.floats(), max_size=4).map(lambda v: ",".join(map(repr, v)))),
+       mode=st.sampled_from([None, "grid", "monte_carlo"]))
+def test_sweep_vary_gives_a_spec_or_one_clear_error(key, value, mode):
+    """Any --vary of any quantity: a sweep spec, or one InputError naming the --vary (or the
+    tape for the sweep as a whole), never another exception."""
+    from hybridsim.sweeps.spec import load_sweep_spec, section_with_flags
+    from hybridsim.tape.runtape import load_tape
+    tape = load_tape(RUNTAPES / "damped.yaml")
+    flags = {"mode": (mode, f"--mode {mode}")} if mode else {}
+    try:
+        spec = load_sweep_spec(tape, section_with_flags(tape, [f"{key}={value}"], flags))
+    except InputError as exc:
+        text = str(exc)
+        assert f"--vary {key}={value}" in text or "damped.yaml" in text, text
+        assert "line None" not in text
+    else:
+        vals = spec.samples()
+        assert vals.shape == (spec.n_runs, 1) and np.all(np.isfinite(vals))
