@@ -418,13 +418,23 @@ def file_cases() -> list[Case]:
 
 
 # ------------------------------------------------------------------ CSVs
+def _reads(data: Any, name: str) -> bool:
+    """Whether the example's data name the file ``name`` outside its ``output:`` section (a
+    design tool's output CSV is written, not read, by the file that names it there)."""
+    if isinstance(data, dict):
+        return any(_reads(v, name) for k, v in data.items() if k != "output" and k not in INFORMATIONAL)
+    if isinstance(data, list):
+        return any(_reads(v, name) for v in data)
+    return isinstance(data, str) and name in data
+
+
 def csv_cases() -> list[Case]:
     cases: list[Case] = []
     files = example_files()
     for csv_path in sorted((ROOT / "runtapes").rglob("*.csv")):
         rel = csv_path.relative_to(ROOT).as_posix()
         users = [(r, a) for r, a in files.items()
-                 if Path(r).parent == Path(rel).parent and csv_path.name in (ROOT / r).read_text(encoding="utf-8")]
+                 if Path(r).parent == Path(rel).parent and _reads(_plain(ROOT / r), csv_path.name)]
         if not users:
             continue
         user_rel, argv = users[0]

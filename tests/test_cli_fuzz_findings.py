@@ -403,3 +403,53 @@ def test_sweep_vary_gives_a_spec_or_one_clear_error(key, value, mode):
     else:
         vals = spec.samples()
         assert vals.shape == (spec.n_runs, 1) and np.all(np.isfinite(vals))
+
+
+# ------------------------------------------------------------------ files the design tools read
+def _linear_model(tmp_path, **change):
+    """A small linear model file as 'hybridsim linearize' writes it, with ``change`` applied."""
+    doc = {"title": "two states", "states": ["x", "v"], "inputs": ["u"], "outputs": ["x"],
+           "A": [[0.0, 1.0], [-4.0, -0.4]], "B": [[0.0], [1.0]], "C": [[1.0, 0.0]], "D": [[0.0]]}
+    doc.update(change)
+    f = tmp_path / "model_linear.json"
+    f.write_text(json.dumps(doc))
+    return f
+
+
+def test_modes_of_a_linear_model_file(tmp_path, capsys):
+    """The file as written: x'' + 0.4 x' + 4 x = 0 has ω_n = 2 rad/s and ζ = 0.1."""
+    from hybridsim.cli import main
+    assert main(["modes", str(_linear_model(tmp_path)), "--out", str(tmp_path / "o")]) == 0
+    doc = json.loads((tmp_path / "o" / "model_linear_modes.json").read_text())
+    (mode,) = doc["modes"]
+    assert mode["natural_frequency"] == pytest.approx(2.0, rel=1e-12)
+    assert mode["damping"] == pytest.approx(0.1, rel=1e-12)
+
+
+@pytest.mark.parametrize("change,message", [
+    ({"A": [[float("nan"), 1.0], [-4.0, -0.4]]}, "matrix A has an entry that is not finite"),
+    ({"states": ["x", "x"]}, "state 'x' is listed twice (expected each state once)"),
+    ({"A": "x"}, "cannot read a linear model: ValueError"),
+])
+def test_modes_of_a_broken_linear_model(tmp_path, capsys, change, message):
+    """NaN in A was a ValueError traceback from the eigenvalues; repeated state names read."""
+    f = _linear_model(tmp_path, **change)
+    err = cli_error(["modes", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}: {message}" in err
+
+
+def test_modes_of_a_fifo_linear_model_does_not_block(tmp_path, capsys):
+    import os
+    f = tmp_path / "model_linear.json"
+    os.mkfifo(f)
+    err = cli_error(["modes", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}: the linear model is a FIFO (expected a regular file)" in err
+
+
+def test_preprocess_of_a_binary_trajectory(tmp_path, capsys):
+    """A binary trajectory CSV was a UnicodeDecodeError traceback."""
+    vehicle = tmp_path / "vehicle.yaml"
+    vehicle.write_text((RUNTAPES / "reentry/vehicle.yaml").read_text())
+    (tmp_path / "trajectory.csv").write_bytes(bytes(range(256)) * 4)
+    err = cli_error(["preprocess", str(vehicle), "--quiet", "-o", str(tmp_path / "k.csv")], capsys)
+    assert "trajectory.csv, line 2: the trajectory file is not UTF-8 text: byte 0x80" in err

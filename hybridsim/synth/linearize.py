@@ -96,24 +96,38 @@ class LinearModel:
 
 def load_linear_model(path: str | Path) -> LinearModel:
     """Read a linear model written by :meth:`LinearModel.write` (``.json`` or ``.npz``)."""
+    import io
     import json
+
+    from ..yamlio import read_input_bytes
     path = Path(path)
+    # the shared reader: a regular file (a FIFO never blocks) of at most 32 MiB
+    data = read_input_bytes(path, "linear model")
     try:
         if path.suffix == ".npz":
-            with np.load(path) as z:
+            with np.load(io.BytesIO(data)) as z:
                 doc = {k: z[k] for k in z.files}
             doc = {k: (v.tolist() if v.dtype.kind in "US" else v) for k, v in doc.items()}
         else:
-            doc = json.loads(path.read_text())
+            doc = json.loads(data.decode("utf-8"))
         A, B = np.atleast_2d(np.asarray(doc["A"], float)), np.asarray(doc["B"], float)
         states, inputs = list(doc["states"]), list(doc["inputs"])
         C = np.asarray(doc.get("C", np.eye(len(states))), float)
         outputs = list(doc.get("outputs", states))
         D = np.asarray(doc.get("D", np.zeros((len(outputs), len(inputs)))), float)
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise InputError(f"cannot read a linear model: {exc}", file=str(path),
+    except (OSError, ValueError, KeyError, TypeError, IndexError, RecursionError) as exc:
+        raise InputError(f"cannot read a linear model: {type(exc).__name__}: {exc}", file=str(path),
                          expected="a .json or .npz written by 'hybridsim linearize'") from None
     n = len(states)
+    for name, M in (("A", A), ("B", B), ("C", C), ("D", D)):
+        if not np.all(np.isfinite(M)):
+            raise InputError(f"matrix {name} has an entry that is not finite", file=str(path),
+                             expected="finite numbers")
+    for what, names in (("state", states), ("input", inputs), ("output", outputs)):
+        twice = sorted({str(x) for x in names if names.count(x) > 1})
+        if twice:
+            raise InputError(f"{what} '{twice[0]}' is listed twice", file=str(path),
+                             expected=f"each {what} once")
     if A.shape != (n, n) or B.shape[0] != n or C.shape[1] != n:
         raise InputError(f"matrix shapes A {A.shape}, B {B.shape}, C {C.shape} for {n} states",
                          file=str(path), expected="A n x n, B n x m, C p x n")

@@ -56,7 +56,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, TableError
-from ..yamlio import Node, load_yaml
+from ..yamlio import Node, load_yaml, read_input_text
 
 G0 = 9.80665
 MASS_KEYS = ("m", "S", "b", "c", "I_x", "I_y", "I_z", "I_xz", "g")
@@ -155,7 +155,8 @@ def read_trajectory(path: Path, length: float) -> dict[str, np.ndarray]:
         raise TableError(f"trajectory file '{path.name}' not found", file=str(path),
                          expected="a CSV next to the vehicle file")
     rows, header, first = [], None, 0
-    for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    # the shared reader: a regular file of at most 32 MiB, UTF-8 (a binary file was a traceback)
+    for i, line in enumerate(read_input_text(path, "trajectory file", TableError).splitlines(), start=1):
         s = line.strip()
         if not s or s.startswith("#"):
             continue
