@@ -453,3 +453,29 @@ def test_preprocess_of_a_binary_trajectory(tmp_path, capsys):
     (tmp_path / "trajectory.csv").write_bytes(bytes(range(256)) * 4)
     err = cli_error(["preprocess", str(vehicle), "--quiet", "-o", str(tmp_path / "k.csv")], capsys)
     assert "trajectory.csv, line 2: the trajectory file is not UTF-8 text: byte 0x80" in err
+
+
+@pytest.mark.parametrize("kind", ["binary", "fifo", "nul", "directory"])
+def test_function_table_csv_through_the_shared_reader(tmp_path, capsys, kind):
+    """A function-of-time table's CSV was opened directly: a FIFO blocked 'hybridsim patch' for
+    ever, a binary file was a UnicodeDecodeError traceback, a NUL a csv.Error traceback."""
+    import os
+    from conftest import GOOD_PATCH
+    board = tmp_path / "p.yaml"
+    board.write_text(GOOD_PATCH + "  - {id: f, type: function, table: {csv: tab.csv, column: u, "
+                                  "time_column: t}}\n")
+    tab = tmp_path / "tab.csv"
+    if kind == "binary":
+        tab.write_bytes(b"t,u\n0,1\n" + bytes(range(128, 256)))
+    elif kind == "fifo":
+        os.mkfifo(tab)
+    elif kind == "nul":
+        tab.write_text("t,u\n0,1\n1,\0\n")
+    else:
+        tab.mkdir()
+    err = cli_error(["patch", str(board)], capsys)
+    expected = {"binary": "tab.csv, line 3: the table CSV is not UTF-8 text: byte 0x80",
+                "fifo": "tab.csv: the table CSV is a FIFO (expected a regular file)",
+                "nul": "tab.csv, line 3: the table CSV holds a NUL character",
+                "directory": "tab.csv: the table CSV is a directory (expected a regular file)"}[kind]
+    assert expected in err

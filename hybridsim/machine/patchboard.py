@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import PatchError, PotRangeError
-from ..yamlio import Node, Seq, load_yaml
+from ..yamlio import Node, Seq, load_yaml, read_input_text
 from .components import COMPONENT_TYPES, LOCATABLE, MACHINE_GAINS, RATE_SETTINGS, ComponentType
 
 #: Non-numeric settings some types take (kept in ``Component.spec``).
@@ -355,12 +355,16 @@ def _function_table(comp: Component, item: Node, file: str | None, line: int):
         path = Path(tab["csv"])
         if not path.is_absolute() and file:
             path = Path(file).parent / path
-        try:
-            with open(path, newline="", encoding="utf-8") as fh:
-                rows = [r for r in csv.reader(ln for ln in fh if not ln.lstrip().startswith("#")) if r]
-        except OSError:
+        if not path.exists():
             raise PatchError(f"table CSV of function '{cid}' not found: {tab['csv']}", file=file,
-                             place=where, expected="an existing CSV file (relative to the patchboard)") from None
+                             place=where, expected="an existing CSV file (relative to the patchboard)")
+        # the shared reader: a regular file (a FIFO never blocks), at most 32 MiB, UTF-8 without NUL
+        text = read_input_text(path, "table CSV", PatchError)
+        try:
+            rows = [r for r in csv.reader(ln for ln in text.splitlines() if not ln.lstrip().startswith("#")) if r]
+        except csv.Error as exc:
+            raise PatchError(f"table CSV {tab['csv']} cannot be read: {exc}", file=str(path),
+                             expected="comma-separated numbers") from None
         if not rows:
             raise PatchError(f"table CSV {tab['csv']} is empty", file=str(path), place="line 1",
                              expected="a header row and data rows")
