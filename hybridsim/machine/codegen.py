@@ -1347,6 +1347,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
     # (no sampled element) is one function for both, called with v or w: each piece of code
     # is compiled once (numba's front end costs about the same per operation whatever the
     # function, so compile time is the code's length)
+    out.append("from hybridsim.machine.support import _data  # noqa: E402  (the chunks' pointers)")
     groups = [comps[i:i + chunk] for i in range(0, len(comps), chunk)]
     timed = needs_time(patch)
     pos = {cid: n for n, cid in enumerate(patch.order)}
@@ -1355,6 +1356,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
         srcs = [w.source for w in c.inputs] + [c.ports[q].source for q in ("hold", "reset") if q in c.ports]
         owned[max((pos[cid] for cid in srcs), default=0) // chunk].append(c)
     names: dict[str, list[str]] = {"start": [], "stage": []}
+    pointers: dict[str, frozenset[str]] = {}     # per chunk, the arguments passed as pointers
     for g, group in enumerate(groups):
         body = {}
         for mode in ("start", "stage"):
@@ -1368,6 +1370,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
         shared = body["start"] == body["stage"]
         for mode in ("start",) if shared else ("start", "stage"):
             name = f"_eval_{g}" if shared else f"_{mode}_{g}"
+            pointers[name] = _pointer_args(body[mode])
             out.append(f"\n@njit(**_INNER_LEAN)\ndef {name}(x, p, m, a, dx, k, h, t):")
             out += body[mode] + ["    return 0"]
         for mode in ("start", "stage"):
@@ -1384,19 +1387,44 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             # k an int64, not the literal 0: the chunks shared with the step start compile once
             out.append("\n@njit(**_LEAN)\ndef stage(x, p, m, dx, t, w, prog):\n    k = np.int64(0)\n    h = 0.0")
         for name in names[mode]:
-            out.append(f"    {name}(x, p, m, {arr}, dx, k, h, t)")
+            out.append("    " + _chunk_call(name, arr, pointers[name]))
         if is_start and has_modes(patch):
             # reset/load, then every output and derivative again at the new state (the stage
             # chunks, into v)
             lines = e.modes([], "dx")
             cut = lines.index("if _chg > 0.5:")
-            lines = lines[:cut + 1] + [f"    {name}(x, p, m, v, dx, k, h, t)" for name in names["stage"]]
+            lines = lines[:cut + 1] + ["    " + _chunk_call(name, "v", pointers[name]) for name in names["stage"]]
             out += ["    " + ln for ln in lines]
         if is_start:
             for line in e.delay_writes():
                 out.append("    " + line)
         out.append("    return 0")
     return "\n".join(out) + "\n" + loop
+
+
+#: The array arguments of a chunk function (``a`` is ``v`` or ``w``), in call order.
+_CHUNK_ARRAYS = ("x", "p", "m", "a", "dx")
+
+
+def _pointer_args(body: list[str]) -> frozenset[str]:
+    """The array arguments of a chunk that its ``body`` only indexes with a literal,
+    non-negative index (``p[150]``, ``a[12] = s12``): those are passed as data pointers.
+
+    numba's lowering of an array element access (the array structure unpacked, the index
+    wrapped if negative) is most of a chunk's compile; a pointer's element is one address
+    and one load or store, and the machine code does the same loads, stores and arithmetic,
+    so the traces are the same bit for bit.  An array a helper receives whole (``pwl(u, p,
+    9)``, ``mono_out(m, …)``) or indexes by an expression stays an array."""
+    text = "\n".join(body)
+    return frozenset(name for name in _CHUNK_ARRAYS
+                     if re.search(rf"\b{name}\b(?!\[\d+\])", text) is None)
+
+
+def _chunk_call(name: str, arr: str, pointers: frozenset[str]) -> str:
+    """The call of chunk function ``name`` writing its outputs into ``arr`` (``v`` or ``w``)."""
+    args = [arr if a == "a" else a for a in _CHUNK_ARRAYS]
+    args = [f"_data({v})" if a in pointers else v for a, v in zip(_CHUNK_ARRAYS, args)]
+    return f"{name}({', '.join(args)}, k, h, t)"
 
 
 def locate_functions(patch: Patch, layout: Layout, comps: list[Component]) -> str:
