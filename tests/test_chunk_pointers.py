@@ -49,7 +49,7 @@ def test_only_arrays_indexed_by_a_literal_are_pointers():
 
 
 def test_a_patch_with_helpers_passes_those_arrays_whole():
-    from test_stage_loop import ALL_KINDS
+    from test_lean_pipeline import ALL_KINDS
     patch = make_patch(*ALL_KINDS)
     src = straight_line_source(patch, Layout(patch), chunk=5)
     calls = [ln.strip() for ln in src.splitlines() if ln.startswith("    _") and "(_data(x)" in ln]
