@@ -39,7 +39,7 @@ from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 #: Above this many components ``auto`` picks the table-driven kernel: a new wiring then costs
 #: no compile at all (the table kernel is compiled once for every patch), where the chunked
 #: straight-line kernel of 1 000 components takes 10-15 s to compile cold (quiet machine, before
-#: its chunks took pointers: about two thirds of that since), for a step cost 1.3-1.5 times
+#: its chunks took pointers: 0.5-0.65x of that since), for a step cost 1.3-1.5 times
 #: lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
 #: Straight-line code is emitted in functions of this many components.  A patch just over
