@@ -31,7 +31,7 @@ from types import ModuleType
 import numpy as np
 
 from ..progress import stage
-from .cache import cache_subdir, heal_call, load_without_refresh, warn_damaged
+from .cache import cache_subdir, heal_call, interrupt_held, load_without_refresh, warn_damaged
 from .codegen import located, straight_line_source
 from .layout import Layout
 from .patchboard import Patch
@@ -39,8 +39,9 @@ from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 
 #: Above this many components ``auto`` picks the table-driven kernel: a new wiring then costs
 #: no compile at all (the table kernel is compiled once for every patch), where the chunked
-#: straight-line kernel of 1 000 components takes about a minute to compile cold, for a step
-#: cost about 2-5 times lower (benchmarks/GROWTH.md).
+#: straight-line kernel of 1 000 components takes 10-15 s to compile cold (quiet machine, before
+#: its chunks took pointers: 0.5-0.65x of that since), for a step cost 1.3-1.5 times
+#: lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
 #: Straight-line code above the fused loop's size (:func:`fused_loop`) is emitted in functions
 #: of this many components, stepped by the generic loop (one call per chunk and stage).  A
@@ -132,7 +133,8 @@ class Kernel:
         stage(f"compiling the kernel: {name} ({self.kind}, {len(self.patch.components)} components; "
               "once per wiring, then from the disk cache)")
         t0 = time.perf_counter()
-        out = heal_call(fn, *args)
+        with interrupt_held():     # a Ctrl-C inside numba's compiler would leave it half done
+            out = heal_call(fn, *args)
         self.compile_seconds[name] = time.perf_counter() - t0
         return out
 
