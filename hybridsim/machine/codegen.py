@@ -1072,9 +1072,13 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
     if deferred:
         src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
-    # (pk != pk: a NaN once latched is kept, or the next finite value would hide it)
+    # (pk != pk: a NaN once latched is kept, or the next finite value would hide it).  The
+    # plain peak is written ``pk if pk > |s| else |s|``: one maxsd (x86's max returns its
+    # second operand when either is NaN), where ``pk if |s| <= pk else |s|`` is a compare and a
+    # masked move.  The two agree bit for bit: they differ only where pk == |s| (the same
+    # number; a peak is never -0.0) and where one is NaN, where both give |s|
     src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
-                                 if i in sticky else f"{J4}pk{i} = pk{i} if abs(s{i}) <= pk{i} else abs(s{i})"
+                                 if i in sticky else f"{J4}pk{i} = pk{i} if pk{i} > abs(s{i}) else abs(s{i})"
                                  for i in watched] + [
             f"{J4}st = 0",
             f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [
