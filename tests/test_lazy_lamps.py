@@ -112,3 +112,68 @@ def test_a_function_of_time_that_is_nan_at_one_step_stops_the_run_like_the_check
     _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
     st_t, t = runs["table"]
     _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
+
+
+#: x' = −u·1 with the multiplying DAC u loaded at every interrupt (0.25 for two intervals,
+#: 0.875 from t = 2: both exact at 16 bits): x = −0.25 t to −0.5 at t = 2, then
+#: x = −0.5 − 0.875 (t − 2), past −1 between the step starts 2.57 and 2.58 (mid-interval) and
+#: −2.25 at t = 4.  A relay on x (dead band 0.7) switches once, at t ≈ 2.23, in the interval
+#: the lamp lights in (run again, checked, from its start: its switch must not count twice),
+#: and drives a second integrator z through a pot.
+STAIRSTEP_RAMP = [{"id": "ref", "type": "reference", "value": 1.0},
+                  {"id": "u", "type": "dac", "input": "ref", "bits": 16},
+                  {"id": "x", "type": "integrator", "ic": 0.0, "inputs": ["u"]},
+                  {"id": "y", "type": "inverter", "inputs": ["x"]},
+                  {"id": "rl", "type": "relay", "input": "y", "deadband": 0.7, "hysteresis": 0.1,
+                   "magnitude": 0.5},
+                  {"id": "kr", "type": "pot", "setting": 0.5, "input": "rl"},
+                  {"id": "z", "type": "integrator", "ic": 0.0, "inputs": ["kr"]}]
+DAC_ROWS = np.array([[0.25], [0.25], [0.875], [0.875]])
+
+
+def _lamp_at_258(a) -> None:
+    lamps = {o.id: o for o in a.overloads()}
+    assert set(lamps) == {"x", "y"}
+    assert lamps["x"].first_time == lamps["y"].first_time == pytest.approx(2.58)
+    assert a.peaks()["x"] == pytest.approx(2.25, abs=1e-9)
+    assert a.peaks()["y"] == a.peaks()["x"]
+    assert a.relay_switches() == {"rl": 1}
+    # the relay at +1 (output 0.5) from the step start 2.23 on, through the pot 0.5: z = −0.25 (t − 2.23)
+    assert a.peaks()["z"] == pytest.approx(0.25 * (4.0 - 2.23), abs=0.01)
+
+
+@no_cc
+def test_lamp_after_a_dac_change_at_an_interrupt_matches_the_checked_kernels():
+    patch = make_patch(*STAIRSTEP_RAMP)
+    out = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=0.01, record=["x", "z"], overload_policy="flag", kernel=kind)
+        out[kind] = (c.run_schedule(4, 100, ["u"], DAC_ROWS), c)
+    st, a = out["straight"]
+    assert st == 0
+    _lamp_at_258(a)
+    r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(a, 4, 100, ["u"], DAC_ROWS)
+    _same(a, r.status, r.values, r.t, r.ovl_t, r.ovl_peak, st)
+    st_t, t = out["table"]
+    _same(a, st_t, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, st)
+
+
+def test_lamp_after_a_pot_change_at_an_interrupt_matches_the_table_kernel():
+    """The same run with the DAC replaced by a pot set at the interrupt at t = 2 (between two
+    calls): the lamp mid-interval, its peak, the relay's one switch, bit for bit as the table
+    kernel."""
+    comps = [dict(c, type="pot", setting=0.25) if c["id"] == "u" else c for c in STAIRSTEP_RAMP]
+    for c in comps:
+        c.pop("bits", None) if c["id"] == "u" else None
+    patch = make_patch(*comps)
+    runs = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=0.01, record=["x", "z"], overload_policy="flag", kernel=kind)
+        assert c.run_schedule(4, 100, end_interval=2) == 0
+        assert not c.overloads()
+        assert c.set_pot("u", 0.875) == 0.875
+        assert c.run_schedule(4, 100, first_interval=2) == 0
+        runs[kind] = c
+    a, t = runs["straight"], runs["table"]
+    _lamp_at_258(a)
+    _same(a, 0, t.trace().values, t.trace().t, t.ovl_t, t.ovl_peak, 0)
