@@ -1070,32 +1070,42 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     # the peaks are stored and _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
     src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
-    if deferred:
-        src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
+    stores = [J5 + ln for ln in last.values()] if deferred else []
+    record = [f"{J4}if krem == 0 and cnt[0] < nrec:",
+              f"{J5}r = cnt[0]",
+              f"{J5}rec_t[r] = k * h",
+              f"{J5}for j in range(rec_idx.shape[0]):",
+              f"{J5}    rec_v[r, j] = v[rec_idx[j]]",
+              f"{J5}cnt[0] = r + 1"]
     # (pk != pk: a NaN once latched is kept, or the next finite value would hide it).  The
     # plain peak is written ``pk if pk > |s| else |s|``: one maxsd (x86's max returns its
     # second operand when either is NaN), where ``pk if |s| <= pk else |s|`` is a compare and a
     # masked move.  The two agree bit for bit: they differ only where pk == |s| (the same
-    # number; a peak is never -0.0) and where one is NaN, where both give |s|
-    src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
-                                 if i in sticky else f"{J4}pk{i} = pk{i} if pk{i} > abs(s{i}) else abs(s{i})"
-                                 for i in watched] + [
-            f"{J4}st = 0",
-            f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [
-            f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload] + [
-            f"{J4}_limits(lim, watch, thr, ovl_t)"] + [
-            f"{J3}if n == spi and not final:",
-            f"{J4}break",
-            f"{J3}if krem == 0 and cnt[0] < nrec:",
-            f"{J4}r = cnt[0]",
-            f"{J4}rec_t[r] = k * h",
-            f"{J4}for j in range(rec_idx.shape[0]):",
-            f"{J5}rec_v[r, j] = v[rec_idx[j]]",
-            f"{J4}cnt[0] = r + 1",
-            f"{J3}if st == 2 or (st == 1 and stop_on_overload):",
-            f"{J4}break",
-            f"{J3}if n == spi:",
-            f"{J4}break"]
+    # number; a peak is never -0.0) and where one is NaN, where both give |s|.
+    # A quiet step (no lamp can light, st = 0) only raises the peaks, and goes on to the
+    # advance after one test: v is stored, the sample recorded and the interval ended inside
+    # it, on the steps that record or end the interval.  Otherwise v is stored and _check runs
+    # on exactly the state it would have seen, and the run stops where it says.  (st keeps
+    # its last _check value over quiet steps: after the loop it is only read as
+    # ``st == 2 or (st == 1 and stop_on_overload)``, which broke the loop at once.)
+    src += ([f"{J3}if quiet:"]
+            + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
+               if i in sticky else f"{J4}pk{i} = pk{i} if pk{i} > abs(s{i}) else abs(s{i})"
+               for i in watched]
+            + [f"{J4}if krem == 0 or n == spi:"]
+            + stores
+            + [f"{J5}if n == spi and not final:", f"{J6}break"]
+            + ["    " + ln for ln in record]
+            + [f"{J5}if n == spi:", f"{J6}break",
+               f"{J3}else:"]
+            + [ln[4:] for ln in stores]
+            + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched]
+            + [f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload]
+            + [f"{J4}_limits(lim, watch, thr, ovl_t)",
+               f"{J4}if n == spi and not final:", f"{J5}break"]
+            + record
+            + [f"{J4}if st == 2 or (st == 1 and stop_on_overload):", f"{J5}break",
+               f"{J4}if n == spi:", f"{J5}break"])
     advance = len(src)    # the step's advance from here (split at located switchings below)
     src += [f"{J3}if method == 0:"]
     src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
@@ -1138,10 +1148,12 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact",
     if located(patch):
         src[advance:] = _located_advance(patch, layout, emitter, J3)
     within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
-    src += [f"{J3}nstep += 1",
-            f"{J3}krem += 1",
+    # the step count: every way out of the step loop is a break before step n's advance, so
+    # n steps were done (counted once there, not at every step)
+    src += [f"{J3}krem += 1",
             f"{J3}if krem == rec_every:",
             f"{J4}krem = 0",
+            f"{I3}nstep = nstep0 + n",
             f"{I3}if not lazy or ({within}):",
             f"{I4}break",
             f"{I3}lazy = False",     # a lamp lights or a value is not finite: again, checked
