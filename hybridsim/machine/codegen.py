@@ -1037,7 +1037,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             f"{I3}st = 0",
             f"{I3}for n in range(spi + 1):",
             f"{I4}k = kb + n"]
-    J3, J4, J5 = I4, I5, I6          # the step loop's indents
+    J3, J4, J5, J6 = I4, I5, I6, " " * 28          # the step loop's indents
     start_body = body(True, "x{}", "d{}", J3)
     # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
     # light), the interval's last step start (v is the console's state after a call).  Valid
