@@ -124,6 +124,31 @@ def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, 
 
 '''
 
+#: The fused loop's relay test (:attr:`_Emitter.bands`): the closed band of inputs for which
+#: ``support.relay_next(e, s, d, hy, levels)`` returns ``s`` again, for each state s it can
+#: hold (an empty band, [inf, -inf], for a state it never keeps, and for any other).  Inside
+#: it the relay stays (every comparison in relay_next gives the same answer over the band);
+#: outside, or for a NaN input, relay_next decides as before.
+RELAY_BAND_SOURCE = '''
+@njit(**_INNER)
+def relay_band(s, d, hy, levels):
+    inf = math.inf
+    if levels < 2.5:                       # two-level: stays at +1 unless e < -hy, at -1 unless e > hy
+        if s == 1.0:
+            return -hy, inf
+        if s == -1.0:
+            return -inf, hy
+        return inf, -inf
+    if s == 0.0:                           # three-level: 0 while -d <= e <= d
+        return -d, d
+    if s == 1.0:                           # +1 while e >= -d and e >= d - hy
+        return max(-d, d - hy), inf
+    if s == -1.0:                          # -1 while e <= d and e <= -(d - hy)
+        return -inf, min(d, -(d - hy))
+    return inf, -inf
+
+'''
+
 #: The generic loops' arrays as views without a reference count (support.borrowed): each call
 #: of start/stage/probe/_step_start would otherwise count every array argument in and out (two
 #: atomic operations each: a third of the chunked kernel's step).  The views live no longer
@@ -479,6 +504,9 @@ class _Emitter:
         self.delay_keep: str | None = None
         self.lead_delay = next((cid for cid in patch.order if patch.components[cid].kind == "delay"
                                 and not layout.delay_hermite(patch.components[cid])), None)
+        #: relays test their input against the band in which they stay (``rlo``/``rhi`` locals
+        #: kept by the fused loop, :data:`RELAY_BAND_SOURCE`) before calling relay_next
+        self.bands = False
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -585,10 +613,12 @@ class _Emitter:
             if start:
                 u = port["input"]
                 ev = f", jev == {self.loc[c.id]}" if self.event and c.id in self.loc else ""
-                lines += d.scoped([f"{d.decl}_r = relay_{'event' if ev else 'next'}({u}, m[{mo}], p[{o}], "
-                                   f"p[{o + 1}], p[{o + 3}]{ev}){d.end}"]
-                                  + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
-                                                                  st(f"m[{mo}] = _r")]))
+                pars = f"p[{o}], p[{o + 1}], p[{o + 3}]"
+                band = [f"rlo{mo}, rhi{mo} = relay_band(m[{mo}], {pars})"] if self.bands and not ev else []
+                test = d.scoped([f"{d.decl}_r = relay_{'event' if ev else 'next'}({u}, m[{mo}], {pars}{ev}){d.end}"]
+                                + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
+                                                                st(f"m[{mo}] = _r")] + band))
+                lines += d.if_block(f"not ({u} >= rlo{mo} and {u} <= rhi{mo})", test) if band else test
             lines.append(out(f"p[{o + 2}] * m[{mo}]"))
         elif kind == "track_hold":
             u, ctl = port["input"], port["control"]
@@ -972,7 +1002,16 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
         e.xfmt = xfmt
         e.folded = folded
         e.inline_delays, e.ring, e.delay_keep = True, "mb", keep
+        e.bands = bands
         return e
+
+    # each relay's band (RELAY_BAND_SOURCE) from its state: set at an interval's start (p read,
+    # or the lazy interval's memory restored) and where it switches.  Not with located
+    # elements: an event's evaluation switches relays elsewhere
+    bands = not located(patch)
+    band_init = [f"rlo{layout.moff[c.id]}, rhi{layout.moff[c.id]} = relay_band(m[{layout.moff[c.id]}], "
+                 f"p[{layout.poff[c.id]}], p[{layout.poff[c.id] + 1}], p[{layout.poff[c.id] + 3}])"
+                 for c in comps if c.kind == "relay"] if bands else []
 
     def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
              keep: str | None = None) -> list[str]:
@@ -1035,6 +1074,7 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             f"{I3}nstep0 = nstep",
             f"{I3}krem0 = krem",
             f"{I3}st = 0",
+            *(I3 + ln for ln in band_init),
             f"{I3}for n in range(spi + 1):",
             f"{I4}k = kb + n"]
     J3, J4, J5, J6 = I4, I5, I6, " " * 28          # the step loop's indents
@@ -1318,7 +1358,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
-            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + RELAY_BAND_SOURCE + _fused_run_steps(patch, layout, rounding)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
