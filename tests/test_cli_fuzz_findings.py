@@ -266,3 +266,216 @@ def test_a_fault_that_cannot_be_wired_names_the_fault(tmp_path, capsys, fault, m
                      "--out", str(tmp_path / "o"), "--fault", fault], capsys)
     assert f"the command line, --fault {fault}: the faulted patch cannot be wired: {message}" in err
     assert "line 0" not in err
+
+
+# ------------------------------------------------------------------ Ctrl-C while numba compiles
+def test_ctrl_c_while_a_kernel_compiles_waits_for_the_call():
+    """A SIGINT inside numba's compiler left the kernel half registered: a cold 'hybridsim
+    sweep' interrupted 6-8 s in crashed (SIGSEGV), hung or raised 'RuntimeError: no compiled
+    object yet for <Library run_batch>'.  A kernel's first call (compile or cache load) now holds
+    the press and delivers it when the call returns: the call completes, then the
+    KeyboardInterrupt comes."""
+    import os
+    import signal
+    import time
+    from types import SimpleNamespace
+
+    from hybridsim.machine.kernel import Kernel
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    done = []
+
+    def compiling(x):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)          # the handler would run here, inside the 'compiler'
+        done.append(x)
+        return 2 * x
+
+    stub = SimpleNamespace(compile_seconds={}, kind="straight", patch=SimpleNamespace(components={}))
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            Kernel._timed(stub, "run_batch", compiling, 21)
+            time.sleep(0.05)
+        assert done == [21]
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        # later calls are not held (the hot path is the call alone)
+        stub.compile_seconds["run_batch"] = 1.0
+        with pytest.raises(KeyboardInterrupt):
+            Kernel._timed(stub, "run_batch", compiling, 1)
+        assert done == [21]
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def test_interrupt_held_without_a_press_changes_nothing():
+    import signal
+    from hybridsim.machine.cache import interrupt_held
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with interrupt_held():
+            x = sum(range(10))
+        assert x == 45 and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def test_bench_with_an_unusable_out_says_so_before_it_starts(tmp_path, capsys):
+    """It ran the whole benchmark, then ended in a NotADirectoryError traceback."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    err = cli_error(["bench", "--quick", "--out", str(blocker / "o"), "--tapes", str(RUNTAPES / "damped.yaml"),
+                     "--no-reference", "--no-subprocess"], capsys)
+    assert f"{blocker / 'o'}: cannot make the output directory: Not a directory" in err
+
+
+@pytest.mark.parametrize("rel,line,says", [
+    ("sling_load/hover.yaml", 7, "this is an operating point (operating_point), not a run tape "
+                                 "(expected a run tape ('hybridsim trim|linearize|modes"),
+    ("reentry/vehicle.yaml", 8, "this is vehicle data (vehicle_data), not a run tape "
+                                "(expected a run tape ('hybridsim preprocess"),
+    # a trim file has equations too: it was called a problem file for 'tape build'
+    ("ascent/trim.yaml", 1, "this is an input of the design tools (trim), not a run tape "
+                            "(expected a run tape ('hybridsim synth trim-history"),
+    ("reentry/phaseplane_5deg.yaml", 9, "this is an input of the design tools (phase_plane_axes), not a "
+                                        "run tape (expected a run tape ('hybridsim synth phaseplane"),
+])
+def test_run_of_a_design_input_says_which_command_reads_it(tmp_path, capsys, rel, line, says):
+    f = RUNTAPES / rel
+    err = cli_error(["run", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f}, line {line}: {says}" in err
+
+
+SET_KEYS = ["kx", "pot.kc", "ic.x", "x.rate", "run.step", "run.length", "run.interrupt", "run.method",
+            "run.record", "run.record_every", "pace.time_scale", "pace.mode", "time_scale", "name", "output"]
+
+
+@settings(max_examples=120, deadline=None, derandomize=True)
+@given(key=st.sampled_from(SET_KEYS),
+       value=st.one_of(st.text(max_size=30), st.integers().map(str), st.floats().map(repr),
+                       st.sampled_from([BIG, "-" + BIG, "[" * 120, "{a: [1, {b: 2}]}", "&a [*a]", "!!binary AA==",
+                                        "1e400", "-0.0", "0x10", "1_000", "~", "[]", "{}", "ü"])))
+def test_set_values_give_a_tape_or_one_clear_error(key, value):
+    """Any --set value of any key: the tape loads, or one HybridsimError names the file and the
+    --set (never another exception)."""
+    from hybridsim.errors import HybridsimError
+    from hybridsim.tape.runtape import load_tape
+    try:
+        tape = load_tape(RUNTAPES / "damped.yaml", [f"{key}={value}"])
+    except HybridsimError as exc:
+        text = str(exc)
+        assert "damped.yaml" in text or "the command line" in text, text
+        assert f"--set {key}=" in text or "--set" not in text, text
+    else:
+        assert tape.run.n_intervals >= 1
+
+
+@pytest.mark.parametrize("interrupt", ["30000000", "60"])
+def test_an_interrupt_longer_than_the_run(tmp_path, capsys, interrupt):
+    """30 s in update intervals of 3e7 s passed the whole-number test (zero interrupts: a run
+    of nothing); 60 s was blamed on the length's line."""
+    tape = _copy(tmp_path, "damped.yaml")
+    err = cli_error(["run", str(tape), "--quiet", "--out", str(tmp_path / "o"), "--set", f"run.interrupt={interrupt}"],
+                    capsys)
+    assert f"{tape.name}, --set run.interrupt={interrupt}: interrupt {float(interrupt):g} s is longer than " \
+           "the run (30 s)" in err
+
+
+@settings(max_examples=120, deadline=None, derandomize=True)
+@given(key=st.sampled_from(["kx", "pot.kc", "ic.x", "x.rate", "v.ic", "dac.d", "nosuch", "ic."]),
+       value=st.one_of(st.text(max_size=25),
+                       st.tuples(st.floats(), st.floats()).map(lambda t: f"{t[0]!r}:{t[1]!r}"),
+                       st.tuples(st.floats(), st.floats(), st.integers()).map(lambda t: f"{t[0]!r}:{t[1]!r}:{t[2]}"),
+                       st.tuples(st.floats(), st.floats()).map(lambda t: f"N({t[0]!r},{t[1]!r})"),
+                       st.lists(st.floats(), max_size=4).map(lambda v: ",".join(map(repr, v)))),
+       mode=st.sampled_from([None, "grid", "monte_carlo"]))
+def test_sweep_vary_gives_a_spec_or_one_clear_error(key, value, mode):
+    """Any --vary of any quantity: a sweep spec, or one InputError naming the --vary (or the
+    tape for the sweep as a whole), never another exception."""
+    from hybridsim.sweeps.spec import load_sweep_spec, section_with_flags
+    from hybridsim.tape.runtape import load_tape
+    tape = load_tape(RUNTAPES / "damped.yaml")
+    flags = {"mode": (mode, f"--mode {mode}")} if mode else {}
+    try:
+        spec = load_sweep_spec(tape, section_with_flags(tape, [f"{key}={value}"], flags))
+    except InputError as exc:
+        text = str(exc)
+        assert f"--vary {key}={value}" in text or "damped.yaml" in text, text
+        assert "line None" not in text
+    else:
+        vals = spec.samples()
+        assert vals.shape == (spec.n_runs, 1) and np.all(np.isfinite(vals))
+
+
+# ------------------------------------------------------------------ files the design tools read
+def _linear_model(tmp_path, **change):
+    """A small linear model file as 'hybridsim linearize' writes it, with ``change`` applied."""
+    doc = {"title": "two states", "states": ["x", "v"], "inputs": ["u"], "outputs": ["x"],
+           "A": [[0.0, 1.0], [-4.0, -0.4]], "B": [[0.0], [1.0]], "C": [[1.0, 0.0]], "D": [[0.0]]}
+    doc.update(change)
+    f = tmp_path / "model_linear.json"
+    f.write_text(json.dumps(doc))
+    return f
+
+
+def test_modes_of_a_linear_model_file(tmp_path, capsys):
+    """The file as written: x'' + 0.4 x' + 4 x = 0 has ω_n = 2 rad/s and ζ = 0.1."""
+    from hybridsim.cli import main
+    assert main(["modes", str(_linear_model(tmp_path)), "--out", str(tmp_path / "o")]) == 0
+    doc = json.loads((tmp_path / "o" / "model_linear_modes.json").read_text())
+    (mode,) = doc["modes"]
+    assert mode["natural_frequency"] == pytest.approx(2.0, rel=1e-12)
+    assert mode["damping"] == pytest.approx(0.1, rel=1e-12)
+
+
+@pytest.mark.parametrize("change,message", [
+    ({"A": [[float("nan"), 1.0], [-4.0, -0.4]]}, "matrix A has an entry that is not finite"),
+    ({"states": ["x", "x"]}, "state 'x' is listed twice (expected each state once)"),
+    ({"A": "x"}, "cannot read a linear model: ValueError"),
+])
+def test_modes_of_a_broken_linear_model(tmp_path, capsys, change, message):
+    """NaN in A was a ValueError traceback from the eigenvalues; repeated state names read."""
+    f = _linear_model(tmp_path, **change)
+    err = cli_error(["modes", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}: {message}" in err
+
+
+def test_modes_of_a_fifo_linear_model_does_not_block(tmp_path, capsys):
+    import os
+    f = tmp_path / "model_linear.json"
+    os.mkfifo(f)
+    err = cli_error(["modes", str(f), "--quiet", "--out", str(tmp_path / "o")], capsys)
+    assert f"{f.name}: the linear model is a FIFO (expected a regular file)" in err
+
+
+def test_preprocess_of_a_binary_trajectory(tmp_path, capsys):
+    """A binary trajectory CSV was a UnicodeDecodeError traceback."""
+    vehicle = tmp_path / "vehicle.yaml"
+    vehicle.write_text((RUNTAPES / "reentry/vehicle.yaml").read_text())
+    (tmp_path / "trajectory.csv").write_bytes(bytes(range(256)) * 4)
+    err = cli_error(["preprocess", str(vehicle), "--quiet", "-o", str(tmp_path / "k.csv")], capsys)
+    assert "trajectory.csv, line 2: the trajectory file is not UTF-8 text: byte 0x80" in err
+
+
+@pytest.mark.parametrize("kind", ["binary", "fifo", "nul", "directory"])
+def test_function_table_csv_through_the_shared_reader(tmp_path, capsys, kind):
+    """A function-of-time table's CSV was opened directly: a FIFO blocked 'hybridsim patch' for
+    ever, a binary file was a UnicodeDecodeError traceback, a NUL a csv.Error traceback."""
+    import os
+    from conftest import GOOD_PATCH
+    board = tmp_path / "p.yaml"
+    board.write_text(GOOD_PATCH + "  - {id: f, type: function, table: {csv: tab.csv, column: u, "
+                                  "time_column: t}}\n")
+    tab = tmp_path / "tab.csv"
+    if kind == "binary":
+        tab.write_bytes(b"t,u\n0,1\n" + bytes(range(128, 256)))
+    elif kind == "fifo":
+        os.mkfifo(tab)
+    elif kind == "nul":
+        tab.write_text("t,u\n0,1\n1,\0\n")
+    else:
+        tab.mkdir()
+    err = cli_error(["patch", str(board)], capsys)
+    expected = {"binary": "tab.csv, line 3: the table CSV is not UTF-8 text: byte 0x80",
+                "fifo": "tab.csv: the table CSV is a FIFO (expected a regular file)",
+                "nul": "tab.csv, line 3: the table CSV holds a NUL character",
+                "directory": "tab.csv: the table CSV is a directory (expected a regular file)"}[kind]
+    assert expected in err
