@@ -125,6 +125,31 @@ def _step_start(x, p, m, v, dx, k, h, w, prog, last, rec_idx, rec_every, rec_t, 
 
 '''
 
+#: The fused loop's relay test (:attr:`_Emitter.bands`): the closed band of inputs for which
+#: ``support.relay_next(e, s, d, hy, levels)`` returns ``s`` again, for each state s it can
+#: hold (an empty band, [inf, -inf], for a state it never keeps, and for any other).  Inside
+#: it the relay stays (every comparison in relay_next gives the same answer over the band);
+#: outside, or for a NaN input, relay_next decides as before.
+RELAY_BAND_SOURCE = '''
+@njit(**_INNER)
+def relay_band(s, d, hy, levels):
+    inf = math.inf
+    if levels < 2.5:                       # two-level: stays at +1 unless e < -hy, at -1 unless e > hy
+        if s == 1.0:
+            return -hy, inf
+        if s == -1.0:
+            return -inf, hy
+        return inf, -inf
+    if s == 0.0:                           # three-level: 0 while -d <= e <= d
+        return -d, d
+    if s == 1.0:                           # +1 while e >= -d and e >= d - hy
+        return max(-d, d - hy), inf
+    if s == -1.0:                          # -1 while e <= d and e <= -(d - hy)
+        return -inf, min(d, -(d - hy))
+    return inf, -inf
+
+'''
+
 #: The generic loops' arrays as views without a reference count (support.borrowed): each call
 #: of start/stage/probe/_step_start would otherwise count every array argument in and out (two
 #: atomic operations each: a third of the chunked kernel's step).  The views live no longer
@@ -480,6 +505,9 @@ class _Emitter:
         self.delay_keep: str | None = None
         self.lead_delay = next((cid for cid in patch.order if patch.components[cid].kind == "delay"
                                 and not layout.delay_hermite(patch.components[cid])), None)
+        #: relays test their input against the band in which they stay (``rlo``/``rhi`` locals
+        #: kept by the fused loop, :data:`RELAY_BAND_SOURCE`) before calling relay_next
+        self.bands = False
 
     def ref(self, cid: str) -> str:
         if cid in self.local:
@@ -586,10 +614,12 @@ class _Emitter:
             if start:
                 u = port["input"]
                 ev = f", jev == {self.loc[c.id]}" if self.event and c.id in self.loc else ""
-                lines += d.scoped([f"{d.decl}_r = relay_{'event' if ev else 'next'}({u}, m[{mo}], p[{o}], "
-                                   f"p[{o + 1}], p[{o + 3}]{ev}){d.end}"]
-                                  + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
-                                                                  st(f"m[{mo}] = _r")]))
+                pars = f"p[{o}], p[{o + 1}], p[{o + 3}]"
+                band = [f"rlo{mo}, rhi{mo} = relay_band(m[{mo}], {pars})"] if self.bands and not ev else []
+                test = d.scoped([f"{d.decl}_r = relay_{'event' if ev else 'next'}({u}, m[{mo}], {pars}{ev}){d.end}"]
+                                + d.if_block(f"_r != m[{mo}]", [st(f"m[{mo + 1}] += 1.0"),
+                                                                st(f"m[{mo}] = _r")] + band))
+                lines += d.if_block(f"not ({u} >= rlo{mo} and {u} <= rhi{mo})", test) if band else test
             lines.append(out(f"p[{o + 2}] * m[{mo}]"))
         elif kind == "track_hold":
             u, ctl = port["input"], port["control"]
@@ -973,7 +1003,16 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
         e.xfmt = xfmt
         e.folded = folded
         e.inline_delays, e.ring, e.delay_keep = True, "mb", keep
+        e.bands = bands
         return e
+
+    # each relay's band (RELAY_BAND_SOURCE) from its state: set at an interval's start (p read,
+    # or the lazy interval's memory restored) and where it switches.  Not with located
+    # elements: an event's evaluation switches relays elsewhere
+    bands = not located(patch)
+    band_init = [f"rlo{layout.moff[c.id]}, rhi{layout.moff[c.id]} = relay_band(m[{layout.moff[c.id]}], "
+                 f"p[{layout.poff[c.id]}], p[{layout.poff[c.id] + 1}], p[{layout.poff[c.id] + 3}])"
+                 for c in comps if c.kind == "relay"] if bands else []
 
     def body(start: bool, xfmt: str, out: str, indent: str, at: str = "",
              keep: str | None = None) -> list[str]:
@@ -1036,9 +1075,10 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
             f"{I3}nstep0 = nstep",
             f"{I3}krem0 = krem",
             f"{I3}st = 0",
+            *(I3 + ln for ln in band_init),
             f"{I3}for n in range(spi + 1):",
             f"{I4}k = kb + n"]
-    J3, J4, J5 = I4, I5, I6          # the step loop's indents
+    J3, J4, J5, J6 = I4, I5, I6, " " * 28          # the step loop's indents
     start_body = body(True, "x{}", "d{}", J3)
     # The outputs go to v only where v is read: a recorded step, the generic _check (a lamp may
     # light), the interval's last step start (v is the console's state after a call).  Valid
@@ -1059,28 +1099,42 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     # the peaks are stored and _check runs on exactly the state it would have seen.
     quiet = " & ".join(f"(abs(s{i}) <= lim[{i}])" for i in watched) or "True"
     src += [f"{J3}quiet = fast and (lazy or ({quiet}))"]
-    if deferred:
-        src += [f"{J3}if not quiet or krem == 0 or n == spi:"] + [J4 + ln for ln in last.values()]
-    # (pk != pk: a NaN once latched is kept, or the next finite value would hide it)
-    src += [f"{J3}if quiet:"] + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
-                                 if i in sticky else f"{J4}pk{i} = pk{i} if abs(s{i}) <= pk{i} else abs(s{i})"
-                                 for i in watched] + [
-            f"{J4}st = 0",
-            f"{J3}else:"] + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched] + [
-            f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload] + [
-            f"{J4}_limits(lim, watch, thr, ovl_t)"] + [
-            f"{J3}if n == spi and not final:",
-            f"{J4}break",
-            f"{J3}if krem == 0 and cnt[0] < nrec:",
-            f"{J4}r = cnt[0]",
-            f"{J4}rec_t[r] = k * h",
-            f"{J4}for j in range(rec_idx.shape[0]):",
-            f"{J5}rec_v[r, j] = v[rec_idx[j]]",
-            f"{J4}cnt[0] = r + 1",
-            f"{J3}if st == 2 or (st == 1 and stop_on_overload):",
-            f"{J4}break",
-            f"{J3}if n == spi:",
-            f"{J4}break"]
+    stores = [J5 + ln for ln in last.values()] if deferred else []
+    record = [f"{J4}if krem == 0 and cnt[0] < nrec:",
+              f"{J5}r = cnt[0]",
+              f"{J5}rec_t[r] = k * h",
+              f"{J5}for j in range(rec_idx.shape[0]):",
+              f"{J5}    rec_v[r, j] = v[rec_idx[j]]",
+              f"{J5}cnt[0] = r + 1"]
+    # (pk != pk: a NaN once latched is kept, or the next finite value would hide it).  The
+    # plain peak is written ``pk if pk > |s| else |s|``: one maxsd (x86's max returns its
+    # second operand when either is NaN), where ``pk if |s| <= pk else |s|`` is a compare and a
+    # masked move.  The two agree bit for bit: they differ only where pk == |s| (the same
+    # number; a peak is never -0.0) and where one is NaN, where both give |s|.
+    # A quiet step (no lamp can light, st = 0) only raises the peaks, and goes on to the
+    # advance after one test: v is stored, the sample recorded and the interval ended inside
+    # it, on the steps that record or end the interval.  Otherwise v is stored and _check runs
+    # on exactly the state it would have seen, and the run stops where it says.  (st keeps
+    # its last _check value over quiet steps: after the loop it is only read as
+    # ``st == 2 or (st == 1 and stop_on_overload)``, which broke the loop at once.)
+    src += ([f"{J3}if quiet:"]
+            + [f"{J4}pk{i} = pk{i} if (abs(s{i}) <= pk{i} or pk{i} != pk{i}) else abs(s{i})"
+               if i in sticky else f"{J4}pk{i} = pk{i} if pk{i} > abs(s{i}) else abs(s{i})"
+               for i in watched]
+            + [f"{J4}if krem == 0 or n == spi:"]
+            + stores
+            + [f"{J5}if n == spi and not final:", f"{J6}break"]
+            + ["    " + ln for ln in record]
+            + [f"{J5}if n == spi:", f"{J6}break",
+               f"{J3}else:"]
+            + [ln[4:] for ln in stores]
+            + [f"{J4}ovl_peak[{i}] = pk{i}" for i in watched]
+            + [f"{J4}st = _check(v, k, h, watch, thr, ovl_t, ovl_peak)"] + [J4 + ln for ln in reload]
+            + [f"{J4}_limits(lim, watch, thr, ovl_t)",
+               f"{J4}if n == spi and not final:", f"{J5}break"]
+            + record
+            + [f"{J4}if st == 2 or (st == 1 and stop_on_overload):", f"{J5}break",
+               f"{J4}if n == spi:", f"{J5}break"])
     advance = len(src)    # the step's advance from here (split at located switchings below)
     src += [f"{J3}if method == 0:"]
     src += [f"{J4}x{j} = x{j} + h * d{j}" for j in rng]
@@ -1099,10 +1153,12 @@ def _fused_run_steps(patch: Patch, layout: Layout, rounding: str = "exact") -> s
     if located(patch):
         src[advance:] = _located_advance(patch, layout, emitter, J3)
     within = " and ".join(f"pk{i} <= lim[{i}]" for i in watched) or "True"
-    src += [f"{J3}nstep += 1",
-            f"{J3}krem += 1",
+    # the step count: every way out of the step loop is a break before step n's advance, so
+    # n steps were done (counted once there, not at every step)
+    src += [f"{J3}krem += 1",
             f"{J3}if krem == rec_every:",
             f"{J4}krem = 0",
+            f"{I3}nstep = nstep0 + n",
             f"{I3}if not lazy or ({within}):",
             f"{I4}break",
             f"{I3}lazy = False",     # a lamp lights or a value is not finite: again, checked
@@ -1303,7 +1359,7 @@ def straight_line_source(patch: Patch, layout: Layout, chunk: int | None = None,
             out += ["    " + line for line in e.evaluation(comps, is_start)]
             out.append("    return 0")
         if fused and layout.n_states > 0:
-            return ("\n".join(out) + "\n" + CHECK_SOURCE + _fused_run_steps(patch, layout, rounding)
+            return ("\n".join(out) + "\n" + CHECK_SOURCE + RELAY_BAND_SOURCE + _fused_run_steps(patch, layout, rounding)
                     + LOAD_DACS_SOURCE + BATCH_SOURCE + PACED_SOURCE)
         return "\n".join(out) + "\n" + loop
     # chunked: every chunk writes its outputs to the array (v at a step start, w in a stage)
