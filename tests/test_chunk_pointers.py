@@ -64,6 +64,7 @@ def test_chunked_ring_compiles_pointer_chunks_once_and_is_bit_identical(monkeypa
 
     def run(kind, chunk, method):
         monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
+        monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
         c = AnalogConsole(patch, step=0.01, method=method, record=list(patch.order), kernel=kind)
         st = c.run_schedule(8, 25)
         return st, c.trace().values, c.x.copy(), c
