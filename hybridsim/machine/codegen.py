@@ -33,6 +33,7 @@ import re
 from .components import NAN_FROM_FINITE
 from .layout import Layout
 from .patchboard import Component, Patch
+from .support import POINTER_HELPERS
 from .timefunc import compile_function, infix
 from .wallclock import PACED_SOURCE
 
@@ -1373,16 +1374,28 @@ _CHUNK_ARRAYS = ("x", "p", "m", "a", "dx")
 
 def _pointer_args(body: list[str]) -> frozenset[str]:
     """The array arguments of a chunk that its ``body`` only indexes with a literal,
-    non-negative index (``p[150]``, ``a[12] = s12``): those are passed as data pointers.
+    non-negative index (``p[150]``, ``a[12] = s12``) or hands whole to a helper of
+    :data:`~hybridsim.machine.support.POINTER_HELPERS` (``pwl(u, p, 9)``, ``mono_out(m, …)``):
+    those are passed as data pointers.
 
     numba's lowering of an array element access (the array structure unpacked, the index
     wrapped if negative) is most of a chunk's compile; a pointer's element is one address
     and one load or store, and the machine code does the same loads, stores and arithmetic,
-    so the traces are the same bit for bit.  An array a helper receives whole (``pwl(u, p,
-    9)``, ``mono_out(m, …)``) or indexes by an expression stays an array."""
-    text = "\n".join(body)
+    so the traces are the same bit for bit.  A helper of that list is compiled for a pointer
+    as for an array (it indexes only by non-negative integers).  An array that another
+    function receives whole (``hermite_state(x, …)``) or that is indexed by an expression
+    stays an array."""
+    text, done = "\n".join(body), ""
+    while text != done:            # ``delay_at(m_, p_, 3, t)``: no use of ``m`` or ``p``
+        text, done = _HELPER_ARRAY.sub(r"\1\2_", text), text
     return frozenset(name for name in _CHUNK_ARRAYS
                      if re.search(rf"\b{name}\b(?!\[\d+\])", text) is None)
+
+
+#: A chunk array passed whole as an argument of a pointer-taking helper (group 2): the call's
+#: name and its arguments before it (group 1; no parenthesis among them).
+_HELPER_ARRAY = re.compile(rf"(\b(?:{'|'.join(POINTER_HELPERS)})\((?:[^(),]*,)*?\s*)"
+                           rf"({'|'.join(_CHUNK_ARRAYS)})(?=\s*[,)])")
 
 
 def _chunk_call(name: str, arr: str, pointers: frozenset[str]) -> str:

@@ -14,6 +14,15 @@ from numba.extending import intrinsic, overload
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
+#: The helpers that read and write their array arguments (``p``, ``m``) only element by element
+#: with a non-negative index, never by ``.shape``, a slice or a negative index: each of them is
+#: compiled for a data pointer as for an array (the same loads, stores and arithmetic), so a
+#: generated chunk that hands ``p`` or ``m`` to them can still take it as a pointer
+#: (:func:`hybridsim.machine.codegen._pointer_args`).
+POINTER_HELPERS = ("pwl", "segment", "ftable", "delay_at", "delay_hermite", "delay_read",
+                   "delay_place", "delay_write", "delay_write2", "edge_sample", "edge_out",
+                   "mono_out", "load_fire")
+
 
 @njit(**_JIT)
 def segment(u, p, xs, n):
