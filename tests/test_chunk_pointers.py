@@ -9,6 +9,7 @@ kernels."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -39,23 +40,32 @@ def _ring(stages: int) -> list[dict]:
 def test_only_arrays_indexed_by_a_literal_are_pointers():
     body = ["    s3 = p[4] * x[1]",
             "    a[3] = s3",
-            "    s4 = pwl(s3, p, 9)",          # p whole to a helper: an array
+            "    s4 = pwl(s3, p, 9)",          # p whole to a pointer-taking helper: a pointer
             "    m[k + 1] = s4",               # m by an expression: an array
             "    dx[0] = s4 + a[2]"]           # dx is not a use of x
-    assert _pointer_args(body) == frozenset({"x", "a", "dx"})
+    assert _pointer_args(body) == frozenset({"x", "p", "a", "dx"})
+    assert _pointer_args(["    s1 = delay_at(m, p, 3, t)", "    s2 = mono_out(m, 7, s1, t, p[2])"]) \
+        == frozenset({"x", "p", "m", "a", "dx"})                                    # two in one call
+    assert "p" not in _pointer_args(["    s4 = pwl((s3 + s2), p, 9)"])   # not read as an argument list
+    assert "p" not in _pointer_args(["    s4 = gauss(p, 9)"])            # not a pointer-taking helper
+    assert "m" not in _pointer_args(["    s4 = pwl(s3, p, 9) + m[k]"])
     assert _pointer_args(["    dx[2] = p[0] * x[10]"]) == frozenset({"x", "p", "m", "a", "dx"})
     assert _pointer_args(["    s1 = x[-1]"]) == frozenset({"p", "m", "a", "dx"})   # negative: array
     assert "x" not in _pointer_args(["    hermite_state(x, dx, 0.5)"])
 
 
-def test_a_patch_with_helpers_passes_those_arrays_whole():
+def test_a_patch_with_helpers_passes_them_pointers():
+    """Every kind in chunks of 5: the dfg, delay, monostable and edge helpers receive
+    ``p`` and ``m`` whole, and every chunk still takes five pointers (the traces of this patch
+    chunked, unchunked and table-driven are compared in tests/test_lean_pipeline.py)."""
     from test_lean_pipeline import ALL_KINDS
     patch = make_patch(*ALL_KINDS)
     src = straight_line_source(patch, Layout(patch), chunk=5)
-    calls = [ln.strip() for ln in src.splitlines() if ln.startswith("    _") and "(_data(x)" in ln]
-    assert calls
-    assert any(", p, " in c for c in calls) and any(", m, " in c for c in calls)      # helpers: arrays
-    assert any("_data(p), _data(m)," in c for c in calls)                              # linear chunks
+    chunks = src[:src.index("\ndef start(")]
+    for helper in ("pwl(", "delay_at(m, p, ", "delay_hermite(m, p, ", "mono_out(m, ", "edge_out(m, "):
+        assert helper in chunks, helper
+    calls = [ln.strip() for ln in src.splitlines() if re.match(r"    _(eval|start|stage)_\d+\(", ln)]
+    assert len(calls) == 16 and all(c.count("_data(") == 5 for c in calls), calls
 
 
 def test_chunked_ring_compiles_pointer_chunks_once_and_is_bit_identical(monkeypatch, tmp_path):
@@ -89,3 +99,34 @@ def test_chunked_ring_compiles_pointer_chunks_once_and_is_bit_identical(monkeypa
         assert len(f.overloads) == 1                                # compiled once, for pointers
         (sig,) = f.signatures
         assert sig[:5] == (ptr,) * 5 and sig[5:] == (types.int64, types.float64, types.float64)
+
+
+def test_sling_load_chunks_take_pointers_and_change_no_bit(monkeypatch):
+    """The flagship 225-component patch (14 dfgs: ``pwl(u, p, o)`` in its chunks): every chunk
+    takes five pointers, and its trace is the all-arrays chunked kernel's bit for bit."""
+    from pathlib import Path
+
+    from hybridsim.api import load_tape
+    from hybridsim.digital.console import analog_from_tape
+    from hybridsim.machine import codegen
+    tape = load_tape(Path(__file__).resolve().parents[1] / "runtapes" / "sling_load" / "built"
+                     / "sling_load_analog.yaml")
+    patch = tape.patch
+    assert len(patch.components) > kernel_mod.CHUNK
+    src = straight_line_source(patch, Layout(patch), kernel_mod.CHUNK)
+    calls = [ln.strip() for ln in src.splitlines() if ln.startswith("    _eval_") or ln.startswith("    _st")]
+    assert len(calls) >= 4 and "pwl(s" in src and ", p, " in src
+    assert all(c.count("_data(") == 5 for c in calls), calls
+
+    def run():
+        c = analog_from_tape(tape, "straight", record=list(patch.order))
+        assert c.run_schedule(40, 25) == 0
+        return c.trace().values, c.x.copy()
+
+    ptr = run()
+    monkeypatch.setattr(codegen, "_pointer_args", lambda body: frozenset())   # every chunk: arrays
+    arr = run()
+    np.testing.assert_array_equal(ptr[0], arr[0])
+    np.testing.assert_array_equal(ptr[1], arr[1])
+    dfg = [n for n, cid in enumerate(patch.order) if patch.components[cid].kind == "dfg"]
+    assert len(dfg) == 14 and (np.ptp(ptr[0][:, dfg], axis=0) > 1e-4).sum() >= 10   # pwl exercised
