@@ -132,7 +132,7 @@ def test_chunks_shared_between_step_start_and_stage_bit_identical(method, monkey
     patch = make_patch(*ALL_KINDS)
     src = straight_line_source(patch, Layout(patch), chunk=5)
     assert "def _start_0(" in src and "def _stage_0(" in src and "def _eval_2(" in src
-    assert "def _start_2(" not in src and "_eval_2(_data(x), p, m, _data(w), _data(dx), k, h, t)" in src
+    assert "def _start_2(" not in src and "_eval_2(_data(x), _data(p), _data(m), _data(w), _data(dx), k, h, t)" in src
     assert "def _deriv_" not in src and src.count("dx[") >= 4   # the derivatives in the chunks
     base = _run(patch, method, 6, 25, monkeypatch=monkeypatch)
     for chunk in (5,):
