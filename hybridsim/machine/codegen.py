@@ -9,7 +9,7 @@ Two kernels serve every patch and give the same trace:
   (separate functions that pass signals through an array, each also computing the
   derivatives of the integrators whose last source it holds; one function for step
   start and stage where the two are the same; the arrays a chunk only indexes by a literal
-  passed as data pointers, :func:`_pointer_args`) because one huge function compiles in
+  or hands to a helper that takes pointers passed as data pointers, :func:`_pointer_args`) because one huge function compiles in
   time that grows much faster than its length.  Every generated function is compiled
   by :class:`~hybridsim.machine.pipeline.KernelCompiler`, numba's pipeline without the
   SSA reconstruction that grew with (reassigned locals) × (statements).
