@@ -6,15 +6,16 @@ default ``~/.cache/hybridsim/kernels``) under a name made from the wiring hash,
 and numba caches the compiled machine code beside it, so a second process —
 or the same patch with other pot/DAC values — does not recompile.
 
-Kernel choice (``kind``): ``"straight"`` (generated straight-line code, chunked
-above :data:`CHUNK` components), ``"table"`` (one compiled program for every patch,
+Kernel choice (``kind``): ``"straight"`` (generated straight-line code: one function, the
+fused loop, up to :data:`CHUNK` components, or :data:`FUSED_UP_TO` without located elements;
+chunks of :data:`CHUNK` above: :func:`fused_loop`), ``"table"`` (one compiled program for every patch,
 driven by the patch's op tables: :mod:`hybridsim.machine.table`) or ``"auto"``
 (straight-line up to :data:`TABLE_THRESHOLD` components, table-driven above) — all
 bit-identical — and ``"fast"``: the straight-line kernel with each integrator's input folded
 into one coefficient per source and fused multiply-adds (:func:`codegen.fold_derivatives`),
 which rounds differently (traces agree to rounding, not bit for bit).  Folding is done in
-the fused loop only: a patch with located elements, or one above :data:`CHUNK` components,
-gets the same code under ``fast`` as under ``straight``.
+the fused loop's plain step only: a patch with located elements, or a chunked one, gets the
+same code under ``fast`` as under ``straight``.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ import numpy as np
 
 from ..progress import stage
 from .cache import cache_subdir, heal_call, interrupt_held, load_without_refresh, warn_damaged
-from .codegen import straight_line_source
+from .codegen import located, straight_line_source
 from .layout import Layout
 from .patchboard import Patch
 from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
@@ -42,11 +43,21 @@ from .table import TABLE_LOCATE_SOURCE, TABLE_SOURCE, table_program
 #: its chunks took pointers: 0.5-0.65x of that since), for a step cost 1.3-1.5 times
 #: lower (benchmarks/GROWTH.md).
 TABLE_THRESHOLD = 400
-#: Straight-line code is emitted in functions of this many components.  A patch just over
-#: the size pays dearly for the split (the 109-element reentry patch: 7.2 µs/step in two
-#: functions against 2.3 µs/step in one, same machine and load), so a patch of up to 128
-#: stays one function.
+#: Straight-line code above the fused loop's size (:func:`fused_loop`) is emitted in functions
+#: of this many components, stepped by the generic loop (one call per chunk and stage).  A
+#: patch of up to 128 components is one function: the fused loop.
 CHUNK = 128
+#: A patch without located elements gets the fused loop up to this many components (above
+#: :data:`CHUNK`).  Measured (README, "Which patches get the fused loop";
+#: ``benchmarks/FUSED_SIZE.md``: cold compile in CPU seconds and CPU ns/step on the loaded
+#: VM, chunked against fused): the saturating reentry tapes (130 components) 9.5 against
+#: 13.6 s, 911 against 187 ns/step (4.9× faster; their C 375 on the quiet machine); ring 150 5.3 / 10.2 s, 1.9×
+#: faster; ring 198 5.6 / 13.7 s, 2.1×; the sling load (225) 8.1 / 22.1 s and 0.83× (its
+#: function generators' calls dominate the step); ring 396 7 / 42 s, 1.2×.  A located patch's
+#: fused step (trial step, search, partial step, event written out) compiles longest:
+#: 14.4 / 22.4 s at 130 components (4.1× faster), so it keeps the fused loop up to
+#: :data:`CHUNK` only.
+FUSED_UP_TO = 160
 METHODS = {"euler": 0, "heun": 1, "rk4": 2}
 KERNEL_KINDS = ("auto", "straight", "table", "fast")
 
@@ -153,6 +164,15 @@ def choose_kind(patch: Patch, kind: str = "auto") -> str:
     return kind
 
 
+def fused_loop(patch: Patch) -> bool:
+    """Whether the straight-line kernel of ``patch`` is one function (the fused loop) rather
+    than chunks of :data:`CHUNK` components: up to :data:`CHUNK` components, or up to
+    :data:`FUSED_UP_TO` without located elements (a cold compile about that of the
+    122-component study tape, for a step 2-5 times faster than the chunks')."""
+    n = len(patch.components)
+    return n <= CHUNK or (n <= FUSED_UP_TO and not located(patch))
+
+
 def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
     """The kernel for ``patch`` (generated and imported once per wiring; numba caches on disk)."""
     layout = Layout(patch)
@@ -162,7 +182,7 @@ def compile_kernel(patch: Patch, kind: str = "auto") -> Kernel:
         module = (_load_module(TABLE_LOCATE_SOURCE, "table_located") if prog[9][1] > 0
                   else _load_module(TABLE_SOURCE, "table"))
     else:
-        chunk = CHUNK if len(patch.components) > CHUNK else None
+        chunk = None if fused_loop(patch) else CHUNK
         rounding = "fast" if kind == "fast" else "exact"
         module = _load_module(straight_line_source(patch, layout, chunk, rounding=rounding),
                               patch.wiring_key())
