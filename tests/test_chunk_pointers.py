@@ -74,6 +74,7 @@ def test_chunked_ring_compiles_pointer_chunks_once_and_is_bit_identical(monkeypa
 
     def run(kind, chunk, method):
         monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
+        monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
         c = AnalogConsole(patch, step=0.01, method=method, record=list(patch.order), kernel=kind)
         st = c.run_schedule(8, 25)
         return st, c.trace().values, c.x.copy(), c
@@ -112,7 +113,7 @@ def test_sling_load_chunks_take_pointers_and_change_no_bit(monkeypatch):
     tape = load_tape(Path(__file__).resolve().parents[1] / "runtapes" / "sling_load" / "built"
                      / "sling_load_analog.yaml")
     patch = tape.patch
-    assert len(patch.components) > kernel_mod.CHUNK
+    assert not kernel_mod.fused_loop(patch)                          # chunked
     src = straight_line_source(patch, Layout(patch), kernel_mod.CHUNK)
     calls = [ln.strip() for ln in src.splitlines() if ln.startswith("    _eval_") or ln.startswith("    _st")]
     assert len(calls) >= 4 and "pwl(s" in src and ", p, " in src
