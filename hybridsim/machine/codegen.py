@@ -9,7 +9,7 @@ Two kernels serve every patch and give the same trace:
   (separate functions that pass signals through an array, each also computing the
   derivatives of the integrators whose last source it holds; one function for step
   start and stage where the two are the same; the arrays a chunk only indexes by a literal
-  passed as data pointers, :func:`_pointer_args`) because one huge function compiles in
+  or hands to a helper that takes pointers passed as data pointers, :func:`_pointer_args`) because one huge function compiles in
   time that grows much faster than its length.  Every generated function is compiled
   by :class:`~hybridsim.machine.pipeline.KernelCompiler`, numba's pipeline without the
   SSA reconstruction that grew with (reassigned locals) × (statements).
@@ -33,6 +33,7 @@ import re
 from .components import NAN_FROM_FINITE
 from .layout import Layout
 from .patchboard import Component, Patch
+from .support import POINTER_HELPERS
 from .timefunc import compile_function, infix
 from .wallclock import PACED_SOURCE
 
@@ -1429,16 +1430,28 @@ _CHUNK_ARRAYS = ("x", "p", "m", "a", "dx")
 
 def _pointer_args(body: list[str]) -> frozenset[str]:
     """The array arguments of a chunk that its ``body`` only indexes with a literal,
-    non-negative index (``p[150]``, ``a[12] = s12``): those are passed as data pointers.
+    non-negative index (``p[150]``, ``a[12] = s12``) or hands whole to a helper of
+    :data:`~hybridsim.machine.support.POINTER_HELPERS` (``pwl(u, p, 9)``, ``mono_out(m, …)``):
+    those are passed as data pointers.
 
     numba's lowering of an array element access (the array structure unpacked, the index
     wrapped if negative) is most of a chunk's compile; a pointer's element is one address
     and one load or store, and the machine code does the same loads, stores and arithmetic,
-    so the traces are the same bit for bit.  An array a helper receives whole (``pwl(u, p,
-    9)``, ``mono_out(m, …)``) or indexes by an expression stays an array."""
-    text = "\n".join(body)
+    so the traces are the same bit for bit.  A helper of that list is compiled for a pointer
+    as for an array (it indexes only by non-negative integers).  An array that another
+    function receives whole (``hermite_state(x, …)``) or that is indexed by an expression
+    stays an array."""
+    text, done = "\n".join(body), ""
+    while text != done:            # ``delay_at(m_, p_, 3, t)``: no use of ``m`` or ``p``
+        text, done = _HELPER_ARRAY.sub(r"\1\2_", text), text
     return frozenset(name for name in _CHUNK_ARRAYS
                      if re.search(rf"\b{name}\b(?!\[\d+\])", text) is None)
+
+
+#: A chunk array passed whole as an argument of a pointer-taking helper (group 2): the call's
+#: name and its arguments before it (group 1; no parenthesis among them).
+_HELPER_ARRAY = re.compile(rf"(\b(?:{'|'.join(POINTER_HELPERS)})\((?:[^(),]*,)*?\s*)"
+                           rf"({'|'.join(_CHUNK_ARRAYS)})(?=\s*[,)])")
 
 
 def _chunk_call(name: str, arr: str, pointers: frozenset[str]) -> str:
