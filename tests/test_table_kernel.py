@@ -300,3 +300,52 @@ def test_no_call_of_a_shared_pass_function_passes_an_int_or_bool_literal():
                     assert not (isinstance(lit, ast.Constant) and isinstance(lit.value, (bool, int))), \
                         f"{node.func.id}(…, {ast.unparse(arg)}, …)"
     assert calls >= 10      # the run loop's two passes, start, stage, probe, event, _start_rest …
+
+
+#: One-input integrators: one on a pot read with gain 10 (kept in a row), one on a folded pot
+#: (gain 1), of rate 1 at time scale 10 (coefficient 0.1) — the sling-load study's form (``dy`` = ∫ 10·negdv).  The derivative is
+#: −rate·(gain·input), as codegen writes it; (−rate·gain)·input rounds differently (the table
+#: kernel computed that until its one-input integrators kept the term's parentheses).
+ONE_INPUT = [{"id": "x", "type": "integrator", "ic": 0.37, "rate": 1,
+              "inputs": [{"from": "kx", "gain": 10}]},
+             {"id": "kx", "type": "pot", "setting": 0.125, "input": "y"},
+             {"id": "y", "type": "integrator", "ic": -0.29, "rate": 1, "inputs": ["ky"]},
+             {"id": "ky", "type": "pot", "setting": 0.625, "input": "nx"},
+             {"id": "nx", "type": "inverter", "inputs": ["x"]}]
+
+
+def test_a_one_input_integrator_keeps_the_straight_line_order():
+    patch = make_patch(*ONE_INPUT)
+    assert foldable(patch) == {"ky"}
+    rec = list(patch.order)
+    runs = {}
+    for kind in ("straight", "table"):
+        c = AnalogConsole(patch, step=0.01, method="rk4", record=rec, kernel=kind, time_scale=10.0)
+        c.run_schedule(5, 100)
+        runs[kind] = c
+    a, t = runs["straight"].trace().values, runs["table"].trace().values
+    np.testing.assert_array_equal(t, a)
+    if c_emitter.find_compiler() is not None:   # and the patch's C without FMA, bit for bit
+        r = c_emitter.CKernel(patch, c_emitter.FLAGS_NO_FMA).run_schedule(runs["straight"], 5, 100)
+        np.testing.assert_array_equal(t, r.values)
+    # the harmonic oscillator x'' = −(0.1·10·0.125)·(0.1·0.625)·x, ω² = 7.8125e-3
+    w = np.sqrt(0.1 * 10 * 0.125 * 0.1 * 0.625)
+    tt = runs["table"].trace().t
+    x = 0.37 * np.cos(w * tt) - 0.1 * 10 * 0.125 * (-0.29) / w * np.sin(w * tt)
+    np.testing.assert_allclose(t[:, rec.index("x")], x, atol=1e-9)
+
+
+def test_the_sling_load_tape_is_bit_identical_in_the_table_kernel(root):
+    """The study tape (225 components, function generators, one-input gain-10 integrators):
+    its first difference was at step 277, in ``dy``; 300 steps cover it."""
+    from hybridsim.digital.console import analog_from_tape
+    from hybridsim.tape.runtape import load_tape
+    tape = load_tape(root / "runtapes" / "sling_load" / "built" / "sling_load_analog.yaml")
+    rec = list(tape.patch.order)
+    runs = {}
+    for kind in ("straight", "table"):
+        c = analog_from_tape(tape, kind, record=rec, record_every=1, overload_policy="flag")
+        c.operate(300, final=True)
+        runs[kind] = c.trace().values
+    np.testing.assert_array_equal(runs["table"], runs["straight"])
+    assert np.ptp(runs["table"][:, rec.index("dy")]) > 0   # the sling swings

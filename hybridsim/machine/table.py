@@ -178,7 +178,9 @@ def _body(folded: bool, **names: str) -> str:
     integrator copies, no folded pots) with every summing term read through ``gp``/``srs``: one
     product ``gp·input`` where ``gp`` = gain × folded setting has at most one factor other than
     1 (:func:`foldable`), so it is ``gain·(setting·input)`` exactly."""
-    term = (r"gp[\1] * {sig}[srs[\1]]" if folded else r"gain[\1] * {sig}[src[\1]]").format(**names)
+    # parenthesised: ``ik * TERM`` must be ``−rate·(gain·input)``, the straight-line order, not
+    # ``(−rate·gain)·input`` (a one-input integrator of gain 10 or on a folded pot rounds otherwise)
+    term = (r"(gp[\1] * {sig}[srs[\1]])" if folded else r"(gain[\1] * {sig}[src[\1]])").format(**names)
     seg = "seg_s" if folded else "seg"
     return re.sub(r"TERM\(([^()]+)\)", term, PASS_BODY.format(seg=seg, **names))
 
