@@ -35,6 +35,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from hybridsim.argtypes import whole
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -189,12 +191,6 @@ def markdown(rows: list[dict], chunks: list[int], command: str) -> str:
     return "\n".join(L) + "\n"
 
 
-def _positive(text: str) -> int:
-    n = int(text)
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
-    return n
-
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
@@ -206,10 +202,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--patches", nargs="*", default=DEFAULT_PATCHES)
-    ap.add_argument("--chunks", type=_positive, nargs=2, default=[128, 100_000],
+    ap.add_argument("--chunks", type=whole(minimum=1), nargs=2, default=[128, 100_000],
                     help="CHUNK for the chunked kernel and for the fused one (above every patch's size)")
-    ap.add_argument("--compiles", type=_positive, default=2, help="cold compiles of each kernel, alternating")
-    ap.add_argument("--rounds", type=_positive, default=9, help="timed rounds of each kernel, in turns")
+    ap.add_argument("--compiles", type=whole(minimum=1), default=2, help="cold compiles of each kernel, alternating")
+    ap.add_argument("--rounds", type=whole(minimum=1), default=9, help="timed rounds of each kernel, in turns")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "FUSED_SIZE.md"))
     ap.add_argument("--json")
     args = ap.parse_args(argv)

@@ -42,6 +42,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from hybridsim.argtypes import whole
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -192,12 +194,6 @@ def markdown(rows: list[dict], command: str, rounds: int = 5) -> str:
     return "\n".join(L) + "\n"
 
 
-def _positive(text: str) -> int:
-    n = int(text)
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
-    return n
-
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -207,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--compile-limit", type=float, default=900.0, help="seconds before a measurement is stopped")
     ap.add_argument("--cache", help="a kernel cache to use as it is (the table kernel already compiled "
                                     "there: no 'table kernel' row); default: a new, empty one")
-    ap.add_argument("--rounds", type=_positive, default=5, help="timed runs of each kernel, in turns (the best "
+    ap.add_argument("--rounds", type=whole(minimum=1), default=5, help="timed runs of each kernel, in turns (the best "
                                                               "and the median are reported)")
     ap.add_argument("--md", default=str(ROOT / "benchmarks" / "out" / "GROWTH.md"))
     ap.add_argument("--json")
