@@ -109,6 +109,15 @@ def make_patch(*components: dict, name: str = "test"):
     return patch_from_mapping({"patchboard": name, "components": list(components)})
 
 
+def set_chunk_size(monkeypatch, chunk: int, fused_up_to: int | None = None) -> None:
+    """Make the straight-line kernel split patches above ``chunk`` components into chunks of
+    ``chunk``: both ``kernel.CHUNK`` and the fused loop's own bound ``kernel.FUSED_UP_TO``
+    (``fused_up_to``, default ``chunk``) — a test that set only ``CHUNK`` got the fused loop."""
+    from hybridsim.machine import kernel
+    monkeypatch.setattr(kernel, "CHUNK", chunk)
+    monkeypatch.setattr(kernel, "FUSED_UP_TO", chunk if fused_up_to is None else fused_up_to)
+
+
 def console_for(*components: dict, step: float = 0.01, **kw):
     from hybridsim.machine import AnalogConsole
     return AnalogConsole(make_patch(*components), step=step, **kw)

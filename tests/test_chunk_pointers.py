@@ -13,7 +13,7 @@ import re
 
 import numpy as np
 
-from conftest import make_patch
+from conftest import make_patch, set_chunk_size
 from hybridsim.machine import AnalogConsole
 from hybridsim.machine import kernel as kernel_mod
 from hybridsim.machine.codegen import _pointer_args, straight_line_source
@@ -73,8 +73,7 @@ def test_chunked_ring_compiles_pointer_chunks_once_and_is_bit_identical(monkeypa
     runs = {}
 
     def run(kind, chunk, method):
-        monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
-        monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
+        set_chunk_size(monkeypatch, chunk)
         c = AnalogConsole(patch, step=0.01, method=method, record=list(patch.order), kernel=kind)
         st = c.run_schedule(8, 25)
         return st, c.trace().values, c.x.copy(), c

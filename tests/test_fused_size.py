@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import RELAY_OSCILLATOR_CORE, make_patch
+from conftest import RELAY_OSCILLATOR_CORE, make_patch, set_chunk_size
 from hybridsim.machine import AnalogConsole
 from hybridsim.machine import kernel as kernel_mod
 from hybridsim.tape.runtape import load_tape
@@ -46,8 +46,7 @@ def test_a_located_patch_above_chunk_is_chunked(root, tmp_path, monkeypatch):
 
 
 def _run(patch, chunk, fused_up_to, monkeypatch):
-    monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
-    monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", fused_up_to)
+    set_chunk_size(monkeypatch, chunk, fused_up_to)
     c = AnalogConsole(patch, step=0.01, method="rk4", record=list(patch.order), kernel="straight")
     c.operate(400, final=True)
     src = open(c.kernel.source_path, encoding="utf-8").read()

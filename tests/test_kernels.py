@@ -15,7 +15,7 @@ from hybridsim.machine import AnalogConsole, load_patchboard
 from hybridsim.machine import kernel as kernel_mod
 from hybridsim.tape import load_tape
 
-from conftest import PATCHBOARDS, RELAY_OSCILLATOR_CORE, RUNTAPES, make_patch
+from conftest import PATCHBOARDS, RELAY_OSCILLATOR_CORE, RUNTAPES, make_patch, set_chunk_size
 from reference_eval import ReferenceMachine
 
 EXAMPLES = ["harmonic", "damped", "vanderpol", "lorenz", "bouncing_ball"]
@@ -75,8 +75,7 @@ def test_straight_chunked_and_table_kernels_give_identical_traces(method, monkey
     traces = {}
     for kind, chunk in (("straight", None), ("table", None), ("straight", 4)):
         if chunk:
-            monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
-            monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
+            set_chunk_size(monkeypatch, chunk)
         c = AnalogConsole(patch, step=0.005, method=method, record=rec, kernel=kind)
         c.operate(800, final=True)
         traces[(kind, chunk)] = (c.trace().values, c.relay_switches())

@@ -12,9 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import RELAY_OSCILLATOR_CORE, make_patch
+from conftest import RELAY_OSCILLATOR_CORE, make_patch, set_chunk_size
 from hybridsim.machine import AnalogConsole, c_emitter
-from hybridsim.machine import kernel as kernel_mod
 from hybridsim.machine.codegen import straight_line_source
 from hybridsim.machine.layout import Layout
 
@@ -75,8 +74,7 @@ BLOWUP = [
 
 def _run(patch, method, n_int, spi, kind="straight", chunk=None, monkeypatch=None):
     if monkeypatch is not None:
-        monkeypatch.setattr(kernel_mod, "CHUNK", chunk or 10_000)
-        monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk or 10_000)
+        set_chunk_size(monkeypatch, chunk or 10_000)
     c = AnalogConsole(patch, step=H, method=method, record=list(patch.order), kernel=kind)
     st = c.run_schedule(n_int, spi)
     tr = c.trace()
@@ -149,8 +147,7 @@ def test_a_chunk_shared_by_step_start_and_stage_compiles_once(monkeypatch, tmp_p
     # here, cold (a kernel loaded from the cache has its callees inside it, no signatures):
     # an empty kernel cache, and chunks of 6, which no other test compiles
     monkeypatch.setenv("HYBRIDSIM_CACHE", str(tmp_path))
-    monkeypatch.setattr(kernel_mod, "CHUNK", 6)
-    monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", 6)
+    set_chunk_size(monkeypatch, 6)
     patch = make_patch(*ALL_KINDS)
     c = AnalogConsole(patch, step=H, method="rk4", kernel="straight")
     c.operate(3)

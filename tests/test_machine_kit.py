@@ -15,11 +15,10 @@ from scipy.integrate import solve_ivp
 
 from hybridsim.digital import DigitalConsole
 from hybridsim.machine import AnalogConsole, c_emitter, load_patchboard
-from hybridsim.machine import kernel as kernel_mod
 from hybridsim.tape import load_tape
 from hybridsim.yamlio import load_yaml
 
-from conftest import PATCHBOARDS, RUNTAPES, make_patch
+from conftest import PATCHBOARDS, RUNTAPES, make_patch, set_chunk_size
 from reference_eval import ReferenceMachine
 
 
@@ -81,8 +80,7 @@ def test_kernels_and_c_twin_are_bit_identical_on_the_new_elements(locate, monkey
     traces = {}
     for kind, chunk in (("straight", None), ("table", None)) + ((("straight", 12),) if not locate else ()):
         if chunk:
-            monkeypatch.setattr(kernel_mod, "CHUNK", chunk)
-            monkeypatch.setattr(kernel_mod, "FUSED_UP_TO", chunk)
+            set_chunk_size(monkeypatch, chunk)
         c = AnalogConsole(patch, step=0.01, record=rec, kernel=kind)
         c.run_schedule(5, 90, ["d"], table, np.ones(1))
         traces[(kind, chunk)] = c.trace().values

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..machine.patchboard import check_param
 from ..tape.runtape import RunTape
 from ..yamlio import Node, Seq, as_number
 
@@ -180,7 +181,6 @@ def _check_param_axis(item: Node, ax: Axis, comp, what: str) -> None:
     """A parameter axis's values (or its range's ends, or a normal distribution's mean) meet
     the patchboard's rules for the parameter (a delay time > 0, a limiter's low ≤ high …); an
     integrator's rate may take any value > 0 (a sweep of the rate's tolerance, 0.9…1.1)."""
-    from ..machine.patchboard import check_param
     key = "values" if ax.values is not None else "mean" if ax.mean is not None else "low"
     ends = ax.values if ax.values is not None else [ax.mean] if ax.mean is not None else [ax.low, ax.high]
     for v in ends:
